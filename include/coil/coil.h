@@ -1,0 +1,126 @@
+/* coil: a REYES renderer for African hairstyles.
+ *
+ * The embedding API. The life cycle follows Embree's: create a context, load
+ * (build) a scene, render it, release both. All state lives in the context or
+ * the scene; nothing is global, so several contexts may render at once from
+ * different threads. A context itself must not be used by two threads at once.
+ *
+ * Every call that can fail returns a coil_status; the message of the last
+ * failure is kept in the context (coil_context_error).
+ */
+#ifndef COIL_COIL_H
+#define COIL_COIL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define COIL_VERSION_MAJOR 0
+#define COIL_VERSION_MINOR 1
+#define COIL_VERSION_PATCH 0
+#define COIL_VERSION_STRING "0.1.0"
+
+typedef enum coil_status {
+    COIL_OK = 0,
+    COIL_ERROR_INPUT,   /* bad scene, parameter or file: the user's input */
+    COIL_ERROR_LIMIT,   /* a request would exceed a resource limit */
+    COIL_ERROR_NOMEM,   /* an allocation failed */
+    COIL_ERROR_IO,      /* an output file could not be written */
+    COIL_ERROR_RENDER   /* anything else that stopped a render */
+} coil_status;
+
+typedef struct coil_context coil_context;
+typedef struct coil_scene coil_scene;
+
+/* ---- context ---------------------------------------------------------- */
+
+/* A new context with the built-in shaders registered; NULL if out of memory. */
+coil_context *coil_context_new(void);
+void coil_context_free(coil_context *ctx);
+
+/* The message of the last failure ("" if none). Valid until the next call. */
+const char *coil_context_error(const coil_context *ctx);
+
+/* Warnings (unknown requests, substituted formats, ...) go to this callback;
+ * by default they are written to stderr. Pass NULL to silence them. */
+typedef void (*coil_message_fn)(void *user, const char *message);
+void coil_context_set_warning_handler(coil_context *ctx, coil_message_fn fn, void *user);
+
+/* Upper bound, in bytes, on memory a single request may ask for (meshes,
+ * hair counts, images). Requests beyond it fail with COIL_ERROR_LIMIT. */
+void coil_context_set_memory_limit(coil_context *ctx, size_t bytes);
+size_t coil_context_memory_limit(const coil_context *ctx);
+
+/* ---- scenes ----------------------------------------------------------- */
+
+coil_status coil_scene_load_file(coil_context *ctx, const char *path, coil_scene **out);
+/* `name` is used in messages ("name:line:col: error: ..."); `dir` resolves
+ * relative ReadArchive/Include paths (NULL: the working directory). */
+coil_status coil_scene_load_string(coil_context *ctx, const char *text, const char *name,
+                                   const char *dir, coil_scene **out);
+/* The built-in demo: the built-in head lit by key, fill and back spotlights. */
+coil_status coil_scene_load_demo(coil_context *ctx, coil_scene **out);
+void coil_scene_free(coil_scene *scene);
+
+/* ---- images ----------------------------------------------------------- */
+
+/* A float image: rgba holds width*height*4 values (premultiplied alpha,
+ * linear), z holds width*height depths (camera-space z; +inf where empty). */
+typedef struct coil_image {
+    int width, height;
+    float *rgba;
+    float *z;
+} coil_image;
+
+void coil_image_free(coil_image *image);
+
+/* ---- rendering -------------------------------------------------------- */
+
+typedef struct coil_render_stats {
+    uint64_t primitives;       /* primitives in the scene */
+    uint64_t splits;           /* split operations */
+    uint64_t grids;            /* grids diced and shaded */
+    uint64_t micropolygons;    /* micropolygons sampled */
+    uint64_t shaded_points;    /* grid vertices shaded */
+    uint64_t samples;          /* sub-pixel samples */
+    uint64_t sample_hits;      /* micropolygon/sample overlaps stored */
+    double seconds_setup;      /* scene preparation: bounding, bucket sorting */
+    double seconds_dice;       /* split and dice, summed over threads */
+    double seconds_shade;      /* shading, summed over threads */
+    double seconds_sample;     /* sampling (hiding), summed over threads */
+    double seconds_filter;     /* compositing and filtering, summed over threads */
+    double seconds_output;     /* writing files */
+    double seconds_total;      /* wall clock of the whole render */
+    int threads;               /* threads used */
+} coil_render_stats;
+
+/* Called from the rendering thread with the fraction done (0..1). */
+typedef void (*coil_progress_fn)(void *user, double fraction);
+
+typedef struct coil_render_settings {
+    int xsamples, ysamples;    /* 0: the scene's PixelSamples */
+    const char *filter;        /* NULL: the scene's PixelFilter */
+    float filter_xwidth, filter_ywidth; /* 0: the filter's default or the scene's */
+    int threads;               /* 0: all cores */
+    uint64_t seed;             /* added to every sample seed */
+    int has_crop;              /* crop window in NDC, overrides CropWindow */
+    float crop[4];             /* xmin xmax ymin ymax */
+    const char *output;        /* overrides the scene's Display files (NULL: keep) */
+    int write_files;           /* 1: write the scene's Display files */
+    coil_image **image_out;    /* if not NULL: receives the rendered image */
+    coil_progress_fn progress;
+    void *progress_user;
+} coil_render_settings;
+
+void coil_render_settings_init(coil_render_settings *settings);
+
+coil_status coil_render(coil_context *ctx, const coil_scene *scene,
+                        const coil_render_settings *settings, coil_render_stats *stats);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,152 @@
+/* coil shader API: write a surface or light shader in C and register it.
+ *
+ * A surface shader is called once per grid (a patch of nu x nv shading points
+ * in camera space) with structure-of-arrays inputs and writes Ci and Oi for
+ * every point. Lights are reached through the illuminance helpers below, which
+ * give each light's unit direction L (from the surface point towards the
+ * light) and colour Cl for the whole grid at once, and honour the lights'
+ * __nondiffuse / __nonspecular flags.
+ *
+ * Parameters come from the scene (Surface "name" "Kd" 0.8 ...); a shader's
+ * bind() reads them once per instance into its own struct with the
+ * coil_param_* helpers, so shade() never looks names up.
+ */
+#ifndef COIL_SHADER_H
+#define COIL_SHADER_H
+
+#include "coil.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct { float x, y, z; } coil_vec3;
+typedef struct { float r, g, b; } coil_color;
+
+/* ---- parameters ------------------------------------------------------- */
+
+typedef enum coil_param_type {
+    COIL_PARAM_FLOAT, COIL_PARAM_INTEGER, COIL_PARAM_STRING,
+    COIL_PARAM_COLOR, COIL_PARAM_POINT, COIL_PARAM_VECTOR, COIL_PARAM_NORMAL,
+    COIL_PARAM_MATRIX
+} coil_param_type;
+
+typedef enum coil_param_class {
+    COIL_CLASS_CONSTANT, COIL_CLASS_UNIFORM, COIL_CLASS_VARYING,
+    COIL_CLASS_VERTEX, COIL_CLASS_FACEVARYING
+} coil_param_class;
+
+typedef struct coil_param {
+    const char *name;           /* without its inline declaration */
+    coil_param_type type;
+    coil_param_class storage;
+    int count;                  /* number of values (floats or strings) */
+    const float *floats;        /* numeric values (integers stored as floats) */
+    const char *const *strings; /* string values */
+} coil_param;
+
+typedef struct coil_param_list {
+    const coil_param *items;
+    int count;
+} coil_param_list;
+
+const coil_param *coil_param_find(const coil_param_list *list, const char *name);
+float coil_param_float(const coil_param_list *list, const char *name, float fallback);
+coil_color coil_param_color(const coil_param_list *list, const char *name, coil_color fallback);
+/* Points, vectors and normals: the raw values as written, in shader space. */
+coil_vec3 coil_param_vec3(const coil_param_list *list, const char *name, coil_vec3 fallback);
+const char *coil_param_string(const coil_param_list *list, const char *name, const char *fallback);
+
+/* ---- grids ------------------------------------------------------------ */
+
+/* One grid of shading points, camera space (the camera at the origin looking
+ * down +z). Inputs are read-only; the shader writes Ci and Oi. */
+typedef struct coil_shading_grid {
+    int count;                  /* shading points: nu * nv */
+    int nu, nv;
+    const coil_vec3 *P;         /* position */
+    const coil_vec3 *N;         /* shading normal (not normalised) */
+    const coil_vec3 *Ng;        /* geometric normal (not normalised) */
+    const coil_vec3 *I;         /* incident ray, eye to P (not normalised) */
+    const coil_vec3 *dPdu, *dPdv; /* surface derivatives; for curves dPdv is the tangent */
+    const float *u, *v;         /* surface parameters */
+    const float *s, *t;         /* texture coordinates */
+    const float *du, *dv;       /* parameter step between neighbouring points */
+    const coil_color *Cs, *Os;  /* surface colour and opacity */
+    coil_color *Ci, *Oi;        /* outputs */
+} coil_shading_grid;
+
+/* ---- lights as seen by a surface shader ------------------------------- */
+
+typedef struct coil_shading_env coil_shading_env;
+
+enum {
+    COIL_LIGHT_AMBIENT = 1u << 0,      /* no direction: contributes to ambient() only */
+    COIL_LIGHT_NONDIFFUSE = 1u << 1,   /* __nondiffuse 1 */
+    COIL_LIGHT_NONSPECULAR = 1u << 2   /* __nonspecular 1 */
+};
+
+/* Lights that shine on this grid. */
+int coil_light_count(const coil_shading_env *env);
+/* Flags (COIL_LIGHT_*) of light i. */
+unsigned coil_light_flags(const coil_shading_env *env, int i);
+/* Evaluates light i over the grid. *L receives unit directions from each point
+ * towards the light (zero for ambient lights), *Cl the light's colour there.
+ * The arrays are scratch owned by env, valid until the next call. */
+unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_grid *grid,
+                         const coil_vec3 **L, const coil_color **Cl);
+
+/* Scratch memory for a shader's own temporaries: count values, valid for the
+ * current shade() call. slot 0..7 name distinct buffers. */
+coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot);
+coil_color *coil_scratch_color(const coil_shading_env *env, int slot);
+float *coil_scratch_float(const coil_shading_env *env, int slot);
+
+/* The RenderMan Shading Language built-ins, over a whole grid.
+ * Nf: unit normals facing the viewer; V: unit vectors towards the viewer.
+ * Results are written to out[count]. */
+void coil_ambient(const coil_shading_env *env, const coil_shading_grid *grid, coil_color *out);
+void coil_diffuse(const coil_shading_env *env, const coil_shading_grid *grid,
+                  const coil_vec3 *Nf, coil_color *out);
+void coil_specular(const coil_shading_env *env, const coil_shading_grid *grid,
+                   const coil_vec3 *Nf, const coil_vec3 *V, float roughness, coil_color *out);
+/* faceforward(normalize(N), I) and -normalize(I) for every point. */
+void coil_shading_normals(const coil_shading_grid *grid, coil_vec3 *Nf, coil_vec3 *V);
+
+/* ---- shader descriptors ----------------------------------------------- */
+
+/* bind() reads the parameters into `instance` (instance_size bytes, zeroed).
+ * On bad parameters it writes a message into err and returns COIL_ERROR_INPUT. */
+typedef struct coil_surface_shader_desc {
+    const char *name;
+    size_t instance_size;
+    coil_status (*bind)(void *instance, const coil_param_list *params, char *err, size_t errlen);
+    void (*shade)(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env);
+} coil_surface_shader_desc;
+
+/* A light. bind() also receives the shader-to-camera transform (row-vector
+ * convention: p_camera = p_shader * m, m[row][col]) to place from/to, and sets
+ * *flags to COIL_LIGHT_AMBIENT for ambient lights (the core adds the
+ * __nondiffuse/__nonspecular flags from the parameters itself).
+ * illuminate() fills, for count points P (camera space), the UNNORMALISED
+ * vector L from each point towards the light and the colour Cl arriving there
+ * (zero outside a spotlight's cone). Ambient lights leave L zero. */
+typedef struct coil_light_shader_desc {
+    const char *name;
+    size_t instance_size;
+    coil_status (*bind)(void *instance, const coil_param_list *params,
+                        const float shader_to_camera[4][4], unsigned *flags,
+                        char *err, size_t errlen);
+    void (*illuminate)(const void *instance, int count, const coil_vec3 *P,
+                       coil_vec3 *L, coil_color *Cl);
+} coil_light_shader_desc;
+
+/* Register a shader under desc->name (a later one replaces an earlier one of
+ * the same name). desc must outlive the context. */
+coil_status coil_register_surface_shader(coil_context *ctx, const coil_surface_shader_desc *desc);
+coil_status coil_register_light_shader(coil_context *ctx, const coil_light_shader_desc *desc);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

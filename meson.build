@@ -1,0 +1,66 @@
+project('coil', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 0.63',
+  default_options : ['c_std=c11', 'warning_level=3', 'buildtype=release', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+
+m_dep = cc.find_library('m', required : false)
+thread_dep = dependency('threads')
+png_dep = dependency('libpng')
+# Only the C core of OpenEXR: take the include path from OpenEXR.pc and link
+# OpenEXRCore alone, so libcoil needs no C++ runtime.
+exr_pc = dependency('OpenEXR')
+exr_core_lib = cc.find_library('OpenEXRCore', required : false)
+if not exr_core_lib.found()
+  exr_core_lib = cc.find_library('OpenEXRCore-' + exr_pc.version().split('.')[0] + '_' + exr_pc.version().split('.')[1])
+endif
+exr_dep = declare_dependency(dependencies : [exr_pc.partial_dependency(compile_args : true), exr_core_lib])
+# Debian ships Embree 3 with a CMake config only.
+embree_dep = dependency('embree', method : 'cmake', modules : ['embree'], required : false)
+if not embree_dep.found()
+  embree_dep = cc.find_library('embree3', has_headers : ['embree3/rtcore.h'])
+endif
+cmocka_dep = dependency('cmocka', required : get_option('tests'))
+
+inc = include_directories('include', 'src', 'shaders_c')
+
+coil_sources = []
+subdir('src')
+subdir('shaders_c')
+
+coil_deps = [m_dep, thread_dep, png_dep, exr_dep, embree_dep]
+
+libcoil = both_libraries('coil', coil_sources,
+  include_directories : inc,
+  dependencies : coil_deps,
+  gnu_symbol_visibility : 'default',
+  install : true)
+
+coil_dep = declare_dependency(link_with : libcoil.get_static_lib(),
+  include_directories : inc, dependencies : coil_deps)
+
+install_headers('include/coil/coil.h', 'include/coil/shader.h', subdir : 'coil')
+
+pkg = import('pkgconfig')
+pkg.generate(libcoil.get_shared_lib(),
+  name : 'coil',
+  description : 'REYES renderer for African hairstyles',
+  subdirs : [],
+  requires_private : ['libpng'])
+
+fs = import('fs')
+if fs.exists('src/cli/main.c')
+  coil_exe = executable('coil', 'src/cli/main.c',
+    include_directories : inc,
+    dependencies : coil_deps,
+    link_with : libcoil.get_static_lib(),
+    install : true)
+endif
+
+if get_option('tests')
+  subdir('tests')
+endif
+subdir('tools')

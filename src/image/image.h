@@ -1,0 +1,43 @@
+/* Image files: writing the rendered image (PNG, OpenEXR) and reading images
+ * back (for tests now, textures later).
+ *
+ * Writers are streaming sinks: the renderer hands them complete rows from top
+ * to bottom, so a 4096x4096 render never holds the whole float image. Every
+ * sink writes to a temporary file beside the target and renames it into place
+ * in finish(); abort() removes the temporary file, so no half-written image
+ * is ever left under the target's name. */
+#ifndef COIL_IMAGE_IMAGE_H
+#define COIL_IMAGE_IMAGE_H
+
+#include <stddef.h>
+#include "coil/coil.h"
+#include "scene/scene.h"
+
+typedef struct coil_image_sink coil_image_sink;
+
+/* Opens a sink for `display` (format, channels, bits) of width x height
+ * pixels. On failure returns NULL with a message in err. */
+coil_image_sink *coil_sink_open(const coil_display *display, int width, int height,
+                                char *err, size_t errlen);
+/* Appends nrows complete rows. rgba: nrows*width*4 floats, premultiplied,
+ * linear; z: nrows*width floats (may be NULL if the display has no Z).
+ * Returns 0 on failure with a message in err. */
+int coil_sink_write_rows(coil_image_sink *sink, int nrows, const float *rgba, const float *z,
+                         char *err, size_t errlen);
+/* Writes the rest of the file, closes it and renames it into place. Must be
+ * called after exactly `height` rows. Frees the sink. Returns 0 on failure. */
+int coil_sink_finish(coil_image_sink *sink, char *err, size_t errlen);
+/* Discards the temporary file and frees the sink. */
+void coil_sink_abort(coil_image_sink *sink);
+
+/* Reading whole images into a coil_image (rgba float, premultiplied; PNG is
+ * decoded from sRGB to linear; z is NULL unless the EXR has a Z channel).
+ * Return COIL_OK or an error status with a message in err. */
+coil_status coil_image_read_png(const char *path, coil_image *out, char *err, size_t errlen);
+coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, size_t errlen);
+
+/* sRGB transfer, used by PNG write/read. */
+float coil_linear_to_srgb(float v);
+float coil_srgb_to_linear(float v);
+
+#endif

@@ -1,0 +1,12 @@
+# One list per pipeline stage; each stage's folder owns its meson.build.
+coil_sources += files(
+  'core/context.c',
+  'util/mem.c',
+  'util/vecmath.c',
+  'scene/scene.c',
+)
+foreach stage : ['scene', 'geometry', 'reyes', 'shade', 'hide', 'filter', 'image', 'render']
+  if import('fs').exists(stage / 'meson.build')
+    subdir(stage)
+  endif
+endforeach

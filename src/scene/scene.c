@@ -1,0 +1,76 @@
+#include "scene/scene.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void coil_options_defaults(coil_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->xres = 640;
+    opt->yres = 480;
+    opt->pixel_aspect = 1.0f;
+    opt->xsamples = 2;
+    opt->ysamples = 2;
+    opt->filter = COIL_FILTER_GAUSSIAN;
+    opt->filter_xwidth = 2.0f;
+    opt->filter_ywidth = 2.0f;
+    opt->projection = COIL_PROJECTION_ORTHOGRAPHIC;
+    opt->fov = 90.0f;
+    opt->crop[0] = 0.0f;
+    opt->crop[1] = 1.0f;
+    opt->crop[2] = 0.0f;
+    opt->crop[3] = 1.0f;
+    opt->near_clip = 1e-10f;
+    opt->far_clip = 1e30f;
+    opt->world_to_camera = mat4_identity();
+    opt->bucket_size = 32;
+    opt->grid_size = 256;
+}
+
+coil_scene *coil_scene_alloc(void)
+{
+    coil_scene *s = calloc(1, sizeof *s);
+    if (!s) return NULL;
+    coil_arena_init(&s->arena);
+    coil_options_defaults(&s->options);
+    return s;
+}
+
+void coil_scene_free(coil_scene *scene)
+{
+    if (!scene) return;
+    free(scene->lights);
+    free(scene->prims);
+    coil_arena_free(&scene->arena);
+    free(scene);
+}
+
+coil_primitive *coil_scene_add_primitive(coil_scene *scene)
+{
+    if (scene->nprims == scene->prims_cap) {
+        int cap = scene->prims_cap ? scene->prims_cap * 2 : 64;
+        coil_primitive *p = coil_realloc(scene->prims, (size_t)cap, sizeof *p);
+        if (!p) return NULL;
+        scene->prims = p;
+        scene->prims_cap = cap;
+    }
+    coil_primitive *p = &scene->prims[scene->nprims++];
+    memset(p, 0, sizeof *p);
+    return p;
+}
+
+coil_light *coil_scene_add_light(coil_scene *scene)
+{
+    if (scene->nlights == scene->lights_cap) {
+        int cap = scene->lights_cap ? scene->lights_cap * 2 : 8;
+        coil_light *l = coil_realloc(scene->lights, (size_t)cap, sizeof *l);
+        if (!l) return NULL;
+        scene->lights = l;
+        scene->lights_cap = cap;
+    }
+    coil_light *l = &scene->lights[scene->nlights++];
+    memset(l, 0, sizeof *l);
+    l->handle = -1;
+    return l;
+}

@@ -1,0 +1,149 @@
+/* The scene as the renderer consumes it: options, lights, and primitives
+ * whose geometry is already in camera space. The parser (scene/parser.c)
+ * builds it through the graphics state (scene/state.c); render/ reads it and
+ * never changes it, so one scene can be rendered by several threads. */
+#ifndef COIL_SCENE_SCENE_H
+#define COIL_SCENE_SCENE_H
+
+#include "coil/coil.h"
+#include "coil/shader.h"
+#include "util/mem.h"
+#include "util/vecmath.h"
+
+typedef enum coil_projection { COIL_PROJECTION_PERSPECTIVE, COIL_PROJECTION_ORTHOGRAPHIC } coil_projection;
+
+typedef enum coil_filter_kind {
+    COIL_FILTER_BOX, COIL_FILTER_TRIANGLE, COIL_FILTER_CATMULL_ROM,
+    COIL_FILTER_GAUSSIAN, COIL_FILTER_SINC
+} coil_filter_kind;
+
+typedef enum coil_display_format { COIL_DISPLAY_PNG, COIL_DISPLAY_EXR } coil_display_format;
+
+enum { COIL_CHANNEL_RGB = 1, COIL_CHANNEL_A = 2, COIL_CHANNEL_Z = 4 };
+
+typedef struct coil_display {
+    const char *path;          /* file name, as resolved */
+    coil_display_format format;
+    unsigned channels;         /* COIL_CHANNEL_* mask: "rgb", "rgba", "z", "rgbaz" */
+    int bits;                  /* PNG: 8 or 16 */
+} coil_display;
+
+typedef struct coil_options {
+    int xres, yres;            /* Format; default 640 480 */
+    float pixel_aspect;        /* default 1 */
+    int xsamples, ysamples;    /* PixelSamples; default 2 2 */
+    coil_filter_kind filter;   /* PixelFilter; default gaussian 2 2 */
+    float filter_xwidth, filter_ywidth;
+    coil_projection projection;/* default orthographic, as RenderMan */
+    float fov;                 /* degrees; default 90 */
+    int has_screen_window;
+    float screen_window[4];    /* left right bottom top */
+    float crop[4];             /* CropWindow xmin xmax ymin ymax; default 0 1 0 1 */
+    float near_clip, far_clip; /* Clipping; default 1e-10 1e30 (RenderMan's epsilon, infinity) */
+    coil_mat4 world_to_camera; /* the CTM at WorldBegin */
+    int bucket_size;           /* Option "limits" "bucketsize"; default 32 */
+    int grid_size;             /* Option "limits" "gridsize": max points per grid; default 256 */
+    int ndisplays;
+    coil_display *displays;    /* none given: one PNG "coil.png" rgba */
+    uint64_t seed;             /* Option "render" "seed"; default 0 */
+} coil_options;
+
+typedef struct coil_surface_instance {
+    const coil_surface_shader_desc *desc;
+    void *data;                /* desc->instance_size bytes, bound */
+} coil_surface_instance;
+
+typedef struct coil_light {
+    const coil_light_shader_desc *desc;
+    void *data;
+    unsigned flags;            /* COIL_LIGHT_* */
+    int handle;                /* the RIB light handle, or -1 */
+} coil_light;
+
+/* Attributes shared by the primitives declared under them. Immutable once a
+ * primitive refers to them. */
+typedef struct coil_attributes {
+    coil_color color;          /* Color; default 1 1 1 */
+    coil_color opacity;        /* Opacity; default 1 1 1 */
+    const coil_surface_instance *surface; /* default "defaultsurface" */
+    float shading_rate;        /* ShadingRate: micropolygon area in pixels; default 1 */
+    int smooth;                /* ShadingInterpolation "smooth" (1) or "constant" (0); default 0 */
+    int two_sided;             /* Sides 2 (default) or 1 */
+    int nlights;               /* lights that are on for these primitives */
+    const int *lights;         /* indices into coil_scene.lights */
+} coil_attributes;
+
+typedef enum coil_prim_kind { COIL_PRIM_SPHERE, COIL_PRIM_MESH, COIL_PRIM_CURVES } coil_prim_kind;
+
+typedef struct coil_sphere {
+    float radius, zmin, zmax, thetamax; /* thetamax in degrees, as RenderMan */
+    coil_mat4 to_camera;       /* object to camera */
+    coil_mat4 from_camera;     /* its inverse, for normals */
+} coil_sphere;
+
+/* A triangle mesh (polygons are triangulated by the builder), camera space.
+ * Optional per-vertex arrays are NULL when absent. */
+typedef struct coil_mesh {
+    int nverts, ntris;
+    const coil_vec3 *P;
+    const coil_vec3 *N;        /* vertex normals, or NULL: faceted */
+    const float *st;           /* 2 per vertex, or NULL: s,t = u,v */
+    const coil_color *Cs;      /* per vertex, or NULL: the attribute colour */
+    const coil_color *Os;      /* per vertex, or NULL: the attribute opacity */
+    const int *tris;           /* 3 vertex indices per triangle */
+} coil_mesh;
+
+typedef enum coil_curve_basis {
+    COIL_BASIS_BEZIER, COIL_BASIS_BSPLINE, COIL_BASIS_CATMULL_ROM, COIL_BASIS_HERMITE,
+    COIL_BASIS_POWER
+} coil_curve_basis;
+
+/* RenderMan Curves, camera space. Cubic curves use `basis` with `vstep`
+ * (bezier 3, b-spline 1, catmull-rom 1, hermite 2, power 4). */
+typedef struct coil_curves {
+    int ncurves;
+    int cubic;                 /* 0: linear */
+    int periodic;              /* "periodic" wrap */
+    coil_curve_basis basis;
+    int vstep;
+    const int *nverts;         /* control points per curve */
+    const int *first_vertex;   /* index of each curve's first point in P */
+    const int *first_varying;  /* index of each curve's first varying value */
+    int total_verts, total_varying;
+    const coil_vec3 *P;
+    float constant_width;      /* used when width is NULL; default 1 */
+    const float *width;        /* per varying value, or NULL */
+    const coil_color *Cs;      /* per varying value, or NULL */
+    const coil_color *Os;      /* per varying value, or NULL */
+    const coil_vec3 *N;        /* per varying value: ribbon normal, or NULL: face the camera */
+} coil_curves;
+
+typedef struct coil_primitive {
+    coil_prim_kind kind;
+    const coil_attributes *attr;
+    union {
+        const coil_sphere *sphere;
+        const coil_mesh *mesh;
+        const coil_curves *curves;
+    } u;
+} coil_primitive;
+
+struct coil_scene {
+    coil_arena arena;          /* owns everything below */
+    coil_options options;
+    int nlights, lights_cap;
+    coil_light *lights;        /* heap array (realloc'ed while building) */
+    int nprims, prims_cap;
+    coil_primitive *prims;     /* heap array */
+    int warnings;              /* warnings issued while loading */
+};
+
+/* Options as RenderMan defines them before any request. */
+void coil_options_defaults(coil_options *opt);
+
+/* Scene storage helpers used by the builder (scene/state.c). */
+coil_scene *coil_scene_alloc(void);
+coil_primitive *coil_scene_add_primitive(coil_scene *scene);
+coil_light *coil_scene_add_light(coil_scene *scene);
+
+#endif

@@ -1,0 +1,42 @@
+/* Shading internals: the environment a surface shader runs in, and turning
+ * Surface / LightSource requests into bound shader instances. */
+#ifndef COIL_SHADE_SHADING_H
+#define COIL_SHADE_SHADING_H
+
+#include "coil/shader.h"
+#include "core/context.h"
+#include "scene/scene.h"
+
+#define COIL_SCRATCH_SLOTS 8
+
+/* One per rendering thread; reused for every grid. */
+struct coil_shading_env {
+    const coil_scene *scene;
+    const coil_attributes *attr;   /* attributes of the grid being shaded: its lights */
+    int capacity;                  /* points the buffers hold */
+    coil_vec3 *L;                  /* light eval output */
+    coil_color *Cl;
+    coil_vec3 *vec_scratch[COIL_SCRATCH_SLOTS];
+    coil_color *color_scratch[COIL_SCRATCH_SLOTS];
+    float *float_scratch[COIL_SCRATCH_SLOTS];
+};
+
+/* Allocates buffers for grids of up to `capacity` points. Returns 0 on failure. */
+int coil_shading_env_init(coil_shading_env *env, const coil_scene *scene, int capacity);
+void coil_shading_env_free(coil_shading_env *env);
+
+/* Binds a surface shader instance for `Surface name params...`, allocated in
+ * `arena`. Unknown names and bad parameters fail with COIL_ERROR_INPUT and a
+ * message in ctx (without file position; the parser adds it). */
+coil_status coil_surface_instantiate(coil_context *ctx, coil_arena *arena, const char *name,
+                                     const coil_param_list *params,
+                                     const coil_surface_instance **out);
+
+/* Binds a light for `LightSource name handle params...` placed by the current
+ * transform `to_camera` (shader space to camera space); fills *out (desc,
+ * data from arena, flags including __nondiffuse / __nonspecular). */
+coil_status coil_light_instantiate(coil_context *ctx, coil_arena *arena, const char *name,
+                                   const coil_param_list *params, const coil_mat4 *to_camera,
+                                   coil_light *out);
+
+#endif
