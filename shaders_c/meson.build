@@ -1,1 +1,1 @@
-coil_sources += files()
+coil_sources += files('builtin.c')
