@@ -65,6 +65,12 @@ coil_status coil_scene_load_string(coil_context *ctx, const char *text, const ch
 coil_status coil_scene_load_demo(coil_context *ctx, coil_scene **out);
 void coil_scene_free(coil_scene *scene);
 
+/* The image files the scene's Display requests name (0 if none). */
+int coil_scene_display_count(const coil_scene *scene);
+const char *coil_scene_display_path(const coil_scene *scene, int index);
+/* Warnings issued while loading. */
+int coil_scene_warning_count(const coil_scene *scene);
+
 /* ---- images ----------------------------------------------------------- */
 
 /* A float image: rgba holds width*height*4 values (premultiplied alpha,

@@ -74,3 +74,13 @@ coil_light *coil_scene_add_light(coil_scene *scene)
     l->handle = -1;
     return l;
 }
+
+int coil_scene_display_count(const coil_scene *scene) { return scene->options.ndisplays; }
+
+const char *coil_scene_display_path(const coil_scene *scene, int index)
+{
+    if (index < 0 || index >= scene->options.ndisplays) return NULL;
+    return scene->options.displays[index].path;
+}
+
+int coil_scene_warning_count(const coil_scene *scene) { return scene->warnings; }

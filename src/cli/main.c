@@ -1,0 +1,279 @@
+/* coil: the command-line renderer.
+ *   coil render [SCENE] [options]   render a scene file (none: the built-in demo)
+ * Exit codes: 0 success, 1 render failure, 2 bad input. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "coil/coil.h"
+
+static const char usage_text[] =
+    "usage: coil render [SCENE] [options]\n"
+    "       coil --help | --version\n"
+    "\n"
+    "Renders SCENE (a RIB-flavoured .coil/.rib file; none: the built-in demo).\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE        write FILE instead of the scene's Display (.png or .exr)\n"
+    "  --samples XxY            pixel samples, e.g. 4x4 (default: the scene's PixelSamples)\n"
+    "  --filter NAME[:WIDTH]    box, triangle, catmull-rom, gaussian or sinc, optional width\n"
+    "  --threads N              render threads (default: all cores)\n"
+    "  --seed S                 added to the sample seeds (default 0)\n"
+    "  --crop X0 X1 Y0 Y1       crop window in NDC (0..1), as CropWindow\n"
+    "  --max-memory SIZE        refuse requests above SIZE bytes (suffix K, M, G; default 8G)\n"
+    "  --quiet                  no progress bar, no warnings\n"
+    "  --stats                  print counts and the time of each stage\n"
+    "\n"
+    "exit status: 0 ok, 1 render failure, 2 bad input\n";
+
+typedef struct cli_options {
+    const char *scene;
+    int quiet, stats;
+    size_t max_memory;
+    coil_render_settings settings;
+} cli_options;
+
+static int bad_usage(const char *fmt, const char *arg)
+{
+    fprintf(stderr, "coil: error: ");
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\n(see coil --help)\n");
+    return 2;
+}
+
+static int parse_int(const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < lo || v > hi) return 0;
+    *out = v;
+    return 1;
+}
+
+static int parse_float(const char *s, float *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(v)) return 0;
+    *out = (float)v;
+    return 1;
+}
+
+static int parse_size(const char *s, size_t *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || !(v > 0)) return 0;
+    double mult = 1;
+    if (*end == 'K' || *end == 'k') mult = 1024.0, end++;
+    else if (*end == 'M' || *end == 'm') mult = 1024.0 * 1024.0, end++;
+    else if (*end == 'G' || *end == 'g') mult = 1024.0 * 1024.0 * 1024.0, end++;
+    if (*end == 'B' || *end == 'b') end++;
+    if (*end) return 0;
+    double bytes = v * mult;
+    if (bytes > (double)SIZE_MAX / 2) return 0;
+    *out = (size_t)bytes;
+    return 1;
+}
+
+/* Returns -1 to go on, else the exit code. */
+static int parse_args(int argc, char **argv, cli_options *o, char *filter_name, size_t filter_len)
+{
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
+            if (!next) return bad_usage("%s needs a file name", a);
+            o->settings.output = next;
+            i++;
+        } else if (strcmp(a, "--samples") == 0) {
+            long x, y;
+            char buf[64];
+            if (!next || strlen(next) >= sizeof buf) return bad_usage("%s needs XxY, e.g. 4x4", a);
+            strcpy(buf, next);
+            char *sep = strchr(buf, 'x');
+            if (!sep) return bad_usage("--samples wants XxY, e.g. 4x4, not '%s'", next);
+            *sep = 0;
+            if (!parse_int(buf, 1, 64, &x) || !parse_int(sep + 1, 1, 64, &y))
+                return bad_usage("--samples: each count must be 1..64, not '%s'", next);
+            o->settings.xsamples = (int)x;
+            o->settings.ysamples = (int)y;
+            i++;
+        } else if (strcmp(a, "--filter") == 0) {
+            if (!next || strlen(next) >= filter_len) return bad_usage("%s needs a filter name", a);
+            strcpy(filter_name, next);
+            char *colon = strchr(filter_name, ':');
+            if (colon) {
+                *colon = 0;
+                float w;
+                if (!parse_float(colon + 1, &w) || !(w > 0))
+                    return bad_usage("--filter: bad width in '%s'", next);
+                o->settings.filter_xwidth = o->settings.filter_ywidth = w;
+            }
+            o->settings.filter = filter_name;
+            i++;
+        } else if (strcmp(a, "--threads") == 0) {
+            long n;
+            if (!next || !parse_int(next, 1, 256, &n)) return bad_usage("--threads needs a count 1..256", a);
+            o->settings.threads = (int)n;
+            i++;
+        } else if (strcmp(a, "--seed") == 0) {
+            char *end;
+            if (!next) return bad_usage("%s needs a number", a);
+            errno = 0;
+            unsigned long long s = strtoull(next, &end, 10);
+            if (errno || *end || end == next) return bad_usage("--seed: '%s' is not a whole number", next);
+            o->settings.seed = (uint64_t)s;
+            i++;
+        } else if (strcmp(a, "--crop") == 0) {
+            if (i + 4 >= argc) return bad_usage("%s needs four numbers: x0 x1 y0 y1", a);
+            for (int k = 0; k < 4; k++)
+                if (!parse_float(argv[i + 1 + k], &o->settings.crop[k]) || o->settings.crop[k] < 0 ||
+                    o->settings.crop[k] > 1)
+                    return bad_usage("--crop: '%s' is not a number in 0..1", argv[i + 1 + k]);
+            o->settings.has_crop = 1;
+            i += 4;
+        } else if (strcmp(a, "--max-memory") == 0) {
+            if (!next || !parse_size(next, &o->max_memory)) return bad_usage("--max-memory needs a size like 2G", a);
+            i++;
+        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+            o->quiet = 1;
+        } else if (strcmp(a, "--stats") == 0) {
+            o->stats = 1;
+        } else if (a[0] == '-' && a[1] != 0) {
+            return bad_usage("unknown option '%s'", a);
+        } else if (!o->scene) {
+            o->scene = a;
+        } else {
+            return bad_usage("more than one scene given ('%s')", a);
+        }
+    }
+    return -1;
+}
+
+static void progress_bar(void *user, double fraction)
+{
+    (void)user;
+    int width = 40, filled = (int)(fraction * width + 0.5);
+    fprintf(stderr, "\r[");
+    for (int i = 0; i < width; i++) fputc(i < filled ? '#' : '.', stderr);
+    fprintf(stderr, "] %3d%%", (int)(fraction * 100.0 + 0.5));
+    if (fraction >= 1.0) fputc('\n', stderr);
+    fflush(stderr);
+}
+
+static void drop_message(void *user, const char *message)
+{
+    (void)user;
+    (void)message;
+}
+
+static void print_stats(const coil_render_stats *s)
+{
+    fprintf(stderr,
+            "coil stats:\n"
+            "  primitives     %12llu\n"
+            "  splits         %12llu\n"
+            "  grids          %12llu\n"
+            "  shaded points  %12llu\n"
+            "  micropolygons  %12llu\n"
+            "  samples        %12llu\n"
+            "  sample hits    %12llu\n"
+            "  threads        %12d\n"
+            "  setup          %10.3f s\n"
+            "  dice           %10.3f s (summed over threads)\n"
+            "  shade          %10.3f s (summed over threads)\n"
+            "  sample         %10.3f s (summed over threads)\n"
+            "  filter         %10.3f s (summed over threads)\n"
+            "  output         %10.3f s\n"
+            "  total          %10.3f s (wall clock)\n",
+            (unsigned long long)s->primitives, (unsigned long long)s->splits, (unsigned long long)s->grids,
+            (unsigned long long)s->shaded_points, (unsigned long long)s->micropolygons,
+            (unsigned long long)s->samples, (unsigned long long)s->sample_hits, s->threads, s->seconds_setup,
+            s->seconds_dice, s->seconds_shade, s->seconds_sample, s->seconds_filter, s->seconds_output,
+            s->seconds_total);
+}
+
+static int exit_code_for(coil_status st)
+{
+    return (st == COIL_ERROR_INPUT || st == COIL_ERROR_LIMIT) ? 2 : 1;
+}
+
+/* The default output name when neither -o nor a Display gives one:
+ * the scene's base name with .png, in the working directory. */
+static void default_output(const char *scene, char *out, size_t len)
+{
+    const char *base = scene ? strrchr(scene, '/') : NULL;
+    base = base ? base + 1 : scene ? scene : "demo";
+    snprintf(out, len, "%s", base);
+    char *dot = strrchr(out, '.');
+    if (dot && dot != out) *dot = 0;
+    size_t n = strlen(out);
+    snprintf(out + n, len - n, ".png");
+}
+
+static int cmd_render(int argc, char **argv)
+{
+    cli_options o;
+    memset(&o, 0, sizeof o);
+    coil_render_settings_init(&o.settings);
+    char filter_name[64];
+    int rc = parse_args(argc, argv, &o, filter_name, sizeof filter_name);
+    if (rc >= 0) return rc;
+
+    coil_context *ctx = coil_context_new();
+    if (!ctx) {
+        fprintf(stderr, "coil: error: out of memory\n");
+        return 1;
+    }
+    if (o.quiet) coil_context_set_warning_handler(ctx, drop_message, NULL);
+    if (o.max_memory) coil_context_set_memory_limit(ctx, o.max_memory);
+
+    coil_scene *scene = NULL;
+    coil_status st = o.scene ? coil_scene_load_file(ctx, o.scene, &scene) : coil_scene_load_demo(ctx, &scene);
+    if (st != COIL_OK) {
+        fprintf(stderr, "%s\n", coil_context_error(ctx));
+        coil_context_free(ctx);
+        return exit_code_for(st);
+    }
+    char fallback[4096];
+    if (!o.settings.output && coil_scene_display_count(scene) == 0) {
+        default_output(o.scene, fallback, sizeof fallback);
+        if (!o.quiet) fprintf(stderr, "coil: note: the scene has no Display; writing %s\n", fallback);
+        o.settings.output = fallback;
+    }
+    if (!o.quiet && isatty(STDERR_FILENO)) o.settings.progress = progress_bar;
+
+    coil_render_stats stats;
+    st = coil_render(ctx, scene, &o.settings, &stats);
+    if (st != COIL_OK) {
+        fprintf(stderr, "coil: error: %s\n", coil_context_error(ctx));
+    } else if (o.stats) {
+        print_stats(&stats);
+    }
+    int code = st == COIL_OK ? 0 : exit_code_for(st);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return code;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
+        fputs(usage_text, argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("coil %s\n", COIL_VERSION_STRING);
+        return 0;
+    }
+    if (strcmp(argv[1], "render") == 0) return cmd_render(argc, argv);
+    fprintf(stderr, "coil: error: unknown command '%s' (did you mean 'coil render %s'?)\n", argv[1], argv[1]);
+    return 2;
+}

@@ -1,0 +1,43 @@
+/* Pixel reconstruction filters, as the RenderMan Interface 3.2 defines them
+ * (RiBoxFilter, RiTriangleFilter, RiCatmullRomFilter, RiGaussianFilter,
+ * RiSincFilter). Every filter is zero outside |x| <= xwidth/2, |y| <= ywidth/2. */
+#ifndef COIL_FILTER_FILTER_H
+#define COIL_FILTER_FILTER_H
+
+#include "scene/scene.h"
+
+/* The filter's weight at offset (x, y) pixels from the pixel centre. */
+float coil_filter_eval(coil_filter_kind kind, float xwidth, float ywidth, float x, float y);
+
+/* "box", "triangle", "catmull-rom", "gaussian", "sinc" (also the RenderMan C
+ * names "RiGaussianFilter", ...). Returns 0 if the name is unknown. */
+int coil_filter_from_name(const char *name, coil_filter_kind *out);
+const char *coil_filter_name(coil_filter_kind kind);
+/* RenderMan's customary widths: box 1, triangle 2, catmull-rom 4, gaussian 2, sinc 4. */
+float coil_filter_default_width(coil_filter_kind kind);
+
+/* A tabulated filter for the sample-gathering loop: weights on a regular
+ * lattice of `resolution` cells per pixel covering the whole support, looked
+ * up with the nearest cell. */
+typedef struct coil_filter_table {
+    coil_filter_kind kind;
+    float xwidth, ywidth;
+    int radius_x, radius_y;   /* pixels beyond the centre pixel whose samples contribute */
+    int resolution;           /* cells per pixel */
+    int nx, ny;               /* table size */
+    float *weights;           /* ny * nx */
+} coil_filter_table;
+
+int coil_filter_table_init(coil_filter_table *table, coil_filter_kind kind, float xwidth, float ywidth);
+void coil_filter_table_free(coil_filter_table *table);
+
+static inline float coil_filter_table_lookup(const coil_filter_table *t, float dx, float dy)
+{
+    /* dx, dy: sample minus pixel centre, in pixels. */
+    int ix = (int)((dx + t->xwidth * 0.5f) * (float)t->resolution);
+    int iy = (int)((dy + t->ywidth * 0.5f) * (float)t->resolution);
+    if (ix < 0 || iy < 0 || ix >= t->nx || iy >= t->ny) return 0.0f;
+    return t->weights[iy * t->nx + ix];
+}
+
+#endif

@@ -1,0 +1,308 @@
+#include "hide/hider.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render/random.h"
+#include "util/mem.h"
+
+void coil_sample_position(uint64_t seed, int x, int y, int xs, int ys, int k, float *sx, float *sy)
+{
+    /* One hash per sample, keyed by absolute pixel and sample index. */
+    uint64_t h = coil_mix64(seed ^ coil_mix64(((uint64_t)(uint32_t)x << 32) ^ (uint64_t)(uint32_t)y) ^
+                            ((uint64_t)(uint32_t)k * 0xD6E8FEB86659FD93ull));
+    int i = k % xs, j = k / xs;
+    float jx = coil_unit_float(h), jy = coil_unit_float(coil_mix64(h));
+    *sx = (float)x + ((float)i + jx) / (float)xs;
+    *sy = (float)y + ((float)j + jy) / (float)ys;
+}
+
+int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_h, uint64_t seed,
+                      float near_clip, float far_clip)
+{
+    memset(b, 0, sizeof *b);
+    b->xs = xs;
+    b->ys = ys;
+    b->spp = xs * ys;
+    b->seed = seed;
+    b->near_clip = near_clip;
+    b->far_clip = far_clip;
+    size_t n;
+    if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
+    b->capacity = (int)n;
+    b->sx = coil_alloc(n, sizeof(float));
+    b->sy = coil_alloc(n, sizeof(float));
+    b->zopaque = coil_alloc(n, sizeof(float));
+    b->copaque = coil_alloc(n, sizeof(coil_color));
+    b->head = coil_alloc(n, sizeof(int));
+    b->rc = coil_alloc(n, sizeof(coil_color));
+    b->ra = coil_alloc(n, sizeof(float));
+    b->frags_cap = 1024;
+    b->frags = coil_alloc((size_t)b->frags_cap, sizeof(coil_fragment));
+    b->sort_cap = 64;
+    b->sort_scratch = coil_alloc((size_t)b->sort_cap, sizeof(coil_fragment));
+    if (!b->sx || !b->sy || !b->zopaque || !b->copaque || !b->head || !b->rc || !b->ra || !b->frags ||
+        !b->sort_scratch) {
+        coil_samples_free(b);
+        return 0;
+    }
+    return 1;
+}
+
+void coil_samples_free(coil_sample_buffer *b)
+{
+    free(b->sx); free(b->sy); free(b->zopaque); free(b->copaque); free(b->head);
+    free(b->rc); free(b->ra); free(b->frags); free(b->sort_scratch);
+    memset(b, 0, sizeof *b);
+}
+
+void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
+{
+    b->px0 = px0;
+    b->py0 = py0;
+    b->pw = pw;
+    b->ph = ph;
+    b->nsamples = pw * ph * b->spp;
+    b->nfrags = 0;
+    b->hits = 0;
+    int s = 0;
+    for (int y = py0; y < py0 + ph; y++)
+        for (int x = px0; x < px0 + pw; x++)
+            for (int k = 0; k < b->spp; k++, s++) {
+                coil_sample_position(b->seed, x, y, b->xs, b->ys, k, &b->sx[s], &b->sy[s]);
+                b->zopaque[s] = INFINITY;
+                b->head[s] = -1;
+            }
+}
+
+/* A triangle in raster space, set up for point tests with edge functions. */
+typedef struct raster_triangle {
+    float ax, ay, bx, by, cx, cy;
+    float inv_area;
+    int va, vb, vc;         /* grid vertex indices */
+} raster_triangle;
+
+static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, int c)
+{
+    float ax = g->rx[a], ay = g->ry[a], bx = g->rx[b], by = g->ry[b], cx = g->rx[c], cy = g->ry[c];
+    float area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+    if (!(fabsf(area) > 1e-12f)) return 0;
+    if (area < 0.0f) { /* make it counter-clockwise in raster terms */
+        int ti = b; b = c; c = ti;
+        float tx = bx; bx = cx; cx = tx;
+        float ty = by; by = cy; cy = ty;
+        area = -area;
+    }
+    t->ax = ax; t->ay = ay; t->bx = bx; t->by = by; t->cx = cx; t->cy = cy;
+    t->inv_area = 1.0f / area;
+    t->va = a; t->vb = b; t->vc = c;
+    return 1;
+}
+
+/* Edge p->q at s. A point exactly on an edge belongs to one side only: the
+ * rule picks the edge by its direction, and the neighbour sharing the edge
+ * sees it reversed, so shared edges are never counted twice. */
+static inline int edge_inside(float px, float py, float qx, float qy, float sx, float sy, float *e)
+{
+    float dx = qx - px, dy = qy - py;
+    *e = dx * (sy - py) - dy * (sx - px);
+    if (*e > 0.0f) return 1;
+    if (*e < 0.0f) return 0;
+    return dy > 0.0f || (dy == 0.0f && dx > 0.0f);
+}
+
+static inline int triangle_weights(const raster_triangle *t, float sx, float sy, float w[3])
+{
+    float eab, ebc, eca;
+    if (!edge_inside(t->ax, t->ay, t->bx, t->by, sx, sy, &eab)) return 0;
+    if (!edge_inside(t->bx, t->by, t->cx, t->cy, sx, sy, &ebc)) return 0;
+    if (!edge_inside(t->cx, t->cy, t->ax, t->ay, sx, sy, &eca)) return 0;
+    w[0] = ebc * t->inv_area; /* weight of a */
+    w[1] = eca * t->inv_area; /* weight of b */
+    w[2] = eab * t->inv_area; /* weight of c */
+    return 1;
+}
+
+static int grow_fragments(coil_sample_buffer *b)
+{
+    int cap = b->frags_cap * 2;
+    coil_fragment *f = coil_realloc(b->frags, (size_t)cap, sizeof *f);
+    if (!f) return 0;
+    b->frags = f;
+    b->frags_cap = cap;
+    return 1;
+}
+
+static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
+{
+    if (!(z < b->zopaque[s])) return;
+    if (o.r >= 1.0f && o.g >= 1.0f && o.b >= 1.0f) {
+        b->zopaque[s] = z;
+        b->copaque[s] = c;
+        b->hits++;
+        return;
+    }
+    if (b->nfrags == b->frags_cap && !grow_fragments(b)) return; /* out of memory: drop the fragment */
+    coil_fragment *f = &b->frags[b->nfrags];
+    f->z = z;
+    f->c = c;
+    f->o = o;
+    f->next = b->head[s];
+    b->head[s] = b->nfrags++;
+    b->hits++;
+}
+
+static void sample_triangle(coil_sample_buffer *b, const coil_grid *g, const raster_triangle *t,
+                            int smooth, int flat_vertex)
+{
+    float minx = fminf(t->ax, fminf(t->bx, t->cx)), maxx = fmaxf(t->ax, fmaxf(t->bx, t->cx));
+    float miny = fminf(t->ay, fminf(t->by, t->cy)), maxy = fmaxf(t->ay, fmaxf(t->by, t->cy));
+    int x0 = (int)floorf(minx), x1 = (int)floorf(maxx);
+    int y0 = (int)floorf(miny), y1 = (int)floorf(maxy);
+    if (x0 < b->px0) x0 = b->px0;
+    if (y0 < b->py0) y0 = b->py0;
+    if (x1 > b->px0 + b->pw - 1) x1 = b->px0 + b->pw - 1;
+    if (y1 > b->py0 + b->ph - 1) y1 = b->py0 + b->ph - 1;
+    const float za = g->rz[t->va], zb = g->rz[t->vb], zc = g->rz[t->vc];
+    for (int y = y0; y <= y1; y++)
+        for (int x = x0; x <= x1; x++) {
+            int s0 = ((y - b->py0) * b->pw + (x - b->px0)) * b->spp;
+            for (int s = s0; s < s0 + b->spp; s++) {
+                float sx = b->sx[s], sy = b->sy[s];
+                if (sx < minx || sx > maxx || sy < miny || sy > maxy) continue;
+                float w[3];
+                if (!triangle_weights(t, sx, sy, w)) continue;
+                float z = w[0] * za + w[1] * zb + w[2] * zc;
+                if (z < b->near_clip || z > b->far_clip || !(z < b->zopaque[s])) continue;
+                coil_color c, o;
+                if (smooth) {
+                    const coil_color *ci = g->Ci, *oi = g->Oi;
+                    c = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
+                            w[0] * ci[t->va].g + w[1] * ci[t->vb].g + w[2] * ci[t->vc].g,
+                            w[0] * ci[t->va].b + w[1] * ci[t->vb].b + w[2] * ci[t->vc].b);
+                    o = rgb(w[0] * oi[t->va].r + w[1] * oi[t->vb].r + w[2] * oi[t->vc].r,
+                            w[0] * oi[t->va].g + w[1] * oi[t->vb].g + w[2] * oi[t->vc].g,
+                            w[0] * oi[t->va].b + w[1] * oi[t->vb].b + w[2] * oi[t->vc].b);
+                } else {
+                    c = g->Ci[flat_vertex];
+                    o = g->Oi[flat_vertex];
+                }
+                store_sample(b, s, z, c, o);
+            }
+        }
+}
+
+uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back)
+{
+    const float rx0 = (float)b->px0, ry0 = (float)b->py0;
+    const float rx1 = (float)(b->px0 + b->pw), ry1 = (float)(b->py0 + b->ph);
+    const int row = g->nu + 1;
+    uint64_t reached = 0;
+    for (int j = 0; j < g->nv; j++)
+        for (int i = 0; i < g->nu; i++) {
+            int a = j * row + i, bb = a + 1, c = a + row, d = c + 1;
+            float minx = fminf(fminf(g->rx[a], g->rx[bb]), fminf(g->rx[c], g->rx[d]));
+            float maxx = fmaxf(fmaxf(g->rx[a], g->rx[bb]), fmaxf(g->rx[c], g->rx[d]));
+            float miny = fminf(fminf(g->ry[a], g->ry[bb]), fminf(g->ry[c], g->ry[d]));
+            float maxy = fmaxf(fmaxf(g->ry[a], g->ry[bb]), fmaxf(g->ry[c], g->ry[d]));
+            if (maxx < rx0 || minx >= rx1 || maxy < ry0 || miny >= ry1) continue;
+            if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
+            reached++;
+            /* The quad as two triangles sharing the diagonal a-d. */
+            raster_triangle t;
+            if (setup_triangle(&t, g, a, bb, d)) sample_triangle(b, g, &t, smooth, a);
+            if (setup_triangle(&t, g, a, d, c)) sample_triangle(b, g, &t, smooth, a);
+        }
+    return reached;
+}
+
+static void sort_by_depth(coil_fragment *f, int n)
+{
+    for (int i = 1; i < n; i++) {
+        coil_fragment x = f[i];
+        int j = i - 1;
+        while (j >= 0 && f[j].z > x.z) {
+            f[j + 1] = f[j];
+            j--;
+        }
+        f[j + 1] = x;
+    }
+}
+
+void coil_samples_resolve(coil_sample_buffer *b)
+{
+    for (int s = 0; s < b->nsamples; s++) {
+        int h = b->head[s];
+        coil_color c = rgb(0, 0, 0);
+        float alpha = 0.0f;
+        if (h >= 0) {
+            int n = 0;
+            for (int k = h; k >= 0; k = b->frags[k].next) {
+                if (!(b->frags[k].z < b->zopaque[s])) continue;
+                if (n == b->sort_cap) {
+                    coil_fragment *p = coil_realloc(b->sort_scratch, (size_t)b->sort_cap * 2, sizeof *p);
+                    if (!p) break;
+                    b->sort_scratch = p;
+                    b->sort_cap *= 2;
+                }
+                b->sort_scratch[n++] = b->frags[k];
+            }
+            sort_by_depth(b->sort_scratch, n);
+            /* Front to back: C += (1 - A) Ci, A += (1 - A) Oi, per channel
+             * for colour; alpha follows the mean opacity. */
+            coil_color trans = rgb(1, 1, 1);
+            for (int k = 0; k < n; k++) {
+                const coil_fragment *f = &b->sort_scratch[k];
+                c = rgb_add(c, rgb_mul(trans, f->c));
+                trans = rgb(trans.r * (1.0f - f->o.r), trans.g * (1.0f - f->o.g), trans.b * (1.0f - f->o.b));
+            }
+            if (b->zopaque[s] < INFINITY) {
+                c = rgb_add(c, rgb_mul(trans, b->copaque[s]));
+                trans = rgb(0, 0, 0);
+            }
+            alpha = 1.0f - (trans.r + trans.g + trans.b) * (1.0f / 3.0f);
+        } else if (b->zopaque[s] < INFINITY) {
+            c = b->copaque[s];
+            alpha = 1.0f;
+        }
+        b->rc[s] = c;
+        b->ra[s] = alpha;
+    }
+}
+
+void coil_samples_filter(const coil_sample_buffer *b, const coil_filter_table *filter,
+                         int x0, int y0, int w, int h, float *rgba, float *z, int stride)
+{
+    const int rx = filter->radius_x, ry = filter->radius_y, spp = b->spp;
+    for (int y = y0; y < y0 + h; y++)
+        for (int x = x0; x < x0 + w; x++) {
+            float cx = (float)x + 0.5f, cy = (float)y + 0.5f;
+            float sr = 0, sg = 0, sb = 0, sa = 0, sw = 0;
+            for (int py = y - ry; py <= y + ry; py++)
+                for (int px = x - rx; px <= x + rx; px++) {
+                    int s0 = ((py - b->py0) * b->pw + (px - b->px0)) * spp;
+                    for (int s = s0; s < s0 + spp; s++) {
+                        float wt = coil_filter_table_lookup(filter, b->sx[s] - cx, b->sy[s] - cy);
+                        if (wt == 0.0f) continue;
+                        sr += wt * b->rc[s].r;
+                        sg += wt * b->rc[s].g;
+                        sb += wt * b->rc[s].b;
+                        sa += wt * b->ra[s];
+                        sw += wt;
+                    }
+                }
+            float *out = &rgba[((size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)) * 4];
+            float inv = sw != 0.0f ? 1.0f / sw : 0.0f;
+            out[0] = sr * inv;
+            out[1] = sg * inv;
+            out[2] = sb * inv;
+            out[3] = sa * inv;
+            if (z) {
+                float zmin = INFINITY;
+                int s0 = ((y - b->py0) * b->pw + (x - b->px0)) * spp;
+                for (int s = s0; s < s0 + spp; s++) zmin = fminf(zmin, b->zopaque[s]);
+                z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = zmin;
+            }
+        }
+}

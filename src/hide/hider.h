@@ -1,0 +1,70 @@
+/* The stochastic hider (REYES's "hidden" hider): jittered sub-pixel samples,
+ * each keeping the nearest opaque surface and, in front of it, a list of
+ * semi-transparent fragments that are sorted and composited front to back
+ * when the bucket resolves. Then the pixel filter turns samples into pixels.
+ *
+ * A sample buffer covers one bucket's pixels plus the filter's reach into
+ * the neighbouring pixels; buckets are independent, so several threads each
+ * own one buffer. */
+#ifndef COIL_HIDE_HIDER_H
+#define COIL_HIDE_HIDER_H
+
+#include <stdint.h>
+
+#include "filter/filter.h"
+#include "reyes/grid.h"
+
+typedef struct coil_fragment {
+    float z;
+    coil_color c, o;       /* premultiplied colour and opacity */
+    int next;              /* next fragment of the same sample, or -1 */
+} coil_fragment;
+
+typedef struct coil_sample_buffer {
+    int px0, py0, pw, ph;  /* sampled pixel region (raster pixels) */
+    int xs, ys, spp;       /* samples per pixel: xs * ys */
+    int nsamples, capacity;
+    uint64_t seed;
+    float near_clip, far_clip;
+    float *sx, *sy;        /* raster sample positions */
+    float *zopaque;        /* depth of the nearest opaque surface (+inf: none) */
+    coil_color *copaque;
+    int *head;             /* first transparent fragment, or -1 */
+    coil_fragment *frags;
+    int nfrags, frags_cap;
+    /* resolved: composited colour and alpha per sample */
+    coil_color *rc;
+    float *ra;
+    coil_fragment *sort_scratch;
+    int sort_cap;
+    uint64_t hits;         /* fragments stored (statistics) */
+} coil_sample_buffer;
+
+/* Sets the buffer up for xs x ys samples over pixels of at most
+ * max_w x max_h. Returns 0 if out of memory. */
+int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_h, uint64_t seed,
+                      float near_clip, float far_clip);
+void coil_samples_free(coil_sample_buffer *b);
+/* Starts a bucket: the pixel region [px0, px0+pw) x [py0, py0+ph). */
+void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph);
+
+/* Samples every micropolygon of a shaded grid (rx, ry, rz, Ci, Oi set).
+ * smooth: Gouraud-interpolate colour; else each micropolygon takes its
+ * first vertex's colour. cull_back: skip micropolygons facing away. Returns
+ * the number of micropolygons that reached the buffer's region. */
+uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back);
+
+/* Composites every sample front to back into rc/ra. */
+void coil_samples_resolve(coil_sample_buffer *b);
+
+/* Filters resolved samples into the pixels [x0, x0+w) x [y0, y0+h), which
+ * must lie inside the buffer's region shrunk by the filter radius. Writes
+ * rgba (4 floats a pixel, row stride `stride` pixels) and z (nearest opaque
+ * depth among the pixel's own samples). */
+void coil_samples_filter(const coil_sample_buffer *b, const coil_filter_table *filter,
+                         int x0, int y0, int w, int h, float *rgba, float *z, int stride);
+
+/* The position of sample k of pixel (x, y): stratified jitter. */
+void coil_sample_position(uint64_t seed, int x, int y, int xs, int ys, int k, float *sx, float *sy);
+
+#endif

@@ -1,0 +1,1 @@
+coil_sources += files('render.c')

@@ -1,0 +1,612 @@
+/* The render driver: scene -> top-level patches sorted into buckets ->
+ * threads that split, dice, shade and sample each bucket -> filtered pixel
+ * rows streamed to the output sinks in order.
+ *
+ * Buckets are independent (a patch overlapping several buckets is diced in
+ * each, culled to the bucket), sample positions depend only on the pixel,
+ * and each bucket's work is done by one thread, so the image does not
+ * depend on the number of threads. Memory stays bounded: only a few rows of
+ * buckets are in flight, and finished rows go straight to the files. */
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "core/context.h"
+#include "filter/filter.h"
+#include "hide/hider.h"
+#include "image/image.h"
+#include "render/render.h"
+#include "reyes/dice.h"
+#include "shade/shading.h"
+#include "util/mem.h"
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+void coil_render_settings_init(coil_render_settings *s)
+{
+    memset(s, 0, sizeof *s);
+    s->write_files = 1;
+}
+
+/* ---- set-up: top-level patches and bucket lists ------------------------ */
+
+static int count_top_patches(const coil_scene *scene, size_t *out)
+{
+    size_t n = 0;
+    for (int i = 0; i < scene->nprims; i++) {
+        const coil_primitive *p = &scene->prims[i];
+        switch (p->kind) {
+        case COIL_PRIM_SPHERE: n += 1; break;
+        case COIL_PRIM_MESH: n += (size_t)p->u.mesh->ntris; break;
+        case COIL_PRIM_CURVES:
+            for (int c = 0; c < p->u.curves->ncurves; c++) {
+                int segs = coil_curve_segment_count(p->u.curves, c);
+                if (segs > 0) n += (size_t)segs;
+            }
+            break;
+        }
+    }
+    *out = n;
+    return 1;
+}
+
+static void fill_top_patches(const coil_scene *scene, int orthographic, coil_patch *patches)
+{
+    size_t n = 0;
+    coil_patch base = {0};
+    base.u1 = base.v1 = 1.0f;
+    base.orthographic = orthographic;
+    for (int i = 0; i < scene->nprims; i++) {
+        const coil_primitive *p = &scene->prims[i];
+        base.prim = p;
+        switch (p->kind) {
+        case COIL_PRIM_SPHERE:
+            patches[n++] = base;
+            break;
+        case COIL_PRIM_MESH:
+            for (int t = 0; t < p->u.mesh->ntris; t++) {
+                patches[n] = base;
+                patches[n++].element = t;
+            }
+            break;
+        case COIL_PRIM_CURVES:
+            for (int c = 0; c < p->u.curves->ncurves; c++) {
+                int segs = coil_curve_segment_count(p->u.curves, c);
+                for (int s = 0; s < segs; s++) {
+                    patches[n] = base;
+                    patches[n].element = c;
+                    patches[n++].segment = s;
+                }
+            }
+            break;
+        }
+    }
+}
+
+/* ---- the render job shared by the threads ------------------------------ */
+
+#define STRIPS_IN_FLIGHT 3
+
+typedef struct strip {
+    float *rgba, *z;            /* bucket_size rows of the image width */
+    int done;                   /* buckets finished in this strip */
+} strip;
+
+typedef struct job {
+    coil_context *ctx;
+    const coil_scene *scene;
+    coil_camera camera;
+    coil_filter_table filter;
+    int xs, ys;
+    uint64_t seed;
+    int bucket_size, grid_size;
+    int width, height;          /* output image (crop region) */
+    int bx, by, nbuckets;       /* bucket grid */
+    coil_patch *patches;
+    size_t npatches;
+    size_t *bucket_start;       /* nbuckets+1 offsets into bucket_items */
+    uint32_t *bucket_items;
+    atomic_int next_bucket;
+    pthread_mutex_t lock;
+    pthread_cond_t changed;
+    int rows_written;           /* strips handed to the sinks */
+    int failed;
+    char error[COIL_ERROR_MAX];
+    strip strips[STRIPS_IN_FLIGHT];
+} job;
+
+typedef struct worker {
+    job *job;
+    pthread_t thread;
+    coil_dicer dicer;
+    coil_grid grid;
+    coil_sample_buffer samples;
+    coil_shading_env env;
+    coil_render_stats stats;
+    int ok;
+} worker;
+
+static void fail_job(job *j, const char *msg)
+{
+    pthread_mutex_lock(&j->lock);
+    if (!j->failed) {
+        j->failed = 1;
+        snprintf(j->error, sizeof j->error, "%s", msg);
+    }
+    pthread_cond_broadcast(&j->changed);
+    pthread_mutex_unlock(&j->lock);
+}
+
+/* Dice, shade and sample one piece. */
+static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv)
+{
+    worker *w = user;
+    job *j = w->job;
+    coil_grid *g = &w->grid;
+    const coil_camera *cam = &j->camera;
+    double t0 = now_seconds();
+    coil_patch_dice(patch, nu, nv, g);
+    float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY;
+    for (int k = 0; k < g->count; k++) {
+        g->I[k] = cam->perspective ? g->P[k] : v3(0.0f, 0.0f, g->P[k].z);
+        coil_vec3 r = coil_camera_project(cam, g->P[k]);
+        g->rx[k] = r.x;
+        g->ry[k] = r.y;
+        g->rz[k] = r.z;
+        minx = fminf(minx, r.x);
+        maxx = fmaxf(maxx, r.x);
+        miny = fminf(miny, r.y);
+        maxy = fmaxf(maxy, r.y);
+    }
+    double t1 = now_seconds();
+    w->stats.seconds_dice += t1 - t0;
+    const float *reg = w->dicer.region;
+    if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
+
+    const coil_attributes *attr = patch->prim->attr;
+    coil_shading_grid sg = {
+        .count = g->count, .nu = nu + 1, .nv = nv + 1,
+        .P = g->P, .N = g->N, .Ng = g->Ng, .I = g->I, .dPdu = g->dPdu, .dPdv = g->dPdv,
+        .u = g->u, .v = g->v, .s = g->s, .t = g->t, .du = g->du, .dv = g->dv,
+        .Cs = g->Cs, .Os = g->Os, .Ci = g->Ci, .Oi = g->Oi,
+    };
+    w->env.attr = attr;
+    attr->surface->desc->shade(attr->surface->data, &sg, &w->env);
+    double t2 = now_seconds();
+    w->stats.seconds_shade += t2 - t1;
+    w->stats.grids++;
+    w->stats.shaded_points += (uint64_t)g->count;
+    w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, !attr->two_sided);
+    w->stats.seconds_sample += now_seconds() - t2;
+}
+
+static int wait_for_strip(job *j, int row)
+{
+    pthread_mutex_lock(&j->lock);
+    while (!j->failed && row >= j->rows_written + STRIPS_IN_FLIGHT) pthread_cond_wait(&j->changed, &j->lock);
+    int ok = !j->failed;
+    pthread_mutex_unlock(&j->lock);
+    return ok;
+}
+
+static void render_bucket(worker *w, int b)
+{
+    job *j = w->job;
+    int bxi = b % j->bx, byi = b / j->bx;
+    int x0 = j->camera.x0 + bxi * j->bucket_size, y0 = j->camera.y0 + byi * j->bucket_size;
+    int bw = j->bucket_size, bh = j->bucket_size;
+    if (x0 + bw > j->camera.x1) bw = j->camera.x1 - x0;
+    if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
+    int rx = j->filter.radius_x, ry = j->filter.radius_y;
+    coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
+    w->dicer.region[0] = (float)(x0 - rx);
+    w->dicer.region[1] = (float)(y0 - ry);
+    w->dicer.region[2] = (float)(x0 + bw + rx);
+    w->dicer.region[3] = (float)(y0 + bh + ry);
+    uint64_t splits0 = w->dicer.splits;
+    for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
+        coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    w->stats.splits += w->dicer.splits - splits0;
+    w->stats.sample_hits += w->samples.hits;
+    w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
+
+    double t0 = now_seconds();
+    coil_samples_resolve(&w->samples);
+    strip *st = &j->strips[byi % STRIPS_IN_FLIGHT];
+    int ox = x0 - j->camera.x0;
+    coil_samples_filter(&w->samples, &j->filter, x0, y0, bw, bh, st->rgba + (size_t)ox * 4,
+                        st->z + ox, j->width);
+    w->stats.seconds_filter += now_seconds() - t0;
+
+    pthread_mutex_lock(&j->lock);
+    st->done++;
+    if (st->done == j->bx) pthread_cond_broadcast(&j->changed);
+    pthread_mutex_unlock(&j->lock);
+}
+
+static void *worker_main(void *arg)
+{
+    worker *w = arg;
+    job *j = w->job;
+    for (;;) {
+        int b = atomic_fetch_add(&j->next_bucket, 1);
+        if (b >= j->nbuckets) break;
+        if (!wait_for_strip(j, b / j->bx)) break;
+        render_bucket(w, b);
+    }
+    return NULL;
+}
+
+static int worker_init(worker *w, job *j)
+{
+    memset(w, 0, sizeof *w);
+    w->job = j;
+    int max_w = j->bucket_size + 2 * j->filter.radius_x, max_h = j->bucket_size + 2 * j->filter.radius_y;
+    if (!coil_dicer_init(&w->dicer, &j->camera, j->grid_size)) return 0;
+    if (!coil_grid_init(&w->grid, j->grid_size)) return 0;
+    if (!coil_samples_init(&w->samples, j->xs, j->ys, max_w, max_h, j->seed, j->camera.near_clip,
+                           j->camera.far_clip))
+        return 0;
+    if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
+    return 1;
+}
+
+static void worker_free(worker *w)
+{
+    coil_dicer_free(&w->dicer);
+    coil_grid_free(&w->grid);
+    coil_samples_free(&w->samples);
+    coil_shading_env_free(&w->env);
+}
+
+/* ---- outputs ---------------------------------------------------------- */
+
+typedef struct outputs {
+    int n;
+    coil_image_sink **sinks;
+    coil_display *displays;
+    coil_image *image;          /* in-memory copy, or NULL */
+} outputs;
+
+static coil_display_format format_for_path(const char *path)
+{
+    size_t n = strlen(path);
+    if (n >= 4 && strcmp(path + n - 4, ".exr") == 0) return COIL_DISPLAY_EXR;
+    return COIL_DISPLAY_PNG;
+}
+
+static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s,
+                                int width, int height, outputs *out)
+{
+    memset(out, 0, sizeof *out);
+    coil_display override;
+    const coil_display *list = scene->options.displays;
+    int n = scene->options.ndisplays;
+    if (s->output) {
+        override.path = s->output;
+        override.format = format_for_path(s->output);
+        override.channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A;
+        if (override.format == COIL_DISPLAY_EXR) override.channels |= COIL_CHANNEL_Z;
+        override.bits = 8;
+        if (n > 0 && scene->options.displays[0].format == override.format)
+            override.bits = scene->options.displays[0].bits;
+        list = &override;
+        n = 1;
+    }
+    if (!s->write_files) n = 0;
+    out->sinks = coil_calloc((size_t)(n ? n : 1), sizeof *out->sinks);
+    out->displays = coil_calloc((size_t)(n ? n : 1), sizeof *out->displays);
+    if (!out->sinks || !out->displays) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory opening outputs");
+    for (int i = 0; i < n; i++) {
+        out->displays[i] = list[i];
+        if (list[i].format == COIL_DISPLAY_PNG && (list[i].channels & COIL_CHANNEL_Z) &&
+            (list[i].channels & (COIL_CHANNEL_RGB | COIL_CHANNEL_A)))
+            coil_warn(ctx, "warning: %s: PNG cannot store depth; writing colour only", list[i].path);
+        char err[COIL_ERROR_MAX];
+        out->sinks[i] = coil_sink_open(&out->displays[i], width, height, err, sizeof err);
+        if (!out->sinks[i]) return coil_fail(ctx, COIL_ERROR_IO, "%s", err);
+        out->n = i + 1;
+    }
+    if (s->image_out) {
+        coil_image *img = coil_calloc(1, sizeof *img);
+        if (!img) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the image");
+        out->image = img;
+        img->width = width;
+        img->height = height;
+        img->rgba = coil_alloc((size_t)width * (size_t)height, 4 * sizeof(float));
+        img->z = coil_alloc((size_t)width * (size_t)height, sizeof(float));
+        if (!img->rgba || !img->z) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the image");
+    }
+    return COIL_OK;
+}
+
+static void abort_outputs(outputs *o)
+{
+    for (int i = 0; i < o->n; i++)
+        if (o->sinks[i]) coil_sink_abort(o->sinks[i]);
+    if (o->image) coil_image_free(o->image);
+    free(o->sinks);
+    free(o->displays);
+    memset(o, 0, sizeof *o);
+}
+
+static int write_strip(job *j, outputs *o, const strip *st, int y, int rows)
+{
+    for (int i = 0; i < o->n; i++) {
+        char err[COIL_ERROR_MAX];
+        if (!coil_sink_write_rows(o->sinks[i], rows, st->rgba, st->z, err, sizeof err)) {
+            fail_job(j, err);
+            return 0;
+        }
+    }
+    if (o->image) {
+        size_t px = (size_t)j->width * (size_t)rows;
+        memcpy(o->image->rgba + (size_t)y * (size_t)j->width * 4, st->rgba, px * 4 * sizeof(float));
+        memcpy(o->image->z + (size_t)y * (size_t)j->width, st->z, px * sizeof(float));
+    }
+    return 1;
+}
+
+static coil_status finish_outputs(coil_context *ctx, outputs *o, const coil_render_settings *s)
+{
+    coil_status st = COIL_OK;
+    for (int i = 0; i < o->n; i++) {
+        char err[COIL_ERROR_MAX];
+        coil_image_sink *sink = o->sinks[i];
+        o->sinks[i] = NULL;
+        if (st == COIL_OK) {
+            if (!coil_sink_finish(sink, err, sizeof err)) st = coil_fail(ctx, COIL_ERROR_IO, "%s", err);
+        } else {
+            coil_sink_abort(sink);
+        }
+    }
+    if (st == COIL_OK && o->image && s->image_out) {
+        *s->image_out = o->image;
+        o->image = NULL;
+    }
+    abort_outputs(o);
+    return st;
+}
+
+/* ---- the entry point --------------------------------------------------- */
+
+static int default_threads(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : n > 256 ? 256 : (int)n;
+}
+
+static coil_status setup_job(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s, job *j)
+{
+    const coil_options *opt = &scene->options;
+    char err[COIL_ERROR_MAX];
+    const float *crop = s->has_crop ? s->crop : opt->crop;
+    if (!coil_camera_init(&j->camera, opt, crop, err, sizeof err))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "%s", err);
+    j->xs = s->xsamples > 0 ? s->xsamples : opt->xsamples;
+    j->ys = s->ysamples > 0 ? s->ysamples : opt->ysamples;
+    if (j->xs < 1 || j->ys < 1 || j->xs > 64 || j->ys > 64)
+        return coil_fail(ctx, COIL_ERROR_INPUT, "pixel samples %d x %d: each must be 1..64", j->xs, j->ys);
+    coil_filter_kind kind = opt->filter;
+    float fxw = opt->filter_xwidth, fyw = opt->filter_ywidth;
+    if (s->filter) {
+        if (!coil_filter_from_name(s->filter, &kind))
+            return coil_fail(ctx, COIL_ERROR_INPUT,
+                             "unknown filter \"%s\" (box, triangle, catmull-rom, gaussian, sinc)", s->filter);
+        fxw = fyw = coil_filter_default_width(kind);
+    }
+    if (s->filter_xwidth > 0.0f) fxw = s->filter_xwidth;
+    if (s->filter_ywidth > 0.0f) fyw = s->filter_ywidth;
+    if (!(fxw >= 0.1f && fxw <= 16.0f && fyw >= 0.1f && fyw <= 16.0f))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "filter width %g x %g: each must be 0.1..16", fxw, fyw);
+    if (!coil_filter_table_init(&j->filter, kind, fxw, fyw))
+        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the filter table");
+    j->seed = coil_mix64(opt->seed) ^ s->seed;
+    j->bucket_size = opt->bucket_size >= 4 && opt->bucket_size <= 1024 ? opt->bucket_size : 32;
+    j->grid_size = opt->grid_size >= 4 && opt->grid_size <= 65536 ? opt->grid_size : 256;
+    j->width = j->camera.x1 - j->camera.x0;
+    j->height = j->camera.y1 - j->camera.y0;
+    j->bx = (j->width + j->bucket_size - 1) / j->bucket_size;
+    j->by = (j->height + j->bucket_size - 1) / j->bucket_size;
+    j->nbuckets = j->bx * j->by;
+
+    size_t n;
+    count_top_patches(scene, &n);
+    coil_status st = coil_check_memory(ctx, (double)n * (double)(sizeof(coil_patch) + 16), "the scene's patches");
+    if (st != COIL_OK) return st;
+    if (n > UINT32_MAX) return coil_fail(ctx, COIL_ERROR_LIMIT, "more than 2^32 patches in one scene");
+    j->patches = coil_alloc(n ? n : 1, sizeof *j->patches);
+    j->bucket_start = coil_calloc((size_t)j->nbuckets + 1, sizeof *j->bucket_start);
+    if (!j->patches || !j->bucket_start) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for patches");
+    fill_top_patches(scene, !j->camera.perspective, j->patches);
+    j->npatches = n;
+
+    /* Bucket sort: each patch goes to every bucket its raster bound touches
+     * (grown by the filter radius); two passes, count then fill. */
+    int rx = j->filter.radius_x, ry = j->filter.radius_y;
+    int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
+    if (!ranges) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
+    for (size_t i = 0; i < n; i++) {
+        coil_vec3 lo, hi;
+        coil_patch_bound(&j->patches[i], &lo, &hi);
+        float r[4];
+        int straddles;
+        int *q = &ranges[4 * i];
+        if (!coil_raster_bound(&j->camera, lo, hi, r, &straddles)) {
+            q[0] = 1; q[2] = 0; /* empty */
+            continue;
+        }
+        float bx0 = (r[0] - (float)rx - (float)j->camera.x0) / (float)j->bucket_size;
+        float by0 = (r[1] - (float)ry - (float)j->camera.y0) / (float)j->bucket_size;
+        float bx1 = (r[2] + (float)rx - (float)j->camera.x0) / (float)j->bucket_size;
+        float by1 = (r[3] + (float)ry - (float)j->camera.y0) / (float)j->bucket_size;
+        q[0] = bx0 < 0.0f ? 0 : bx0 >= (float)j->bx ? j->bx : (int)bx0;
+        q[1] = by0 < 0.0f ? 0 : by0 >= (float)j->by ? j->by : (int)by0;
+        q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)j->bx ? j->bx - 1 : (int)bx1;
+        q[3] = by1 < 0.0f ? -1 : by1 >= (float)j->by ? j->by - 1 : (int)by1;
+        for (int y = q[1]; y <= q[3]; y++)
+            for (int x = q[0]; x <= q[2]; x++) j->bucket_start[y * j->bx + x + 1]++;
+    }
+    for (int b = 0; b < j->nbuckets; b++) j->bucket_start[b + 1] += j->bucket_start[b];
+    size_t total = j->bucket_start[j->nbuckets];
+    st = coil_check_memory(ctx, (double)total * 4.0, "the bucket lists");
+    if (st != COIL_OK) {
+        free(ranges);
+        return st;
+    }
+    j->bucket_items = coil_alloc(total ? total : 1, sizeof *j->bucket_items);
+    size_t *fill = coil_alloc((size_t)j->nbuckets, sizeof *fill);
+    if (!j->bucket_items || !fill) {
+        free(ranges);
+        free(fill);
+        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for bucket lists");
+    }
+    memcpy(fill, j->bucket_start, (size_t)j->nbuckets * sizeof *fill);
+    for (size_t i = 0; i < n; i++) {
+        const int *q = &ranges[4 * i];
+        for (int y = q[1]; y <= q[3]; y++)
+            for (int x = q[0]; x <= q[2]; x++) j->bucket_items[fill[y * j->bx + x]++] = (uint32_t)i;
+    }
+    free(ranges);
+    free(fill);
+
+    for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
+        j->strips[i].rgba = coil_alloc((size_t)j->width * (size_t)j->bucket_size, 4 * sizeof(float));
+        j->strips[i].z = coil_alloc((size_t)j->width * (size_t)j->bucket_size, sizeof(float));
+        if (!j->strips[i].rgba || !j->strips[i].z)
+            return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
+    }
+    return COIL_OK;
+}
+
+static void free_job(job *j)
+{
+    coil_filter_table_free(&j->filter);
+    free(j->patches);
+    free(j->bucket_start);
+    free(j->bucket_items);
+    for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
+        free(j->strips[i].rgba);
+        free(j->strips[i].z);
+    }
+}
+
+static void add_stats(coil_render_stats *total, const coil_render_stats *w)
+{
+    total->splits += w->splits;
+    total->grids += w->grids;
+    total->micropolygons += w->micropolygons;
+    total->shaded_points += w->shaded_points;
+    total->samples += w->samples;
+    total->sample_hits += w->sample_hits;
+    total->seconds_dice += w->seconds_dice;
+    total->seconds_shade += w->seconds_shade;
+    total->seconds_sample += w->seconds_sample;
+    total->seconds_filter += w->seconds_filter;
+}
+
+coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
+                        coil_render_stats *stats_out)
+{
+    double t_start = now_seconds();
+    coil_render_settings defaults;
+    if (!settings) {
+        coil_render_settings_init(&defaults);
+        settings = &defaults;
+    }
+    if (settings->image_out) *settings->image_out = NULL;
+    coil_render_stats stats;
+    memset(&stats, 0, sizeof stats);
+    stats.primitives = (uint64_t)scene->nprims;
+
+    job *j = coil_calloc(1, sizeof *j);
+    if (!j) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory starting the render");
+    j->ctx = ctx;
+    j->scene = scene;
+    coil_status st = setup_job(ctx, scene, settings, j);
+    outputs out;
+    memset(&out, 0, sizeof out);
+    if (st == COIL_OK) st = open_outputs(ctx, scene, settings, j->width, j->height, &out);
+    int nthreads = settings->threads > 0 ? settings->threads : default_threads();
+    if (nthreads > j->nbuckets) nthreads = j->nbuckets > 0 ? j->nbuckets : 1;
+    worker *workers = NULL;
+    int started = 0;
+    if (st == COIL_OK) {
+        workers = coil_calloc((size_t)nthreads, sizeof *workers);
+        if (!workers) st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
+    }
+    for (int i = 0; st == COIL_OK && i < nthreads; i++)
+        if (!worker_init(&workers[i], j)) {
+            worker_free(&workers[i]);
+            st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a render thread's buffers");
+        } else {
+            workers[i].ok = 1;
+        }
+    stats.seconds_setup = now_seconds() - t_start;
+    if (st == COIL_OK) {
+        pthread_mutex_init(&j->lock, NULL);
+        pthread_cond_init(&j->changed, NULL);
+        atomic_init(&j->next_bucket, 0);
+        for (int i = 0; i < nthreads; i++) {
+            if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
+                fail_job(j, "could not start a render thread");
+                break;
+            }
+            started++;
+        }
+        /* This thread writes finished strips, top to bottom. */
+        for (int row = 0; row < j->by; row++) {
+            strip *sp = &j->strips[row % STRIPS_IN_FLIGHT];
+            pthread_mutex_lock(&j->lock);
+            while (!j->failed && sp->done < j->bx) pthread_cond_wait(&j->changed, &j->lock);
+            int failed = j->failed;
+            pthread_mutex_unlock(&j->lock);
+            if (failed) break;
+            int y = row * j->bucket_size;
+            int rows = j->bucket_size;
+            if (y + rows > j->height) rows = j->height - y;
+            double t0 = now_seconds();
+            if (!write_strip(j, &out, sp, y, rows)) break;
+            stats.seconds_output += now_seconds() - t0;
+            pthread_mutex_lock(&j->lock);
+            sp->done = 0;
+            j->rows_written = row + 1;
+            pthread_cond_broadcast(&j->changed);
+            pthread_mutex_unlock(&j->lock);
+            if (settings->progress) settings->progress(settings->progress_user, (double)(row + 1) / (double)j->by);
+        }
+        for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
+        pthread_mutex_destroy(&j->lock);
+        pthread_cond_destroy(&j->changed);
+        if (j->failed) st = coil_fail(ctx, COIL_ERROR_RENDER, "%s", j->error);
+    }
+    for (int i = 0; workers && i < nthreads; i++) {
+        if (!workers[i].ok) continue;
+        add_stats(&stats, &workers[i].stats);
+        worker_free(&workers[i]);
+    }
+    free(workers);
+    if (st == COIL_OK) {
+        double t0 = now_seconds();
+        st = finish_outputs(ctx, &out, settings);
+        stats.seconds_output += now_seconds() - t0;
+    } else {
+        abort_outputs(&out);
+    }
+    stats.threads = started;
+    free_job(j);
+    free(j);
+    stats.seconds_total = now_seconds() - t_start;
+    if (stats_out) *stats_out = stats;
+    return st;
+}

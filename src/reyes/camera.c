@@ -1,0 +1,59 @@
+#include "reyes/camera.h"
+
+#include <math.h>
+#include <stdio.h>
+
+int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop[4],
+                     char *err, size_t errlen)
+{
+    cam->perspective = opt->projection == COIL_PROJECTION_PERSPECTIVE;
+    cam->xres = opt->xres;
+    cam->yres = opt->yres;
+    float l, r, b, t;
+    if (opt->has_screen_window) {
+        l = opt->screen_window[0];
+        r = opt->screen_window[1];
+        b = opt->screen_window[2];
+        t = opt->screen_window[3];
+    } else {
+        /* RI spec: the shorter image side spans [-1, 1]. */
+        float aspect = (float)opt->xres * opt->pixel_aspect / (float)opt->yres;
+        if (aspect >= 1.0f) {
+            l = -aspect; r = aspect; b = -1.0f; t = 1.0f;
+        } else {
+            l = -1.0f; r = 1.0f; b = -1.0f / aspect; t = 1.0f / aspect;
+        }
+    }
+    if (!(r != l) || !(t != b) || !isfinite(l + r + b + t)) {
+        snprintf(err, errlen, "degenerate ScreenWindow %g %g %g %g", l, r, b, t);
+        return 0;
+    }
+    cam->scale_x = (float)opt->xres / (r - l);
+    cam->offset_x = -l * cam->scale_x;
+    cam->scale_y = -(float)opt->yres / (t - b);
+    cam->offset_y = t * (float)opt->yres / (t - b);
+    if (cam->perspective) {
+        float fov = opt->fov;
+        if (!(fov > 0.0f && fov < 180.0f)) {
+            snprintf(err, errlen, "field of view %g is outside (0, 180) degrees", fov);
+            return 0;
+        }
+        cam->focal = 1.0f / tanf(fov * 0.5f * COIL_PI / 180.0f);
+    } else {
+        cam->focal = 1.0f;
+    }
+    cam->near_clip = opt->near_clip;
+    cam->far_clip = opt->far_clip;
+    /* RI spec CropWindow rounding: ceil(res*min) .. ceil(res*max)-1 inclusive. */
+    float cx0 = fminf(crop[0], crop[1]), cx1 = fmaxf(crop[0], crop[1]);
+    float cy0 = fminf(crop[2], crop[3]), cy1 = fmaxf(crop[2], crop[3]);
+    cam->x0 = (int)ceilf((float)opt->xres * fmaxf(cx0, 0.0f));
+    cam->x1 = (int)ceilf((float)opt->xres * fminf(cx1, 1.0f));
+    cam->y0 = (int)ceilf((float)opt->yres * fmaxf(cy0, 0.0f));
+    cam->y1 = (int)ceilf((float)opt->yres * fminf(cy1, 1.0f));
+    if (cam->x1 <= cam->x0 || cam->y1 <= cam->y0) {
+        snprintf(err, errlen, "crop window %g %g %g %g contains no pixels", crop[0], crop[1], crop[2], crop[3]);
+        return 0;
+    }
+    return 1;
+}

@@ -1,0 +1,40 @@
+/* The camera: camera space (eye at the origin looking down +z, RenderMan's
+ * left-handed convention) to raster space (pixels, y down). */
+#ifndef COIL_REYES_CAMERA_H
+#define COIL_REYES_CAMERA_H
+
+#include "scene/scene.h"
+
+typedef struct coil_camera {
+    int perspective;
+    int xres, yres;
+    float scale_x, scale_y;     /* screen to raster: rx = sx * scale_x + offset_x */
+    float offset_x, offset_y;
+    float focal;                /* perspective: 1 / tan(fov/2) */
+    float near_clip, far_clip;
+    /* The pixels to render (crop window), half-open: [x0, x1) x [y0, y1). */
+    int x0, x1, y0, y1;
+} coil_camera;
+
+/* Fails (returns 0, message in err) on a degenerate screen window or fov. */
+int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop[4],
+                     char *err, size_t errlen);
+
+/* Projects a camera-space point; z stays camera-space depth. Perspective
+ * projection needs p.z > 0. */
+static inline coil_vec3 coil_camera_project(const coil_camera *cam, coil_vec3 p)
+{
+    float sx = p.x, sy = p.y;
+    if (cam->perspective) {
+        float iz = cam->focal / p.z;
+        sx *= iz;
+        sy *= iz;
+    }
+    return v3(sx * cam->scale_x + cam->offset_x, sy * cam->scale_y + cam->offset_y, p.z);
+}
+
+/* The smallest depth at which perspective projection is still done; nearer
+ * geometry is split or culled (the eye-split problem). */
+#define COIL_EYE_EPSILON 1e-4f
+
+#endif

@@ -1,0 +1,186 @@
+/* RenderMan Curves as camera-facing ribbons (RI spec 3.2, section 5.6).
+ * A segment is a cubic (or linear) polynomial in v; the ribbon spans u in
+ * [0, 1] across the curve's width, perpendicular to the tangent and to the
+ * view direction (or to N when normals are given). dPdv is the tangent, for
+ * hair shaders. */
+#include <math.h>
+
+#include "reyes/patch.h"
+
+/* Basis matrices for P(t) = [t^3 t^2 t 1] M G (RI spec 3.2, RiBasis). */
+static const float basis_matrix[5][4][4] = {
+    [COIL_BASIS_BEZIER] = {{-1, 3, -3, 1}, {3, -6, 3, 0}, {-3, 3, 0, 0}, {1, 0, 0, 0}},
+    [COIL_BASIS_BSPLINE] = {{-1.f / 6, 3.f / 6, -3.f / 6, 1.f / 6},
+                            {3.f / 6, -6.f / 6, 3.f / 6, 0},
+                            {-3.f / 6, 0, 3.f / 6, 0},
+                            {1.f / 6, 4.f / 6, 1.f / 6, 0}},
+    [COIL_BASIS_CATMULL_ROM] = {{-0.5f, 1.5f, -1.5f, 0.5f}, {1, -2.5f, 2, -0.5f}, {-0.5f, 0, 0.5f, 0}, {0, 1, 0, 0}},
+    [COIL_BASIS_HERMITE] = {{2, 1, -2, 1}, {-3, -2, 3, -1}, {0, 1, 0, 0}, {1, 0, 0, 0}},
+    [COIL_BASIS_POWER] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}},
+};
+
+int coil_curve_segment_count(const coil_curves *c, int curve)
+{
+    int n = c->nverts[curve];
+    if (!c->cubic) return c->periodic ? n : n - 1;
+    return c->periodic ? n / c->vstep : (n - 4) / c->vstep + 1;
+}
+
+static int varying_count(const coil_curves *c, int curve)
+{
+    int segs = coil_curve_segment_count(c, curve);
+    return c->periodic ? segs : segs + 1;
+}
+
+/* A segment ready to evaluate: power-basis coefficients (t^3..1) of P, and
+ * the varying values at its two ends. */
+typedef struct segment {
+    coil_vec3 coef[4];
+    float width0, width1;
+    coil_color cs0, cs1, os0, os1;
+    coil_vec3 n0, n1;
+    int has_n;
+    float t0, t1;                /* global curve parameter at the ends */
+} segment;
+
+static void load_segment(const coil_patch *p, segment *sg)
+{
+    const coil_curves *c = p->prim->u.curves;
+    const coil_attributes *a = p->prim->attr;
+    int curve = p->element, k = p->segment;
+    int n = c->nverts[curve];
+    const coil_vec3 *P = c->P + c->first_vertex[curve];
+    if (!c->cubic) {
+        coil_vec3 p0 = P[k], p1 = P[(k + 1) % n];
+        sg->coef[0] = v3(0, 0, 0);
+        sg->coef[1] = v3(0, 0, 0);
+        sg->coef[2] = v3_sub(p1, p0);
+        sg->coef[3] = p0;
+    } else {
+        const float (*M)[4] = basis_matrix[c->basis];
+        coil_vec3 G[4];
+        for (int i = 0; i < 4; i++) G[i] = P[(k * c->vstep + i) % n];
+        for (int r = 0; r < 4; r++) {
+            coil_vec3 s = v3(0, 0, 0);
+            for (int i = 0; i < 4; i++) s = v3_add(s, v3_scale(G[i], M[r][i]));
+            sg->coef[r] = s;
+        }
+    }
+    int nvar = varying_count(c, curve);
+    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
+    sg->width0 = c->width ? c->width[i0] : c->constant_width;
+    sg->width1 = c->width ? c->width[i1] : c->constant_width;
+    sg->cs0 = c->Cs ? c->Cs[i0] : a->color;
+    sg->cs1 = c->Cs ? c->Cs[i1] : a->color;
+    sg->os0 = c->Os ? c->Os[i0] : a->opacity;
+    sg->os1 = c->Os ? c->Os[i1] : a->opacity;
+    sg->has_n = c->N != NULL;
+    if (c->N) {
+        sg->n0 = c->N[i0];
+        sg->n1 = c->N[i1];
+    }
+    int segs = coil_curve_segment_count(c, curve);
+    sg->t0 = (float)k / (float)segs;
+    sg->t1 = (float)(k + 1) / (float)segs;
+}
+
+static coil_vec3 seg_point(const segment *sg, float t)
+{
+    return v3_add(v3_scale(v3_add(v3_scale(v3_add(v3_scale(sg->coef[0], t), sg->coef[1]), t), sg->coef[2]), t),
+                  sg->coef[3]);
+}
+
+static coil_vec3 seg_tangent(const segment *sg, float t)
+{
+    return v3_add(v3_scale(v3_add(v3_scale(sg->coef[0], 3.0f * t), v3_scale(sg->coef[1], 2.0f)), t), sg->coef[2]);
+}
+
+/* The ribbon's half-width direction at centre point c with tangent T. */
+static coil_vec3 ribbon_side(const segment *sg, float v, coil_vec3 c, coil_vec3 T, int perspective)
+{
+    coil_vec3 w;
+    if (sg->has_n) {
+        w = v3_cross(v3_lerp(sg->n0, sg->n1, v), T);
+    } else {
+        coil_vec3 view = perspective ? c : v3(0, 0, 1);
+        w = v3_cross(T, view);
+    }
+    float len = v3_length(w);
+    if (len < 1e-20f) {
+        /* Tangent along the view: any direction across will do. */
+        w = fabsf(T.x) < fabsf(T.y) ? v3_cross(T, v3(1, 0, 0)) : v3_cross(T, v3(0, 1, 0));
+        len = v3_length(w);
+        if (len < 1e-20f) return v3(1, 0, 0);
+    }
+    return v3_scale(w, 1.0f / len);
+}
+
+void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
+{
+    segment sg;
+    load_segment(p, &sg);
+    for (int j = 0; j <= nv; j++) {
+        float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv;
+        coil_vec3 c = seg_point(&sg, v), T = seg_tangent(&sg, v);
+        coil_vec3 side = ribbon_side(&sg, v, c, T, !p->orthographic);
+        float w = sg.width0 + (sg.width1 - sg.width0) * v;
+        for (int i = 0; i <= nu; i++) {
+            float u = (float)i / (float)nu;
+            P[j * (nu + 1) + i] = v3_add(c, v3_scale(side, (u - 0.5f) * w));
+        }
+    }
+}
+
+/* Bezier control points of the sub-curve on [v0, v1] bound it (convex
+ * hull); grow by half the widest width. */
+void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
+{
+    segment sg;
+    load_segment(p, &sg);
+    float h = (p->v1 - p->v0) / 3.0f;
+    coil_vec3 a = seg_point(&sg, p->v0), d = seg_point(&sg, p->v1);
+    coil_vec3 b = v3_add(a, v3_scale(seg_tangent(&sg, p->v0), h));
+    coil_vec3 c = v3_sub(d, v3_scale(seg_tangent(&sg, p->v1), h));
+    float wa = sg.width0 + (sg.width1 - sg.width0) * p->v0;
+    float wd = sg.width0 + (sg.width1 - sg.width0) * p->v1;
+    float r = 0.5f * fmaxf(fabsf(wa), fabsf(wd));
+    coil_vec3 pad = v3(r, r, r);
+    *lo = v3_sub(v3_min(v3_min(a, b), v3_min(c, d)), pad);
+    *hi = v3_add(v3_max(v3_max(a, b), v3_max(c, d)), pad);
+}
+
+void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
+{
+    segment sg;
+    load_segment(p, &sg);
+    float dv = (p->v1 - p->v0) / (float)nv, du = 1.0f / (float)nu;
+    for (int j = 0; j <= nv; j++) {
+        float v = p->v0 + dv * (float)j;
+        coil_vec3 c = seg_point(&sg, v), T = seg_tangent(&sg, v);
+        coil_vec3 side = ribbon_side(&sg, v, c, T, !p->orthographic);
+        float w = sg.width0 + (sg.width1 - sg.width0) * v;
+        coil_vec3 dPdu = v3_scale(side, w);
+        coil_vec3 n = v3_cross(dPdu, T);
+        if (v3_dot(n, p->orthographic ? v3(0, 0, 1) : c) > 0.0f) n = v3_neg(n); /* face the eye */
+        coil_color cs = rgb_add(rgb_scale(sg.cs0, 1.0f - v), rgb_scale(sg.cs1, v));
+        coil_color os = rgb_add(rgb_scale(sg.os0, 1.0f - v), rgb_scale(sg.os1, v));
+        float tglobal = sg.t0 + (sg.t1 - sg.t0) * v;
+        for (int i = 0; i <= nu; i++) {
+            int k = j * (nu + 1) + i;
+            float u = du * (float)i;
+            g->P[k] = v3_add(c, v3_scale(side, (u - 0.5f) * w));
+            g->dPdu[k] = dPdu;
+            g->dPdv[k] = T;
+            g->N[k] = n;
+            g->Ng[k] = n;
+            g->u[k] = u;
+            g->v[k] = tglobal;
+            g->s[k] = u;
+            g->t[k] = tglobal;
+            g->du[k] = du;
+            g->dv[k] = dv * (sg.t1 - sg.t0);
+            g->Cs[k] = cs;
+            g->Os[k] = os;
+        }
+    }
+}

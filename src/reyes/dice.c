@@ -1,0 +1,158 @@
+#include "reyes/dice.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "util/mem.h"
+
+/* Splitting stops here: a piece this deep is diced (if projectable) or dropped. */
+#define MAX_SPLIT_DEPTH 40
+/* Sample lattice used to estimate a piece's size on screen. */
+#define ESTIMATE_N 4
+
+int coil_dicer_init(coil_dicer *d, const coil_camera *camera, int grid_size)
+{
+    d->camera = camera;
+    d->grid_size = grid_size < 4 ? 4 : grid_size;
+    d->stack_cap = 2 * MAX_SPLIT_DEPTH + 8;
+    d->stack = coil_alloc((size_t)d->stack_cap, sizeof *d->stack);
+    d->splits = d->culled = 0;
+    return d->stack != NULL;
+}
+
+void coil_dicer_free(coil_dicer *d)
+{
+    free(d->stack);
+    d->stack = NULL;
+}
+
+int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles)
+{
+    *straddles = 0;
+    if (hi.z < cam->near_clip || lo.z > cam->far_clip) return 0;
+    if (cam->perspective && lo.z < COIL_EYE_EPSILON) {
+        if (hi.z < COIL_EYE_EPSILON) return 0;
+        *straddles = 1;
+        r[0] = -INFINITY; r[1] = -INFINITY; r[2] = INFINITY; r[3] = INFINITY;
+        return 1;
+    }
+    r[0] = r[1] = INFINITY;
+    r[2] = r[3] = -INFINITY;
+    for (int c = 0; c < 8; c++) {
+        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+        coil_vec3 s = coil_camera_project(cam, q);
+        r[0] = fminf(r[0], s.x);
+        r[1] = fminf(r[1], s.y);
+        r[2] = fmaxf(r[2], s.x);
+        r[3] = fmaxf(r[3], s.y);
+    }
+    return 1;
+}
+
+void coil_dice_rates(float lu, float lv, float shading_rate, int *nu, int *nv)
+{
+    float side = sqrtf(shading_rate > 1e-6f ? shading_rate : 1e-6f);
+    float fu = ceilf(lu / side), fv = ceilf(lv / side);
+    *nu = fu < 1.0f ? 1 : fu > 1e6f ? 1000000 : (int)fu;
+    *nv = fv < 1.0f ? 1 : fv > 1e6f ? 1000000 : (int)fv;
+}
+
+/* Longest raster polyline along u (over the lattice rows) and along v. */
+static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *lu, float *lv)
+{
+    enum { N = ESTIMATE_N, W = N + 1 };
+    coil_vec3 P[W * W];
+    int nu = coil_patch_splits_u(p) ? N : 1;
+    coil_patch_positions(p, nu, N, P);
+    coil_vec3 R[W * W];
+    for (int k = 0; k < (nu + 1) * W; k++) R[k] = coil_camera_project(cam, P[k]);
+    float best_u = 0.0f, best_v = 0.0f;
+    for (int j = 0; j <= N; j++) {
+        float len = 0.0f;
+        for (int i = 0; i < nu; i++) {
+            coil_vec3 a = R[j * (nu + 1) + i], b = R[j * (nu + 1) + i + 1];
+            len += hypotf(b.x - a.x, b.y - a.y);
+        }
+        best_u = fmaxf(best_u, len);
+    }
+    for (int i = 0; i <= nu; i++) {
+        float len = 0.0f;
+        for (int j = 0; j < N; j++) {
+            coil_vec3 a = R[j * (nu + 1) + i], b = R[(j + 1) * (nu + 1) + i];
+            len += hypotf(b.x - a.x, b.y - a.y);
+        }
+        best_v = fmaxf(best_v, len);
+    }
+    *lu = best_u;
+    *lv = best_v;
+}
+
+static int overlaps(const float a[4], const float b[4])
+{
+    return a[0] < b[2] && a[2] >= b[0] && a[1] < b[3] && a[3] >= b[1];
+}
+
+static void split(const coil_patch *p, int along_u, coil_patch *a, coil_patch *b)
+{
+    *a = *p;
+    *b = *p;
+    a->depth = b->depth = p->depth + 1;
+    if (along_u) {
+        float m = 0.5f * (p->u0 + p->u1);
+        a->u1 = m;
+        b->u0 = m;
+    } else {
+        float m = 0.5f * (p->v0 + p->v1);
+        a->v1 = m;
+        b->v0 = m;
+    }
+}
+
+int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, void *user)
+{
+    const coil_camera *cam = d->camera;
+    int top = 0;
+    d->stack[top++] = *patch;
+    while (top > 0) {
+        coil_patch p = d->stack[--top];
+        coil_vec3 lo, hi;
+        coil_patch_bound(&p, &lo, &hi);
+        float r[4];
+        int straddles;
+        if (!coil_raster_bound(cam, lo, hi, r, &straddles) || !overlaps(r, d->region)) {
+            d->culled++;
+            continue;
+        }
+        int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap;
+        if (straddles) {
+            if (!can_split) {
+                d->culled++;
+                continue;
+            }
+            int along_u = coil_patch_splits_u(&p) && (p.u1 - p.u0) >= (p.v1 - p.v0);
+            split(&p, along_u, &d->stack[top], &d->stack[top + 1]);
+            top += 2;
+            d->splits++;
+            continue;
+        }
+        float lu, lv;
+        estimate_extent(cam, &p, &lu, &lv);
+        int nu, nv;
+        coil_dice_rates(lu, lv, p.prim->attr->shading_rate, &nu, &nv);
+        if (!coil_patch_splits_u(&p)) nu = 1;
+        if ((double)(nu + 1) * (double)(nv + 1) <= (double)d->grid_size || !can_split) {
+            /* Too deep to split further: dice at the largest grid that fits. */
+            while ((nu + 1) * (nv + 1) > d->grid_size) {
+                if (nu >= nv && nu > 1) nu = (nu + 1) / 2;
+                else nv = (nv + 1) / 2;
+            }
+            emit(user, &p, nu, nv);
+            continue;
+        }
+        int along_u = coil_patch_splits_u(&p) && nu >= nv;
+        split(&p, along_u, &d->stack[top], &d->stack[top + 1]);
+        top += 2;
+        d->splits++;
+    }
+    return 1;
+}

@@ -1,0 +1,39 @@
+/* Split and dice: takes a patch, splits it until its pieces are small enough
+ * on screen, and dices each piece into a grid whose micropolygons have about
+ * ShadingRate pixels of area (RI spec 3.2, ShadingRate; Cook, Carpenter and
+ * Catmull 1987). Pieces outside the current region are culled. */
+#ifndef COIL_REYES_DICE_H
+#define COIL_REYES_DICE_H
+
+#include "reyes/camera.h"
+#include "reyes/patch.h"
+
+/* Called for every diceable piece with its grid resolution. */
+typedef void (*coil_dice_fn)(void *user, const coil_patch *patch, int nu, int nv);
+
+typedef struct coil_dicer {
+    const coil_camera *camera;
+    int grid_size;              /* max vertices per grid */
+    float region[4];            /* raster region of interest: x0 y0 x1 y1 */
+    coil_patch *stack;
+    int stack_cap;
+    uint64_t splits, culled;
+} coil_dicer;
+
+int coil_dicer_init(coil_dicer *d, const coil_camera *camera, int grid_size);
+void coil_dicer_free(coil_dicer *d);
+
+/* Raster bound of a camera-space box. Returns 0 if the box is wholly outside
+ * the clipping range; sets *straddles if (perspective) it reaches the eye
+ * plane, in which case *r is the whole screen and the box must be split. */
+int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles);
+
+/* Splits and dices `patch`, calling emit for every piece overlapping the
+ * region. Returns 0 if out of memory. */
+int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, void *user);
+
+/* The grid resolution for a patch whose raster extent along u and v is
+ * lu and lv pixels: micropolygon sides of sqrt(shading rate). */
+void coil_dice_rates(float lu, float lv, float shading_rate, int *nu, int *nv);
+
+#endif

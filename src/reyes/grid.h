@@ -1,0 +1,22 @@
+/* A grid of micropolygons: (nu+1) x (nv+1) vertices, structure of arrays.
+ * Vertex (i, j) is at index j*(nu+1) + i; micropolygon (i, j) has corners
+ * (i,j), (i+1,j), (i,j+1), (i+1,j+1). One grid is shaded in one call. */
+#ifndef COIL_REYES_GRID_H
+#define COIL_REYES_GRID_H
+
+#include "coil/shader.h"
+
+typedef struct coil_grid {
+    int nu, nv;                  /* micropolygons along u and v */
+    int count;                   /* vertices: (nu+1)*(nv+1) */
+    int capacity;                /* vertices the arrays hold */
+    coil_vec3 *P, *N, *Ng, *I, *dPdu, *dPdv;
+    float *u, *v, *s, *t, *du, *dv;
+    coil_color *Cs, *Os, *Ci, *Oi;
+    float *rx, *ry, *rz;         /* raster position and depth, filled after dicing */
+} coil_grid;
+
+int coil_grid_init(coil_grid *g, int capacity);
+void coil_grid_free(coil_grid *g);
+
+#endif

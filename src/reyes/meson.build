@@ -1,0 +1,1 @@
+coil_sources += files('camera.c', 'grid.c', 'patch.c', 'sphere.c', 'triangle.c', 'curve.c', 'dice.c')

@@ -1,0 +1,47 @@
+/* Patches: the unit REYES splits and dices. A patch is a parametric piece
+ * [u0,u1] x [v0,v1] of one element of a primitive: a whole sphere, one mesh
+ * triangle, or one curve segment. Each primitive kind provides the same
+ * small interface (bound, positions, dice), so a new primitive adds one file
+ * and one case in patch.c. */
+#ifndef COIL_REYES_PATCH_H
+#define COIL_REYES_PATCH_H
+
+#include "reyes/grid.h"
+#include "scene/scene.h"
+
+typedef struct coil_patch {
+    const coil_primitive *prim;
+    int element;                 /* triangle index, or curve index */
+    int segment;                 /* curve segment within the curve */
+    float u0, u1, v0, v1;
+    int depth;                   /* times split */
+    int orthographic;            /* camera projection: curves face the view direction */
+} coil_patch;
+
+/* Splittable directions: curves are diced one micropolygon across (u). */
+static inline int coil_patch_splits_u(const coil_patch *p) { return p->prim->kind != COIL_PRIM_CURVES; }
+
+/* Camera-space bounding box of the patch (conservative). */
+void coil_patch_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
+/* Positions at (nu+1) x (nv+1) parameter points (for size estimates). */
+void coil_patch_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
+/* Fills g (P, N, Ng, dPdu, dPdv, u, v, s, t, du, dv, Cs, Os; not I) with
+ * nu x nv micropolygons. */
+void coil_patch_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
+
+/* Per-kind implementations (reyes/sphere.c, reyes/triangle.c, reyes/curve.c). */
+void coil_sphere_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
+void coil_sphere_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
+void coil_sphere_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
+void coil_triangle_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
+void coil_triangle_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
+void coil_triangle_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
+void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
+void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
+void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
+
+/* Number of segments of one curve (RI spec: linear n-1, cubic (n-4)/vstep+1;
+ * periodic n and n/vstep). */
+int coil_curve_segment_count(const coil_curves *c, int curve);
+
+#endif
