@@ -1,0 +1,197 @@
+/* The stochastic hider against hand-computed coverage and compositing. */
+#include "test_common.h"
+
+#include <stdlib.h>
+
+#include "hide/hider.h"
+#include "util/vecmath.h"
+
+/* A grid of one micropolygon: a raster rectangle at depth z, flat colour. */
+static void rect_grid(coil_grid *g, float x0, float y0, float x1, float y1, float z, coil_color ci, coil_color oi)
+{
+    g->nu = g->nv = 1;
+    g->count = 4;
+    float xs[4] = {x0, x1, x0, x1}, ys[4] = {y0, y0, y1, y1};
+    for (int k = 0; k < 4; k++) {
+        g->rx[k] = xs[k];
+        g->ry[k] = ys[k];
+        g->rz[k] = z;
+        g->Ci[k] = ci;
+        g->Oi[k] = oi;
+        g->Ng[k] = v3(0, 0, -1);
+        g->I[k] = v3(0, 0, 1);
+    }
+}
+
+typedef struct fixture {
+    coil_grid grid;
+    coil_sample_buffer buf;
+    coil_filter_table box;
+} fixture;
+
+static int setup(void **state)
+{
+    fixture *f = calloc(1, sizeof *f);
+    assert_int_equal(coil_grid_init(&f->grid, 256), 1);
+    assert_int_equal(coil_samples_init(&f->buf, 4, 4, 8, 8, 7, 1e-3f, 1e6f), 1);
+    assert_int_equal(coil_filter_table_init(&f->box, COIL_FILTER_BOX, 1, 1), 1);
+    *state = f;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    fixture *f = *state;
+    coil_grid_free(&f->grid);
+    coil_samples_free(&f->buf);
+    coil_filter_table_free(&f->box);
+    free(f);
+    return 0;
+}
+
+static void pixel(fixture *f, int x, int y, float out[4])
+{
+    float z;
+    coil_samples_filter(&f->buf, &f->box, x, y, 1, 1, out, &z, 1);
+}
+
+static void transparent_over_opaque_any_order(void **state)
+{
+    fixture *f = *state;
+    for (int order = 0; order < 2; order++) {
+        coil_samples_begin(&f->buf, 0, 0, 4, 4);
+        for (int k = 0; k < 2; k++) {
+            if ((k == 0) == (order == 0))
+                rect_grid(&f->grid, -1, -1, 5, 5, 2.0f, rgb(1, 0, 0), rgb(1, 1, 1)); /* opaque red behind */
+            else
+                rect_grid(&f->grid, -1, -1, 5, 5, 1.0f, rgb(0, 0.5f, 0), rgb(0.5f, 0.5f, 0.5f)); /* half green */
+            coil_samples_add_grid(&f->buf, &f->grid, 1, 0);
+        }
+        coil_samples_resolve(&f->buf);
+        float p[4];
+        pixel(f, 1, 1, p);
+        /* C = 0.5 green + (1 - 0.5) red; alpha 1. */
+        assert_near(p[0], 0.5, 1e-6);
+        assert_near(p[1], 0.5, 1e-6);
+        assert_near(p[2], 0.0, 1e-6);
+        assert_near(p[3], 1.0, 1e-6);
+    }
+}
+
+static void layers_multiply_transmission(void **state)
+{
+    fixture *f = *state;
+    coil_samples_begin(&f->buf, 0, 0, 4, 4);
+    /* Three layers of opacity 0.5 given back to front: 1 - 0.5^3 = 0.875. */
+    float depths[3] = {3, 1, 2};
+    for (int k = 0; k < 3; k++) {
+        rect_grid(&f->grid, -1, -1, 5, 5, depths[k], rgb(0.5f, 0.5f, 0.5f), rgb(0.5f, 0.5f, 0.5f));
+        coil_samples_add_grid(&f->buf, &f->grid, 0, 0);
+    }
+    coil_samples_resolve(&f->buf);
+    float p[4];
+    pixel(f, 2, 2, p);
+    assert_near(p[3], 0.875, 1e-6);
+    assert_near(p[0], 0.875, 1e-6); /* white premultiplied */
+}
+
+static void nearest_opaque_wins(void **state)
+{
+    fixture *f = *state;
+    coil_samples_begin(&f->buf, 0, 0, 4, 4);
+    rect_grid(&f->grid, -1, -1, 5, 5, 1.0f, rgb(0, 0, 1), rgb(1, 1, 1));
+    coil_samples_add_grid(&f->buf, &f->grid, 0, 0);
+    rect_grid(&f->grid, -1, -1, 5, 5, 0.5f, rgb(0, 1, 0), rgb(1, 1, 1));
+    coil_samples_add_grid(&f->buf, &f->grid, 0, 0);
+    rect_grid(&f->grid, -1, -1, 5, 5, 4.0f, rgb(1, 0, 0), rgb(0.5f, 0.5f, 0.5f)); /* hidden */
+    coil_samples_add_grid(&f->buf, &f->grid, 0, 0);
+    coil_samples_resolve(&f->buf);
+    float p[4];
+    pixel(f, 0, 3, p);
+    assert_near(p[0], 0, 1e-6);
+    assert_near(p[1], 1, 1e-6);
+    assert_near(p[2], 0, 1e-6);
+}
+
+static void half_pixel_coverage(void **state)
+{
+    fixture *f = *state;
+    coil_samples_begin(&f->buf, 0, 0, 4, 4);
+    /* Covers x in [0, 2.5): pixel 2 is half covered, stratified 4x4 samples
+     * in columns put exactly 8 of 16 samples left of x = 2.5. */
+    rect_grid(&f->grid, -1, -1, 2.5f, 5, 1.0f, rgb(1, 1, 1), rgb(1, 1, 1));
+    coil_samples_add_grid(&f->buf, &f->grid, 0, 0);
+    coil_samples_resolve(&f->buf);
+    float p[4];
+    pixel(f, 2, 1, p);
+    assert_near(p[3], 0.5, 1e-6);
+    pixel(f, 1, 1, p);
+    assert_near(p[3], 1.0, 1e-6);
+    pixel(f, 3, 1, p);
+    assert_near(p[3], 0.0, 1e-6);
+}
+
+static void shared_edges_counted_once(void **state)
+{
+    fixture *f = *state;
+    /* A 3x3 grid of micropolygons with irregular interior vertices tiles
+     * the region; at opacity 0.5 any double-counted sample would show as
+     * alpha 0.75 instead of 0.5. */
+    coil_grid *g = &f->grid;
+    g->nu = g->nv = 3;
+    g->count = 16;
+    for (int j = 0; j <= 3; j++)
+        for (int i = 0; i <= 3; i++) {
+            int k = j * 4 + i;
+            float jx = (i > 0 && i < 3) ? 0.37f * (float)((i * 7 + j * 3) % 5 - 2) / 2.0f : 0.0f;
+            float jy = (j > 0 && j < 3) ? 0.29f * (float)((i * 5 + j * 11) % 5 - 2) / 2.0f : 0.0f;
+            g->rx[k] = -1.0f + 2.0f * (float)i + jx;
+            g->ry[k] = -1.0f + 2.0f * (float)j + jy;
+            g->rz[k] = 1.0f;
+            g->Ci[k] = rgb(0.5f, 0.5f, 0.5f);
+            g->Oi[k] = rgb(0.5f, 0.5f, 0.5f);
+            g->Ng[k] = v3(0, 0, -1);
+            g->I[k] = v3(0, 0, 1);
+        }
+    coil_samples_begin(&f->buf, 0, 0, 4, 4);
+    coil_samples_add_grid(&f->buf, g, 1, 0);
+    coil_samples_resolve(&f->buf);
+    for (int s = 0; s < f->buf.nsamples; s++) assert_near(f->buf.ra[s], 0.5, 1e-6);
+}
+
+static void back_faces_culled_when_one_sided(void **state)
+{
+    fixture *f = *state;
+    coil_samples_begin(&f->buf, 0, 0, 4, 4);
+    rect_grid(&f->grid, -1, -1, 5, 5, 1.0f, rgb(1, 1, 1), rgb(1, 1, 1));
+    for (int k = 0; k < 4; k++) f->grid.Ng[k] = v3(0, 0, 1); /* facing away from the eye */
+    assert_int_equal(coil_samples_add_grid(&f->buf, &f->grid, 0, 1), 0);
+    assert_int_equal(coil_samples_add_grid(&f->buf, &f->grid, 0, 0), 1);
+}
+
+static void positions_depend_only_on_pixel(void **state)
+{
+    (void)state;
+    float a, b, c, d;
+    coil_sample_position(42, 100, 200, 4, 4, 5, &a, &b);
+    coil_sample_position(42, 100, 200, 4, 4, 5, &c, &d);
+    assert_true(a == c && b == d);
+    /* stratum (1, 1) of pixel (100, 200) */
+    assert_true(a >= 100.25f && a < 100.5f && b >= 200.25f && b < 200.5f);
+    coil_sample_position(43, 100, 200, 4, 4, 5, &c, &d);
+    assert_true(a != c || b != d);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(transparent_over_opaque_any_order, setup, teardown),
+        cmocka_unit_test_setup_teardown(layers_multiply_transmission, setup, teardown),
+        cmocka_unit_test_setup_teardown(nearest_opaque_wins, setup, teardown),
+        cmocka_unit_test_setup_teardown(half_pixel_coverage, setup, teardown),
+        cmocka_unit_test_setup_teardown(shared_edges_counted_once, setup, teardown),
+        cmocka_unit_test_setup_teardown(back_faces_culled_when_one_sided, setup, teardown),
+        cmocka_unit_test(positions_depend_only_on_pixel),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
