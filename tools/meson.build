@@ -1,0 +1,6 @@
+if import('fs').exists('bench.c')
+  executable('coil-bench', 'bench.c',
+    include_directories : inc,
+    dependencies : coil_deps,
+    link_with : libcoil.get_static_lib())
+endif
