@@ -1,1 +1,12 @@
-coil_sources += files('builtin.c')
+coil_sources += files(
+  'builtin.c',
+  'constant.c',
+  'matte.c',
+  'plastic.c',
+  'defaultsurface.c',
+  'null.c',
+  'ambientlight.c',
+  'distantlight.c',
+  'pointlight.c',
+  'spotlight.c',
+)

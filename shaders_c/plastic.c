@@ -1,0 +1,70 @@
+/* surface plastic(float Ks = .5, Kd = .5, Ka = 1, roughness = .1;
+ *                 color specularcolor = 1)  (RI Spec 3.2, Appendix A)
+ * {
+ *     normal Nf = faceforward(normalize(N), I);
+ *     vector V = -normalize(I);
+ *     Oi = Os;
+ *     Ci = Os * (Cs * (Ka * ambient() + Kd * diffuse(Nf)) +
+ *                specularcolor * Ks * specular(Nf, V, roughness));
+ * } */
+#include "shaders.h"
+
+typedef struct plastic_params {
+    float Ka, Kd, Ks, roughness;
+    coil_color specularcolor;
+} plastic_params;
+
+static coil_status plastic_bind(void *instance, const coil_param_list *params, char *err,
+                                size_t errlen)
+{
+    plastic_params *m = instance;
+    m->Ka = 1.0f;
+    m->Kd = 0.5f;
+    m->Ks = 0.5f;
+    m->roughness = 0.1f;
+    m->specularcolor = (coil_color){1.0f, 1.0f, 1.0f};
+    coil_status st = coil_shader_read_float(params, "Ka", &m->Ka, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_float(params, "Kd", &m->Kd, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_float(params, "Ks", &m->Ks, err, errlen);
+    /* specular() raises to 1/roughness: zero, negative or NaN has no meaning. */
+    if (st == COIL_OK) st = coil_shader_read_positive(params, "roughness", &m->roughness, err, errlen);
+    if (st == COIL_OK)
+        st = coil_shader_read_color(params, "specularcolor", &m->specularcolor, err, errlen);
+    return st;
+}
+
+static void plastic_shade(const void *instance, const coil_shading_grid *grid,
+                          const coil_shading_env *env)
+{
+    const plastic_params *m = instance;
+    coil_vec3 *Nf = coil_scratch_vec3(env, 0);
+    coil_vec3 *V = coil_scratch_vec3(env, 1);
+    coil_color *ambient = coil_scratch_color(env, 0);
+    coil_color *diffuse = coil_scratch_color(env, 1);
+    coil_color *specular = coil_scratch_color(env, 2);
+    coil_shading_normals(grid, Nf, V);
+    coil_ambient(env, grid, ambient);
+    coil_diffuse(env, grid, Nf, diffuse);
+    coil_specular(env, grid, Nf, V, m->roughness, specular);
+
+    const float Ka = m->Ka, Kd = m->Kd;
+    const coil_color Ks = {m->Ks * m->specularcolor.r, m->Ks * m->specularcolor.g,
+                           m->Ks * m->specularcolor.b};
+    const coil_color *Cs = grid->Cs, *Os = grid->Os;
+    coil_color *Ci = grid->Ci, *Oi = grid->Oi;
+    for (int p = 0; p < grid->count; p++) {
+        Oi[p].r = Os[p].r;
+        Oi[p].g = Os[p].g;
+        Oi[p].b = Os[p].b;
+        Ci[p].r = Os[p].r * (Cs[p].r * (Ka * ambient[p].r + Kd * diffuse[p].r) + Ks.r * specular[p].r);
+        Ci[p].g = Os[p].g * (Cs[p].g * (Ka * ambient[p].g + Kd * diffuse[p].g) + Ks.g * specular[p].g);
+        Ci[p].b = Os[p].b * (Cs[p].b * (Ka * ambient[p].b + Kd * diffuse[p].b) + Ks.b * specular[p].b);
+    }
+}
+
+const coil_surface_shader_desc coil_plastic_shader = {
+    .name = "plastic",
+    .instance_size = sizeof(plastic_params),
+    .bind = plastic_bind,
+    .shade = plastic_shade,
+};

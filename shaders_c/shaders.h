@@ -1,0 +1,69 @@
+/* The standard RenderMan shaders written in C (RI Spec 3.2, Appendix A), and
+ * the parameter checks their bind() functions share. */
+#ifndef COIL_SHADERS_C_SHADERS_H
+#define COIL_SHADERS_C_SHADERS_H
+
+#include <stddef.h>
+
+#include "coil/shader.h"
+#include "util/vecmath.h"
+
+extern const coil_surface_shader_desc coil_constant_shader;
+extern const coil_surface_shader_desc coil_matte_shader;
+extern const coil_surface_shader_desc coil_plastic_shader;
+extern const coil_surface_shader_desc coil_defaultsurface_shader;
+extern const coil_surface_shader_desc coil_null_shader;
+
+extern const coil_light_shader_desc coil_ambientlight_shader;
+extern const coil_light_shader_desc coil_distantlight_shader;
+extern const coil_light_shader_desc coil_pointlight_shader;
+extern const coil_light_shader_desc coil_spotlight_shader;
+
+/* Each reader leaves *value as it is (the shader's default) when `name` is
+ * absent, and otherwise fails with COIL_ERROR_INPUT and a message naming the
+ * parameter in err when the value has the wrong type or count or is not a
+ * finite number. Integers count as floats; a single float is a grey colour. */
+coil_status coil_shader_read_float(const coil_param_list *params, const char *name,
+                                   float *value, char *err, size_t errlen);
+/* As coil_shader_read_float, and the value must be > 0: NaN, zero and
+ * negative values fail with "NAME must be positive". */
+coil_status coil_shader_read_positive(const coil_param_list *params, const char *name,
+                                      float *value, char *err, size_t errlen);
+coil_status coil_shader_read_color(const coil_param_list *params, const char *name,
+                                   coil_color *value, char *err, size_t errlen);
+/* Points as written, in shader space (three floats). */
+coil_status coil_shader_read_point(const coil_param_list *params, const char *name,
+                                   coil_vec3 *value, char *err, size_t errlen);
+
+/* The shader-to-camera transform a light's bind() receives, as a matrix
+ * (the identity when none is given). */
+static inline coil_mat4 coil_shader_to_camera(const float m[4][4])
+{
+    coil_mat4 r = mat4_identity();
+    if (m)
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) r.m[i][j] = m[i][j];
+    return r;
+}
+
+/* 1/x, or 0 when x is not positive; and 1/sqrt(x) likewise. The division
+ * is done on a safe value and the result selected, so that per-point loops
+ * have no branches (a guarded division might trap, which stops GCC from
+ * vectorising them). */
+static inline float coil_shader_inverse(float x)
+{
+    float inv = 1.0f / (x > 0.0f ? x : 1.0f);
+    return x > 0.0f ? inv : 0.0f;
+}
+
+static inline float coil_shader_inverse_sqrt(float x)
+{
+    float inv = 1.0f / sqrtf(x > 0.0f ? x : 1.0f);
+    return x > 0.0f ? inv : 0.0f;
+}
+
+/* intensity * lightcolor, the colour every standard light starts from. */
+coil_status coil_shader_read_light_color(const coil_param_list *params, coil_color *value,
+                                         char *err, size_t errlen);
+
+#endif

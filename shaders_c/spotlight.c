@@ -1,0 +1,103 @@
+/* light spotlight(float intensity = 1; color lightcolor = 1;
+ *                 point from = point "shader" (0,0,0);
+ *                 point to = point "shader" (0,0,1);
+ *                 float coneangle = radians(30);
+ *                 float conedeltaangle = radians(5);
+ *                 float beamdistribution = 2)
+ * {
+ *     uniform vector A = (to - from) / length(to - from);
+ *     illuminate(from, A, coneangle) {        -- here L = Ps - from
+ *         float cosangle = L . A / length(L);
+ *         float atten = pow(cosangle, beamdistribution) / (L . L);
+ *         atten *= smoothstep(cos(coneangle), cos(coneangle - conedeltaangle), cosangle);
+ *         Cl = atten * intensity * lightcolor;
+ *     }
+ * }  (RI Spec 3.2, Appendix A)
+ * The surface then sees L = from - Ps. Outside the cone Cl = 0. */
+#include <stdio.h>
+
+#include "shaders.h"
+
+typedef struct spotlight_params {
+    coil_vec3 from;            /* camera space */
+    coil_vec3 axis;            /* A, camera space, unit */
+    float cos_outer;           /* cos(coneangle): the cone's edge */
+    float inv_penumbra;        /* 1 / (cos(coneangle - conedeltaangle) - cos_outer) */
+    float beamdistribution;
+    coil_color Cl;
+} spotlight_params;
+
+static coil_status spotlight_bind(void *instance, const coil_param_list *params,
+                                  const float shader_to_camera[4][4], unsigned *flags,
+                                  char *err, size_t errlen)
+{
+    spotlight_params *light = instance;
+    coil_vec3 from = {0.0f, 0.0f, 0.0f}, to = {0.0f, 0.0f, 1.0f};
+    float coneangle = 30.0f * COIL_PI / 180.0f;
+    float conedeltaangle = 5.0f * COIL_PI / 180.0f;
+    float beamdistribution = 2.0f;
+    *flags = 0;
+    coil_status st = coil_shader_read_light_color(params, &light->Cl, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_point(params, "from", &from, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_point(params, "to", &to, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_float(params, "coneangle", &coneangle, err, errlen);
+    if (st == COIL_OK)
+        st = coil_shader_read_float(params, "conedeltaangle", &conedeltaangle, err, errlen);
+    if (st == COIL_OK)
+        st = coil_shader_read_float(params, "beamdistribution", &beamdistribution, err, errlen);
+    if (st != COIL_OK) return st;
+
+    coil_mat4 m = coil_shader_to_camera(shader_to_camera);
+    light->from = mat4_point(&m, from);
+    coil_vec3 axis = v3_sub(mat4_point(&m, to), light->from);
+    float length = v3_length(axis);
+    if (!(length > 0.0f) || !isfinite(length)) {
+        snprintf(err, errlen, "\"from\" and \"to\" must be distinct points");
+        return COIL_ERROR_INPUT;
+    }
+    light->axis = v3_scale(axis, 1.0f / length);
+    light->cos_outer = cosf(coneangle);
+    /* smoothstep(min, max, x) with max <= min (no penumbra) is a hard edge:
+     * a huge slope gives exactly that once clamped. */
+    float penumbra = cosf(coneangle - conedeltaangle) - light->cos_outer;
+    light->inv_penumbra = penumbra > 1e-30f ? 1.0f / penumbra : 1e30f;
+    light->beamdistribution = beamdistribution;
+    return COIL_OK;
+}
+
+static void spotlight_illuminate(const void *instance, int count, const coil_vec3 *P,
+                                 coil_vec3 *L, coil_color *Cl)
+{
+    const spotlight_params *light = instance;
+    const coil_vec3 from = light->from, A = light->axis;
+    const float cos_outer = light->cos_outer, inv_penumbra = light->inv_penumbra;
+    const float beam = light->beamdistribution;
+    const coil_color color = light->Cl;
+    for (int p = 0; p < count; p++) {
+        /* Lv: from the light to the point, as inside illuminate(). */
+        float lx = P[p].x - from.x, ly = P[p].y - from.y, lz = P[p].z - from.z;
+        float distance2 = lx * lx + ly * ly + lz * lz;
+        float inv_distance = coil_shader_inverse_sqrt(distance2);
+        float cosangle = (lx * A.x + ly * A.y + lz * A.z) * inv_distance;
+        float t = (cosangle - cos_outer) * inv_penumbra;
+        t = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
+        float edge = t * t * (3.0f - 2.0f * t); /* smoothstep */
+        /* pow of a negative cosine (cones wider than PI/2) would be NaN. */
+        float beam_falloff = powf(cosangle > 0.0f ? cosangle : 0.0f, beam);
+        float atten = beam_falloff * edge * coil_shader_inverse(distance2);
+        atten = cosangle >= cos_outer ? atten : 0.0f;
+        L[p].x = -lx;
+        L[p].y = -ly;
+        L[p].z = -lz;
+        Cl[p].r = color.r * atten;
+        Cl[p].g = color.g * atten;
+        Cl[p].b = color.b * atten;
+    }
+}
+
+const coil_light_shader_desc coil_spotlight_shader = {
+    .name = "spotlight",
+    .instance_size = sizeof(spotlight_params),
+    .bind = spotlight_bind,
+    .illuminate = spotlight_illuminate,
+};

@@ -1,0 +1,134 @@
+/* The shading environment: per-thread buffers, and the lights of the grid
+ * being shaded as a surface shader sees them (RI Spec 3.2, section 15.3
+ * "illuminance"). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "shade/shading.h"
+#include "util/mem.h"
+
+/* Grids hold a few hundred points; anything near this is a caller's bug. */
+#define MAX_ENV_CAPACITY (1 << 24)
+
+void coil_shading_env_free(coil_shading_env *env)
+{
+    if (!env) return;
+    free(env->L);
+    free(env->Cl);
+    for (int s = 0; s < COIL_SCRATCH_SLOTS; s++) {
+        free(env->vec_scratch[s]);
+        free(env->color_scratch[s]);
+        free(env->float_scratch[s]);
+    }
+    memset(env, 0, sizeof *env);
+}
+
+int coil_shading_env_init(coil_shading_env *env, const coil_scene *scene, int capacity)
+{
+    if (!env) return 0;
+    memset(env, 0, sizeof *env);
+    if (capacity <= 0 || capacity > MAX_ENV_CAPACITY) return 0;
+    size_t n = (size_t)capacity;
+    env->scene = scene;
+    env->capacity = capacity;
+    env->L = coil_alloc(n, sizeof *env->L);
+    env->Cl = coil_alloc(n, sizeof *env->Cl);
+    int ok = env->L && env->Cl;
+    for (int s = 0; s < COIL_SCRATCH_SLOTS && ok; s++) {
+        env->vec_scratch[s] = coil_alloc(n, sizeof(coil_vec3));
+        env->color_scratch[s] = coil_alloc(n, sizeof(coil_color));
+        env->float_scratch[s] = coil_alloc(n, sizeof(float));
+        ok = env->vec_scratch[s] && env->color_scratch[s] && env->float_scratch[s];
+    }
+    if (!ok) {
+        coil_shading_env_free(env);
+        return 0;
+    }
+    return 1;
+}
+
+int coil_light_count(const coil_shading_env *env)
+{
+    if (!env || !env->attr || !env->attr->lights || env->attr->nlights < 0) return 0;
+    return env->attr->nlights;
+}
+
+/* The scene light behind the grid's light i, or NULL if i or its index is
+ * out of range or the light has no shader. */
+static const coil_light *grid_light(const coil_shading_env *env, int i)
+{
+    if (i < 0 || i >= coil_light_count(env) || !env->scene) return NULL;
+    int index = env->attr->lights[i];
+    if (index < 0 || index >= env->scene->nlights) return NULL;
+    const coil_light *light = &env->scene->lights[index];
+    if (!light->desc || !light->desc->illuminate) return NULL;
+    return light;
+}
+
+unsigned coil_light_flags(const coil_shading_env *env, int i)
+{
+    const coil_light *light = grid_light(env, i);
+    return light ? light->flags : 0u;
+}
+
+/* 1/sqrt(len2), or 0 when len2 is not positive. The division is done on a
+ * safe value and the result selected, so loops stay free of branches (a
+ * guarded division might trap, which stops GCC from vectorising). */
+static inline float inverse_length(float len2)
+{
+    float inv = 1.0f / sqrtf(len2 > 0.0f ? len2 : 1.0f);
+    return len2 > 0.0f ? inv : 0.0f;
+}
+
+/* Makes every L a unit vector; zero vectors (a point at the light) stay zero. */
+static void normalize_directions(coil_vec3 *L, int count)
+{
+    for (int p = 0; p < count; p++) {
+        float len2 = L[p].x * L[p].x + L[p].y * L[p].y + L[p].z * L[p].z;
+        float inv = inverse_length(len2);
+        L[p].x *= inv;
+        L[p].y *= inv;
+        L[p].z *= inv;
+    }
+}
+
+unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_grid *grid,
+                         const coil_vec3 **L, const coil_color **Cl)
+{
+    if (L) *L = env ? env->L : NULL;
+    if (Cl) *Cl = env ? env->Cl : NULL;
+    if (!env || !env->L || !grid) return 0u;
+    /* The renderer never hands over a grid larger than the env; if it did,
+     * only the first `capacity` points are lit rather than overrunning. */
+    int count = grid->count < env->capacity ? grid->count : env->capacity;
+    if (count < 0) count = 0;
+    memset(env->L, 0, (size_t)count * sizeof *env->L);
+    memset(env->Cl, 0, (size_t)count * sizeof *env->Cl);
+    const coil_light *light = grid_light(env, i);
+    if (!light || count == 0 || !grid->P) return light ? light->flags : 0u;
+    light->desc->illuminate(light->data, count, grid->P, env->L, env->Cl);
+    if (light->flags & COIL_LIGHT_AMBIENT)
+        memset(env->L, 0, (size_t)count * sizeof *env->L);
+    else
+        normalize_directions(env->L, count);
+    return light->flags;
+}
+
+coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot)
+{
+    if (!env || slot < 0 || slot >= COIL_SCRATCH_SLOTS) return NULL;
+    return env->vec_scratch[slot];
+}
+
+coil_color *coil_scratch_color(const coil_shading_env *env, int slot)
+{
+    if (!env || slot < 0 || slot >= COIL_SCRATCH_SLOTS) return NULL;
+    return env->color_scratch[slot];
+}
+
+float *coil_scratch_float(const coil_shading_env *env, int slot)
+{
+    if (!env || slot < 0 || slot >= COIL_SCRATCH_SLOTS) return NULL;
+    return env->float_scratch[slot];
+}
