@@ -6,6 +6,9 @@ project('coil', 'c',
 
 cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+# coil never reads errno or FP exceptions; these let GCC vectorise the
+# shading loops (sqrtf, compare-and-select).
+add_project_arguments('-fno-math-errno', '-fno-trapping-math', language : 'c')
 
 m_dep = cc.find_library('m', required : false)
 thread_dep = dependency('threads')
