@@ -1,0 +1,1 @@
+coil_sources += files('sink.c', 'png.c', 'exr.c', 'srgb.c')

@@ -1,0 +1,282 @@
+/* The image sink: checks the request, owns the temporary file and hands rows
+ * to the format writer (png.c, exr.c).
+ *
+ * The file is written as "<target>.tmp-<pid>-<sink address>" in the target's
+ * directory, so rename(2) onto the target is atomic and two sinks (in one
+ * process or several) never share a temporary name. Every failure, and
+ * abort(), unlinks it. */
+#include <errno.h>
+#include <fcntl.h>
+#include <inttypes.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+#include "image/image.h"
+#include "util/mem.h"
+
+/* Largest image accepted, in pixels: 2^28 (a 16384 x 16384 render); and
+ * widest or tallest, 2^24, so that a row of RGBA floats (the stride OpenEXR
+ * takes as int32) stays far below 2^31 bytes. */
+#define MAX_IMAGE_PIXELS ((int64_t)1 << 28)
+#define MAX_IMAGE_SIDE (1 << 24)
+
+/* The format writers. There is no private header for them in src/image/, so
+ * their interface is declared here, next to its only caller. Each writes
+ * through a descriptor the sink owns; finish and abort free the writer and
+ * leave the descriptor open. Messages carry no file name: the sink adds it. */
+typedef struct coil_png_writer coil_png_writer;
+coil_png_writer *coil_png_writer_open(int fd, const coil_display *display, int width,
+                                      int height, char *err, size_t errlen);
+int coil_png_writer_rows(coil_png_writer *writer, int nrows, const float *rgba, char *err,
+                         size_t errlen);
+int coil_png_writer_finish(coil_png_writer *writer, char *err, size_t errlen);
+void coil_png_writer_abort(coil_png_writer *writer);
+
+typedef struct coil_exr_writer coil_exr_writer;
+coil_exr_writer *coil_exr_writer_open(int fd, const char *name, const coil_display *display,
+                                      int width, int height, char *err, size_t errlen);
+int coil_exr_writer_rows(coil_exr_writer *writer, int nrows, const float *rgba, const float *z,
+                         char *err, size_t errlen);
+int coil_exr_writer_finish(coil_exr_writer *writer, char *err, size_t errlen);
+void coil_exr_writer_abort(coil_exr_writer *writer);
+
+struct coil_image_sink {
+    coil_display_format format;
+    unsigned channels;
+    int width, height;
+    int rows_written;
+    int failed;               /* a write failed: only abort (or finish, which aborts) remains */
+    int fd;                   /* the temporary file */
+    char *target_path;
+    char *temp_path;
+    coil_png_writer *png;
+    coil_exr_writer *exr;
+};
+
+static void describe_errno(int errnum, char *buf, size_t len)
+{
+    if (strerror_r(errnum, buf, len) != 0) snprintf(buf, len, "error %d", errnum);
+}
+
+/* The reasons a display cannot be written at all, found before any file is made. */
+static int check_request(const coil_display *display, int width, int height, char *err,
+                         size_t errlen)
+{
+    if (!display || !display->path || !display->path[0]) {
+        snprintf(err, errlen, "image output: no file name given");
+        return 0;
+    }
+    const char *path = display->path;
+    if (width <= 0 || height <= 0) {
+        snprintf(err, errlen, "%s: invalid image size %d x %d", path, width, height);
+        return 0;
+    }
+    if ((int64_t)width * height > MAX_IMAGE_PIXELS || width > MAX_IMAGE_SIDE ||
+        height > MAX_IMAGE_SIDE) {
+        snprintf(err, errlen, "%s: image of %d x %d pixels exceeds the limit of %" PRId64
+                 " pixels (%d on a side)", path, width, height, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE);
+        return 0;
+    }
+    unsigned known = COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z;
+    if (display->channels == 0 || (display->channels & ~known) != 0) {
+        snprintf(err, errlen, "%s: invalid channel selection", path);
+        return 0;
+    }
+    switch (display->format) {
+    case COIL_DISPLAY_PNG:
+        if ((display->channels & (COIL_CHANNEL_RGB | COIL_CHANNEL_A)) == 0) {
+            snprintf(err, errlen, "%s: PNG cannot store depth; use an .exr Display for z", path);
+            return 0;
+        }
+        if (display->bits != 8 && display->bits != 16) {
+            snprintf(err, errlen, "%s: PNG bit depth must be 8 or 16, not %d", path,
+                     display->bits);
+            return 0;
+        }
+        return 1;
+    case COIL_DISPLAY_EXR:
+        return 1;
+    }
+    snprintf(err, errlen, "%s: unknown image format", path);
+    return 0;
+}
+
+/* Closes and removes the temporary file and frees the sink. */
+static void discard(coil_image_sink *sink)
+{
+    if (sink->png) coil_png_writer_abort(sink->png);
+    if (sink->exr) coil_exr_writer_abort(sink->exr);
+    if (sink->fd >= 0) close(sink->fd);
+    if (sink->temp_path) unlink(sink->temp_path);
+    free(sink->temp_path);
+    free(sink->target_path);
+    free(sink);
+}
+
+coil_image_sink *coil_sink_open(const coil_display *display, int width, int height,
+                                char *err, size_t errlen)
+{
+    if (!check_request(display, width, height, err, errlen)) return NULL;
+
+    coil_image_sink *sink = coil_calloc(1, sizeof *sink);
+    if (!sink) {
+        snprintf(err, errlen, "%s: out of memory", display->path);
+        return NULL;
+    }
+    sink->format = display->format;
+    sink->channels = display->channels;
+    sink->width = width;
+    sink->height = height;
+    sink->fd = -1;
+    sink->target_path = coil_strdup(display->path);
+    /* pid and the sink's address make the name unique without any counter. */
+    int namelen = snprintf(NULL, 0, "%s.tmp-%ld-%" PRIxPTR, display->path, (long)getpid(),
+                           (uintptr_t)sink);
+    sink->temp_path = namelen > 0 ? coil_alloc((size_t)namelen + 1, 1) : NULL;
+    if (!sink->target_path || !sink->temp_path) {
+        snprintf(err, errlen, "%s: out of memory", display->path);
+        free(sink->temp_path);
+        sink->temp_path = NULL; /* nothing on disk to remove yet */
+        discard(sink);
+        return NULL;
+    }
+    snprintf(sink->temp_path, (size_t)namelen + 1, "%s.tmp-%ld-%" PRIxPTR, display->path,
+             (long)getpid(), (uintptr_t)sink);
+
+    sink->fd = open(sink->temp_path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (sink->fd < 0) {
+        char reason[128];
+        describe_errno(errno, reason, sizeof reason);
+        snprintf(err, errlen, "%s: cannot write image: %s", display->path, reason);
+        free(sink->temp_path);
+        sink->temp_path = NULL; /* open failed, so there is no file to remove */
+        discard(sink);
+        return NULL;
+    }
+
+    char msg[512] = "";
+    if (display->format == COIL_DISPLAY_PNG)
+        sink->png = coil_png_writer_open(sink->fd, display, width, height, msg, sizeof msg);
+    else
+        sink->exr = coil_exr_writer_open(sink->fd, display->path, display, width, height, msg,
+                                         sizeof msg);
+    if (!sink->png && !sink->exr) {
+        snprintf(err, errlen, "%s: %s", display->path, msg);
+        discard(sink);
+        return NULL;
+    }
+    return sink;
+}
+
+int coil_sink_write_rows(coil_image_sink *sink, int nrows, const float *rgba, const float *z,
+                         char *err, size_t errlen)
+{
+    if (!sink) {
+        snprintf(err, errlen, "image output: no sink");
+        return 0;
+    }
+    const char *path = sink->target_path;
+    if (sink->failed) {
+        snprintf(err, errlen, "%s: an earlier write failed", path);
+        return 0;
+    }
+    if (nrows <= 0 || nrows > sink->height - sink->rows_written) {
+        snprintf(err, errlen, "%s: %d rows given with %d of %d rows still to write", path,
+                 nrows, sink->height - sink->rows_written, sink->height);
+        sink->failed = 1;
+        return 0;
+    }
+    int needs_z = sink->format == COIL_DISPLAY_EXR && (sink->channels & COIL_CHANNEL_Z);
+    if (!rgba || (needs_z && !z)) {
+        snprintf(err, errlen, "%s: missing %s data", path, rgba ? "depth" : "colour");
+        sink->failed = 1;
+        return 0;
+    }
+
+    char msg[512] = "";
+    int ok = sink->png ? coil_png_writer_rows(sink->png, nrows, rgba, msg, sizeof msg)
+                       : coil_exr_writer_rows(sink->exr, nrows, rgba, z, msg, sizeof msg);
+    if (!ok) {
+        snprintf(err, errlen, "%s: %s", path, msg);
+        sink->failed = 1;
+        return 0;
+    }
+    sink->rows_written += nrows;
+    return 1;
+}
+
+int coil_sink_finish(coil_image_sink *sink, char *err, size_t errlen)
+{
+    if (!sink) {
+        snprintf(err, errlen, "image output: no sink");
+        return 0;
+    }
+    const char *path = sink->target_path;
+    if (sink->failed) {
+        snprintf(err, errlen, "%s: an earlier write failed", path);
+        discard(sink);
+        return 0;
+    }
+    if (sink->rows_written != sink->height) {
+        snprintf(err, errlen, "%s: only %d of %d rows were written", path, sink->rows_written,
+                 sink->height);
+        discard(sink);
+        return 0;
+    }
+
+    char msg[512] = "";
+    int ok;
+    if (sink->png) {
+        ok = coil_png_writer_finish(sink->png, msg, sizeof msg);
+        sink->png = NULL;
+    } else {
+        ok = coil_exr_writer_finish(sink->exr, msg, sizeof msg);
+        sink->exr = NULL;
+    }
+    if (!ok) {
+        snprintf(err, errlen, "%s: %s", path, msg);
+        discard(sink);
+        return 0;
+    }
+
+    int fd = sink->fd;
+    sink->fd = -1;
+    if (close(fd) != 0) {
+        char reason[128];
+        describe_errno(errno, reason, sizeof reason);
+        snprintf(err, errlen, "%s: cannot write image: %s", path, reason);
+        discard(sink);
+        return 0;
+    }
+    if (rename(sink->temp_path, sink->target_path) != 0) {
+        char reason[128];
+        describe_errno(errno, reason, sizeof reason);
+        snprintf(err, errlen, "%s: cannot move %s into place: %s", path, sink->temp_path,
+                 reason);
+        discard(sink);
+        return 0;
+    }
+    free(sink->temp_path);
+    sink->temp_path = NULL; /* renamed: nothing left to remove */
+    discard(sink);
+    return 1;
+}
+
+void coil_sink_abort(coil_image_sink *sink)
+{
+    if (sink) discard(sink);
+}
+
+/* Images from coil_render are allocated whole by the library; the readers
+ * fill a caller's struct instead, whose fields the caller frees itself. */
+void coil_image_free(coil_image *image)
+{
+    if (!image) return;
+    free(image->rgba);
+    free(image->z);
+    free(image);
+}
