@@ -13,9 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/time.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "coil/coil.h"
@@ -25,13 +23,6 @@ typedef struct bench_args {
     int quick;
     const char *only;
 } bench_args;
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -123,25 +114,34 @@ static void bench_threads(const bench_args *a)
     coil_context_free(ctx);
 }
 
-/* Peak resident memory of a child that renders the demo at res x res. */
+/* Peak resident memory of a child that renders the demo at res x res; the
+ * child reports its own getrusage through a pipe. */
 static long child_peak_kib(int res)
 {
+    int fds[2];
+    if (pipe(fds) != 0) return -1;
     fflush(stdout);
     pid_t pid = fork();
     if (pid < 0) return -1;
     if (pid == 0) {
+        close(fds[0]);
         coil_context *ctx = coil_context_new();
         coil_context_set_warning_handler(ctx, silent, NULL);
         coil_scene *scene = load_demo(ctx, res, res);
         render_once(ctx, scene, 2);
-        coil_scene_free(scene);
-        coil_context_free(ctx);
-        _exit(0);
+        struct rusage ru;
+        getrusage(RUSAGE_SELF, &ru);
+        long kib = ru.ru_maxrss;
+        ssize_t w = write(fds[1], &kib, sizeof kib);
+        _exit(w == (ssize_t)sizeof kib ? 0 : 1);
     }
+    close(fds[1]);
+    long kib = -1;
+    if (read(fds[0], &kib, sizeof kib) != (ssize_t)sizeof kib) kib = -1;
+    close(fds[0]);
     int status;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-    return ru.ru_maxrss;
+    if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    return kib;
 }
 
 static void bench_memory(const bench_args *a)

@@ -30,15 +30,7 @@
 #define MAX_IMAGE_PIXELS ((int64_t)1 << 28)
 #define MAX_IMAGE_SIDE ((int64_t)1 << 24)
 
-/* The writer interface sink.c calls (declared there too; there is no private
- * header in src/image/ for it). */
-typedef struct coil_exr_writer coil_exr_writer;
-coil_exr_writer *coil_exr_writer_open(int fd, const char *name, const coil_display *display,
-                                      int width, int height, char *err, size_t errlen);
-int coil_exr_writer_rows(coil_exr_writer *writer, int nrows, const float *rgba, const float *z,
-                         char *err, size_t errlen);
-int coil_exr_writer_finish(coil_exr_writer *writer, char *err, size_t errlen);
-void coil_exr_writer_abort(coil_exr_writer *writer);
+#include "image/writers.h"
 
 static void describe_errno(int errnum, char *buf, size_t len)
 {

@@ -25,15 +25,7 @@
 
 #define MAX_IMAGE_PIXELS ((uint64_t)1 << 28)
 
-/* The writer interface sink.c calls (declared there too; there is no private
- * header in src/image/ for it). */
-typedef struct coil_png_writer coil_png_writer;
-coil_png_writer *coil_png_writer_open(int fd, const coil_display *display, int width,
-                                      int height, char *err, size_t errlen);
-int coil_png_writer_rows(coil_png_writer *writer, int nrows, const float *rgba, char *err,
-                         size_t errlen);
-int coil_png_writer_finish(coil_png_writer *writer, char *err, size_t errlen);
-void coil_png_writer_abort(coil_png_writer *writer);
+#include "image/writers.h"
 
 /* Where libpng's error message goes: a struct per reader or writer, never a global. */
 typedef struct png_error_state {

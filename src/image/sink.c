@@ -24,25 +24,7 @@
 #define MAX_IMAGE_PIXELS ((int64_t)1 << 28)
 #define MAX_IMAGE_SIDE (1 << 24)
 
-/* The format writers. There is no private header for them in src/image/, so
- * their interface is declared here, next to its only caller. Each writes
- * through a descriptor the sink owns; finish and abort free the writer and
- * leave the descriptor open. Messages carry no file name: the sink adds it. */
-typedef struct coil_png_writer coil_png_writer;
-coil_png_writer *coil_png_writer_open(int fd, const coil_display *display, int width,
-                                      int height, char *err, size_t errlen);
-int coil_png_writer_rows(coil_png_writer *writer, int nrows, const float *rgba, char *err,
-                         size_t errlen);
-int coil_png_writer_finish(coil_png_writer *writer, char *err, size_t errlen);
-void coil_png_writer_abort(coil_png_writer *writer);
-
-typedef struct coil_exr_writer coil_exr_writer;
-coil_exr_writer *coil_exr_writer_open(int fd, const char *name, const coil_display *display,
-                                      int width, int height, char *err, size_t errlen);
-int coil_exr_writer_rows(coil_exr_writer *writer, int nrows, const float *rgba, const float *z,
-                         char *err, size_t errlen);
-int coil_exr_writer_finish(coil_exr_writer *writer, char *err, size_t errlen);
-void coil_exr_writer_abort(coil_exr_writer *writer);
+#include "image/writers.h"
 
 struct coil_image_sink {
     coil_display_format format;
