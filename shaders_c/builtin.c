@@ -14,7 +14,8 @@ static const coil_surface_shader_desc *const builtin_surfaces[] = {
 
 static const coil_light_shader_desc *const builtin_lights[] = {
     &coil_ambientlight_shader, &coil_distantlight_shader, &coil_pointlight_shader,
-    &coil_spotlight_shader,
+    &coil_spotlight_shader, &coil_shadowspot_shader, &coil_shadowdistant_shader,
+    &coil_shadowpoint_shader,
 };
 
 coil_status coil_register_builtin_shaders(coil_context *ctx)

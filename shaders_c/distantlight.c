@@ -61,3 +61,12 @@ const coil_light_shader_desc coil_distantlight_shader = {
     .bind = distantlight_bind,
     .illuminate = distantlight_illuminate,
 };
+
+/* RenderMan's shadowdistant: the same light; the core applies its "shadowname"
+ * map (see shade/instance.c and docs/shadows.md), as it does for distantlight. */
+const coil_light_shader_desc coil_shadowdistant_shader = {
+    .name = "shadowdistant",
+    .instance_size = sizeof(distantlight_params),
+    .bind = distantlight_bind,
+    .illuminate = distantlight_illuminate,
+};

@@ -52,3 +52,12 @@ const coil_light_shader_desc coil_pointlight_shader = {
     .bind = pointlight_bind,
     .illuminate = pointlight_illuminate,
 };
+
+/* RenderMan's shadowpoint: the same light; the core applies its "shadowname"
+ * map (see shade/instance.c and docs/shadows.md), as it does for pointlight. */
+const coil_light_shader_desc coil_shadowpoint_shader = {
+    .name = "shadowpoint",
+    .instance_size = sizeof(pointlight_params),
+    .bind = pointlight_bind,
+    .illuminate = pointlight_illuminate,
+};

@@ -18,6 +18,9 @@ extern const coil_light_shader_desc coil_ambientlight_shader;
 extern const coil_light_shader_desc coil_distantlight_shader;
 extern const coil_light_shader_desc coil_pointlight_shader;
 extern const coil_light_shader_desc coil_spotlight_shader;
+extern const coil_light_shader_desc coil_shadowspot_shader;
+extern const coil_light_shader_desc coil_shadowdistant_shader;
+extern const coil_light_shader_desc coil_shadowpoint_shader;
 
 /* Each reader leaves *value as it is (the shader's default) when `name` is
  * absent, and otherwise fails with COIL_ERROR_INPUT and a message naming the

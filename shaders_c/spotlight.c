@@ -101,3 +101,12 @@ const coil_light_shader_desc coil_spotlight_shader = {
     .bind = spotlight_bind,
     .illuminate = spotlight_illuminate,
 };
+
+/* RenderMan's shadowspot: the same light; the core applies its "shadowname"
+ * map (see shade/instance.c and docs/shadows.md), as it does for spotlight. */
+const coil_light_shader_desc coil_shadowspot_shader = {
+    .name = "shadowspot",
+    .instance_size = sizeof(spotlight_params),
+    .bind = spotlight_bind,
+    .illuminate = spotlight_illuminate,
+};

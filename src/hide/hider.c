@@ -28,6 +28,8 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->seed = seed;
     b->near_clip = near_clip;
     b->far_clip = far_clip;
+    b->opaque_threshold = 1.0f;
+    b->keep_transparent = 1;
     size_t n;
     if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
     b->capacity = (int)n;
@@ -50,8 +52,20 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     return 1;
 }
 
+int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int keep_transparent, int midpoint)
+{
+    b->opaque_threshold = opaque_threshold;
+    b->keep_transparent = keep_transparent;
+    if (midpoint && !b->zsecond) {
+        b->zsecond = coil_alloc((size_t)b->capacity, sizeof(float));
+        if (!b->zsecond) return 0;
+    }
+    return 1;
+}
+
 void coil_samples_free(coil_sample_buffer *b)
 {
+    free(b->zsecond);
     free(b->sx); free(b->sy); free(b->zopaque); free(b->copaque); free(b->head);
     free(b->rc); free(b->ra); free(b->frags); free(b->sort_scratch);
     memset(b, 0, sizeof *b);
@@ -73,6 +87,7 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
                 coil_sample_position(b->seed, x, y, b->xs, b->ys, k, &b->sx[s], &b->sy[s]);
                 b->zopaque[s] = INFINITY;
                 b->head[s] = -1;
+                if (b->zsecond) b->zsecond[s] = INFINITY;
             }
 }
 
@@ -136,13 +151,23 @@ static int grow_fragments(coil_sample_buffer *b)
 
 static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
 {
-    if (!(z < b->zopaque[s])) return;
-    if (o.r >= 1.0f && o.g >= 1.0f && o.b >= 1.0f) {
+    if (fminf(o.r, fminf(o.g, o.b)) >= b->opaque_threshold) {
+        if (b->zsecond) { /* keep the two nearest opaque depths */
+            if (z < b->zopaque[s]) {
+                b->zsecond[s] = b->zopaque[s];
+            } else {
+                if (z < b->zsecond[s]) b->zsecond[s] = z;
+                return;
+            }
+        } else if (!(z < b->zopaque[s])) {
+            return;
+        }
         b->zopaque[s] = z;
         b->copaque[s] = c;
         b->hits++;
         return;
     }
+    if (!b->keep_transparent || !(z < b->zopaque[s])) return;
     if (b->nfrags == b->frags_cap && !grow_fragments(b)) return; /* out of memory: drop the fragment */
     coil_fragment *f = &b->frags[b->nfrags];
     f->z = z;
@@ -174,7 +199,8 @@ static void sample_triangle(coil_sample_buffer *b, const coil_grid *g, const ras
                 float w[3];
                 if (!triangle_weights(t, sx, sy, w)) continue;
                 float z = w[0] * za + w[1] * zb + w[2] * zc;
-                if (z < b->near_clip || z > b->far_clip || !(z < b->zopaque[s])) continue;
+                if (z < b->near_clip || z > b->far_clip) continue;
+                if (!(z < (b->zsecond ? b->zsecond[s] : b->zopaque[s]))) continue;
                 coil_color c, o;
                 if (smooth) {
                     const coil_color *ci = g->Ci, *oi = g->Oi;

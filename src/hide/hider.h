@@ -38,6 +38,13 @@ typedef struct coil_sample_buffer {
     coil_fragment *sort_scratch;
     int sort_cap;
     uint64_t hits;         /* fragments stored (statistics) */
+    /* Depth-only use (shadow maps): a fragment whose smallest opacity
+     * channel reaches opaque_threshold counts as opaque (1 for images);
+     * others are kept only if keep_transparent. zsecond, when not NULL,
+     * tracks the second-nearest opaque depth for Woo's midpoint maps. */
+    float opaque_threshold;
+    int keep_transparent;
+    float *zsecond;
 } coil_sample_buffer;
 
 /* Sets the buffer up for xs x ys samples over pixels of at most
@@ -45,6 +52,9 @@ typedef struct coil_sample_buffer {
 int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_h, uint64_t seed,
                       float near_clip, float far_clip);
 void coil_samples_free(coil_sample_buffer *b);
+/* Switches the buffer to shadow-map use (see the fields above). Returns 0
+ * if out of memory. */
+int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int keep_transparent, int midpoint);
 /* Starts a bucket: the pixel region [px0, px0+pw) x [py0, py0+ph). */
 void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph);
 

@@ -23,6 +23,7 @@
 #include "render/render.h"
 #include "reyes/dice.h"
 #include "shade/shading.h"
+#include "shadow/shadow.h"
 #include "util/mem.h"
 
 static double now_seconds(void)
@@ -40,11 +41,21 @@ void coil_render_settings_init(coil_render_settings *s)
 
 /* ---- set-up: top-level patches and bucket lists ------------------------ */
 
-static int count_top_patches(const coil_scene *scene, size_t *out)
+/* Which primitives a pass renders: all, only those not marked hair, or
+ * only hair (LeBlanc's separate scene and hair shadow maps). */
+typedef enum prim_filter { PRIMS_ALL, PRIMS_SCENE, PRIMS_HAIR } prim_filter;
+
+static int wanted(const coil_primitive *p, prim_filter f)
+{
+    return f == PRIMS_ALL || (f == PRIMS_HAIR) == (p->attr->hair != 0);
+}
+
+static int count_top_patches(const coil_scene *scene, prim_filter f, size_t *out)
 {
     size_t n = 0;
     for (int i = 0; i < scene->nprims; i++) {
         const coil_primitive *p = &scene->prims[i];
+        if (!wanted(p, f)) continue;
         switch (p->kind) {
         case COIL_PRIM_SPHERE: n += 1; break;
         case COIL_PRIM_MESH: n += (size_t)p->u.mesh->ntris; break;
@@ -60,14 +71,17 @@ static int count_top_patches(const coil_scene *scene, size_t *out)
     return 1;
 }
 
-static void fill_top_patches(const coil_scene *scene, int orthographic, coil_patch *patches)
+static void fill_top_patches(const coil_scene *scene, prim_filter f, coil_vec3 eye, int eye_is_direction,
+                             coil_patch *patches)
 {
     size_t n = 0;
     coil_patch base = {0};
     base.u1 = base.v1 = 1.0f;
-    base.orthographic = orthographic;
+    base.eye = eye;
+    base.eye_is_direction = eye_is_direction;
     for (int i = 0; i < scene->nprims; i++) {
         const coil_primitive *p = &scene->prims[i];
+        if (!wanted(p, f)) continue;
         base.prim = p;
         switch (p->kind) {
         case COIL_PRIM_SPHERE:
@@ -102,9 +116,26 @@ typedef struct strip {
     int done;                   /* buckets finished in this strip */
 } strip;
 
+/* What a pass makes: the image, a depth map or a deep shadow map. */
+typedef enum job_mode { JOB_IMAGE, JOB_DEPTH, JOB_DEEP } job_mode;
+
+/* A deep-map bucket's result: per texel a run of (z, visibility) steps. */
+typedef struct deep_bucket {
+    int x0, y0, w, h;
+    uint32_t *counts;           /* w*h */
+    float *z, *vis;
+    size_t n, cap;
+} deep_bucket;
+
 typedef struct job {
     coil_context *ctx;
     const coil_scene *scene;
+    job_mode mode;
+    const coil_light_shadows *shadows; /* image passes: per scene light, or NULL */
+    float opaque_threshold;     /* depth passes */
+    int midpoint;
+    coil_depth_map *depth_out;
+    deep_bucket *deep_out;      /* nbuckets */
     coil_camera camera;
     coil_filter_table filter;
     int xs, ys;
@@ -133,6 +164,7 @@ typedef struct worker {
     coil_sample_buffer samples;
     coil_shading_env env;
     coil_render_stats stats;
+    coil_attributes unlit;      /* depth passes shade opacity without lights */
     int ok;
 } worker;
 
@@ -174,6 +206,11 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
 
     const coil_attributes *attr = patch->prim->attr;
+    if (j->mode != JOB_IMAGE) {
+        w->unlit = *attr;
+        w->unlit.nlights = 0;
+        attr = &w->unlit;
+    }
     coil_shading_grid sg = {
         .count = g->count, .nu = nu + 1, .nv = nv + 1,
         .P = g->P, .N = g->N, .Ng = g->Ng, .I = g->I, .dPdu = g->dPdu, .dPdv = g->dPdv,
@@ -186,17 +223,127 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     w->stats.seconds_shade += t2 - t1;
     w->stats.grids++;
     w->stats.shaded_points += (uint64_t)g->count;
-    w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, !attr->two_sided);
+    int cull_back = j->mode == JOB_IMAGE && !attr->two_sided; /* shadows see both sides */
+    w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
     w->stats.seconds_sample += now_seconds() - t2;
 }
 
 static int wait_for_strip(job *j, int row)
 {
+    if (j->mode != JOB_IMAGE) return 1;
     pthread_mutex_lock(&j->lock);
     while (!j->failed && row >= j->rows_written + STRIPS_IN_FLIGHT) pthread_cond_wait(&j->changed, &j->lock);
     int ok = !j->failed;
     pthread_mutex_unlock(&j->lock);
     return ok;
+}
+
+/* Depth map texels: the nearest opaque depth over the texel's samples, or
+ * Woo's midpoint between the two nearest surfaces. */
+static void store_depth(job *j, const coil_sample_buffer *sb, int x0, int y0, int w, int h)
+{
+    coil_depth_map *m = j->depth_out;
+    for (int y = y0; y < y0 + h; y++)
+        for (int x = x0; x < x0 + w; x++) {
+            int s0 = ((y - sb->py0) * sb->pw + (x - sb->px0)) * sb->spp;
+            float d = INFINITY;
+            for (int s = s0; s < s0 + sb->spp; s++) {
+                float z = sb->zopaque[s];
+                if (sb->zsecond && z < INFINITY && sb->zsecond[s] < INFINITY) z = 0.5f * (z + sb->zsecond[s]);
+                d = fminf(d, z);
+            }
+            m->depth[(size_t)y * (size_t)m->width + (size_t)x] = d;
+        }
+}
+
+static int deep_push(deep_bucket *d, float z, float v)
+{
+    if (d->n == d->cap) {
+        size_t cap = d->cap ? d->cap * 2 : 4096;
+        float *nz = coil_realloc(d->z, cap, sizeof *nz);
+        if (!nz) return 0;
+        d->z = nz;
+        float *nv = coil_realloc(d->vis, cap, sizeof *nv);
+        if (!nv) return 0;
+        d->vis = nv;
+        d->cap = cap;
+    }
+    d->z[d->n] = z;
+    d->vis[d->n] = v;
+    d->n++;
+    return 1;
+}
+
+typedef struct deep_event {
+    float z, o;
+    int sample;
+} deep_event;
+
+static int cmp_event(const void *a, const void *b)
+{
+    const deep_event *x = a, *y = b;
+    if (x->z != y->z) return x->z < y->z ? -1 : 1;
+    return x->sample - y->sample;
+}
+
+/* The visibility of a texel is the mean over its samples of the product of
+ * (1 - opacity) of everything in front (Lokovic & Veach 2000). Steps
+ * smaller than DEEP_TOLERANCE are merged into the next. */
+#define DEEP_TOLERANCE 0.002f
+#define DEEP_MAX_EVENTS 4096
+
+static int store_deep(deep_bucket *d, const coil_sample_buffer *sb, int x0, int y0, int w, int h)
+{
+    d->x0 = x0;
+    d->y0 = y0;
+    d->w = w;
+    d->h = h;
+    d->n = 0;
+    d->counts = coil_calloc((size_t)w * (size_t)h, sizeof *d->counts);
+    deep_event *ev = coil_alloc(DEEP_MAX_EVENTS, sizeof *ev);
+    float *trans = coil_alloc((size_t)sb->spp, sizeof *trans);
+    if (!d->counts || !ev || !trans) {
+        free(ev);
+        free(trans);
+        return 0;
+    }
+    for (int y = y0; y < y0 + h; y++)
+        for (int x = x0; x < x0 + w; x++) {
+            int s0 = ((y - sb->py0) * sb->pw + (x - sb->px0)) * sb->spp;
+            int n = 0;
+            for (int k = 0; k < sb->spp; k++) {
+                int s = s0 + k;
+                trans[k] = 1.0f;
+                if (sb->zopaque[s] < INFINITY && n < DEEP_MAX_EVENTS) ev[n++] = (deep_event){sb->zopaque[s], 1.0f, k};
+                for (int f = sb->head[s]; f >= 0 && n < DEEP_MAX_EVENTS; f = sb->frags[f].next) {
+                    const coil_fragment *fr = &sb->frags[f];
+                    if (!(fr->z < sb->zopaque[s])) continue;
+                    ev[n++] = (deep_event){fr->z, (fr->o.r + fr->o.g + fr->o.b) * (1.0f / 3.0f), k};
+                }
+            }
+            qsort(ev, (size_t)n, sizeof *ev, cmp_event);
+            float mean = 1.0f, last = 1.0f, inv = 1.0f / (float)sb->spp;
+            uint32_t count = 0;
+            for (int e = 0; e < n; e++) {
+                float before = trans[ev[e].sample];
+                trans[ev[e].sample] = before * (1.0f - fminf(1.0f, fmaxf(0.0f, ev[e].o)));
+                mean += (trans[ev[e].sample] - before) * inv;
+                int final = e == n - 1;
+                if (last - mean >= DEEP_TOLERANCE || (final && mean != last)) {
+                    if (!deep_push(d, ev[e].z, fmaxf(0.0f, mean))) {
+                        free(ev);
+                        free(trans);
+                        return 0;
+                    }
+                    last = mean;
+                    count++;
+                }
+            }
+            d->counts[(y - y0) * w + (x - x0)] = count;
+        }
+    free(ev);
+    free(trans);
+    return 1;
 }
 
 static void render_bucket(worker *w, int b)
@@ -221,17 +368,22 @@ static void render_bucket(worker *w, int b)
     w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
 
     double t0 = now_seconds();
-    coil_samples_resolve(&w->samples);
-    strip *st = &j->strips[byi % STRIPS_IN_FLIGHT];
-    int ox = x0 - j->camera.x0;
-    coil_samples_filter(&w->samples, &j->filter, x0, y0, bw, bh, st->rgba + (size_t)ox * 4,
-                        st->z + ox, j->width);
+    if (j->mode == JOB_DEPTH) {
+        store_depth(j, &w->samples, x0, y0, bw, bh);
+    } else if (j->mode == JOB_DEEP) {
+        if (!store_deep(&j->deep_out[b], &w->samples, x0, y0, bw, bh)) fail_job(j, "out of memory for a deep shadow map");
+    } else {
+        coil_samples_resolve(&w->samples);
+        strip *st = &j->strips[byi % STRIPS_IN_FLIGHT];
+        int ox = x0 - j->camera.x0;
+        coil_samples_filter(&w->samples, &j->filter, x0, y0, bw, bh, st->rgba + (size_t)ox * 4,
+                            st->z + ox, j->width);
+        pthread_mutex_lock(&j->lock);
+        st->done++;
+        if (st->done == j->bx) pthread_cond_broadcast(&j->changed);
+        pthread_mutex_unlock(&j->lock);
+    }
     w->stats.seconds_filter += now_seconds() - t0;
-
-    pthread_mutex_lock(&j->lock);
-    st->done++;
-    if (st->done == j->bx) pthread_cond_broadcast(&j->changed);
-    pthread_mutex_unlock(&j->lock);
 }
 
 static void *worker_main(void *arg)
@@ -257,7 +409,11 @@ static int worker_init(worker *w, job *j)
     if (!coil_samples_init(&w->samples, j->xs, j->ys, max_w, max_h, j->seed, j->camera.near_clip,
                            j->camera.far_clip))
         return 0;
+    if (j->mode != JOB_IMAGE &&
+        !coil_samples_depth_mode(&w->samples, j->opaque_threshold, j->mode == JOB_DEEP, j->midpoint))
+        return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
+    w->env.shadows = j->shadows;
     return 1;
 }
 
@@ -386,7 +542,8 @@ static int default_threads(void)
     return n < 1 ? 1 : n > 256 ? 256 : (int)n;
 }
 
-static coil_status setup_job(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s, job *j)
+/* Image-pass settings: camera, samples, filter, seed. */
+static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s, job *j)
 {
     const coil_options *opt = &scene->options;
     char err[COIL_ERROR_MAX];
@@ -412,6 +569,17 @@ static coil_status setup_job(coil_context *ctx, const coil_scene *scene, const c
     if (!coil_filter_table_init(&j->filter, kind, fxw, fyw))
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the filter table");
     j->seed = coil_mix64(opt->seed) ^ s->seed;
+    return COIL_OK;
+}
+
+/* Shared by every pass: patches of the wanted primitives, sorted into the
+ * buckets their raster bounds touch (grown by the filter radius), in two
+ * passes (count, then fill). */
+static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, prim_filter pf, coil_vec3 eye,
+                                 int eye_is_direction, job *j)
+{
+    const coil_options *opt = &scene->options;
+    j->scene = scene;
     j->bucket_size = opt->bucket_size >= 4 && opt->bucket_size <= 1024 ? opt->bucket_size : 32;
     j->grid_size = opt->grid_size >= 4 && opt->grid_size <= 65536 ? opt->grid_size : 256;
     j->width = j->camera.x1 - j->camera.x0;
@@ -421,18 +589,16 @@ static coil_status setup_job(coil_context *ctx, const coil_scene *scene, const c
     j->nbuckets = j->bx * j->by;
 
     size_t n;
-    count_top_patches(scene, &n);
+    count_top_patches(scene, pf, &n);
     coil_status st = coil_check_memory(ctx, (double)n * (double)(sizeof(coil_patch) + 16), "the scene's patches");
     if (st != COIL_OK) return st;
     if (n > UINT32_MAX) return coil_fail(ctx, COIL_ERROR_LIMIT, "more than 2^32 patches in one scene");
     j->patches = coil_alloc(n ? n : 1, sizeof *j->patches);
     j->bucket_start = coil_calloc((size_t)j->nbuckets + 1, sizeof *j->bucket_start);
     if (!j->patches || !j->bucket_start) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for patches");
-    fill_top_patches(scene, !j->camera.perspective, j->patches);
+    fill_top_patches(scene, pf, eye, eye_is_direction, j->patches);
     j->npatches = n;
 
-    /* Bucket sort: each patch goes to every bucket its raster bound touches
-     * (grown by the filter radius); two passes, count then fill. */
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
     int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
     if (!ranges) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
@@ -443,7 +609,7 @@ static coil_status setup_job(coil_context *ctx, const coil_scene *scene, const c
         int straddles;
         int *q = &ranges[4 * i];
         if (!coil_raster_bound(&j->camera, lo, hi, r, &straddles)) {
-            q[0] = 1; q[2] = 0; /* empty */
+            q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
             continue;
         }
         float bx0 = (r[0] - (float)rx - (float)j->camera.x0) / (float)j->bucket_size;
@@ -480,11 +646,16 @@ static coil_status setup_job(coil_context *ctx, const coil_scene *scene, const c
     free(ranges);
     free(fill);
 
-    for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
-        j->strips[i].rgba = coil_alloc((size_t)j->width * (size_t)j->bucket_size, 4 * sizeof(float));
-        j->strips[i].z = coil_alloc((size_t)j->width * (size_t)j->bucket_size, sizeof(float));
-        if (!j->strips[i].rgba || !j->strips[i].z)
-            return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
+    if (j->mode == JOB_IMAGE)
+        for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
+            j->strips[i].rgba = coil_alloc((size_t)j->width * (size_t)j->bucket_size, 4 * sizeof(float));
+            j->strips[i].z = coil_alloc((size_t)j->width * (size_t)j->bucket_size, sizeof(float));
+            if (!j->strips[i].rgba || !j->strips[i].z)
+                return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
+        }
+    if (j->mode == JOB_DEEP) {
+        j->deep_out = coil_calloc((size_t)j->nbuckets, sizeof *j->deep_out);
+        if (!j->deep_out) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a deep shadow map");
     }
     return COIL_OK;
 }
@@ -499,6 +670,13 @@ static void free_job(job *j)
         free(j->strips[i].rgba);
         free(j->strips[i].z);
     }
+    if (j->deep_out)
+        for (int b = 0; b < j->nbuckets; b++) {
+            free(j->deep_out[b].counts);
+            free(j->deep_out[b].z);
+            free(j->deep_out[b].vis);
+        }
+    free(j->deep_out);
 }
 
 static void add_stats(coil_render_stats *total, const coil_render_stats *w)
@@ -515,6 +693,241 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
     total->seconds_filter += w->seconds_filter;
 }
 
+/* Runs a set-up job on nthreads workers. In image passes this thread hands
+ * finished strips to `out`, top to bottom. */
+static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out,
+                           const coil_render_settings *settings, coil_render_stats *stats)
+{
+    if (nthreads > j->nbuckets) nthreads = j->nbuckets > 0 ? j->nbuckets : 1;
+    worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
+    if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
+    coil_status st = COIL_OK;
+    for (int i = 0; st == COIL_OK && i < nthreads; i++) {
+        if (!worker_init(&workers[i], j)) {
+            worker_free(&workers[i]);
+            st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a render thread's buffers");
+        } else {
+            workers[i].ok = 1;
+        }
+    }
+    int started = 0;
+    if (st == COIL_OK) {
+        pthread_mutex_init(&j->lock, NULL);
+        pthread_cond_init(&j->changed, NULL);
+        atomic_init(&j->next_bucket, 0);
+        for (int i = 0; i < nthreads; i++) {
+            if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
+                fail_job(j, "could not start a render thread");
+                break;
+            }
+            started++;
+        }
+        for (int row = 0; j->mode == JOB_IMAGE && row < j->by; row++) {
+            strip *sp = &j->strips[row % STRIPS_IN_FLIGHT];
+            pthread_mutex_lock(&j->lock);
+            while (!j->failed && sp->done < j->bx) pthread_cond_wait(&j->changed, &j->lock);
+            int failed = j->failed;
+            pthread_mutex_unlock(&j->lock);
+            if (failed) break;
+            int y = row * j->bucket_size;
+            int rows = j->bucket_size;
+            if (y + rows > j->height) rows = j->height - y;
+            double t0 = now_seconds();
+            if (!write_strip(j, out, sp, y, rows)) break;
+            stats->seconds_output += now_seconds() - t0;
+            pthread_mutex_lock(&j->lock);
+            sp->done = 0;
+            j->rows_written = row + 1;
+            pthread_cond_broadcast(&j->changed);
+            pthread_mutex_unlock(&j->lock);
+            if (settings && settings->progress)
+                settings->progress(settings->progress_user, (double)(row + 1) / (double)j->by);
+        }
+        for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
+        pthread_mutex_destroy(&j->lock);
+        pthread_cond_destroy(&j->changed);
+        if (j->failed) st = coil_fail(ctx, COIL_ERROR_RENDER, "%s", j->error);
+    }
+    for (int i = 0; i < nthreads; i++) {
+        if (!workers[i].ok) continue;
+        add_stats(stats, &workers[i].stats);
+        worker_free(&workers[i]);
+    }
+    free(workers);
+    if (stats->threads < started) stats->threads = started;
+    return st;
+}
+
+/* ---- shadow maps ------------------------------------------------------- */
+
+/* The bound of the whole scene in camera space, for distant-light maps. */
+static void scene_bound(const coil_scene *scene, coil_vec3 *lo, coil_vec3 *hi)
+{
+    *lo = v3(INFINITY, INFINITY, INFINITY);
+    *hi = v3(-INFINITY, -INFINITY, -INFINITY);
+    size_t n;
+    count_top_patches(scene, PRIMS_ALL, &n);
+    coil_patch p = {0};
+    p.u1 = p.v1 = 1.0f;
+    for (int i = 0; i < scene->nprims; i++) {
+        const coil_primitive *prim = &scene->prims[i];
+        p.prim = prim;
+        coil_vec3 a, b;
+        if (prim->kind == COIL_PRIM_SPHERE) {
+            coil_patch_bound(&p, &a, &b);
+            *lo = v3_min(*lo, a);
+            *hi = v3_max(*hi, b);
+        } else if (prim->kind == COIL_PRIM_MESH) {
+            const coil_mesh *m = prim->u.mesh;
+            for (int v = 0; v < m->nverts; v++) {
+                *lo = v3_min(*lo, m->P[v]);
+                *hi = v3_max(*hi, m->P[v]);
+            }
+        } else {
+            const coil_curves *c = prim->u.curves;
+            float w = c->constant_width;
+            if (c->width)
+                for (int v = 0; v < c->total_varying; v++) w = fmaxf(w, c->width[v]);
+            for (int v = 0; v < c->total_verts; v++) {
+                *lo = v3_min(*lo, v3_sub(c->P[v], v3(w, w, w)));
+                *hi = v3_max(*hi, v3_add(c->P[v], v3(w, w, w)));
+            }
+        }
+    }
+}
+
+/* The light's camera: a perspective frustum around a spotlight's cone, or
+ * an orthographic box around the scene for a distant light. */
+static void light_camera(const coil_scene *scene, const coil_light *l, int res, coil_camera *cam, coil_vec3 *eye,
+                         int *eye_is_direction)
+{
+    if (l->is_spot) {
+        coil_mat4 view = coil_light_view(l->from, l->to);
+        float fov = 2.0f * l->coneangle * 180.0f / COIL_PI * 1.05f;
+        if (fov > 170.0f) fov = 170.0f;
+        coil_camera_init_view(cam, &view, 1, fov, 1.0f, res, res, 1e-4f, 1e30f);
+        *eye = l->from;
+        *eye_is_direction = 0;
+        return;
+    }
+    coil_vec3 lo, hi;
+    scene_bound(scene, &lo, &hi);
+    coil_vec3 centre = v3_scale(v3_add(lo, hi), 0.5f);
+    float radius = 0.5f * v3_length(v3_sub(hi, lo)) * 1.02f + 1e-6f;
+    coil_vec3 dir = v3_normalize(v3_sub(l->to, l->from));
+    coil_vec3 from = v3_sub(centre, v3_scale(dir, 2.0f * radius));
+    coil_mat4 view = coil_light_view(from, v3_add(from, dir));
+    coil_camera_init_view(cam, &view, 0, 0.0f, radius, res, res, 1e-6f, 1e30f);
+    *eye = dir;
+    *eye_is_direction = 1;
+}
+
+/* Renders one map of a light's shadows: depth (min or midpoint) or deep. */
+static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene, const coil_light *l,
+                                      prim_filter pf, job_mode mode, int threads, coil_light_shadows *out,
+                                      coil_depth_map *map, coil_render_stats *stats)
+{
+    job *j = coil_calloc(1, sizeof *j);
+    if (!j) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
+    j->ctx = ctx;
+    j->mode = mode;
+    int res = l->shadow.resolution;
+    coil_vec3 eye;
+    int eye_is_direction;
+    light_camera(scene, l, res, &j->camera, &eye, &eye_is_direction);
+    out->camera = j->camera;
+    j->xs = j->ys = mode == JOB_DEEP ? 2 : 1; /* one jittered sample a texel (LeBlanc) */
+    j->seed = coil_mix64(scene->options.seed ^ 0x5ad0ull);
+    j->opaque_threshold = mode == JOB_DEEP ? 1.0f : l->shadow.threshold;
+    j->midpoint = l->shadow.midpoint < 0 ? scene->options.depth_midpoint : l->shadow.midpoint;
+    coil_status st = coil_check_memory(ctx, (double)res * res * (mode == JOB_DEEP ? 64.0 : 4.0), "a shadow map");
+    if (st == COIL_OK && !coil_filter_table_init(&j->filter, COIL_FILTER_BOX, 1.0f, 1.0f))
+        st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
+    if (st == COIL_OK && mode == JOB_DEPTH) {
+        map->width = map->height = res;
+        map->depth = coil_alloc((size_t)res * (size_t)res, sizeof(float));
+        if (!map->depth) st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a %dx%d shadow map", res, res);
+        j->depth_out = map;
+    }
+    if (st == COIL_OK) st = setup_buckets(ctx, scene, pf, eye, eye_is_direction, j);
+    if (st == COIL_OK) st = run_job(ctx, j, threads, NULL, NULL, stats);
+    if (st == COIL_OK && mode == JOB_DEEP) {
+        /* Gather the buckets' step runs into one map, texel by texel. */
+        coil_deep_map *d = &out->deep;
+        size_t total = 0;
+        for (int b = 0; b < j->nbuckets; b++) total += j->deep_out[b].n;
+        d->width = d->height = res;
+        d->start = coil_calloc((size_t)res * (size_t)res + 1, sizeof *d->start);
+        d->z = coil_alloc(total ? total : 1, sizeof *d->z);
+        d->vis = coil_alloc(total ? total : 1, sizeof *d->vis);
+        if (!d->start || !d->z || !d->vis || total > UINT32_MAX) {
+            st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a deep shadow map");
+        } else {
+            for (int b = 0; b < j->nbuckets; b++) {
+                const deep_bucket *db = &j->deep_out[b];
+                for (int y = 0; y < db->h; y++)
+                    for (int x = 0; x < db->w; x++)
+                        d->start[(size_t)(db->y0 + y) * (size_t)res + (size_t)(db->x0 + x) + 1] = db->counts[y * db->w + x];
+            }
+            for (size_t t = 0; t < (size_t)res * (size_t)res; t++) d->start[t + 1] += d->start[t];
+            for (int b = 0; b < j->nbuckets; b++) {
+                const deep_bucket *db = &j->deep_out[b];
+                size_t k = 0;
+                for (int y = 0; y < db->h; y++)
+                    for (int x = 0; x < db->w; x++) {
+                        size_t t = (size_t)(db->y0 + y) * (size_t)res + (size_t)(db->x0 + x);
+                        uint32_t c = db->counts[y * db->w + x];
+                        memcpy(d->z + d->start[t], db->z + k, c * sizeof(float));
+                        memcpy(d->vis + d->start[t], db->vis + k, c * sizeof(float));
+                        k += c;
+                    }
+            }
+        }
+    }
+    free_job(j);
+    free(j);
+    return st;
+}
+
+/* Makes the maps of every light that asks for automatic shadows. */
+static coil_status make_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
+                                    coil_light_shadows *shadows, coil_render_stats *stats)
+{
+    int any_hair = 0;
+    for (int i = 0; i < scene->nprims; i++) any_hair |= scene->prims[i].attr->hair != 0;
+    for (int i = 0; i < scene->nlights; i++) {
+        const coil_light *l = &scene->lights[i];
+        if (l->shadow.source != COIL_SHADOW_AUTO) continue;
+        double t0 = now_seconds();
+        coil_light_shadows *s = &shadows[i];
+        s->samples = l->shadow.samples;
+        s->regular = l->shadow.regular;
+        s->blur = l->shadow.blur;
+        s->bias = isnan(l->shadow.bias) ? scene->options.shadow_bias : l->shadow.bias;
+        s->slope_bias = isnan(l->shadow.slope_bias) ? scene->options.shadow_slope_bias : l->shadow.slope_bias;
+        coil_status st;
+        coil_render_stats pass;
+        memset(&pass, 0, sizeof pass);
+        if (l->shadow.deep) {
+            s->is_deep = 1;
+            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEEP, threads, s, NULL, &pass);
+        } else if (l->shadow.composite && any_hair) {
+            st = render_shadow_pass(ctx, scene, l, PRIMS_SCENE, JOB_DEPTH, threads, s, &s->scene_map, &pass);
+            if (st == COIL_OK)
+                st = render_shadow_pass(ctx, scene, l, PRIMS_HAIR, JOB_DEPTH, threads, s, &s->hair_map, &pass);
+        } else {
+            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEPTH, threads, s, &s->scene_map, &pass);
+        }
+        if (st != COIL_OK) return st;
+        s->active = 1;
+        s->seconds_create = now_seconds() - t0;
+        stats->seconds_shadow += s->seconds_create;
+    }
+    return COIL_OK;
+}
+
+/* ---- the entry point --------------------------------------------------- */
+
 coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
                         coil_render_stats *stats_out)
 {
@@ -528,74 +941,29 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
     coil_render_stats stats;
     memset(&stats, 0, sizeof stats);
     stats.primitives = (uint64_t)scene->nprims;
+    int nthreads = settings->threads > 0 ? settings->threads : default_threads();
 
+    coil_light_shadows *shadows = coil_calloc((size_t)(scene->nlights ? scene->nlights : 1), sizeof *shadows);
     job *j = coil_calloc(1, sizeof *j);
-    if (!j) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory starting the render");
+    if (!j || !shadows) {
+        free(j);
+        free(shadows);
+        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory starting the render");
+    }
     j->ctx = ctx;
-    j->scene = scene;
-    coil_status st = setup_job(ctx, scene, settings, j);
+    j->mode = JOB_IMAGE;
+    j->shadows = shadows;
     outputs out;
     memset(&out, 0, sizeof out);
+    coil_status st = setup_image(ctx, scene, settings, j);
+    if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
+    if (st == COIL_OK) st = make_shadow_maps(ctx, scene, nthreads, shadows, &stats);
+    if (st == COIL_OK)
+        st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
+                           !j->camera.perspective, j);
     if (st == COIL_OK) st = open_outputs(ctx, scene, settings, j->width, j->height, &out);
-    int nthreads = settings->threads > 0 ? settings->threads : default_threads();
-    if (nthreads > j->nbuckets) nthreads = j->nbuckets > 0 ? j->nbuckets : 1;
-    worker *workers = NULL;
-    int started = 0;
-    if (st == COIL_OK) {
-        workers = coil_calloc((size_t)nthreads, sizeof *workers);
-        if (!workers) st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
-    }
-    for (int i = 0; st == COIL_OK && i < nthreads; i++)
-        if (!worker_init(&workers[i], j)) {
-            worker_free(&workers[i]);
-            st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a render thread's buffers");
-        } else {
-            workers[i].ok = 1;
-        }
-    stats.seconds_setup = now_seconds() - t_start;
-    if (st == COIL_OK) {
-        pthread_mutex_init(&j->lock, NULL);
-        pthread_cond_init(&j->changed, NULL);
-        atomic_init(&j->next_bucket, 0);
-        for (int i = 0; i < nthreads; i++) {
-            if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
-                fail_job(j, "could not start a render thread");
-                break;
-            }
-            started++;
-        }
-        /* This thread writes finished strips, top to bottom. */
-        for (int row = 0; row < j->by; row++) {
-            strip *sp = &j->strips[row % STRIPS_IN_FLIGHT];
-            pthread_mutex_lock(&j->lock);
-            while (!j->failed && sp->done < j->bx) pthread_cond_wait(&j->changed, &j->lock);
-            int failed = j->failed;
-            pthread_mutex_unlock(&j->lock);
-            if (failed) break;
-            int y = row * j->bucket_size;
-            int rows = j->bucket_size;
-            if (y + rows > j->height) rows = j->height - y;
-            double t0 = now_seconds();
-            if (!write_strip(j, &out, sp, y, rows)) break;
-            stats.seconds_output += now_seconds() - t0;
-            pthread_mutex_lock(&j->lock);
-            sp->done = 0;
-            j->rows_written = row + 1;
-            pthread_cond_broadcast(&j->changed);
-            pthread_mutex_unlock(&j->lock);
-            if (settings->progress) settings->progress(settings->progress_user, (double)(row + 1) / (double)j->by);
-        }
-        for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
-        pthread_mutex_destroy(&j->lock);
-        pthread_cond_destroy(&j->changed);
-        if (j->failed) st = coil_fail(ctx, COIL_ERROR_RENDER, "%s", j->error);
-    }
-    for (int i = 0; workers && i < nthreads; i++) {
-        if (!workers[i].ok) continue;
-        add_stats(&stats, &workers[i].stats);
-        worker_free(&workers[i]);
-    }
-    free(workers);
+    stats.seconds_setup = now_seconds() - t_start - stats.seconds_shadow;
+    if (st == COIL_OK) st = run_job(ctx, j, nthreads, &out, settings, &stats);
     if (st == COIL_OK) {
         double t0 = now_seconds();
         st = finish_outputs(ctx, &out, settings);
@@ -603,9 +971,10 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
     } else {
         abort_outputs(&out);
     }
-    stats.threads = started;
     free_job(j);
     free(j);
+    for (int i = 0; i < scene->nlights; i++) coil_light_shadows_free(&shadows[i]);
+    free(shadows);
     stats.seconds_total = now_seconds() - t_start;
     if (stats_out) *stats_out = stats;
     return st;

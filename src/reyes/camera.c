@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop[4],
                      char *err, size_t errlen)
@@ -56,4 +57,27 @@ int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop
         return 0;
     }
     return 1;
+}
+
+void coil_camera_init_view(coil_camera *cam, const coil_mat4 *view, int perspective, float fov,
+                           float half_width, int res_x, int res_y, float near_clip, float far_clip)
+{
+    memset(cam, 0, sizeof *cam);
+    cam->perspective = perspective;
+    cam->xres = res_x;
+    cam->yres = res_y;
+    float half = perspective ? 1.0f : half_width;
+    cam->scale_x = (float)res_x / (2.0f * half);
+    cam->offset_x = half * cam->scale_x;
+    cam->scale_y = -(float)res_y / (2.0f * half);
+    cam->offset_y = half * (float)res_y / (2.0f * half);
+    cam->focal = perspective ? 1.0f / tanf(fov * 0.5f * COIL_PI / 180.0f) : 1.0f;
+    cam->near_clip = near_clip;
+    cam->far_clip = far_clip;
+    cam->x0 = 0;
+    cam->x1 = res_x;
+    cam->y0 = 0;
+    cam->y1 = res_y;
+    cam->has_view = 1;
+    cam->view = *view;
 }

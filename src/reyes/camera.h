@@ -14,6 +14,10 @@ typedef struct coil_camera {
     float near_clip, far_clip;
     /* The pixels to render (crop window), half-open: [x0, x1) x [y0, y1). */
     int x0, x1, y0, y1;
+    /* Shadow cameras look from a light: points in the render's camera space
+     * are first taken into the light's space by `view`. */
+    int has_view;
+    coil_mat4 view;
 } coil_camera;
 
 /* Fails (returns 0, message in err) on a degenerate screen window or fov. */
@@ -24,6 +28,7 @@ int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop
  * projection needs p.z > 0. */
 static inline coil_vec3 coil_camera_project(const coil_camera *cam, coil_vec3 p)
 {
+    if (cam->has_view) p = mat4_point(&cam->view, p);
     float sx = p.x, sy = p.y;
     if (cam->perspective) {
         float iz = cam->focal / p.z;
@@ -32,6 +37,12 @@ static inline coil_vec3 coil_camera_project(const coil_camera *cam, coil_vec3 p)
     }
     return v3(sx * cam->scale_x + cam->offset_x, sy * cam->scale_y + cam->offset_y, p.z);
 }
+
+/* A camera of res_x x res_y pixels looking down +z of the space that `view`
+ * maps camera space into: perspective with the given fov (degrees), or
+ * orthographic over the screen window [-half_width, half_width]^2. */
+void coil_camera_init_view(coil_camera *cam, const coil_mat4 *view, int perspective, float fov,
+                           float half_width, int res_x, int res_y, float near_clip, float far_clip);
 
 /* The smallest depth at which perspective projection is still done; nearer
  * geometry is split or culled (the eye-split problem). */

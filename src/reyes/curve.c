@@ -96,14 +96,19 @@ static coil_vec3 seg_tangent(const segment *sg, float t)
 }
 
 /* The ribbon's half-width direction at centre point c with tangent T. */
-static coil_vec3 ribbon_side(const segment *sg, float v, coil_vec3 c, coil_vec3 T, int perspective)
+/* The direction from the eye to c. */
+static coil_vec3 view_vector(const coil_patch *p, coil_vec3 c)
+{
+    return p->eye_is_direction ? p->eye : v3_sub(c, p->eye);
+}
+
+static coil_vec3 ribbon_side(const coil_patch *p, const segment *sg, float v, coil_vec3 c, coil_vec3 T)
 {
     coil_vec3 w;
     if (sg->has_n) {
         w = v3_cross(v3_lerp(sg->n0, sg->n1, v), T);
     } else {
-        coil_vec3 view = perspective ? c : v3(0, 0, 1);
-        w = v3_cross(T, view);
+        w = v3_cross(T, view_vector(p, c));
     }
     float len = v3_length(w);
     if (len < 1e-20f) {
@@ -122,7 +127,7 @@ void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
     for (int j = 0; j <= nv; j++) {
         float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv;
         coil_vec3 c = seg_point(&sg, v), T = seg_tangent(&sg, v);
-        coil_vec3 side = ribbon_side(&sg, v, c, T, !p->orthographic);
+        coil_vec3 side = ribbon_side(p, &sg, v, c, T);
         float w = sg.width0 + (sg.width1 - sg.width0) * v;
         for (int i = 0; i <= nu; i++) {
             float u = (float)i / (float)nu;
@@ -157,11 +162,11 @@ void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
     for (int j = 0; j <= nv; j++) {
         float v = p->v0 + dv * (float)j;
         coil_vec3 c = seg_point(&sg, v), T = seg_tangent(&sg, v);
-        coil_vec3 side = ribbon_side(&sg, v, c, T, !p->orthographic);
+        coil_vec3 side = ribbon_side(p, &sg, v, c, T);
         float w = sg.width0 + (sg.width1 - sg.width0) * v;
         coil_vec3 dPdu = v3_scale(side, w);
         coil_vec3 n = v3_cross(dPdu, T);
-        if (v3_dot(n, p->orthographic ? v3(0, 0, 1) : c) > 0.0f) n = v3_neg(n); /* face the eye */
+        if (v3_dot(n, view_vector(p, c)) > 0.0f) n = v3_neg(n); /* face the eye */
         coil_color cs = rgb_add(rgb_scale(sg.cs0, 1.0f - v), rgb_scale(sg.cs1, v));
         coil_color os = rgb_add(rgb_scale(sg.os0, 1.0f - v), rgb_scale(sg.os1, v));
         float tglobal = sg.t0 + (sg.t1 - sg.t0) * v;

@@ -26,9 +26,30 @@ void coil_dicer_free(coil_dicer *d)
     d->stack = NULL;
 }
 
+/* The box of a camera-space box's corners in a shadow camera's space. */
+static void box_to_view(const coil_mat4 *view, coil_vec3 *lo, coil_vec3 *hi)
+{
+    coil_vec3 a = *lo, b = *hi;
+    *lo = v3(INFINITY, INFINITY, INFINITY);
+    *hi = v3(-INFINITY, -INFINITY, -INFINITY);
+    for (int c = 0; c < 8; c++) {
+        coil_vec3 q = mat4_point(view, v3((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z));
+        *lo = v3_min(*lo, q);
+        *hi = v3_max(*hi, q);
+    }
+}
+
 int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles)
 {
     *straddles = 0;
+    coil_camera local;
+    if (cam->has_view) {
+        /* Work in the view's own space, then project without the view. */
+        box_to_view(&cam->view, &lo, &hi);
+        local = *cam;
+        local.has_view = 0;
+        cam = &local;
+    }
     if (hi.z < cam->near_clip || lo.z > cam->far_clip) return 0;
     if (cam->perspective && lo.z < COIL_EYE_EPSILON) {
         if (hi.z < COIL_EYE_EPSILON) return 0;

@@ -15,7 +15,11 @@ typedef struct coil_patch {
     int segment;                 /* curve segment within the curve */
     float u0, u1, v0, v1;
     int depth;                   /* times split */
-    int orthographic;            /* camera projection: curves face the view direction */
+    /* Where curves face: ribbons turn towards the eye point `eye` (camera
+     * space), or across the direction `eye` when eye_is_direction
+     * (orthographic views). Shadow cameras set their own. */
+    coil_vec3 eye;
+    int eye_is_direction;
 } coil_patch;
 
 /* Splittable directions: curves are diced one micropolygon across (u). */

@@ -26,6 +26,8 @@ void coil_options_defaults(coil_options *opt)
     opt->world_to_camera = mat4_identity();
     opt->bucket_size = 32;
     opt->grid_size = 256;
+    opt->shadow_bias = 0.01f;
+    opt->shadow_slope_bias = 1.0f;
 }
 
 coil_scene *coil_scene_alloc(void)

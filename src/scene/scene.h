@@ -46,6 +46,9 @@ typedef struct coil_options {
     int ndisplays;
     coil_display *displays;    /* none given: one PNG "coil.png" rgba */
     uint64_t seed;             /* Option "render" "seed"; default 0 */
+    float shadow_bias;         /* Option "shadow" "bias" (Aqsis "bias0"); default 0.01 */
+    float shadow_slope_bias;   /* Option "shadow" "slopebias" (Aqsis "bias1"); default 1 */
+    int depth_midpoint;        /* Hider "hidden" "depthfilter" "midpoint" */
 } coil_options;
 
 typedef struct coil_surface_instance {
@@ -53,11 +56,39 @@ typedef struct coil_surface_instance {
     void *data;                /* desc->instance_size bytes, bound */
 } coil_surface_instance;
 
+typedef enum coil_shadow_source {
+    COIL_SHADOW_NONE,          /* the light casts no shadows */
+    COIL_SHADOW_AUTO,          /* "shadowname" "auto": a map made in the same render */
+    COIL_SHADOW_FILE           /* "shadowname" "file": a map from MakeShadow or a zfile */
+} coil_shadow_source;
+
+/* How a light casts shadows, from its parameters (shade/instance.c). */
+typedef struct coil_light_shadow {
+    coil_shadow_source source;
+    const char *file;          /* for COIL_SHADOW_FILE */
+    int deep;                  /* "shadowtype" "deep": a deep shadow map (Lokovic & Veach) */
+    int resolution;            /* "shadowmapsize"; default 1024 */
+    int samples;               /* "samples": PCF samples per lookup; default 16 */
+    float blur;                /* "blur": filter width as a fraction of the map; default 0 */
+    float bias;                /* "bias"; NaN: Option "shadow" "bias" */
+    float slope_bias;          /* "slopebias"; NaN: Option "shadow" "slopebias" */
+    float threshold;           /* "shadowthreshold": opacity that blocks light; default 0.5 */
+    int midpoint;              /* "shadowdepth" "midpoint" (Woo) instead of "min"; -1: Hider option */
+    int regular;               /* "shadowsampling" "regular" instead of "stochastic" */
+    int composite;             /* "shadowcomposite": separate scene and hair maps; default 1 */
+} coil_light_shadow;
+
 typedef struct coil_light {
     const coil_light_shader_desc *desc;
     void *data;
     unsigned flags;            /* COIL_LIGHT_* */
     int handle;                /* the RIB light handle, or -1 */
+    /* Where the light is, for shadow cameras (camera space): from the
+     * standard "from", "to" and "coneangle" parameters. */
+    int is_spot, is_distant, is_point;
+    coil_vec3 from, to;
+    float coneangle;           /* radians, spotlights */
+    coil_light_shadow shadow;
 } coil_light;
 
 /* Attributes shared by the primitives declared under them. Immutable once a
@@ -69,6 +100,7 @@ typedef struct coil_attributes {
     float shading_rate;        /* ShadingRate: micropolygon area in pixels; default 1 */
     int smooth;                /* ShadingInterpolation "smooth" (1) or "constant" (0); default 0 */
     int two_sided;             /* Sides 2 (default) or 1 */
+    int hair;                  /* hair: goes into the hair shadow maps (LeBlanc's composite maps) */
     int nlights;               /* lights that are on for these primitives */
     const int *lights;         /* indices into coil_scene.lights */
 } coil_attributes;

@@ -1,4 +1,5 @@
 /* Turning Surface and LightSource requests into bound shader instances. */
+#include <math.h>
 #include <string.h>
 
 #include "shade/shading.h"
@@ -24,6 +25,74 @@ coil_status coil_surface_instantiate(coil_context *ctx, coil_arena *arena, const
     return COIL_OK;
 }
 
+static int name_is(const char *name, const char *a, const char *b)
+{
+    return strcmp(name, a) == 0 || strcmp(name, b) == 0;
+}
+
+/* The light's place and its shadow settings, read from the standard
+ * parameter names so that every light shader gets shadows the same way. */
+static coil_status coil_light_shadow_params(coil_context *ctx, coil_arena *arena, const char *name,
+                                            const coil_param_list *params, const coil_mat4 *to_camera,
+                                            coil_light *out)
+{
+    out->is_spot = name_is(name, "spotlight", "shadowspot");
+    out->is_distant = name_is(name, "distantlight", "shadowdistant");
+    out->is_point = name_is(name, "pointlight", "shadowpoint");
+    out->from = mat4_point(to_camera, coil_param_vec3(params, "from", v3(0, 0, 0)));
+    out->to = mat4_point(to_camera, coil_param_vec3(params, "to", v3(0, 0, 1)));
+    out->coneangle = coil_param_float(params, "coneangle", 30.0f * COIL_PI / 180.0f);
+
+    coil_light_shadow *sh = &out->shadow;
+    memset(sh, 0, sizeof *sh);
+    sh->resolution = (int)coil_param_float(params, "shadowmapsize", 1024.0f);
+    sh->samples = (int)coil_param_float(params, "samples", 16.0f);
+    sh->blur = coil_param_float(params, "blur", 0.0f);
+    sh->bias = coil_param_float(params, "bias", NAN);
+    sh->slope_bias = coil_param_float(params, "slopebias", NAN);
+    sh->threshold = coil_param_float(params, "shadowthreshold", 0.5f);
+    sh->composite = coil_param_float(params, "shadowcomposite", 1.0f) != 0.0f;
+    const char *depth = coil_param_string(params, "shadowdepth", "");
+    sh->midpoint = strcmp(depth, "midpoint") == 0 ? 1 : strcmp(depth, "min") == 0 ? 0 : -1;
+    if (depth[0] && sh->midpoint < 0)
+        return coil_fail(ctx, COIL_ERROR_INPUT, "light \"%s\": \"shadowdepth\" is \"min\" or \"midpoint\", not \"%s\"",
+                         name, depth);
+    const char *sampling = coil_param_string(params, "shadowsampling", "stochastic");
+    if (strcmp(sampling, "regular") != 0 && strcmp(sampling, "stochastic") != 0)
+        return coil_fail(ctx, COIL_ERROR_INPUT,
+                         "light \"%s\": \"shadowsampling\" is \"stochastic\" or \"regular\", not \"%s\"", name, sampling);
+    sh->regular = strcmp(sampling, "regular") == 0;
+    const char *type = coil_param_string(params, "shadowtype", "depth");
+    if (strcmp(type, "deep") != 0 && strcmp(type, "depth") != 0)
+        return coil_fail(ctx, COIL_ERROR_INPUT, "light \"%s\": \"shadowtype\" is \"depth\" or \"deep\", not \"%s\"",
+                         name, type);
+    sh->deep = strcmp(type, "deep") == 0;
+    if (!(sh->resolution >= 16 && sh->resolution <= 16384))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "light \"%s\": \"shadowmapsize\" must be 16..16384", name);
+    if (!(sh->samples >= 1 && sh->samples <= 1024))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "light \"%s\": \"samples\" must be 1..1024", name);
+    if (!(sh->blur >= 0.0f && sh->blur <= 1.0f))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "light \"%s\": \"blur\" must be 0..1", name);
+    if (!(sh->threshold > 0.0f && sh->threshold <= 1.0f))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "light \"%s\": \"shadowthreshold\" must be in (0, 1]", name);
+    if (isnan(sh->bias) == 0 && !isfinite(sh->bias))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "light \"%s\": \"bias\" must be finite", name);
+    const char *shadowname = coil_param_string(params, "shadowname", "");
+    if (shadowname[0] == 0) {
+        sh->source = COIL_SHADOW_NONE;
+    } else if (strcmp(shadowname, "auto") == 0) {
+        sh->source = COIL_SHADOW_AUTO;
+    } else {
+        sh->source = COIL_SHADOW_FILE;
+        sh->file = coil_arena_strdup(arena, shadowname);
+        if (!sh->file) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory");
+    }
+    if (sh->source == COIL_SHADOW_AUTO && !out->is_spot && !out->is_distant)
+        return coil_fail(ctx, COIL_ERROR_INPUT,
+                         "light \"%s\": automatic shadow maps need a spotlight or distantlight", name);
+    return COIL_OK;
+}
+
 coil_status coil_light_instantiate(coil_context *ctx, coil_arena *arena, const char *name,
                                    const coil_param_list *params, const coil_mat4 *to_camera,
                                    coil_light *out)
@@ -39,6 +108,8 @@ coil_status coil_light_instantiate(coil_context *ctx, coil_arena *arena, const c
         if (st != COIL_OK)
             return coil_fail(ctx, st, "light shader \"%s\": %s", name, err[0] ? err : "bad parameters");
     }
+    coil_status st = coil_light_shadow_params(ctx, arena, name, params, to_camera, out);
+    if (st != COIL_OK) return st;
     /* RenderMan's convention for lights that skip diffuse or specular terms. */
     if (coil_param_float(params, "__nondiffuse", 0.0f) != 0.0f) flags |= COIL_LIGHT_NONDIFFUSE;
     if (coil_param_float(params, "__nonspecular", 0.0f) != 0.0f) flags |= COIL_LIGHT_NONSPECULAR;

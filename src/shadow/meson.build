@@ -1,0 +1,1 @@
+coil_sources += files('shadow.c')

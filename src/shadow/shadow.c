@@ -1,0 +1,146 @@
+#include "shadow/shadow.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render/random.h"
+
+void coil_depth_map_free(coil_depth_map *m)
+{
+    free(m->depth);
+    memset(m, 0, sizeof *m);
+}
+
+void coil_deep_map_free(coil_deep_map *m)
+{
+    free(m->start);
+    free(m->z);
+    free(m->vis);
+    memset(m, 0, sizeof *m);
+}
+
+void coil_light_shadows_free(coil_light_shadows *s)
+{
+    coil_depth_map_free(&s->scene_map);
+    coil_depth_map_free(&s->hair_map);
+    coil_deep_map_free(&s->deep);
+    memset(s, 0, sizeof *s);
+}
+
+coil_mat4 coil_light_view(coil_vec3 from, coil_vec3 to)
+{
+    coil_vec3 z = v3_normalize(v3_sub(to, from));
+    coil_vec3 up = fabsf(z.y) < 0.99f ? v3(0, 1, 0) : v3(1, 0, 0);
+    coil_vec3 x = v3_normalize(v3_cross(up, z));
+    coil_vec3 y = v3_cross(z, x);
+    coil_mat4 m = mat4_identity();
+    /* p_light = ((p - from).x, (p - from).y, (p - from).z) */
+    m.m[0][0] = x.x; m.m[1][0] = x.y; m.m[2][0] = x.z;
+    m.m[0][1] = y.x; m.m[1][1] = y.y; m.m[2][1] = y.z;
+    m.m[0][2] = z.x; m.m[1][2] = z.y; m.m[2][2] = z.z;
+    m.m[3][0] = -v3_dot(from, x);
+    m.m[3][1] = -v3_dot(from, y);
+    m.m[3][2] = -v3_dot(from, z);
+    return m;
+}
+
+/* Sample k of n in a square of half-width r around (x, y): a regular
+ * lattice, or stratified jitter keyed by `key`. */
+static void filter_offset(int k, int n, int regular, float r, uint64_t key, float *dx, float *dy)
+{
+    int side = (int)ceilf(sqrtf((float)n));
+    int i = k % side, j = k / side;
+    float jx = 0.5f, jy = 0.5f;
+    if (!regular) {
+        uint64_t h = coil_mix64(key + (uint64_t)k * 0x9E3779B97F4A7C15ull);
+        jx = coil_unit_float(h);
+        jy = coil_unit_float(coil_mix64(h));
+    }
+    *dx = (((float)i + jx) / (float)side * 2.0f - 1.0f) * r;
+    *dy = (((float)j + jy) / (float)side * 2.0f - 1.0f) * r;
+}
+
+static inline float texel(const coil_depth_map *m, int x, int y)
+{
+    if (x < 0 || y < 0 || x >= m->width || y >= m->height) return INFINITY;
+    return m->depth[(size_t)y * (size_t)m->width + (size_t)x];
+}
+
+float coil_pcf_shadowed(const coil_depth_map *m, float x, float y, float z, float radius, int samples,
+                        int regular, float bias, uint64_t key)
+{
+    if (!m->depth) return 0.0f;
+    if (samples < 1) samples = 1;
+    int side = (int)ceilf(sqrtf((float)samples));
+    int n = regular ? side * side : samples;
+    int shadowed = 0;
+    for (int k = 0; k < n; k++) {
+        float dx, dy;
+        filter_offset(k, regular ? n : samples, regular, radius, key, &dx, &dy);
+        float d = texel(m, (int)floorf(x + dx), (int)floorf(y + dy));
+        /* Compare first, average after (Reeves et al.; thesis fig 2.11). */
+        if (z - bias > d) shadowed++;
+    }
+    return (float)shadowed / (float)n;
+}
+
+static float deep_texel(const coil_deep_map *m, int x, int y, float z)
+{
+    if (x < 0 || y < 0 || x >= m->width || y >= m->height) return 1.0f;
+    size_t t = (size_t)y * (size_t)m->width + (size_t)x;
+    uint32_t lo = m->start[t], hi = m->start[t + 1];
+    /* last step at or before z */
+    float v = 1.0f;
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (m->z[mid] <= z) {
+            v = m->vis[mid];
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    return v;
+}
+
+float coil_deep_visibility(const coil_deep_map *m, float x, float y, float z, float radius, int samples,
+                           int regular, float bias, uint64_t key)
+{
+    if (!m->start) return 1.0f;
+    if (samples < 1) samples = 1;
+    int side = (int)ceilf(sqrtf((float)samples));
+    int n = regular ? side * side : samples;
+    float sum = 0.0f;
+    for (int k = 0; k < n; k++) {
+        float dx, dy;
+        filter_offset(k, regular ? n : samples, regular, radius, key, &dx, &dy);
+        sum += deep_texel(m, (int)floorf(x + dx), (int)floorf(y + dy), z - bias);
+    }
+    return sum / (float)n;
+}
+
+float coil_shadow_visibility(const coil_light_shadows *s, coil_vec3 P, uint64_t key)
+{
+    if (!s->active) return 1.0f;
+    coil_vec3 q = mat4_point(&s->camera.view, P);
+    if (s->camera.perspective && q.z <= COIL_EYE_EPSILON) return 1.0f;
+    coil_camera flat = s->camera;
+    flat.has_view = 0;
+    coil_vec3 r = coil_camera_project(&flat, q);
+    float width = (float)s->camera.xres;
+    float radius = fmaxf(0.5f, s->blur * width * 0.5f);
+    /* The size of a texel at the receiver's depth scales the slope bias,
+     * so it means the same at any map resolution. */
+    float texel_size = s->camera.perspective ? 2.0f * q.z / (s->camera.focal * width)
+                                             : 1.0f / s->camera.scale_x;
+    float bias = s->bias + s->slope_bias * texel_size;
+    if (s->is_deep) return coil_deep_visibility(&s->deep, r.x, r.y, q.z, radius, s->samples, s->regular, bias, key);
+    float lit = 1.0f;
+    if (s->scene_map.depth)
+        lit *= 1.0f - coil_pcf_shadowed(&s->scene_map, r.x, r.y, q.z, radius, s->samples, s->regular, bias, key);
+    if (s->hair_map.depth)
+        lit *= 1.0f - coil_pcf_shadowed(&s->hair_map, r.x, r.y, q.z, radius, s->samples, s->regular, bias,
+                                        key ^ 0x5bd1e995u);
+    return lit;
+}
