@@ -1,0 +1,6 @@
+# Polygon meshes: the OBJ reader and the built-in head.
+coil_sources += files(
+  'mesh_data.c',
+  'obj.c',
+  'head.c',
+)
