@@ -219,7 +219,7 @@ static void test_png_rgba8_round_trip(void **state)
     /* Pixel 0: premultiplied 0.25 at alpha 0.5, straight linear 0.5. */
     rgba[0] = rgba[1] = rgba[2] = 0.25f;
     rgba[3] = 0.5f;
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_RGB | COIL_CHANNEL_A, 8};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 8};
     write_image(&display, width, height, rgba, NULL);
 
     size_t size;
@@ -249,7 +249,7 @@ static void test_png_rgba16_round_trip(void **state)
     dir_file(dir, "rgba16.png", path, sizeof path);
     int width = 20, height = 17;
     float *rgba = make_rgba(width, height);
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_RGB | COIL_CHANNEL_A, 16};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 16};
     write_image(&display, width, height, rgba, NULL);
 
     size_t size;
@@ -278,7 +278,7 @@ static void test_png_rgb_only_composites_over_black(void **state)
         2.0f,  0.5f,  -1.0f, 1.0f,        /* clamped to [0,1] */
         0.0f,  0.0f,  1.0f,  0.3f,
     };
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_RGB, 8};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
     write_image(&display, width, height, rgba, NULL);
 
     size_t size;
@@ -308,7 +308,7 @@ static void test_png_alpha_only_is_linear_grey(void **state)
     char path[512];
     dir_file(dir, "alpha.png", path, sizeof path);
     float rgba[2 * 4] = {0.1f, 0.2f, 0.3f, 0.5f, 0.0f, 0.0f, 0.0f, 1.0f};
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_A, 8};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_A, .bits = 8};
     write_image(&display, 2, 1, rgba, NULL);
 
     size_t size;
@@ -332,8 +332,8 @@ static void test_png_ignores_z_with_colour(void **state)
     char path[512];
     dir_file(dir, "rgbaz.png", path, sizeof path);
     float rgba[4] = {0.5f, 0.5f, 0.5f, 1.0f};
-    coil_display display = {path, COIL_DISPLAY_PNG,
-                            COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z, 8};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG,
+                            .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z, .bits = 8};
     write_image(&display, 1, 1, rgba, NULL); /* no z needed for PNG */
     coil_image image = read_png_or_fail(path);
     assert_float_equal(image.rgba[0], 0.5028865f, 1e-5);
@@ -346,7 +346,7 @@ static void test_png_refuses_depth_only(void **state)
     test_dir *dir = *state;
     char path[512], err[512] = "";
     dir_file(dir, "z.png", path, sizeof path);
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_Z, 8};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_Z, .bits = 8};
     assert_null(coil_sink_open(&display, 4, 4, err, sizeof err));
     assert_non_null(strstr(err, "PNG cannot store depth; use an .exr Display for z"));
     assert_int_equal(count_entries(dir, NULL, 0), 0);
@@ -369,8 +369,8 @@ static void test_exr_round_trip_with_z(void **state)
     z[width * height - 1] = 1e-7f; /* last row, partial chunk */
     rgba[8] = 1000.0f;             /* beyond [0,1]: EXR keeps it */
     rgba[12] = NAN;                /* written as 0 */
-    coil_display display = {path, COIL_DISPLAY_EXR,
-                            COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z, 0};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_EXR,
+                            .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z, .bits = 0};
     write_image(&display, width, height, rgba, z);
 
     /* The header as OpenEXR itself sees it: ZIP, sorted channels, HALF colour, FLOAT Z. */
@@ -422,7 +422,7 @@ static void test_exr_rgb_without_alpha_or_z(void **state)
     char path[512], err[512] = "";
     dir_file(dir, "rgb.exr", path, sizeof path);
     float rgba[2 * 4] = {0.5f, 0.25f, 0.125f, 0.5f, 2.0f, 3.0f, 4.0f, 1.0f};
-    coil_display display = {path, COIL_DISPLAY_EXR, COIL_CHANNEL_RGB, 0};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_RGB, .bits = 0};
     write_image(&display, 1, 2, rgba, NULL);
     coil_image image;
     assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_OK);
@@ -441,7 +441,7 @@ static void test_exr_depth_only(void **state)
     dir_file(dir, "z.exr", path, sizeof path);
     float rgba[3 * 4] = {0};
     float z[3] = {2.5f, INFINITY, 1e30f};
-    coil_display display = {path, COIL_DISPLAY_EXR, COIL_CHANNEL_Z, 0};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_Z, .bits = 0};
     write_image(&display, 3, 1, rgba, z);
     coil_image image;
     assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_OK);
@@ -543,7 +543,7 @@ static void test_finish_leaves_only_the_target(void **state)
     char path[512], name[256];
     dir_file(dir, "only.png", path, sizeof path);
     float rgba[4] = {0.5f, 0.5f, 0.5f, 1.0f};
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_RGB | COIL_CHANNEL_A, 8};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 8};
     write_image(&display, 1, 1, rgba, NULL);
     assert_int_equal(count_entries(dir, name, sizeof name), 1);
     assert_string_equal(name, "only.png");
@@ -558,8 +558,8 @@ static void test_abort_leaves_no_file(void **state)
     float *z = calloc((size_t)width * height, sizeof(float));
     assert_non_null(z);
     const coil_display displays[2] = {
-        {"", COIL_DISPLAY_PNG, COIL_CHANNEL_RGB | COIL_CHANNEL_A, 8},
-        {"", COIL_DISPLAY_EXR, COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z, 0},
+        {.path = "", .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 8},
+        {.path = "", .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z, .bits = 0},
     };
     for (int i = 0; i < 2; i++) {
         coil_display display = displays[i];
@@ -584,7 +584,7 @@ static void test_finish_before_all_rows_fails(void **state)
     char path[512], err[512] = "";
     dir_file(dir, "short.exr", path, sizeof path);
     float rgba[4 * 4] = {0};
-    coil_display display = {path, COIL_DISPLAY_EXR, COIL_CHANNEL_RGB | COIL_CHANNEL_A, 0};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 0};
     coil_image_sink *sink = coil_sink_open(&display, 4, 3, err, sizeof err);
     assert_non_null(sink);
     assert_int_equal(coil_sink_write_rows(sink, 1, rgba, NULL, err, sizeof err), 1);
@@ -599,7 +599,7 @@ static void test_too_many_rows_fails(void **state)
     char path[512], err[512] = "";
     dir_file(dir, "long.png", path, sizeof path);
     float rgba[3 * 4] = {0};
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_RGB, 8};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
     coil_image_sink *sink = coil_sink_open(&display, 1, 2, err, sizeof err);
     assert_non_null(sink);
     assert_int_equal(coil_sink_write_rows(sink, 3, rgba, NULL, err, sizeof err), 0);
@@ -632,8 +632,8 @@ static void test_write_failure_removes_temporary(void **state)
     small_limit = old_limit;
     small_limit.rlim_cur = 4096;
     const coil_display displays[2] = {
-        {"", COIL_DISPLAY_PNG, COIL_CHANNEL_RGB | COIL_CHANNEL_A, 16},
-        {"", COIL_DISPLAY_EXR, COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z, 0},
+        {.path = "", .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 16},
+        {.path = "", .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z, .bits = 0},
     };
     for (int i = 0; i < 2; i++) {
         coil_display display = displays[i];
@@ -663,8 +663,8 @@ static void test_open_in_missing_directory_fails(void **state)
 {
     (void)state;
     char err[512] = "";
-    coil_display display = {"/nonexistent/dir/x.png", COIL_DISPLAY_PNG,
-                            COIL_CHANNEL_RGB | COIL_CHANNEL_A, 8};
+    coil_display display = {.path = "/nonexistent/dir/x.png", .format = COIL_DISPLAY_PNG,
+                            .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 8};
     assert_null(coil_sink_open(&display, 4, 4, err, sizeof err));
     assert_non_null(strstr(err, "/nonexistent/dir/x.png"));
     assert_non_null(strstr(err, "No such file or directory"));
@@ -679,7 +679,7 @@ static void test_open_refuses_bad_requests(void **state)
     test_dir *dir = *state;
     char path[512], err[512] = "";
     dir_file(dir, "bad.png", path, sizeof path);
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_RGB, 8};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
     assert_null(coil_sink_open(&display, 0, 4, err, sizeof err));
     assert_non_null(strstr(err, "invalid image size"));
     assert_null(coil_sink_open(&display, 20000, 20000, err, sizeof err));
@@ -697,7 +697,7 @@ static void test_read_truncated_png_fails(void **state)
     dir_file(dir, "truncated.png", path, sizeof path);
     int width = 64, height = 64;
     float *rgba = make_rgba(width, height);
-    coil_display display = {path, COIL_DISPLAY_PNG, COIL_CHANNEL_RGB | COIL_CHANNEL_A, 16};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 16};
     write_image(&display, width, height, rgba, NULL);
     free(rgba);
     size_t size;
@@ -883,7 +883,7 @@ static void test_read_corrupt_exr_fails(void **state)
     dir_file(dir, "cut.exr", path, sizeof path);
     int width = 32, height = 40;
     float *rgba = make_rgba(width, height);
-    coil_display display = {path, COIL_DISPLAY_EXR, COIL_CHANNEL_RGB | COIL_CHANNEL_A, 0};
+    coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 0};
     write_image(&display, width, height, rgba, NULL);
     free(rgba);
     size_t size;

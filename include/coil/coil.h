@@ -94,6 +94,7 @@ typedef struct coil_render_stats {
     uint64_t samples;          /* sub-pixel samples */
     uint64_t sample_hits;      /* micropolygon/sample overlaps stored */
     double seconds_setup;      /* scene preparation: bounding, bucket sorting */
+    double seconds_shadow;     /* making shadow maps (all lights) */
     double seconds_dice;       /* split and dice, summed over threads */
     double seconds_shade;      /* shading, summed over threads */
     double seconds_sample;     /* sampling (hiding), summed over threads */

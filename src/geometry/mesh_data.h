@@ -38,7 +38,7 @@ coil_status coil_obj_parse(const char *text, size_t length, const char *name, si
                            coil_mesh_data *out, char *err, size_t errlen);
 
 /* The built-in head: a smooth closed head with neck, about unit size
- * (crown at y ~ 1, chin at y ~ -0.1, facing +z), with vertex normals, st,
+ * (crown at y ~ 1, chin at y ~ 0.04, neck down to y = -0.6, facing +z), with vertex normals, st,
  * and the triangles of the scalp in group "scalp" (the rest in "skin").
  * `detail` (1..8) scales the tessellation; 4 gives about 10,000 triangles. */
 coil_status coil_head_build(int detail, coil_mesh_data *out, char *err, size_t errlen);

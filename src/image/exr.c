@@ -67,6 +67,7 @@ struct coil_exr_writer {
     int io_errno;              /* errno of a failed pwrite(2), 0 if none */
     int width, height;
     unsigned channels;
+    const coil_display *display;
     int chunk_lines;           /* scanlines per chunk: 16 for ZIP */
     int chunk_y;               /* first row of the chunk being gathered */
     int buffered_rows;         /* rows of it gathered so far */
@@ -135,6 +136,9 @@ static exr_result_t define_part(coil_exr_writer *writer)
         rv = exr_add_channel(writer->ctx, part, "A", EXR_PIXEL_HALF, EXR_PERCEPTUALLY_LINEAR, 1, 1);
     if (rv == EXR_ERR_SUCCESS && (writer->channels & COIL_CHANNEL_Z))
         rv = exr_add_channel(writer->ctx, part, "Z", EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+    if (rv == EXR_ERR_SUCCESS && writer->display->shadow_camera_count > 0)
+        rv = exr_attr_set_float_vector(writer->ctx, part, COIL_EXR_SHADOW_CAMERA,
+                                       writer->display->shadow_camera_count, writer->display->shadow_camera);
     if (rv == EXR_ERR_SUCCESS) rv = exr_write_header(writer->ctx);
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_scanlines_per_chunk(writer->ctx, part, &writer->chunk_lines);
     if (rv == EXR_ERR_SUCCESS && writer->chunk_lines <= 0) rv = EXR_ERR_UNKNOWN;
@@ -153,6 +157,7 @@ coil_exr_writer *coil_exr_writer_open(int fd, const char *name, const coil_displ
     writer->width = width;
     writer->height = height;
     writer->channels = display->channels;
+    writer->display = display;
 
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = on_exr_error;
@@ -497,4 +502,35 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
     }
     free(r);
     return status;
+}
+
+coil_status coil_image_read_exr_floats(const char *path, const char *attribute, float *values, int max,
+                                       int *count, char *err, size_t errlen)
+{
+    *count = 0;
+    exr_message message;
+    memset(&message, 0, sizeof message);
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = on_exr_error;
+    init.user_data = &message;
+    exr_context_t ctx = NULL;
+    exr_result_t rv = exr_start_read(&ctx, path, &init);
+    if (rv != EXR_ERR_SUCCESS) {
+        snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path,
+                 result_message(&message, rv));
+        return COIL_ERROR_INPUT;
+    }
+    int32_t n = 0;
+    const float *v = NULL;
+    rv = exr_attr_get_float_vector(ctx, 0, attribute, &n, &v);
+    coil_status st = COIL_OK;
+    if (rv != EXR_ERR_SUCCESS || !v || n < 0 || n > max) {
+        snprintf(err, errlen, "%s: no valid \"%s\" attribute", path, attribute);
+        st = COIL_ERROR_INPUT;
+    } else {
+        memcpy(values, v, (size_t)n * sizeof *values);
+        *count = n;
+    }
+    exr_finish(&ctx);
+    return st;
 }

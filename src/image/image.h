@@ -36,6 +36,12 @@ void coil_sink_abort(coil_image_sink *sink);
 coil_status coil_image_read_png(const char *path, coil_image *out, char *err, size_t errlen);
 coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, size_t errlen);
 
+/* The EXR attribute holding a zfile's shadow camera (a float vector), and
+ * reading such an attribute: up to max values into values, *count set. */
+#define COIL_EXR_SHADOW_CAMERA "coilShadowCamera"
+coil_status coil_image_read_exr_floats(const char *path, const char *attribute, float *values, int max,
+                                       int *count, char *err, size_t errlen);
+
 /* sRGB transfer, used by PNG write/read. */
 float coil_linear_to_srgb(float v);
 float coil_srgb_to_linear(float v);

@@ -24,6 +24,7 @@
 #include "reyes/dice.h"
 #include "shade/shading.h"
 #include "shadow/shadow.h"
+#include "shadow/shadow_file.h"
 #include "util/mem.h"
 
 static double now_seconds(void)
@@ -442,7 +443,7 @@ static coil_display_format format_for_path(const char *path)
 }
 
 static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s,
-                                int width, int height, outputs *out)
+                                const coil_camera *camera, int width, int height, outputs *out)
 {
     memset(out, 0, sizeof *out);
     coil_display override;
@@ -465,6 +466,7 @@ static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, cons
     if (!out->sinks || !out->displays) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory opening outputs");
     for (int i = 0; i < n; i++) {
         out->displays[i] = list[i];
+        if (list[i].zfile) coil_shadow_camera_store(camera, &scene->options.world_to_camera, &out->displays[i]);
         if (list[i].format == COIL_DISPLAY_PNG && (list[i].channels & COIL_CHANNEL_Z) &&
             (list[i].channels & (COIL_CHANNEL_RGB | COIL_CHANNEL_A)))
             coil_warn(ctx, "warning: %s: PNG cannot store depth; writing colour only", list[i].path);
@@ -961,7 +963,7 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
     if (st == COIL_OK)
         st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
                            !j->camera.perspective, j);
-    if (st == COIL_OK) st = open_outputs(ctx, scene, settings, j->width, j->height, &out);
+    if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, &out);
     stats.seconds_setup = now_seconds() - t_start - stats.seconds_shadow;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, &out, settings, &stats);
     if (st == COIL_OK) {

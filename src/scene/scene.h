@@ -26,6 +26,11 @@ typedef struct coil_display {
     coil_display_format format;
     unsigned channels;         /* COIL_CHANNEL_* mask: "rgb", "rgba", "z", "rgbaz" */
     int bits;                  /* PNG: 8 or 16 */
+    int zfile;                 /* Display type "zfile"/"shadow": an EXR depth map for shadows */
+    /* For zfiles, filled by the renderer: the camera that made the map, so
+     * a later render can look it up (see shadow/shadow_file.c). */
+    int shadow_camera_count;
+    float shadow_camera[32];
 } coil_display;
 
 typedef struct coil_options {

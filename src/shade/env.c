@@ -6,6 +6,8 @@
 #include <string.h>
 
 #include "shade/shading.h"
+#include "shadow/shadow.h"
+#include "render/random.h"
 #include "util/mem.h"
 
 /* Grids hold a few hundred points; anything near this is a caller's bug. */
@@ -93,6 +95,22 @@ static void normalize_directions(coil_vec3 *L, int count)
     }
 }
 
+/* Scales Cl by the fraction of the light that reaches each point. The PCF
+ * key comes from the point's position, so a point's shadow does not depend
+ * on which grid or bucket it was shaded in. */
+static void apply_shadows(const coil_light_shadows *sh, int count, const coil_vec3 *P, coil_color *Cl)
+{
+    if (!sh->active) return;
+    for (int k = 0; k < count; k++) {
+        if (Cl[k].r == 0.0f && Cl[k].g == 0.0f && Cl[k].b == 0.0f) continue;
+        uint32_t bits[3];
+        memcpy(bits, &P[k], sizeof bits);
+        uint64_t key = coil_mix64(((uint64_t)bits[0] << 32) ^ bits[1] ^ ((uint64_t)bits[2] << 16));
+        float vis = coil_shadow_visibility(sh, P[k], key);
+        Cl[k] = rgb_scale(Cl[k], vis);
+    }
+}
+
 unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_grid *grid,
                          const coil_vec3 **L, const coil_color **Cl)
 {
@@ -108,6 +126,7 @@ unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_
     const coil_light *light = grid_light(env, i);
     if (!light || count == 0 || !grid->P) return light ? light->flags : 0u;
     light->desc->illuminate(light->data, count, grid->P, env->L, env->Cl);
+    if (env->shadows) apply_shadows(&env->shadows[env->attr->lights[i]], count, grid->P, env->Cl);
     if (light->flags & COIL_LIGHT_AMBIENT)
         memset(env->L, 0, (size_t)count * sizeof *env->L);
     else

@@ -10,8 +10,13 @@
 #define COIL_SCRATCH_SLOTS 8
 
 /* One per rendering thread; reused for every grid. */
+struct coil_light_shadows;
+
 struct coil_shading_env {
     const coil_scene *scene;
+    /* Per scene light, its shadow maps (or NULL: no shadows), applied to Cl
+     * after the light's illuminate(). */
+    const struct coil_light_shadows *shadows;
     const coil_attributes *attr;   /* attributes of the grid being shaded: its lights */
     int capacity;                  /* points the buffers hold */
     coil_vec3 *L;                  /* light eval output */

@@ -1,1 +1,1 @@
-coil_sources += files('shadow.c')
+coil_sources += files('shadow.c', 'shadow_file.c')
