@@ -5,6 +5,7 @@ coil_sources += files(
   'plastic.c',
   'defaultsurface.c',
   'null.c',
+  'hair.c',
   'ambientlight.c',
   'distantlight.c',
   'pointlight.c',

@@ -13,11 +13,35 @@ extern const coil_surface_shader_desc coil_matte_shader;
 extern const coil_surface_shader_desc coil_plastic_shader;
 extern const coil_surface_shader_desc coil_defaultsurface_shader;
 extern const coil_surface_shader_desc coil_null_shader;
+extern const coil_surface_shader_desc coil_hair_shader;
 
 extern const coil_light_shader_desc coil_ambientlight_shader;
 extern const coil_light_shader_desc coil_distantlight_shader;
 extern const coil_light_shader_desc coil_pointlight_shader;
 extern const coil_light_shader_desc coil_spotlight_shader;
+
+/* The thesis's hair illumination model (ch. 5.2, 6.3.1; shaders_c/hair.c),
+ * shared by the "hair" surface and variants that bring their own tangents
+ * (the textured layers' tangent map) or opacity. */
+typedef struct coil_hair_model {
+    float Ka, Kd, Ks;
+    float Kn;                  /* Phong exponent 1/Kn; > 0 */
+    float Kb;                  /* Banks' excess brightness exponent; >= 0 */
+    float Fr, Ft;              /* Goldman's reflection and transmission; >= 0 */
+    coil_color specularcolor;
+} coil_hair_model;
+
+/* Sets the thesis's defaults (Ka 0, Kd .5, Ks .5, Kn .1, Kb 1, Fr 1, Ft 1,
+ * specularcolor 1) and reads the parameters over them; fails naming the
+ * parameter as the coil_shader_read_* functions below do. */
+coil_status coil_hair_model_bind(coil_hair_model *model, const coil_param_list *params, char *err,
+                                 size_t errlen);
+/* Writes grid->Ci and grid->Oi with the model, T[i] being the tangent at
+ * point i (any length; normalised here; NULL or zero means none). A variant
+ * changes Os by passing a copy of the grid with its own Os. Uses vec3 and
+ * color scratch slots 0-2 and float slot 0; T may itself be in any slot. */
+void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid *grid,
+                           const coil_shading_env *env, const coil_vec3 *T);
 
 /* Each reader leaves *value as it is (the shader's default) when `name` is
  * absent, and otherwise fails with COIL_ERROR_INPUT and a message naming the
