@@ -892,7 +892,7 @@ static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene
 }
 
 /* Makes the maps of every light that asks for automatic shadows. */
-static coil_status make_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
+coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
                                     coil_light_shadows *shadows, coil_render_stats *stats)
 {
     int any_hair = 0;
@@ -959,7 +959,7 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
     memset(&out, 0, sizeof out);
     coil_status st = setup_image(ctx, scene, settings, j);
     if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
-    if (st == COIL_OK) st = make_shadow_maps(ctx, scene, nthreads, shadows, &stats);
+    if (st == COIL_OK) st = coil_render_shadow_maps(ctx, scene, nthreads, shadows, &stats);
     if (st == COIL_OK)
         st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
                            !j->camera.perspective, j);

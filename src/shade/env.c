@@ -9,6 +9,7 @@
 #include "shadow/shadow.h"
 #include "render/random.h"
 #include "util/mem.h"
+#include "util/vecmath.h"
 
 /* Grids hold a few hundred points; anything near this is a caller's bug. */
 #define MAX_ENV_CAPACITY (1 << 24)
@@ -98,15 +99,22 @@ static void normalize_directions(coil_vec3 *L, int count)
 /* Scales Cl by the fraction of the light that reaches each point. The PCF
  * key comes from the point's position, so a point's shadow does not depend
  * on which grid or bucket it was shaded in. */
-static void apply_shadows(const coil_light_shadows *sh, int count, const coil_vec3 *P, coil_color *Cl)
+static void apply_shadows(const coil_light_shadows *sh, const coil_shading_grid *grid, int count,
+                          const coil_vec3 *L, coil_color *Cl)
 {
     if (!sh->active) return;
+    const coil_vec3 *P = grid->P, *Ng = grid->Ng ? grid->Ng : grid->N;
     for (int k = 0; k < count; k++) {
         if (Cl[k].r == 0.0f && Cl[k].g == 0.0f && Cl[k].b == 0.0f) continue;
         uint32_t bits[3];
         memcpy(bits, &P[k], sizeof bits);
         uint64_t key = coil_mix64(((uint64_t)bits[0] << 32) ^ bits[1] ^ ((uint64_t)bits[2] << 16));
-        float vis = coil_shadow_visibility(sh, P[k], key);
+        float cos_theta = 1.0f;
+        if (Ng) {
+            float len = v3_length(Ng[k]);
+            if (len > 0.0f) cos_theta = v3_dot(Ng[k], L[k]) / len;
+        }
+        float vis = coil_shadow_visibility(sh, P[k], cos_theta, key);
         Cl[k] = rgb_scale(Cl[k], vis);
     }
 }
@@ -126,11 +134,12 @@ unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_
     const coil_light *light = grid_light(env, i);
     if (!light || count == 0 || !grid->P) return light ? light->flags : 0u;
     light->desc->illuminate(light->data, count, grid->P, env->L, env->Cl);
-    if (env->shadows) apply_shadows(&env->shadows[env->attr->lights[i]], count, grid->P, env->Cl);
-    if (light->flags & COIL_LIGHT_AMBIENT)
+    if (light->flags & COIL_LIGHT_AMBIENT) {
         memset(env->L, 0, (size_t)count * sizeof *env->L);
-    else
+    } else {
         normalize_directions(env->L, count);
+        if (env->shadows) apply_shadows(&env->shadows[env->attr->lights[i]], grid, count, env->L, env->Cl);
+    }
     return light->flags;
 }
 

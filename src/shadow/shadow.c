@@ -120,7 +120,11 @@ float coil_deep_visibility(const coil_deep_map *m, float x, float y, float z, fl
     return sum / (float)n;
 }
 
-float coil_shadow_visibility(const coil_light_shadows *s, coil_vec3 P, uint64_t key)
+/* tan(theta) stops growing here: beyond it a surface is so nearly edge-on
+ * that more bias would only detach shadows from their casters. */
+#define MAX_SLOPE 6.0f
+
+float coil_shadow_visibility(const coil_light_shadows *s, coil_vec3 P, float cos_theta, uint64_t key)
 {
     if (!s->active) return 1.0f;
     coil_vec3 q = mat4_point(&s->camera.view, P);
@@ -130,11 +134,14 @@ float coil_shadow_visibility(const coil_light_shadows *s, coil_vec3 P, uint64_t 
     coil_vec3 r = coil_camera_project(&flat, q);
     float width = (float)s->camera.xres;
     float radius = fmaxf(0.5f, s->blur * width * 0.5f);
-    /* The size of a texel at the receiver's depth scales the slope bias,
-     * so it means the same at any map resolution. */
+    /* Slope-scaled bias: a receiver tilted by theta changes depth by
+     * texel * tan(theta) across one texel (its diagonal, for PCF), so that
+     * much more bias keeps it from shadowing itself at any resolution. */
     float texel_size = s->camera.perspective ? 2.0f * q.z / (s->camera.focal * width)
                                              : 1.0f / s->camera.scale_x;
-    float bias = s->bias + s->slope_bias * texel_size;
+    float c = fminf(1.0f, fabsf(cos_theta));
+    float tan_theta = c > 0.0f ? sqrtf(1.0f - c * c) / c : MAX_SLOPE;
+    float bias = s->bias + s->slope_bias * texel_size * 1.4142f * fminf(tan_theta, MAX_SLOPE);
     if (s->is_deep) return coil_deep_visibility(&s->deep, r.x, r.y, q.z, radius, s->samples, s->regular, bias, key);
     float lit = 1.0f;
     if (s->scene_map.depth)

@@ -47,9 +47,12 @@ void coil_depth_map_free(coil_depth_map *m);
 void coil_deep_map_free(coil_deep_map *m);
 void coil_light_shadows_free(coil_light_shadows *s);
 
-/* The fraction of light reaching camera-space point P (1 = lit). `key`
- * seeds stochastic PCF sample positions (the same P gives the same result). */
-float coil_shadow_visibility(const coil_light_shadows *s, coil_vec3 P, uint64_t key);
+/* The fraction of light reaching camera-space point P (1 = lit). cos_theta
+ * is |N.L| at the receiver (1 if unknown): the slope bias grows with the
+ * angle so that surfaces lit at grazing angles do not shadow themselves.
+ * `key` seeds stochastic PCF sample positions (the same P gives the same
+ * result). */
+float coil_shadow_visibility(const coil_light_shadows *s, coil_vec3 P, float cos_theta, uint64_t key);
 
 /* Percentage-closer filtering on one depth map around raster (x, y) for a
  * receiver at depth z: the fraction of the region's samples whose stored

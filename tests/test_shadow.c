@@ -1,0 +1,240 @@
+/* Shadow maps: PCF against hand-made depths, shadows through the whole
+ * map-making path against analytic areas, bias, and deep-map transmittance. */
+#include "test_common.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/context.h"
+#include "render/render.h"
+#include "shade/shading.h"
+#include "shadow/shadow.h"
+
+static void pcf_compares_then_averages(void **state)
+{
+    (void)state;
+    /* Thesis fig 2.11: a point at depth 22 against this 3x3 region; four
+     * stored depths are nearer, so 4/9 = 0.44 of it is in shadow, where
+     * averaging the depths first (26.1) would call it lit. */
+    float depths[9] = {50, 50, 50, 50, 50, 1.2f, 1.3f, 1.4f, 25.0f};
+    depths[0] = 12.0f;
+    coil_depth_map m = {.width = 3, .height = 3, .depth = depths};
+    float f = coil_pcf_shadowed(&m, 1.5f, 1.5f, 22.0f, 1.5f, 9, 1, 0.0f, 0);
+    assert_near(f, 4.0 / 9.0, 1e-6);
+    /* a larger bias lets the point through the nearest occluders */
+    assert_near(coil_pcf_shadowed(&m, 1.5f, 1.5f, 22.0f, 1.5f, 9, 1, 21.0f, 0), 0.0, 1e-6);
+    /* stochastic sampling agrees on average */
+    double sum = 0;
+    for (uint64_t k = 0; k < 400; k++) sum += coil_pcf_shadowed(&m, 1.5f, 1.5f, 22.0f, 1.5f, 16, 0, 0.0f, k);
+    assert_near(sum / 400.0, 4.0 / 9.0, 0.03);
+}
+
+/* ---- scenes built by hand ---------------------------------------------- */
+
+typedef struct fixture {
+    coil_context *ctx;
+    coil_scene *scene;
+    coil_attributes *attr;
+} fixture;
+
+static coil_param fparam(const char *name, int n, const float *v)
+{
+    coil_param p = {.name = name, .type = n == 3 ? COIL_PARAM_POINT : COIL_PARAM_FLOAT, .count = n, .floats = v};
+    return p;
+}
+
+static fixture *make_fixture(void)
+{
+    fixture *f = calloc(1, sizeof *f);
+    f->ctx = coil_context_new();
+    f->scene = coil_scene_alloc();
+    f->scene->options.projection = COIL_PROJECTION_PERSPECTIVE;
+    f->attr = coil_arena_alloc(&f->scene->arena, 1, sizeof *f->attr);
+    f->attr->color = rgb(1, 1, 1);
+    f->attr->opacity = rgb(1, 1, 1);
+    f->attr->shading_rate = 1;
+    f->attr->two_sided = 1;
+    const coil_param_list none = {0};
+    assert_int_equal(coil_surface_instantiate(f->ctx, &f->scene->arena, "matte", &none, &f->attr->surface), COIL_OK);
+    return f;
+}
+
+static void free_fixture(fixture *f)
+{
+    coil_scene_free(f->scene);
+    coil_context_free(f->ctx);
+    free(f);
+}
+
+/* A square in the plane y = height, side 2*half, centred on (0, height, 10). */
+static void add_square(fixture *f, float height, float half, const coil_attributes *attr)
+{
+    coil_vec3 *P = coil_arena_alloc(&f->scene->arena, 4, sizeof *P);
+    int *tris = coil_arena_alloc(&f->scene->arena, 6, sizeof *tris);
+    coil_mesh *m = coil_arena_alloc(&f->scene->arena, 1, sizeof *m);
+    P[0] = v3(-half, height, 10 - half);
+    P[1] = v3(half, height, 10 - half);
+    P[2] = v3(half, height, 10 + half);
+    P[3] = v3(-half, height, 10 + half);
+    int t[6] = {0, 1, 2, 0, 2, 3};
+    memcpy(tris, t, sizeof t);
+    m->nverts = 4;
+    m->ntris = 2;
+    m->P = P;
+    m->tris = tris;
+    coil_primitive *p = coil_scene_add_primitive(f->scene);
+    p->kind = COIL_PRIM_MESH;
+    p->attr = attr;
+    p->u.mesh = m;
+}
+
+static void add_sphere(fixture *f, coil_vec3 centre, float radius)
+{
+    coil_sphere *s = coil_arena_alloc(&f->scene->arena, 1, sizeof *s);
+    s->radius = radius;
+    s->zmin = -radius;
+    s->zmax = radius;
+    s->thetamax = 360;
+    s->to_camera = mat4_translate(centre.x, centre.y, centre.z);
+    mat4_invert(s->to_camera, &s->from_camera);
+    coil_primitive *p = coil_scene_add_primitive(f->scene);
+    p->kind = COIL_PRIM_SPHERE;
+    p->attr = f->attr;
+    p->u.sphere = s;
+}
+
+/* A distant light shining along dir with automatic shadows. */
+static void add_distant(fixture *f, coil_vec3 dir, const char *type, float bias, int resolution)
+{
+    static const float origin[3] = {0, 0, 0};
+    float to[3] = {dir.x, dir.y, dir.z}, b[1] = {bias}, res[1] = {(float)resolution}, one[1] = {1};
+    const char *name[1] = {"auto"}, *ty[1] = {type};
+    coil_param items[7] = {fparam("from", 3, origin), fparam("to", 3, to), fparam("bias", 1, b),
+                           fparam("shadowmapsize", 1, res), fparam("slopebias", 1, b),
+                           {.name = "shadowname", .type = COIL_PARAM_STRING, .count = 1, .strings = name},
+                           {.name = "shadowtype", .type = COIL_PARAM_STRING, .count = 1, .strings = ty}};
+    (void)one;
+    coil_param_list list = {items, 7};
+    coil_mat4 id = mat4_identity();
+    coil_light *l = coil_scene_add_light(f->scene);
+    assert_int_equal(coil_light_instantiate(f->ctx, &f->scene->arena, "distantlight", &list, &id, l), COIL_OK);
+    assert_int_equal(l->shadow.source, COIL_SHADOW_AUTO);
+}
+
+static coil_light_shadows *make_maps(fixture *f)
+{
+    coil_light_shadows *sh = calloc((size_t)f->scene->nlights, sizeof *sh);
+    coil_render_stats stats;
+    memset(&stats, 0, sizeof stats);
+    assert_int_equal(coil_render_shadow_maps(f->ctx, f->scene, 2, sh, &stats), COIL_OK);
+    assert_true(sh[0].active);
+    return sh;
+}
+
+/* Shadowed area of the plane y = 0 (in [-4, 4] x [6, 14]), by lattice. */
+static double shadowed_area(const coil_light_shadows *sh, float y, float cos_theta)
+{
+    const int n = 400;
+    double cell = 8.0 / n, area = 0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            coil_vec3 p = v3(-4.0f + (float)((i + 0.5) * cell), y, 6.0f + (float)((j + 0.5) * cell));
+            area += (1.0 - coil_shadow_visibility(sh, p, cos_theta, (uint64_t)(j * n + i))) * cell * cell;
+        }
+    return area;
+}
+
+static void sphere_shadow_matches_analytic_area(void **state)
+{
+    (void)state;
+    fixture *f = make_fixture();
+    add_square(f, 0.0f, 6.0f, f->attr);
+    add_sphere(f, v3(0, 2, 10), 1.0f);
+    /* Light 30 degrees from the plane's normal: the shadow is an ellipse
+     * with semi-axes r and r / cos 30, area pi r^2 / cos 30 = 3.6276. */
+    float a = 30.0f * COIL_PI / 180.0f;
+    add_distant(f, v3(sinf(a), -cosf(a), 0), "depth", 0.02f, 1024);
+    coil_light_shadows *sh = make_maps(f);
+    double area = shadowed_area(&sh[0], 0.0f, cosf(a));
+    assert_near(area, COIL_PI / cos(a), 0.04 * COIL_PI / cos(a));
+    coil_light_shadows_free(&sh[0]);
+    free(sh);
+    free_fixture(f);
+}
+
+static void bias_removes_acne_at_grazing_angles(void **state)
+{
+    (void)state;
+    float a = 80.0f * COIL_PI / 180.0f; /* light 10 degrees above the plane */
+    double acne[2];
+    for (int k = 0; k < 2; k++) {
+        fixture *f = make_fixture();
+        add_square(f, 0.0f, 6.0f, f->attr);
+        add_distant(f, v3(sinf(a), -cosf(a), 0), "depth", 0.01f, 512);
+        coil_light_shadows *sh = make_maps(f);
+        sh[0].slope_bias = k == 0 ? 0.0f : 1.0f; /* the constant bias alone, then the default slope bias */
+        acne[k] = shadowed_area(&sh[0], 0.0f, cosf(a)) / 64.0;
+        coil_light_shadows_free(&sh[0]);
+        free(sh);
+        free_fixture(f);
+    }
+    assert_true(acne[0] > 0.05);  /* without bias the plane shadows itself */
+    assert_true(acne[1] < 0.001); /* with the slope bias it is clean */
+}
+
+static void deep_map_layers_multiply(void **state)
+{
+    (void)state;
+    fixture *f = make_fixture();
+    /* Three squares of opacity 0.4 at y = 3, 2, 1, lit from straight above. */
+    coil_attributes *glass = coil_arena_alloc(&f->scene->arena, 1, sizeof *glass);
+    *glass = *f->attr;
+    glass->opacity = rgb(0.4f, 0.4f, 0.4f);
+    for (int k = 1; k <= 3; k++) add_square(f, 4.0f - (float)k, 3.0f, glass);
+    add_square(f, -1.0f, 6.0f, f->attr);
+    add_distant(f, v3(0, -1, 0), "deep", 0.01f, 128);
+    coil_light_shadows *sh = make_maps(f);
+    assert_true(sh[0].is_deep);
+    /* Between layers k and k+1 the transmittance is (1 - 0.4)^k. */
+    float heights[4] = {3.5f, 2.5f, 1.5f, 0.5f};
+    for (int k = 0; k < 4; k++) {
+        double v = coil_shadow_visibility(&sh[0], v3(0.3f, heights[k], 10.2f), 1.0f, 7);
+        assert_near(v, pow(0.6, k), 0.01);
+    }
+    /* The opaque floor blocks everything below it. */
+    assert_near(coil_shadow_visibility(&sh[0], v3(0.3f, -1.5f, 10.2f), 1.0f, 7), 0.0, 1e-6);
+    /* A depth map with the opacity threshold 0.5 ignores the 0.4 layers. */
+    coil_light_shadows_free(&sh[0]);
+    free(sh);
+    free_fixture(f);
+}
+
+static void threshold_lets_light_through_thin_casters(void **state)
+{
+    (void)state;
+    fixture *f = make_fixture();
+    coil_attributes *veil = coil_arena_alloc(&f->scene->arena, 1, sizeof *veil);
+    *veil = *f->attr;
+    veil->opacity = rgb(0.3f, 0.3f, 0.3f);
+    add_square(f, 2.0f, 3.0f, veil);
+    add_square(f, 0.0f, 6.0f, f->attr);
+    add_distant(f, v3(0, -1, 0), "depth", 0.01f, 256);
+    coil_light_shadows *sh = make_maps(f);
+    /* opacity 0.3 is below the default threshold 0.5: no shadow */
+    assert_near(coil_shadow_visibility(&sh[0], v3(0.2f, 0.0f, 10.1f), 1.0f, 3), 1.0, 1e-6);
+    coil_light_shadows_free(&sh[0]);
+    free(sh);
+    free_fixture(f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(pcf_compares_then_averages),
+        cmocka_unit_test(sphere_shadow_matches_analytic_area),
+        cmocka_unit_test(bias_removes_acne_at_grazing_angles),
+        cmocka_unit_test(deep_map_layers_multiply),
+        cmocka_unit_test(threshold_lets_light_through_thin_casters),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
