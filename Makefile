@@ -20,10 +20,11 @@ $(BUILD)/build.ninja:
 
 demo: all
 	@mkdir -p out
-	@start=$$(date +%s.%N); \
+	@start=$$(date +%s%N); \
 	$(BUILD)/coil render -o out/demo.png || exit $$?; \
-	end=$$(date +%s.%N); \
-	printf 'wrote out/demo.png in %.2f s\n' "$$(echo "$$end - $$start" | bc -l 2>/dev/null || echo 0)"
+	end=$$(date +%s%N); \
+	ms=$$(( (end - start) / 1000000 )); \
+	printf 'wrote out/demo.png in %d.%03d s\n' $$((ms / 1000)) $$((ms % 1000))
 
 test: all
 	$(MESON) test -C $(BUILD) --print-errorlogs

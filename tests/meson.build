@@ -3,6 +3,11 @@ test_env = environment()
 test_env.set('COIL_TEST_DATA', meson.current_source_dir() / 'data')
 test_env.set('COIL_SOURCE_ROOT', meson.project_source_root())
 test_env.set('CMOCKA_MESSAGE_OUTPUT', 'stdout')
+test_depends = []
+if is_variable('coil_exe')
+  test_env.set('COIL_BIN', coil_exe.full_path())
+  test_depends = [coil_exe]
+endif
 
 planned_tests = ['math', 'filter', 'image', 'obj', 'head', 'shaders', 'lexer', 'parser',
   'bad_input', 'dice', 'hider', 'shadow', 'render', 'determinism', 'golden', 'cli', 'hair_shader']
@@ -12,6 +17,6 @@ foreach name : planned_tests
     exe = executable('test_' + name, src,
       include_directories : inc,
       dependencies : [coil_dep, cmocka_dep])
-    test(name, exe, env : test_env, timeout : 300)
+    test(name, exe, env : test_env, timeout : 300, depends : test_depends)
   endif
 endforeach

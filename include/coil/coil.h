@@ -11,6 +11,7 @@
 #ifndef COIL_COIL_H
 #define COIL_COIL_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -120,6 +121,10 @@ typedef struct coil_render_settings {
     coil_image **image_out;    /* if not NULL: receives the rendered image */
     coil_progress_fn progress;
     void *progress_user;
+    /* If not NULL, checked between buckets: once it is non-zero the render
+     * stops with COIL_ERROR_RENDER ("interrupted") and writes no file (a
+     * signal handler may set it). */
+    const volatile sig_atomic_t *cancel;
 } coil_render_settings;
 
 void coil_render_settings_init(coil_render_settings *settings);

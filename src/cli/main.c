@@ -3,6 +3,7 @@
  * Exit codes: 0 success, 1 render failure, 2 bad input. */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,7 +28,7 @@ static const char usage_text[] =
     "  --quiet                  no progress bar, no warnings\n"
     "  --stats                  print counts and the time of each stage\n"
     "\n"
-    "exit status: 0 ok, 1 render failure, 2 bad input\n";
+    "exit status: 0 ok, 1 render failure, 2 bad input, 130 interrupted (nothing written)\n";
 
 typedef struct cli_options {
     const char *scene;
@@ -157,6 +158,15 @@ static int parse_args(int argc, char **argv, cli_options *o, char *filter_name, 
     return -1;
 }
 
+/* Set by SIGINT/SIGTERM; the render stops between buckets and writes nothing. */
+static volatile sig_atomic_t interrupted;
+
+static void on_interrupt(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
 static void progress_bar(void *user, double fraction)
 {
     (void)user;
@@ -249,6 +259,13 @@ static int cmd_render(int argc, char **argv)
         o.settings.output = fallback;
     }
     if (!o.quiet && isatty(STDERR_FILENO)) o.settings.progress = progress_bar;
+    o.settings.cancel = &interrupted;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
 
     coil_render_stats stats;
     st = coil_render(ctx, scene, &o.settings, &stats);
@@ -257,7 +274,7 @@ static int cmd_render(int argc, char **argv)
     } else if (o.stats) {
         print_stats(&stats);
     }
-    int code = st == COIL_OK ? 0 : exit_code_for(st);
+    int code = st == COIL_OK ? 0 : interrupted ? 130 : exit_code_for(st);
     coil_scene_free(scene);
     coil_context_free(ctx);
     return code;

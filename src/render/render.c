@@ -133,6 +133,7 @@ typedef struct job {
     const coil_scene *scene;
     job_mode mode;
     const coil_light_shadows *shadows; /* image passes: per scene light, or NULL */
+    const volatile sig_atomic_t *cancel;
     float opaque_threshold;     /* depth passes */
     int midpoint;
     coil_depth_map *depth_out;
@@ -394,6 +395,10 @@ static void *worker_main(void *arg)
     for (;;) {
         int b = atomic_fetch_add(&j->next_bucket, 1);
         if (b >= j->nbuckets) break;
+        if (j->cancel && *j->cancel) {
+            fail_job(j, "interrupted");
+            break;
+        }
         if (!wait_for_strip(j, b / j->bx)) break;
         render_bucket(w, b);
     }
@@ -955,6 +960,7 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
     j->ctx = ctx;
     j->mode = JOB_IMAGE;
     j->shadows = shadows;
+    j->cancel = settings->cancel;
     outputs out;
     memset(&out, 0, sizeof out);
     coil_status st = setup_image(ctx, scene, settings, j);

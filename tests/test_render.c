@@ -1,0 +1,170 @@
+/* Whole renders through the public API, checked against analytic values. */
+#include "test_common.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "coil/coil.h"
+
+static coil_image *render_text(const char *text, int threads, int xs, int ys)
+{
+    coil_context *ctx = coil_context_new();
+    assert_non_null(ctx);
+    coil_scene *scene = NULL;
+    coil_status st = coil_scene_load_string(ctx, text, "test.rib", NULL, &scene);
+    if (st != COIL_OK) fail_msg("load: %s", coil_context_error(ctx));
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.write_files = 0;
+    s.threads = threads;
+    s.xsamples = xs;
+    s.ysamples = ys;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    st = coil_render(ctx, scene, &s, NULL);
+    if (st != COIL_OK) fail_msg("render: %s", coil_context_error(ctx));
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return img;
+}
+
+static double alpha_sum(const coil_image *img)
+{
+    double a = 0;
+    for (int i = 0; i < img->width * img->height; i++) a += img->rgba[4 * i + 3];
+    return a;
+}
+
+static void sphere_covers_its_disc(void **state)
+{
+    (void)state;
+    /* Orthographic, 4 units over 64 pixels: a unit sphere is a disc of
+     * radius 16 pixels, pi * 256 = 804.25 pixels of coverage. */
+    coil_image *img = render_text("Format 64 64 1\nProjection \"orthographic\"\nScreenWindow -2 2 -2 2\n"
+                                  "PixelFilter \"box\" 1 1\nWorldBegin\nSurface \"constant\"\n"
+                                  "Translate 0 0 5\nSphere 1 -1 1 360\nWorldEnd\n",
+                                  1, 4, 4);
+    assert_int_equal(img->width, 64);
+    assert_near(alpha_sum(img), 804.25, 804.25 * 0.005);
+    /* the centre is covered, a corner is not; depth is the sphere's front */
+    assert_near(img->rgba[(32 * 64 + 32) * 4 + 3], 1.0, 1e-6);
+    assert_near(img->rgba[3], 0.0, 1e-6);
+    assert_near(img->z[32 * 64 + 32], 4.0, 0.01);
+    coil_image_free(img);
+}
+
+static void thin_hair_converges_to_its_area(void **state)
+{
+    (void)state;
+    /* A curve 0.01 wide (0.16 pixel) and 3 long (48 pixels): 7.68 pixels of
+     * coverage, approached as samples per pixel rise. */
+    const char *scene = "Format 64 64 1\nProjection \"orthographic\"\nScreenWindow -2 2 -2 2\n"
+                        "PixelFilter \"box\" 1 1\nWorldBegin\nSurface \"constant\"\nTranslate 0 0 5\n"
+                        "Curves \"linear\" [2] \"nonperiodic\" \"P\" [-1.5 0.1 0  1.5 0.13 0] "
+                        "\"constantwidth\" 0.01\nWorldEnd\n";
+    double expected = 0.16 * 48.0;
+    double err_low, err_high;
+    coil_image *img = render_text(scene, 1, 1, 1);
+    err_low = fabs(alpha_sum(img) - expected) / expected;
+    coil_image_free(img);
+    img = render_text(scene, 1, 8, 8);
+    err_high = fabs(alpha_sum(img) - expected) / expected;
+    coil_image_free(img);
+    assert_true(err_high < 0.03);
+    assert_true(err_high <= err_low + 1e-9);
+}
+
+static void transparent_polygons_composite(void **state)
+{
+    (void)state;
+    coil_image *img = render_text("Format 16 16 1\nProjection \"orthographic\"\nScreenWindow -1 1 -1 1\n"
+                                  "PixelFilter \"box\" 1 1\nWorldBegin\nSurface \"constant\"\n"
+                                  "Opacity [0.5 0.5 0.5]\nColor [1 0 0]\n"
+                                  "Polygon \"P\" [-2 -2 2  2 -2 2  2 2 2  -2 2 2]\n"
+                                  "Color [0 1 0]\n"
+                                  "Polygon \"P\" [-2 -2 1  2 -2 1  2 2 1  -2 2 1]\nWorldEnd\n",
+                                  1, 2, 2);
+    const float *p = &img->rgba[(8 * 16 + 8) * 4];
+    /* green (nearer) 0.5, then red through it 0.25; alpha 0.75 */
+    assert_near(p[0], 0.25, 1e-5);
+    assert_near(p[1], 0.5, 1e-5);
+    assert_near(p[3], 0.75, 1e-5);
+    coil_image_free(img);
+}
+
+static coil_image *render_demo(int threads)
+{
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    assert_int_equal(coil_scene_load_demo(ctx, &scene), COIL_OK);
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.write_files = 0;
+    s.threads = threads;
+    s.xsamples = s.ysamples = 2;
+    s.has_crop = 1;
+    s.crop[0] = 0.3f;
+    s.crop[1] = 0.7f;
+    s.crop[2] = 0.2f;
+    s.crop[3] = 0.6f;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return img;
+}
+
+static void same_image_for_any_thread_count(void **state)
+{
+    (void)state;
+    coil_image *a = render_demo(1), *b = render_demo(2);
+    assert_int_equal(a->width, b->width);
+    assert_true(alpha_sum(a) > 100.0);
+    assert_memory_equal(a->rgba, b->rgba, (size_t)a->width * a->height * 4 * sizeof(float));
+    assert_memory_equal(a->z, b->z, (size_t)a->width * a->height * sizeof(float));
+    coil_image_free(a);
+    coil_image_free(b);
+}
+
+static void plain_rib_renders_unchanged(void **state)
+{
+    (void)state;
+    const char *root = getenv("COIL_SOURCE_ROOT");
+    assert_non_null(root);
+    char path[4096];
+    snprintf(path, sizeof path, "%s/scenes/spheres.rib", root);
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    coil_status st = coil_scene_load_file(ctx, path, &scene);
+    if (st != COIL_OK) fail_msg("%s", coil_context_error(ctx));
+    assert_int_equal(coil_scene_warning_count(scene), 0);
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.write_files = 0;
+    s.xsamples = s.ysamples = 1;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+    /* Something was lit: the floor and spheres cover most of the frame. */
+    double lit = 0;
+    for (int i = 0; i < img->width * img->height; i++) lit += img->rgba[4 * i];
+    assert_true(alpha_sum(img) > 0.5 * img->width * img->height);
+    assert_true(lit > 0.05 * img->width * img->height);
+    coil_image_free(img);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sphere_covers_its_disc),
+        cmocka_unit_test(thin_hair_converges_to_its_area),
+        cmocka_unit_test(transparent_polygons_composite),
+        cmocka_unit_test(same_image_for_any_thread_count),
+        cmocka_unit_test(plain_rib_renders_unchanged),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
