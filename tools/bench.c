@@ -9,6 +9,7 @@
  *   threads  the demo at 1 and 2 threads: wall time and speed-up
  *   memory   peak RSS of the demo at 1024x1024 and 4096x4096 (child processes)
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -152,6 +153,86 @@ static void bench_memory(const bench_args *a)
            (double)small / 1024.0, (double)large / 1024.0, (double)large / (double)small);
 }
 
+/* ---- the straight-hair reference workload (issue "straight hair") ------ */
+
+/* RIB text: `strands` linear curves of `segments` segments over a unit
+ * sphere, width 0.004, two spotlights, 640x480, 4x4 samples, gaussian 2. */
+static char *hair_workload(int strands, int segments)
+{
+    size_t cap = (size_t)strands * (size_t)(segments + 1) * 3 * 16 + 4096;
+    char *text = malloc(cap);
+    if (!text) return NULL;
+    size_t n = 0;
+    n += (size_t)snprintf(text + n, cap - n,
+                          "Format 640 480 1\nPixelSamples 4 4\nPixelFilter \"gaussian\" 2 2\n"
+                          "Projection \"perspective\" \"fov\" 40\nTranslate 0 0 4.5\nWorldBegin\n"
+                          "LightSource \"spotlight\" 1 \"from\" [3 4 -5] \"to\" [0 0 0] \"intensity\" 50 "
+                          "\"coneangle\" 0.6\n"
+                          "LightSource \"spotlight\" 2 \"from\" [-4 2 -3] \"to\" [0 0 0] \"intensity\" 15 "
+                          "\"coneangle\" 0.6 \"__nonspecular\" 1\n"
+                          "Surface \"hair\" \"Kd\" 0.6 \"Ks\" 0.4\nColor [0.1 0.07 0.05]\n"
+                          "Curves \"linear\" [");
+    for (int i = 0; i < strands; i++) n += (size_t)snprintf(text + n, cap - n, "%d ", segments + 1);
+    n += (size_t)snprintf(text + n, cap - n, "] \"nonperiodic\" \"P\" [");
+    for (int i = 0; i < strands; i++) {
+        /* golden-angle spiral: uniform roots over the sphere */
+        float z = 1.0f - 2.0f * ((float)i + 0.5f) / (float)strands;
+        float r = sqrtf(1.0f - z * z), phi = 2.39996323f * (float)i;
+        float dx = r * cosf(phi), dy = z, dz = r * sinf(phi);
+        for (int k = 0; k <= segments; k++) {
+            float t = (float)k / (float)segments, len = 0.35f * t;
+            float x = dx * (1.0f + len), y = dy * (1.0f + len) - 0.3f * t * t, zz = dz * (1.0f + len);
+            n += (size_t)snprintf(text + n, cap - n, "%.4f %.4f %.4f ", x, y, zz);
+        }
+    }
+    snprintf(text + n, cap - n, "] \"constantwidth\" 0.004\nWorldEnd\n");
+    return text;
+}
+
+static double hair_render_seconds(int strands, int segments, coil_render_stats *out)
+{
+    char *text = hair_workload(strands, segments);
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = NULL;
+    if (!text || coil_scene_load_string(ctx, text, "hair-workload", NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: hair workload: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    free(text);
+    coil_render_stats st = render_once(ctx, scene, 1);
+    if (out) *out = st;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return st.seconds_total;
+}
+
+static void bench_hair(const bench_args *a)
+{
+    int runs = a->quick ? 1 : 3;
+    double t[8];
+    coil_render_stats st = {0};
+    for (int i = 0; i < runs; i++) t[i] = hair_render_seconds(7200, 20, &st);
+    printf("hair    : 7,200 strands x 20 segments, 640x480, 4x4, 1 thread: %.3f s (median of %d; target < 0.8;"
+           " Aqsis 1.8 7.7 s, Cycles 10.3 s)\n", median(t, runs), runs);
+    printf("          %llu grids, %llu micropolygons\n", (unsigned long long)st.grids,
+           (unsigned long long)st.micropolygons);
+    if (a->quick) return;
+    /* linearity: strands and segments, each point a median of 3 */
+    int strands[3] = {1800, 3600, 7200}, segs[3] = {5, 10, 20};
+    printf("          strands:");
+    for (int k = 0; k < 3; k++) {
+        for (int i = 0; i < runs; i++) t[i] = hair_render_seconds(strands[k], 20, NULL);
+        printf(" %d -> %.3f s", strands[k], median(t, runs));
+    }
+    printf("\n          segments:");
+    for (int k = 0; k < 3; k++) {
+        for (int i = 0; i < runs; i++) t[i] = hair_render_seconds(7200, segs[k], NULL);
+        printf(" %d -> %.3f s", segs[k], median(t, runs));
+    }
+    printf("\n");
+}
+
 typedef struct bench {
     const char *name;
     void (*run)(const bench_args *);
@@ -161,6 +242,7 @@ static const bench benches[] = {
     {"rates", bench_rates},
     {"threads", bench_threads},
     {"memory", bench_memory},
+    {"hair", bench_hair},
 };
 
 int main(int argc, char **argv)
@@ -170,7 +252,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair]\n");
             return 2;
         }
     }
