@@ -1,0 +1,353 @@
+/* The scene-file lexer. It is the inner loop of parsing big Curves files, so
+ * numbers are converted by hand (no strtod: locale-independent and about
+ * three times faster) and nothing is allocated per token. */
+#include "scene/lexer.h"
+
+#include <float.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util/mem.h"
+
+void coil_lexer_init(coil_lexer *lx, const char *text, size_t length)
+{
+    memset(lx, 0, sizeof *lx);
+    lx->pos = text;
+    lx->end = text + length;
+    lx->line_start = text;
+    lx->line = 1;
+    lx->error_status = COIL_OK;
+}
+
+void coil_lexer_free(coil_lexer *lx)
+{
+    free(lx->buf);
+    lx->buf = NULL;
+    lx->buf_cap = 0;
+}
+
+const char *coil_token_kind_name(coil_token_kind kind)
+{
+    switch (kind) {
+    case COIL_TOKEN_EOF: return "end of file";
+    case COIL_TOKEN_NAME: return "name";
+    case COIL_TOKEN_NUMBER: return "number";
+    case COIL_TOKEN_STRING: return "string";
+    case COIL_TOKEN_LBRACKET: return "'['";
+    case COIL_TOKEN_RBRACKET: return "']'";
+    case COIL_TOKEN_ERROR: break;
+    }
+    return "bad token";
+}
+
+static coil_token_kind fail(coil_lexer *lx, coil_token *tok, coil_status status, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+static coil_token_kind fail(coil_lexer *lx, coil_token *tok, coil_status status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(lx->error, sizeof lx->error, fmt, ap);
+    va_end(ap);
+    lx->error_status = status;
+    tok->kind = COIL_TOKEN_ERROR;
+    /* Stay here: the next call reports the same error again. */
+    lx->pos = lx->end;
+    return COIL_TOKEN_ERROR;
+}
+
+static int is_space(unsigned char c)
+{
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+
+static int is_alpha(unsigned char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
+static int is_digit(unsigned char c) { return c >= '0' && c <= '9'; }
+
+/* Characters that may follow a number or a name directly. */
+static int is_delimiter(unsigned char c)
+{
+    return is_space(c) || c == '[' || c == ']' || c == '"' || c == '#';
+}
+
+/* Exact powers of ten representable in a double. */
+static const double exact_pow10[] = {
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+    1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
+};
+
+static double scale_pow10(double v, int e)
+{
+    if (v == 0.0) return 0.0;
+    if (e >= 0 && e <= 22) return v * exact_pow10[e];
+    if (e < 0 && e >= -22) return v / exact_pow10[-e];
+    if (e > 400) return HUGE_VAL;
+    if (e < -400) return 0.0;
+    return v * pow(10.0, e);
+}
+
+static int word_is(const char *p, size_t n, const char *word)
+{
+    if (strlen(word) != n) return 0;
+    for (size_t i = 0; i < n; i++) {
+        char c = p[i];
+        if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
+        if (c != word[i]) return 0;
+    }
+    return 1;
+}
+
+static int is_nonfinite_word(const char *p, size_t n)
+{
+    return word_is(p, n, "nan") || word_is(p, n, "inf") || word_is(p, n, "infinity");
+}
+
+static const char *skip_to_delimiter(const char *p, const char *end)
+{
+    while (p < end && !is_delimiter((unsigned char)*p)) p++;
+    return p;
+}
+
+static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
+{
+    const char *start = lx->pos, *p = start, *end = lx->end;
+    int negative = 0;
+    if (*p == '+' || *p == '-') {
+        negative = (*p == '-');
+        p++;
+    }
+    if (p < end && is_alpha((unsigned char)*p)) {
+        const char *w = p;
+        while (p < end && is_alpha((unsigned char)*p)) p++;
+        const char *stop = skip_to_delimiter(p, end);
+        if (stop == p && is_nonfinite_word(w, (size_t)(p - w)))
+            return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(stop - start), start);
+        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
+    }
+    uint64_t mantissa = 0;
+    int digits = 0, exp10 = 0, any_digit = 0, is_integer = 1;
+    while (p < end && is_digit((unsigned char)*p)) {
+        any_digit = 1;
+        if (digits < 19) {
+            mantissa = mantissa * 10 + (uint64_t)(*p - '0');
+            if (mantissa) digits++;
+        } else {
+            exp10++;
+        }
+        p++;
+    }
+    if (p < end && *p == '.') {
+        is_integer = 0;
+        p++;
+        while (p < end && is_digit((unsigned char)*p)) {
+            any_digit = 1;
+            if (digits < 19) {
+                mantissa = mantissa * 10 + (uint64_t)(*p - '0');
+                if (mantissa) digits++;
+                exp10--;
+            }
+            p++;
+        }
+    }
+    if (!any_digit) {
+        const char *stop = skip_to_delimiter(p, end);
+        if (stop == start) stop = start + 1;
+        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
+    }
+    if (p < end && (*p == 'e' || *p == 'E')) {
+        is_integer = 0;
+        const char *q = p + 1;
+        int eneg = 0, evalue = 0;
+        if (q < end && (*q == '+' || *q == '-')) {
+            eneg = (*q == '-');
+            q++;
+        }
+        if (q >= end || !is_digit((unsigned char)*q)) {
+            const char *stop = skip_to_delimiter(q, end);
+            return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
+        }
+        while (q < end && is_digit((unsigned char)*q)) {
+            if (evalue < 100000) evalue = evalue * 10 + (*q - '0');
+            q++;
+        }
+        exp10 += eneg ? -evalue : evalue;
+        p = q;
+    }
+    if (p < end && !is_delimiter((unsigned char)*p)) {
+        const char *stop = skip_to_delimiter(p, end);
+        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
+    }
+    double v = scale_pow10((double)mantissa, exp10);
+    if (!(fabs(v) <= FLT_MAX))
+        return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(p - start), start);
+    tok->kind = COIL_TOKEN_NUMBER;
+    tok->text = start;
+    tok->length = (size_t)(p - start);
+    tok->number = negative ? -v : v;
+    tok->is_integer = is_integer;
+    lx->pos = p;
+    return COIL_TOKEN_NUMBER;
+}
+
+static int buf_put(coil_lexer *lx, size_t *n, char c)
+{
+    if (*n + 1 >= lx->buf_cap) {
+        size_t cap = lx->buf_cap ? lx->buf_cap * 2 : 256;
+        char *b = coil_realloc(lx->buf, cap, 1);
+        if (!b) return 0;
+        lx->buf = b;
+        lx->buf_cap = cap;
+    }
+    lx->buf[(*n)++] = c;
+    return 1;
+}
+
+static int octal(char c) { return c >= '0' && c <= '7'; }
+
+static int hex_value(char c)
+{
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+}
+
+static coil_token_kind lex_string(coil_lexer *lx, coil_token *tok)
+{
+    const char *p = lx->pos + 1, *end = lx->end;
+    size_t n = 0;
+    for (;;) {
+        if (p >= end) return fail(lx, tok, COIL_ERROR_INPUT, "unterminated string");
+        char c = *p++;
+        if (c == '"') break;
+        if (c == '\n') {
+            lx->line++;
+            lx->line_start = p;
+        } else if (c == '\\') {
+            if (p >= end) return fail(lx, tok, COIL_ERROR_INPUT, "unterminated string");
+            char e = *p++;
+            switch (e) {
+            case 'n': c = '\n'; break;
+            case 't': c = '\t'; break;
+            case 'r': c = '\r'; break;
+            case 'b': c = '\b'; break;
+            case 'f': c = '\f'; break;
+            case 'v': c = '\v'; break;
+            case 'a': c = '\a'; break;
+            case '\\': c = '\\'; break;
+            case '"': c = '"'; break;
+            case '\'': c = '\''; break;
+            case '?': c = '?'; break;
+            case '\n': /* a backslash at the end of a line continues the string */
+                lx->line++;
+                lx->line_start = p;
+                continue;
+            case 'x': {
+                int v = 0, k = 0, h;
+                while (k < 2 && p < end && (h = hex_value(*p)) >= 0) {
+                    v = v * 16 + h;
+                    p++;
+                    k++;
+                }
+                if (k == 0) return fail(lx, tok, COIL_ERROR_INPUT, "bad escape '\\x' in string");
+                c = (char)v;
+                break;
+            }
+            default:
+                if (octal(e)) {
+                    int v = e - '0', k = 1;
+                    while (k < 3 && p < end && octal(*p)) {
+                        v = v * 8 + (*p++ - '0');
+                        k++;
+                    }
+                    c = (char)(v & 0xff);
+                } else {
+                    if ((unsigned char)e < 0x20 || (unsigned char)e >= 0x7f)
+                        return fail(lx, tok, COIL_ERROR_INPUT, "bad escape (byte 0x%02x) in string",
+                                    (unsigned char)e);
+                    return fail(lx, tok, COIL_ERROR_INPUT, "bad escape '\\%c' in string", e);
+                }
+            }
+        }
+        if (!buf_put(lx, &n, c)) return fail(lx, tok, COIL_ERROR_NOMEM, "out of memory reading a string");
+    }
+    if (!buf_put(lx, &n, '\0')) return fail(lx, tok, COIL_ERROR_NOMEM, "out of memory reading a string");
+    tok->kind = COIL_TOKEN_STRING;
+    tok->text = lx->buf;
+    tok->length = n - 1;
+    lx->pos = p;
+    return COIL_TOKEN_STRING;
+}
+
+coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
+{
+    const char *p = lx->pos, *end = lx->end;
+    if (lx->error_status != COIL_OK) {
+        tok->kind = COIL_TOKEN_ERROR;
+        return COIL_TOKEN_ERROR;
+    }
+    /* Whitespace and comments. */
+    for (;;) {
+        while (p < end && is_space((unsigned char)*p)) {
+            if (*p == '\n') {
+                lx->line++;
+                lx->line_start = p + 1;
+            }
+            p++;
+        }
+        if (p < end && *p == '#') {
+            const char *nl = memchr(p, '\n', (size_t)(end - p));
+            p = nl ? nl : end;
+            continue;
+        }
+        break;
+    }
+    lx->pos = p;
+    tok->line = lx->line;
+    tok->col = (int)(p - lx->line_start) + 1;
+    tok->text = p;
+    tok->length = 0;
+    tok->number = 0.0;
+    tok->is_integer = 0;
+    if (p >= end) {
+        tok->kind = COIL_TOKEN_EOF;
+        return COIL_TOKEN_EOF;
+    }
+    unsigned char c = (unsigned char)*p;
+    if (is_digit(c) || c == '.' || c == '-' || c == '+') return lex_number(lx, tok);
+    if (is_alpha(c)) {
+        const char *q = p + 1;
+        while (q < end && (is_alpha((unsigned char)*q) || is_digit((unsigned char)*q))) q++;
+        if (q < end && !is_delimiter((unsigned char)*q)) {
+            const char *stop = skip_to_delimiter(q, end);
+            return fail(lx, tok, COIL_ERROR_INPUT, "bad name '%.*s'", (int)(stop - p), p);
+        }
+        if (is_nonfinite_word(p, (size_t)(q - p)))
+            return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(q - p), p);
+        tok->kind = COIL_TOKEN_NAME;
+        tok->length = (size_t)(q - p);
+        lx->pos = q;
+        return COIL_TOKEN_NAME;
+    }
+    switch (c) {
+    case '"': return lex_string(lx, tok);
+    case '[':
+        lx->pos = p + 1;
+        tok->kind = COIL_TOKEN_LBRACKET;
+        tok->length = 1;
+        return COIL_TOKEN_LBRACKET;
+    case ']':
+        lx->pos = p + 1;
+        tok->kind = COIL_TOKEN_RBRACKET;
+        tok->length = 1;
+        return COIL_TOKEN_RBRACKET;
+    default: break;
+    }
+    if (c < 0x20 || c >= 0x7f)
+        return fail(lx, tok, COIL_ERROR_INPUT, "unexpected byte 0x%02x (binary RIB is not supported)", c);
+    return fail(lx, tok, COIL_ERROR_INPUT, "unexpected character '%c'", c);
+}

@@ -1,0 +1,7 @@
+coil_sources += files(
+  'lexer.c',
+  'parser.c',
+  'state.c',
+  'load.c',
+  'demo.c',
+)
