@@ -1,8 +1,8 @@
 /* surface null(): RenderMan's null shader "does nothing" (RI Spec 3.2,
- * Appendix A), which leaves Ci and Oi undefined. coil defines both as zero,
- * so a surface with it is invisible: it adds no colour and hides nothing
- * behind it (Oi = Os with Ci = 0 would instead cut a black silhouette into
- * the image). Any parameters are ignored. */
+ * Appendix A): Ci stays black and Oi keeps the surface's opacity Os, as in
+ * other RenderMan renderers. That is what depth passes rely on: RIBs made
+ * for them use Surface "null" so the shadow map gets the geometry's depth
+ * without paying for shading. Any parameters are ignored. */
 #include <string.h>
 
 #include "shaders.h"
@@ -14,7 +14,7 @@ static void null_shade(const void *instance, const coil_shading_grid *grid,
     (void)env;
     size_t count = grid->count > 0 ? (size_t)grid->count : 0;
     memset(grid->Ci, 0, count * sizeof *grid->Ci);
-    memset(grid->Oi, 0, count * sizeof *grid->Oi);
+    memcpy(grid->Oi, grid->Os, count * sizeof *grid->Oi);
 }
 
 const coil_surface_shader_desc coil_null_shader = {

@@ -489,7 +489,7 @@ static void test_defaultsurface(void **state)
     assert_color(g.Oi[3], 0.5, 0.5, 0.5);
 }
 
-static void test_null_is_invisible(void **state)
+static void test_null_is_black_and_keeps_opacity(void **state)
 {
     fixture *f = *state;
     test_grid g;
@@ -497,7 +497,7 @@ static void test_null_is_invisible(void **state)
     shade(f, "null", NULL, 0, &g);
     for (int p = 0; p < 3; p++) {
         assert_color(g.Ci[p], 0.0, 0.0, 0.0);
-        assert_color(g.Oi[p], 0.0, 0.0, 0.0);
+        assert_color(g.Oi[p], g.Os[p].r, g.Os[p].g, g.Os[p].b);
     }
     assert_float_equal(g.Ci[3].r, -7.0, 0.0); /* nothing past the grid */
 }
@@ -772,7 +772,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_shading_normals_faceforward, setup, teardown),
         cmocka_unit_test_setup_teardown(test_constant, setup, teardown),
         cmocka_unit_test_setup_teardown(test_defaultsurface, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_null_is_invisible, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_null_is_black_and_keeps_opacity, setup, teardown),
         cmocka_unit_test_setup_teardown(test_bind_errors, setup, teardown),
         cmocka_unit_test_setup_teardown(test_register_user_shader, setup, teardown),
         cmocka_unit_test_setup_teardown(test_context_registers_builtins, setup, teardown),

@@ -2,9 +2,11 @@
  * map-making path against analytic areas, bias, and deep-map transmittance. */
 #include "test_common.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "coil/coil.h"
 #include "core/context.h"
 #include "render/render.h"
 #include "shade/shading.h"
@@ -227,6 +229,82 @@ static void threshold_lets_light_through_thin_casters(void **state)
     free_fixture(f);
 }
 
+/* ---- RenderMan's two-pass route against the automatic map ------------- */
+
+static const char *geometry =
+    "Surface \"matte\"\n"
+    "Polygon \"P\" [-3 -1 3  3 -1 3  3 -1 9  -3 -1 9]\n"
+    "AttributeBegin\nTranslate 0 0 6\nSphere 0.5 -0.5 0.5 360\nAttributeEnd\n";
+
+static coil_image *render_rib(const char *text)
+{
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    coil_status st = coil_scene_load_string(ctx, text, "twopass.rib", NULL, &scene);
+    if (st != COIL_OK) fail_msg("load: %s", coil_context_error(ctx));
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    coil_image *img = NULL;
+    s.image_out = &img;
+    st = coil_render(ctx, scene, &s, NULL);
+    if (st != COIL_OK) fail_msg("render: %s", coil_context_error(ctx));
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return img;
+}
+
+static void two_pass_rib_matches_automatic_mode(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/coil-twopass-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    const char *light = "LightSource \"shadowspot\" 1 \"from\" [0 3 5] \"to\" [0 -1 6] \"coneangle\" 0.5 "
+                        "\"intensity\" 20 \"samples\" 16 \"bias\" 0.05 \"shadowmapsize\" 256 \"shadowname\" ";
+    const char *view = "Format 96 96 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 50\n";
+    char *auto_rib = malloc(8192), *two_rib = malloc(16384);
+    snprintf(auto_rib, 8192, "%sWorldBegin\n%s\"auto\"\n%sWorldEnd\n", view, light, geometry);
+    /* the depth pass: a camera at the light, as coil places its own */
+    coil_mat4 m = coil_light_view(v3(0, 3, 5), v3(0, -1, 6));
+    char transform[512];
+    int n = snprintf(transform, sizeof transform, "Transform [");
+    for (int i = 0; i < 16; i++) n += snprintf(transform + n, sizeof transform - (size_t)n, " %.9g", m.m[i / 4][i % 4]);
+    snprintf(transform + n, sizeof transform - (size_t)n, " ]\n");
+    float fov = 2.0f * 0.5f * 180.0f / COIL_PI * 1.05f;
+    snprintf(two_rib, 16384,
+             "FrameBegin 1\nFormat 256 256 1\nPixelSamples 1 1\nPixelFilter \"box\" 1 1\n"
+             "Display \"%s/key.z\" \"zfile\" \"z\"\nProjection \"perspective\" \"fov\" %.9g\n%s"
+             "WorldBegin\n%sSurface \"null\"\nWorldEnd\nFrameEnd\n"
+             "MakeShadow \"%s/key.z\" \"%s/key.shad\"\n"
+             "FrameBegin 2\n%sWorldBegin\n%s\"%s/key.shad\"\n%sWorldEnd\nFrameEnd\n",
+             dir, (double)fov, transform, geometry, dir, dir, view, light, dir, geometry);
+    char *plain_rib = malloc(8192);
+    snprintf(plain_rib, 8192, "%sWorldBegin\n%s\"\"\n%sWorldEnd\n", view, light, geometry);
+    coil_image *a = render_rib(auto_rib), *b = render_rib(two_rib), *c = render_rib(plain_rib);
+    assert_int_equal(a->width, b->width);
+    double diff = 0, lit = 0, unshadowed = 0;
+    int npx = a->width * a->height;
+    for (int i = 0; i < npx; i++) {
+        diff += fabs(a->rgba[4 * i] - b->rgba[4 * i]);
+        unshadowed += fabs(a->rgba[4 * i] - c->rgba[4 * i]);
+        lit += a->rgba[4 * i];
+    }
+    /* The floor is lit and shadowed alike (maps jittered differently),
+     * and the shadow is there: without it the image differs far more. */
+    assert_true(lit > 0.05 * npx);
+    print_message("two-pass vs automatic: mean difference %.5f; without shadows %.5f\n", diff / npx, unshadowed / npx);
+    assert_true(unshadowed / npx > 0.003);
+    assert_near(diff / npx, 0.0, 0.1 * unshadowed / npx);
+    coil_image_free(c);
+    free(plain_rib);
+    coil_image_free(a);
+    coil_image_free(b);
+    free(auto_rib);
+    free(two_rib);
+    char cmd[256];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -235,6 +313,7 @@ int main(void)
         cmocka_unit_test(bias_removes_acne_at_grazing_angles),
         cmocka_unit_test(deep_map_layers_multiply),
         cmocka_unit_test(threshold_lets_light_through_thin_casters),
+        cmocka_unit_test(two_pass_rib_matches_automatic_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

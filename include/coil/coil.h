@@ -66,7 +66,11 @@ coil_status coil_scene_load_string(coil_context *ctx, const char *text, const ch
 coil_status coil_scene_load_demo(coil_context *ctx, coil_scene **out);
 void coil_scene_free(coil_scene *scene);
 
-/* The image files the scene's Display requests name (0 if none). */
+/* Frames in the scene file (FrameBegin/FrameEnd blocks; at least 1).
+ * coil_render renders them in order; -o, image_out and the Display
+ * queries below concern the last one. */
+int coil_scene_frame_count(const coil_scene *scene);
+/* The image files the last frame's Display requests name (0 if none). */
 int coil_scene_display_count(const coil_scene *scene);
 const char *coil_scene_display_path(const coil_scene *scene, int index);
 /* Warnings issued while loading. */

@@ -327,7 +327,12 @@ void coil_samples_filter(const coil_sample_buffer *b, const coil_filter_table *f
             if (z) {
                 float zmin = INFINITY;
                 int s0 = ((y - b->py0) * b->pw + (x - b->px0)) * spp;
-                for (int s = s0; s < s0 + spp; s++) zmin = fminf(zmin, b->zopaque[s]);
+                for (int s = s0; s < s0 + spp; s++) {
+                    float zs = b->zopaque[s];
+                    /* Woo's midpoint depth, for zfiles made with depthfilter "midpoint" */
+                    if (b->zsecond && zs < INFINITY && b->zsecond[s] < INFINITY) zs = 0.5f * (zs + b->zsecond[s]);
+                    zmin = fminf(zmin, zs);
+                }
                 z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = zmin;
             }
         }

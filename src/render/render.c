@@ -418,6 +418,7 @@ static int worker_init(worker *w, job *j)
     if (j->mode != JOB_IMAGE &&
         !coil_samples_depth_mode(&w->samples, j->opaque_threshold, j->mode == JOB_DEEP, j->midpoint))
         return 0;
+    if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
     return 1;
@@ -576,6 +577,9 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
     if (!coil_filter_table_init(&j->filter, kind, fxw, fyw))
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the filter table");
     j->seed = coil_mix64(opt->seed) ^ s->seed;
+    /* A depth pass for a zfile honours Hider "hidden" "depthfilter" "midpoint". */
+    for (int i = 0; i < opt->ndisplays; i++)
+        if (opt->displays[i].zfile && opt->depth_midpoint) j->midpoint = 1;
     return COIL_OK;
 }
 
@@ -935,16 +939,10 @@ coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, 
 
 /* ---- the entry point --------------------------------------------------- */
 
-coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
-                        coil_render_stats *stats_out)
+static coil_status render_frame(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
+                                coil_render_stats *stats_out)
 {
     double t_start = now_seconds();
-    coil_render_settings defaults;
-    if (!settings) {
-        coil_render_settings_init(&defaults);
-        settings = &defaults;
-    }
-    if (settings->image_out) *settings->image_out = NULL;
     coil_render_stats stats;
     memset(&stats, 0, sizeof stats);
     stats.primitives = (uint64_t)scene->nprims;
@@ -985,5 +983,59 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
     free(shadows);
     stats.seconds_total = now_seconds() - t_start;
     if (stats_out) *stats_out = stats;
+    return st;
+}
+
+static coil_status run_make_shadow(coil_context *ctx, const coil_make_shadow_step *steps, int n)
+{
+    for (int i = 0; i < n; i++) {
+        coil_status st = coil_make_shadow(ctx, steps[i].zfile, steps[i].map);
+        if (st != COIL_OK) return st;
+    }
+    return COIL_OK;
+}
+
+static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
+{
+    add_stats(total, frame);
+    total->primitives += frame->primitives;
+    total->seconds_setup += frame->seconds_setup;
+    total->seconds_shadow += frame->seconds_shadow;
+    total->seconds_output += frame->seconds_output;
+    if (frame->threads > total->threads) total->threads = frame->threads;
+}
+
+/* Renders every frame in order, running MakeShadow requests where they
+ * stand between frames; the output override and the in-memory image
+ * concern the last frame. */
+coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
+                        coil_render_stats *stats_out)
+{
+    double t_start = now_seconds();
+    coil_render_settings defaults;
+    if (!settings) {
+        coil_render_settings_init(&defaults);
+        settings = &defaults;
+    }
+    if (settings->image_out) *settings->image_out = NULL;
+    coil_render_stats total;
+    memset(&total, 0, sizeof total);
+    coil_status st = COIL_OK;
+    for (const coil_scene *frame = scene; frame && st == COIL_OK; frame = frame->next_frame) {
+        coil_render_settings s = *settings;
+        if (frame->next_frame) {
+            s.output = NULL;
+            s.image_out = NULL;
+            s.progress = NULL;
+        }
+        st = run_make_shadow(ctx, frame->before, frame->nbefore);
+        coil_render_stats stats;
+        memset(&stats, 0, sizeof stats);
+        if (st == COIL_OK) st = render_frame(ctx, frame, &s, &stats);
+        sum_stats(&total, &stats);
+        if (st == COIL_OK) st = run_make_shadow(ctx, frame->after, frame->nafter);
+    }
+    total.seconds_total = now_seconds() - t_start;
+    if (stats_out) *stats_out = total;
     return st;
 }

@@ -20,6 +20,7 @@ const coil_request_def coil_requests[] = {
     /* blocks */
     {"FrameBegin", "|i", coil_req_frame_begin, 0},
     {"FrameEnd", "", coil_req_frame_end, 0},
+    {"MakeShadow", "ss", coil_req_make_shadow, 0},
     {"WorldBegin", "", coil_req_world_begin, 0},
     {"WorldEnd", "", coil_req_world_end, 0},
     {"AttributeBegin", "", coil_req_attribute_begin, 0},
@@ -94,7 +95,7 @@ static const unsupported_request unsupported[] = {
     {"ObjectBegin", "ObjectEnd"}, {"ObjectEnd", NULL}, {"ObjectInstance", NULL},
     {"ArchiveBegin", "ArchiveEnd"}, {"ArchiveEnd", NULL},
     {"SolidBegin", NULL}, {"SolidEnd", NULL},
-    {"MakeTexture", NULL}, {"MakeShadow", NULL}, {"MakeLatLongEnvironment", NULL},
+    {"MakeTexture", NULL}, {"MakeLatLongEnvironment", NULL},
     {"MakeCubeFaceEnvironment", NULL}, {"MakeBump", NULL},
     {"Interior", NULL}, {"Exterior", NULL}, {"Displacement", NULL},
     {"AreaLightSource", NULL}, {"TextureCoordinates", NULL}, {"DepthOfField", NULL},
@@ -224,6 +225,20 @@ static const standard_decl standard_decls[] = {
     {"detail", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
     {"name", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"jitter", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    /* shadows (docs/shadows.md) */
+    {"samples", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"blur", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"bias", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"bias0", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"bias1", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"slopebias", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"shadowmapsize", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"shadowthreshold", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"shadowcomposite", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"shadowdepth", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"shadowsampling", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"shadowtype", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"depthfilter", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
 };
 
 static const coil_decl *standard_decl_find(const char *name, coil_decl *tmp)
@@ -1030,7 +1045,7 @@ coil_status coil_parse_finish(coil_parser *p)
         return coil_fail(p->ctx, COIL_ERROR_INPUT, "%s:%d:%d: error: %s is never closed (no %s before the end of the file)",
                          b->path, b->line, b->col, begin, end);
     }
-    return COIL_OK;
+    return coil_state_finish_frames(&p->state);
 }
 
 const char *coil_parse_resolve_path(coil_parser *p, const char *name)

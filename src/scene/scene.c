@@ -41,6 +41,15 @@ coil_scene *coil_scene_alloc(void)
 
 void coil_scene_free(coil_scene *scene)
 {
+    while (scene && scene->next_frame) { /* later frames first: they may share the first frame's data */
+        coil_scene *prev = scene, *last = scene->next_frame;
+        while (last->next_frame) {
+            prev = last;
+            last = last->next_frame;
+        }
+        prev->next_frame = NULL;
+        coil_scene_free(last);
+    }
     if (!scene) return;
     free(scene->lights);
     free(scene->prims);
@@ -77,12 +86,32 @@ coil_light *coil_scene_add_light(coil_scene *scene)
     return l;
 }
 
-int coil_scene_display_count(const coil_scene *scene) { return scene->options.ndisplays; }
+/* The frame that -o and the in-memory image refer to: the last one. */
+static const coil_scene *last_frame(const coil_scene *scene)
+{
+    while (scene->next_frame) scene = scene->next_frame;
+    return scene;
+}
+
+int coil_scene_display_count(const coil_scene *scene) { return last_frame(scene)->options.ndisplays; }
 
 const char *coil_scene_display_path(const coil_scene *scene, int index)
 {
+    scene = last_frame(scene);
     if (index < 0 || index >= scene->options.ndisplays) return NULL;
     return scene->options.displays[index].path;
 }
 
-int coil_scene_warning_count(const coil_scene *scene) { return scene->warnings; }
+int coil_scene_frame_count(const coil_scene *scene)
+{
+    int n = 0;
+    for (; scene; scene = scene->next_frame) n++;
+    return n;
+}
+
+int coil_scene_warning_count(const coil_scene *scene)
+{
+    int n = 0;
+    for (; scene; scene = scene->next_frame) n += scene->warnings;
+    return n;
+}

@@ -165,8 +165,18 @@ typedef struct coil_primitive {
     } u;
 } coil_primitive;
 
+/* MakeShadow "zfile" "map": run when the render reaches it. */
+typedef struct coil_make_shadow_step {
+    const char *zfile, *map;
+} coil_make_shadow_step;
+
+/* A scene file holds one or more frames (FrameBegin/FrameEnd); each is a
+ * coil_scene, chained in order, rendered one after another. */
 struct coil_scene {
     coil_arena arena;          /* owns everything below */
+    coil_scene *next_frame;    /* the next frame, or NULL */
+    int nbefore, nafter;       /* MakeShadow requests to run before and after this frame */
+    coil_make_shadow_step *before, *after;
     coil_options options;
     int nlights, lights_cap;
     coil_light *lights;        /* heap array (realloc'ed while building) */

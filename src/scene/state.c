@@ -578,29 +578,118 @@ static int str_ieq(const char *a, const char *b)
 
 /* ---- blocks ------------------------------------------------------------ */
 
+static coil_status fail_here_if(coil_parser *p, const coil_request *req, coil_status st)
+{
+    return st == COIL_OK ? st : fail_here(p, req, st);
+}
+
+/* Hands the waiting MakeShadow requests to a frame's list. */
+static coil_status take_pending(coil_state *s, coil_scene *frame, int after)
+{
+    if (s->npending == 0) return COIL_OK;
+    coil_make_shadow_step *list = coil_arena_alloc(&frame->arena, (size_t)s->npending, sizeof *list);
+    if (!list) return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory");
+    for (int i = 0; i < s->npending; i++) {
+        list[i].zfile = coil_arena_strdup(&frame->arena, s->pending[i].zfile);
+        list[i].map = coil_arena_strdup(&frame->arena, s->pending[i].map);
+        if (!list[i].zfile || !list[i].map) return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory");
+    }
+    if (after) {
+        frame->after = list;
+        frame->nafter = s->npending;
+    } else {
+        frame->before = list;
+        frame->nbefore = s->npending;
+    }
+    s->npending = 0;
+    return COIL_OK;
+}
+
+coil_status coil_state_finish_frames(coil_state *s) { return take_pending(s, s->scene, 1); }
+
+/* A second frame (or a second world outside frames): a new coil_scene
+ * chained after the current one, starting from the options given outside
+ * frames, with no lights and a fresh world. */
+static coil_status start_next_frame(coil_parser *p)
+{
+    coil_scene *next = coil_scene_alloc();
+    if (!next) return coil_fail(p->ctx, COIL_ERROR_NOMEM, "out of memory for a frame");
+    next->options = S->frame_options;
+    S->scene->next_frame = next;
+    S->scene = next;
+    p->scene = next;
+    S->in_world = S->world_seen = 0;
+    S->nhandles = 0;
+    S->cur.attr.nlights = 0;
+    S->cur.attr.lights = NULL;
+    coil_state_touch(S);
+    return take_pending(S, next, 0);
+}
+
 COIL_HANDLER(coil_req_frame_begin)
 {
-    if (S->frame_seen)
-        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT,
-                                "FrameBegin: only one frame per file is supported");
+    if (S->in_frame)
+        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "FrameBegin: frames cannot nest");
+    if (S->frame_seen || S->world_seen) {
+        coil_status st = start_next_frame(p);
+        if (st != COIL_OK) return fail_here(p, req, st);
+    } else {
+        S->frame_options = p->scene->options;
+        coil_status st = take_pending(S, p->scene, 0);
+        if (st != COIL_OK) return fail_here(p, req, st);
+    }
     S->frame_seen = 1;
     coil_status st = coil_state_push(S, COIL_BLOCK_FRAME, p->path, req->line, req->col);
-    return st == COIL_OK ? st : fail_here(p, req, st);
+    if (st != COIL_OK) return fail_here(p, req, st);
+    S->in_frame = 1;
+    return COIL_OK;
 }
 
 COIL_HANDLER(coil_req_frame_end)
 {
     coil_status st = coil_state_pop(S, COIL_BLOCK_FRAME);
-    return st == COIL_OK ? st : fail_here(p, req, st);
+    if (st != COIL_OK) return fail_here(p, req, st);
+    S->in_frame = 0;
+    return COIL_OK;
+}
+
+COIL_HANDLER(coil_req_make_shadow)
+{
+    if (S->in_world)
+        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "MakeShadow: not allowed inside a world block");
+    const char *in = req->args[0].string, *out = req->args[1].string;
+    if (!in[0] || !out[0]) return bad_arg(p, req, in[0] ? 1 : 0, "empty file name");
+    if (S->npending == S->pending_cap) {
+        int cap = S->pending_cap ? S->pending_cap * 2 : 4;
+        coil_make_shadow_step *list = coil_arena_alloc(S->work, (size_t)cap, sizeof *list);
+        if (!list) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+        if (S->npending) memcpy(list, S->pending, (size_t)S->npending * sizeof *list);
+        S->pending = list;
+        S->pending_cap = cap;
+    }
+    coil_make_shadow_step *step = &S->pending[S->npending];
+    step->zfile = coil_arena_strdup(S->work, in);
+    step->map = coil_arena_strdup(S->work, out);
+    if (!step->zfile || !step->map) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+    S->npending++;
+    /* Before any frame has begun, it runs before the first one. */
+    if (!S->frame_seen && !S->world_seen) return fail_here_if(p, req, take_pending(S, p->scene, 0));
+    return COIL_OK;
 }
 
 COIL_HANDLER(coil_req_world_begin)
 {
     if (S->in_world)
         return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "WorldBegin: already inside a world block");
-    if (S->world_seen)
-        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT,
-                                "WorldBegin: only one world per file is supported");
+    if (S->world_seen) {
+        if (S->in_frame)
+            return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT,
+                                    "WorldBegin: only one world per frame");
+        coil_status st = start_next_frame(p); /* RenderMan: each world outside frames is a frame */
+        if (st != COIL_OK) return fail_here(p, req, st);
+    } else if (!S->frame_seen) {
+        S->frame_options = p->scene->options;
+    }
     coil_status st = coil_state_push(S, COIL_BLOCK_WORLD, p->path, req->line, req->col);
     if (st != COIL_OK) return fail_here(p, req, st);
     S->world_to_camera = S->cur.ctm;
@@ -816,6 +905,12 @@ COIL_HANDLER(coil_req_display)
     } else if (strcmp(type, "exr") == 0 || strcmp(type, "openexr") == 0) {
         d.format = COIL_DISPLAY_EXR;
         d.path = coil_arena_strdup(arena, path);
+    } else if (strcmp(type, "zfile") == 0 || strcmp(type, "shadow") == 0) {
+        /* A depth map for shadows: an EXR with Z and its camera, whatever
+         * the extension (see docs/shadows.md). */
+        d.format = COIL_DISPLAY_EXR;
+        d.zfile = 1;
+        d.path = coil_arena_strdup(arena, path);
     } else {
         d.format = COIL_DISPLAY_PNG;
         d.path = png_name(arena, path);
@@ -833,6 +928,7 @@ COIL_HANDLER(coil_req_display)
         if (strcmp(modes[i].name, mode) == 0) found = i;
     if (found < 0) return bad_arg(p, req, 2, "unknown mode \"%s\" (coil has rgb, rgba, z, rgbz, rgbaz)", mode);
     d.channels = modes[found].channels;
+    if (d.zfile) d.channels = COIL_CHANNEL_Z;
     float bits = coil_param_float(&req->params, "bits", 8.0f);
     if (bits != 8.0f && bits != 16.0f)
         return bad_param(p, req, "bits", COIL_ERROR_INPUT, "\"bits\" must be 8 or 16, got %g", (double)bits);
@@ -870,6 +966,26 @@ COIL_HANDLER(coil_req_option)
     const char *name = req->args[0].string;
     coil_options *o = &p->scene->options;
     char key[300];
+    if (strcmp(name, "shadow") == 0) {
+        /* Shadow bias: "bias"/"slopebias", and Aqsis's "bias0"/"bias1". */
+        for (int i = 0; i < req->params.count; i++) {
+            const coil_param *prm = &req->params.items[i];
+            int constant = strcmp(prm->name, "bias") == 0 || strcmp(prm->name, "bias0") == 0;
+            int slope = strcmp(prm->name, "slopebias") == 0 || strcmp(prm->name, "bias1") == 0;
+            if (!constant && !slope) {
+                snprintf(key, sizeof key, "Option:shadow:%s", prm->name);
+                if (coil_parse_first_time(p, key))
+                    coil_parse_warn(p, req->param_pos[i].line, req->param_pos[i].col,
+                                    "Option \"shadow\" \"%s\" is not known to coil; ignored", prm->name);
+                continue;
+            }
+            if (prm->type == COIL_PARAM_STRING || prm->count < 1 || !isfinite(prm->floats[0]) || prm->floats[0] < 0)
+                return bad_param(p, req, prm->name, COIL_ERROR_INPUT, "\"%s\" must be a number >= 0", prm->name);
+            if (constant) o->shadow_bias = prm->floats[0];
+            else o->shadow_slope_bias = prm->floats[0];
+        }
+        return COIL_OK;
+    }
     if (strcmp(name, "limits") == 0 || strcmp(name, "render") == 0) {
         int limits = name[0] == 'l';
         for (int i = 0; i < req->params.count; i++) {
@@ -912,6 +1028,14 @@ COIL_HANDLER(coil_req_hider)
     /* "hidden" is coil's only hider; its parameters change nothing here. */
     if (strcmp(name, "hidden") != 0)
         warn_once(p, req, "Hider", "Hider \"%s\" is not supported by coil; using \"hidden\"", name);
+    const char *filter = coil_param_string(&req->params, "depthfilter", NULL);
+    if (filter) {
+        if (strcmp(filter, "midpoint") == 0) p->scene->options.depth_midpoint = 1;
+        else if (strcmp(filter, "min") == 0) p->scene->options.depth_midpoint = 0;
+        else
+            warn_once(p, req, "Hider:depthfilter",
+                      "Hider: \"depthfilter\" \"%s\" is not supported by coil (min, midpoint); using \"min\"", filter);
+    }
     return COIL_OK;
 }
 

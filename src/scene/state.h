@@ -55,6 +55,10 @@ typedef struct coil_state {
     coil_block *blocks;
     int nblocks, blocks_cap;
     int in_world, world_seen, frame_seen;
+    int in_frame;                      /* inside FrameBegin/FrameEnd */
+    coil_options frame_options;        /* options outside frames: each new frame starts from them */
+    coil_make_shadow_step *pending;    /* MakeShadow requests waiting for the next frame */
+    int npending, pending_cap;
     int screen_window_set;             /* an explicit ScreenWindow (FrameAspectRatio must not override) */
     coil_mat4 world_to_camera;
     coil_light_handle *handles;
@@ -65,6 +69,8 @@ typedef struct coil_state {
 } coil_state;
 
 void coil_state_init(coil_state *state, coil_context *ctx, coil_scene *scene, coil_arena *work);
+/* At the end of the file: MakeShadow requests after the last frame run after it. */
+coil_status coil_state_finish_frames(coil_state *state);
 void coil_state_free(coil_state *state);
 
 /* ---- stack and transforms -------------------------------------------- */
@@ -144,6 +150,7 @@ struct coil_request;
 
 COIL_HANDLER(coil_req_frame_begin);
 COIL_HANDLER(coil_req_frame_end);
+COIL_HANDLER(coil_req_make_shadow);
 COIL_HANDLER(coil_req_world_begin);
 COIL_HANDLER(coil_req_world_end);
 COIL_HANDLER(coil_req_attribute_begin);
