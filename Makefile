@@ -39,7 +39,7 @@ test-asan: $(ASAN_BUILD)/build.ninja
 	  $(MESON) test -C $(ASAN_BUILD) --print-errorlogs
 
 bench: all
-	$(BUILD)/coil-bench
+	$(BUILD)/tools/coil-bench
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) out

@@ -178,45 +178,70 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
     b->hits++;
 }
 
-static void sample_triangle(coil_sample_buffer *b, const coil_grid *g, const raster_triangle *t,
-                            int smooth, int flat_vertex)
+/* Samples one micropolygon: the quad a, b, c, d (grid order) as the two
+ * triangles (a, b, d) and (a, d, c) sharing the diagonal. Each sample in the
+ * quad's bound is tested once: first against the quad's nearest depth, then
+ * the triangles. */
+static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth)
 {
-    float minx = fminf(t->ax, fminf(t->bx, t->cx)), maxx = fmaxf(t->ax, fmaxf(t->bx, t->cx));
-    float miny = fminf(t->ay, fminf(t->by, t->cy)), maxy = fmaxf(t->ay, fmaxf(t->by, t->cy));
-    int x0 = (int)floorf(minx), x1 = (int)floorf(maxx);
-    int y0 = (int)floorf(miny), y1 = (int)floorf(maxy);
-    if (x0 < b->px0) x0 = b->px0;
-    if (y0 < b->py0) y0 = b->py0;
-    if (x1 > b->px0 + b->pw - 1) x1 = b->px0 + b->pw - 1;
-    if (y1 > b->py0 + b->ph - 1) y1 = b->py0 + b->ph - 1;
-    const float za = g->rz[t->va], zb = g->rz[t->vb], zc = g->rz[t->vc];
-    for (int y = y0; y <= y1; y++)
-        for (int x = x0; x <= x1; x++) {
-            int s0 = ((y - b->py0) * b->pw + (x - b->px0)) * b->spp;
-            for (int s = s0; s < s0 + b->spp; s++) {
-                float sx = b->sx[s], sy = b->sy[s];
-                if (sx < minx || sx > maxx || sy < miny || sy > maxy) continue;
-                float w[3];
-                if (!triangle_weights(t, sx, sy, w)) continue;
-                float z = w[0] * za + w[1] * zb + w[2] * zc;
-                if (z < b->near_clip || z > b->far_clip) continue;
-                if (!(z < (b->zsecond ? b->zsecond[s] : b->zopaque[s]))) continue;
-                coil_color c, o;
-                if (smooth) {
-                    const coil_color *ci = g->Ci, *oi = g->Oi;
-                    c = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
-                            w[0] * ci[t->va].g + w[1] * ci[t->vb].g + w[2] * ci[t->vc].g,
-                            w[0] * ci[t->va].b + w[1] * ci[t->vb].b + w[2] * ci[t->vc].b);
-                    o = rgb(w[0] * oi[t->va].r + w[1] * oi[t->vb].r + w[2] * oi[t->vc].r,
-                            w[0] * oi[t->va].g + w[1] * oi[t->vb].g + w[2] * oi[t->vc].g,
-                            w[0] * oi[t->va].b + w[1] * oi[t->vb].b + w[2] * oi[t->vc].b);
-                } else {
-                    c = g->Ci[flat_vertex];
-                    o = g->Oi[flat_vertex];
-                }
-                store_sample(b, s, z, c, o);
+    raster_triangle tri[2];
+    int n = 0;
+    if (setup_triangle(&tri[n], g, a, bb, d)) n++;
+    if (setup_triangle(&tri[n], g, a, d, c)) n++;
+    if (n == 0) return;
+    const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
+    float minx = fminf(fminf(rx[a], rx[bb]), fminf(rx[c], rx[d]));
+    float maxx = fmaxf(fmaxf(rx[a], rx[bb]), fmaxf(rx[c], rx[d]));
+    float miny = fminf(fminf(ry[a], ry[bb]), fminf(ry[c], ry[d]));
+    float maxy = fmaxf(fmaxf(ry[a], ry[bb]), fmaxf(ry[c], ry[d]));
+    float zmin = fminf(fminf(rz[a], rz[bb]), fminf(rz[c], rz[d]));
+    /* Sample (i, j) of pixel (x, y) lies in the stratum [x + i/xs, x +
+     * (i+1)/xs) x [y + j/ys, ...): only strata the bound touches are
+     * visited, in global stratum coordinates X = x*xs + i, Y = y*ys + j. */
+    const int xs = b->xs, ys = b->ys;
+    int X0 = (int)floorf(minx * (float)xs), X1 = (int)floorf(maxx * (float)xs);
+    int Y0 = (int)floorf(miny * (float)ys), Y1 = (int)floorf(maxy * (float)ys);
+    if (X0 < b->px0 * xs) X0 = b->px0 * xs;
+    if (Y0 < b->py0 * ys) Y0 = b->py0 * ys;
+    if (X1 > (b->px0 + b->pw) * xs - 1) X1 = (b->px0 + b->pw) * xs - 1;
+    if (Y1 > (b->py0 + b->ph) * ys - 1) Y1 = (b->py0 + b->ph) * ys - 1;
+    const float *zlimit = b->zsecond ? b->zsecond : b->zopaque;
+    const coil_color *ci = g->Ci, *oi = g->Oi;
+    for (int Y = Y0; Y <= Y1; Y++) {
+        int py = Y / ys, j = Y - py * ys;
+        int row = (py - b->py0) * b->pw;
+        int px = X0 / xs, i = X0 - px * xs;
+        for (int X = X0; X <= X1; X++) {
+            int s = (row + px - b->px0) * b->spp + j * xs + i;
+            if (++i == xs) {
+                i = 0;
+                px++;
             }
+            float sx = b->sx[s], sy = b->sy[s];
+            if (sx < minx || sx > maxx || sy < miny || sy > maxy || !(zmin < zlimit[s])) continue;
+            float w[3];
+            const raster_triangle *t = &tri[0];
+            if (!triangle_weights(t, sx, sy, w)) {
+                if (n < 2 || !triangle_weights(&tri[1], sx, sy, w)) continue;
+                t = &tri[1];
+            }
+            float z = w[0] * rz[t->va] + w[1] * rz[t->vb] + w[2] * rz[t->vc];
+            if (z < b->near_clip || z > b->far_clip || !(z < zlimit[s])) continue;
+            coil_color col, op;
+            if (smooth) {
+                col = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
+                          w[0] * ci[t->va].g + w[1] * ci[t->vb].g + w[2] * ci[t->vc].g,
+                          w[0] * ci[t->va].b + w[1] * ci[t->vb].b + w[2] * ci[t->vc].b);
+                op = rgb(w[0] * oi[t->va].r + w[1] * oi[t->vb].r + w[2] * oi[t->vc].r,
+                         w[0] * oi[t->va].g + w[1] * oi[t->vb].g + w[2] * oi[t->vc].g,
+                         w[0] * oi[t->va].b + w[1] * oi[t->vb].b + w[2] * oi[t->vc].b);
+            } else {
+                col = ci[a];
+                op = oi[a];
+            }
+            store_sample(b, s, z, col, op);
         }
+    }
 }
 
 uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back)
@@ -235,10 +260,7 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
             if (maxx < rx0 || minx >= rx1 || maxy < ry0 || miny >= ry1) continue;
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
             reached++;
-            /* The quad as two triangles sharing the diagonal a-d. */
-            raster_triangle t;
-            if (setup_triangle(&t, g, a, bb, d)) sample_triangle(b, g, &t, smooth, a);
-            if (setup_triangle(&t, g, a, d, c)) sample_triangle(b, g, &t, smooth, a);
+            sample_quad(b, g, a, bb, c, d, smooth);
         }
     return reached;
 }
