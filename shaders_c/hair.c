@@ -25,6 +25,7 @@
 
 #include "shade/shading.h"
 #include "shaders.h"
+#include "util/vecmath.h"
 
 /* Below this squared length a cross product has no usable direction, and
  * kappa is taken as 0 (Fdir the mean of Fr and Ft): T is then (nearly)
@@ -86,7 +87,7 @@ typedef struct hair_terms {
 static inline float sine_power(float c, float exponent)
 {
     float s2 = 1.0f - c * c;
-    return powf(s2 > 0.0f ? s2 : 0.0f, exponent);
+    return coil_pow(s2 > 0.0f ? s2 : 0.0f, exponent);
 }
 
 /* kappa's cosine between the planes (T, L) and (T, V), given T x L and the

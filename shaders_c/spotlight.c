@@ -17,6 +17,7 @@
 #include <stdio.h>
 
 #include "shaders.h"
+#include "util/vecmath.h"
 
 typedef struct spotlight_params {
     coil_vec3 from;            /* camera space */
@@ -83,7 +84,7 @@ static void spotlight_illuminate(const void *instance, int count, const coil_vec
         t = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
         float edge = t * t * (3.0f - 2.0f * t); /* smoothstep */
         /* pow of a negative cosine (cones wider than PI/2) would be NaN. */
-        float beam_falloff = powf(cosangle > 0.0f ? cosangle : 0.0f, beam);
+        float beam_falloff = coil_pow(cosangle > 0.0f ? cosangle : 0.0f, beam);
         float atten = beam_falloff * edge * coil_shader_inverse(distance2);
         atten = cosangle >= cos_outer ? atten : 0.0f;
         L[p].x = -lx;

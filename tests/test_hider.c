@@ -169,6 +169,33 @@ static void back_faces_culled_when_one_sided(void **state)
     assert_int_equal(coil_samples_add_grid(&f->buf, &f->grid, 0, 0), 1);
 }
 
+/* The separable gather must give what the 2-D kernel gives. */
+static void separable_filter_matches_kernel(void **state)
+{
+    fixture *f = *state;
+    coil_samples_begin(&f->buf, 0, 0, 8, 8);
+    /* a gradient of colours so that every weight matters */
+    for (int s = 0; s < f->buf.nsamples; s++) {
+        f->buf.head[s] = -1;
+        f->buf.rc[s] = rgb(f->buf.sx[s] * 0.1f, f->buf.sy[s] * 0.1f, (float)(s % 7) * 0.1f);
+        f->buf.ra[s] = (float)(s % 5) * 0.25f;
+    }
+    coil_filter_kind kinds[3] = {COIL_FILTER_GAUSSIAN, COIL_FILTER_TRIANGLE, COIL_FILTER_SINC};
+    float widths[3] = {2.0f, 3.0f, 4.0f};
+    for (int k = 0; k < 3; k++) {
+        coil_filter_table t;
+        assert_int_equal(coil_filter_table_init(&t, kinds[k], widths[k], widths[k]), 1);
+        assert_true(t.separable);
+        float a[8 * 8 * 4], b2[8 * 8 * 4], z[8 * 8];
+        int r = t.radius_x;
+        coil_samples_filter(&f->buf, &t, r, r, 8 - 2 * r, 8 - 2 * r, a, z, 8 - 2 * r);
+        t.separable = 0;
+        coil_samples_filter(&f->buf, &t, r, r, 8 - 2 * r, 8 - 2 * r, b2, z, 8 - 2 * r);
+        for (int i = 0; i < (8 - 2 * r) * (8 - 2 * r) * 4; i++) assert_near(a[i], b2[i], 2e-3);
+        coil_filter_table_free(&t);
+    }
+}
+
 static void positions_depend_only_on_pixel(void **state)
 {
     (void)state;
@@ -191,6 +218,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(half_pixel_coverage, setup, teardown),
         cmocka_unit_test_setup_teardown(shared_edges_counted_once, setup, teardown),
         cmocka_unit_test_setup_teardown(back_faces_culled_when_one_sided, setup, teardown),
+        cmocka_unit_test_setup_teardown(separable_filter_matches_kernel, setup, teardown),
         cmocka_unit_test(positions_depend_only_on_pixel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

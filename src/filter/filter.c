@@ -99,7 +99,19 @@ int coil_filter_table_init(coil_filter_table *t, coil_filter_kind kind, float xw
     t->nx = (int)ceilf(xwidth * (float)t->resolution);
     t->ny = (int)ceilf(ywidth * (float)t->resolution);
     t->weights = coil_alloc((size_t)t->nx * (size_t)t->ny, sizeof *t->weights);
-    if (!t->weights) return 0;
+    t->separable = kind != COIL_FILTER_CATMULL_ROM;
+    t->wx = coil_alloc((size_t)t->nx, sizeof *t->wx);
+    t->wy = coil_alloc((size_t)t->ny, sizeof *t->wy);
+    if (!t->weights || !t->wx || !t->wy) {
+        coil_filter_table_free(t);
+        return 0;
+    }
+    /* Each separable kernel is 1 at the centre along either axis, so a
+     * slice through the centre is its 1-D factor. */
+    for (int ix = 0; ix < t->nx; ix++)
+        t->wx[ix] = coil_filter_eval(kind, xwidth, ywidth, ((float)ix + 0.5f) / (float)t->resolution - xwidth * 0.5f, 0.0f);
+    for (int iy = 0; iy < t->ny; iy++)
+        t->wy[iy] = coil_filter_eval(kind, xwidth, ywidth, 0.0f, ((float)iy + 0.5f) / (float)t->resolution - ywidth * 0.5f);
     for (int iy = 0; iy < t->ny; iy++)
         for (int ix = 0; ix < t->nx; ix++) {
             float x = ((float)ix + 0.5f) / (float)t->resolution - xwidth * 0.5f;
@@ -112,5 +124,7 @@ int coil_filter_table_init(coil_filter_table *t, coil_filter_kind kind, float xw
 void coil_filter_table_free(coil_filter_table *t)
 {
     free(t->weights);
-    t->weights = NULL;
+    free(t->wx);
+    free(t->wy);
+    t->weights = t->wx = t->wy = NULL;
 }

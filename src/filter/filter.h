@@ -26,10 +26,27 @@ typedef struct coil_filter_table {
     int resolution;           /* cells per pixel */
     int nx, ny;               /* table size */
     float *weights;           /* ny * nx */
+    /* Separable filters (all but the radial Catmull-Rom) also keep 1-D
+     * tables: weight(x, y) = wx(x) * wy(y). */
+    int separable;
+    float *wx, *wy;           /* nx and ny entries */
 } coil_filter_table;
 
 int coil_filter_table_init(coil_filter_table *table, coil_filter_kind kind, float xwidth, float ywidth);
 void coil_filter_table_free(coil_filter_table *table);
+
+/* 1-D weights of a separable filter at offset d (pixels) along x or y. */
+static inline float coil_filter_table_x(const coil_filter_table *t, float dx)
+{
+    int ix = (int)((dx + t->xwidth * 0.5f) * (float)t->resolution);
+    return (ix < 0 || ix >= t->nx) ? 0.0f : t->wx[ix];
+}
+
+static inline float coil_filter_table_y(const coil_filter_table *t, float dy)
+{
+    int iy = (int)((dy + t->ywidth * 0.5f) * (float)t->resolution);
+    return (iy < 0 || iy >= t->ny) ? 0.0f : t->wy[iy];
+}
 
 static inline float coil_filter_table_lookup(const coil_filter_table *t, float dx, float dy)
 {

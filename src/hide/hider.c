@@ -66,6 +66,8 @@ int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int k
 void coil_samples_free(coil_sample_buffer *b)
 {
     free(b->zsecond);
+    free(b->fwx);
+    free(b->fwy);
     free(b->sx); free(b->sy); free(b->zopaque); free(b->copaque); free(b->head);
     free(b->rc); free(b->ra); free(b->frags); free(b->sort_scratch);
     memset(b, 0, sizeof *b);
@@ -151,7 +153,7 @@ static int grow_fragments(coil_sample_buffer *b)
 
 static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
 {
-    if (fminf(o.r, fminf(o.g, o.b)) >= b->opaque_threshold) {
+    if (coil_minf(o.r, coil_minf(o.g, o.b)) >= b->opaque_threshold) {
         if (b->zsecond) { /* keep the two nearest opaque depths */
             if (z < b->zopaque[s]) {
                 b->zsecond[s] = b->zopaque[s];
@@ -190,11 +192,11 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     if (setup_triangle(&tri[n], g, a, d, c)) n++;
     if (n == 0) return;
     const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
-    float minx = fminf(fminf(rx[a], rx[bb]), fminf(rx[c], rx[d]));
-    float maxx = fmaxf(fmaxf(rx[a], rx[bb]), fmaxf(rx[c], rx[d]));
-    float miny = fminf(fminf(ry[a], ry[bb]), fminf(ry[c], ry[d]));
-    float maxy = fmaxf(fmaxf(ry[a], ry[bb]), fmaxf(ry[c], ry[d]));
-    float zmin = fminf(fminf(rz[a], rz[bb]), fminf(rz[c], rz[d]));
+    float minx = coil_minf(coil_minf(rx[a], rx[bb]), coil_minf(rx[c], rx[d]));
+    float maxx = coil_maxf(coil_maxf(rx[a], rx[bb]), coil_maxf(rx[c], rx[d]));
+    float miny = coil_minf(coil_minf(ry[a], ry[bb]), coil_minf(ry[c], ry[d]));
+    float maxy = coil_maxf(coil_maxf(ry[a], ry[bb]), coil_maxf(ry[c], ry[d]));
+    float zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
     /* Sample (i, j) of pixel (x, y) lies in the stratum [x + i/xs, x +
      * (i+1)/xs) x [y + j/ys, ...): only strata the bound touches are
      * visited, in global stratum coordinates X = x*xs + i, Y = y*ys + j. */
@@ -253,10 +255,10 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
     for (int j = 0; j < g->nv; j++)
         for (int i = 0; i < g->nu; i++) {
             int a = j * row + i, bb = a + 1, c = a + row, d = c + 1;
-            float minx = fminf(fminf(g->rx[a], g->rx[bb]), fminf(g->rx[c], g->rx[d]));
-            float maxx = fmaxf(fmaxf(g->rx[a], g->rx[bb]), fmaxf(g->rx[c], g->rx[d]));
-            float miny = fminf(fminf(g->ry[a], g->ry[bb]), fminf(g->ry[c], g->ry[d]));
-            float maxy = fmaxf(fmaxf(g->ry[a], g->ry[bb]), fmaxf(g->ry[c], g->ry[d]));
+            float minx = coil_minf(coil_minf(g->rx[a], g->rx[bb]), coil_minf(g->rx[c], g->rx[d]));
+            float maxx = coil_maxf(coil_maxf(g->rx[a], g->rx[bb]), coil_maxf(g->rx[c], g->rx[d]));
+            float miny = coil_minf(coil_minf(g->ry[a], g->ry[bb]), coil_minf(g->ry[c], g->ry[d]));
+            float maxy = coil_maxf(coil_maxf(g->ry[a], g->ry[bb]), coil_maxf(g->ry[c], g->ry[d]));
             if (maxx < rx0 || minx >= rx1 || maxy < ry0 || miny >= ry1) continue;
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
             reached++;
@@ -319,10 +321,57 @@ void coil_samples_resolve(coil_sample_buffer *b)
     }
 }
 
-void coil_samples_filter(const coil_sample_buffer *b, const coil_filter_table *filter,
+/* Nearest opaque depth of a pixel's own samples (Woo's midpoint for
+ * zfiles made with depthfilter "midpoint"). */
+static float pixel_depth(const coil_sample_buffer *b, int x, int y)
+{
+    float zmin = INFINITY;
+    int s0 = ((y - b->py0) * b->pw + (x - b->px0)) * b->spp;
+    for (int s = s0; s < s0 + b->spp; s++) {
+        float zs = b->zopaque[s];
+        if (b->zsecond && zs < INFINITY && b->zsecond[s] < INFINITY) zs = 0.5f * (zs + b->zsecond[s]);
+        zmin = coil_minf(zmin, zs);
+    }
+    return zmin;
+}
+
+/* Separable filters: each sample's 1-D weights towards the 2r+1 pixel
+ * columns and rows around its own pixel, worked out once, so gathering is
+ * multiply-adds. Returns 0 if out of memory (then the 2-D path is used). */
+static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
+{
+    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1;
+    size_t need = (size_t)b->nsamples * (size_t)(kx > ky ? kx : ky);
+    if (need > b->fw_cap) {
+        float *wx = coil_realloc(b->fwx, need, sizeof *wx);
+        if (!wx) return 0;
+        b->fwx = wx;
+        float *wy = coil_realloc(b->fwy, need, sizeof *wy);
+        if (!wy) return 0;
+        b->fwy = wy;
+        b->fw_cap = need;
+    }
+    int s = 0;
+    for (int py = b->py0; py < b->py0 + b->ph; py++)
+        for (int px = b->px0; px < b->px0 + b->pw; px++)
+            for (int k = 0; k < b->spp; k++, s++) {
+                /* entry i: the target pixel x = px + i - r, seeing the sample at sx - (x + 0.5) */
+                for (int i = 0; i < kx; i++)
+                    b->fwx[(size_t)s * kx + i] =
+                        coil_filter_table_x(f, b->sx[s] - ((float)(px + i - f->radius_x) + 0.5f));
+                for (int j = 0; j < ky; j++)
+                    b->fwy[(size_t)s * ky + j] =
+                        coil_filter_table_y(f, b->sy[s] - ((float)(py + j - f->radius_y) + 0.5f));
+            }
+    return 1;
+}
+
+void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                          int x0, int y0, int w, int h, float *rgba, float *z, int stride)
 {
     const int rx = filter->radius_x, ry = filter->radius_y, spp = b->spp;
+    const int kx = 2 * rx + 1, ky = 2 * ry + 1;
+    int separable = filter->separable && separable_weights(b, filter);
     for (int y = y0; y < y0 + h; y++)
         for (int x = x0; x < x0 + w; x++) {
             float cx = (float)x + 0.5f, cy = (float)y + 0.5f;
@@ -330,9 +379,10 @@ void coil_samples_filter(const coil_sample_buffer *b, const coil_filter_table *f
             for (int py = y - ry; py <= y + ry; py++)
                 for (int px = x - rx; px <= x + rx; px++) {
                     int s0 = ((py - b->py0) * b->pw + (px - b->px0)) * spp;
+                    int ix = x - px + rx, iy = y - py + ry; /* this pixel's entry in the samples' weights */
                     for (int s = s0; s < s0 + spp; s++) {
-                        float wt = coil_filter_table_lookup(filter, b->sx[s] - cx, b->sy[s] - cy);
-                        if (wt == 0.0f) continue;
+                        float wt = separable ? b->fwx[(size_t)s * kx + ix] * b->fwy[(size_t)s * ky + iy]
+                                             : coil_filter_table_lookup(filter, b->sx[s] - cx, b->sy[s] - cy);
                         sr += wt * b->rc[s].r;
                         sg += wt * b->rc[s].g;
                         sb += wt * b->rc[s].b;
@@ -346,16 +396,6 @@ void coil_samples_filter(const coil_sample_buffer *b, const coil_filter_table *f
             out[1] = sg * inv;
             out[2] = sb * inv;
             out[3] = sa * inv;
-            if (z) {
-                float zmin = INFINITY;
-                int s0 = ((y - b->py0) * b->pw + (x - b->px0)) * spp;
-                for (int s = s0; s < s0 + spp; s++) {
-                    float zs = b->zopaque[s];
-                    /* Woo's midpoint depth, for zfiles made with depthfilter "midpoint" */
-                    if (b->zsecond && zs < INFINITY && b->zsecond[s] < INFINITY) zs = 0.5f * (zs + b->zsecond[s]);
-                    zmin = fminf(zmin, zs);
-                }
-                z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = zmin;
-            }
+            if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
         }
 }

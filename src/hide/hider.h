@@ -45,6 +45,9 @@ typedef struct coil_sample_buffer {
     float opaque_threshold;
     int keep_transparent;
     float *zsecond;
+    /* separable filtering: each sample's weights towards the pixels around it */
+    float *fwx, *fwy;
+    size_t fw_cap;
 } coil_sample_buffer;
 
 /* Sets the buffer up for xs x ys samples over pixels of at most
@@ -71,7 +74,7 @@ void coil_samples_resolve(coil_sample_buffer *b);
  * must lie inside the buffer's region shrunk by the filter radius. Writes
  * rgba (4 floats a pixel, row stride `stride` pixels) and z (nearest opaque
  * depth among the pixel's own samples). */
-void coil_samples_filter(const coil_sample_buffer *b, const coil_filter_table *filter,
+void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                          int x0, int y0, int w, int h, float *rgba, float *z, int stride);
 
 /* The position of sample k of pixel (x, y): stratified jitter. */

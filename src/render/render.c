@@ -61,10 +61,8 @@ static int count_top_patches(const coil_scene *scene, prim_filter f, size_t *out
         case COIL_PRIM_SPHERE: n += 1; break;
         case COIL_PRIM_MESH: n += (size_t)p->u.mesh->ntris; break;
         case COIL_PRIM_CURVES:
-            for (int c = 0; c < p->u.curves->ncurves; c++) {
-                int segs = coil_curve_segment_count(p->u.curves, c);
-                if (segs > 0) n += (size_t)segs;
-            }
+            for (int c = 0; c < p->u.curves->ncurves; c++)
+                if (coil_curve_segment_count(p->u.curves, c) > 0) n++;
             break;
         }
     }
@@ -95,14 +93,11 @@ static void fill_top_patches(const coil_scene *scene, prim_filter f, coil_vec3 e
             }
             break;
         case COIL_PRIM_CURVES:
-            for (int c = 0; c < p->u.curves->ncurves; c++) {
-                int segs = coil_curve_segment_count(p->u.curves, c);
-                for (int s = 0; s < segs; s++) {
+            for (int c = 0; c < p->u.curves->ncurves; c++)
+                if (coil_curve_segment_count(p->u.curves, c) > 0) {
                     patches[n] = base;
-                    patches[n].element = c;
-                    patches[n++].segment = s;
+                    patches[n++].element = c;
                 }
-            }
             break;
         }
     }

@@ -1,8 +1,10 @@
 /* RenderMan Curves as camera-facing ribbons (RI spec 3.2, section 5.6).
- * A segment is a cubic (or linear) polynomial in v; the ribbon spans u in
- * [0, 1] across the curve's width, perpendicular to the tangent and to the
- * view direction (or to N when normals are given). dPdv is the tangent, for
- * hair shaders. */
+ * A patch is a whole curve: v in [0, 1] runs over its segments (curve
+ * parameter t = v * segments; segment k covers t in [k, k+1]), so a hair
+ * strand becomes one grid rather than one grid per segment. Each segment is
+ * a cubic (or linear) polynomial; the ribbon spans u in [0, 1] across the
+ * curve's width, perpendicular to the tangent and to the view direction (or
+ * to N when normals are given). dPdv is the tangent, for hair shaders. */
 #include <math.h>
 
 #include "reyes/patch.h"
@@ -40,14 +42,13 @@ typedef struct segment {
     coil_color cs0, cs1, os0, os1;
     coil_vec3 n0, n1;
     int has_n;
-    float t0, t1;                /* global curve parameter at the ends */
 } segment;
 
-static void load_segment(const coil_patch *p, segment *sg)
+static void load_segment(const coil_patch *p, int k, segment *sg)
 {
     const coil_curves *c = p->prim->u.curves;
     const coil_attributes *a = p->prim->attr;
-    int curve = p->element, k = p->segment;
+    int curve = p->element;
     int n = c->nverts[curve];
     const coil_vec3 *P = c->P + c->first_vertex[curve];
     if (!c->cubic) {
@@ -79,9 +80,6 @@ static void load_segment(const coil_patch *p, segment *sg)
         sg->n0 = c->N[i0];
         sg->n1 = c->N[i1];
     }
-    int segs = coil_curve_segment_count(c, curve);
-    sg->t0 = (float)k / (float)segs;
-    sg->t1 = (float)(k + 1) / (float)segs;
 }
 
 static coil_vec3 seg_point(const segment *sg, float t)
@@ -120,15 +118,46 @@ static coil_vec3 ribbon_side(const coil_patch *p, const segment *sg, float v, co
     return v3_scale(w, 1.0f / len);
 }
 
+/* Evaluation along the whole curve, keeping the segment last loaded. */
+typedef struct curve_cursor {
+    const coil_patch *patch;
+    int segments;
+    int loaded;                  /* segment in sg, or -1 */
+    segment sg;
+} curve_cursor;
+
+static void cursor_init(curve_cursor *cu, const coil_patch *p)
+{
+    cu->patch = p;
+    cu->segments = coil_curve_segment_count(p->prim->u.curves, p->element);
+    cu->loaded = -1;
+}
+
+/* The segment holding curve parameter v, and v's place in it. */
+static const segment *cursor_at(curve_cursor *cu, float v, float *local)
+{
+    float t = v * (float)cu->segments;
+    int k = (int)floorf(t);
+    if (k < 0) k = 0;
+    if (k > cu->segments - 1) k = cu->segments - 1;
+    if (k != cu->loaded) {
+        load_segment(cu->patch, k, &cu->sg);
+        cu->loaded = k;
+    }
+    *local = t - (float)k;
+    return &cu->sg;
+}
+
 void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
 {
-    segment sg;
-    load_segment(p, &sg);
+    curve_cursor cu;
+    cursor_init(&cu, p);
     for (int j = 0; j <= nv; j++) {
-        float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv;
-        coil_vec3 c = seg_point(&sg, v), T = seg_tangent(&sg, v);
-        coil_vec3 side = ribbon_side(p, &sg, v, c, T);
-        float w = sg.width0 + (sg.width1 - sg.width0) * v;
+        float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv, t;
+        const segment *sg = cursor_at(&cu, v, &t);
+        coil_vec3 c = seg_point(sg, t), T = seg_tangent(sg, t);
+        coil_vec3 side = ribbon_side(p, sg, t, c, T);
+        float w = sg->width0 + (sg->width1 - sg->width0) * t;
         for (int i = 0; i <= nu; i++) {
             float u = (float)i / (float)nu;
             P[j * (nu + 1) + i] = v3_add(c, v3_scale(side, (u - 0.5f) * w));
@@ -136,54 +165,98 @@ void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
     }
 }
 
-/* Bezier control points of the sub-curve on [v0, v1] bound it (convex
- * hull); grow by half the widest width. */
+/* Each overlapped segment's piece is bounded by its Bezier control points
+ * (convex hull), grown by half the widest width. */
 void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
 {
-    segment sg;
-    load_segment(p, &sg);
-    float h = (p->v1 - p->v0) / 3.0f;
-    coil_vec3 a = seg_point(&sg, p->v0), d = seg_point(&sg, p->v1);
-    coil_vec3 b = v3_add(a, v3_scale(seg_tangent(&sg, p->v0), h));
-    coil_vec3 c = v3_sub(d, v3_scale(seg_tangent(&sg, p->v1), h));
-    float wa = sg.width0 + (sg.width1 - sg.width0) * p->v0;
-    float wd = sg.width0 + (sg.width1 - sg.width0) * p->v1;
-    float r = 0.5f * fmaxf(fabsf(wa), fabsf(wd));
-    coil_vec3 pad = v3(r, r, r);
-    *lo = v3_sub(v3_min(v3_min(a, b), v3_min(c, d)), pad);
-    *hi = v3_add(v3_max(v3_max(a, b), v3_max(c, d)), pad);
+    int segs = coil_curve_segment_count(p->prim->u.curves, p->element);
+    float t0 = p->v0 * (float)segs, t1 = p->v1 * (float)segs;
+    int k0 = (int)floorf(t0), k1 = (int)ceilf(t1) - 1;
+    if (k0 < 0) k0 = 0;
+    if (k1 > segs - 1) k1 = segs - 1;
+    if (k1 < k0) k1 = k0;
+    *lo = v3(INFINITY, INFINITY, INFINITY);
+    *hi = v3(-INFINITY, -INFINITY, -INFINITY);
+    for (int k = k0; k <= k1; k++) {
+        segment sg;
+        load_segment(p, k, &sg);
+        float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
+        float h = (a1 - a0) / 3.0f;
+        coil_vec3 a = seg_point(&sg, a0), d = seg_point(&sg, a1);
+        coil_vec3 b = v3_add(a, v3_scale(seg_tangent(&sg, a0), h));
+        coil_vec3 c = v3_sub(d, v3_scale(seg_tangent(&sg, a1), h));
+        float wa = sg.width0 + (sg.width1 - sg.width0) * a0;
+        float wd = sg.width0 + (sg.width1 - sg.width0) * a1;
+        float r = 0.5f * coil_maxf(fabsf(wa), fabsf(wd));
+        coil_vec3 pad = v3(r, r, r);
+        *lo = v3_min(*lo, v3_sub(v3_min(v3_min(a, b), v3_min(c, d)), pad));
+        *hi = v3_max(*hi, v3_add(v3_max(v3_max(a, b), v3_max(c, d)), pad));
+    }
+}
+
+/* Segments the patch's v range overlaps. */
+static int segments_in_range(const coil_patch *p, int segs)
+{
+    int k0 = (int)floorf(p->v0 * (float)segs + 1e-4f), k1 = (int)ceilf(p->v1 * (float)segs - 1e-4f);
+    return k1 - k0 < 1 ? 1 : k1 - k0;
+}
+
+void coil_curve_adjust_rates(const coil_patch *p, int *nu, int *nv)
+{
+    *nu = 1;
+    int segs = coil_curve_segment_count(p->prim->u.curves, p->element);
+    int m = segments_in_range(p, segs);
+    if (*nv < m) *nv = m;
+    /* Linear curves: a multiple of the segments puts grid rows on every
+     * control point, so corners are not cut. */
+    if (!p->prim->u.curves->cubic) *nv = (*nv + m - 1) / m * m;
+}
+
+float coil_curve_split_point(const coil_patch *p)
+{
+    int segs = coil_curve_segment_count(p->prim->u.curves, p->element);
+    float mid = 0.5f * (p->v0 + p->v1);
+    if (segments_in_range(p, segs) < 2) return mid;
+    /* split at a segment boundary, so halves stay whole segments */
+    float t = roundf(mid * (float)segs);
+    float m = t / (float)segs;
+    return (m > p->v0 && m < p->v1) ? m : mid;
 }
 
 void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
 {
-    segment sg;
-    load_segment(p, &sg);
+    curve_cursor cu;
+    cursor_init(&cu, p);
     float dv = (p->v1 - p->v0) / (float)nv, du = 1.0f / (float)nu;
     for (int j = 0; j <= nv; j++) {
-        float v = p->v0 + dv * (float)j;
-        coil_vec3 c = seg_point(&sg, v), T = seg_tangent(&sg, v);
-        coil_vec3 side = ribbon_side(p, &sg, v, c, T);
-        float w = sg.width0 + (sg.width1 - sg.width0) * v;
+        float v = p->v0 + dv * (float)j, t;
+        /* the last row of a segment belongs to it, not to the next one */
+        const segment *sg = cursor_at(&cu, j == nv ? v - 0.5f * dv : v, &t);
+        if (j == nv) t = v * (float)cu.segments - (float)cu.loaded;
+        coil_vec3 c = seg_point(sg, t), T = seg_tangent(sg, t);
+        coil_vec3 side = ribbon_side(p, sg, t, c, T);
+        float w = sg->width0 + (sg->width1 - sg->width0) * t;
         coil_vec3 dPdu = v3_scale(side, w);
-        coil_vec3 n = v3_cross(dPdu, T);
+        /* dP/dv over the whole curve: the segment tangent times segments */
+        coil_vec3 dPdv = v3_scale(T, (float)cu.segments);
+        coil_vec3 n = v3_cross(dPdu, dPdv);
         if (v3_dot(n, view_vector(p, c)) > 0.0f) n = v3_neg(n); /* face the eye */
-        coil_color cs = rgb_add(rgb_scale(sg.cs0, 1.0f - v), rgb_scale(sg.cs1, v));
-        coil_color os = rgb_add(rgb_scale(sg.os0, 1.0f - v), rgb_scale(sg.os1, v));
-        float tglobal = sg.t0 + (sg.t1 - sg.t0) * v;
+        coil_color cs = rgb_add(rgb_scale(sg->cs0, 1.0f - t), rgb_scale(sg->cs1, t));
+        coil_color os = rgb_add(rgb_scale(sg->os0, 1.0f - t), rgb_scale(sg->os1, t));
         for (int i = 0; i <= nu; i++) {
             int k = j * (nu + 1) + i;
             float u = du * (float)i;
             g->P[k] = v3_add(c, v3_scale(side, (u - 0.5f) * w));
             g->dPdu[k] = dPdu;
-            g->dPdv[k] = T;
+            g->dPdv[k] = dPdv;
             g->N[k] = n;
             g->Ng[k] = n;
             g->u[k] = u;
-            g->v[k] = tglobal;
+            g->v[k] = v;
             g->s[k] = u;
-            g->t[k] = tglobal;
+            g->t[k] = v;
             g->du[k] = du;
-            g->dv[k] = dv * (sg.t1 - sg.t0);
+            g->dv[k] = dv;
             g->Cs[k] = cs;
             g->Os[k] = os;
         }

@@ -62,10 +62,10 @@ int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float 
     for (int c = 0; c < 8; c++) {
         coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
         coil_vec3 s = coil_camera_project(cam, q);
-        r[0] = fminf(r[0], s.x);
-        r[1] = fminf(r[1], s.y);
-        r[2] = fmaxf(r[2], s.x);
-        r[3] = fmaxf(r[3], s.y);
+        r[0] = coil_minf(r[0], s.x);
+        r[1] = coil_minf(r[1], s.y);
+        r[2] = coil_maxf(r[2], s.x);
+        r[3] = coil_maxf(r[3], s.y);
     }
     return 1;
 }
@@ -94,7 +94,7 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
             coil_vec3 a = R[j * (nu + 1) + i], b = R[j * (nu + 1) + i + 1];
             len += hypotf(b.x - a.x, b.y - a.y);
         }
-        best_u = fmaxf(best_u, len);
+        best_u = coil_maxf(best_u, len);
     }
     for (int i = 0; i <= nu; i++) {
         float len = 0.0f;
@@ -102,7 +102,7 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
             coil_vec3 a = R[j * (nu + 1) + i], b = R[(j + 1) * (nu + 1) + i];
             len += hypotf(b.x - a.x, b.y - a.y);
         }
-        best_v = fmaxf(best_v, len);
+        best_v = coil_maxf(best_v, len);
     }
     *lu = best_u;
     *lv = best_v;
@@ -118,12 +118,11 @@ static void split(const coil_patch *p, int along_u, coil_patch *a, coil_patch *b
     *a = *p;
     *b = *p;
     a->depth = b->depth = p->depth + 1;
+    float m = coil_patch_split_point(p, along_u);
     if (along_u) {
-        float m = 0.5f * (p->u0 + p->u1);
         a->u1 = m;
         b->u0 = m;
     } else {
-        float m = 0.5f * (p->v0 + p->v1);
         a->v1 = m;
         b->v0 = m;
     }
@@ -160,8 +159,17 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         estimate_extent(cam, &p, &lu, &lv);
         int nu, nv;
         coil_dice_rates(lu, lv, p.prim->attr->shading_rate, &nu, &nv);
-        if (!coil_patch_splits_u(&p)) nu = 1;
-        if ((double)(nu + 1) * (double)(nv + 1) <= (double)d->grid_size || !can_split) {
+        coil_patch_adjust_rates(&p, &nu, &nv);
+        /* Buckets do not share grids, so a piece reaching far outside this
+         * bucket is split first and its outside part culled, rather than
+         * diced and shaded whole in every bucket it touches. */
+        const float margin = 4.0f;
+        int reaches_out = r[0] < d->region[0] - margin || r[1] < d->region[1] - margin ||
+                          r[2] > d->region[2] + margin || r[3] > d->region[3] + margin;
+        int worth_it = r[2] - r[0] > 4.0f * margin || r[3] - r[1] > 4.0f * margin;
+        int fits = (double)(nu + 1) * (double)(nv + 1) <= (double)d->grid_size;
+        if (fits && reaches_out && worth_it && can_split && (nu > 1 || nv > 1)) fits = 0;
+        if (fits || !can_split) {
             /* Too deep to split further: dice at the largest grid that fits. */
             while ((nu + 1) * (nv + 1) > d->grid_size) {
                 if (nu >= nv && nu > 1) nu = (nu + 1) / 2;

@@ -29,3 +29,14 @@ void coil_patch_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
     case COIL_PRIM_CURVES: coil_curve_dice(p, nu, nv, g); return;
     }
 }
+
+void coil_patch_adjust_rates(const coil_patch *p, int *nu, int *nv)
+{
+    if (p->prim->kind == COIL_PRIM_CURVES) coil_curve_adjust_rates(p, nu, nv);
+}
+
+float coil_patch_split_point(const coil_patch *p, int along_u)
+{
+    if (!along_u && p->prim->kind == COIL_PRIM_CURVES) return coil_curve_split_point(p);
+    return along_u ? 0.5f * (p->u0 + p->u1) : 0.5f * (p->v0 + p->v1);
+}

@@ -1,6 +1,6 @@
 /* Patches: the unit REYES splits and dices. A patch is a parametric piece
  * [u0,u1] x [v0,v1] of one element of a primitive: a whole sphere, one mesh
- * triangle, or one curve segment. Each primitive kind provides the same
+ * triangle, or one whole curve. Each primitive kind provides the same
  * small interface (bound, positions, dice), so a new primitive adds one file
  * and one case in patch.c. */
 #ifndef COIL_REYES_PATCH_H
@@ -12,7 +12,6 @@
 typedef struct coil_patch {
     const coil_primitive *prim;
     int element;                 /* triangle index, or curve index */
-    int segment;                 /* curve segment within the curve */
     float u0, u1, v0, v1;
     int depth;                   /* times split */
     /* Where curves face: ribbons turn towards the eye point `eye` (camera
@@ -43,6 +42,13 @@ void coil_triangle_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
 void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
 void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
 void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
+
+/* Grid resolution and split place, where a kind needs its own: curves are
+ * one micropolygon across and at least one row per segment. */
+void coil_patch_adjust_rates(const coil_patch *p, int *nu, int *nv);
+float coil_patch_split_point(const coil_patch *p, int along_u);
+void coil_curve_adjust_rates(const coil_patch *p, int *nu, int *nv);
+float coil_curve_split_point(const coil_patch *p);
 
 /* Number of segments of one curve (RI spec: linear n-1, cubic (n-4)/vstep+1;
  * periodic n and n/vstep). */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "shade/shading.h"
+#include "util/vecmath.h"
 
 /* 1/sqrt(len2), or 0 when len2 is not positive. The division is done on a
  * safe value and the result selected, so loops stay free of branches (a
@@ -88,7 +89,7 @@ void coil_specular(const coil_shading_env *env, const coil_shading_grid *grid,
             float inv_h = inverse_length(h2);
             float n_dot_h = (Nf[p].x * hx + Nf[p].y * hy + Nf[p].z * hz) * inv_h;
             float n_dot_l = Nf[p].x * L[p].x + Nf[p].y * L[p].y + Nf[p].z * L[p].z;
-            float brdf = powf(n_dot_h > 0.0f ? n_dot_h : 0.0f, exponent);
+            float brdf = coil_pow(n_dot_h > 0.0f ? n_dot_h : 0.0f, exponent);
             brdf = n_dot_l > 0.0f ? brdf : 0.0f; /* the light is behind the surface */
             out[p].r += Cl[p].r * brdf;
             out[p].g += Cl[p].g * brdf;

@@ -42,6 +42,25 @@ static inline coil_color rgb_add(coil_color a, coil_color b) { return rgb(a.r + 
 static inline coil_color rgb_mul(coil_color a, coil_color b) { return rgb(a.r * b.r, a.g * b.g, a.b * b.b); }
 static inline coil_color rgb_scale(coil_color a, float s) { return rgb(a.r * s, a.g * s, a.b * s); }
 
+/* min and max without libm's NaN rules, so hot loops inline them. */
+static inline float coil_minf(float a, float b) { return a < b ? a : b; }
+static inline float coil_maxf(float a, float b) { return a > b ? a : b; }
+
+/* x^e for x >= 0: whole exponents up to 16 by multiplication (shaders'
+ * usual 2, 5, 10), others by powf. */
+static inline float coil_pow(float x, float e)
+{
+    int n = (int)e;
+    if ((float)n != e || n < 0 || n > 16) return powf(x, e);
+    float r = 1.0f, b = x;
+    while (n) {
+        if (n & 1) r *= b;
+        b *= b;
+        n >>= 1;
+    }
+    return r;
+}
+
 coil_mat4 mat4_identity(void);
 coil_mat4 mat4_mul(coil_mat4 a, coil_mat4 b);          /* a then b: p * a * b */
 coil_mat4 mat4_translate(float x, float y, float z);
