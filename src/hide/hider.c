@@ -7,15 +7,26 @@
 #include "render/random.h"
 #include "util/mem.h"
 
-void coil_sample_position(uint64_t seed, int x, int y, int xs, int ys, int k, float *sx, float *sy)
+/* The hash of a pixel, shared by its samples. */
+static inline uint64_t pixel_key(uint64_t seed, int x, int y)
 {
-    /* One hash per sample, keyed by absolute pixel and sample index. */
-    uint64_t h = coil_mix64(seed ^ coil_mix64(((uint64_t)(uint32_t)x << 32) ^ (uint64_t)(uint32_t)y) ^
-                            ((uint64_t)(uint32_t)k * 0xD6E8FEB86659FD93ull));
+    return coil_mix64(seed ^ coil_mix64(((uint64_t)(uint32_t)x << 32) ^ (uint64_t)(uint32_t)y));
+}
+
+/* One 64-bit hash per sample gives both jitters (24 bits each). */
+static inline void jittered(uint64_t key, int x, int y, int xs, int ys, int k, float *sx, float *sy)
+{
+    uint64_t h = coil_mix64(key + (uint64_t)(uint32_t)k * 0xD6E8FEB86659FD93ull);
     int i = k % xs, j = k / xs;
-    float jx = coil_unit_float(h), jy = coil_unit_float(coil_mix64(h));
+    float jx = (float)(h >> 40) * (1.0f / 16777216.0f);
+    float jy = (float)((h >> 16) & 0xFFFFFFu) * (1.0f / 16777216.0f);
     *sx = (float)x + ((float)i + jx) / (float)xs;
     *sy = (float)y + ((float)j + jy) / (float)ys;
+}
+
+void coil_sample_position(uint64_t seed, int x, int y, int xs, int ys, int k, float *sx, float *sy)
+{
+    jittered(pixel_key(seed, x, y), x, y, xs, ys, k, sx, sy);
 }
 
 int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_h, uint64_t seed,
@@ -40,11 +51,12 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->head = coil_alloc(n, sizeof(int));
     b->rc = coil_alloc(n, sizeof(coil_color));
     b->ra = coil_alloc(n, sizeof(float));
+    b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
     b->frags_cap = 1024;
     b->frags = coil_alloc((size_t)b->frags_cap, sizeof(coil_fragment));
     b->sort_cap = 64;
     b->sort_scratch = coil_alloc((size_t)b->sort_cap, sizeof(coil_fragment));
-    if (!b->sx || !b->sy || !b->zopaque || !b->copaque || !b->head || !b->rc || !b->ra || !b->frags ||
+    if (!b->sx || !b->sy || !b->zopaque || !b->copaque || !b->head || !b->rc || !b->ra || !b->pixel_used || !b->frags ||
         !b->sort_scratch) {
         coil_samples_free(b);
         return 0;
@@ -67,6 +79,7 @@ void coil_samples_free(coil_sample_buffer *b)
 {
     free(b->zsecond);
     free(b->fwx);
+    free(b->pixel_used);
     free(b->fwy);
     free(b->sx); free(b->sy); free(b->zopaque); free(b->copaque); free(b->head);
     free(b->rc); free(b->ra); free(b->frags); free(b->sort_scratch);
@@ -84,13 +97,15 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
     b->hits = 0;
     int s = 0;
     for (int y = py0; y < py0 + ph; y++)
-        for (int x = px0; x < px0 + pw; x++)
+        for (int x = px0; x < px0 + pw; x++) {
+            uint64_t key = pixel_key(b->seed, x, y);
             for (int k = 0; k < b->spp; k++, s++) {
-                coil_sample_position(b->seed, x, y, b->xs, b->ys, k, &b->sx[s], &b->sy[s]);
+                jittered(key, x, y, b->xs, b->ys, k, &b->sx[s], &b->sy[s]);
                 b->zopaque[s] = INFINITY;
                 b->head[s] = -1;
                 if (b->zsecond) b->zsecond[s] = INFINITY;
             }
+        }
 }
 
 /* A triangle in raster space, set up for point tests with edge functions. */
@@ -319,6 +334,13 @@ void coil_samples_resolve(coil_sample_buffer *b)
         b->rc[s] = c;
         b->ra[s] = alpha;
     }
+    /* Pixels whose samples are all empty: filtering skips neighbourhoods of them. */
+    for (int p = 0; p < b->pw * b->ph; p++) {
+        int any = 0;
+        for (int s = p * b->spp; s < (p + 1) * b->spp; s++)
+            any |= (b->ra[s] != 0.0f) | (b->rc[s].r != 0.0f) | (b->rc[s].g != 0.0f) | (b->rc[s].b != 0.0f);
+        b->pixel_used[p] = (unsigned char)any;
+    }
 }
 
 /* Nearest opaque depth of a pixel's own samples (Woo's midpoint for
@@ -356,46 +378,79 @@ static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
         for (int px = b->px0; px < b->px0 + b->pw; px++)
             for (int k = 0; k < b->spp; k++, s++) {
                 /* entry i: the target pixel x = px + i - r, seeing the sample at sx - (x + 0.5) */
+                /* planar: all samples' weights for one offset lie together */
                 for (int i = 0; i < kx; i++)
-                    b->fwx[(size_t)s * kx + i] =
+                    b->fwx[(size_t)i * (size_t)b->nsamples + (size_t)s] =
                         coil_filter_table_x(f, b->sx[s] - ((float)(px + i - f->radius_x) + 0.5f));
                 for (int j = 0; j < ky; j++)
-                    b->fwy[(size_t)s * ky + j] =
+                    b->fwy[(size_t)j * (size_t)b->nsamples + (size_t)s] =
                         coil_filter_table_y(f, b->sy[s] - ((float)(py + j - f->radius_y) + 0.5f));
             }
     return 1;
+}
+
+/* Accumulated filter sums of one output pixel. */
+typedef struct filter_sum {
+    float r, g, b, a, w;
+} filter_sum;
+
+static void store_pixel(const filter_sum *f, float *out)
+{
+    float inv = f->w != 0.0f ? 1.0f / f->w : 0.0f;
+    out[0] = f->r * inv;
+    out[1] = f->g * inv;
+    out[2] = f->b * inv;
+    out[3] = f->a * inv;
 }
 
 void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                          int x0, int y0, int w, int h, float *rgba, float *z, int stride)
 {
     const int rx = filter->radius_x, ry = filter->radius_y, spp = b->spp;
-    const int kx = 2 * rx + 1, ky = 2 * ry + 1;
+    const size_t ns = (size_t)b->nsamples;
     int separable = filter->separable && separable_weights(b, filter);
     for (int y = y0; y < y0 + h; y++)
         for (int x = x0; x < x0 + w; x++) {
             float cx = (float)x + 0.5f, cy = (float)y + 0.5f;
-            float sr = 0, sg = 0, sb = 0, sa = 0, sw = 0;
+            filter_sum f = {0, 0, 0, 0, 0};
+            /* Nothing but empty samples around: the pixel is empty, whatever the weights. */
+            int used = 0;
+            for (int py = y - ry; py <= y + ry && !used; py++)
+                for (int px = x - rx; px <= x + rx; px++) used |= b->pixel_used[(py - b->py0) * b->pw + (px - b->px0)];
+            if (!used) {
+                store_pixel(&f, &rgba[((size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)) * 4]);
+                if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
+                continue;
+            }
             for (int py = y - ry; py <= y + ry; py++)
                 for (int px = x - rx; px <= x + rx; px++) {
                     int s0 = ((py - b->py0) * b->pw + (px - b->px0)) * spp;
-                    int ix = x - px + rx, iy = y - py + ry; /* this pixel's entry in the samples' weights */
-                    for (int s = s0; s < s0 + spp; s++) {
-                        float wt = separable ? b->fwx[(size_t)s * kx + ix] * b->fwy[(size_t)s * ky + iy]
-                                             : coil_filter_table_lookup(filter, b->sx[s] - cx, b->sy[s] - cy);
-                        sr += wt * b->rc[s].r;
-                        sg += wt * b->rc[s].g;
-                        sb += wt * b->rc[s].b;
-                        sa += wt * b->ra[s];
-                        sw += wt;
+                    const coil_color *rc = b->rc + s0;
+                    const float *ra = b->ra + s0;
+                    if (separable) {
+                        /* this pixel's entry in the samples' weights */
+                        const float *wx = b->fwx + (size_t)(x - px + rx) * ns + (size_t)s0;
+                        const float *wy = b->fwy + (size_t)(y - py + ry) * ns + (size_t)s0;
+                        for (int k = 0; k < spp; k++) {
+                            float wt = wx[k] * wy[k];
+                            f.r += wt * rc[k].r;
+                            f.g += wt * rc[k].g;
+                            f.b += wt * rc[k].b;
+                            f.a += wt * ra[k];
+                            f.w += wt;
+                        }
+                    } else {
+                        for (int k = 0; k < spp; k++) {
+                            float wt = coil_filter_table_lookup(filter, b->sx[s0 + k] - cx, b->sy[s0 + k] - cy);
+                            f.r += wt * rc[k].r;
+                            f.g += wt * rc[k].g;
+                            f.b += wt * rc[k].b;
+                            f.a += wt * ra[k];
+                            f.w += wt;
+                        }
                     }
                 }
-            float *out = &rgba[((size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)) * 4];
-            float inv = sw != 0.0f ? 1.0f / sw : 0.0f;
-            out[0] = sr * inv;
-            out[1] = sg * inv;
-            out[2] = sb * inv;
-            out[3] = sa * inv;
+            store_pixel(&f, &rgba[((size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)) * 4]);
             if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
         }
 }

@@ -35,6 +35,7 @@ typedef struct coil_sample_buffer {
     /* resolved: composited colour and alpha per sample */
     coil_color *rc;
     float *ra;
+    unsigned char *pixel_used;  /* per pixel: any sample with colour or alpha */
     coil_fragment *sort_scratch;
     int sort_cap;
     uint64_t hits;         /* fragments stored (statistics) */

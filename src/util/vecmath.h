@@ -31,10 +31,10 @@ static inline coil_vec3 v3_lerp(coil_vec3 a, coil_vec3 b, float t) {
     return v3(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t);
 }
 static inline coil_vec3 v3_min(coil_vec3 a, coil_vec3 b) {
-    return v3(fminf(a.x, b.x), fminf(a.y, b.y), fminf(a.z, b.z));
+    return v3(a.x < b.x ? a.x : b.x, a.y < b.y ? a.y : b.y, a.z < b.z ? a.z : b.z);
 }
 static inline coil_vec3 v3_max(coil_vec3 a, coil_vec3 b) {
-    return v3(fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z));
+    return v3(a.x > b.x ? a.x : b.x, a.y > b.y ? a.y : b.y, a.z > b.z ? a.z : b.z);
 }
 
 static inline coil_color rgb(float r, float g, float b) { coil_color c = {r, g, b}; return c; }

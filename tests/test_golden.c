@@ -1,0 +1,72 @@
+/* The demo scene against a stored image, with a tolerance for floating-point
+ * differences between compilers and optimisation levels. To update after an
+ * intended change: COIL_GOLDEN_WRITE=1 meson test -C build golden, look at
+ * the image, commit it. */
+#include "test_common.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "coil/coil.h"
+#include "image/image.h"
+#include "scene/scene.h"
+
+static void demo_matches_golden_image(void **state)
+{
+    (void)state;
+    const char *data = getenv("COIL_TEST_DATA");
+    assert_non_null(data);
+    char path[4096];
+    snprintf(path, sizeof path, "%s/golden/demo_160x120.png", data);
+
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    assert_int_equal(coil_scene_load_demo(ctx, &scene), COIL_OK);
+    scene->options.xres = 160;
+    scene->options.yres = 120;
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.xsamples = s.ysamples = 3;
+    s.write_files = getenv("COIL_GOLDEN_WRITE") != NULL;
+    s.output = path;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+
+    coil_image golden;
+    char err[512];
+    coil_status st = coil_image_read_png(path, &golden, err, sizeof err);
+    if (st != COIL_OK) fail_msg("%s", err);
+    assert_int_equal(golden.width, img->width);
+    assert_int_equal(golden.height, img->height);
+    /* Compare in 8-bit sRGB, as the file stores it. */
+    double sum = 0, worst = 0;
+    int n = img->width * img->height * 4;
+    for (int i = 0; i < n; i++) {
+        float a = img->rgba[i], b = golden.rgba[i];
+        if (i % 4 != 3) {
+            a = coil_linear_to_srgb(a);
+            b = coil_linear_to_srgb(b);
+        }
+        double d = fabs((double)a - (double)b);
+        sum += d;
+        if (d > worst) worst = d;
+    }
+    print_message("golden: mean difference %.5f, largest %.4f\n", sum / n, worst);
+    assert_true(sum / n < 1.0 / 255.0);
+    assert_true(worst < 0.15);
+    free(golden.rgba);
+    free(golden.z);
+    coil_image_free(img);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(demo_matches_golden_image),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
