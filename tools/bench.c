@@ -233,6 +233,88 @@ static void bench_hair(const bench_args *a)
     printf("\n");
 }
 
+/* ---- shadow maps: creation and lookup against resolution (thesis fig 6.27) */
+
+static const char *shadow_scene_fmt =
+    "Format 640 480 1\nPixelSamples 4 4\nPixelFilter \"gaussian\" 2 2\nProjection \"perspective\" \"fov\" 35\n"
+    "Translate 0 -0.6 6\nRotate -15 1 0 0\nWorldBegin\n"
+    "LightSource \"ambientlight\" 1 \"intensity\" 0.08\n"
+    "LightSource \"spotlight\" 2 \"from\" [-3 5 -4] \"to\" [0 0 0] \"intensity\" 45 \"coneangle\" 0.6 "
+    "\"conedeltaangle\" 0.1 \"shadowname\" \"%s\" \"shadowmapsize\" %d \"samples\" %d\n"
+    "ShadingInterpolation \"smooth\"\nSurface \"plastic\"\n"
+    "AttributeBegin\nTranslate -0.9 0.8 0\nSphere 0.8 -0.8 0.8 360\nAttributeEnd\n"
+    "AttributeBegin\nTranslate 1.0 0.5 0.6\nSphere 0.5 -0.5 0.5 360\nAttributeEnd\n"
+    "Surface \"matte\"\nPolygon \"P\" [-4 0 -3  4 0 -3  4 0 6  -4 0 6]\nWorldEnd\n";
+
+static coil_image *shadow_render(const char *name, int res, int samples, coil_render_stats *st)
+{
+    char text[2048];
+    snprintf(text, sizeof text, shadow_scene_fmt, name, res, samples);
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = NULL;
+    if (coil_scene_load_string(ctx, text, "shadow-bench", NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.threads = 1;
+    s.write_files = 0;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    if (coil_render(ctx, scene, &s, st) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return img;
+}
+
+static double rms_difference(const coil_image *a, const coil_image *b)
+{
+    double sum = 0;
+    size_t n = (size_t)a->width * (size_t)a->height * 4;
+    for (size_t i = 0; i < n; i++) {
+        double d = a->rgba[i] - b->rgba[i];
+        sum += d * d;
+    }
+    return sqrt(sum / (double)n);
+}
+
+static void bench_shadows(const bench_args *a)
+{
+    int runs = a->quick ? 1 : 3;
+    coil_render_stats st;
+    /* Reference: an 8192^2 map with 64 PCF samples a lookup. */
+    coil_image *ref = shadow_render("auto", 8192, 64, &st);
+    double base[8];
+    for (int i = 0; i < runs; i++) {
+        coil_image *img = shadow_render("", 1024, 16, &st);
+        base[i] = st.seconds_total;
+        coil_image_free(img);
+    }
+    double t_base = median(base, runs);
+    printf("shadows : one spotlight, 640x480, 4x4, 1 thread; no shadows %.3f s; reference 8192^2 x 64 samples\n",
+           t_base);
+    int sizes[4] = {512, 1024, 2048, 4096};
+    for (int k = 0; k < 4; k++) {
+        double create[8], lookup[8];
+        coil_image *img = NULL;
+        for (int i = 0; i < runs; i++) {
+            if (img) coil_image_free(img);
+            img = shadow_render("auto", sizes[k], 16, &st);
+            create[i] = st.seconds_shadow;
+            lookup[i] = st.seconds_total - st.seconds_shadow - t_base;
+        }
+        printf("          %4d^2: create %.3f s, lookup %.3f s (render time over no shadows), RMS error %.5f\n",
+               sizes[k], median(create, runs), median(lookup, runs), rms_difference(img, ref));
+        coil_image_free(img);
+    }
+    coil_image_free(ref);
+}
+
 typedef struct bench {
     const char *name;
     void (*run)(const bench_args *);
@@ -243,6 +325,7 @@ static const bench benches[] = {
     {"threads", bench_threads},
     {"memory", bench_memory},
     {"hair", bench_hair},
+    {"shadows", bench_shadows},
 };
 
 int main(int argc, char **argv)
@@ -252,7 +335,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows]\n");
             return 2;
         }
     }

@@ -406,6 +406,9 @@ static int worker_init(worker *w, job *j)
     w->job = j;
     int max_w = j->bucket_size + 2 * j->filter.radius_x, max_h = j->bucket_size + 2 * j->filter.radius_y;
     if (!coil_dicer_init(&w->dicer, &j->camera, j->grid_size)) return 0;
+    /* Depth is linear across a micropolygon, so shadow maps need no more
+     * than one per 2x2 texels. */
+    if (j->mode != JOB_IMAGE) w->dicer.rate_scale = 4.0f;
     if (!coil_grid_init(&w->grid, j->grid_size)) return 0;
     if (!coil_samples_init(&w->samples, j->xs, j->ys, max_w, max_h, j->seed, j->camera.near_clip,
                            j->camera.far_clip))
@@ -587,6 +590,9 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, pri
     const coil_options *opt = &scene->options;
     j->scene = scene;
     j->bucket_size = opt->bucket_size >= 4 && opt->bucket_size <= 1024 ? opt->bucket_size : 32;
+    /* Shadow maps have no filter margin and one sample a texel: bigger
+     * buckets split large surfaces fewer times. */
+    if (j->mode != JOB_IMAGE) j->bucket_size = 128;
     j->grid_size = opt->grid_size >= 4 && opt->grid_size <= 65536 ? opt->grid_size : 256;
     j->width = j->camera.x1 - j->camera.x0;
     j->height = j->camera.y1 - j->camera.y0;

@@ -14,6 +14,7 @@ int coil_dicer_init(coil_dicer *d, const coil_camera *camera, int grid_size)
 {
     d->camera = camera;
     d->grid_size = grid_size < 4 ? 4 : grid_size;
+    d->rate_scale = 1.0f;
     d->stack_cap = 2 * MAX_SPLIT_DEPTH + 8;
     d->stack = coil_alloc((size_t)d->stack_cap, sizeof *d->stack);
     d->splits = d->culled = 0;
@@ -92,7 +93,7 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
         float len = 0.0f;
         for (int i = 0; i < nu; i++) {
             coil_vec3 a = R[j * (nu + 1) + i], b = R[j * (nu + 1) + i + 1];
-            len += hypotf(b.x - a.x, b.y - a.y);
+            len += sqrtf((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
         }
         best_u = coil_maxf(best_u, len);
     }
@@ -100,7 +101,7 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
         float len = 0.0f;
         for (int j = 0; j < N; j++) {
             coil_vec3 a = R[j * (nu + 1) + i], b = R[(j + 1) * (nu + 1) + i];
-            len += hypotf(b.x - a.x, b.y - a.y);
+            len += sqrtf((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
         }
         best_v = coil_maxf(best_v, len);
     }
@@ -158,7 +159,7 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         float lu, lv;
         estimate_extent(cam, &p, &lu, &lv);
         int nu, nv;
-        coil_dice_rates(lu, lv, p.prim->attr->shading_rate, &nu, &nv);
+        coil_dice_rates(lu, lv, p.prim->attr->shading_rate * d->rate_scale, &nu, &nv);
         coil_patch_adjust_rates(&p, &nu, &nv);
         /* Buckets do not share grids, so a piece reaching far outside this
          * bucket is split first and its outside part culled, rather than

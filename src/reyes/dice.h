@@ -14,6 +14,7 @@ typedef void (*coil_dice_fn)(void *user, const coil_patch *patch, int nu, int nv
 typedef struct coil_dicer {
     const coil_camera *camera;
     int grid_size;              /* max vertices per grid */
+    float rate_scale;           /* multiplies every ShadingRate (shadow passes dice coarser) */
     float region[4];            /* raster region of interest: x0 y0 x1 y1 */
     coil_patch *stack;
     int stack_cap;
