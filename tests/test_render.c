@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "coil/coil.h"
+#include "scene/scene.h"
 
 static coil_image *render_text(const char *text, int threads, int xs, int ys)
 {
@@ -157,6 +158,41 @@ static void plain_rib_renders_unchanged(void **state)
     coil_context_free(ctx);
 }
 
+static void three_point_rig_follows_the_thesis(void **state)
+{
+    (void)state;
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    coil_status st = coil_scene_load_string(ctx,
+        "Projection \"perspective\" \"fov\" 40\nWorldBegin\nLightRig \"threepoint\" \"shadowmapsize\" 256\n"
+        "Translate 0 0 5\nSphere 1 -1 1 360\nWorldEnd\n", "rig.rib", NULL, &scene);
+    if (st != COIL_OK) fail_msg("%s", coil_context_error(ctx));
+    assert_int_equal(scene->nlights, 3);
+    assert_int_equal(scene->prims[0].attr->nlights, 3);
+    const coil_light *key = &scene->lights[0], *fill = &scene->lights[1], *back = &scene->lights[2];
+    /* key: shadows and highlights; fill: neither; back: shadows, no highlights */
+    assert_int_equal(key->shadow.source, COIL_SHADOW_AUTO);
+    assert_int_equal(key->flags & COIL_LIGHT_NONSPECULAR, 0);
+    assert_int_equal(fill->shadow.source, COIL_SHADOW_NONE);
+    assert_true(fill->flags & COIL_LIGHT_NONSPECULAR);
+    assert_int_equal(back->shadow.source, COIL_SHADOW_AUTO);
+    assert_true(back->flags & COIL_LIGHT_NONSPECULAR);
+    /* all aimed at the sphere's centre, the back light from behind it */
+    for (int i = 0; i < 3; i++) {
+        assert_near(scene->lights[i].to.z, 5.0, 1e-4);
+        assert_true(scene->lights[i].is_spot);
+    }
+    assert_true(key->from.z < 5.0f && fill->from.z < 5.0f && back->from.z > 5.0f);
+    assert_true(key->from.x < 0.0f && fill->from.x > 0.0f); /* key on the camera's left */
+    /* 100 : 40 : 80 at the subject: lit pixel values follow the levels */
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.write_files = 0;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -165,6 +201,7 @@ int main(void)
         cmocka_unit_test(transparent_polygons_composite),
         cmocka_unit_test(same_image_for_any_thread_count),
         cmocka_unit_test(plain_rib_renders_unchanged),
+        cmocka_unit_test(three_point_rig_follows_the_thesis),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -454,6 +454,7 @@ static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, cons
     const coil_display *list = scene->options.displays;
     int n = scene->options.ndisplays;
     if (s->output) {
+        memset(&override, 0, sizeof override);
         override.path = s->output;
         override.format = format_for_path(s->output);
         override.channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A;

@@ -7,6 +7,9 @@
 
 /* Splitting stops here: a piece this deep is diced (if projectable) or dropped. */
 #define MAX_SPLIT_DEPTH 40
+/* Pieces still reaching behind the eye after this many splits are dropped
+ * (RenderMan renderers' eye-split limit). */
+#define MAX_EYE_SPLIT_DEPTH 20
 /* Sample lattice used to estimate a piece's size on screen. */
 #define ESTIMATE_N 4
 
@@ -109,6 +112,30 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
     *lv = best_v;
 }
 
+/* For a perspective camera: is the camera-space box wholly outside one of
+ * the four planes through the eye and the edges of raster region r? */
+static int outside_region_planes(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, const float r[4])
+{
+    if (!cam->perspective) return 0;
+    /* raster x = focal * x / z * scale_x + offset_x: the region's edges at z = 1 */
+    float ex0 = (r[0] - cam->offset_x) / (cam->scale_x * cam->focal);
+    float ex1 = (r[2] - cam->offset_x) / (cam->scale_x * cam->focal);
+    float ey0 = (r[1] - cam->offset_y) / (cam->scale_y * cam->focal);
+    float ey1 = (r[3] - cam->offset_y) / (cam->scale_y * cam->focal);
+    float xmin = coil_minf(ex0, ex1), xmax = coil_maxf(ex0, ex1);
+    float ymin = coil_minf(ey0, ey1), ymax = coil_maxf(ey0, ey1);
+    int left = 1, right = 1, below = 1, above = 1;
+    for (int c = 0; c < 8; c++) {
+        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+        if (cam->has_view) q = mat4_point(&cam->view, q);
+        left &= q.x < xmin * q.z;
+        right &= q.x > xmax * q.z;
+        below &= q.y < ymin * q.z;
+        above &= q.y > ymax * q.z;
+    }
+    return left | right | below | above;
+}
+
 static int overlaps(const float a[4], const float b[4])
 {
     return a[0] < b[2] && a[2] >= b[0] && a[1] < b[3] && a[3] >= b[1];
@@ -146,7 +173,10 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         }
         int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap;
         if (straddles) {
-            if (!can_split) {
+            /* A piece reaching behind the eye has no raster bound; it can
+             * still be culled by the planes through the eye and the
+             * region's edges, which is what keeps eye splits few. */
+            if (!can_split || p.depth >= MAX_EYE_SPLIT_DEPTH || outside_region_planes(cam, lo, hi, d->region)) {
                 d->culled++;
                 continue;
             }

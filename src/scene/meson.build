@@ -3,5 +3,5 @@ coil_sources += files(
   'parser.c',
   'state.c',
   'load.c',
-  'demo.c',
+  'demo.c', 'rig.c',
 )

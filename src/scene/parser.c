@@ -21,6 +21,7 @@ const coil_request_def coil_requests[] = {
     {"FrameBegin", "|i", coil_req_frame_begin, 0},
     {"FrameEnd", "", coil_req_frame_end, 0},
     {"MakeShadow", "ss", coil_req_make_shadow, 0},
+    {"LightRig", "s", coil_req_light_rig, COIL_REQ_WORLD},
     {"WorldBegin", "", coil_req_world_begin, 0},
     {"WorldEnd", "", coil_req_world_end, 0},
     {"AttributeBegin", "", coil_req_attribute_begin, 0},
@@ -239,6 +240,8 @@ static const standard_decl standard_decls[] = {
     {"shadowsampling", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"shadowtype", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"depthfilter", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"shadows", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"distance", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
 };
 
 static const coil_decl *standard_decl_find(const char *name, coil_decl *tmp)

@@ -702,7 +702,9 @@ COIL_HANDLER(coil_req_world_begin)
 
 COIL_HANDLER(coil_req_world_end)
 {
-    coil_status st = coil_state_pop(S, COIL_BLOCK_WORLD);
+    coil_status st = coil_rig_resolve(p);
+    if (st != COIL_OK) return st;
+    st = coil_state_pop(S, COIL_BLOCK_WORLD);
     return st == COIL_OK ? st : fail_here(p, req, st);
 }
 
@@ -1194,6 +1196,8 @@ static coil_status set_light(coil_state *s, int index, int on)
     coil_state_touch(s);
     return COIL_OK;
 }
+
+coil_status coil_state_set_light(coil_state *state, int index, int on) { return set_light(state, index, on); }
 
 COIL_HANDLER(coil_req_light_source)
 {

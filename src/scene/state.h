@@ -47,6 +47,20 @@ typedef struct coil_named_space {
     coil_mat4 to_camera;
 } coil_named_space;
 
+/* LightRig "threepoint": three spotlights reserved when the request is read
+ * (so they are on for what follows) and placed at WorldEnd, when the
+ * subject's bounds are known (scene/rig.c). */
+typedef struct coil_light_rig {
+    int active;
+    int lights[3];                     /* key, fill, back: indices into scene->lights */
+    int first_prim;                    /* the subject: primitives from here to WorldEnd */
+    const char *path;
+    int line, col;
+    float intensity, distance;         /* distance 0: four subject radii */
+    int shadows, resolution, samples;
+    float blur;
+} coil_light_rig;
+
 typedef struct coil_state {
     coil_context *ctx;
     coil_scene *scene;
@@ -66,9 +80,12 @@ typedef struct coil_state {
     coil_named_space *spaces;
     int nspaces, spaces_cap;
     const coil_surface_instance *default_surface;
+    coil_light_rig rig;
 } coil_state;
 
 void coil_state_init(coil_state *state, coil_context *ctx, coil_scene *scene, coil_arena *work);
+/* Turns scene light `index` on or off in the current attributes. */
+coil_status coil_state_set_light(coil_state *state, int index, int on);
 /* At the end of the file: MakeShadow requests after the last frame run after it. */
 coil_status coil_state_finish_frames(coil_state *state);
 void coil_state_free(coil_state *state);
@@ -151,6 +168,9 @@ struct coil_request;
 COIL_HANDLER(coil_req_frame_begin);
 COIL_HANDLER(coil_req_frame_end);
 COIL_HANDLER(coil_req_make_shadow);
+COIL_HANDLER(coil_req_light_rig);
+/* Places a pending LightRig at WorldEnd. */
+coil_status coil_rig_resolve(struct coil_parser *p);
 COIL_HANDLER(coil_req_world_begin);
 COIL_HANDLER(coil_req_world_end);
 COIL_HANDLER(coil_req_attribute_begin);
