@@ -5,7 +5,7 @@ coil_sources += files(
   'util/vecmath.c',
   'scene/scene.c',
 )
-foreach stage : ['scene', 'geometry', 'reyes', 'shade', 'hide', 'filter', 'image', 'render']
+foreach stage : ['scene', 'geometry', 'hair', 'reyes', 'shade', 'hide', 'filter', 'image', 'render']
   if import('fs').exists(stage / 'meson.build')
     subdir(stage)
   endif

@@ -5,7 +5,8 @@ test_env.set('COIL_SOURCE_ROOT', meson.project_source_root())
 test_env.set('CMOCKA_MESSAGE_OUTPUT', 'stdout')
 
 planned_tests = ['math', 'filter', 'image', 'obj', 'head', 'shaders', 'lexer', 'parser',
-  'bad_input', 'dice', 'hider', 'render', 'determinism', 'golden', 'cli']
+  'bad_input', 'dice', 'hider', 'render', 'determinism', 'golden', 'cli',
+  'hair_scalp', 'hair_control', 'hair_style', 'hair_duplicate', 'hair_interpolate', 'hair_polyline']
 foreach name : planned_tests
   src = 'test_' + name + '.c'
   if import('fs').exists(src)

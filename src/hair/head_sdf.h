@@ -1,0 +1,49 @@
+/* Signed distance to the head mesh, for keeping hair out of the head.
+ *
+ * The distance is to the nearest triangle (found through a uniform grid of
+ * triangle lists built from the mesh); the sign is that of the nearest
+ * triangle's face normal: negative inside. Where several triangles are
+ * equally near (at an edge or vertex) the one whose normal is most nearly
+ * parallel to p - closest decides, which settles the sign at convex and
+ * concave edges alike. Meant for closed or nearly closed heads; far from an
+ * open boundary the sign is still that of the nearest face. */
+#ifndef COIL_HAIR_HEAD_SDF_H
+#define COIL_HAIR_HEAD_SDF_H
+
+#include <stddef.h>
+#include "coil/coil.h"
+#include "coil/shader.h"
+#include "geometry/mesh_data.h"
+
+typedef struct coil_head_sdf {
+    int ntris;
+    coil_vec3 *P;            /* 3 per triangle (copied from the mesh) */
+    coil_vec3 *face_N;       /* per triangle, unit */
+    coil_vec3 lo, cell;      /* grid origin and cell size */
+    int nx, ny, nz;
+    int *cell_start;         /* nx*ny*nz + 1 offsets into cell_tris */
+    int *cell_tris;
+} coil_head_sdf;
+
+/* The result of a query. */
+typedef struct coil_head_hit {
+    float distance;          /* signed: < 0 inside */
+    coil_vec3 closest;       /* nearest point on the mesh */
+    coil_vec3 normal;        /* unit face normal of the nearest triangle */
+    int tri;                 /* its index in coil_head_sdf.P / face_N */
+} coil_head_hit;
+
+/* Builds the grid (about 2 triangles per cell). Zero-area triangles are
+ * skipped. Errors: no triangles, indices out of range (COIL_ERROR_INPUT);
+ * over memory_limit (COIL_ERROR_LIMIT). */
+coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit, coil_head_sdf *out,
+                                char *err, size_t errlen);
+void coil_head_sdf_free(coil_head_sdf *sdf);
+
+/* The signed distance from p to the head, and where it was measured. */
+coil_head_hit coil_head_sdf_query(const coil_head_sdf *sdf, coil_vec3 p);
+
+/* The point of triangle abc closest to p, with its barycentric weights. */
+coil_vec3 coil_closest_point_triangle(coil_vec3 p, coil_vec3 a, coil_vec3 b, coil_vec3 c, coil_vec3 *bary);
+
+#endif
