@@ -5,6 +5,8 @@
 #include "hair/control.h"
 #include "hair/hair_random.h"
 #include "hair/head_sdf.h"
+#include "hair/duplicate.h"
+#include "hair/polyline.h"
 #include "hair/style.h"
 #include "hair_meshes.h"
 
@@ -86,7 +88,18 @@ static void sdf_matches_brute_force(void **state)
         /* The tessellated sphere lies within 0.01 inside the unit sphere. */
         assert_near(hit.distance, r - 1.0f, 0.012);
         if (fabsf(r - 1.0f) > 0.012f) assert_true((hit.distance < 0) == (r < 1.0f));
+        /* The bounded collision test agrees with the full query, deep inside included. */
+        const float radii[3] = {0.005f, 0.05f, 0.5f};
+        for (int k = 0; k < 3; k++) {
+            coil_head_hit near;
+            int within = coil_head_sdf_within(&f->sdf, p, radii[k], &near);
+            assert_int_equal(within, hit.distance < radii[k]);
+            if (within) assert_near(near.distance, hit.distance, 1e-6);
+        }
     }
+    coil_head_hit far = coil_head_sdf_query(&f->sdf, v3(NAN, 0, 0));
+    assert_int_equal(far.tri, -1);
+    assert_true(far.distance > 1e30f);
 }
 
 static void gravity_and_comb(void **state)
@@ -216,6 +229,19 @@ static void length_cut_jitter(void **state)
     assert_int_equal(coil_style_apply(&c, &op, 1, NULL, 0, LIMIT, err, sizeof err), COIL_OK);
     assert_int_equal(c.npoints[0], 2);
     assert_near(coil_hair_curve_length(&c, 0), 0, 1e-6);
+    /* A zero-length stub survives every other operation and stays finite. */
+    coil_style_op rest[5] = {coil_style_op_defaults(COIL_STYLE_GRAVITY), coil_style_op_defaults(COIL_STYLE_COMB),
+                             coil_style_op_defaults(COIL_STYLE_CURL), coil_style_op_defaults(COIL_STYLE_WAVE),
+                             coil_style_op_defaults(COIL_STYLE_JITTER)};
+    assert_int_equal(coil_style_apply(&c, rest, 5, &f->sdf, 0.01f, LIMIT, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_hair_curves_check(&c, err, sizeof err), COIL_OK);
+    coil_polyline_params pp;
+    coil_polyline_params_defaults(&pp);
+    pp.max_angle = 5;
+    coil_hair_curves line;
+    assert_int_equal(coil_hair_polyline(&c, &pp, LIMIT, &line, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_hair_curves_check(&line, err, sizeof err), COIL_OK);
+    coil_hair_curves_free(&line);
     coil_hair_curves_free(&c);
     c = vertical(5);
     op.min_length = 0.3f;
@@ -306,6 +332,69 @@ static void bad_operations(void **state)
     coil_hair_curves_free(&c);
 }
 
+/* The whole straight-hair pipeline on the built-in head: hairs droop and
+ * are combed back over the head, duplicated, and kept outside it. */
+static void builtin_head_pipeline(void **state)
+{
+    (void)state;
+    char err[256];
+    coil_mesh_data head;
+    assert_int_equal(coil_head_build(2, &head, err, sizeof err), COIL_OK);
+    coil_scalp_selection sel;
+    coil_scalp_selection_defaults(&sel);
+    const char *scalp_group[] = {"scalp"};
+    sel.groups = scalp_group;
+    sel.ngroups = 1;
+    coil_scalp scalp;
+    assert_int_equal(coil_scalp_select(&head, &sel, LIMIT, &scalp, err, sizeof err), COIL_OK);
+    coil_head_sdf sdf;
+    assert_int_equal(coil_head_sdf_build(&head, LIMIT, &sdf, err, sizeof err), COIL_OK);
+    /* Roots lie on the surface. */
+    for (int t = 0; t < scalp.ntris; t++) assert_near(coil_head_sdf_query(&sdf, scalp.centroid[t]).distance, 0, 1e-4);
+
+    coil_control_params cp;
+    coil_control_params_defaults(&cp);
+    cp.length = 0.5f;
+    cp.segments = 5;
+    cp.smooth_normal = 1;
+    coil_hair_curves controls;
+    assert_int_equal(coil_control_from_scalp(&scalp, &cp, LIMIT, &controls, err, sizeof err), COIL_OK);
+    coil_hair_curves before = copy_of(&controls);
+    coil_style_op ops[2] = {coil_style_op_defaults(COIL_STYLE_GRAVITY), coil_style_op_defaults(COIL_STYLE_COMB)};
+    ops[0].strength = 1.0f;
+    ops[0].stiffness = 0.2f;
+    const float offset = 0.005f;
+    assert_int_equal(coil_style_apply(&controls, ops, 2, &sdf, offset, LIMIT, err, sizeof err), COIL_OK);
+    assert_roots_fixed(&before, &controls);
+    coil_hair_curves_free(&before);
+
+    coil_duplicate_params dp;
+    coil_duplicate_params_defaults(&dp);
+    dp.copies = 4;
+    coil_hair_curves hairs;
+    assert_int_equal(coil_hair_duplicate(&controls, &scalp, &dp, LIMIT, &hairs, err, sizeof err), COIL_OK);
+    assert_int_equal(hairs.ncurves, 5 * controls.ncurves);
+    /* Copies moved across a curved scalp may dip in: collide again, densely. */
+    coil_polyline_params pp;
+    coil_polyline_params_defaults(&pp);
+    pp.segments = 3;
+    coil_hair_curves lines;
+    assert_int_equal(coil_hair_polyline(&hairs, &pp, LIMIT, &lines, err, sizeof err), COIL_OK);
+    before = copy_of(&lines);
+    assert_int_equal(coil_style_apply(&lines, NULL, 0, &sdf, offset, LIMIT, err, sizeof err), COIL_OK);
+    assert_roots_fixed(&before, &lines);
+    for (int i = 0; i < lines.ncurves; i++)
+        for (int j = 1; j < lines.npoints[i]; j++)
+            assert_true(coil_head_sdf_query(&sdf, lines.P[lines.first_point[i] + j]).distance >= offset * 0.999f);
+    coil_hair_curves_free(&before);
+    coil_hair_curves_free(&lines);
+    coil_hair_curves_free(&hairs);
+    coil_hair_curves_free(&controls);
+    coil_head_sdf_free(&sdf);
+    coil_scalp_free(&scalp);
+    coil_mesh_data_free(&head);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -315,6 +404,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(length_cut_jitter, setup, teardown),
         cmocka_unit_test_setup_teardown(stays_outside_the_head, setup, teardown),
         cmocka_unit_test_setup_teardown(bad_operations, setup, teardown),
+        cmocka_unit_test(builtin_head_pipeline),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

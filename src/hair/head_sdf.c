@@ -65,6 +65,7 @@ void coil_head_sdf_free(coil_head_sdf *sdf)
     free(sdf->face_N);
     free(sdf->cell_start);
     free(sdf->cell_tris);
+    free(sdf->cell_state);
     memset(sdf, 0, sizeof *sdf);
 }
 
@@ -89,6 +90,47 @@ static void tri_cells(const coil_head_sdf *s, int t, int lo[3], int hi[3])
     hi[0] = cell_coord(mx.x, s->lo.x, s->cell.x, s->nx);
     hi[1] = cell_coord(mx.y, s->lo.y, s->cell.y, s->ny);
     hi[2] = cell_coord(mx.z, s->lo.z, s->cell.z, s->nz);
+}
+
+/* Marks cells with triangles SURFACE, then floods OUTSIDE from the grid's
+ * border through the empty cells (6-connected); empty cells the flood
+ * cannot reach are enclosed by the mesh: INSIDE. Returns 0 if out of memory. */
+static int classify_cells(coil_head_sdf *s)
+{
+    size_t ncells = (size_t)s->nx * (size_t)s->ny * (size_t)s->nz;
+    s->cell_state = coil_alloc(ncells, 1);
+    int *queue = coil_alloc(ncells, sizeof(int));
+    if (!s->cell_state || !queue) {
+        free(queue);
+        return 0;
+    }
+    size_t head = 0, tail = 0;
+    for (size_t c = 0; c < ncells; c++) {
+        int x = (int)(c % (size_t)s->nx), y = (int)(c / (size_t)s->nx % (size_t)s->ny), z = (int)(c / ((size_t)s->nx * (size_t)s->ny));
+        int border = x == 0 || y == 0 || z == 0 || x == s->nx - 1 || y == s->ny - 1 || z == s->nz - 1;
+        int surface = s->cell_start[c + 1] > s->cell_start[c];
+        s->cell_state[c] = surface ? COIL_HEAD_CELL_SURFACE : COIL_HEAD_CELL_INSIDE;
+        if (!surface && border) {
+            s->cell_state[c] = COIL_HEAD_CELL_OUTSIDE;
+            queue[tail++] = (int)c;
+        }
+    }
+    const int step[3] = {1, s->nx, s->nx * s->ny};
+    const int dim[3] = {s->nx, s->ny, s->nz};
+    while (head < tail) {
+        int c = queue[head++];
+        int coord[3] = {c % s->nx, c / s->nx % s->ny, c / (s->nx * s->ny)};
+        for (int a = 0; a < 3; a++)
+            for (int d = -1; d <= 1; d += 2) {
+                if (coord[a] + d < 0 || coord[a] + d >= dim[a]) continue;
+                int n = c + d * step[a];
+                if (s->cell_state[n] != COIL_HEAD_CELL_INSIDE) continue;
+                s->cell_state[n] = COIL_HEAD_CELL_OUTSIDE;
+                queue[tail++] = n;
+            }
+    }
+    free(queue);
+    return 1;
 }
 
 coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit, coil_head_sdf *out,
@@ -170,7 +212,7 @@ coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit,
                 for (int x = a[0]; x <= b[0]; x++) out->cell_start[((size_t)z * out->ny + y) * out->nx + x + 1]++;
         entries += (size_t)(b[0] - a[0] + 1) * (size_t)(b[1] - a[1] + 1) * (size_t)(b[2] - a[2] + 1);
     }
-    size_t grid_bytes = (ncells + 1 + entries) * sizeof(int);
+    size_t grid_bytes = (ncells + 1 + entries) * sizeof(int) + ncells * (1 + sizeof(int));
     if (entries > (size_t)INT_MAX || grid_bytes > memory_limit - bytes) {
         coil_head_sdf_free(out);
         snprintf(err, errlen, "the collision grid needs %zu cell entries, over the memory limit", entries);
@@ -192,6 +234,7 @@ coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit,
                 for (int x = a[0]; x <= b[0]; x++) out->cell_tris[fill[((size_t)z * out->ny + y) * out->nx + x]++] = t;
     }
     free(fill);
+    if (!classify_cells(out)) goto nomem;
     return COIL_OK;
 
 nomem:
@@ -232,6 +275,7 @@ static void visit_cell(const coil_head_sdf *s, coil_vec3 p, int x, int y, int z,
 coil_head_hit coil_head_sdf_query(const coil_head_sdf *s, coil_vec3 p)
 {
     nearest best = {FLT_MAX, 0.0f, p, -1};
+    int finite = isfinite(p.x) && isfinite(p.y) && isfinite(p.z);
     int c[3] = {cell_coord(p.x, s->lo.x, s->cell.x, s->nx), cell_coord(p.y, s->lo.y, s->cell.y, s->ny),
                 cell_coord(p.z, s->lo.z, s->cell.z, s->nz)};
     int dims[3] = {s->nx, s->ny, s->nz};
@@ -241,7 +285,7 @@ coil_head_hit coil_head_sdf_query(const coil_head_sdf *s, coil_vec3 p)
     /* Rings of cells at Chebyshev distance r from p's (clamped) cell. The
      * clamp to the grid box is non-expansive, so every cell of ring r+1 is
      * at least r * hmin from p: stop once that exceeds the best distance. */
-    for (int r = 0; r <= max_ring; r++) {
+    for (int r = 0; finite && r <= max_ring; r++) {
         int lo[3], hi[3];
         for (int a = 0; a < 3; a++) {
             lo[a] = c[a] - r < 0 ? 0 : c[a] - r;
@@ -260,10 +304,76 @@ coil_head_hit coil_head_sdf_query(const coil_head_sdf *s, coil_vec3 p)
         if (best.tri >= 0 && (float)r * hmin >= sqrtf(best.d2)) break;
     }
     coil_head_hit hit;
+    if (best.tri < 0) { /* only for a non-finite p: report it as far outside */
+        hit.tri = -1;
+        hit.closest = p;
+        hit.normal = v3(0, 0, 0);
+        hit.distance = FLT_MAX;
+        return hit;
+    }
     hit.tri = best.tri;
     hit.closest = best.closest;
     hit.normal = s->face_N[best.tri];
     float d = sqrtf(best.d2);
     hit.distance = v3_dot(v3_sub(p, best.closest), hit.normal) < 0.0f ? -d : d;
     return hit;
+}
+
+/* Distance from p to the grid box (0 inside it). */
+static float box_distance(const coil_head_sdf *s, coil_vec3 p)
+{
+    coil_vec3 hi = v3_add(s->lo, v3(s->cell.x * (float)s->nx, s->cell.y * (float)s->ny, s->cell.z * (float)s->nz));
+    coil_vec3 q = v3_min(v3_max(p, s->lo), hi);
+    return v3_length(v3_sub(p, q));
+}
+
+int coil_head_sdf_within(const coil_head_sdf *s, coil_vec3 p, float radius, coil_head_hit *hit)
+{
+    if (!isfinite(p.x) || !isfinite(p.y) || !isfinite(p.z)) return 0;
+    float outside_box = box_distance(s, p);
+    if (outside_box >= radius) return 0; /* the box holds the whole mesh */
+    int c[3] = {cell_coord(p.x, s->lo.x, s->cell.x, s->nx), cell_coord(p.y, s->lo.y, s->cell.y, s->ny),
+                cell_coord(p.z, s->lo.z, s->cell.z, s->nz)};
+    unsigned char state = outside_box > 0.0f ? COIL_HEAD_CELL_OUTSIDE
+                                             : s->cell_state[((size_t)c[2] * s->ny + c[1]) * s->nx + c[0]];
+    if (state == COIL_HEAD_CELL_SURFACE) {
+        /* The nearest triangle is a cell or two away: the full query is cheap. */
+        *hit = coil_head_sdf_query(s, p);
+        return hit->distance < radius;
+    }
+    /* Every triangle beyond ring R is at least R * hmin >= radius away. */
+    float hmin = fminf(s->cell.x, fminf(s->cell.y, s->cell.z));
+    int dims[3] = {s->nx, s->ny, s->nz};
+    double rings = ceil((double)radius / hmin);
+    int max_ring = s->nx > s->ny ? s->nx : s->ny;
+    if (s->nz > max_ring) max_ring = s->nz;
+    int last = rings < (double)max_ring ? (int)rings : max_ring;
+    nearest best = {FLT_MAX, 0.0f, p, -1};
+    for (int r = 0; r <= last; r++) {
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; a++) {
+            lo[a] = c[a] - r < 0 ? 0 : c[a] - r;
+            hi[a] = c[a] + r >= dims[a] ? dims[a] - 1 : c[a] + r;
+        }
+        for (int z = lo[2]; z <= hi[2]; z++)
+            for (int y = lo[1]; y <= hi[1]; y++) {
+                if (abs(z - c[2]) == r || abs(y - c[1]) == r) {
+                    for (int x = lo[0]; x <= hi[0]; x++) visit_cell(s, p, x, y, z, &best);
+                } else {
+                    if (c[0] - r >= 0) visit_cell(s, p, c[0] - r, y, z, &best);
+                    if (r > 0 && c[0] + r < dims[0]) visit_cell(s, p, c[0] + r, y, z, &best);
+                }
+            }
+    }
+    if (best.tri >= 0 && best.d2 < radius * radius) {
+        hit->tri = best.tri;
+        hit->closest = best.closest;
+        hit->normal = s->face_N[best.tri];
+        float d = sqrtf(best.d2);
+        hit->distance = v3_dot(v3_sub(p, best.closest), hit->normal) < 0.0f ? -d : d;
+        return 1;
+    }
+    if (state == COIL_HEAD_CELL_OUTSIDE) return 0;
+    *hit = coil_head_sdf_query(s, p); /* deep inside: find the way out */
+    return 1;
 }

@@ -23,7 +23,14 @@ typedef struct coil_head_sdf {
     int nx, ny, nz;
     int *cell_start;         /* nx*ny*nz + 1 offsets into cell_tris */
     int *cell_tris;
+    unsigned char *cell_state; /* per cell: COIL_HEAD_CELL_* */
 } coil_head_sdf;
+
+/* Cells that hold triangles, and empty cells outside or enclosed by the
+ * mesh (found by a flood fill from the grid's border). An open mesh (a scan
+ * with an open neck) lets the flood in, so its inside reads as outside away
+ * from the surface. */
+enum { COIL_HEAD_CELL_SURFACE = 0, COIL_HEAD_CELL_OUTSIDE = 1, COIL_HEAD_CELL_INSIDE = 2 };
 
 /* The result of a query. */
 typedef struct coil_head_hit {
@@ -40,8 +47,15 @@ coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit,
                                 char *err, size_t errlen);
 void coil_head_sdf_free(coil_head_sdf *sdf);
 
-/* The signed distance from p to the head, and where it was measured. */
+/* The signed distance from p to the head, and where it was measured. A
+ * non-finite p gets distance FLT_MAX and tri -1. */
 coil_head_hit coil_head_sdf_query(const coil_head_sdf *sdf, coil_vec3 p);
+
+/* The collision test: 1 and *hit (as coil_head_sdf_query) if p is inside
+ * the head or nearer to it than radius; 0 if p is outside and at least
+ * radius away, decided from the cells near p without a full search (a
+ * far-away point costs no more than a near one). */
+int coil_head_sdf_within(const coil_head_sdf *sdf, coil_vec3 p, float radius, coil_head_hit *hit);
 
 /* The point of triangle abc closest to p, with its barycentric weights. */
 coil_vec3 coil_closest_point_triangle(coil_vec3 p, coil_vec3 a, coil_vec3 b, coil_vec3 c, coil_vec3 *bary);

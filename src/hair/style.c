@@ -375,8 +375,8 @@ static void jitter(coil_hair_curves *c, const coil_style_op *op, float *s)
 static coil_vec3 push_point(const coil_head_sdf *head, coil_vec3 p, float offset)
 {
     for (int k = 0; k < PUSH_TRIES; k++) {
-        coil_head_hit hit = coil_head_sdf_query(head, p);
-        if (hit.distance >= offset) break;
+        coil_head_hit hit;
+        if (!coil_head_sdf_within(head, p, offset, &hit)) break;
         p = v3_add(hit.closest, v3_scale(hit.normal, offset * (1.0f + 1e-3f)));
     }
     return p;
