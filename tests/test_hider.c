@@ -2,6 +2,7 @@
 #include "test_common.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 #include "hide/hider.h"
 #include "util/vecmath.h"
@@ -177,9 +178,12 @@ static void separable_filter_matches_kernel(void **state)
     /* a gradient of colours so that every weight matters */
     for (int s = 0; s < f->buf.nsamples; s++) {
         f->buf.head[s] = -1;
-        f->buf.rc[s] = rgb(f->buf.sx[s] * 0.1f, f->buf.sy[s] * 0.1f, (float)(s % 7) * 0.1f);
+        f->buf.rr[s] = f->buf.sx[s] * 0.1f;
+        f->buf.rg[s] = f->buf.sy[s] * 0.1f;
+        f->buf.rb[s] = (float)(s % 7) * 0.1f;
         f->buf.ra[s] = (float)(s % 5) * 0.25f;
     }
+    memset(f->buf.pixel_used, 1, 8 * 8);
     coil_filter_kind kinds[3] = {COIL_FILTER_GAUSSIAN, COIL_FILTER_TRIANGLE, COIL_FILTER_SINC};
     float widths[3] = {2.0f, 3.0f, 4.0f};
     for (int k = 0; k < 3; k++) {

@@ -49,14 +49,16 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->zopaque = coil_alloc(n, sizeof(float));
     b->copaque = coil_alloc(n, sizeof(coil_color));
     b->head = coil_alloc(n, sizeof(int));
-    b->rc = coil_alloc(n, sizeof(coil_color));
+    b->rr = coil_alloc(n, sizeof(float));
+    b->rg = coil_alloc(n, sizeof(float));
+    b->rb = coil_alloc(n, sizeof(float));
     b->ra = coil_alloc(n, sizeof(float));
     b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
     b->frags_cap = 1024;
     b->frags = coil_alloc((size_t)b->frags_cap, sizeof(coil_fragment));
     b->sort_cap = 64;
     b->sort_scratch = coil_alloc((size_t)b->sort_cap, sizeof(coil_fragment));
-    if (!b->sx || !b->sy || !b->zopaque || !b->copaque || !b->head || !b->rc || !b->ra || !b->pixel_used || !b->frags ||
+    if (!b->sx || !b->sy || !b->zopaque || !b->copaque || !b->head || !b->rr || !b->rg || !b->rb || !b->ra || !b->pixel_used || !b->frags ||
         !b->sort_scratch) {
         coil_samples_free(b);
         return 0;
@@ -82,7 +84,7 @@ void coil_samples_free(coil_sample_buffer *b)
     free(b->pixel_used);
     free(b->fwy);
     free(b->sx); free(b->sy); free(b->zopaque); free(b->copaque); free(b->head);
-    free(b->rc); free(b->ra); free(b->frags); free(b->sort_scratch);
+    free(b->rr); free(b->rg); free(b->rb); free(b->ra); free(b->frags); free(b->sort_scratch);
     memset(b, 0, sizeof *b);
 }
 
@@ -331,14 +333,16 @@ void coil_samples_resolve(coil_sample_buffer *b)
             c = b->copaque[s];
             alpha = 1.0f;
         }
-        b->rc[s] = c;
+        b->rr[s] = c.r;
+        b->rg[s] = c.g;
+        b->rb[s] = c.b;
         b->ra[s] = alpha;
     }
     /* Pixels whose samples are all empty: filtering skips neighbourhoods of them. */
     for (int p = 0; p < b->pw * b->ph; p++) {
         int any = 0;
         for (int s = p * b->spp; s < (p + 1) * b->spp; s++)
-            any |= (b->ra[s] != 0.0f) | (b->rc[s].r != 0.0f) | (b->rc[s].g != 0.0f) | (b->rc[s].b != 0.0f);
+            any |= (b->ra[s] != 0.0f) | (b->rr[s] != 0.0f) | (b->rg[s] != 0.0f) | (b->rb[s] != 0.0f);
         b->pixel_used[p] = (unsigned char)any;
     }
 }
@@ -425,27 +429,46 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
             for (int py = y - ry; py <= y + ry; py++)
                 for (int px = x - rx; px <= x + rx; px++) {
                     int s0 = ((py - b->py0) * b->pw + (px - b->px0)) * spp;
-                    const coil_color *rc = b->rc + s0;
-                    const float *ra = b->ra + s0;
+                    const float *cr = b->rr + s0, *cg = b->rg + s0, *cb = b->rb + s0, *ca = b->ra + s0;
                     if (separable) {
                         /* this pixel's entry in the samples' weights */
                         const float *wx = b->fwx + (size_t)(x - px + rx) * ns + (size_t)s0;
                         const float *wy = b->fwy + (size_t)(y - py + ry) * ns + (size_t)s0;
-                        for (int k = 0; k < spp; k++) {
+                        /* four lanes of partial sums, so the compiler can
+                         * use vector registers without reassociating */
+                        float lr[4] = {0}, lg[4] = {0}, lb[4] = {0}, la[4] = {0}, lw[4] = {0};
+                        int k = 0;
+                        for (; k + 4 <= spp; k += 4)
+                            for (int l = 0; l < 4; l++) {
+                                float wt = wx[k + l] * wy[k + l];
+                                lr[l] += wt * cr[k + l];
+                                lg[l] += wt * cg[k + l];
+                                lb[l] += wt * cb[k + l];
+                                la[l] += wt * ca[k + l];
+                                lw[l] += wt;
+                            }
+                        for (; k < spp; k++) {
                             float wt = wx[k] * wy[k];
-                            f.r += wt * rc[k].r;
-                            f.g += wt * rc[k].g;
-                            f.b += wt * rc[k].b;
-                            f.a += wt * ra[k];
-                            f.w += wt;
+                            lr[0] += wt * cr[k];
+                            lg[0] += wt * cg[k];
+                            lb[0] += wt * cb[k];
+                            la[0] += wt * ca[k];
+                            lw[0] += wt;
+                        }
+                        for (int l = 0; l < 4; l++) {
+                            f.r += lr[l];
+                            f.g += lg[l];
+                            f.b += lb[l];
+                            f.a += la[l];
+                            f.w += lw[l];
                         }
                     } else {
                         for (int k = 0; k < spp; k++) {
                             float wt = coil_filter_table_lookup(filter, b->sx[s0 + k] - cx, b->sy[s0 + k] - cy);
-                            f.r += wt * rc[k].r;
-                            f.g += wt * rc[k].g;
-                            f.b += wt * rc[k].b;
-                            f.a += wt * ra[k];
+                            f.r += wt * cr[k];
+                            f.g += wt * cg[k];
+                            f.b += wt * cb[k];
+                            f.a += wt * ca[k];
                             f.w += wt;
                         }
                     }

@@ -32,9 +32,9 @@ typedef struct coil_sample_buffer {
     int *head;             /* first transparent fragment, or -1 */
     coil_fragment *frags;
     int nfrags, frags_cap;
-    /* resolved: composited colour and alpha per sample */
-    coil_color *rc;
-    float *ra;
+    /* resolved: composited colour and alpha per sample, one array per
+     * channel so the filter's gather vectorises */
+    float *rr, *rg, *rb, *ra;
     unsigned char *pixel_used;  /* per pixel: any sample with colour or alpha */
     coil_fragment *sort_scratch;
     int sort_cap;

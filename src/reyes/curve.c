@@ -44,10 +44,10 @@ typedef struct segment {
     int has_n;
 } segment;
 
-static void load_segment(const coil_patch *p, int k, segment *sg)
+/* The segment's shape and widths: all that bounds need. */
+static void load_geometry(const coil_patch *p, int k, segment *sg)
 {
     const coil_curves *c = p->prim->u.curves;
-    const coil_attributes *a = p->prim->attr;
     int curve = p->element;
     int n = c->nverts[curve];
     const coil_vec3 *P = c->P + c->first_vertex[curve];
@@ -71,6 +71,17 @@ static void load_segment(const coil_patch *p, int k, segment *sg)
     int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
     sg->width0 = c->width ? c->width[i0] : c->constant_width;
     sg->width1 = c->width ? c->width[i1] : c->constant_width;
+}
+
+/* Shape, widths and the varying colours and normals, for dicing. */
+static void load_segment(const coil_patch *p, int k, segment *sg)
+{
+    const coil_curves *c = p->prim->u.curves;
+    const coil_attributes *a = p->prim->attr;
+    int curve = p->element;
+    load_geometry(p, k, sg);
+    int nvar = varying_count(c, curve);
+    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
     sg->cs0 = c->Cs ? c->Cs[i0] : a->color;
     sg->cs1 = c->Cs ? c->Cs[i1] : a->color;
     sg->os0 = c->Os ? c->Os[i0] : a->opacity;
@@ -179,7 +190,7 @@ void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
     *hi = v3(-INFINITY, -INFINITY, -INFINITY);
     for (int k = k0; k <= k1; k++) {
         segment sg;
-        load_segment(p, k, &sg);
+        load_geometry(p, k, &sg);
         float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
         float h = (a1 - a0) / 3.0f;
         coil_vec3 a = seg_point(&sg, a0), d = seg_point(&sg, a1);
