@@ -83,50 +83,62 @@ coil_status coil_check_memory(coil_context *ctx, double bytes, const char *what)
     return COIL_OK;
 }
 
-/* Shader tables: short linear lists, looked up once per Surface request. */
-#define FIND_OR_ADD(list, n, cap, desc)                                        \
-    do {                                                                       \
-        for (int i_ = 0; i_ < (n); i_++)                                       \
-            if (strcmp((list)[i_]->name, (desc)->name) == 0) {                 \
-                (list)[i_] = (desc);                                           \
-                return COIL_OK;                                                \
-            }                                                                  \
-        if ((n) == (cap)) {                                                    \
-            int ncap_ = (cap) ? (cap) * 2 : 16;                                \
-            void *p_ = coil_realloc((void *)(list), (size_t)ncap_, sizeof *(list)); \
-            if (!p_) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory registering a shader"); \
-            (list) = p_;                                                       \
-            (cap) = ncap_;                                                     \
-        }                                                                      \
-        (list)[(n)++] = (desc);                                                \
-    } while (0)
+/* Shader tables: short linear lists of descriptors, looked up by name once
+ * per Surface or LightSource request. Both descriptor kinds start with their
+ * name, so one table serves both. */
+typedef struct shader_table {
+    const void ***items;
+    int *count, *cap;
+} shader_table;
+
+static coil_status table_put(coil_context *ctx, shader_table t, const void *desc, const char *name,
+                             const char *(*name_of)(const void *))
+{
+    for (int i = 0; i < *t.count; i++)
+        if (strcmp(name_of((*t.items)[i]), name) == 0) {
+            (*t.items)[i] = desc; /* a later registration replaces an earlier one */
+            return COIL_OK;
+        }
+    if (*t.count == *t.cap) {
+        int cap = *t.cap ? *t.cap * 2 : 16;
+        const void **grown = coil_realloc((void *)*t.items, (size_t)cap, sizeof *grown);
+        if (!grown) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory registering a shader");
+        *t.items = grown;
+        *t.cap = cap;
+    }
+    (*t.items)[(*t.count)++] = desc;
+    return COIL_OK;
+}
+
+static const char *surface_name(const void *d) { return ((const coil_surface_shader_desc *)d)->name; }
+static const char *light_name(const void *d) { return ((const coil_light_shader_desc *)d)->name; }
 
 coil_status coil_register_surface_shader(coil_context *ctx, const coil_surface_shader_desc *desc)
 {
     if (!desc || !desc->name || !desc->shade)
         return coil_fail(ctx, COIL_ERROR_INPUT, "surface shader needs a name and a shade function");
-    FIND_OR_ADD(ctx->surfaces, ctx->nsurfaces, ctx->surfaces_cap, desc);
-    return COIL_OK;
+    shader_table t = {&ctx->surfaces, &ctx->nsurfaces, &ctx->surfaces_cap};
+    return table_put(ctx, t, desc, desc->name, surface_name);
 }
 
 coil_status coil_register_light_shader(coil_context *ctx, const coil_light_shader_desc *desc)
 {
     if (!desc || !desc->name || !desc->illuminate)
         return coil_fail(ctx, COIL_ERROR_INPUT, "light shader needs a name and an illuminate function");
-    FIND_OR_ADD(ctx->lights, ctx->nlights, ctx->lights_cap, desc);
-    return COIL_OK;
+    shader_table t = {&ctx->lights, &ctx->nlights, &ctx->lights_cap};
+    return table_put(ctx, t, desc, desc->name, light_name);
 }
 
 const coil_surface_shader_desc *coil_find_surface_shader(const coil_context *ctx, const char *name)
 {
     for (int i = 0; i < ctx->nsurfaces; i++)
-        if (strcmp(ctx->surfaces[i]->name, name) == 0) return ctx->surfaces[i];
+        if (strcmp(surface_name(ctx->surfaces[i]), name) == 0) return ctx->surfaces[i];
     return NULL;
 }
 
 const coil_light_shader_desc *coil_find_light_shader(const coil_context *ctx, const char *name)
 {
     for (int i = 0; i < ctx->nlights; i++)
-        if (strcmp(ctx->lights[i]->name, name) == 0) return ctx->lights[i];
+        if (strcmp(light_name(ctx->lights[i]), name) == 0) return ctx->lights[i];
     return NULL;
 }

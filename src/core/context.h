@@ -13,9 +13,10 @@ struct coil_context {
     coil_message_fn warn;
     void *warn_user;
     size_t memory_limit;
-    const coil_surface_shader_desc **surfaces;
+    /* registered shaders: coil_surface_shader_desc / coil_light_shader_desc */
+    const void **surfaces;
     int nsurfaces, surfaces_cap;
-    const coil_light_shader_desc **lights;
+    const void **lights;
     int nlights, lights_cap;
 };
 
