@@ -26,63 +26,8 @@
 static const double PI = 3.14159265358979323846;
 static const double SQRT3_2 = 0.86602540378443865;
 
-/* ---- fixture: a context, a scene with lights, an env ------------------ */
+#include "shader_fixture.h"
 
-typedef struct fixture {
-    coil_context *ctx;
-    coil_scene *scene;
-    int light_indices[MAX_LIGHTS];
-    coil_attributes attr;
-    coil_shading_env env;
-} fixture;
-
-static int setup(void **state)
-{
-    fixture *f = test_calloc(1, sizeof *f);
-    if (!f) return -1;
-    f->ctx = coil_context_new();
-    f->scene = coil_scene_alloc();
-    if (!f->ctx || !f->scene || !coil_shading_env_init(&f->env, f->scene, MAX_POINTS)) return -1;
-    f->attr.lights = f->light_indices;
-    f->env.attr = &f->attr;
-    *state = f;
-    return 0;
-}
-
-static int teardown(void **state)
-{
-    fixture *f = *state;
-    coil_shading_env_free(&f->env);
-    coil_scene_free(f->scene);
-    coil_context_free(f->ctx);
-    test_free(f);
-    return 0;
-}
-
-static coil_param float_param(const char *name, const float *values, int count)
-{
-    coil_param p = {name, COIL_PARAM_FLOAT, COIL_CLASS_UNIFORM, count, values, NULL};
-    return p;
-}
-
-static coil_param typed_param(const char *name, coil_param_type type, const float *values, int count)
-{
-    coil_param p = {name, type, COIL_CLASS_UNIFORM, count, values, NULL};
-    return p;
-}
-
-/* Adds light `name` to the scene and turns it on for the grid. */
-static void add_light(fixture *f, const char *name, const coil_param *params, int nparams)
-{
-    coil_param_list list = {params, nparams};
-    coil_mat4 identity = mat4_identity();
-    coil_light *light = coil_scene_add_light(f->scene);
-    assert_non_null(light);
-    coil_status st = coil_light_instantiate(f->ctx, &f->scene->arena, name, &list, &identity, light);
-    if (st != COIL_OK) fail_msg("%s", coil_context_error(f->ctx));
-    assert_true(f->attr.nlights < MAX_LIGHTS);
-    f->light_indices[f->attr.nlights++] = f->scene->nlights - 1;
-}
 
 /* A distant light of unit intensity whose unit direction towards the light
  * is L = (x, y, z); extra parameters follow. */
@@ -93,7 +38,7 @@ static void add_distant(fixture *f, double x, double y, double z, const coil_par
     params[0] = typed_param("to", COIL_PARAM_POINT, t, 3);
     assert_true(nextra < 8);
     for (int k = 0; k < nextra; k++) params[k + 1] = extra[k];
-    add_light(f, "distantlight", params, nextra + 1);
+    add_light(f, "distantlight", params, nextra + 1, NULL);
 }
 
 /* ---- grids ------------------------------------------------------------ */
@@ -426,7 +371,7 @@ static void test_ambient_with_ka(void **state)
     const float half = 0.5f, color[3] = {1.0f, 0.5f, 0.0f};
     coil_param lp[] = {float_param("intensity", &half, 1),
                        typed_param("lightcolor", COIL_PARAM_COLOR, color, 3)};
-    add_light(f, "ambientlight", lp, 2); /* ambient = (.5, .25, 0) */
+    add_light(f, "ambientlight", lp, 2, NULL); /* ambient = (.5, .25, 0) */
     test_grid g;
     grid_init(&g, 2);
     g.Os[1] = rgb(0.5f, 0.5f, 0.5f);
