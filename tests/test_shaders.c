@@ -19,46 +19,6 @@
 
 #include "shader_fixture.h"
 
-/* ---- grids ------------------------------------------------------------ */
-
-typedef struct test_grid {
-    coil_vec3 P[MAX_POINTS], N[MAX_POINTS], Ng[MAX_POINTS], I[MAX_POINTS];
-    coil_vec3 dPdu[MAX_POINTS], dPdv[MAX_POINTS];
-    float uv[MAX_POINTS];
-    coil_color Cs[MAX_POINTS], Os[MAX_POINTS], Ci[MAX_POINTS], Oi[MAX_POINTS];
-    coil_shading_grid grid;
-} test_grid;
-
-/* `count` points at (0,0,5) facing the camera, Cs = (1, .5, .25), Os = 1. */
-static void grid_init(test_grid *g, int count)
-{
-    memset(g, 0, sizeof *g);
-    for (int p = 0; p < MAX_POINTS; p++) {
-        g->P[p] = v3(0.0f, 0.0f, 5.0f);
-        g->I[p] = g->P[p];
-        g->N[p] = v3(0.0f, 0.0f, -1.0f);
-        g->Ng[p] = g->N[p];
-        g->Cs[p] = rgb(1.0f, 0.5f, 0.25f);
-        g->Os[p] = rgb(1.0f, 1.0f, 1.0f);
-        g->Ci[p] = rgb(-7.0f, -7.0f, -7.0f); /* so unwritten outputs show */
-        g->Oi[p] = rgb(-7.0f, -7.0f, -7.0f);
-    }
-    coil_shading_grid *s = &g->grid;
-    s->count = count;
-    s->nu = count;
-    s->nv = 1;
-    s->P = g->P;
-    s->N = g->N;
-    s->Ng = g->Ng;
-    s->I = g->I;
-    s->dPdu = g->dPdu;
-    s->dPdv = g->dPdv;
-    s->u = s->v = s->s = s->t = s->du = s->dv = g->uv;
-    s->Cs = g->Cs;
-    s->Os = g->Os;
-    s->Ci = g->Ci;
-    s->Oi = g->Oi;
-}
 
 /* Points the grid's P and I at the same spot, as a perspective camera sees it. */
 static void set_point(test_grid *g, int p, coil_vec3 P)
