@@ -189,7 +189,9 @@ static char *hair_workload(int strands, int segments)
     return text;
 }
 
-static double hair_render_seconds(int strands, int segments, coil_render_stats *out)
+/* Renders the hair workload with the given samples and filter (NULL: the
+ * workload's own) on one thread; returns wall seconds. */
+static double hair_render_with(int strands, int segments, int xs, const char *filter, coil_render_stats *out)
 {
     char *text = hair_workload(strands, segments);
     coil_context *ctx = coil_context_new();
@@ -200,11 +202,49 @@ static double hair_render_seconds(int strands, int segments, coil_render_stats *
         exit(1);
     }
     free(text);
-    coil_render_stats st = render_once(ctx, scene, 1);
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.threads = 1;
+    s.write_files = 0;
+    s.xsamples = s.ysamples = xs;
+    s.filter = filter;
+    coil_render_stats st;
+    if (coil_render(ctx, scene, &s, &st) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
     if (out) *out = st;
     coil_scene_free(scene);
     coil_context_free(ctx);
     return st.seconds_total;
+}
+
+/* Thesis figs 6.40 and 6.41: time against samples per pixel, and the pixel
+ * filters at 4 and 16 samples (3,600 strands). */
+static void bench_antialiasing(const bench_args *a)
+{
+    int runs = a->quick ? 1 : 3;
+    double t[8];
+    printf("aa      : 3,600 strands x 20 segments, 640x480, 1 thread (thesis figs 6.40, 6.41)\n          samples:");
+    for (int xs = 1; xs <= 6; xs++) {
+        for (int i = 0; i < runs; i++) t[i] = hair_render_with(3600, 20, xs, NULL, NULL);
+        printf(" %d -> %.3f s", xs * xs, median(t, runs));
+    }
+    printf("\n");
+    const char *filters[5] = {"box", "triangle", "catmull-rom", "gaussian", "sinc"};
+    for (int spp = 2; spp <= 4; spp += 2) {
+        printf("          filters at %2d samples:", spp * spp);
+        for (int f = 0; f < 5; f++) {
+            for (int i = 0; i < runs; i++) t[i] = hair_render_with(3600, 20, spp, filters[f], NULL);
+            printf(" %s %.3f s", filters[f], median(t, runs));
+        }
+        printf("\n");
+    }
+}
+
+static double hair_render_seconds(int strands, int segments, coil_render_stats *out)
+{
+    return hair_render_with(strands, segments, 0, NULL, out); /* the workload's 4x4 gaussian */
 }
 
 static void bench_hair(const bench_args *a)
@@ -326,6 +366,7 @@ static const bench benches[] = {
     {"memory", bench_memory},
     {"hair", bench_hair},
     {"shadows", bench_shadows},
+    {"aa", bench_antialiasing},
 };
 
 int main(int argc, char **argv)
@@ -335,7 +376,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa]\n");
             return 2;
         }
     }
