@@ -25,10 +25,14 @@ static void pcf_compares_then_averages(void **state)
     assert_near(f, 4.0 / 9.0, 1e-6);
     /* a larger bias lets the point through the nearest occluders */
     assert_near(coil_pcf_shadowed(&m, 1.5f, 1.5f, 22.0f, 1.5f, 9, 1, 21.0f, 0), 0.0, 1e-6);
-    /* stochastic sampling agrees on average */
+    /* with fewer samples than texels, stochastic sampling agrees on average */
     double sum = 0;
-    for (uint64_t k = 0; k < 400; k++) sum += coil_pcf_shadowed(&m, 1.5f, 1.5f, 22.0f, 1.5f, 16, 0, 0.0f, k);
+    for (uint64_t k = 0; k < 400; k++) sum += coil_pcf_shadowed(&m, 1.5f, 1.5f, 22.0f, 1.5f, 8, 0, 0.0f, k);
     assert_near(sum / 400.0, 4.0 / 9.0, 0.03);
+    /* a region over parts of texels weighs each by the area it covers:
+     * x in [0.5, 2.5], y in [0, 2] -> the nearer texels (12 at (0,0), 1.2 at
+     * (2,1)) count 0.5*1 and 0.5*1 of the area 4: 0.25 */
+    assert_near(coil_pcf_shadowed(&m, 1.5f, 1.0f, 22.0f, 1.0f, 16, 0, 0.0f, 0), 0.25, 1e-6);
 }
 
 /* ---- scenes built by hand ---------------------------------------------- */

@@ -176,6 +176,40 @@ static void fail_job(job *j, const char *msg)
     pthread_mutex_unlock(&j->lock);
 }
 
+/* Packs the shading inputs of a two-column ribbon grid into one column of
+ * row midpoints (in place: row j reads entries 2j, 2j+1 >= j). The raster
+ * positions are already computed and stay as they are. */
+static void centre_line(coil_grid *g)
+{
+    for (int j = 0; j <= g->nv; j++) {
+        int a = 2 * j, b = 2 * j + 1;
+        g->P[j] = v3_scale(v3_add(g->P[a], g->P[b]), 0.5f);
+        g->I[j] = v3_scale(v3_add(g->I[a], g->I[b]), 0.5f);
+        g->N[j] = g->N[a];
+        g->Ng[j] = g->Ng[a];
+        g->dPdu[j] = g->dPdu[a];
+        g->dPdv[j] = g->dPdv[a];
+        g->u[j] = 0.5f;
+        g->v[j] = g->v[a];
+        g->s[j] = 0.5f;
+        g->t[j] = g->t[a];
+        g->du[j] = g->du[a];
+        g->dv[j] = g->dv[a];
+        g->Cs[j] = g->Cs[a];
+        g->Os[j] = g->Os[a];
+    }
+}
+
+/* Gives each row's shaded colour to both of its vertices (backwards, so
+ * nothing is overwritten before it is read). */
+static void spread_rows(coil_grid *g, int nv)
+{
+    for (int j = nv; j >= 0; j--) {
+        g->Ci[2 * j] = g->Ci[2 * j + 1] = g->Ci[j];
+        g->Oi[2 * j] = g->Oi[2 * j + 1] = g->Oi[j];
+    }
+}
+
 /* Dice, shade and sample one piece. */
 static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv)
 {
@@ -208,19 +242,27 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
         w->unlit.nlights = 0;
         attr = &w->unlit;
     }
+    /* A hair ribbon is far thinner than a micropolygon is long: its two
+     * edges would shade alike, so its centre line is shaded once a row and
+     * the result given to both edges. */
+    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
+    if (ribbon) centre_line(g);
+    int shaded = ribbon ? nv + 1 : g->count;
     coil_shading_grid sg = {
-        .count = g->count, .nu = nu + 1, .nv = nv + 1,
+        .count = shaded, .nu = ribbon ? 1 : nu + 1, .nv = nv + 1,
         .P = g->P, .N = g->N, .Ng = g->Ng, .I = g->I, .dPdu = g->dPdu, .dPdv = g->dPdv,
         .u = g->u, .v = g->v, .s = g->s, .t = g->t, .du = g->du, .dv = g->dv,
         .Cs = g->Cs, .Os = g->Os, .Ci = g->Ci, .Oi = g->Oi,
     };
     w->env.attr = attr;
     attr->surface->desc->shade(attr->surface->data, &sg, &w->env);
+    if (ribbon) spread_rows(g, nv);
     double t2 = now_seconds();
     w->stats.seconds_shade += t2 - t1;
     w->stats.grids++;
-    w->stats.shaded_points += (uint64_t)g->count;
-    int cull_back = j->mode == JOB_IMAGE && !attr->two_sided; /* shadows see both sides */
+    w->stats.shaded_points += (uint64_t)shaded;
+    /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
+    int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
     w->stats.seconds_sample += now_seconds() - t2;
 }

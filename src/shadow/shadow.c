@@ -45,18 +45,23 @@ coil_mat4 coil_light_view(coil_vec3 from, coil_vec3 to)
     return m;
 }
 
-/* Sample k of n in a square of half-width r around (x, y): a regular
- * lattice, or stratified jitter keyed by `key`. */
+/* Sample k of n in a square of half-width r: one per stratum of a
+ * side x side lattice (side = ceil(sqrt(n))), at the centre (regular) or
+ * jittered by `key`. When n is not a square, the n strata used are a run of
+ * the lattice starting at a keyed offset, so no stratum is favoured. */
 static void filter_offset(int k, int n, int regular, float r, uint64_t key, float *dx, float *dy)
 {
     int side = (int)ceilf(sqrtf((float)n));
-    int i = k % side, j = k / side;
+    int strata = side * side;
     float jx = 0.5f, jy = 0.5f;
+    int cell = k;
     if (!regular) {
         uint64_t h = coil_mix64(key + (uint64_t)k * 0x9E3779B97F4A7C15ull);
-        jx = coil_unit_float(h);
-        jy = coil_unit_float(coil_mix64(h));
+        jx = (float)(h >> 40) * (1.0f / 16777216.0f);
+        jy = (float)((h >> 16) & 0xFFFFFFu) * (1.0f / 16777216.0f);
+        if (strata != n) cell = (int)((uint64_t)(k + (int)(coil_mix64(key) % (uint64_t)strata)) % (uint64_t)strata);
     }
+    int i = cell % side, j = cell / side;
     *dx = (((float)i + jx) / (float)side * 2.0f - 1.0f) * r;
     *dy = (((float)j + jy) / (float)side * 2.0f - 1.0f) * r;
 }
@@ -67,22 +72,62 @@ static inline float texel(const coil_depth_map *m, int x, int y)
     return m->depth[(size_t)y * (size_t)m->width + (size_t)x];
 }
 
+/* The square [x-r, x+r]^2 covers texels tx0..tx1 x ty0..ty1. */
+typedef struct texel_region {
+    float x0, x1, y0, y1;
+    int tx0, tx1, ty0, ty1;
+} texel_region;
+
+static texel_region region_of(float x, float y, float r)
+{
+    texel_region g = {x - r, x + r, y - r, y + r, 0, 0, 0, 0};
+    g.tx0 = (int)floorf(g.x0);
+    g.tx1 = (int)ceilf(g.x1) - 1;
+    g.ty0 = (int)floorf(g.y0);
+    g.ty1 = (int)ceilf(g.y1) - 1;
+    return g;
+}
+
+static int region_texels(const texel_region *g)
+{
+    return (g->tx1 - g->tx0 + 1) * (g->ty1 - g->ty0 + 1);
+}
+
+/* The share of the region that texel (tx, ty) covers. */
+static float texel_weight(const texel_region *g, int tx, int ty, float inv_area)
+{
+    float wx = coil_minf((float)tx + 1.0f, g->x1) - coil_maxf((float)tx, g->x0);
+    float wy = coil_minf((float)ty + 1.0f, g->y1) - coil_maxf((float)ty, g->y0);
+    return wx * wy * inv_area;
+}
+
+/* When the region covers no more texels than the samples asked for, every
+ * texel is tested once and weighted by the area of it that the region
+ * covers: the exact box-filtered result, noise-free and no dearer. Larger
+ * regions (blurred shadows) take `samples` regular or stochastic samples. */
 float coil_pcf_shadowed(const coil_depth_map *m, float x, float y, float z, float radius, int samples,
                         int regular, float bias, uint64_t key)
 {
     if (!m->depth) return 0.0f;
     if (samples < 1) samples = 1;
+    texel_region g = region_of(x, y, radius);
+    if (region_texels(&g) <= samples) {
+        float inv_area = 1.0f / (4.0f * radius * radius), shadowed = 0.0f;
+        for (int ty = g.ty0; ty <= g.ty1; ty++)
+            for (int tx = g.tx0; tx <= g.tx1; tx++)
+                /* compare first, average after (Reeves et al.; thesis fig 2.11) */
+                if (z - bias > texel(m, tx, ty)) shadowed += texel_weight(&g, tx, ty, inv_area);
+        return shadowed;
+    }
     int side = (int)ceilf(sqrtf((float)samples));
     int n = regular ? side * side : samples;
-    int shadowed = 0;
+    int count = 0;
     for (int k = 0; k < n; k++) {
         float dx, dy;
         filter_offset(k, regular ? n : samples, regular, radius, key, &dx, &dy);
-        float d = texel(m, (int)floorf(x + dx), (int)floorf(y + dy));
-        /* Compare first, average after (Reeves et al.; thesis fig 2.11). */
-        if (z - bias > d) shadowed++;
+        if (z - bias > texel(m, (int)floorf(x + dx), (int)floorf(y + dy))) count++;
     }
-    return (float)shadowed / (float)n;
+    return (float)count / (float)n;
 }
 
 static float deep_texel(const coil_deep_map *m, int x, int y, float z)
@@ -109,6 +154,14 @@ float coil_deep_visibility(const coil_deep_map *m, float x, float y, float z, fl
 {
     if (!m->start) return 1.0f;
     if (samples < 1) samples = 1;
+    texel_region g = region_of(x, y, radius);
+    if (region_texels(&g) <= samples) { /* exact, as for depth maps */
+        float inv_area = 1.0f / (4.0f * radius * radius), sum = 0.0f;
+        for (int ty = g.ty0; ty <= g.ty1; ty++)
+            for (int tx = g.tx0; tx <= g.tx1; tx++)
+                sum += texel_weight(&g, tx, ty, inv_area) * deep_texel(m, tx, ty, z - bias);
+        return sum;
+    }
     int side = (int)ceilf(sqrtf((float)samples));
     int n = regular ? side * side : samples;
     float sum = 0.0f;
