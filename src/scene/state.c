@@ -1143,6 +1143,19 @@ static int copy_params(coil_arena *a, const coil_param_list *in, coil_param_list
 
 COIL_HANDLER(coil_req_surface)
 {
+    const char *name = req->args[0].string;
+    if (!coil_find_surface_shader(p->ctx, name)) {
+        /* As RenderMan renderers do for a shader they cannot find (RIB files
+         * name RSL shaders coil does not have): warn, use the default. */
+        char key[300];
+        snprintf(key, sizeof key, "Surface:missing:%s", name);
+        if (coil_parse_first_time(p, key))
+            coil_parse_warn(p, req->args[0].line, req->args[0].col,
+                            "surface shader \"%s\" not found; using defaultsurface", name);
+        S->cur.attr.surface = NULL; /* the snapshot binds defaultsurface */
+        coil_state_touch(S);
+        return COIL_OK;
+    }
     coil_param_list params;
     if (!copy_params(&p->scene->arena, &req->params, &params))
         return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
@@ -1195,9 +1208,50 @@ static coil_status set_light(coil_state *s, int index, int on)
     return COIL_OK;
 }
 
+/* Finds or adds the handle `a`; NULL if out of memory. */
+static coil_light_handle *add_handle(coil_state *s, const coil_arg *a)
+{
+    coil_light_handle *h = find_handle(s, a);
+    if (h) return h;
+    if (s->nhandles == s->handles_cap) {
+        int cap = s->handles_cap ? s->handles_cap * 2 : 8;
+        coil_light_handle *hs = coil_realloc(s->handles, (size_t)cap, sizeof *hs);
+        if (!hs) return NULL;
+        s->handles = hs;
+        s->handles_cap = cap;
+    }
+    h = &s->handles[s->nhandles];
+    h->name = NULL;
+    h->number = 0;
+    h->light = -1;
+    if (a->kind == COIL_ARG_STRING) {
+        h->name = coil_arena_strdup(s->work, a->string);
+        if (!h->name) return NULL;
+    } else {
+        h->number = a->integer;
+    }
+    s->nhandles++;
+    return h;
+}
+
 COIL_HANDLER(coil_req_light_source)
 {
     const coil_arg *handle = &req->args[1];
+    const char *name = req->args[0].string;
+    if (!coil_find_light_shader(p->ctx, name)) {
+        /* A light shader coil does not have: warn and leave the light out.
+         * Its handle stays known (naming no light), so Illuminate on it is
+         * accepted and does nothing. */
+        char key[300];
+        snprintf(key, sizeof key, "LightSource:missing:%s", name);
+        if (coil_parse_first_time(p, key))
+            coil_parse_warn(p, req->args[0].line, req->args[0].col,
+                            "light shader \"%s\" not found; the light is skipped", name);
+        coil_light_handle *h = add_handle(S, handle);
+        if (!h) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+        h->light = -1;
+        return COIL_OK;
+    }
     coil_param_list params;
     if (!copy_params(&p->scene->arena, &req->params, &params))
         return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
@@ -1208,25 +1262,8 @@ COIL_HANDLER(coil_req_light_source)
     coil_status st = coil_light_instantiate(p->ctx, &p->scene->arena, req->args[0].string, &params, &to_camera, light);
     if (st != COIL_OK) return coil_parse_error_ctx(p, req->args[0].line, req->args[0].col, st, req->name);
     light->handle = handle->kind == COIL_ARG_NUMBER ? handle->integer : -1;
-    coil_light_handle *h = find_handle(S, handle);
-    if (!h) {
-        if (S->nhandles == S->handles_cap) {
-            int cap = S->handles_cap ? S->handles_cap * 2 : 8;
-            coil_light_handle *hs = coil_realloc(S->handles, (size_t)cap, sizeof *hs);
-            if (!hs) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
-            S->handles = hs;
-            S->handles_cap = cap;
-        }
-        h = &S->handles[S->nhandles++];
-        h->name = NULL;
-        h->number = 0;
-        if (handle->kind == COIL_ARG_STRING) {
-            h->name = coil_arena_strdup(S->work, handle->string);
-            if (!h->name) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
-        } else {
-            h->number = handle->integer;
-        }
-    }
+    coil_light_handle *h = add_handle(S, handle);
+    if (!h) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
     h->light = index; /* a handle used again names the new light */
     st = set_light(S, index, 1);
     return st == COIL_OK ? st : fail_here(p, req, st);
@@ -1240,6 +1277,7 @@ COIL_HANDLER(coil_req_illuminate)
         if (handle->kind == COIL_ARG_STRING) return bad_arg(p, req, 0, "unknown light handle \"%s\"", handle->string);
         return bad_arg(p, req, 0, "unknown light handle %d", handle->integer);
     }
+    if (h->light < 0) return COIL_OK; /* its light shader was not found */
     coil_status st = set_light(S, h->light, req->args[1].integer != 0);
     return st == COIL_OK ? st : fail_here(p, req, st);
 }
