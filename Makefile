@@ -2,10 +2,14 @@
 # and `make test`. The build lives in build/ (and build-asan/ for sanitizers).
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+# Seconds per fuzz target: `make fuzz` runs long, `make fuzz-short` a minute each.
+FUZZ_SECONDS ?= 600
+FUZZ_TARGETS ?= scene obj png exr
 MESON ?= meson
 NINJA ?= ninja
 
-.PHONY: all deps demo test test-asan bench fuzz clean
+.PHONY: all deps demo test test-asan test-valgrind bench fuzz fuzz-short clean
 
 all: $(BUILD)/build.ninja
 	$(NINJA) -C $(BUILD)
@@ -38,8 +42,26 @@ test-asan: $(ASAN_BUILD)/build.ninja
 	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
 	  $(MESON) test -C $(ASAN_BUILD) --print-errorlogs
 
+# The whole suite under valgrind memcheck: any error or definite leak fails.
+test-valgrind: all
+	$(MESON) test -C $(BUILD) --print-errorlogs --timeout-multiplier=10 \
+	  --wrap='valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite'
+
+# libFuzzer targets (fuzz/, docs/robustness.md): clang with ASan + UBSan.
+$(FUZZ_BUILD)/build.ninja:
+	@tools/deps.sh --check >/dev/null 2>&1 || tools/deps.sh
+	CC=clang $(MESON) setup $(FUZZ_BUILD) --buildtype=debugoptimized -Dfuzz=true -Dtests=false \
+	  -Db_sanitize=address,undefined -Db_lundef=false
+
+fuzz: $(FUZZ_BUILD)/build.ninja
+	$(NINJA) -C $(FUZZ_BUILD)
+	fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
+fuzz-short:
+	$(MAKE) fuzz FUZZ_SECONDS=60
+
 bench: all
 	$(BUILD)/coil-bench
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) out
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) out

@@ -66,4 +66,7 @@ endif
 if get_option('tests')
   subdir('tests')
 endif
+if get_option('fuzz')
+  subdir('fuzz')
+endif
 subdir('tools')

@@ -888,6 +888,7 @@ static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene
                     for (int x = 0; x < db->w; x++) {
                         size_t t = (size_t)(db->y0 + y) * (size_t)res + (size_t)(db->x0 + x);
                         uint32_t c = db->counts[y * db->w + x];
+                        if (c == 0) continue; /* a bucket with no steps has no z/vis arrays at all */
                         memcpy(d->z + d->start[t], db->z + k, c * sizeof(float));
                         memcpy(d->vis + d->start[t], db->vis + k, c * sizeof(float));
                         k += c;
