@@ -828,6 +828,7 @@ static coil_status finalize_request(coil_parser *p, coil_request *req)
         p->items_cap = p->nraw;
     }
     static const float no_floats[1] = {0.0f};
+    static const int no_ints[1] = {0};
     for (int i = 0; i < p->nraw; i++) {
         const coil_raw_param *r = &p->raw[i];
         coil_param *it = &p->items[i];
@@ -845,8 +846,10 @@ static coil_status finalize_request(coil_parser *p, coil_request *req)
     for (int i = 0; i < req->nargs; i++) {
         coil_arg *a = &req->args[i];
         if (a->kind == COIL_ARG_STRING) a->string = p->sptr[a->first];
-        else if (a->kind == COIL_ARG_NUMBERS) a->floats = p->fbuf + a->first;
-        else if (a->kind == COIL_ARG_INTS) a->ints = p->ibuf + a->first;
+        /* An empty array before any number was read: the buffer may still
+         * be NULL, and NULL + 0 is undefined. */
+        else if (a->kind == COIL_ARG_NUMBERS) a->floats = p->fbuf ? p->fbuf + a->first : no_floats;
+        else if (a->kind == COIL_ARG_INTS) a->ints = p->ibuf ? p->ibuf + a->first : no_ints;
     }
     return COIL_OK;
 }
@@ -1026,6 +1029,11 @@ coil_status coil_parse_text(coil_parser *p, const char *text, size_t length, con
     p->dir = dir ? dir : "";
     coil_status st = advance(p);
     while (st == COIL_OK && p->tok.kind != COIL_TOKEN_EOF) st = parse_request(p);
+    /* An ObjectBegin (or ArchiveBegin) left open swallows the rest of the
+     * file, WorldEnd included: name it rather than the world. */
+    if (st == COIL_OK && p->depth == 0 && p->skip_end)
+        st = coil_parse_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                              "%s is never closed (no %s before the end of the file)", p->skip_begin, p->skip_end);
     coil_lexer_free(&lexer);
     p->lexer = outer_lexer;
     p->tok = outer_tok;
