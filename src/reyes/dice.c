@@ -7,6 +7,12 @@
 
 /* Splitting stops here: a piece this deep is diced (if projectable) or dropped. */
 #define MAX_SPLIT_DEPTH 40
+/* A piece still crossing the eye plane after this many splits is dropped
+ * (RenderMan's "eyesplits" limit, PRMan's default 10). Each split halves
+ * only one side, and a plane crosses about 2^(depth/2) pieces of a patch,
+ * so splitting them to MAX_SPLIT_DEPTH took ~10^6 pieces per primitive
+ * and bucket: a camera inside the geometry never finished. */
+#define MAX_EYE_SPLITS 10
 /* Sample lattice used to estimate a piece's size on screen. */
 #define ESTIMATE_N 4
 
@@ -146,7 +152,7 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         }
         int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap;
         if (straddles) {
-            if (!can_split) {
+            if (!can_split || p.depth >= MAX_EYE_SPLITS) {
                 d->culled++;
                 continue;
             }
