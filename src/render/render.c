@@ -482,6 +482,9 @@ static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, cons
         out->n = i + 1;
     }
     if (s->image_out) {
+        coil_status st = coil_check_memory(ctx, (double)width * (double)height * 5.0 * sizeof(float),
+                                           "the rendered image in memory");
+        if (st != COIL_OK) return st;
         coil_image *img = coil_calloc(1, sizeof *img);
         if (!img) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the image");
         out->image = img;
@@ -550,6 +553,9 @@ static int default_threads(void)
     return n < 1 ? 1 : n > 256 ? 256 : (int)n;
 }
 
+/* As MAX_IMAGE_PIXELS in image/sink.c: a 16384 x 16384 render. */
+#define MAX_RENDER_PIXELS ((int64_t)1 << 28)
+
 /* Image-pass settings: camera, samples, filter, seed. */
 static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s, job *j)
 {
@@ -558,6 +564,13 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
     const float *crop = s->has_crop ? s->crop : opt->crop;
     if (!coil_camera_init(&j->camera, opt, crop, err, sizeof err))
         return coil_fail(ctx, COIL_ERROR_INPUT, "%s", err);
+    /* The image sinks' limit (image/sink.c), checked before any shadow map
+     * is made: Format allows 65536 a side, but not 65536 x 65536. */
+    int64_t pixels = (int64_t)(j->camera.x1 - j->camera.x0) * (int64_t)(j->camera.y1 - j->camera.y0);
+    if (pixels > MAX_RENDER_PIXELS)
+        return coil_fail(ctx, COIL_ERROR_LIMIT, "an image of %d x %d pixels is over coil's limit of 2^28 pixels "
+                         "(use a smaller Format or a CropWindow)", j->camera.x1 - j->camera.x0,
+                         j->camera.y1 - j->camera.y0);
     j->xs = s->xsamples > 0 ? s->xsamples : opt->xsamples;
     j->ys = s->ysamples > 0 ? s->ysamples : opt->ysamples;
     if (j->xs < 1 || j->ys < 1 || j->xs > 64 || j->ys > 64)
@@ -710,6 +723,21 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
                            const coil_render_settings *settings, coil_render_stats *stats)
 {
     if (nthreads > j->nbuckets) nthreads = j->nbuckets > 0 ? j->nbuckets : 1;
+    /* Each worker holds a sample buffer for a bucket and its filter margin
+     * (hider.c: about 48 bytes a sample) and grid-sized shading arrays
+     * (grid.c, env.c: about 400 bytes a point). Big buckets times many
+     * samples can exceed the limit: use fewer threads, or refuse. */
+    double per_worker = (double)(j->bucket_size + 2 * j->filter.radius_x) *
+                            (double)(j->bucket_size + 2 * j->filter.radius_y) * (double)j->xs * (double)j->ys * 48.0 +
+                        (double)j->grid_size * 400.0;
+    coil_status lim = coil_check_memory(ctx, per_worker, "a render thread (its sample and grid buffers)");
+    if (lim != COIL_OK) return lim;
+    double fit = (double)ctx->memory_limit / per_worker;
+    if (fit < (double)nthreads) {
+        coil_warn(ctx, "warning: the sample buffers of %d threads would exceed the memory limit; using %d",
+                  nthreads, (int)fit);
+        nthreads = (int)fit;
+    }
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
     coil_status st = COIL_OK;

@@ -72,6 +72,13 @@ static coil_status parse_file(coil_parser *p, const char *path, const char *show
     }
     for (;;) {
         if (len + 1 >= cap) { /* the file grew, or st_size was 0 (a pipe) */
+            /* An endless source (a FIFO, /dev/zero) stops at the limit. */
+            st = coil_check_memory(p->ctx, (double)cap * 2.0, "reading a scene file");
+            if (st != COIL_OK) {
+                free(text);
+                close(fd);
+                return line > 0 ? coil_parse_error_ctx(p, line, col, st, NULL) : st;
+            }
             char *t = cap <= SIZE_MAX / 2 ? coil_realloc(text, cap * 2, 1) : NULL;
             if (!t) {
                 free(text);

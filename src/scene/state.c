@@ -839,9 +839,11 @@ COIL_HANDLER(coil_req_clipping)
 COIL_HANDLER(coil_req_pixel_samples)
 {
     float x = req->args[0].number, y = req->args[1].number;
-    if (!(x >= 1.0f && x <= 256.0f) || !(y >= 1.0f && y <= 256.0f))
+    /* 64 is the renderer's limit (render.c, and --samples): refused here,
+     * with the request's position, rather than when rendering. */
+    if (!(x >= 1.0f && x <= 64.0f) || !(y >= 1.0f && y <= 64.0f))
         return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT,
-                                "PixelSamples: %g %g out of range (1 to 256 each)", (double)x, (double)y);
+                                "PixelSamples: %g %g out of range (1 to 64 each)", (double)x, (double)y);
     p->scene->options.xsamples = (int)ceilf(x);
     p->scene->options.ysamples = (int)ceilf(y);
     return COIL_OK;
@@ -1261,6 +1263,18 @@ COIL_HANDLER(coil_req_light_source)
     if (!light) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
     coil_status st = coil_light_instantiate(p->ctx, &p->scene->arena, req->args[0].string, &params, &to_camera, light);
     if (st != COIL_OK) return coil_parse_error_ctx(p, req->args[0].line, req->args[0].col, st, req->name);
+    if (light->shadow.source == COIL_SHADOW_AUTO) {
+        /* The renderer's estimate for the light's map (render.c): 4 bytes a
+         * texel for depth maps (two with composite hair maps), 64 for deep
+         * maps. Refused here, where the request can be named. */
+        double texels = (double)light->shadow.resolution * (double)light->shadow.resolution;
+        double bytes = texels * (light->shadow.deep ? 64.0 : light->shadow.composite ? 8.0 : 4.0);
+        st = coil_check_memory(p->ctx, bytes, "the shadow map");
+        if (st != COIL_OK) {
+            coil_source_pos at = coil_param_pos(req, "shadowmapsize");
+            return coil_parse_error_ctx(p, at.line, at.col, st, req->name);
+        }
+    }
     light->handle = handle->kind == COIL_ARG_NUMBER ? handle->integer : -1;
     coil_light_handle *h = add_handle(S, handle);
     if (!h) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
@@ -1531,6 +1545,12 @@ COIL_HANDLER(coil_req_points_polygons)
             return bad_arg(p, req, 0, "polygon %d has %d vertices (at least 3 needed)", f, nv->ints[f]);
         corners += nv->ints[f];
     }
+    /* What [nvertices] asks for, refused before anything else is read from
+     * it: a corner index and a camera-space point per corner, a triangle
+     * per corner beyond the first two of each face. */
+    coil_status lim = coil_check_memory(p->ctx, (double)corners * 16.0 + (double)(corners - 2 * (int64_t)nv->count) * 12.0,
+                                        "PointsPolygons");
+    if (lim != COIL_OK) return coil_parse_error_ctx(p, nv->line, nv->col, lim, NULL);
     if (corners != vi->count)
         return bad_arg(p, req, 1, "[vertices] has %d indices, but [nvertices] adds up to %lld", vi->count,
                        (long long)corners);
@@ -1590,8 +1610,14 @@ COIL_HANDLER(coil_req_curves)
         total_verts += n;
         total_varying += vary;
     }
+    /* The declared counts alone can ask for more than the limit: refuse
+     * them before looking at "P" (a camera-space point per vertex, a
+     * width per varying value, three ints per curve). */
+    coil_status st = coil_check_memory(p->ctx, (double)total_verts * 12.0 + (double)total_varying * 4.0 +
+                                                   (double)nv->count * 12.0, "Curves");
+    if (st != COIL_OK) return coil_parse_error_ctx(p, nv->line, nv->col, st, NULL);
     const coil_param *P = NULL;
-    coil_status st = get_points(p, req, &P);
+    st = get_points(p, req, &P);
     if (st != COIL_OK) return st;
     if (P->count / 3 != total_verts)
         return bad_param(p, req, "P", COIL_ERROR_INPUT, "\"P\" has %d points, but [nvertices] adds up to %lld",
@@ -1712,6 +1738,15 @@ COIL_HANDLER(coil_req_geometry)
         st = coil_obj_read(path, p->ctx->memory_limit, &md, err, sizeof err);
         if (st != COIL_OK) {
             coil_mesh_data_free(&md);
+            /* The reader's "<resolved path>[:line:col]: error: what" becomes
+             * "<filename as written>[:line:col]: what" after this request's
+             * own "path:line:col: error:". */
+            size_t n = strlen(path);
+            const char *rest = strncmp(err, path, n) == 0 ? err + n : NULL;
+            const char *tag = rest ? strstr(rest, ": error: ") : NULL;
+            if (tag)
+                return coil_parse_error(p, req->line, req->col, st, "Geometry \"obj\": %s%.*s: %s", file,
+                                        (int)(tag - rest), rest, tag + 9);
             return coil_parse_error(p, req->line, req->col, st, "Geometry \"obj\": %s", err);
         }
         if (groups) {
