@@ -10,7 +10,7 @@ if is_variable('coil_exe')
 endif
 
 planned_tests = ['math', 'filter', 'image', 'obj', 'head', 'shaders', 'lexer', 'parser',
-  'bad_input', 'dice', 'hider', 'shadow', 'render', 'determinism', 'golden', 'cli', 'hair_shader']
+  'bad_input', 'dice', 'hider', 'shadow', 'render', 'determinism', 'golden', 'cli', 'hair_shader', 'regressions']
 foreach name : planned_tests
   src = 'test_' + name + '.c'
   if import('fs').exists(src)

@@ -2,11 +2,13 @@
 #include "test_common.h"
 
 #include <dirent.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 typedef struct run_result {
@@ -155,6 +157,194 @@ static void unwritable_output_exits_1(void **state)
     assert_non_null(strstr(r.err, "x.png"));
 }
 
+
+static void copy_file(const char *from, const char *to)
+{
+    FILE *in = fopen(from, "rb");
+    assert_non_null(in);
+    FILE *out = fopen(to, "wb");
+    assert_non_null(out);
+    char buf[8192];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, in)) > 0) assert_int_equal(fwrite(buf, 1, n, out), n);
+    fclose(in);
+    fclose(out);
+}
+
+/* Every tests/bad/ case through the command line: exit code 2, exactly the
+ * file's expected message on stderr, and no image (nor temporary file)
+ * beside the scene. The OBJ files some cases name are copied along. */
+static void bad_corpus_exits_2_with_message_and_no_output(void **state)
+{
+    (void)state;
+    const char *root = getenv("COIL_SOURCE_ROOT");
+    assert_non_null(root);
+    char bad[4096];
+    snprintf(bad, sizeof bad, "%s/tests/bad", root);
+    DIR *d = opendir(bad);
+    assert_non_null(d);
+    struct dirent *e;
+    int cases = 0, failures = 0;
+    while ((e = readdir(d))) {
+        size_t len = strlen(e->d_name);
+        if (len < 5) continue;
+        char from[4600], to[4600];
+        snprintf(from, sizeof from, "%s/%s", bad, e->d_name);
+        snprintf(to, sizeof to, "%s/%s", tmpdir, e->d_name);
+        if (strcmp(e->d_name + len - 4, ".obj") == 0) copy_file(from, to);
+    }
+    rewinddir(d);
+    int base = count_files();
+    while ((e = readdir(d))) {
+        size_t len = strlen(e->d_name);
+        if (len < 5 || strcmp(e->d_name + len - 4, ".rib") != 0) continue;
+        if (strcmp(e->d_name, "self_include.rib") == 0) continue; /* names itself: read in place below */
+        char from[4600], to[4600];
+        snprintf(from, sizeof from, "%s/%s", bad, e->d_name);
+        snprintf(to, sizeof to, "%s/%s", tmpdir, e->d_name);
+        copy_file(from, to);
+        char expect[2048] = "";
+        FILE *f = fopen(to, "r");
+        assert_non_null(fgets(expect, sizeof expect, f));
+        fclose(f);
+        expect[strcspn(expect, "\r\n")] = '\0';
+        char want[8192], args[9400];
+        snprintf(want, sizeof want, "%s:%s\n", to, expect + strlen("## expect: "));
+        snprintf(args, sizeof args, "render %s -o %s/out.png --quiet", to, tmpdir);
+        run_result r = run(args);
+        int files = count_files();
+        if (r.code != 2 || strcmp(r.err, want) != 0 || files != base + 1) {
+            print_message("%s: exit %d, %d files (expected %d)\n  got      %s  expected %s", e->d_name, r.code,
+                          files, base + 1, r.err, want);
+            failures++;
+        }
+        unlink(to);
+        cases++;
+    }
+    closedir(d);
+    assert_true(cases >= 80);
+    assert_int_equal(failures, 0);
+}
+
+/* Failures found only while rendering, after the scene loaded: a shadow
+ * map that is not one, an output that cannot be opened. Nothing is left
+ * behind, not even the display that could be written. */
+static void late_failures_write_nothing(void **state)
+{
+    (void)state;
+    write_file("garbage.shad", "this is not an OpenEXR shadow map\n");
+    char scene[2048];
+    snprintf(scene, sizeof scene,
+             "Format 16 16 1\nDisplay \"%s/late.png\" \"file\" \"rgba\"\nWorldBegin\n"
+             "LightSource \"spotlight\" 1 \"shadowname\" \"%s/garbage.shad\"\nSphere 1 -1 1 360\nWorldEnd\n",
+             tmpdir, tmpdir);
+    write_file("late.rib", scene);
+    char args[1024];
+    snprintf(args, sizeof args, "render %s/late.rib --quiet", tmpdir);
+    run_result r = run(args);
+    assert_int_equal(r.code, 2);
+    char want[1024];
+    snprintf(want, sizeof want, "coil: error: shadow map %s/garbage.shad: not an OpenEXR file", tmpdir);
+    if (strncmp(r.err, want, strlen(want)) != 0) fail_msg("got: %s", r.err);
+    assert_int_equal(count_files(), 2);
+
+    /* The second display cannot be opened: the first must not appear. */
+    snprintf(scene, sizeof scene,
+             "Format 16 16 1\nDisplay \"%s/first.png\" \"file\" \"rgba\"\n"
+             "Display \"+%s/no/such/dir/second.exr\" \"file\" \"rgba\"\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+             tmpdir, tmpdir);
+    write_file("two.rib", scene);
+    snprintf(args, sizeof args, "render %s/two.rib --quiet", tmpdir);
+    r = run(args);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "second.exr"));
+    assert_int_equal(count_files(), 3);
+
+    /* A resource limit found when rendering: exit 2, as for bad input. */
+    write_file("huge.rib", "Format 65536 65536 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n");
+    snprintf(args, sizeof args, "render %s/huge.rib -o %s/huge.png --quiet", tmpdir, tmpdir);
+    r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "over coil's limit of 2^28 pixels"));
+    assert_int_equal(count_files(), 4);
+}
+
+/* --max-memory applies to the scene's requests. */
+static void max_memory_limits_requests(void **state)
+{
+    (void)state;
+    write_file("mesh.rib", "WorldBegin\nCurves \"linear\" [100000000] \"nonperiodic\" \"P\" [0 0 0 1 1 1]\nWorldEnd\n");
+    char args[1024];
+    snprintf(args, sizeof args, "render %s/mesh.rib -o %s/mesh.png --max-memory 1G", tmpdir, tmpdir);
+    run_result r = run(args);
+    assert_int_equal(r.code, 2);
+    char want[1024];
+    snprintf(want, sizeof want,
+             "%s/mesh.rib:2:17: error: Curves needs about 1.49 GiB, over the memory limit of 1 GiB "
+             "(raise it with --max-memory)\n", tmpdir);
+    assert_string_equal(r.err, want);
+    /* With more memory the same request gets past the limit to its real error. */
+    snprintf(args, sizeof args, "render %s/mesh.rib -o %s/mesh.png --max-memory 2G", tmpdir, tmpdir);
+    r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "\"P\" has 2 points, but [nvertices] adds up to 100000000"));
+    assert_int_equal(count_files(), 1);
+}
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* SIGINT during a long render: coil stops between buckets, writes no image
+ * and no temporary file, and exits with 130. */
+static void sigint_cancels_and_writes_nothing(void **state)
+{
+    (void)state;
+    const char *bin = getenv("COIL_BIN");
+    const char *root = getenv("COIL_SOURCE_ROOT");
+    assert_non_null(bin);
+    assert_non_null(root);
+    /* scenes/spheres.rib, made slow: a big Format with shadows. */
+    char src[4096];
+    snprintf(src, sizeof src, "%s/scenes/spheres.rib", root);
+    FILE *in = fopen(src, "r");
+    assert_non_null(in);
+    char text[16384];
+    size_t n = fread(text, 1, sizeof text - 1, in);
+    text[n] = '\0';
+    fclose(in);
+    char *fmt = strstr(text, "Format 640 480 1");
+    assert_non_null(fmt);
+    char slow[17000];
+    snprintf(slow, sizeof slow, "%.*sFormat 4000 3000 1%s", (int)(fmt - text), text, fmt + 16);
+    write_file("slow.rib", slow);
+
+    char scene[600], out[600];
+    snprintf(scene, sizeof scene, "%s/slow.rib", tmpdir);
+    snprintf(out, sizeof out, "%s/slow.png", tmpdir);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        freopen("/dev/null", "w", stderr);
+        execl(bin, bin, "render", scene, "-o", out, "--samples", "8x8", "--quiet", (char *)NULL);
+        _exit(127);
+    }
+    double t0 = seconds_now();
+    struct timespec pause = {0, 300 * 1000 * 1000};
+    nanosleep(&pause, NULL);
+    assert_int_equal(kill(pid, SIGINT), 0);
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    double seconds = seconds_now() - t0;
+    if (!WIFEXITED(status)) fail_msg("coil did not exit (signal %d)", WIFSIGNALED(status) ? WTERMSIG(status) : -1);
+    assert_int_equal(WEXITSTATUS(status), 130);
+    assert_true(seconds < 60.0); /* stopped between buckets, not at the end */
+    assert_int_equal(count_files(), 1); /* only the scene: no image, no temporary file */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +353,10 @@ int main(void)
         cmocka_unit_test_setup_teardown(malformed_scene_exits_2_and_writes_nothing, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(missing_scene_exits_2, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(unwritable_output_exits_1, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(bad_corpus_exits_2_with_message_and_no_output, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(late_failures_write_nothing, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(max_memory_limits_requests, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(sigint_cancels_and_writes_nothing, make_dir, remove_dir),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

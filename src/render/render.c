@@ -864,12 +864,14 @@ static void light_camera(const coil_scene *scene, const coil_light *l, int res, 
 /* Renders one map of a light's shadows: depth (min or midpoint) or deep. */
 static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene, const coil_light *l,
                                       prim_filter pf, job_mode mode, int threads, coil_light_shadows *out,
-                                      coil_depth_map *map, coil_render_stats *stats)
+                                      coil_depth_map *map, const volatile sig_atomic_t *cancel,
+                                      coil_render_stats *stats)
 {
     job *j = coil_calloc(1, sizeof *j);
     if (!j) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
     j->ctx = ctx;
     j->mode = mode;
+    j->cancel = cancel; /* a big shadow map takes long too: SIGINT stops it */
     int res = l->shadow.resolution;
     coil_vec3 eye;
     int eye_is_direction;
@@ -929,9 +931,10 @@ static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene
     return st;
 }
 
-/* Makes the maps of every light that asks for automatic shadows. */
-coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
-                                    coil_light_shadows *shadows, coil_render_stats *stats)
+/* Makes the maps of every light that asks for automatic shadows; `cancel`
+ * as in coil_render_settings. */
+static coil_status shadow_maps(coil_context *ctx, const coil_scene *scene, int threads, coil_light_shadows *shadows,
+                               const volatile sig_atomic_t *cancel, coil_render_stats *stats)
 {
     int any_hair = 0;
     for (int i = 0; i < scene->nprims; i++) any_hair |= scene->prims[i].attr->hair != 0;
@@ -950,13 +953,13 @@ coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, 
         memset(&pass, 0, sizeof pass);
         if (l->shadow.deep) {
             s->is_deep = 1;
-            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEEP, threads, s, NULL, &pass);
+            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEEP, threads, s, NULL, cancel, &pass);
         } else if (l->shadow.composite && any_hair) {
-            st = render_shadow_pass(ctx, scene, l, PRIMS_SCENE, JOB_DEPTH, threads, s, &s->scene_map, &pass);
+            st = render_shadow_pass(ctx, scene, l, PRIMS_SCENE, JOB_DEPTH, threads, s, &s->scene_map, cancel, &pass);
             if (st == COIL_OK)
-                st = render_shadow_pass(ctx, scene, l, PRIMS_HAIR, JOB_DEPTH, threads, s, &s->hair_map, &pass);
+                st = render_shadow_pass(ctx, scene, l, PRIMS_HAIR, JOB_DEPTH, threads, s, &s->hair_map, cancel, &pass);
         } else {
-            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEPTH, threads, s, &s->scene_map, &pass);
+            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEPTH, threads, s, &s->scene_map, cancel, &pass);
         }
         if (st != COIL_OK) return st;
         s->active = 1;
@@ -964,6 +967,12 @@ coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, 
         stats->seconds_shadow += s->seconds_create;
     }
     return COIL_OK;
+}
+
+coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
+                                    coil_light_shadows *shadows, coil_render_stats *stats)
+{
+    return shadow_maps(ctx, scene, threads, shadows, NULL, stats);
 }
 
 /* ---- the entry point --------------------------------------------------- */
@@ -992,7 +1001,7 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     memset(&out, 0, sizeof out);
     coil_status st = setup_image(ctx, scene, settings, j);
     if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
-    if (st == COIL_OK) st = coil_render_shadow_maps(ctx, scene, nthreads, shadows, &stats);
+    if (st == COIL_OK) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
     if (st == COIL_OK)
         st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
                            !j->camera.perspective, j);
@@ -1056,6 +1065,11 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
             s.output = NULL;
             s.image_out = NULL;
             s.progress = NULL;
+        }
+        /* Frames already finished stay written; the rest are not started. */
+        if (settings->cancel && *settings->cancel) {
+            st = coil_fail(ctx, COIL_ERROR_RENDER, "interrupted");
+            break;
         }
         st = run_make_shadow(ctx, frame->before, frame->nbefore);
         coil_render_stats stats;
