@@ -22,6 +22,7 @@ for t in "$@"; do
     mkdir -p "$corpus" "$artifacts"
     log=$build/fuzz-$t.log
     echo "fuzz: $t for $seconds s (log: $log)"
+    start=$(date +%s)
     # stdin from /dev/null: a fuzzed ReadArchive "/dev/stdin" must not wait.
     UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1 \
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
@@ -30,8 +31,9 @@ for t in "$@"; do
         -artifact_prefix="$artifacts/$t-" "$corpus" "$root/fuzz/corpus/$t" \
         </dev/null >"$log" 2>&1
     rc=$?
-    execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
-    echo "fuzz: $t: exit $rc, ${execs:-?} executions in $seconds s"
+    elapsed=$(( $(date +%s) - start ))
+    execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | head -n 1)
+    echo "fuzz: $t: exit $rc, ${execs:-?} executions in $elapsed s"
     if [ $rc -ne 0 ]; then
         status=1
         grep -E "ERROR|SUMMARY|Test unit written" "$log" | head -5 >&2

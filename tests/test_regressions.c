@@ -13,6 +13,8 @@
 
 #include "coil/coil.h"
 #include "image/image.h"
+#include "scene/scene.h"
+#include "shadow/shadow.h"
 
 static const char *data_dir(void)
 {
@@ -99,6 +101,56 @@ static void camera_inside_geometry_finishes(void **state)
     /* Generous for valgrind; the hang took minutes even natively. */
     if (seconds > 120.0) fail_msg("render took %.1f s", seconds);
     coil_image_free(img);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+}
+
+/* Renders a loaded scene as the scene fuzzer does: 16 x 12 pixels, one
+ * sample, 16-texel shadow maps, nothing written. */
+static coil_status render_tiny(coil_context *ctx, coil_scene *scene)
+{
+    for (coil_scene *f = scene; f; f = f->next_frame) {
+        f->options.xres = 16;
+        f->options.yres = 12;
+        f->options.xsamples = f->options.ysamples = 1;
+        f->options.ndisplays = 0;
+        for (int i = 0; i < f->nlights; i++) f->lights[i].shadow.resolution = 16;
+    }
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.write_files = 0;
+    s.threads = 1;
+    return coil_render(ctx, scene, &s, NULL);
+}
+
+/* fuzz_scene: a point at 4e23 made the distant light's shadow camera
+ * degenerate, and shadow lookups converted NaN map coordinates to int
+ * (UBSan float-cast-overflow). Lookups outside the map, NaN included, now
+ * see nothing in front. */
+static void shadow_lookup_outside_the_map(void **state)
+{
+    (void)state;
+    float depth[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+    coil_depth_map m = {2, 2, depth};
+    assert_near(coil_pcf_shadowed(&m, 1.0f, 1.0f, 5.0f, 0.5f, 4, 1, 0.0f, 0), 1.0, 1e-6); /* inside: shadowed */
+    assert_near(coil_pcf_shadowed(&m, NAN, 1.0f, 5.0f, 0.5f, 4, 1, 0.0f, 0), 0.0, 1e-6);
+    assert_near(coil_pcf_shadowed(&m, 1e30f, -1e30f, 5.0f, 0.5f, 4, 1, 0.0f, 0), 0.0, 1e-6);
+    assert_near(coil_pcf_shadowed(&m, INFINITY, 1.0f, 5.0f, 0.5f, 4, 0, 0.0f, 7), 0.0, 1e-6);
+    uint32_t start[5] = {0, 1, 1, 1, 1};
+    float z[1] = {1.0f}, vis[1] = {0.25f};
+    coil_deep_map d = {2, 2, start, z, vis};
+    assert_near(coil_deep_visibility(&d, 0.5f, 0.5f, 5.0f, 0.0f, 1, 1, 0.0f, 0), 0.25, 1e-6);
+    assert_near(coil_deep_visibility(&d, NAN, NAN, 5.0f, 0.5f, 4, 1, 0.0f, 0), 1.0, 1e-6);
+    assert_near(coil_deep_visibility(&d, -3e9f, 0.5f, 5.0f, 0.5f, 4, 1, 0.0f, 0), 1.0, 1e-6);
+
+    char path[4096];
+    data_path(path, sizeof path, "regressions/scene_shadow_nan_lookup.rib");
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = NULL;
+    assert_int_equal(coil_scene_load_file(ctx, path, &scene), COIL_OK);
+    coil_status st = render_tiny(ctx, scene);
+    if (st != COIL_OK) fail_msg("render: %s", coil_context_error(ctx));
     coil_scene_free(scene);
     coil_context_free(ctx);
 }
@@ -258,6 +310,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(empty_int_array_fails_cleanly),
         cmocka_unit_test(camera_inside_geometry_finishes),
+        cmocka_unit_test(shadow_lookup_outside_the_map),
         cmocka_unit_test(unreadable_files_fail_with_their_name),
         cmocka_unit_test(foreign_rib_loads_warns_once_and_renders),
     };

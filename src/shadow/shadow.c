@@ -61,10 +61,21 @@ static void filter_offset(int k, int n, int regular, float r, uint64_t key, floa
     *dy = (((float)j + jy) / (float)side * 2.0f - 1.0f) * r;
 }
 
-static inline float texel(const coil_depth_map *m, int x, int y)
+/* Map coordinates are compared as floats before they become ints: a point
+ * far outside the map (or NaN, from a degenerate light camera) would
+ * overflow the conversion. Outside the map nothing is in front. */
+static inline int texel_index(float x, float y, int width, int height, size_t *t)
 {
-    if (x < 0 || y < 0 || x >= m->width || y >= m->height) return INFINITY;
-    return m->depth[(size_t)y * (size_t)m->width + (size_t)x];
+    if (!(x >= 0.0f && x < (float)width && y >= 0.0f && y < (float)height)) return 0;
+    *t = (size_t)(int)y * (size_t)width + (size_t)(int)x;
+    return 1;
+}
+
+static inline float texel(const coil_depth_map *m, float x, float y)
+{
+    size_t t;
+    if (!texel_index(x, y, m->width, m->height, &t)) return INFINITY;
+    return m->depth[t];
 }
 
 float coil_pcf_shadowed(const coil_depth_map *m, float x, float y, float z, float radius, int samples,
@@ -78,17 +89,17 @@ float coil_pcf_shadowed(const coil_depth_map *m, float x, float y, float z, floa
     for (int k = 0; k < n; k++) {
         float dx, dy;
         filter_offset(k, regular ? n : samples, regular, radius, key, &dx, &dy);
-        float d = texel(m, (int)floorf(x + dx), (int)floorf(y + dy));
+        float d = texel(m, floorf(x + dx), floorf(y + dy));
         /* Compare first, average after (Reeves et al.; thesis fig 2.11). */
         if (z - bias > d) shadowed++;
     }
     return (float)shadowed / (float)n;
 }
 
-static float deep_texel(const coil_deep_map *m, int x, int y, float z)
+static float deep_texel(const coil_deep_map *m, float x, float y, float z)
 {
-    if (x < 0 || y < 0 || x >= m->width || y >= m->height) return 1.0f;
-    size_t t = (size_t)y * (size_t)m->width + (size_t)x;
+    size_t t;
+    if (!texel_index(x, y, m->width, m->height, &t)) return 1.0f;
     uint32_t lo = m->start[t], hi = m->start[t + 1];
     /* last step at or before z */
     float v = 1.0f;
@@ -115,7 +126,7 @@ float coil_deep_visibility(const coil_deep_map *m, float x, float y, float z, fl
     for (int k = 0; k < n; k++) {
         float dx, dy;
         filter_offset(k, regular ? n : samples, regular, radius, key, &dx, &dy);
-        sum += deep_texel(m, (int)floorf(x + dx), (int)floorf(y + dy), z - bias);
+        sum += deep_texel(m, floorf(x + dx), floorf(y + dy), z - bias);
     }
     return sum / (float)n;
 }
