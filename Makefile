@@ -33,9 +33,12 @@ demo: all
 test: all
 	$(MESON) test -C $(BUILD) --print-errorlogs
 
+# GCC's -fsanitize=undefined leaves out float-to-int overflow; coil converts
+# many floats (raster and texel coordinates), so it is asked for too.
 $(ASAN_BUILD)/build.ninja:
 	@tools/deps.sh --check >/dev/null 2>&1 || tools/deps.sh
-	$(MESON) setup $(ASAN_BUILD) --buildtype=debug -Db_sanitize=address,undefined -Db_lundef=false
+	$(MESON) setup $(ASAN_BUILD) --buildtype=debug -Db_sanitize=address,undefined -Db_lundef=false \
+	  -Dc_args=-fsanitize=float-cast-overflow -Dc_link_args=-fsanitize=float-cast-overflow
 
 test-asan: $(ASAN_BUILD)/build.ninja
 	$(NINJA) -C $(ASAN_BUILD)
