@@ -1034,6 +1034,9 @@ coil_status coil_parse_text(coil_parser *p, const char *text, size_t length, con
     if (st == COIL_OK && p->depth == 0 && p->skip_end)
         st = coil_parse_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
                               "%s is never closed (no %s before the end of the file)", p->skip_begin, p->skip_end);
+    if (st == COIL_OK && p->depth == 0 && p->motion)
+        st = coil_parse_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                              "MotionBegin is never closed (no MotionEnd before the end of the file)");
     coil_lexer_free(&lexer);
     p->lexer = outer_lexer;
     p->tok = outer_tok;
