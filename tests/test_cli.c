@@ -291,6 +291,27 @@ static void max_memory_limits_requests(void **state)
     assert_int_equal(count_files(), 1);
 }
 
+/* An unreadable scene (mode 000, set here since git keeps no modes; root
+ * reads anyway, so skipped as root). */
+static void unreadable_scene_exits_2(void **state)
+{
+    (void)state;
+    if (geteuid() == 0) {
+        print_message("running as root, which can read a mode-000 file: skipped\n");
+        skip();
+    }
+    write_file("locked.rib", "WorldBegin\nWorldEnd\n");
+    char path[512], args[1200], want[1200];
+    snprintf(path, sizeof path, "%s/locked.rib", tmpdir);
+    assert_int_equal(chmod(path, 0), 0);
+    snprintf(args, sizeof args, "render %s -o %s/locked.png", path, tmpdir);
+    run_result r = run(args);
+    assert_int_equal(r.code, 2);
+    snprintf(want, sizeof want, "cannot open '%s': Permission denied\n", path);
+    assert_string_equal(r.err, want);
+    assert_int_equal(count_files(), 1);
+}
+
 static double seconds_now(void)
 {
     struct timespec ts;
@@ -356,6 +377,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(bad_corpus_exits_2_with_message_and_no_output, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(late_failures_write_nothing, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(max_memory_limits_requests, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(unreadable_scene_exits_2, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(sigint_cancels_and_writes_nothing, make_dir, remove_dir),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
