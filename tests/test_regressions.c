@@ -155,6 +155,26 @@ static void shadow_lookup_outside_the_map(void **state)
     coil_context_free(ctx);
 }
 
+/* fuzz_exr: an EXR whose first channel is one coil does not read (a name
+ * sorting after "R") crashed inside OpenEXRCore 3.1's unpacker, which
+ * wrote through the NULL pointer meant to skip it. Unused channels are now
+ * decoded into scratch memory; the file reads as the 4 x 3 image it is. */
+static void exr_with_unused_first_channel_reads(void **state)
+{
+    (void)state;
+    char path[4096];
+    data_path(path, sizeof path, "regressions/exr_unused_channel_first.exr");
+    coil_image img;
+    char err[1024] = "";
+    coil_status st = coil_image_read_exr(path, &img, err, sizeof err);
+    if (st != COIL_OK) fail_msg("%s", err);
+    assert_int_equal(img.width, 4);
+    assert_int_equal(img.height, 3);
+    assert_null(img.z);
+    for (int i = 0; i < 12; i++) assert_near(img.rgba[i * 4 + 3], 1.0, 0.0); /* no A channel: opaque */
+    free(img.rgba);
+}
+
 /* A file that exists but cannot be read: a scene, an archive, an OBJ. Git
  * keeps no modes, so the file is made unreadable here; root reads anyway,
  * so the test is skipped as root. */
@@ -311,6 +331,7 @@ int main(void)
         cmocka_unit_test(empty_int_array_fails_cleanly),
         cmocka_unit_test(camera_inside_geometry_finishes),
         cmocka_unit_test(shadow_lookup_outside_the_map),
+        cmocka_unit_test(exr_with_unused_first_channel_reads),
         cmocka_unit_test(unreadable_files_fail_with_their_name),
         cmocka_unit_test(foreign_rib_loads_warns_once_and_renders),
     };

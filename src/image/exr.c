@@ -307,20 +307,53 @@ typedef struct exr_reader {
     float *z;
     exr_decode_pipeline_t decoder;
     int decoder_ready;
+    float *scratch;            /* where channels coil does not use are decoded */
+    size_t scratch_cap;        /* floats */
 } exr_reader;
 
-/* Points the decoder at the rows of this chunk; channels coil does not use
- * (and Y when there is colour) are skipped. */
-static void bind_decoder_channels(exr_reader *r, int first_row)
+static int channel_slot(const exr_reader *r, const exr_coding_channel_info_t *ch)
 {
+    int slot = SLOT_COUNT;
+    for (int s = 0; s < SLOT_COUNT; s++)
+        if (strcmp(ch->channel_name, slot_names[s]) == 0) slot = s;
+    return slot == SLOT_Y && !r->use_y ? SLOT_COUNT : slot;
+}
+
+/* Points the decoder at the rows of this chunk. Channels coil does not use
+ * (and Y when there is colour) are decoded into scratch memory rather than
+ * skipped with a NULL pointer: OpenEXRCore 3.1's fast unpackers write
+ * through every channel's pointer when the channels look interleaved, and a
+ * crafted file with an unused channel first crashed there (fuzz_exr).
+ * Returns 0 if out of memory. */
+static int bind_decoder_channels(exr_reader *r, int first_row)
+{
+    size_t unused = 0;
+    for (int i = 0; i < r->decoder.channel_count; i++) {
+        const exr_coding_channel_info_t *ch = &r->decoder.channels[i];
+        if (channel_slot(r, ch) == SLOT_COUNT && ch->width > 0 && ch->height > 0)
+            unused += (size_t)ch->width * (size_t)ch->height;
+    }
+    if (unused > r->scratch_cap) {
+        float *grown = coil_realloc(r->scratch, unused, sizeof *grown);
+        if (!grown) return 0;
+        r->scratch = grown;
+        r->scratch_cap = unused;
+    }
+    size_t used = 0;
     for (int i = 0; i < r->decoder.channel_count; i++) {
         exr_coding_channel_info_t *ch = &r->decoder.channels[i];
-        int slot = SLOT_COUNT;
-        for (int s = 0; s < SLOT_COUNT; s++)
-            if (strcmp(ch->channel_name, slot_names[s]) == 0) slot = s;
-        ch->decode_to_ptr = NULL;
-        if (slot == SLOT_COUNT || (slot == SLOT_Y && !r->use_y)) continue;
+        int slot = channel_slot(r, ch);
         ch->user_data_type = EXR_PIXEL_FLOAT;
+        ch->user_bytes_per_element = (int16_t)sizeof(float);
+        if (slot == SLOT_COUNT) {
+            ch->decode_to_ptr = NULL;
+            if (ch->width <= 0 || ch->height <= 0) continue;
+            ch->decode_to_ptr = (uint8_t *)(r->scratch + used);
+            ch->user_pixel_stride = (int32_t)sizeof(float);
+            ch->user_line_stride = ch->width * (int32_t)sizeof(float);
+            used += (size_t)ch->width * (size_t)ch->height;
+            continue;
+        }
         ch->user_bytes_per_element = (int16_t)sizeof(float);
         if (slot == SLOT_Z) {
             ch->decode_to_ptr = (uint8_t *)(r->z + (size_t)first_row * (size_t)r->width);
@@ -334,6 +367,7 @@ static void bind_decoder_channels(exr_reader *r, int first_row)
             ch->user_line_stride = r->width * 4 * (int32_t)sizeof(float);
         }
     }
+    return 1;
 }
 
 static exr_result_t read_chunk(exr_reader *r, int y)
@@ -356,7 +390,7 @@ static exr_result_t read_chunk(exr_reader *r, int y)
         if (rv == EXR_ERR_SUCCESS) r->decoder_ready = 1;
     }
     if (rv != EXR_ERR_SUCCESS) return rv;
-    bind_decoder_channels(r, (int)first_row);
+    if (!bind_decoder_channels(r, (int)first_row)) return EXR_ERR_OUT_OF_MEMORY;
     rv = exr_decoding_choose_default_routines(r->ctx, 0, &r->decoder);
     if (rv == EXR_ERR_SUCCESS) rv = exr_decoding_run(r->ctx, 0, &r->decoder);
     return rv;
@@ -491,6 +525,7 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
 
     if (r->decoder_ready) exr_decoding_destroy(r->ctx, &r->decoder);
     if (r->ctx) exr_finish(&r->ctx);
+    free(r->scratch);
     if (status == COIL_OK) {
         out->width = r->width;
         out->height = r->height;
