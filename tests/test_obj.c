@@ -412,7 +412,9 @@ static void reads_the_scanned_head(void **state)
     assert_int_equal(coil_obj_read(path, NO_LIMIT, &m, err, sizeof err), COIL_OK);
     double elapsed = seconds_now() - start;
     printf("lps_head.obj: %d vertices, %d triangles, %.1f ms\n", m.nverts, m.ntris, 1e3 * elapsed);
-    assert_true(elapsed < LOAD_SECONDS_MAX);
+    /* COIL_TIME_SCALE stretches the bound under slow tools (make test-valgrind). */
+    const char *scale = getenv("COIL_TIME_SCALE");
+    assert_true(elapsed < LOAD_SECONDS_MAX * (scale ? atof(scale) : 1.0));
     assert_int_equal(m.ntris, 2 * 8842);
     assert_non_null(m.st);
     assert_null(m.N);
