@@ -175,6 +175,27 @@ static void exr_with_unused_first_channel_reads(void **state)
     free(img.rgba);
 }
 
+/* fuzz_exr: a damaged header of under 1 KB claimed a data window of
+ * 2.7 GB of pixels and the reader allocated them before finding that the
+ * chunks were missing. The chunk table is now checked first. The PNG
+ * reader has the same guard (deflate compresses at most 1032:1): a 74-byte
+ * file claiming 16384 x 16384 pixels is refused as truncated. */
+static void tiny_files_claiming_huge_images_are_refused(void **state)
+{
+    (void)state;
+    char path[4096];
+    coil_image img;
+    char err[1024] = "";
+    data_path(path, sizeof path, "regressions/exr_huge_window_no_chunks.exr");
+    assert_int_equal(coil_image_read_exr(path, &img, err, sizeof err), COIL_ERROR_INPUT);
+    assert_non_null(strstr(err, "truncated or corrupt OpenEXR file"));
+    assert_null(img.rgba);
+    data_path(path, sizeof path, "regressions/png_huge_header_no_data.png");
+    assert_int_equal(coil_image_read_png(path, &img, err, sizeof err), COIL_ERROR_INPUT);
+    assert_non_null(strstr(err, "truncated or corrupt PNG: the file is too short for the image its header describes"));
+    assert_null(img.rgba);
+}
+
 /* A file that exists but cannot be read: a scene, an archive, an OBJ. Git
  * keeps no modes, so the file is made unreadable here; root reads anyway,
  * so the test is skipped as root. */
@@ -332,6 +353,7 @@ int main(void)
         cmocka_unit_test(camera_inside_geometry_finishes),
         cmocka_unit_test(shadow_lookup_outside_the_map),
         cmocka_unit_test(exr_with_unused_first_channel_reads),
+        cmocka_unit_test(tiny_files_claiming_huge_images_are_refused),
         cmocka_unit_test(unreadable_files_fail_with_their_name),
         cmocka_unit_test(foreign_rib_loads_warns_once_and_renders),
     };

@@ -457,6 +457,21 @@ static coil_status inspect_header(exr_reader *r, const char *path, char *err, si
 
 static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_t errlen)
 {
+    int32_t lines = 0;
+    exr_result_t rv = exr_get_scanlines_per_chunk(r->ctx, 0, &lines);
+    if (rv == EXR_ERR_SUCCESS && lines <= 0) rv = EXR_ERR_INVALID_ATTR;
+    /* Every chunk must be in the file before the image is allocated: a
+     * damaged header of a few hundred bytes can claim 2^28 pixels, and the
+     * offset table and chunk headers it then needs are not there. */
+    for (int64_t y = r->min_y; rv == EXR_ERR_SUCCESS && y < r->min_y + r->height; y += lines) {
+        exr_chunk_info_t chunk;
+        rv = exr_read_scanline_chunk_info(r->ctx, 0, (int)y, &chunk);
+    }
+    if (rv != EXR_ERR_SUCCESS) {
+        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path,
+                 result_message(&r->message, rv));
+        return COIL_ERROR_INPUT;
+    }
     size_t pixels = (size_t)r->width * (size_t)r->height;
     r->rgba = coil_calloc(pixels, 4 * sizeof(float)); /* absent colour channels read as 0 */
     if (r->has[SLOT_Z]) r->z = coil_alloc(pixels, sizeof(float));
@@ -464,9 +479,6 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
         snprintf(err, errlen, "%s: out of memory for a %d x %d image", path, r->width, r->height);
         return COIL_ERROR_NOMEM;
     }
-    int32_t lines = 0;
-    exr_result_t rv = exr_get_scanlines_per_chunk(r->ctx, 0, &lines);
-    if (rv == EXR_ERR_SUCCESS && lines <= 0) rv = EXR_ERR_INVALID_ATTR;
     for (int64_t y = r->min_y; rv == EXR_ERR_SUCCESS && y < r->min_y + r->height; y += lines)
         rv = read_chunk(r, (int)y);
     if (rv != EXR_ERR_SUCCESS) {

@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "image/image.h"
@@ -283,6 +284,14 @@ static int read_guarded(png_reader *r)
         r->too_large = 1;
         return 0;
     }
+    /* Deflate cannot compress more than 1032:1 (zlib technical details,
+     * "maximum compression factor"): a file too short to hold the rows the
+     * header claims is truncated, and is refused before the image is
+     * allocated (a 100-byte file could otherwise ask for 4 GiB). */
+    struct stat sb;
+    double raw = (double)r->height * (double)png_get_rowbytes(r->png, r->info);
+    if (fstat(fileno(r->file), &sb) == 0 && S_ISREG(sb.st_mode) && (double)sb.st_size * 1032.0 < raw)
+        png_error(r->png, "the file is too short for the image its header describes");
     int colour_type = png_get_color_type(r->png, r->info);
     int has_trns = png_get_valid(r->png, r->info, PNG_INFO_tRNS) != 0;
     /* Everything becomes 8- or 16-bit RGBA. */
