@@ -523,6 +523,9 @@ static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, cons
         out->n = i + 1;
     }
     if (s->image_out) {
+        coil_status st = coil_check_memory(ctx, (double)width * (double)height * 5.0 * sizeof(float),
+                                           "the rendered image in memory");
+        if (st != COIL_OK) return st;
         coil_image *img = coil_calloc(1, sizeof *img);
         if (!img) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the image");
         out->image = img;
@@ -591,6 +594,9 @@ static int default_threads(void)
     return n < 1 ? 1 : n > 256 ? 256 : (int)n;
 }
 
+/* As MAX_IMAGE_PIXELS in image/sink.c: a 16384 x 16384 render. */
+#define MAX_RENDER_PIXELS ((int64_t)1 << 28)
+
 /* Image-pass settings: camera, samples, filter, seed. */
 static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s, job *j)
 {
@@ -599,6 +605,13 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
     const float *crop = s->has_crop ? s->crop : opt->crop;
     if (!coil_camera_init(&j->camera, opt, crop, err, sizeof err))
         return coil_fail(ctx, COIL_ERROR_INPUT, "%s", err);
+    /* The image sinks' limit (image/sink.c), checked before any shadow map
+     * is made: Format allows 65536 a side, but not 65536 x 65536. */
+    int64_t pixels = (int64_t)(j->camera.x1 - j->camera.x0) * (int64_t)(j->camera.y1 - j->camera.y0);
+    if (pixels > MAX_RENDER_PIXELS)
+        return coil_fail(ctx, COIL_ERROR_LIMIT, "an image of %d x %d pixels is over coil's limit of 2^28 pixels "
+                         "(use a smaller Format or a CropWindow)", j->camera.x1 - j->camera.x0,
+                         j->camera.y1 - j->camera.y0);
     j->xs = s->xsamples > 0 ? s->xsamples : opt->xsamples;
     j->ys = s->ysamples > 0 ? s->ysamples : opt->ysamples;
     if (j->xs < 1 || j->ys < 1 || j->xs > 64 || j->ys > 64)
@@ -754,6 +767,21 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
                            const coil_render_settings *settings, coil_render_stats *stats)
 {
     if (nthreads > j->nbuckets) nthreads = j->nbuckets > 0 ? j->nbuckets : 1;
+    /* Each worker holds a sample buffer for a bucket and its filter margin
+     * (hider.c: about 48 bytes a sample) and grid-sized shading arrays
+     * (grid.c, env.c: about 400 bytes a point). Big buckets times many
+     * samples can exceed the limit: use fewer threads, or refuse. */
+    double per_worker = (double)(j->bucket_size + 2 * j->filter.radius_x) *
+                            (double)(j->bucket_size + 2 * j->filter.radius_y) * (double)j->xs * (double)j->ys * 48.0 +
+                        (double)j->grid_size * 400.0;
+    coil_status lim = coil_check_memory(ctx, per_worker, "a render thread (its sample and grid buffers)");
+    if (lim != COIL_OK) return lim;
+    double fit = (double)ctx->memory_limit / per_worker;
+    if (fit < (double)nthreads) {
+        coil_warn(ctx, "warning: the sample buffers of %d threads would exceed the memory limit; using %d",
+                  nthreads, (int)fit);
+        nthreads = (int)fit;
+    }
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
     coil_status st = COIL_OK;
@@ -880,12 +908,14 @@ static void light_camera(const coil_scene *scene, const coil_light *l, int res, 
 /* Renders one map of a light's shadows: depth (min or midpoint) or deep. */
 static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene, const coil_light *l,
                                       prim_filter pf, job_mode mode, int threads, coil_light_shadows *out,
-                                      coil_depth_map *map, coil_render_stats *stats)
+                                      coil_depth_map *map, const volatile sig_atomic_t *cancel,
+                                      coil_render_stats *stats)
 {
     job *j = coil_calloc(1, sizeof *j);
     if (!j) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
     j->ctx = ctx;
     j->mode = mode;
+    j->cancel = cancel; /* a big shadow map takes long too: SIGINT stops it */
     int res = l->shadow.resolution;
     coil_vec3 eye;
     int eye_is_direction;
@@ -932,6 +962,7 @@ static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene
                     for (int x = 0; x < db->w; x++) {
                         size_t t = (size_t)(db->y0 + y) * (size_t)res + (size_t)(db->x0 + x);
                         uint32_t c = db->counts[y * db->w + x];
+                        if (c == 0) continue; /* a bucket with no steps has no z/vis arrays at all */
                         memcpy(d->z + d->start[t], db->z + k, c * sizeof(float));
                         memcpy(d->vis + d->start[t], db->vis + k, c * sizeof(float));
                         k += c;
@@ -944,9 +975,10 @@ static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene
     return st;
 }
 
-/* Makes the maps of every light that asks for automatic shadows. */
-coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
-                                    coil_light_shadows *shadows, coil_render_stats *stats)
+/* Makes the maps of every light that asks for automatic shadows; `cancel`
+ * as in coil_render_settings. */
+static coil_status shadow_maps(coil_context *ctx, const coil_scene *scene, int threads, coil_light_shadows *shadows,
+                               const volatile sig_atomic_t *cancel, coil_render_stats *stats)
 {
     int any_hair = 0;
     for (int i = 0; i < scene->nprims; i++) any_hair |= scene->prims[i].attr->hair != 0;
@@ -965,13 +997,13 @@ coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, 
         memset(&pass, 0, sizeof pass);
         if (l->shadow.deep) {
             s->is_deep = 1;
-            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEEP, threads, s, NULL, &pass);
+            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEEP, threads, s, NULL, cancel, &pass);
         } else if (l->shadow.composite && any_hair) {
-            st = render_shadow_pass(ctx, scene, l, PRIMS_SCENE, JOB_DEPTH, threads, s, &s->scene_map, &pass);
+            st = render_shadow_pass(ctx, scene, l, PRIMS_SCENE, JOB_DEPTH, threads, s, &s->scene_map, cancel, &pass);
             if (st == COIL_OK)
-                st = render_shadow_pass(ctx, scene, l, PRIMS_HAIR, JOB_DEPTH, threads, s, &s->hair_map, &pass);
+                st = render_shadow_pass(ctx, scene, l, PRIMS_HAIR, JOB_DEPTH, threads, s, &s->hair_map, cancel, &pass);
         } else {
-            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEPTH, threads, s, &s->scene_map, &pass);
+            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEPTH, threads, s, &s->scene_map, cancel, &pass);
         }
         if (st != COIL_OK) return st;
         s->active = 1;
@@ -979,6 +1011,12 @@ coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, 
         stats->seconds_shadow += s->seconds_create;
     }
     return COIL_OK;
+}
+
+coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
+                                    coil_light_shadows *shadows, coil_render_stats *stats)
+{
+    return shadow_maps(ctx, scene, threads, shadows, NULL, stats);
 }
 
 /* ---- the entry point --------------------------------------------------- */
@@ -1007,7 +1045,7 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     memset(&out, 0, sizeof out);
     coil_status st = setup_image(ctx, scene, settings, j);
     if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
-    if (st == COIL_OK) st = coil_render_shadow_maps(ctx, scene, nthreads, shadows, &stats);
+    if (st == COIL_OK) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
     if (st == COIL_OK)
         st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
                            !j->camera.perspective, j);
@@ -1071,6 +1109,11 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
             s.output = NULL;
             s.image_out = NULL;
             s.progress = NULL;
+        }
+        /* Frames already finished stay written; the rest are not started. */
+        if (settings->cancel && *settings->cancel) {
+            st = coil_fail(ctx, COIL_ERROR_RENDER, "interrupted");
+            break;
         }
         st = run_make_shadow(ctx, frame->before, frame->nbefore);
         coil_render_stats stats;

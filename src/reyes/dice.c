@@ -7,9 +7,12 @@
 
 /* Splitting stops here: a piece this deep is diced (if projectable) or dropped. */
 #define MAX_SPLIT_DEPTH 40
-/* Pieces still reaching behind the eye after this many splits are dropped
- * (RenderMan renderers' eye-split limit). */
-#define MAX_EYE_SPLIT_DEPTH 20
+/* A piece still crossing the eye plane after this many splits is dropped
+ * (RenderMan's "eyesplits" limit, PRMan's default 10). Each split halves
+ * only one side, and a plane crosses about 2^(depth/2) pieces of a patch,
+ * so splitting them to MAX_SPLIT_DEPTH took ~10^6 pieces per primitive
+ * and bucket: a camera inside the geometry never finished. */
+#define MAX_EYE_SPLITS 10
 /* Sample lattice used to estimate a piece's size on screen. */
 #define ESTIMATE_N 4
 
@@ -176,7 +179,7 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
             /* A piece reaching behind the eye has no raster bound; it can
              * still be culled by the planes through the eye and the
              * region's edges, which is what keeps eye splits few. */
-            if (!can_split || p.depth >= MAX_EYE_SPLIT_DEPTH || outside_region_planes(cam, lo, hi, d->region)) {
+            if (!can_split || p.depth >= MAX_EYE_SPLITS || outside_region_planes(cam, lo, hi, d->region)) {
                 d->culled++;
                 continue;
             }

@@ -841,9 +841,11 @@ COIL_HANDLER(coil_req_clipping)
 COIL_HANDLER(coil_req_pixel_samples)
 {
     float x = req->args[0].number, y = req->args[1].number;
-    if (!(x >= 1.0f && x <= 256.0f) || !(y >= 1.0f && y <= 256.0f))
+    /* 64 is the renderer's limit (render.c, and --samples): refused here,
+     * with the request's position, rather than when rendering. */
+    if (!(x >= 1.0f && x <= 64.0f) || !(y >= 1.0f && y <= 64.0f))
         return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT,
-                                "PixelSamples: %g %g out of range (1 to 256 each)", (double)x, (double)y);
+                                "PixelSamples: %g %g out of range (1 to 64 each)", (double)x, (double)y);
     p->scene->options.xsamples = (int)ceilf(x);
     p->scene->options.ysamples = (int)ceilf(y);
     return COIL_OK;
@@ -1145,6 +1147,19 @@ static int copy_params(coil_arena *a, const coil_param_list *in, coil_param_list
 
 COIL_HANDLER(coil_req_surface)
 {
+    const char *name = req->args[0].string;
+    if (!coil_find_surface_shader(p->ctx, name)) {
+        /* As RenderMan renderers do for a shader they cannot find (RIB files
+         * name RSL shaders coil does not have): warn, use the default. */
+        char key[300];
+        snprintf(key, sizeof key, "Surface:missing:%s", name);
+        if (coil_parse_first_time(p, key))
+            coil_parse_warn(p, req->args[0].line, req->args[0].col,
+                            "surface shader \"%s\" not found; using defaultsurface", name);
+        S->cur.attr.surface = NULL; /* the snapshot binds defaultsurface */
+        coil_state_touch(S);
+        return COIL_OK;
+    }
     coil_param_list params;
     if (!copy_params(&p->scene->arena, &req->params, &params))
         return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
@@ -1199,9 +1214,50 @@ static coil_status set_light(coil_state *s, int index, int on)
 
 coil_status coil_state_set_light(coil_state *state, int index, int on) { return set_light(state, index, on); }
 
+/* Finds or adds the handle `a`; NULL if out of memory. */
+static coil_light_handle *add_handle(coil_state *s, const coil_arg *a)
+{
+    coil_light_handle *h = find_handle(s, a);
+    if (h) return h;
+    if (s->nhandles == s->handles_cap) {
+        int cap = s->handles_cap ? s->handles_cap * 2 : 8;
+        coil_light_handle *hs = coil_realloc(s->handles, (size_t)cap, sizeof *hs);
+        if (!hs) return NULL;
+        s->handles = hs;
+        s->handles_cap = cap;
+    }
+    h = &s->handles[s->nhandles];
+    h->name = NULL;
+    h->number = 0;
+    h->light = -1;
+    if (a->kind == COIL_ARG_STRING) {
+        h->name = coil_arena_strdup(s->work, a->string);
+        if (!h->name) return NULL;
+    } else {
+        h->number = a->integer;
+    }
+    s->nhandles++;
+    return h;
+}
+
 COIL_HANDLER(coil_req_light_source)
 {
     const coil_arg *handle = &req->args[1];
+    const char *name = req->args[0].string;
+    if (!coil_find_light_shader(p->ctx, name)) {
+        /* A light shader coil does not have: warn and leave the light out.
+         * Its handle stays known (naming no light), so Illuminate on it is
+         * accepted and does nothing. */
+        char key[300];
+        snprintf(key, sizeof key, "LightSource:missing:%s", name);
+        if (coil_parse_first_time(p, key))
+            coil_parse_warn(p, req->args[0].line, req->args[0].col,
+                            "light shader \"%s\" not found; the light is skipped", name);
+        coil_light_handle *h = add_handle(S, handle);
+        if (!h) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+        h->light = -1;
+        return COIL_OK;
+    }
     coil_param_list params;
     if (!copy_params(&p->scene->arena, &req->params, &params))
         return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
@@ -1211,26 +1267,21 @@ COIL_HANDLER(coil_req_light_source)
     if (!light) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
     coil_status st = coil_light_instantiate(p->ctx, &p->scene->arena, req->args[0].string, &params, &to_camera, light);
     if (st != COIL_OK) return coil_parse_error_ctx(p, req->args[0].line, req->args[0].col, st, req->name);
-    light->handle = handle->kind == COIL_ARG_NUMBER ? handle->integer : -1;
-    coil_light_handle *h = find_handle(S, handle);
-    if (!h) {
-        if (S->nhandles == S->handles_cap) {
-            int cap = S->handles_cap ? S->handles_cap * 2 : 8;
-            coil_light_handle *hs = coil_realloc(S->handles, (size_t)cap, sizeof *hs);
-            if (!hs) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
-            S->handles = hs;
-            S->handles_cap = cap;
-        }
-        h = &S->handles[S->nhandles++];
-        h->name = NULL;
-        h->number = 0;
-        if (handle->kind == COIL_ARG_STRING) {
-            h->name = coil_arena_strdup(S->work, handle->string);
-            if (!h->name) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
-        } else {
-            h->number = handle->integer;
+    if (light->shadow.source == COIL_SHADOW_AUTO) {
+        /* The renderer's estimate for the light's map (render.c): 4 bytes a
+         * texel for depth maps (two with composite hair maps), 64 for deep
+         * maps. Refused here, where the request can be named. */
+        double texels = (double)light->shadow.resolution * (double)light->shadow.resolution;
+        double bytes = texels * (light->shadow.deep ? 64.0 : light->shadow.composite ? 8.0 : 4.0);
+        st = coil_check_memory(p->ctx, bytes, "the shadow map");
+        if (st != COIL_OK) {
+            coil_source_pos at = coil_param_pos(req, "shadowmapsize");
+            return coil_parse_error_ctx(p, at.line, at.col, st, req->name);
         }
     }
+    light->handle = handle->kind == COIL_ARG_NUMBER ? handle->integer : -1;
+    coil_light_handle *h = add_handle(S, handle);
+    if (!h) return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
     h->light = index; /* a handle used again names the new light */
     st = set_light(S, index, 1);
     return st == COIL_OK ? st : fail_here(p, req, st);
@@ -1244,6 +1295,7 @@ COIL_HANDLER(coil_req_illuminate)
         if (handle->kind == COIL_ARG_STRING) return bad_arg(p, req, 0, "unknown light handle \"%s\"", handle->string);
         return bad_arg(p, req, 0, "unknown light handle %d", handle->integer);
     }
+    if (h->light < 0) return COIL_OK; /* its light shader was not found */
     coil_status st = set_light(S, h->light, req->args[1].integer != 0);
     return st == COIL_OK ? st : fail_here(p, req, st);
 }
@@ -1497,6 +1549,12 @@ COIL_HANDLER(coil_req_points_polygons)
             return bad_arg(p, req, 0, "polygon %d has %d vertices (at least 3 needed)", f, nv->ints[f]);
         corners += nv->ints[f];
     }
+    /* What [nvertices] asks for, refused before anything else is read from
+     * it: a corner index and a camera-space point per corner, a triangle
+     * per corner beyond the first two of each face. */
+    coil_status lim = coil_check_memory(p->ctx, (double)corners * 16.0 + (double)(corners - 2 * (int64_t)nv->count) * 12.0,
+                                        "PointsPolygons");
+    if (lim != COIL_OK) return coil_parse_error_ctx(p, nv->line, nv->col, lim, NULL);
     if (corners != vi->count)
         return bad_arg(p, req, 1, "[vertices] has %d indices, but [nvertices] adds up to %lld", vi->count,
                        (long long)corners);
@@ -1556,8 +1614,14 @@ COIL_HANDLER(coil_req_curves)
         total_verts += n;
         total_varying += vary;
     }
+    /* The declared counts alone can ask for more than the limit: refuse
+     * them before looking at "P" (a camera-space point per vertex, a
+     * width per varying value, three ints per curve). */
+    coil_status st = coil_check_memory(p->ctx, (double)total_verts * 12.0 + (double)total_varying * 4.0 +
+                                                   (double)nv->count * 12.0, "Curves");
+    if (st != COIL_OK) return coil_parse_error_ctx(p, nv->line, nv->col, st, NULL);
     const coil_param *P = NULL;
-    coil_status st = get_points(p, req, &P);
+    st = get_points(p, req, &P);
     if (st != COIL_OK) return st;
     if (P->count / 3 != total_verts)
         return bad_param(p, req, "P", COIL_ERROR_INPUT, "\"P\" has %d points, but [nvertices] adds up to %lld",
@@ -1678,6 +1742,15 @@ COIL_HANDLER(coil_req_geometry)
         st = coil_obj_read(path, p->ctx->memory_limit, &md, err, sizeof err);
         if (st != COIL_OK) {
             coil_mesh_data_free(&md);
+            /* The reader's "<resolved path>[:line:col]: error: what" becomes
+             * "<filename as written>[:line:col]: what" after this request's
+             * own "path:line:col: error:". */
+            size_t n = strlen(path);
+            const char *rest = strncmp(err, path, n) == 0 ? err + n : NULL;
+            const char *tag = rest ? strstr(rest, ": error: ") : NULL;
+            if (tag)
+                return coil_parse_error(p, req->line, req->col, st, "Geometry \"obj\": %s%.*s: %s", file,
+                                        (int)(tag - rest), rest, tag + 9);
             return coil_parse_error(p, req->line, req->col, st, "Geometry \"obj\": %s", err);
         }
         if (groups) {

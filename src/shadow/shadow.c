@@ -66,10 +66,28 @@ static void filter_offset(int k, int n, int regular, float r, uint64_t key, floa
     *dy = (((float)j + jy) / (float)side * 2.0f - 1.0f) * r;
 }
 
-static inline float texel(const coil_depth_map *m, int x, int y)
+/* Map coordinates are compared as floats before they become ints: a point
+ * far outside the map (or NaN, from a degenerate light camera) would
+ * overflow the conversion. Outside the map nothing is in front. */
+static inline int texel_index(float x, float y, int width, int height, size_t *t)
 {
-    if (x < 0 || y < 0 || x >= m->width || y >= m->height) return INFINITY;
-    return m->depth[(size_t)y * (size_t)m->width + (size_t)x];
+    if (!(x >= 0.0f && x < (float)width && y >= 0.0f && y < (float)height)) return 0;
+    *t = (size_t)(int)y * (size_t)width + (size_t)(int)x;
+    return 1;
+}
+
+static inline float texel(const coil_depth_map *m, float x, float y)
+{
+    size_t t;
+    if (!texel_index(x, y, m->width, m->height, &t)) return INFINITY;
+    return m->depth[t];
+}
+
+/* Does the square [x-r, x+r]^2 reach the map at all? (NaN: no.) Checked
+ * before texel ranges are taken as integers. */
+static int on_map(float x, float y, float r, int w, int h)
+{
+    return x + r > 0.0f && x - r < (float)w && y + r > 0.0f && y - r < (float)h && r < 65536.0f;
 }
 
 /* The square [x-r, x+r]^2 covers texels tx0..tx1 x ty0..ty1. */
@@ -110,13 +128,15 @@ float coil_pcf_shadowed(const coil_depth_map *m, float x, float y, float z, floa
 {
     if (!m->depth) return 0.0f;
     if (samples < 1) samples = 1;
+    if (!(radius > 0.0f)) return z - bias > texel(m, floorf(x), floorf(y)) ? 1.0f : 0.0f; /* a point lookup */
+    if (!on_map(x, y, radius, m->width, m->height)) return 0.0f; /* off the map: lit */
     texel_region g = region_of(x, y, radius);
     if (region_texels(&g) <= samples) {
         float inv_area = 1.0f / (4.0f * radius * radius), shadowed = 0.0f;
         for (int ty = g.ty0; ty <= g.ty1; ty++)
             for (int tx = g.tx0; tx <= g.tx1; tx++)
                 /* compare first, average after (Reeves et al.; thesis fig 2.11) */
-                if (z - bias > texel(m, tx, ty)) shadowed += texel_weight(&g, tx, ty, inv_area);
+                if (z - bias > texel(m, (float)tx, (float)ty)) shadowed += texel_weight(&g, tx, ty, inv_area);
         return shadowed;
     }
     int side = (int)ceilf(sqrtf((float)samples));
@@ -125,15 +145,15 @@ float coil_pcf_shadowed(const coil_depth_map *m, float x, float y, float z, floa
     for (int k = 0; k < n; k++) {
         float dx, dy;
         filter_offset(k, regular ? n : samples, regular, radius, key, &dx, &dy);
-        if (z - bias > texel(m, (int)floorf(x + dx), (int)floorf(y + dy))) count++;
+        if (z - bias > texel(m, floorf(x + dx), floorf(y + dy))) count++;
     }
     return (float)count / (float)n;
 }
 
-static float deep_texel(const coil_deep_map *m, int x, int y, float z)
+static float deep_texel(const coil_deep_map *m, float x, float y, float z)
 {
-    if (x < 0 || y < 0 || x >= m->width || y >= m->height) return 1.0f;
-    size_t t = (size_t)y * (size_t)m->width + (size_t)x;
+    size_t t;
+    if (!texel_index(x, y, m->width, m->height, &t)) return 1.0f;
     uint32_t lo = m->start[t], hi = m->start[t + 1];
     /* last step at or before z */
     float v = 1.0f;
@@ -154,12 +174,14 @@ float coil_deep_visibility(const coil_deep_map *m, float x, float y, float z, fl
 {
     if (!m->start) return 1.0f;
     if (samples < 1) samples = 1;
+    if (!(radius > 0.0f)) return deep_texel(m, floorf(x), floorf(y), z - bias);
+    if (!on_map(x, y, radius, m->width, m->height)) return 1.0f;
     texel_region g = region_of(x, y, radius);
     if (region_texels(&g) <= samples) { /* exact, as for depth maps */
         float inv_area = 1.0f / (4.0f * radius * radius), sum = 0.0f;
         for (int ty = g.ty0; ty <= g.ty1; ty++)
             for (int tx = g.tx0; tx <= g.tx1; tx++)
-                sum += texel_weight(&g, tx, ty, inv_area) * deep_texel(m, tx, ty, z - bias);
+                sum += texel_weight(&g, tx, ty, inv_area) * deep_texel(m, (float)tx, (float)ty, z - bias);
         return sum;
     }
     int side = (int)ceilf(sqrtf((float)samples));
@@ -168,7 +190,7 @@ float coil_deep_visibility(const coil_deep_map *m, float x, float y, float z, fl
     for (int k = 0; k < n; k++) {
         float dx, dy;
         filter_offset(k, regular ? n : samples, regular, radius, key, &dx, &dy);
-        sum += deep_texel(m, (int)floorf(x + dx), (int)floorf(y + dy), z - bias);
+        sum += deep_texel(m, floorf(x + dx), floorf(y + dy), z - bias);
     }
     return sum / (float)n;
 }
