@@ -676,7 +676,8 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, pri
         float r[4];
         int straddles;
         int *q = &ranges[4 * i];
-        if (!coil_raster_bound(&j->camera, lo, hi, r, &straddles)) {
+        /* NaN bounds (degenerate geometry or camera) touch no bucket */
+        if (!coil_raster_bound(&j->camera, lo, hi, r, &straddles) || !(r[0] <= r[2]) || !(r[1] <= r[3])) {
             q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
             continue;
         }
