@@ -4,4 +4,5 @@ coil_sources += files(
   'state.c',
   'load.c',
   'demo.c', 'rig.c',
+  'hair_requests.c',
 )

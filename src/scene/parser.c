@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "scene/hair_requests.h"
 #include "util/mem.h"
 
 /* ---- the request table ------------------------------------------------ */
@@ -73,6 +74,18 @@ const coil_request_def coil_requests[] = {
     {"PointsPolygons", "II", coil_req_points_polygons, COIL_REQ_WORLD},
     {"Curves", "sIs", coil_req_curves, COIL_REQ_WORLD},
     {"Geometry", "s", coil_req_geometry, COIL_REQ_WORLD},
+    /* straight hair (scene/hair_requests.c) */
+    {"HairBegin", "s", coil_req_hair_begin, COIL_REQ_WORLD},
+    {"HairEnd", "", coil_req_hair_end, COIL_REQ_WORLD},
+    {"HairCollision", "s", coil_req_hair_collision, COIL_REQ_WORLD},
+    {"HairScalp", "", coil_req_hair_scalp, COIL_REQ_WORLD},
+    {"HairControlCurves", "", coil_req_hair_control_curves, COIL_REQ_WORLD},
+    {"HairStyle", "s", coil_req_hair_style, COIL_REQ_WORLD},
+    {"HairDuplicate", "i", coil_req_hair_duplicate, COIL_REQ_WORLD},
+    {"HairInterpolate", "i", coil_req_hair_interpolate, COIL_REQ_WORLD},
+    {"HairStray", "s|FF", coil_req_hair_stray, COIL_REQ_WORLD},
+    {"HairPolyline", "", coil_req_hair_polyline, COIL_REQ_WORLD},
+    {"HairEmit", "", coil_req_hair_emit, COIL_REQ_WORLD},
     /* files and declarations */
     {"ReadArchive", "s", coil_req_read_archive, 0},
     {"Include", "s", coil_req_read_archive, 0},
@@ -242,6 +255,48 @@ static const standard_decl standard_decls[] = {
     {"depthfilter", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"shadows", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"distance", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    /* the "hair" surface shader (docs/shaders.md) */
+    {"Kn", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"Kb", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"Fr", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"Ft", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    /* straight hair (docs/scene-format.md, "Hair") and Attribute "coil" "hair" */
+    {"hair", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"file", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"offset", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"group", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"material", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"plane", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 6},
+    {"cone", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 4},
+    {"conecentre", COIL_CLASS_UNIFORM, COIL_PARAM_POINT, 3},
+    {"mask", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"parts", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"parting", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 6},
+    {"length", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"segments", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"normal", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"nvertices", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"direction", COIL_CLASS_UNIFORM, COIL_PARAM_VECTOR, 3},
+    {"strength", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"stiffness", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"falloff", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"amplitude", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"wavelength", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"phase", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"randomphase", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"range", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 2},
+    {"minlength", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"amount", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"keepcontrols", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"neighbours", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"power", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"points", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"ramp", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"maxangle", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"maxsegments", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"rootwidth", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"tipwidth", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"colourvariation", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
 };
 
 static const coil_decl *standard_decl_find(const char *name, coil_decl *tmp)
@@ -556,7 +611,7 @@ static coil_status read_args(coil_parser *p, coil_request *req)
             continue;
         }
         const coil_token *t = &p->tok;
-        int numeric = (c == 'f' || c == 'i' || c == 'M');
+        int numeric = (c == 'f' || c == 'i' || c == 'M' || c == 'F' || c == 'I');
         if (t->kind == COIL_TOKEN_NAME || t->kind == COIL_TOKEN_EOF ||
             (optional && numeric && t->kind == COIL_TOKEN_STRING)) {
             if (optional) break;

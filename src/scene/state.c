@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "geometry/mesh_data.h"
+#include "scene/hair_requests.h"
 #include "scene/parser.h"
 #include "shade/shading.h"
 #include "util/mem.h"
@@ -44,6 +45,8 @@ void coil_state_free(coil_state *s)
     free(s->blocks);
     free(s->handles);
     free(s->spaces);
+    coil_hair_block_free(s->hair);
+    s->hair = NULL;
     s->blocks = NULL;
     s->handles = NULL;
     s->spaces = NULL;
@@ -702,7 +705,9 @@ COIL_HANDLER(coil_req_world_begin)
 
 COIL_HANDLER(coil_req_world_end)
 {
-    coil_status st = coil_rig_resolve(p);
+    coil_status st = coil_hair_check_closed(p);
+    if (st != COIL_OK) return st;
+    st = coil_rig_resolve(p);
     if (st != COIL_OK) return st;
     st = coil_state_pop(S, COIL_BLOCK_WORLD);
     return st == COIL_OK ? st : fail_here(p, req, st);
@@ -1257,6 +1262,7 @@ COIL_HANDLER(coil_req_attribute)
         warn_unknown_params(p, req, known);
         return COIL_OK;
     }
+    if (strcmp(name, "coil") == 0) return coil_req_attribute_coil(p, req);
     snprintf(key, sizeof key, "Attribute:%s", name);
     warn_once(p, req, key, "Attribute \"%s\" is not known to coil; ignored", name);
     return COIL_OK;

@@ -81,6 +81,7 @@ typedef struct coil_state {
     int nspaces, spaces_cap;
     const coil_surface_instance *default_surface;
     coil_light_rig rig;
+    struct coil_hair_block *hair;      /* the open HairBegin block (scene/hair_requests.c), or NULL */
 } coil_state;
 
 void coil_state_init(coil_state *state, coil_context *ctx, coil_scene *scene, coil_arena *work);
