@@ -8,6 +8,12 @@
  *   sample   4x4 samples: micropolygons sampled/s (1 thread)
  *   threads  the demo at 1 and 2 threads: wall time and speed-up
  *   memory   peak RSS of the demo at 1024x1024 and 4096x4096 (child processes)
+ *   hair     a straight-hair reference workload and its linearity
+ *   shadows  shadow map creation and lookup against resolution (fig 6.27)
+ *   sweeps   the thesis's figs 6.9 (time against curves) and 6.11 (against
+ *            segments) from scenes/straight_sample.coil, four modes, with
+ *            and without the head (run from the repository root, or set
+ *            COIL_SOURCE_ROOT)
  */
 #include <math.h>
 #include <stdio.h>
@@ -315,6 +321,128 @@ static void bench_shadows(const bench_args *a)
     coil_image_free(ref);
 }
 
+/* ---- straight-hair sweeps: thesis figs 6.9 and 6.11 ----------------------- */
+
+/* scenes/straight_sample.coil, read once; each configuration is a copy with
+ * its marked lines replaced. */
+static char *read_sample(void)
+{
+    const char *root = getenv("COIL_SOURCE_ROOT");
+    char path[4096];
+    snprintf(path, sizeof path, "%s%sscenes/straight_sample.coil", root ? root : "", root ? "/" : "");
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        fprintf(stderr, "coil-bench: cannot open %s (run from the repository root or set COIL_SOURCE_ROOT)\n", path);
+        exit(1);
+    }
+    size_t cap = 1 << 16, n = 0;
+    char *text = malloc(cap + 1);
+    size_t got;
+    while (text && (got = fread(text + n, 1, cap - n, f)) > 0) {
+        n += got;
+        if (n == cap) text = realloc(text, (cap *= 2) + 1);
+    }
+    fclose(f);
+    if (!text) exit(1);
+    text[n] = '\0';
+    return text;
+}
+
+/* Replaces the first `from` in text (which must be there) by `to`, in place
+ * (text has room: replacements here are never longer by more than 16 bytes
+ * than the caller allowed for). */
+static void replace_once(char *text, size_t cap, const char *from, const char *to)
+{
+    char *at = strstr(text, from);
+    if (!at) {
+        fprintf(stderr, "coil-bench: scenes/straight_sample.coil has no '%s'\n", from);
+        exit(1);
+    }
+    size_t lf = strlen(from), lt = strlen(to), rest = strlen(at + lf);
+    if (strlen(text) - lf + lt + 1 > cap) exit(1);
+    memmove(at + lt, at + lf, rest + 1);
+    memcpy(at, to, lt);
+}
+
+typedef struct sweep_config {
+    int interpolated;            /* 30 n new hairs: HairInterpolate 30n */
+    int segments;                /* m between control points */
+    int aa, shadows, head;
+} sweep_config;
+
+static double sweep_seconds(const char *sample, const sweep_config *c, int runs)
+{
+    size_t cap = strlen(sample) + 256;
+    char *text = malloc(cap);
+    if (!text) exit(1);
+    memcpy(text, sample, strlen(sample) + 1);
+    char line[128];
+    snprintf(line, sizeof line, "HairInterpolate %d ", c->interpolated);
+    replace_once(text, cap, "HairInterpolate 1200 ", line);
+    snprintf(line, sizeof line, "HairPolyline \"segments\" %d", c->segments);
+    replace_once(text, cap, "HairPolyline \"segments\" 5", line);
+    /* anchored at line ends, so the file's comments do not match */
+    if (!c->aa) replace_once(text, cap, "\nPixelSamples 4 4\n", "\nPixelSamples 1 1\n");
+    if (!c->shadows) replace_once(text, cap, "\"shadows\" 1\n", "\"shadows\" 0\n");
+    if (!c->head) {
+        char *a = strstr(text, "\n  # head begin"), *b = strstr(text, "\n  # head end");
+        if (!a || !b || b < a) exit(1);
+        memmove(a, b, strlen(b) + 1);
+    }
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = NULL;
+    if (coil_scene_load_string(ctx, text, "straight_sample", NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: sweep: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    free(text);
+    double t[8];
+    for (int i = 0; i < runs; i++) t[i] = render_once(ctx, scene, 1).seconds_total;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return median(t, runs);
+}
+
+/* One row: NN NS AN AS with the head, then the same without it. */
+static void sweep_row(const char *sample, sweep_config c, int runs)
+{
+    for (int head = 1; head >= 0; head--)
+        for (int aa = 0; aa <= 1; aa++)
+            for (int sh = 0; sh <= 1; sh++) {
+                c.head = head;
+                c.aa = aa;
+                c.shadows = sh;
+                printf(" %7.3f", sweep_seconds(sample, &c, runs));
+                fflush(stdout);
+            }
+    printf("\n");
+}
+
+static void bench_sweeps(const bench_args *a)
+{
+    int runs = a->quick ? 1 : 3;
+    char *sample = read_sample();
+    const char *header = "            NN      NS      AN      AS |    NN      NS      AN      AS   (s)\n";
+    printf("sweeps  : scenes/straight_sample.coil, 640x480, 1 thread, medians of %d; N/A: 1 or 16 samples per pixel,"
+           " N/S: no shadows or the rig's two 1024^2 maps; with the head (600 triangles) | hair alone\n", runs);
+    printf("          fig 6.9: time against curves (30 controls + 30 n hairs of 5 points, m = 5)\n");
+    printf("  curves  %s", header);
+    int ns[4] = {10, 20, 40, 80};
+    for (int k = 0; k < (a->quick ? 2 : 4); k++) {
+        printf("  %6d ", 30 * (ns[k] + 1));
+        sweep_row(sample, (sweep_config){.interpolated = 30 * ns[k], .segments = 5}, runs);
+    }
+    printf("          fig 6.11: time against segments (1,230 curves of 5 control points, 4 m segments each)\n");
+    printf("  segs    %s", header);
+    int ms[4] = {1, 2, 5, 10};
+    for (int k = 0; k < (a->quick ? 2 : 4); k++) {
+        printf("  %6d ", 4 * ms[k]);
+        sweep_row(sample, (sweep_config){.interpolated = 1200, .segments = ms[k]}, runs);
+    }
+    free(sample);
+}
+
 typedef struct bench {
     const char *name;
     void (*run)(const bench_args *);
@@ -326,6 +454,7 @@ static const bench benches[] = {
     {"memory", bench_memory},
     {"hair", bench_hair},
     {"shadows", bench_shadows},
+    {"sweeps", bench_sweeps},
 };
 
 int main(int argc, char **argv)
@@ -335,7 +464,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|sweeps]\n");
             return 2;
         }
     }
