@@ -11,7 +11,7 @@ endif
 
 planned_tests = ['math', 'filter', 'image', 'obj', 'head', 'shaders', 'lexer', 'parser',
   'bad_input', 'dice', 'hider', 'shadow', 'render', 'determinism', 'golden', 'cli', 'hair_shader',
-  'hair_scalp', 'hair_control', 'hair_style', 'hair_duplicate', 'hair_interpolate', 'hair_polyline']
+  'hair_scalp', 'hair_control', 'hair_style', 'hair_duplicate', 'hair_interpolate', 'hair_polyline', 'hair_requests']
 foreach name : planned_tests
   src = 'test_' + name + '.c'
   if import('fs').exists(src)
