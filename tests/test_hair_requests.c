@@ -7,11 +7,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "coil/coil.h"
 #include "geometry/mesh_data.h"
 #include "hair/head_sdf.h"
 #include "hair/scalp.h"
+#include "image/image.h"
 #include "scene/scene.h"
 #include "util/vecmath.h"
 
@@ -249,6 +251,60 @@ static void errors_name_the_request(void **state)
     assert_string_equal(msg, "hair.rib:3:15: error: HairCollision: unknown mode \"maybe\" (use \"on\" or \"off\")");
 }
 
+/* HairScalp "mask": a PNG relative to the scene's directory selects the
+ * same triangles as the library given the same mask as floats. */
+static void mask_selection(void **state)
+{
+    (void)state;
+    char tmpl[] = "/tmp/coil_hairmask_XXXXXX";
+    char *dir = mkdtemp(tmpl);
+    assert_non_null(dir);
+    char path[512], err[256];
+    snprintf(path, sizeof path, "%s/mask.png", dir);
+    /* 4 x 4: the top two rows (t < 0.5) white, the rest black */
+    float rgba[4 * 4 * 4], grey[16];
+    for (int i = 0; i < 16; i++) {
+        float v = i < 8 ? 1.0f : 0.0f;
+        rgba[4 * i] = rgba[4 * i + 1] = rgba[4 * i + 2] = v;
+        rgba[4 * i + 3] = 1.0f;
+        grey[i] = v;
+    }
+    coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
+    coil_image_sink *sink = coil_sink_open(&display, 4, 4, err, sizeof err);
+    assert_non_null(sink);
+    assert_true(coil_sink_write_rows(sink, 4, rgba, NULL, err, sizeof err));
+    assert_true(coil_sink_finish(sink, err, sizeof err));
+
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    const char *text = "WorldBegin\nHairBegin \"builtin\" \"detail\" 2\n"
+                       "HairScalp \"group\" [\"scalp\"] \"mask\" \"mask.png\"\nHairControlCurves\nHairEmit\n"
+                       "HairEnd\nWorldEnd\n";
+    if (coil_scene_load_string(ctx, text, "mask.rib", dir, &scene) != COIL_OK)
+        fail_msg("load: %s", coil_context_error(ctx));
+    int got = only_curves(scene)->u.curves->ncurves;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+
+    coil_mesh_data head;
+    assert_int_equal(coil_head_build(2, &head, err, sizeof err), COIL_OK);
+    coil_scalp_selection sel;
+    coil_scalp_selection_defaults(&sel);
+    const char *group[] = {"scalp"};
+    sel.groups = group;
+    sel.ngroups = 1;
+    sel.mask = grey;
+    sel.mask_width = sel.mask_height = 4;
+    coil_scalp scalp;
+    assert_int_equal(coil_scalp_select(&head, &sel, LIMIT, &scalp, err, sizeof err), COIL_OK);
+    assert_int_equal(got, scalp.ntris);
+    assert_true(got > 0 && got < 606); /* a real part of the detail-2 scalp */
+    coil_scalp_free(&scalp);
+    coil_mesh_data_free(&head);
+    unlink(path);
+    rmdir(dir);
+}
+
 /* A tiny render: hair alone covers part of the frame; on the head it adds
  * to the head's coverage. */
 static double coverage(const char *body)
@@ -300,6 +356,7 @@ int main(void)
         cmocka_unit_test(step_variants),
         cmocka_unit_test(hair_flag),
         cmocka_unit_test(errors_name_the_request),
+        cmocka_unit_test(mask_selection),
         cmocka_unit_test(renders),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -397,6 +397,16 @@ COIL_HANDLER(coil_req_hair_collision)
 
 /* ---- HairScalp ------------------------------------------------------------------ */
 
+/* The pixels of an image read into a caller's struct (coil_image_free
+ * frees the struct itself, for images the renderer allocates). */
+static void free_pixels(coil_image *img)
+{
+    free(img->rgba);
+    free(img->z);
+    img->rgba = NULL;
+    img->z = NULL;
+}
+
 /* A grey mask image as floats, row 0 at the top of the file (t = 0). PNG
  * values are compared as stored (sRGB-encoded, 0..1), EXR values as linear. */
 static coil_status read_mask(coil_parser *p, const coil_request *req, const char *file, float **out, int *width,
@@ -412,17 +422,17 @@ static coil_status read_mask(coil_parser *p, const coil_request *req, const char
     char err[COIL_ERROR_MAX] = "";
     coil_status st = exr ? coil_image_read_exr(path, &img, err, sizeof err) : coil_image_read_png(path, &img, err, sizeof err);
     if (st != COIL_OK) {
-        coil_image_free(&img);
+        free_pixels(&img);
         return fail_at(p, req, "mask", st, "mask '%s': %s", file, err);
     }
     size_t pixels = (size_t)img.width * (size_t)img.height;
     if ((double)pixels * sizeof(float) > (double)coil_context_memory_limit(p->ctx)) {
-        coil_image_free(&img);
+        free_pixels(&img);
         return fail_at(p, req, "mask", COIL_ERROR_LIMIT, "mask '%s' is over the memory limit", file);
     }
     float *mask = coil_alloc(pixels ? pixels : 1, sizeof *mask);
     if (!mask) {
-        coil_image_free(&img);
+        free_pixels(&img);
         return fail_at(p, req, NULL, COIL_ERROR_NOMEM, "out of memory for the mask");
     }
     for (size_t i = 0; i < pixels; i++) {
@@ -433,7 +443,7 @@ static coil_status read_mask(coil_parser *p, const coil_request *req, const char
     }
     *width = img.width;
     *height = img.height;
-    coil_image_free(&img);
+    free_pixels(&img);
     *out = mask;
     return COIL_OK;
 }
