@@ -42,6 +42,10 @@ typedef struct segment {
     coil_color cs0, cs1, os0, os1;
     coil_vec3 n0, n1;
     int has_n;
+    /* Linear curves: tangents at the two ends, averaged with the
+     * neighbouring segments, so shading and ribbons turn smoothly at the
+     * joints instead of in steps (the geometry stays a polyline). */
+    coil_vec3 t0, t1;
 } segment;
 
 /* The segment's shape and widths: all that bounds need. */
@@ -73,6 +77,37 @@ static void load_geometry(const coil_patch *p, int k, segment *sg)
     sg->width1 = c->width ? c->width[i1] : c->constant_width;
 }
 
+static coil_vec3 seg_tangent(const segment *sg, float t);
+
+/* Unit direction of segment k of a linear curve (wrapping if periodic). */
+static coil_vec3 segment_direction(const coil_curves *c, int curve, int k)
+{
+    int n = c->nverts[curve];
+    const coil_vec3 *P = c->P + c->first_vertex[curve];
+    return v3_normalize(v3_sub(P[(k + 1) % n], P[k % n]));
+}
+
+static void joint_tangents(const coil_curves *c, int curve, int k, segment *sg)
+{
+    int segs = coil_curve_segment_count(c, curve);
+    coil_vec3 d = segment_direction(c, curve, k);
+    int has_prev = k > 0 || c->periodic, has_next = k + 1 < segs || c->periodic;
+    coil_vec3 prev = has_prev ? segment_direction(c, curve, (k + segs - 1) % segs) : d;
+    coil_vec3 next = has_next ? segment_direction(c, curve, (k + 1) % segs) : d;
+    float len = v3_length(sg->coef[2]);
+    /* scaled to the segment's length, as dP/dt of the polyline is */
+    sg->t0 = v3_scale(v3_normalize(v3_add(prev, d)), len);
+    sg->t1 = v3_scale(v3_normalize(v3_add(d, next)), len);
+}
+
+/* dP/dt for shading and ribbon orientation: the polynomial's derivative,
+ * or for linear curves the blend of the joint tangents. */
+static coil_vec3 shading_tangent(const coil_curves *c, const segment *sg, float t)
+{
+    if (c->cubic) return seg_tangent(sg, t);
+    return v3_lerp(sg->t0, sg->t1, t);
+}
+
 /* Shape, widths and the varying colours and normals, for dicing. */
 static void load_segment(const coil_patch *p, int k, segment *sg)
 {
@@ -82,6 +117,7 @@ static void load_segment(const coil_patch *p, int k, segment *sg)
     load_geometry(p, k, sg);
     int nvar = varying_count(c, curve);
     int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
+    if (!c->cubic) joint_tangents(c, curve, k, sg);
     sg->cs0 = c->Cs ? c->Cs[i0] : a->color;
     sg->cs1 = c->Cs ? c->Cs[i1] : a->color;
     sg->os0 = c->Os ? c->Os[i0] : a->opacity;
@@ -166,7 +202,7 @@ void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
     for (int j = 0; j <= nv; j++) {
         float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv, t;
         const segment *sg = cursor_at(&cu, v, &t);
-        coil_vec3 c = seg_point(sg, t), T = seg_tangent(sg, t);
+        coil_vec3 c = seg_point(sg, t), T = shading_tangent(p->prim->u.curves, sg, t);
         coil_vec3 side = ribbon_side(p, sg, t, c, T);
         float w = sg->width0 + (sg->width1 - sg->width0) * t;
         for (int i = 0; i <= nu; i++) {
@@ -244,7 +280,7 @@ void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
         /* the last row of a segment belongs to it, not to the next one */
         const segment *sg = cursor_at(&cu, j == nv ? v - 0.5f * dv : v, &t);
         if (j == nv) t = v * (float)cu.segments - (float)cu.loaded;
-        coil_vec3 c = seg_point(sg, t), T = seg_tangent(sg, t);
+        coil_vec3 c = seg_point(sg, t), T = shading_tangent(p->prim->u.curves, sg, t);
         coil_vec3 side = ribbon_side(p, sg, t, c, T);
         float w = sg->width0 + (sg->width1 - sg->width0) * t;
         coil_vec3 dPdu = v3_scale(side, w);
