@@ -54,14 +54,11 @@ pkg.generate(libcoil.get_shared_lib(),
   subdirs : [],
   requires_private : ['libpng'])
 
-fs = import('fs')
-if fs.exists('src/cli/main.c')
-  coil_exe = executable('coil', 'src/cli/main.c',
-    include_directories : inc,
-    dependencies : coil_deps,
-    link_with : libcoil.get_static_lib(),
-    install : true)
-endif
+coil_exe = executable('coil', 'src/cli/main.c',
+  include_directories : inc,
+  dependencies : coil_deps,
+  link_with : libcoil.get_static_lib(),
+  install : true)
 
 if get_option('tests')
   subdir('tests')

@@ -6,7 +6,5 @@ coil_sources += files(
   'scene/scene.c',
 )
 foreach stage : ['scene', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'filter', 'image', 'render']
-  if import('fs').exists(stage / 'meson.build')
-    subdir(stage)
-  endif
+  subdir(stage)
 endforeach

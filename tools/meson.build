@@ -1,6 +1,4 @@
-if import('fs').exists('bench.c')
-  executable('coil-bench', 'bench.c',
-    include_directories : inc,
-    dependencies : coil_deps,
-    link_with : libcoil.get_static_lib())
-endif
+executable('coil-bench', 'bench.c',
+  include_directories : inc,
+  dependencies : coil_deps,
+  link_with : libcoil.get_static_lib())

@@ -197,6 +197,7 @@ static void print_stats(const coil_render_stats *s)
             "  sample hits    %12llu\n"
             "  threads        %12d\n"
             "  setup          %10.3f s\n"
+            "  shadow maps    %10.3f s\n"
             "  dice           %10.3f s (summed over threads)\n"
             "  shade          %10.3f s (summed over threads)\n"
             "  sample         %10.3f s (summed over threads)\n"
@@ -205,7 +206,7 @@ static void print_stats(const coil_render_stats *s)
             "  total          %10.3f s (wall clock)\n",
             (unsigned long long)s->primitives, (unsigned long long)s->splits, (unsigned long long)s->grids,
             (unsigned long long)s->shaded_points, (unsigned long long)s->micropolygons,
-            (unsigned long long)s->samples, (unsigned long long)s->sample_hits, s->threads, s->seconds_setup,
+            (unsigned long long)s->samples, (unsigned long long)s->sample_hits, s->threads, s->seconds_setup, s->seconds_shadow,
             s->seconds_dice, s->seconds_shade, s->seconds_sample, s->seconds_filter, s->seconds_output,
             s->seconds_total);
 }
