@@ -335,27 +335,23 @@ static void bench_shadows(const bench_args *a)
     coil_render_stats st;
     /* Reference: an 8192^2 map with 64 PCF samples a lookup. */
     coil_image *ref = shadow_render("auto", 8192, 64, &st);
-    double base[8];
-    for (int i = 0; i < runs; i++) {
-        coil_image *img = shadow_render("", 1024, 16, &st);
-        base[i] = st.seconds_total;
-        coil_image_free(img);
-    }
-    double t_base = median(base, runs);
-    printf("shadows : one spotlight, 640x480, 4x4, 1 thread; no shadows %.3f s; reference 8192^2 x 64 samples\n",
-           t_base);
+    printf("shadows : one spotlight, 640x480, 4x4, 1 thread; reference 8192^2 x 64 samples\n");
     int sizes[4] = {512, 1024, 2048, 4096};
     for (int k = 0; k < 4; k++) {
-        double create[8], lookup[8];
+        double create[8], lookup[8], base[8];
         coil_image *img = NULL;
         for (int i = 0; i < runs; i++) {
+            /* side by side: the same scene without shadows, then with */
+            coil_image *plain = shadow_render("", sizes[k], 16, &st);
+            base[i] = st.seconds_total;
+            coil_image_free(plain);
             if (img) coil_image_free(img);
             img = shadow_render("auto", sizes[k], 16, &st);
             create[i] = st.seconds_shadow;
-            lookup[i] = st.seconds_total - st.seconds_shadow - t_base;
+            lookup[i] = st.seconds_total - st.seconds_shadow - base[i];
         }
-        printf("          %4d^2: create %.3f s, lookup %.3f s (render time over no shadows), RMS error %.5f\n",
-               sizes[k], median(create, runs), median(lookup, runs), rms_difference(img, ref));
+        printf("          %4d^2: create %.3f s, lookup %.3f s (render time over no shadows, %.3f s), RMS error %.5f\n",
+               sizes[k], median(create, runs), median(lookup, runs), median(base, runs), rms_difference(img, ref));
         coil_image_free(img);
     }
     coil_image_free(ref);

@@ -136,6 +136,9 @@ static int start_png(coil_png_writer *writer)
 {
     if (setjmp(png_jmpbuf(writer->png))) return 0;
     png_set_write_fn(writer->png, writer, write_to_fd, flush_nothing);
+    /* The writer runs beside the render threads: zlib's fast level keeps it
+     * from taking a core's share of the time for a few percent of size. */
+    png_set_compression_level(writer->png, 2);
     int colour_type = writer->samples == 4   ? PNG_COLOR_TYPE_RGB_ALPHA
                       : writer->samples == 3 ? PNG_COLOR_TYPE_RGB
                                              : PNG_COLOR_TYPE_GRAY;
