@@ -177,7 +177,8 @@ static void exr_with_unused_first_channel_reads(void **state)
 
 /* fuzz_exr: a damaged header of under 1 KB claimed a data window of
  * 2.7 GB of pixels and the reader allocated them before finding that the
- * chunks were missing. The chunk table is now checked first. The PNG
+ * chunks were missing or could not hold them. The chunk table is now
+ * checked first. The PNG
  * reader has the same guard (deflate compresses at most 1032:1): a 74-byte
  * file claiming 16384 x 16384 pixels is refused as truncated. */
 static void tiny_files_claiming_huge_images_are_refused(void **state)
@@ -189,6 +190,12 @@ static void tiny_files_claiming_huge_images_are_refused(void **state)
     data_path(path, sizeof path, "regressions/exr_huge_window_no_chunks.exr");
     assert_int_equal(coil_image_read_exr(path, &img, err, sizeof err), COIL_ERROR_INPUT);
     assert_non_null(strstr(err, "truncated or corrupt OpenEXR file"));
+    assert_null(img.rgba);
+    /* Its chunks present, but the first claiming 1.6 GB of pixels from 459
+     * bytes: more than any lossless codec packs, refused before allocating. */
+    data_path(path, sizeof path, "regressions/exr_huge_window_bad_chunk.exr");
+    assert_int_equal(coil_image_read_exr(path, &img, err, sizeof err), COIL_ERROR_INPUT);
+    assert_non_null(strstr(err, "too few for its 1610613312 bytes of pixels"));
     assert_null(img.rgba);
     data_path(path, sizeof path, "regressions/png_huge_header_no_data.png");
     assert_int_equal(coil_image_read_png(path, &img, err, sizeof err), COIL_ERROR_INPUT);

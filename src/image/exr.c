@@ -460,12 +460,23 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
     int32_t lines = 0;
     exr_result_t rv = exr_get_scanlines_per_chunk(r->ctx, 0, &lines);
     if (rv == EXR_ERR_SUCCESS && lines <= 0) rv = EXR_ERR_INVALID_ATTR;
-    /* Every chunk must be in the file before the image is allocated: a
-     * damaged header of a few hundred bytes can claim 2^28 pixels, and the
-     * offset table and chunk headers it then needs are not there. */
+    exr_compression_t compression = EXR_COMPRESSION_NONE;
+    if (rv == EXR_ERR_SUCCESS) rv = exr_get_compression(r->ctx, 0, &compression);
+    /* Every chunk must be in the file, and able to hold its pixels, before
+     * the image is allocated: a damaged header of a few hundred bytes can
+     * claim 2^28 pixels. No lossless codec packs more than about 1032:1
+     * (zlib's limit; PXR24 adds 4:3 on floats, RLE and PIZ pack less), so
+     * twice that is a safe bound; lossy DWA has none and is not checked. */
+    int bounded = compression != EXR_COMPRESSION_DWAA && compression != EXR_COMPRESSION_DWAB;
     for (int64_t y = r->min_y; rv == EXR_ERR_SUCCESS && y < r->min_y + r->height; y += lines) {
         exr_chunk_info_t chunk;
         rv = exr_read_scanline_chunk_info(r->ctx, 0, (int)y, &chunk);
+        if (rv == EXR_ERR_SUCCESS && bounded && (double)chunk.packed_size * 2064.0 < (double)chunk.unpacked_size) {
+            snprintf(r->message.text, sizeof r->message.text,
+                     "the chunk for row %d holds %llu bytes, too few for its %llu bytes of pixels", (int)y,
+                     (unsigned long long)chunk.packed_size, (unsigned long long)chunk.unpacked_size);
+            rv = EXR_ERR_CORRUPT_CHUNK;
+        }
     }
     if (rv != EXR_ERR_SUCCESS) {
         snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path,
