@@ -182,7 +182,8 @@ static void normals_and_mixed_texture(void **state)
     coil_mesh_data_free(&m);
 }
 
-/* Corners without vn in a file that has some get computed normals. */
+/* Corners without vn in a file that has some get computed normals, shared
+ * by the corners at the same position. */
 static void missing_normals_are_computed(void **state)
 {
     (void)state;
@@ -193,7 +194,16 @@ static void missing_normals_are_computed(void **state)
     assert_int_equal(parse(text, &m, err, sizeof err), COIL_OK);
     assert_int_equal(m.nverts, 6);
     assert_true(m.N[0].x == 1.0f);
-    for (int v = 3; v < 6; v++) assert_true(fabsf(m.N[v].z + 1.0f) < 1e-6f);
+    /* Computed normals are shared by every corner at one position: v1 and
+     * v2 touch both faces (normals (0,-1,0) and (0,0,-1), equal areas), v3
+     * only the second. */
+    const float h = 0.70710678f;
+    const coil_vec3 want[3] = {{0, -h, -h}, {0, 0, -1}, {0, -h, -h}};
+    for (int v = 3; v < 6; v++) {
+        assert_true(fabsf(m.N[v].x - want[v - 3].x) < 1e-6f);
+        assert_true(fabsf(m.N[v].y - want[v - 3].y) < 1e-6f);
+        assert_true(fabsf(m.N[v].z - want[v - 3].z) < 1e-6f);
+    }
     coil_mesh_data_free(&m);
 }
 

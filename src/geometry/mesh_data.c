@@ -1,6 +1,7 @@
 /* Polygon mesh storage shared by the OBJ reader and the built-in head. */
 #include "geometry/mesh_data.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -25,6 +26,45 @@ void coil_mesh_data_free(coil_mesh_data *mesh)
     memset(mesh, 0, sizeof *mesh);
 }
 
+/* The first vertex with the same position as each vertex: meshes split
+ * where texture coordinates differ (an OBJ's v/vt), and those copies must
+ * share one normal or every seam shows. Open addressing on the position's
+ * bits; returns NULL if out of memory. */
+static int *position_representatives(const coil_mesh_data *mesh)
+{
+    size_t n = (size_t)(mesh->nverts > 0 ? mesh->nverts : 1), cap = 1;
+    while (cap < 2 * n) cap <<= 1;
+    int *table = coil_alloc(cap, sizeof *table), *rep = coil_alloc(n, sizeof *rep);
+    if (!table || !rep) {
+        free(table);
+        free(rep);
+        return NULL;
+    }
+    for (size_t i = 0; i < cap; i++) table[i] = -1;
+    for (int v = 0; v < mesh->nverts; v++) {
+        uint32_t bits[3];
+        memcpy(bits, &mesh->P[v], sizeof bits);
+        uint64_t h = ((uint64_t)bits[0] * 0x9E3779B97F4A7C15ull) ^ ((uint64_t)bits[1] * 0xC2B2AE3D27D4EB4Full) ^
+                     ((uint64_t)bits[2] * 0x165667B19E3779F9ull);
+        size_t slot = (size_t)(h ^ (h >> 29)) & (cap - 1);
+        for (;;) {
+            int other = table[slot];
+            if (other < 0) {
+                table[slot] = v;
+                rep[v] = v;
+                break;
+            }
+            if (memcmp(&mesh->P[other], &mesh->P[v], sizeof(coil_vec3)) == 0) {
+                rep[v] = other;
+                break;
+            }
+            slot = (slot + 1) & (cap - 1);
+        }
+    }
+    free(table);
+    return rep;
+}
+
 int coil_mesh_compute_normals(coil_mesh_data *mesh)
 {
     coil_vec3 *N = coil_calloc((size_t)(mesh->nverts > 0 ? mesh->nverts : 1), sizeof *N);
@@ -33,8 +73,11 @@ int coil_mesh_compute_normals(coil_mesh_data *mesh)
      * unit normal, so summing it weights each face by its area. Sums are kept
      * in double so that large, finely tessellated meshes stay accurate. */
     double *sum = coil_calloc((size_t)(mesh->nverts > 0 ? mesh->nverts : 1), 3 * sizeof *sum);
-    if (!sum) {
+    int *rep = position_representatives(mesh);
+    if (!sum || !rep) {
         free(N);
+        free(sum);
+        free(rep);
         return 0;
     }
     for (int t = 0; t < mesh->ntris; t++) {
@@ -42,20 +85,21 @@ int coil_mesh_compute_normals(coil_mesh_data *mesh)
         coil_vec3 a = mesh->P[tri[0]], b = mesh->P[tri[1]], c = mesh->P[tri[2]];
         coil_vec3 n = v3_cross(v3_sub(b, a), v3_sub(c, a));
         for (int k = 0; k < 3; k++) {
-            double *s = sum + 3 * (size_t)tri[k];
+            double *s = sum + 3 * (size_t)rep[tri[k]];
             s[0] += n.x;
             s[1] += n.y;
             s[2] += n.z;
         }
     }
     for (int v = 0; v < mesh->nverts; v++) {
-        const double *s = sum + 3 * (size_t)v;
+        const double *s = sum + 3 * (size_t)rep[v];
         double len = sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
         /* A vertex touched only by degenerate triangles (or by none) has no
          * defined normal; any unit vector keeps shading finite. */
         N[v] = len > 0.0 ? v3((float)(s[0] / len), (float)(s[1] / len), (float)(s[2] / len))
                          : v3(0.0f, 0.0f, 1.0f);
     }
+    free(rep);
     free(sum);
     free(mesh->N);
     mesh->N = N;

@@ -1766,6 +1766,12 @@ COIL_HANDLER(coil_req_geometry)
                 return st;
             }
         }
+        /* Scans and most exported meshes are smooth surfaces: without vn
+         * they get area-weighted vertex normals rather than flat facets. */
+        if (!md.N && !coil_mesh_compute_normals(&md)) {
+            coil_mesh_data_free(&md);
+            return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+        }
     } else {
         return bad_arg(p, req, 0, "unknown geometry \"%s\" (coil has \"head\" and \"obj\")", kind);
     }
