@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include "image/image.h"
+
 static char fuzz_path[64];
 static int fuzz_fd = -1;
 
@@ -33,6 +35,32 @@ static const char *fuzz_write_file(const char *prefix, const uint8_t *data, size
         done += (size_t)n;
     }
     return fuzz_path;
+}
+
+typedef coil_status (*fuzz_image_reader)(const char *path, coil_image *out, char *err, size_t errlen);
+
+/* Reads the input through `read`: a decoded image must have a sane size and
+ * its buffers, a failure a message and nothing allocated. Returns the path
+ * (for further readers) or aborts. */
+static const char *fuzz_read_image(const char *prefix, fuzz_image_reader read, const uint8_t *data, size_t size)
+{
+    const char *path = fuzz_write_file(prefix, data, size);
+    if (!path) abort();
+    coil_image img;
+    char err[1024] = "";
+    coil_status st = read(path, &img, err, sizeof err);
+    if (st == COIL_OK) {
+        if (img.width <= 0 || img.height <= 0 || !img.rgba) abort();
+        /* touch the first and last pixel: the buffers must be that large */
+        volatile float sink = img.rgba[0] + img.rgba[(size_t)img.width * (size_t)img.height * 4 - 1];
+        if (img.z) sink += img.z[(size_t)img.width * (size_t)img.height - 1];
+        (void)sink;
+    } else if (err[0] == '\0' || img.rgba || img.z) {
+        abort(); /* failures explain themselves and leave nothing allocated */
+    }
+    free(img.rgba);
+    free(img.z);
+    return path;
 }
 
 #endif

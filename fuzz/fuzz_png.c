@@ -11,21 +11,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    const char *path = fuzz_write_file("png", data, size);
-    if (!path) abort();
-    coil_image img;
-    char err[1024] = "";
-    coil_status st = coil_image_read_png(path, &img, err, sizeof err);
-    if (st == COIL_OK) {
-        if (img.width <= 0 || img.height <= 0 || !img.rgba) abort();
-        /* touch the first and last pixel: the buffers must be that large */
-        volatile float sink = img.rgba[0] + img.rgba[(size_t)img.width * (size_t)img.height * 4 - 1];
-        if (img.z) sink += img.z[(size_t)img.width * (size_t)img.height - 1];
-        (void)sink;
-    } else if (err[0] == '\0' || img.rgba || img.z) {
-        abort(); /* failures explain themselves and leave nothing allocated */
-    }
-    free(img.rgba);
-    free(img.z);
+    fuzz_read_image("png", coil_image_read_png, data, size);
     return 0;
 }
