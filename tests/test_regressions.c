@@ -197,6 +197,11 @@ static void tiny_files_claiming_huge_images_are_refused(void **state)
     assert_int_equal(coil_image_read_exr(path, &img, err, sizeof err), COIL_ERROR_INPUT);
     assert_non_null(strstr(err, "too few for its 1610613312 bytes of pixels"));
     assert_null(img.rgba);
+    /* DWAA, which OpenEXRCore 3.1 cannot decode at all, over 8388611 x 20
+     * pixels: refused from the header (newer libraries decode it). */
+    data_path(path, sizeof path, "regressions/exr_dwaa_huge_window.exr");
+    assert_int_equal(coil_image_read_exr(path, &img, err, sizeof err), COIL_ERROR_INPUT);
+    assert_null(img.rgba);
     data_path(path, sizeof path, "regressions/png_huge_header_no_data.png");
     assert_int_equal(coil_image_read_png(path, &img, err, sizeof err), COIL_ERROR_INPUT);
     assert_non_null(strstr(err, "truncated or corrupt PNG: the file is too short for the image its header describes"));

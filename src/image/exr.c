@@ -468,6 +468,14 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
      * (zlib's limit; PXR24 adds 4:3 on floats, RLE and PIZ pack less), so
      * twice that is a safe bound; lossy DWA has none and is not checked. */
     int bounded = compression != EXR_COMPRESSION_DWAA && compression != EXR_COMPRESSION_DWAB;
+    int major = 0, minor = 0, patch = 0;
+    const char *extra = NULL;
+    exr_get_library_version(&major, &minor, &patch, &extra);
+    if (rv == EXR_ERR_SUCCESS && !bounded && (major < 3 || (major == 3 && minor < 2))) {
+        /* OpenEXRCore before 3.2 cannot decode DWA: say so before allocating. */
+        snprintf(err, errlen, "%s: DWAA/DWAB compression cannot be read with OpenEXRCore %d.%d", path, major, minor);
+        return COIL_ERROR_INPUT;
+    }
     for (int64_t y = r->min_y; rv == EXR_ERR_SUCCESS && y < r->min_y + r->height; y += lines) {
         exr_chunk_info_t chunk;
         rv = exr_read_scanline_chunk_info(r->ctx, 0, (int)y, &chunk);
