@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "geometry/mesh_data.h"
+#include "hair/scalp.h"
 #include "util/vecmath.h"
 
 static char hair_test_default_name[] = "default";
@@ -72,6 +73,20 @@ static inline void hair_test_mesh_free(coil_mesh_data *m)
     free(m->tri_group);
     free(m->tri_material);
     memset(m, 0, sizeof *m);
+}
+
+/* The test sphere and its "scalp" group selected: 1 on success. */
+static inline int hair_test_sphere_scalp(float radius, int rings, int sectors, size_t limit, coil_mesh_data *m,
+                                         coil_scalp *scalp)
+{
+    if (!hair_test_sphere(radius, rings, sectors, m)) return 0;
+    coil_scalp_selection sel;
+    coil_scalp_selection_defaults(&sel);
+    const char *groups[] = {"scalp"};
+    sel.groups = groups;
+    sel.ngroups = 1;
+    char err[256];
+    return coil_scalp_select(m, &sel, limit, scalp, err, sizeof err) == COIL_OK;
 }
 
 #endif

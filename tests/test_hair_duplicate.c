@@ -50,13 +50,7 @@ static int setup(void **state)
 {
     fixture *f = calloc(1, sizeof *f);
     char err[256];
-    if (!f || !hair_test_sphere(1.0f, 12, 16, &f->mesh)) return -1;
-    coil_scalp_selection sel;
-    coil_scalp_selection_defaults(&sel);
-    const char *scalp[] = {"scalp"};
-    sel.groups = scalp;
-    sel.ngroups = 1;
-    if (coil_scalp_select(&f->mesh, &sel, LIMIT, &f->scalp, err, sizeof err) != COIL_OK) return -1;
+    if (!f || !hair_test_sphere_scalp(1.0f, 12, 16, LIMIT, &f->mesh, &f->scalp)) return -1;
     coil_control_params cp;
     coil_control_params_defaults(&cp);
     if (coil_control_from_scalp(&f->scalp, &cp, LIMIT, &f->controls, err, sizeof err) != COIL_OK) return -1;

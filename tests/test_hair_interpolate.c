@@ -22,13 +22,7 @@ static int setup(void **state)
 {
     fixture *f = calloc(1, sizeof *f);
     char err[256];
-    if (!f || !hair_test_sphere(1.0f, 16, 24, &f->mesh)) return -1;
-    coil_scalp_selection sel;
-    coil_scalp_selection_defaults(&sel);
-    const char *scalp[] = {"scalp"};
-    sel.groups = scalp;
-    sel.ngroups = 1;
-    if (coil_scalp_select(&f->mesh, &sel, LIMIT, &f->scalp, err, sizeof err) != COIL_OK) return -1;
+    if (!f || !hair_test_sphere_scalp(1.0f, 16, 24, LIMIT, &f->mesh, &f->scalp)) return -1;
     if (coil_scalp_split_parts(&f->scalp, v3(0, 0, 0), v3(1, 0, 0), err, sizeof err) != COIL_OK) return -1;
     int n = f->scalp.ntris;
     int *np = calloc((size_t)n, sizeof(int));

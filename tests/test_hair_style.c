@@ -23,13 +23,7 @@ static int setup(void **state)
 {
     fixture *f = calloc(1, sizeof *f);
     char err[256];
-    if (!f || !hair_test_sphere(1.0f, 24, 32, &f->mesh)) return -1;
-    coil_scalp_selection sel;
-    coil_scalp_selection_defaults(&sel);
-    const char *scalp[] = {"scalp"};
-    sel.groups = scalp;
-    sel.ngroups = 1;
-    if (coil_scalp_select(&f->mesh, &sel, LIMIT, &f->scalp, err, sizeof err) != COIL_OK) return -1;
+    if (!f || !hair_test_sphere_scalp(1.0f, 24, 32, LIMIT, &f->mesh, &f->scalp)) return -1;
     coil_control_params cp;
     coil_control_params_defaults(&cp);
     cp.length = 0.6f;
