@@ -218,12 +218,14 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
      * (i+1)/xs) x [y + j/ys, ...): only strata the bound touches are
      * visited, in global stratum coordinates X = x*xs + i, Y = y*ys + j. */
     const int xs = b->xs, ys = b->ys;
-    int X0 = (int)floorf(minx * (float)xs), X1 = (int)floorf(maxx * (float)xs);
-    int Y0 = (int)floorf(miny * (float)ys), Y1 = (int)floorf(maxy * (float)ys);
-    if (X0 < b->px0 * xs) X0 = b->px0 * xs;
-    if (Y0 < b->py0 * ys) Y0 = b->py0 * ys;
-    if (X1 > (b->px0 + b->pw) * xs - 1) X1 = (b->px0 + b->pw) * xs - 1;
-    if (Y1 > (b->py0 + b->ph) * ys - 1) Y1 = (b->py0 + b->ph) * ys - 1;
+    /* clamped to the buffer in floating point first: huge coordinates
+     * would overflow an int */
+    float lox = (float)(b->px0 * xs), hix = (float)((b->px0 + b->pw) * xs - 1);
+    float loy = (float)(b->py0 * ys), hiy = (float)((b->py0 + b->ph) * ys - 1);
+    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(minx * (float)xs)));
+    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(maxx * (float)xs)));
+    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(miny * (float)ys)));
+    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(maxy * (float)ys)));
     const float *zlimit = b->zsecond ? b->zsecond : b->zopaque;
     const coil_color *ci = g->Ci, *oi = g->Oi;
     for (int Y = Y0; Y <= Y1; Y++) {
@@ -277,6 +279,7 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
             float miny = coil_minf(coil_minf(g->ry[a], g->ry[bb]), coil_minf(g->ry[c], g->ry[d]));
             float maxy = coil_maxf(coil_maxf(g->ry[a], g->ry[bb]), coil_maxf(g->ry[c], g->ry[d]));
             if (maxx < rx0 || minx >= rx1 || maxy < ry0 || miny >= ry1) continue;
+            if (!(minx <= maxx && miny <= maxy)) continue; /* NaN corners */
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
             reached++;
             sample_quad(b, g, a, bb, c, d, smooth);

@@ -81,8 +81,9 @@ void coil_dice_rates(float lu, float lv, float shading_rate, int *nu, int *nv)
 {
     float side = sqrtf(shading_rate > 1e-6f ? shading_rate : 1e-6f);
     float fu = ceilf(lu / side), fv = ceilf(lv / side);
-    *nu = fu < 1.0f ? 1 : fu > 1e6f ? 1000000 : (int)fu;
-    *nv = fv < 1.0f ? 1 : fv > 1e6f ? 1000000 : (int)fv;
+    /* NaN (from absurd coordinates) counts as 1: converting it to int is undefined */
+    *nu = !(fu >= 1.0f) ? 1 : fu > 1e6f ? 1000000 : (int)fu;
+    *nv = !(fv >= 1.0f) ? 1 : fv > 1e6f ? 1000000 : (int)fv;
 }
 
 /* Longest raster polyline along u (over the lattice rows) and along v. */
@@ -205,7 +206,7 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         if (fits && reaches_out && worth_it && can_split && (nu > 1 || nv > 1)) fits = 0;
         if (fits || !can_split) {
             /* Too deep to split further: dice at the largest grid that fits. */
-            while ((nu + 1) * (nv + 1) > d->grid_size) {
+            while ((double)(nu + 1) * (double)(nv + 1) > (double)d->grid_size) {
                 if (nu >= nv && nu > 1) nu = (nu + 1) / 2;
                 else nv = (nv + 1) / 2;
             }
