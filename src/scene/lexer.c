@@ -184,6 +184,11 @@ static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
     double v = scale_pow10((double)mantissa, exp10);
     if (!(fabs(v) <= FLT_MAX))
         return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(p - start), start);
+    /* RenderMan's "infinity" is 1e30; beyond it, geometry makes dicing
+     * arithmetic overflow, so such numbers are refused as input. */
+    if (fabs(v) > 1e30)
+        return fail(lx, tok, COIL_ERROR_INPUT, "number '%.*s' is out of range (at most 1e30)", (int)(p - start),
+                    start);
     tok->kind = COIL_TOKEN_NUMBER;
     tok->text = start;
     tok->length = (size_t)(p - start);
