@@ -715,26 +715,22 @@ COIL_HANDLER(coil_req_world_end)
 
 COIL_HANDLER(coil_req_attribute_begin)
 {
-    coil_status st = coil_state_push(S, COIL_BLOCK_ATTRIBUTE, p->path, req->line, req->col);
-    return st == COIL_OK ? st : fail_here(p, req, st);
+    return fail_here_if(p, req, coil_state_push(S, COIL_BLOCK_ATTRIBUTE, p->path, req->line, req->col));
 }
 
 COIL_HANDLER(coil_req_attribute_end)
 {
-    coil_status st = coil_state_pop(S, COIL_BLOCK_ATTRIBUTE);
-    return st == COIL_OK ? st : fail_here(p, req, st);
+    return fail_here_if(p, req, coil_state_pop(S, COIL_BLOCK_ATTRIBUTE));
 }
 
 COIL_HANDLER(coil_req_transform_begin)
 {
-    coil_status st = coil_state_push(S, COIL_BLOCK_TRANSFORM, p->path, req->line, req->col);
-    return st == COIL_OK ? st : fail_here(p, req, st);
+    return fail_here_if(p, req, coil_state_push(S, COIL_BLOCK_TRANSFORM, p->path, req->line, req->col));
 }
 
 COIL_HANDLER(coil_req_transform_end)
 {
-    coil_status st = coil_state_pop(S, COIL_BLOCK_TRANSFORM);
-    return st == COIL_OK ? st : fail_here(p, req, st);
+    return fail_here_if(p, req, coil_state_pop(S, COIL_BLOCK_TRANSFORM));
 }
 
 /* ---- options ----------------------------------------------------------- */
