@@ -45,7 +45,7 @@ libcoil = both_libraries('coil', coil_sources,
 coil_dep = declare_dependency(link_with : libcoil.get_static_lib(),
   include_directories : inc, dependencies : coil_deps)
 
-install_headers('include/coil/coil.h', 'include/coil/shader.h', subdir : 'coil')
+install_headers('include/coil/coil.h', 'include/coil/shader.h', 'include/coil/texture.h', subdir : 'coil')
 
 pkg = import('pkgconfig')
 pkg.generate(libcoil.get_shared_lib(),

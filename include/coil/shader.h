@@ -122,6 +122,11 @@ typedef struct coil_surface_shader_desc {
     size_t instance_size;
     coil_status (*bind)(void *instance, const coil_param_list *params, char *err, size_t errlen);
     void (*shade)(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env);
+    /* Optional, NULL-terminated: the names of string parameters that name
+     * textures (coil/texture.h). The loader opens each one given when the
+     * shader is bound, so a missing or corrupt file is an error at its
+     * request's file:line:col rather than during the render. */
+    const char *const *texture_params;
 } coil_surface_shader_desc;
 
 /* A light. bind() also receives the shader-to-camera transform (row-vector
@@ -149,4 +154,8 @@ coil_status coil_register_light_shader(coil_context *ctx, const coil_light_shade
 #ifdef __cplusplus
 }
 #endif
+
+/* Texture lookups for shaders. */
+#include "texture.h"
+
 #endif
