@@ -8,7 +8,7 @@
 #include "shaders.h"
 
 static const coil_surface_shader_desc *const builtin_surfaces[] = {
-    &coil_constant_shader, &coil_matte_shader, &coil_plastic_shader,
+    &coil_constant_shader, &coil_matte_shader, &coil_plastic_shader, &coil_paintedplastic_shader,
     &coil_defaultsurface_shader, &coil_null_shader, &coil_hair_shader,
 };
 

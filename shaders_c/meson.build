@@ -3,6 +3,7 @@ coil_sources += files(
   'constant.c',
   'matte.c',
   'plastic.c',
+  'paintedplastic.c',
   'defaultsurface.c',
   'null.c',
   'hair.c',

@@ -11,6 +11,7 @@
 extern const coil_surface_shader_desc coil_constant_shader;
 extern const coil_surface_shader_desc coil_matte_shader;
 extern const coil_surface_shader_desc coil_plastic_shader;
+extern const coil_surface_shader_desc coil_paintedplastic_shader;
 extern const coil_surface_shader_desc coil_defaultsurface_shader;
 extern const coil_surface_shader_desc coil_null_shader;
 extern const coil_surface_shader_desc coil_hair_shader;

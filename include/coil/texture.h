@@ -72,8 +72,8 @@ COIL_API void coil_texture_options_init(coil_texture_options *opt);
 /* Reads RenderMan's texture() options from shader parameters, each name
  * prefixed by `prefix` (NULL or "" for none): "blur" (sets sblur and tblur),
  * "sblur", "tblur", "width" (sets swidth and twidth), "swidth", "twidth",
- * "fill", "firstchannel", "filter" ("trilinear" | "anisotropic" | "ewa", the
- * last a synonym of anisotropic), "wrap" (sets both), "swrap", "twrap"
+ * "fill", "firstchannel", "filter" ("trilinear" | "anisotropic"), "wrap"
+ * (sets both), "swrap", "twrap"
  * ("periodic" | "clamp" | "black"). Absent names leave opt as it is. Bad
  * values fail with COIL_ERROR_INPUT and a message in err, as a shader's
  * bind() expects. */

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "texture/texture.h"
 #include "util/mem.h"
 
 #define DEFAULT_MEMORY_LIMIT ((size_t)8 << 30) /* 8 GiB: a third of a 24 GiB machine */
@@ -20,6 +21,11 @@ coil_context *coil_context_new(void)
     if (!ctx) return NULL;
     ctx->warn = warn_to_stderr;
     ctx->memory_limit = DEFAULT_MEMORY_LIMIT;
+    ctx->textures = coil_texture_cache_new(&ctx->memory_limit);
+    if (!ctx->textures) {
+        free(ctx);
+        return NULL;
+    }
     if (coil_register_builtin_shaders(ctx) != COIL_OK) {
         coil_context_free(ctx);
         return NULL;
@@ -32,6 +38,7 @@ void coil_context_free(coil_context *ctx)
     if (!ctx) return;
     free(ctx->surfaces);
     free(ctx->lights);
+    coil_texture_cache_free(ctx->textures);
     free(ctx);
 }
 

@@ -18,6 +18,8 @@ struct coil_context {
     int nsurfaces, surfaces_cap;
     const void **lights;
     int nlights, lights_cap;
+    /* textures by name, shared by the rendering threads (texture/texture.h) */
+    struct coil_texture_cache *textures;
 };
 
 /* Records a message and returns status, so callers can `return coil_fail(...)`. */

@@ -25,6 +25,7 @@
 #include "shade/shading.h"
 #include "shadow/shadow.h"
 #include "shadow/shadow_file.h"
+#include "texture/texture.h"
 #include "util/mem.h"
 
 static double now_seconds(void)
@@ -461,6 +462,7 @@ static int worker_init(worker *w, job *j)
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
+    w->env.textures = j->ctx->textures;
     return 1;
 }
 
@@ -1053,6 +1055,10 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, &out);
     stats.seconds_setup = now_seconds() - t_start - stats.seconds_shadow;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, &out, settings, &stats);
+    /* A texture a shader named could not be read: no image is written. */
+    char texture_error[COIL_ERROR_MAX];
+    if (coil_texture_cache_take_failure(ctx->textures, texture_error, sizeof texture_error) && st == COIL_OK)
+        st = coil_fail(ctx, COIL_ERROR_INPUT, "%s", texture_error);
     if (st == COIL_OK) {
         double t0 = now_seconds();
         st = finish_outputs(ctx, &out, settings);

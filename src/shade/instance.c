@@ -1,5 +1,6 @@
 /* Turning Surface and LightSource requests into bound shader instances. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "shade/shading.h"
@@ -18,6 +19,18 @@ coil_status coil_surface_instantiate(coil_context *ctx, coil_arena *arena, const
         coil_status st = desc->bind(data, params, err, sizeof err);
         if (st != COIL_OK)
             return coil_fail(ctx, st, "surface shader \"%s\": %s", name, err[0] ? err : "bad parameters");
+    }
+    /* Textures the shader names are read now, so a missing or corrupt file
+     * is reported at the request (the parser adds file:line:col). */
+    for (const char *const *tp = desc->texture_params; tp && *tp; tp++) {
+        const char *file = coil_param_string(params, *tp, "");
+        if (!file[0]) continue;
+        coil_status st = coil_texture_open(ctx, file, NULL);
+        if (st != COIL_OK) {
+            char why[COIL_ERROR_MAX];
+            snprintf(why, sizeof why, "%s", coil_context_error(ctx));
+            return coil_fail(ctx, st, "surface shader \"%s\": \"%s\": %s", name, *tp, why);
+        }
     }
     inst->desc = desc;
     inst->data = data;

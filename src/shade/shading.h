@@ -18,6 +18,7 @@ struct coil_shading_env {
      * after the light's illuminate(). */
     const struct coil_light_shadows *shadows;
     const coil_attributes *attr;   /* attributes of the grid being shaded: its lights */
+    struct coil_texture_cache *textures; /* the context's, for coil_texture_find */
     int capacity;                  /* points the buffers hold */
     coil_vec3 *L;                  /* light eval output */
     coil_color *Cl;

@@ -1,0 +1,280 @@
+/* Filtered texture lookups. The footprint of a shading point is the
+ * parallelogram its two derivative vectors span in (s, t); the mip level is
+ * chosen so one texel is about as wide as the footprint (Williams 1983), and
+ * the two levels around it are blended (trilinear). The anisotropic filter
+ * takes the level from the footprint's narrow side instead and averages
+ * probes along its long side (the "footprint assembly" of Schilling,
+ * Knittel and Strasser 1996), which keeps a receding plane sharp without
+ * aliasing. */
+#include <math.h>
+#include <string.h>
+
+#include "texture/texture.h"
+
+#define MAX_ANISOTROPY 16
+
+typedef struct lookup_plan {
+    const coil_texture *tex;
+    int first, nread, nout;     /* channels first..first+nread-1 are read, nout written */
+    float fill;
+    coil_texture_wrap swrap, twrap;
+    float swidth, twidth;       /* width multipliers, times the finest level's size */
+    float blur;                 /* in texels of the finest level */
+    int anisotropic;
+} lookup_plan;
+
+void coil_texture_options_init(coil_texture_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->swrap = opt->twrap = COIL_WRAP_DEFAULT;
+    opt->filter = COIL_TEXTURE_TRILINEAR;
+    opt->channels = 1;
+    opt->swidth = opt->twidth = 1.0f;
+}
+
+static float finite_or(float v, float fallback) { return isfinite(v) ? v : fallback; }
+
+static void plan_lookup(lookup_plan *p, const coil_texture *tex, const coil_texture_options *opt, int nout)
+{
+    coil_texture_options defaults;
+    if (!opt) {
+        coil_texture_options_init(&defaults);
+        opt = &defaults;
+    }
+    p->tex = tex;
+    p->nout = nout;
+    p->fill = opt->fill;
+    p->first = opt->first_channel < 0 ? 0 : opt->first_channel;
+    p->nread = 0;
+    p->anisotropic = opt->filter == COIL_TEXTURE_ANISOTROPIC;
+    if (!tex) return;
+    p->nread = tex->channels - p->first;
+    if (p->nread > nout) p->nread = nout;
+    if (p->nread < 0) p->nread = 0;
+    p->swrap = opt->swrap == COIL_WRAP_DEFAULT ? tex->swrap : opt->swrap;
+    p->twrap = opt->twrap == COIL_WRAP_DEFAULT ? tex->twrap : opt->twrap;
+    float w = (float)tex->levels[0].width, h = (float)tex->levels[0].height;
+    p->swidth = fabsf(finite_or(opt->swidth, 1.0f)) * w;
+    p->twidth = fabsf(finite_or(opt->twidth, 1.0f)) * h;
+    float sblur = fabsf(finite_or(opt->sblur, 0.0f)) * w, tblur = fabsf(finite_or(opt->tblur, 0.0f)) * h;
+    p->blur = sblur > tblur ? sblur : tblur;
+}
+
+/* One axis of a bilinear lookup at texel coordinate x (texel centres at
+ * i + 0.5): the two texel indices and their weights under the wrap mode. */
+static inline void axis_taps(float x, int size, coil_texture_wrap wrap, int *i0, int *i1, float *w0,
+                             float *w1)
+{
+    x -= 0.5f;
+    if (wrap == COIL_WRAP_PERIODIC) {
+        float fs = (float)size;
+        x -= fs * floorf(x / fs);           /* [0, size) up to rounding */
+        float f = floorf(x);
+        int i = (int)f;
+        if (i >= size) i = size - 1;
+        if (i < 0) i = 0;
+        *w1 = x - f;
+        *w0 = 1.0f - *w1;
+        *i0 = i;
+        *i1 = i + 1 == size ? 0 : i + 1;
+        return;
+    }
+    /* Beyond one texel outside the image both taps are outside. */
+    if (x < -1.0f) x = -1.0f;
+    if (x > (float)size) x = (float)size;
+    float f = floorf(x);
+    int i = (int)f;
+    float a = x - f;
+    *w0 = 1.0f - a;
+    *w1 = a;
+    int j = i + 1;
+    if (wrap == COIL_WRAP_BLACK) {
+        if (i < 0 || i >= size) *w0 = 0.0f;
+        if (j < 0 || j >= size) *w1 = 0.0f;
+    }
+    *i0 = i < 0 ? 0 : i >= size ? size - 1 : i;
+    *i1 = j < 0 ? 0 : j >= size ? size - 1 : j;
+}
+
+/* acc += weight * bilinear(level l at (s, t)) for the plan's channels. */
+static inline void bilinear_add(const lookup_plan *p, int l, float s, float t, float weight, float *acc)
+{
+    const coil_texture_level *L = &p->tex->levels[l];
+    int x0, x1, y0, y1;
+    float wx0, wx1, wy0, wy1;
+    axis_taps(s * (float)L->width, L->width, p->swrap, &x0, &x1, &wx0, &wx1);
+    axis_taps(t * (float)L->height, L->height, p->twrap, &y0, &y1, &wy0, &wy1);
+    size_t c = (size_t)p->tex->channels, w = (size_t)L->width;
+    const float *r0 = L->texels + (size_t)y0 * w * c + (size_t)p->first;
+    const float *r1 = L->texels + (size_t)y1 * w * c + (size_t)p->first;
+    const float *p00 = r0 + (size_t)x0 * c, *p01 = r0 + (size_t)x1 * c;
+    const float *p10 = r1 + (size_t)x0 * c, *p11 = r1 + (size_t)x1 * c;
+    float a = weight * wy0, b = weight * wy1;
+    float w00 = a * wx0, w01 = a * wx1, w10 = b * wx0, w11 = b * wx1;
+    for (int k = 0; k < p->nread; k++) acc[k] += w00 * p00[k] + w01 * p01[k] + w10 * p10[k] + w11 * p11[k];
+}
+
+/* Blends the two levels around `width` texels (of the finest level). */
+static inline void trilinear_add(const lookup_plan *p, float s, float t, float width, float weight, float *acc)
+{
+    int last = p->tex->nlevels - 1;
+    float lod = width > 1.0f ? log2f(width) : 0.0f;
+    if (!(lod < (float)last)) {
+        bilinear_add(p, last, s, t, weight, acc);
+        return;
+    }
+    int l0 = (int)lod;
+    float f = lod - (float)l0;
+    bilinear_add(p, l0, s, t, weight * (1.0f - f), acc);
+    if (f > 0.0f) bilinear_add(p, l0 + 1, s, t, weight * f, acc);
+}
+
+static void lookup_one(const lookup_plan *p, float s, float t, float dsu, float dtu, float dsv, float dtv,
+                       float *out)
+{
+    float acc[COIL_TEXTURE_MAX_CHANNELS];
+    for (int k = 0; k < p->nread; k++) acc[k] = 0.0f;
+    s = finite_or(s, 0.0f);
+    t = finite_or(t, 0.0f);
+    /* The footprint's axes in texels of the finest level. */
+    float au = finite_or(dsu, 0.0f) * p->swidth, bu = finite_or(dtu, 0.0f) * p->twidth;
+    float av = finite_or(dsv, 0.0f) * p->swidth, bv = finite_or(dtv, 0.0f) * p->twidth;
+    float lu2 = au * au + bu * bu, lv2 = av * av + bv * bv;
+    if (!p->anisotropic) {
+        float width = sqrtf(lu2 > lv2 ? lu2 : lv2) + p->blur;
+        trilinear_add(p, s, t, width, 1.0f, acc);
+    } else {
+        /* Major axis (ms, mt) in texture coordinates; the minor width is the
+         * parallelogram's height over it. */
+        int u_major = lu2 >= lv2;
+        float major = sqrtf(u_major ? lu2 : lv2);
+        float ms = u_major ? finite_or(dsu, 0.0f) : finite_or(dsv, 0.0f);
+        float mt = u_major ? finite_or(dtu, 0.0f) : finite_or(dtv, 0.0f);
+        float area = fabsf(au * bv - bu * av);
+        float minor = major > 0.0f ? area / major : 0.0f;
+        if (minor < major / MAX_ANISOTROPY) minor = major / MAX_ANISOTROPY;
+        major += p->blur;
+        minor += p->blur;
+        int n = minor > 0.0f ? (int)ceilf(major / minor - 0.01f) : 1;
+        if (n < 1) n = 1;
+        if (n > MAX_ANISOTROPY) n = MAX_ANISOTROPY;
+        float weight = 1.0f / (float)n;
+        for (int k = 0; k < n; k++) {
+            float o = ((float)k + 0.5f) / (float)n - 0.5f;
+            trilinear_add(p, s + o * ms, t + o * mt, minor, weight, acc);
+        }
+    }
+    for (int k = 0; k < p->nread; k++) out[k] = acc[k];
+    for (int k = p->nread; k < p->nout; k++) out[k] = p->fill;
+}
+
+static void lookup_plan_run(const lookup_plan *p, int count, const float *s, const float *t, const float *dsu,
+                            const float *dtu, const float *dsv, const float *dtv, float *out)
+{
+    size_t nout = (size_t)p->nout;
+    if (!p->tex || !s || !t) {
+        for (size_t i = 0; i < (size_t)(count > 0 ? count : 0) * nout; i++) out[i] = p->fill;
+        return;
+    }
+    int has_u = dsu && dtu, has_v = dsv && dtv;
+    for (int i = 0; i < count; i++)
+        lookup_one(p, s[i], t[i], has_u ? dsu[i] : 0.0f, has_u ? dtu[i] : 0.0f, has_v ? dsv[i] : 0.0f,
+                   has_v ? dtv[i] : 0.0f, out + (size_t)i * nout);
+}
+
+static int clamp_channels(int n)
+{
+    return n < 1 ? 1 : n > COIL_TEXTURE_MAX_CHANNELS ? COIL_TEXTURE_MAX_CHANNELS : n;
+}
+
+void coil_texture_lookup(const coil_texture *tex, const coil_texture_options *opt, int count, const float *s,
+                         const float *t, const float *dsu, const float *dtu, const float *dsv, const float *dtv,
+                         float *out)
+{
+    if (!out || count <= 0) return;
+    lookup_plan p;
+    plan_lookup(&p, tex, opt, clamp_channels(opt ? opt->channels : 1));
+    lookup_plan_run(&p, count, s, t, dsu, dtu, dsv, dtv, out);
+}
+
+/* ---- grids ------------------------------------------------------------- */
+
+#define GRID_CHUNK 64
+
+/* The change of f to the next point along u (index +1) and along v (index
+ * +nu); at the last column or row, from the previous one. */
+static inline float grid_du(const float *f, int i, int col, int nu)
+{
+    if (nu < 2) return 0.0f;
+    return col + 1 < nu ? f[i + 1] - f[i] : f[i] - f[i - 1];
+}
+
+static inline float grid_dv(const float *f, int i, int row, int nu, int nv)
+{
+    if (nv < 2) return 0.0f;
+    return row + 1 < nv ? f[i + nu] - f[i] : f[i] - f[i - nu];
+}
+
+void coil_texture_grid_footprint(const coil_shading_grid *grid, const float *s, const float *t, int first,
+                                 int n, float *dsu, float *dtu, float *dsv, float *dtv)
+{
+    int nu = grid->nu, nv = grid->nv;
+    int topology = nu > 0 && nv > 0 && (long long)nu * nv >= grid->count;
+    for (int k = 0; k < n; k++) {
+        int i = first + k;
+        if (!topology) {
+            dsu[k] = dtu[k] = dsv[k] = dtv[k] = 0.0f;
+            continue;
+        }
+        int col = i % nu, row = i / nu;
+        dsu[k] = grid_du(s, i, col, nu);
+        dtu[k] = grid_du(t, i, col, nu);
+        dsv[k] = grid_dv(s, i, row, nu, nv);
+        dtv[k] = grid_dv(t, i, row, nu, nv);
+    }
+}
+
+static void grid_run(const lookup_plan *p, const coil_shading_grid *grid, const float *s, const float *t,
+                     float *out)
+{
+    if (!grid || grid->count <= 0) return;
+    if (!s) s = grid->s;
+    if (!t) t = grid->t;
+    float dsu[GRID_CHUNK], dtu[GRID_CHUNK], dsv[GRID_CHUNK], dtv[GRID_CHUNK];
+    for (int first = 0; first < grid->count; first += GRID_CHUNK) {
+        int n = grid->count - first < GRID_CHUNK ? grid->count - first : GRID_CHUNK;
+        if (s && t) coil_texture_grid_footprint(grid, s, t, first, n, dsu, dtu, dsv, dtv);
+        lookup_plan_run(p, n, s ? s + first : NULL, t ? t + first : NULL, dsu, dtu, dsv, dtv,
+                        out + (size_t)first * (size_t)p->nout);
+    }
+}
+
+void coil_texture_grid(const coil_texture *tex, const coil_texture_options *opt, const coil_shading_grid *grid,
+                       const float *s, const float *t, float *out)
+{
+    if (!out) return;
+    lookup_plan p;
+    plan_lookup(&p, tex, opt, clamp_channels(opt ? opt->channels : 1));
+    grid_run(&p, grid, s, t, out);
+}
+
+void coil_texture_color(const coil_texture *tex, const coil_texture_options *opt, const coil_shading_grid *grid,
+                        const float *s, const float *t, coil_color *out)
+{
+    if (!out) return;
+    lookup_plan p;
+    plan_lookup(&p, tex, opt, 3);
+    /* coil_color is three floats, so the colours are the interleaved
+     * 3-channel results. */
+    _Static_assert(sizeof(coil_color) == 3 * sizeof(float), "coil_color is three floats");
+    grid_run(&p, grid, s, t, (float *)out);
+}
+
+void coil_texture_float(const coil_texture *tex, const coil_texture_options *opt, const coil_shading_grid *grid,
+                        const float *s, const float *t, float *out)
+{
+    if (!out) return;
+    lookup_plan p;
+    plan_lookup(&p, tex, opt, 1);
+    grid_run(&p, grid, s, t, out);
+}
