@@ -10,6 +10,8 @@
  *   memory   peak RSS of the demo at 1024x1024 and 4096x4096 (child processes)
  *   hair     a straight-hair reference workload and its linearity
  *   shadows  shadow map creation and lookup against resolution (fig 6.27)
+ *   textures trilinear and anisotropic texture lookups per second (1 thread;
+ *            issue 9 asks >= 20 M trilinear lookups/s)
  *   sweeps   the thesis's figs 6.9 (time against curves) and 6.11 (against
  *            segments) from scenes/straight_sample.coil, four modes, with
  *            and without the head (run from the repository root, or set
@@ -21,9 +23,11 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "coil/coil.h"
+#include "coil/texture.h"
 #include "scene/scene.h"
 
 typedef struct bench_args {
@@ -479,6 +483,119 @@ static void bench_sweeps(const bench_args *a)
     free(sample);
 }
 
+/* This thread's CPU time: a rate per thread that a busy machine does not
+ * dilute (the lookups neither sleep nor wait). */
+static double thread_cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Texture lookups through the public API on a 1024x1024 RGB texture: grids
+ * of 256 points, footprints from 0.5 to 64 texels (so most lookups blend
+ * two levels), 1 and 3 channels. */
+static void bench_textures(const bench_args *a)
+{
+    enum { SIZE = 1024, N = 256, ADJACENT = 64, SETS = ADJACENT + 1024 };
+    coil_context *ctx = coil_context_new();
+    float *pixels = malloc((size_t)SIZE * SIZE * 3 * sizeof(float));
+    float *s = malloc(sizeof(float) * N * SETS * 5), *out = malloc(sizeof(float) * N * 3);
+    if (!ctx || !pixels || !s || !out) {
+        fprintf(stderr, "coil-bench: out of memory\n");
+        exit(1);
+    }
+    uint64_t x = 0x9e3779b97f4a7c15ull;
+    for (size_t i = 0; i < (size_t)SIZE * SIZE * 3; i++) {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        pixels[i] = (float)(x >> 40) / (float)(1 << 24);
+    }
+    if (coil_texture_register(ctx, "bench", SIZE, SIZE, 3, pixels, COIL_WRAP_PERIODIC, COIL_WRAP_PERIODIC) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    const coil_texture *tex = NULL;
+    coil_texture_open(ctx, "bench", &tex);
+    /* s, t, dsu, dtv, dsv per point. Each set is a 16x16 grid as the
+     * renderer makes them, neighbouring points one footprint apart; as in a
+     * bucket, grids come in blocks of 4x4 adjacent ones on one surface, each
+     * block at a random place with its own footprint (log-uniform in 0.5..64
+     * texels) and aspect. */
+    float *t = s + N * SETS, *dsu = t + N * SETS, *dtv = dsu + N * SETS, *dsv = dtv + N * SETS;
+    float s0 = 0, t0 = 0, w = 0, aspect = 1;
+    for (int g = 0; g < SETS; g++) {
+        if (g % 16 == 0) {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            s0 = (float)(x & 0xffff) / 65536.0f;
+            t0 = (float)((x >> 16) & 0xffff) / 65536.0f;
+            w = exp2f(-1.0f + 7.0f * (float)((x >> 32) & 0xffff) / 65536.0f) / SIZE;
+            aspect = 0.3f + 0.7f * (float)((x >> 48) & 0xff) / 256.0f;
+        }
+        int bx = (g % 16) % 4, by = (g % 16) / 4;
+        if (g >= ADJACENT) {
+            /* Then 1024 grids each on its own, scattered, more than the
+             * caches hold: every grid starts cold (the worst case). */
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            s0 = (float)(x & 0xffff) / 65536.0f;
+            t0 = (float)((x >> 16) & 0xffff) / 65536.0f;
+            bx = by = 0;
+        }
+        for (int i = 0; i < N; i++) {
+            int k = g * N + i;
+            s[k] = s0 + (float)(bx * 15 + i % 16) * w;
+            t[k] = t0 + (float)(by * 15 + i / 16) * w * aspect;
+            dsu[k] = w;
+            dtv[k] = w * aspect;
+            dsv[k] = 0.1f * w;
+        }
+    }
+    int runs = a->quick ? 3 : 7, reps = a->quick ? 40 : 120;
+    const struct {
+        const char *label;
+        coil_texture_filter filter;
+        int channels;
+        int scattered;
+    } kinds[] = {
+        {"trilinear, 1 channel, adjacent grids", COIL_TEXTURE_TRILINEAR, 1, 0},
+        {"trilinear, 3 channels, adjacent grids", COIL_TEXTURE_TRILINEAR, 3, 0},
+        {"anisotropic, 3 channels, adjacent grids", COIL_TEXTURE_ANISOTROPIC, 3, 0},
+        {"trilinear, 1 channel, scattered grids", COIL_TEXTURE_TRILINEAR, 1, 1},
+        {"trilinear, 3 channels, scattered grids", COIL_TEXTURE_TRILINEAR, 3, 1},
+    };
+    volatile float sink = 0.0f;
+    for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++) {
+        coil_texture_options opt;
+        coil_texture_options_init(&opt);
+        opt.filter = kinds[k].filter;
+        opt.channels = kinds[k].channels;
+        double rate[16];
+        for (int r = 0; r < runs; r++) {
+            double t0 = thread_cpu_seconds();
+            int nrep = kinds[k].scattered ? 1 + reps * ADJACENT / (SETS - ADJACENT) : reps;
+            for (int rep = 0; rep < nrep; rep++)
+                for (int g = kinds[k].scattered ? ADJACENT : 0; g < (kinds[k].scattered ? SETS : ADJACENT); g++) {
+                    size_t o = (size_t)g * N;
+                    coil_texture_lookup(tex, &opt, N, s + o, t + o, dsu + o, dsv + o, dsv + o, dtv + o, out);
+                    sink += out[0];
+                }
+            rate[r] = (double)nrep * (kinds[k].scattered ? SETS - ADJACENT : ADJACENT) * N / (thread_cpu_seconds() - t0);
+        }
+        printf("textures: %.1f M lookups per CPU second, %s (1024^2 RGB, 16x16 grids, footprints 0.5-64 texels; median of %d%s)\n",
+               median(rate, runs) / 1e6, kinds[k].label, runs, k < 2 ? "; target >= 20" : "");
+    }
+    (void)sink;
+    free(pixels);
+    free(s);
+    free(out);
+    coil_context_free(ctx);
+}
+
 typedef struct bench {
     const char *name;
     void (*run)(const bench_args *);
@@ -491,6 +608,7 @@ static const bench benches[] = {
     {"hair", bench_hair},
     {"shadows", bench_shadows},
     {"aa", bench_antialiasing},
+    {"textures", bench_textures},
     {"sweeps", bench_sweeps},
 };
 
@@ -501,7 +619,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|sweeps]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|textures|sweeps]\n");
             return 2;
         }
     }

@@ -146,9 +146,10 @@ COIL_API void coil_texture_float(const coil_texture *tex, const coil_texture_opt
 
 /* Bump map (Blinn 1978): the normal of the surface displaced along N by
  * amplitude * h, h being the texture's channel opt->first_channel at (s, t).
- * The height's change towards the neighbouring points along u and v tilts N:
- * N' = N + hu (n x dPdv) - hv (n x dPdu) for dPdu x dPdv facing N, with
- * hu, hv per unit u and v. Writes unit normals (not faceforwarded) to Nout;
+ * The height's slope across one micropolygon along u and along v (central
+ * differences of filtered lookups) tilts the normal:
+ * N' = dPdu x dPdv + hu (n x dPdv) + hv (dPdu x n), n = normalize(N), with
+ * hu, hv per unit u and v, kept on N's side. Writes unit normals (not faceforwarded) to Nout;
  * a NULL texture gives normalize(N). */
 COIL_API void coil_texture_bump(const coil_texture *tex, const coil_texture_options *opt,
                                 const coil_shading_grid *grid, const float *s, const float *t,

@@ -7,6 +7,7 @@
  * Knittel and Strasser 1996), which keeps a receding plane sharp without
  * aliasing. */
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "texture/texture.h"
@@ -60,50 +61,56 @@ static void plan_lookup(lookup_plan *p, const coil_texture *tex, const coil_text
     p->blur = sblur > tblur ? sblur : tblur;
 }
 
-/* One axis of a bilinear lookup at texel coordinate x (texel centres at
- * i + 0.5): the two texel indices and their weights under the wrap mode. */
-static inline void axis_taps(float x, int size, coil_texture_wrap wrap, int *i0, int *i1, float *w0,
-                             float *w1)
+/* floor(x) as an int, for |x| well inside the int range. */
+static inline int ifloor(float x)
 {
-    x -= 0.5f;
+    int i = (int)x;
+    return i - (x < (float)i);
+}
+
+/* Brings a coordinate into the range the axis code expects: [0, 1) when
+ * periodic, [-1, 2] otherwise (beyond that every tap is outside anyway). */
+static inline float reduce(float x, coil_texture_wrap wrap)
+{
     if (wrap == COIL_WRAP_PERIODIC) {
-        float fs = (float)size;
-        x -= fs * floorf(x / fs);           /* [0, size) up to rounding */
-        float f = floorf(x);
-        int i = (int)f;
-        if (i >= size) i = size - 1;
-        if (i < 0) i = 0;
-        *w1 = x - f;
-        *w0 = 1.0f - *w1;
-        *i0 = i;
-        *i1 = i + 1 == size ? 0 : i + 1;
-        return;
+        x -= floorf(x);
+        return x < 1.0f ? x : 0.0f;    /* -tiny - floor(-tiny) rounds to 1 */
     }
-    /* Beyond one texel outside the image both taps are outside. */
-    if (x < -1.0f) x = -1.0f;
-    if (x > (float)size) x = (float)size;
-    float f = floorf(x);
-    int i = (int)f;
-    float a = x - f;
+    return x < -1.0f ? -1.0f : x > 2.0f ? 2.0f : x;
+}
+
+/* One axis of a bilinear lookup at reduced coordinate x (texel centres at
+ * (i + 0.5) / size): the two texel indices and their weights. */
+static inline void axis_taps(float x, int size, coil_texture_wrap wrap, int *i0, int *i1, float *w0, float *w1)
+{
+    float fx = x * (float)size - 0.5f;
+    int i = ifloor(fx);
+    float a = fx - (float)i;
     *w0 = 1.0f - a;
     *w1 = a;
     int j = i + 1;
+    if (wrap == COIL_WRAP_PERIODIC) {
+        /* i in [-1, size - 1] */
+        *i0 = i < 0 ? size - 1 : i;
+        *i1 = j >= size ? 0 : j;
+        return;
+    }
     if (wrap == COIL_WRAP_BLACK) {
-        if (i < 0 || i >= size) *w0 = 0.0f;
-        if (j < 0 || j >= size) *w1 = 0.0f;
+        if ((unsigned)i >= (unsigned)size) *w0 = 0.0f;
+        if ((unsigned)j >= (unsigned)size) *w1 = 0.0f;
     }
     *i0 = i < 0 ? 0 : i >= size ? size - 1 : i;
     *i1 = j < 0 ? 0 : j >= size ? size - 1 : j;
 }
 
-/* acc += weight * bilinear(level l at (s, t)) for the plan's channels. */
-static inline void bilinear_add(const lookup_plan *p, int l, float s, float t, float weight, float *acc)
+/* acc += weight * bilinear(level l at reduced (s, t)) for the plan's channels. */
+static inline void bilinear_add(const lookup_plan *p, int n, int l, float s, float t, float weight, float *acc)
 {
     const coil_texture_level *L = &p->tex->levels[l];
     int x0, x1, y0, y1;
     float wx0, wx1, wy0, wy1;
-    axis_taps(s * (float)L->width, L->width, p->swrap, &x0, &x1, &wx0, &wx1);
-    axis_taps(t * (float)L->height, L->height, p->twrap, &y0, &y1, &wy0, &wy1);
+    axis_taps(s, L->width, p->swrap, &x0, &x1, &wx0, &wx1);
+    axis_taps(t, L->height, p->twrap, &y0, &y1, &wy0, &wy1);
     size_t c = (size_t)p->tex->channels, w = (size_t)L->width;
     const float *r0 = L->texels + (size_t)y0 * w * c + (size_t)p->first;
     const float *r1 = L->texels + (size_t)y1 * w * c + (size_t)p->first;
@@ -111,75 +118,129 @@ static inline void bilinear_add(const lookup_plan *p, int l, float s, float t, f
     const float *p10 = r1 + (size_t)x0 * c, *p11 = r1 + (size_t)x1 * c;
     float a = weight * wy0, b = weight * wy1;
     float w00 = a * wx0, w01 = a * wx1, w10 = b * wx0, w11 = b * wx1;
-    for (int k = 0; k < p->nread; k++) acc[k] += w00 * p00[k] + w01 * p01[k] + w10 * p10[k] + w11 * p11[k];
+    for (int k = 0; k < n; k++) acc[k] += w00 * p00[k] + w01 * p01[k] + w10 * p10[k] + w11 * p11[k];
 }
 
-/* Blends the two levels around `width` texels (of the finest level). */
-static inline void trilinear_add(const lookup_plan *p, float s, float t, float width, float weight, float *acc)
+/* log2(x) for x >= 1 within 2e-5: the exponent, and the series
+ * log2(m) = 2/ln2 (z + z^3/3 + z^5/5 + z^7/7), z = (m - 1)/(m + 1), for the
+ * mantissa m in [1, 2) (z <= 1/3). Cheaper than a call to log2f in the
+ * lookup loop; level blends need no more precision. */
+static inline float log2_from_one(float x)
 {
+    uint32_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    float e = (float)((int)(bits >> 23) - 127);
+    bits = (bits & 0x7fffffu) | 0x3f800000u;
+    float m;
+    memcpy(&m, &bits, sizeof m);
+    float z = (m - 1.0f) / (m + 1.0f), z2 = z * z;
+    return e + 2.885390082f * z * (1.0f + z2 * (1.0f / 3.0f + z2 * (0.2f + z2 * (1.0f / 7.0f))));
+}
+
+/* Blends the two levels around the footprint's width: lod is log2 of it in
+ * texels of the finest level. */
+static inline void trilinear_add_lod(const lookup_plan *p, int n, float s, float t, float lod, float weight,
+                                     float *acc)
+{
+    s = reduce(s, p->swrap);
+    t = reduce(t, p->twrap);
     int last = p->tex->nlevels - 1;
-    float lod = width > 1.0f ? log2f(width) : 0.0f;
     if (!(lod < (float)last)) {
-        bilinear_add(p, last, s, t, weight, acc);
+        bilinear_add(p, n, last, s, t, weight, acc);
         return;
     }
     int l0 = (int)lod;
     float f = lod - (float)l0;
-    bilinear_add(p, l0, s, t, weight * (1.0f - f), acc);
-    if (f > 0.0f) bilinear_add(p, l0 + 1, s, t, weight * f, acc);
+    bilinear_add(p, n, l0, s, t, weight * (1.0f - f), acc);
+    if (f > 0.0f) bilinear_add(p, n, l0 + 1, s, t, weight * f, acc);
 }
 
-static void lookup_one(const lookup_plan *p, float s, float t, float dsu, float dtu, float dsv, float dtv,
-                       float *out)
+static inline void trilinear_add(const lookup_plan *p, int n, float s, float t, float width, float weight,
+                                 float *acc)
+{
+    trilinear_add_lod(p, n, s, t, width > 1.0f && width < 1e30f ? log2_from_one(width) : width > 1.0f ? 100.0f : 0.0f,
+                      weight, acc);
+}
+
+/* The anisotropic filter: the footprint's major axis (ms, mt) in texture
+ * coordinates, its length and the parallelogram's height over it (its
+ * minor width) in texels; up to MAX_ANISOTROPY trilinear probes along the
+ * major axis at the minor width's level. */
+static void anisotropic_add(const lookup_plan *p, int n, float s, float t, float au, float bu, float av, float bv,
+                            float ms_u, float mt_u, float ms_v, float mt_v, float *acc)
+{
+    float lu2 = au * au + bu * bu, lv2 = av * av + bv * bv;
+    int u_major = lu2 >= lv2;
+    float major = sqrtf(u_major ? lu2 : lv2);
+    float ms = u_major ? ms_u : ms_v, mt = u_major ? mt_u : mt_v;
+    float area = fabsf(au * bv - bu * av);
+    float minor = major > 0.0f ? area / major : 0.0f;
+    if (minor < major / MAX_ANISOTROPY) minor = major / MAX_ANISOTROPY;
+    major += p->blur;
+    minor += p->blur;
+    int probes = minor > 0.0f ? (int)ceilf(major / minor - 0.01f) : 1;
+    if (probes < 1) probes = 1;
+    if (probes > MAX_ANISOTROPY) probes = MAX_ANISOTROPY;
+    float weight = 1.0f / (float)probes;
+    for (int k = 0; k < probes; k++) {
+        float o = ((float)k + 0.5f) / (float)probes - 0.5f;
+        trilinear_add(p, n, s + o * ms, t + o * mt, minor, weight, acc);
+    }
+}
+
+/* n: the channels read, p->nread, passed as a constant where it is 1 or 3
+ * so the channel loops unroll. */
+static inline void lookup_one(const lookup_plan *p, int n, float s, float t, float dsu, float dtu, float dsv,
+                              float dtv, float *out)
 {
     float acc[COIL_TEXTURE_MAX_CHANNELS];
-    for (int k = 0; k < p->nread; k++) acc[k] = 0.0f;
+    for (int k = 0; k < n; k++) acc[k] = 0.0f;
     s = finite_or(s, 0.0f);
     t = finite_or(t, 0.0f);
+    dsu = finite_or(dsu, 0.0f);
+    dtu = finite_or(dtu, 0.0f);
+    dsv = finite_or(dsv, 0.0f);
+    dtv = finite_or(dtv, 0.0f);
     /* The footprint's axes in texels of the finest level. */
-    float au = finite_or(dsu, 0.0f) * p->swidth, bu = finite_or(dtu, 0.0f) * p->twidth;
-    float av = finite_or(dsv, 0.0f) * p->swidth, bv = finite_or(dtv, 0.0f) * p->twidth;
-    float lu2 = au * au + bu * bu, lv2 = av * av + bv * bv;
-    if (!p->anisotropic) {
-        float width = sqrtf(lu2 > lv2 ? lu2 : lv2) + p->blur;
-        trilinear_add(p, s, t, width, 1.0f, acc);
+    float au = dsu * p->swidth, bu = dtu * p->twidth;
+    float av = dsv * p->swidth, bv = dtv * p->twidth;
+    if (p->anisotropic) {
+        anisotropic_add(p, n, s, t, au, bu, av, bv, dsu, dtu, dsv, dtv, acc);
     } else {
-        /* Major axis (ms, mt) in texture coordinates; the minor width is the
-         * parallelogram's height over it. */
-        int u_major = lu2 >= lv2;
-        float major = sqrtf(u_major ? lu2 : lv2);
-        float ms = u_major ? finite_or(dsu, 0.0f) : finite_or(dsv, 0.0f);
-        float mt = u_major ? finite_or(dtu, 0.0f) : finite_or(dtv, 0.0f);
-        float area = fabsf(au * bv - bu * av);
-        float minor = major > 0.0f ? area / major : 0.0f;
-        if (minor < major / MAX_ANISOTROPY) minor = major / MAX_ANISOTROPY;
-        major += p->blur;
-        minor += p->blur;
-        int n = minor > 0.0f ? (int)ceilf(major / minor - 0.01f) : 1;
-        if (n < 1) n = 1;
-        if (n > MAX_ANISOTROPY) n = MAX_ANISOTROPY;
-        float weight = 1.0f / (float)n;
-        for (int k = 0; k < n; k++) {
-            float o = ((float)k + 0.5f) / (float)n - 0.5f;
-            trilinear_add(p, s + o * ms, t + o * mt, minor, weight, acc);
+        float lu2 = au * au + bu * bu, lv2 = av * av + bv * bv;
+        float w2 = lu2 > lv2 ? lu2 : lv2;
+        if (p->blur > 0.0f) {
+            trilinear_add(p, n, s, t, sqrtf(w2) + p->blur, 1.0f, acc);
+        } else {
+            /* log2 of the width is half log2 of its square: no sqrt. */
+            float lod = w2 > 1.0f && w2 < 1e30f ? 0.5f * log2_from_one(w2) : w2 > 1.0f ? 100.0f : 0.0f;
+            trilinear_add_lod(p, n, s, t, lod, 1.0f, acc);
         }
     }
-    for (int k = 0; k < p->nread; k++) out[k] = acc[k];
-    for (int k = p->nread; k < p->nout; k++) out[k] = p->fill;
+    for (int k = 0; k < n; k++) out[k] = acc[k];
+    for (int k = n; k < p->nout; k++) out[k] = p->fill;
 }
 
-static void lookup_plan_run(const lookup_plan *p, int count, const float *s, const float *t, const float *dsu,
+static void lookup_plan_run(const lookup_plan *plan, int count, const float *s, const float *t, const float *dsu,
                             const float *dtu, const float *dsv, const float *dtv, float *out)
 {
+    /* A local copy: stores to out cannot change it, so its fields stay in
+     * registers. */
+    const lookup_plan local = *plan, *p = &local;
     size_t nout = (size_t)p->nout;
     if (!p->tex || !s || !t) {
         for (size_t i = 0; i < (size_t)(count > 0 ? count : 0) * nout; i++) out[i] = p->fill;
         return;
     }
     int has_u = dsu && dtu, has_v = dsv && dtv;
-    for (int i = 0; i < count; i++)
-        lookup_one(p, s[i], t[i], has_u ? dsu[i] : 0.0f, has_u ? dtu[i] : 0.0f, has_v ? dsv[i] : 0.0f,
-                   has_v ? dtv[i] : 0.0f, out + (size_t)i * nout);
+#define LOOKUP_LOOP(N)                                                                                      \
+    for (int i = 0; i < count; i++)                                                                         \
+        lookup_one(p, N, s[i], t[i], has_u ? dsu[i] : 0.0f, has_u ? dtu[i] : 0.0f, has_v ? dsv[i] : 0.0f, \
+                   has_v ? dtv[i] : 0.0f, out + (size_t)i * nout)
+    if (p->nread == 1) LOOKUP_LOOP(1);
+    else if (p->nread == 3) LOOKUP_LOOP(3);
+    else LOOKUP_LOOP(p->nread);
+#undef LOOKUP_LOOP
 }
 
 static int clamp_channels(int n)
