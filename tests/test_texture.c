@@ -597,8 +597,14 @@ static void bad_texture_files_give_clear_errors(void **state)
     assert_int_equal(coil_texture_open(ctx, cut, NULL), COIL_ERROR_INPUT);
     assert_non_null(strstr(coil_context_error(ctx), "corrupt"));
 
-    /* Not an image at all. */
+    /* Not an image at all, and not a file. */
+    f = fopen(junk, "wb");
+    fputs("plain text, not an image\n", f);
+    fclose(f);
+    assert_int_equal(coil_texture_open(ctx, junk, NULL), COIL_ERROR_INPUT);
+    assert_non_null(strstr(coil_context_error(ctx), "not a PNG or OpenEXR file"));
     assert_int_equal(coil_texture_open(ctx, dir->path, NULL), COIL_ERROR_INPUT);
+    assert_non_null(strstr(coil_context_error(ctx), "not a regular file"));
     coil_context_free(ctx);
 }
 

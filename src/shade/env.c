@@ -7,6 +7,7 @@
 
 #include "shade/shading.h"
 #include "shadow/shadow.h"
+#include "texture/texture.h"
 #include "render/random.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -159,4 +160,9 @@ float *coil_scratch_float(const coil_shading_env *env, int slot)
 {
     if (!env || slot < 0 || slot >= COIL_SCRATCH_SLOTS) return NULL;
     return env->float_scratch[slot];
+}
+
+const coil_texture *coil_texture_find(const coil_shading_env *env, const char *name)
+{
+    return env ? coil_texture_cache_render_get(env->textures, name) : NULL;
 }

@@ -9,7 +9,6 @@
 #include <string.h>
 
 #include "core/context.h"
-#include "shade/shading.h"
 #include "texture/texture.h"
 #include "util/mem.h"
 
@@ -131,10 +130,9 @@ int coil_texture_cache_take_failure(coil_texture_cache *cache, char *err, size_t
 
 /* ---- the public API ---------------------------------------------------- */
 
-const coil_texture *coil_texture_find(const coil_shading_env *env, const char *name)
+const coil_texture *coil_texture_cache_render_get(coil_texture_cache *cache, const char *name)
 {
-    if (!env || !env->textures || !name || !name[0]) return NULL;
-    coil_texture_cache *cache = env->textures;
+    if (!cache || !name || !name[0]) return NULL;
     pthread_mutex_lock(&cache->lock);
     coil_status st = COIL_OK;
     char err[sizeof cache->error];

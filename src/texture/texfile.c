@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/context.h"
@@ -393,11 +394,19 @@ static coil_status read_exr(const char *path, double limit, coil_texture **out, 
 coil_status coil_texture_read_file(const char *path, double limit, coil_texture **out, char *err, size_t errlen)
 {
     *out = NULL;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    /* Non-blocking, and regular files only: a FIFO or a device named as a
+     * texture must not hang or stream the load. */
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) {
         char reason[128];
         describe_errno(errno, reason, sizeof reason);
         snprintf(err, errlen, "texture \"%s\": cannot open: %s", path, reason);
+        return COIL_ERROR_INPUT;
+    }
+    struct stat info;
+    if (fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+        close(fd);
+        snprintf(err, errlen, "texture \"%s\": not a regular file", path);
         return COIL_ERROR_INPUT;
     }
     unsigned char head[24];

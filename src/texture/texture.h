@@ -103,6 +103,10 @@ void coil_texture_cache_free(coil_texture_cache *cache);
  * message (and COIL_ERROR_*) in *status/err on failure. */
 const coil_texture *coil_texture_cache_get(coil_texture_cache *cache, const char *name,
                                            coil_status *status, char *err, size_t errlen);
+/* During a render (coil_texture_find): as coil_texture_cache_get, and a
+ * failure is remembered (not retried) and recorded for
+ * coil_texture_cache_take_failure. */
+const coil_texture *coil_texture_cache_render_get(coil_texture_cache *cache, const char *name);
 /* After a render: 1 and the message if a file named during it could not be
  * read; clears the flag. */
 int coil_texture_cache_take_failure(coil_texture_cache *cache, char *err, size_t errlen);
