@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 # Seconds per fuzz target: `make fuzz` runs long, `make fuzz-short` a minute each.
 FUZZ_SECONDS ?= 600
-FUZZ_TARGETS ?= scene obj png exr
+FUZZ_TARGETS ?= scene obj png exr texture
 MESON ?= meson
 NINJA ?= ninja
 

@@ -12,7 +12,7 @@ libcoil_fuzz = static_library('coil_fuzz', coil_sources,
   dependencies : coil_deps,
   c_args : fuzz_instrument)
 
-fuzz_targets = ['scene', 'obj', 'png', 'exr']
+fuzz_targets = ['scene', 'obj', 'png', 'exr', 'texture']
 foreach name : fuzz_targets
   executable('fuzz_' + name, 'fuzz_' + name + '.c',
     include_directories : inc,

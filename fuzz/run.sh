@@ -14,7 +14,7 @@ for t in "$@"; do
     case $t in
     scene) maxlen=65536; extra="-dict=$root/fuzz/rib.dict" ;;
     obj) maxlen=65536; extra="" ;;
-    png|exr) maxlen=262144; extra="" ;;
+    png|exr|texture) maxlen=262144; extra="" ;;
     *) echo "fuzz: unknown target '$t'" >&2; exit 2 ;;
     esac
     corpus=$build/fuzz-corpus/$t
