@@ -19,7 +19,7 @@ static void fuzz_remove_file(void)
 }
 
 /* Replaces the file's contents with data; returns its path or NULL. */
-static const char *fuzz_write_file(const char *prefix, const uint8_t *data, size_t size)
+static inline const char *fuzz_write_file(const char *prefix, const uint8_t *data, size_t size)
 {
     if (fuzz_fd < 0) {
         snprintf(fuzz_path, sizeof fuzz_path, "/tmp/coil-fuzz-%s-XXXXXX", prefix);
@@ -42,7 +42,7 @@ typedef coil_status (*fuzz_image_reader)(const char *path, coil_image *out, char
 /* Reads the input through `read`: a decoded image must have a sane size and
  * its buffers, a failure a message and nothing allocated. Returns the path
  * (for further readers) or aborts. */
-static const char *fuzz_read_image(const char *prefix, fuzz_image_reader read, const uint8_t *data, size_t size)
+static inline const char *fuzz_read_image(const char *prefix, fuzz_image_reader read, const uint8_t *data, size_t size)
 {
     const char *path = fuzz_write_file(prefix, data, size);
     if (!path) abort();
