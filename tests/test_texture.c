@@ -419,6 +419,36 @@ static void bump_tilts_the_normal_down_the_slope(void **state)
     coil_texture_free(tex);
 }
 
+static void grid_lookups_take_the_footprint_from_neighbours(void **state)
+{
+    (void)state;
+    /* Points 0.25 apart in s and t on a 256-texel texture: 64 texels, level
+     * 6; coordinates scaled by 1/16 (a texture tiled the other way) are 4
+     * texels apart: level 2. The last row and column use the previous
+     * neighbour, so every point agrees. */
+    coil_texture *tex = level_texture(256);
+    plane_grid p;
+    plane_init(&p, 1.0f);
+    coil_texture_options opt;
+    coil_texture_options_init(&opt);
+    float out[9], s[9], t[9];
+    coil_texture_float(tex, &opt, &p.g, NULL, NULL, out);
+    for (int k = 0; k < 9; k++) assert_near(out[k], 6.0, 1e-4);
+    for (int k = 0; k < 9; k++) {
+        s[k] = p.s[k] / 16.0f;
+        t[k] = p.t[k] / 16.0f;
+    }
+    coil_texture_float(tex, &opt, &p.g, s, t, out);
+    for (int k = 0; k < 9; k++) assert_near(out[k], 2.0, 1e-4);
+    /* The colour lookup writes fill beyond the texture's one channel. */
+    coil_color c[9];
+    opt.fill = 0.5f;
+    coil_texture_color(tex, &opt, &p.g, s, t, c);
+    assert_near(c[4].r, 2.0, 1e-4);
+    assert_near(c[4].g, 0.5, 0);
+    coil_texture_free(tex);
+}
+
 static void tangent_map_gives_unit_vectors_in_the_surface_frame(void **state)
 {
     (void)state;
@@ -781,6 +811,7 @@ int main(void)
         cmocka_unit_test(options_from_parameters),
         cmocka_unit_test(grazing_checkerboard_does_not_alias),
         cmocka_unit_test(bump_tilts_the_normal_down_the_slope),
+        cmocka_unit_test(grid_lookups_take_the_footprint_from_neighbours),
         cmocka_unit_test(tangent_map_gives_unit_vectors_in_the_surface_frame),
         cmocka_unit_test_setup_teardown(tiled_mip_exr_round_trip, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(make_texture_from_png, make_dir, remove_dir),
