@@ -301,12 +301,15 @@ static void grid_run(const lookup_plan *p, const coil_shading_grid *grid, const 
     if (!grid || grid->count <= 0) return;
     if (!s) s = grid->s;
     if (!t) t = grid->t;
+    if (!s || !t) {
+        lookup_plan_run(p, grid->count, NULL, NULL, NULL, NULL, NULL, NULL, out); /* the fill */
+        return;
+    }
     float dsu[GRID_CHUNK], dtu[GRID_CHUNK], dsv[GRID_CHUNK], dtv[GRID_CHUNK];
     for (int first = 0; first < grid->count; first += GRID_CHUNK) {
         int n = grid->count - first < GRID_CHUNK ? grid->count - first : GRID_CHUNK;
-        if (s && t) coil_texture_grid_footprint(grid, s, t, first, n, dsu, dtu, dsv, dtv);
-        lookup_plan_run(p, n, s ? s + first : NULL, t ? t + first : NULL, dsu, dtu, dsv, dtv,
-                        out + (size_t)first * (size_t)p->nout);
+        coil_texture_grid_footprint(grid, s, t, first, n, dsu, dtu, dsv, dtv);
+        lookup_plan_run(p, n, s + first, t + first, dsu, dtu, dsv, dtv, out + (size_t)first * (size_t)p->nout);
     }
 }
 

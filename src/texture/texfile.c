@@ -548,25 +548,25 @@ coil_status coil_make_texture(coil_context *ctx, const char *in, const char *out
                               coil_texture_wrap twrap, const char *filter, float swidth, float twidth)
 {
     if (!ctx) return COIL_ERROR_INPUT;
-    if (!in || !in[0] || !out || !out[0]) return coil_fail(ctx, COIL_ERROR_INPUT, "MakeTexture needs two file names");
+    if (!in || !in[0] || !out || !out[0]) return coil_fail(ctx, COIL_ERROR_INPUT, "a texture needs an input and an output file name");
     coil_pyramid_filter pf;
     coil_pyramid_filter_default(&pf);
     if (filter && filter[0] && !coil_filter_from_name(filter, &pf.kind))
         return coil_fail(ctx, COIL_ERROR_INPUT,
-                         "MakeTexture: unknown filter \"%s\" (box, triangle, catmull-rom, gaussian, sinc)", filter);
+                         "unknown filter \"%s\" (box, triangle, catmull-rom, gaussian, sinc)", filter);
     if (!isfinite(swidth) || !isfinite(twidth) || swidth > 64.0f || twidth > 64.0f)
-        return coil_fail(ctx, COIL_ERROR_INPUT, "MakeTexture: filter widths must be finite and at most 64");
+        return coil_fail(ctx, COIL_ERROR_INPUT, "filter widths must be finite and at most 64");
     pf.swidth = swidth > 0.0f ? swidth : coil_filter_default_width(pf.kind);
     pf.twidth = twidth > 0.0f ? twidth : coil_filter_default_width(pf.kind);
     coil_texture *tex = NULL;
     char err[COIL_ERROR_MAX] = "";
     coil_status st = coil_texture_read_file(in, (double)coil_context_memory_limit(ctx), &tex, err, sizeof err);
-    if (st != COIL_OK) return coil_fail(ctx, st, "MakeTexture: %s", err);
+    if (st != COIL_OK) return coil_fail(ctx, st, "%s", err);
     tex->swrap = swrap == COIL_WRAP_DEFAULT ? COIL_WRAP_PERIODIC : swrap;
     tex->twrap = twrap == COIL_WRAP_DEFAULT ? COIL_WRAP_PERIODIC : twrap;
     coil_texture_build_levels(tex, &pf);
     st = coil_texture_write_exr(tex, out, err, sizeof err);
     coil_texture_free(tex);
-    if (st != COIL_OK) return coil_fail(ctx, st, "MakeTexture: %s", err);
+    if (st != COIL_OK) return coil_fail(ctx, st, "%s", err);
     return COIL_OK;
 }
