@@ -16,58 +16,9 @@
 #include "image/image.h"
 #include "scene/scene.h"
 #include "texture/texture.h"
+#include "test_dir.h"
 
 /* ---- helpers ---------------------------------------------------------- */
-
-typedef struct test_dir {
-    char path[256];
-} test_dir;
-
-static int make_dir(void **state)
-{
-    test_dir *dir = calloc(1, sizeof *dir);
-    assert_non_null(dir);
-    const char *tmp = getenv("TMPDIR");
-    snprintf(dir->path, sizeof dir->path, "%s/coil-texture-XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
-    assert_non_null(mkdtemp(dir->path));
-    *state = dir;
-    return 0;
-}
-
-static int remove_dir(void **state)
-{
-    test_dir *dir = *state;
-    DIR *d = opendir(dir->path);
-    if (d) {
-        struct dirent *e;
-        char file[600];
-        while ((e = readdir(d)) != NULL) {
-            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
-            snprintf(file, sizeof file, "%s/%s", dir->path, e->d_name);
-            unlink(file);
-        }
-        closedir(d);
-    }
-    rmdir(dir->path);
-    free(dir);
-    return 0;
-}
-
-static void dir_file(const test_dir *dir, const char *name, char *out, size_t len)
-{
-    snprintf(out, len, "%s/%s", dir->path, name);
-}
-
-static int files_in(const test_dir *dir)
-{
-    int n = 0;
-    DIR *d = opendir(dir->path);
-    struct dirent *e;
-    while (d && (e = readdir(d)) != NULL)
-        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) n++;
-    if (d) closedir(d);
-    return n;
-}
 
 /* A one-channel texture whose every level holds its level number. */
 static coil_texture *level_texture(int size)
@@ -498,7 +449,7 @@ static void tiled_mip_exr_round_trip(void **state)
     coil_texture_build_levels(tex, NULL);
     char err[512] = "";
     assert_int_equal(coil_texture_write_exr(tex, path, err, sizeof err), COIL_OK);
-    assert_int_equal(files_in(dir), 1); /* no temporary left behind */
+    assert_int_equal(count_entries(dir, NULL, 0), 1); /* no temporary left behind */
 
     /* OpenEXR itself sees a tiled file in its mip-map level mode. */
     exr_context_t ctx;

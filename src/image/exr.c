@@ -23,6 +23,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "image/exr_message.h"
 #include "image/image.h"
 #include "util/mem.h"
 
@@ -32,28 +33,22 @@
 
 #include "image/writers.h"
 
-static void describe_errno(int errnum, char *buf, size_t len)
+void coil_describe_errno(int errnum, char *buf, size_t len)
 {
     if (strerror_r(errnum, buf, len) != 0) snprintf(buf, len, "error %d", errnum);
 }
 
-/* The first thing every reader and writer struct holds, so the one error
- * callback can find the message buffer through the context's user data. */
-typedef struct exr_message {
-    char text[256];
-} exr_message;
-
-static void on_exr_error(exr_const_context_t ctxt, exr_result_t code, const char *message)
+void coil_exr_on_error(exr_const_context_t ctxt, exr_result_t code, const char *message)
 {
     void *user = NULL;
     if (exr_get_user_data(ctxt, &user) != EXR_ERR_SUCCESS || !user) return;
-    exr_message *out = user;
+    coil_exr_message *out = user;
     if (out->text[0]) return; /* keep the first message: later ones are consequences */
     snprintf(out->text, sizeof out->text, "%s",
              message ? message : exr_get_default_error_message(code));
 }
 
-static const char *result_message(const exr_message *message, exr_result_t rv)
+const char *coil_exr_result_message(const coil_exr_message *message, exr_result_t rv)
 {
     return message->text[0] ? message->text : exr_get_default_error_message(rv);
 }
@@ -61,7 +56,7 @@ static const char *result_message(const exr_message *message, exr_result_t rv)
 /* ---- writing ---------------------------------------------------------- */
 
 struct coil_exr_writer {
-    exr_message message;       /* first: the context's user data points here */
+    coil_exr_message message;       /* first: the context's user data points here */
     exr_context_t ctx;
     int fd;
     int io_errno;              /* errno of a failed pwrite(2), 0 if none */
@@ -101,10 +96,10 @@ static void report_write_failure(const coil_exr_writer *writer, exr_result_t rv,
 {
     if (writer->io_errno) {
         char reason[128];
-        describe_errno(writer->io_errno, reason, sizeof reason);
+        coil_describe_errno(writer->io_errno, reason, sizeof reason);
         snprintf(err, errlen, "cannot write image: %s", reason);
     } else {
-        snprintf(err, errlen, "OpenEXR: %s", result_message(&writer->message, rv));
+        snprintf(err, errlen, "OpenEXR: %s", coil_exr_result_message(&writer->message, rv));
     }
 }
 
@@ -160,7 +155,7 @@ coil_exr_writer *coil_exr_writer_open(int fd, const char *name, const coil_displ
     writer->display = display;
 
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = writer;
     init.write_fn = write_to_fd;
     exr_result_t rv = exr_start_write(&writer->ctx, name, EXR_WRITE_FILE_DIRECTLY, &init);
@@ -297,7 +292,7 @@ enum { SLOT_R, SLOT_G, SLOT_B, SLOT_A, SLOT_Z, SLOT_Y, SLOT_COUNT };
 static const char *const slot_names[SLOT_COUNT] = {"R", "G", "B", "A", "Z", "Y"};
 
 typedef struct exr_reader {
-    exr_message message;       /* first: the context's user data points here */
+    coil_exr_message message;       /* first: the context's user data points here */
     exr_context_t ctx;
     int64_t min_x, min_y;      /* data window origin */
     int width, height;
@@ -412,7 +407,7 @@ static coil_status inspect_header(exr_reader *r, const char *path, char *err, si
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_channels(r->ctx, 0, &channels);
     if (rv != EXR_ERR_SUCCESS || !channels) {
         snprintf(err, errlen, "%s: corrupt OpenEXR header: %s", path,
-                 result_message(&r->message, rv));
+                 coil_exr_result_message(&r->message, rv));
         return COIL_ERROR_INPUT;
     }
     int64_t width = (int64_t)window.max.x - window.min.x + 1;
@@ -488,7 +483,7 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
     }
     if (rv != EXR_ERR_SUCCESS) {
         snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path,
-                 result_message(&r->message, rv));
+                 coil_exr_result_message(&r->message, rv));
         return COIL_ERROR_INPUT;
     }
     size_t pixels = (size_t)r->width * (size_t)r->height;
@@ -502,7 +497,7 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
         rv = read_chunk(r, (int)y);
     if (rv != EXR_ERR_SUCCESS) {
         snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path,
-                 result_message(&r->message, rv));
+                 coil_exr_result_message(&r->message, rv));
         return COIL_ERROR_INPUT;
     }
 
@@ -527,7 +522,7 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
     int fd = open(path, O_RDONLY | O_CLOEXEC);
     if (fd < 0) {
         char reason[128];
-        describe_errno(errno, reason, sizeof reason);
+        coil_describe_errno(errno, reason, sizeof reason);
         snprintf(err, errlen, "%s: cannot open: %s", path, reason);
         return COIL_ERROR_INPUT;
     }
@@ -539,7 +534,7 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
         return COIL_ERROR_NOMEM;
     }
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = r;
     /* Report missing or damaged chunks instead of guessing at them. */
     init.flags = EXR_CONTEXT_FLAG_DISABLE_CHUNK_RECONSTRUCTION;
@@ -548,7 +543,7 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
     if (rv != EXR_ERR_SUCCESS) {
         r->ctx = NULL;
         snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path,
-                 result_message(&r->message, rv));
+                 coil_exr_result_message(&r->message, rv));
         status = COIL_ERROR_INPUT;
     }
     if (status == COIL_OK) status = inspect_header(r, path, err, errlen);
@@ -574,16 +569,16 @@ coil_status coil_image_read_exr_floats(const char *path, const char *attribute, 
                                        int *count, char *err, size_t errlen)
 {
     *count = 0;
-    exr_message message;
+    coil_exr_message message;
     memset(&message, 0, sizeof message);
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = &message;
     exr_context_t ctx = NULL;
     exr_result_t rv = exr_start_read(&ctx, path, &init);
     if (rv != EXR_ERR_SUCCESS) {
         snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path,
-                 result_message(&message, rv));
+                 coil_exr_result_message(&message, rv));
         return COIL_ERROR_INPUT;
     }
     int32_t n = 0;

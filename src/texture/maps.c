@@ -17,6 +17,18 @@ static coil_vec3 unit_or(coil_vec3 v, coil_vec3 fallback)
     return len > 0.0f && isfinite(len) ? v3_scale(v, 1.0f / len) : fallback;
 }
 
+/* (s, t) half a step (ds, dt) back and forward. */
+static void half_steps(int n, const float *s, const float *t, const float *ds, const float *dt, float *s0,
+                       float *t0, float *s1, float *t1)
+{
+    for (int k = 0; k < n; k++) {
+        s0[k] = s[k] - 0.5f * ds[k];
+        t0[k] = t[k] - 0.5f * dt[k];
+        s1[k] = s[k] + 0.5f * ds[k];
+        t1[k] = t[k] + 0.5f * dt[k];
+    }
+}
+
 void coil_texture_bump(const coil_texture *tex, const coil_texture_options *opt, const coil_shading_grid *grid,
                        const float *s, const float *t, float amplitude, coil_vec3 *Nout)
 {
@@ -39,20 +51,10 @@ void coil_texture_bump(const coil_texture *tex, const coil_texture_options *opt,
             /* Central differences of the height across one micropolygon
              * along u and along v, each lookup filtered over the point's
              * footprint, so the slope stays inside the surface's span. */
-            for (int k = 0; k < n; k++) {
-                s0[k] = s[first + k] - 0.5f * dsu[k];
-                t0[k] = t[first + k] - 0.5f * dtu[k];
-                s1[k] = s[first + k] + 0.5f * dsu[k];
-                t1[k] = t[first + k] + 0.5f * dtu[k];
-            }
+            half_steps(n, s + first, t + first, dsu, dtu, s0, t0, s1, t1);
             coil_texture_lookup(tex, &one, n, s0, t0, dsu, dtu, dsv, dtv, hu0);
             coil_texture_lookup(tex, &one, n, s1, t1, dsu, dtu, dsv, dtv, hu1);
-            for (int k = 0; k < n; k++) {
-                s0[k] = s[first + k] - 0.5f * dsv[k];
-                t0[k] = t[first + k] - 0.5f * dtv[k];
-                s1[k] = s[first + k] + 0.5f * dsv[k];
-                t1[k] = t[first + k] + 0.5f * dtv[k];
-            }
+            half_steps(n, s + first, t + first, dsv, dtv, s0, t0, s1, t1);
             coil_texture_lookup(tex, &one, n, s0, t0, dsu, dtu, dsv, dtv, hv0);
             coil_texture_lookup(tex, &one, n, s1, t1, dsu, dtu, dsv, dtv, hv1);
         }

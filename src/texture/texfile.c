@@ -20,34 +20,12 @@
 
 #include "core/context.h"
 #include "filter/filter.h"
+#include "image/exr_message.h"
 #include "image/image.h"
 #include "texture/texture.h"
 #include "util/mem.h"
 
 #define TILE_SIZE 64
-
-static void describe_errno(int errnum, char *buf, size_t len)
-{
-    if (strerror_r(errnum, buf, len) != 0) snprintf(buf, len, "error %d", errnum);
-}
-
-typedef struct exr_note {
-    char text[256];
-} exr_note;
-
-static void on_exr_error(exr_const_context_t ctxt, exr_result_t code, const char *message)
-{
-    void *user = NULL;
-    if (exr_get_user_data(ctxt, &user) != EXR_ERR_SUCCESS || !user) return;
-    exr_note *out = user;
-    if (out->text[0]) return;
-    snprintf(out->text, sizeof out->text, "%s", message ? message : exr_get_default_error_message(code));
-}
-
-static const char *note_or(const exr_note *note, exr_result_t rv)
-{
-    return note->text[0] ? note->text : exr_get_default_error_message(rv);
-}
 
 /* Channel names by count, in texel order. */
 static const char *const channel_names[5][4] = {
@@ -105,7 +83,7 @@ static coil_status texture_from_image(const char *path, coil_image *img, double 
 /* ---- tiled mip-mapped EXR: reading -------------------------------------- */
 
 typedef struct tiled_reader {
-    exr_note note;             /* first: the context's user data points here */
+    coil_exr_message note;             /* first: the context's user data points here */
     exr_context_t ctx;
     const char *path;
     int slot[64];              /* per file channel: texel channel, or -1 unused */
@@ -271,7 +249,7 @@ static coil_status read_tiled(tiled_reader *r, double limit, coil_texture **out,
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_data_window(r->ctx, 0, &window);
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_compression(r->ctx, 0, &compression);
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: corrupt tiled OpenEXR header: %s", path, note_or(&r->note, rv));
+        snprintf(err, errlen, "%s: corrupt tiled OpenEXR header: %s", path, coil_exr_result_message(&r->note, rv));
         return COIL_ERROR_INPUT;
     }
     if (compression == EXR_COMPRESSION_DWAA || compression == EXR_COMPRESSION_DWAB) {
@@ -315,7 +293,7 @@ static coil_status read_tiled(tiled_reader *r, double limit, coil_texture **out,
     if (st != COIL_OK) return st;
     rv = check_tiles(r, (int)file_levels, (int)tw, (int)th, ws, hs);
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path, note_or(&r->note, rv));
+        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path, coil_exr_result_message(&r->note, rv));
         return COIL_ERROR_INPUT;
     }
     coil_texture *tex = coil_texture_alloc(path, (int)width, (int)height, channels, 0);
@@ -331,7 +309,7 @@ static coil_status read_tiled(tiled_reader *r, double limit, coil_texture **out,
             for (int tx = 0; tx < cx && rv == EXR_ERR_SUCCESS; tx++) rv = read_tile(r, tex, l, tx, ty, (int)tw, (int)th);
     }
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path, note_or(&r->note, rv));
+        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path, coil_exr_result_message(&r->note, rv));
         coil_texture_free(tex);
         return COIL_ERROR_INPUT;
     }
@@ -351,7 +329,7 @@ static coil_status read_exr(const char *path, double limit, coil_texture **out, 
     }
     r->path = path;
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = r;
     init.flags = EXR_CONTEXT_FLAG_DISABLE_CHUNK_RECONSTRUCTION;
     exr_result_t rv = exr_start_read(&r->ctx, path, &init);
@@ -361,7 +339,7 @@ static coil_status read_exr(const char *path, double limit, coil_texture **out, 
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_storage(r->ctx, 0, &storage);
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_data_window(r->ctx, 0, &window);
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path, note_or(&r->note, rv));
+        snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path, coil_exr_result_message(&r->note, rv));
         st = COIL_ERROR_INPUT;
     } else if (storage == EXR_STORAGE_TILED) {
         st = read_tiled(r, limit, out, err, errlen);
@@ -399,7 +377,7 @@ coil_status coil_texture_read_file(const char *path, double limit, coil_texture 
     int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) {
         char reason[128];
-        describe_errno(errno, reason, sizeof reason);
+        coil_describe_errno(errno, reason, sizeof reason);
         snprintf(err, errlen, "texture \"%s\": cannot open: %s", path, reason);
         return COIL_ERROR_INPUT;
     }
@@ -437,7 +415,7 @@ coil_status coil_texture_read_file(const char *path, double limit, coil_texture 
 /* ---- tiled mip-mapped EXR: writing -------------------------------------- */
 
 typedef struct tiled_writer {
-    exr_note note;             /* first: the context's user data points here */
+    coil_exr_message note;             /* first: the context's user data points here */
     exr_context_t ctx;
     exr_encode_pipeline_t encoder;
     int encoder_ready;
@@ -512,7 +490,7 @@ coil_status coil_texture_write_exr(const coil_texture *tex, const char *path, ch
     }
     snprintf(temp, (size_t)namelen + 1, "%s.tmp-%ld", path, (long)getpid());
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = w;
     exr_result_t rv = exr_start_write(&w->ctx, temp, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv != EXR_ERR_SUCCESS) w->ctx = NULL;
@@ -528,11 +506,11 @@ coil_status coil_texture_write_exr(const coil_texture *tex, const char *path, ch
     if (rv == EXR_ERR_SUCCESS) rv = finished;
     coil_status st = COIL_OK;
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: cannot write the texture: %s", path, note_or(&w->note, rv));
+        snprintf(err, errlen, "%s: cannot write the texture: %s", path, coil_exr_result_message(&w->note, rv));
         st = COIL_ERROR_IO;
     } else if (rename(temp, path) != 0) {
         char reason[128];
-        describe_errno(errno, reason, sizeof reason);
+        coil_describe_errno(errno, reason, sizeof reason);
         snprintf(err, errlen, "%s: cannot write the texture: %s", path, reason);
         st = COIL_ERROR_IO;
     }

@@ -1,0 +1,25 @@
+/* Error messages from OpenEXRCore, shared by every reader and writer that
+ * uses it (image/exr.c, texture/texfile.c): the library's messages go to a
+ * buffer in the caller's struct, never to stderr. */
+#ifndef COIL_IMAGE_EXR_MESSAGE_H
+#define COIL_IMAGE_EXR_MESSAGE_H
+
+#include <openexr.h>
+#include <stddef.h>
+
+/* The first thing a reader or writer struct holds, so that the one error
+ * callback finds the buffer through the context's user data. */
+typedef struct coil_exr_message {
+    char text[256];
+} coil_exr_message;
+
+/* The error_handler_fn of an exr_context_initializer_t whose user_data
+ * points at a struct starting with a coil_exr_message: keeps the first
+ * message (later ones are consequences). */
+void coil_exr_on_error(exr_const_context_t ctxt, exr_result_t code, const char *message);
+/* The kept message, or OpenEXRCore's default one for rv. */
+const char *coil_exr_result_message(const coil_exr_message *message, exr_result_t rv);
+/* strerror_r into buf, or "error N". */
+void coil_describe_errno(int errnum, char *buf, size_t len);
+
+#endif
