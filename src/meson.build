@@ -1,6 +1,8 @@
 # One list per pipeline stage; each stage's folder owns its meson.build.
 coil_sources += files(
   'core/context.c',
+  'core/error.c',
+  'util/array.c',
   'util/mem.c',
   'util/vecmath.c',
   'scene/scene.c',

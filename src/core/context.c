@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "util/mem.h"
+#include "util/array.h"
 
 #define DEFAULT_MEMORY_LIMIT ((size_t)8 << 30) /* 8 GiB: a third of a 24 GiB machine */
 
@@ -46,49 +46,13 @@ void coil_context_set_warning_handler(coil_context *ctx, coil_message_fn fn, voi
 void coil_context_set_memory_limit(coil_context *ctx, size_t bytes) { ctx->memory_limit = bytes; }
 size_t coil_context_memory_limit(const coil_context *ctx) { return ctx->memory_limit; }
 
-coil_status coil_failv(coil_context *ctx, coil_status status, const char *fmt, va_list ap)
-{
-    if (ctx) vsnprintf(ctx->error, sizeof ctx->error, fmt, ap);
-    return status;
-}
-
-coil_status coil_fail(coil_context *ctx, coil_status status, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    coil_failv(ctx, status, fmt, ap);
-    va_end(ap);
-    return status;
-}
-
-void coil_warn(coil_context *ctx, const char *fmt, ...)
-{
-    if (!ctx || !ctx->warn) return;
-    char buf[COIL_ERROR_MAX];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    ctx->warn(ctx->warn_user, buf);
-}
-
-coil_status coil_check_memory(coil_context *ctx, double bytes, const char *what)
-{
-    if (!(bytes <= (double)ctx->memory_limit))
-        return coil_fail(ctx, COIL_ERROR_LIMIT,
-                         "%s needs about %.3g GiB, over the memory limit of %.3g GiB "
-                         "(raise it with --max-memory)",
-                         what, bytes / (1024.0 * 1024.0 * 1024.0),
-                         (double)ctx->memory_limit / (1024.0 * 1024.0 * 1024.0));
-    return COIL_OK;
-}
-
 /* Shader tables: short linear lists of descriptors, looked up by name once
  * per Surface or LightSource request. Both descriptor kinds start with their
  * name, so one table serves both. */
 typedef struct shader_table {
     const void ***items;
-    int *count, *cap;
+    int *count;
+    size_t *cap;
 } shader_table;
 
 static coil_status table_put(coil_context *ctx, shader_table t, const void *desc, const char *name,
@@ -99,13 +63,8 @@ static coil_status table_put(coil_context *ctx, shader_table t, const void *desc
             (*t.items)[i] = desc; /* a later registration replaces an earlier one */
             return COIL_OK;
         }
-    if (*t.count == *t.cap) {
-        int cap = *t.cap ? *t.cap * 2 : 16;
-        const void **grown = coil_realloc((void *)*t.items, (size_t)cap, sizeof *grown);
-        if (!grown) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory registering a shader");
-        *t.items = grown;
-        *t.cap = cap;
-    }
+    coil_status st = coil_array_reserve(t.items, t.cap, (size_t)*t.count + 1, sizeof **t.items, 0);
+    if (st != COIL_OK) return coil_fail_nomem(ctx, "registering a shader");
     (*t.items)[(*t.count)++] = desc;
     return COIL_OK;
 }

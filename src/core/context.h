@@ -2,11 +2,9 @@
 #ifndef COIL_CORE_CONTEXT_H
 #define COIL_CORE_CONTEXT_H
 
-#include <stdarg.h>
 #include "coil/coil.h"
 #include "coil/shader.h"
-
-#define COIL_ERROR_MAX 1024
+#include "core/error.h"
 
 struct coil_context {
     char error[COIL_ERROR_MAX];
@@ -15,20 +13,12 @@ struct coil_context {
     size_t memory_limit;
     /* registered shaders: coil_surface_shader_desc / coil_light_shader_desc */
     const void **surfaces;
-    int nsurfaces, surfaces_cap;
+    int nsurfaces;
+    size_t surfaces_cap;
     const void **lights;
-    int nlights, lights_cap;
+    int nlights;
+    size_t lights_cap;
 };
-
-/* Records a message and returns status, so callers can `return coil_fail(...)`. */
-coil_status coil_fail(coil_context *ctx, coil_status status, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-coil_status coil_failv(coil_context *ctx, coil_status status, const char *fmt, va_list ap);
-void coil_warn(coil_context *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-
-/* Fails with COIL_ERROR_LIMIT when `bytes` exceeds the context's memory limit;
- * `what` names the request in the message. */
-coil_status coil_check_memory(coil_context *ctx, double bytes, const char *what);
 
 const coil_surface_shader_desc *coil_find_surface_shader(const coil_context *ctx, const char *name);
 const coil_light_shader_desc *coil_find_light_shader(const coil_context *ctx, const char *name);

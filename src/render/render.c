@@ -844,42 +844,6 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
 
 /* ---- shadow maps ------------------------------------------------------- */
 
-/* The bound of the whole scene in camera space, for distant-light maps. */
-static void scene_bound(const coil_scene *scene, coil_vec3 *lo, coil_vec3 *hi)
-{
-    *lo = v3(INFINITY, INFINITY, INFINITY);
-    *hi = v3(-INFINITY, -INFINITY, -INFINITY);
-    size_t n;
-    count_top_patches(scene, PRIMS_ALL, &n);
-    coil_patch p = {0};
-    p.u1 = p.v1 = 1.0f;
-    for (int i = 0; i < scene->nprims; i++) {
-        const coil_primitive *prim = &scene->prims[i];
-        p.prim = prim;
-        coil_vec3 a, b;
-        if (prim->kind == COIL_PRIM_SPHERE) {
-            coil_patch_bound(&p, &a, &b);
-            *lo = v3_min(*lo, a);
-            *hi = v3_max(*hi, b);
-        } else if (prim->kind == COIL_PRIM_MESH) {
-            const coil_mesh *m = prim->u.mesh;
-            for (int v = 0; v < m->nverts; v++) {
-                *lo = v3_min(*lo, m->P[v]);
-                *hi = v3_max(*hi, m->P[v]);
-            }
-        } else {
-            const coil_curves *c = prim->u.curves;
-            float w = c->constant_width;
-            if (c->width)
-                for (int v = 0; v < c->total_varying; v++) w = fmaxf(w, c->width[v]);
-            for (int v = 0; v < c->total_verts; v++) {
-                *lo = v3_min(*lo, v3_sub(c->P[v], v3(w, w, w)));
-                *hi = v3_max(*hi, v3_add(c->P[v], v3(w, w, w)));
-            }
-        }
-    }
-}
-
 /* The light's camera: a perspective frustum around a spotlight's cone, or
  * an orthographic box around the scene for a distant light. */
 static void light_camera(const coil_scene *scene, const coil_light *l, int res, coil_camera *cam, coil_vec3 *eye,
@@ -895,7 +859,7 @@ static void light_camera(const coil_scene *scene, const coil_light *l, int res, 
         return;
     }
     coil_vec3 lo, hi;
-    scene_bound(scene, &lo, &hi);
+    coil_scene_bound(scene, 0, &lo, &hi);
     coil_vec3 centre = v3_scale(v3_add(lo, hi), 0.5f);
     float radius = 0.5f * v3_length(v3_sub(hi, lo)) * 1.02f + 1e-6f;
     coil_vec3 dir = v3_normalize(v3_sub(l->to, l->from));

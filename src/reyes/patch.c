@@ -1,5 +1,7 @@
 #include "reyes/patch.h"
 
+#include <math.h>
+
 void coil_patch_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
 {
     switch (p->prim->kind) {
@@ -39,4 +41,54 @@ float coil_patch_split_point(const coil_patch *p, int along_u)
 {
     if (!along_u && p->prim->kind == COIL_PRIM_CURVES) return coil_curve_split_point(p);
     return along_u ? 0.5f * (p->u0 + p->u1) : 0.5f * (p->v0 + p->v1);
+}
+
+static int finite_box(coil_vec3 lo, coil_vec3 hi)
+{
+    return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z && isfinite(lo.x + lo.y + lo.z + hi.x + hi.y + hi.z);
+}
+
+int coil_primitive_bound(const coil_primitive *prim, coil_vec3 *lo, coil_vec3 *hi)
+{
+    coil_vec3 a = v3(INFINITY, INFINITY, INFINITY), b = v3(-INFINITY, -INFINITY, -INFINITY);
+    switch (prim->kind) {
+    case COIL_PRIM_SPHERE: {
+        coil_patch whole = {.prim = prim, .u1 = 1.0f, .v1 = 1.0f};
+        coil_sphere_bound(&whole, &a, &b);
+        break;
+    }
+    case COIL_PRIM_MESH: {
+        const coil_mesh *m = prim->u.mesh;
+        for (int v = 0; v < m->nverts; v++) {
+            a = v3_min(a, m->P[v]);
+            b = v3_max(b, m->P[v]);
+        }
+        break;
+    }
+    case COIL_PRIM_CURVES: {
+        const coil_curves *c = prim->u.curves;
+        float w = c->constant_width;
+        if (c->width)
+            for (int v = 0; v < c->total_varying; v++) w = fmaxf(w, c->width[v]);
+        coil_vec3 pad = v3(w, w, w);
+        for (int v = 0; v < c->total_verts; v++) {
+            a = v3_min(a, v3_sub(c->P[v], pad));
+            b = v3_max(b, v3_add(c->P[v], pad));
+        }
+        break;
+    }
+    }
+    *lo = v3_min(*lo, a);
+    *hi = v3_max(*hi, b);
+    return finite_box(a, b);
+}
+
+int coil_scene_bound(const coil_scene *scene, int first, coil_vec3 *lo, coil_vec3 *hi)
+{
+    *lo = v3(INFINITY, INFINITY, INFINITY);
+    *hi = v3(-INFINITY, -INFINITY, -INFINITY);
+    int any = 0;
+    for (int i = first < 0 ? 0 : first; i < scene->nprims; i++)
+        if (coil_primitive_bound(&scene->prims[i], lo, hi)) any = 1;
+    return any && finite_box(*lo, *hi);
 }

@@ -26,6 +26,16 @@ static inline int coil_patch_splits_u(const coil_patch *p) { return p->prim->kin
 
 /* Camera-space bounding box of the patch (conservative). */
 void coil_patch_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
+/* Camera-space bounding box of a whole primitive, the one bound every stage
+ * uses (shadow cameras, the light rig, culling): spheres as their patch
+ * bound, meshes their vertices, curves their vertices grown on every axis by
+ * the widest width (conservative: a width is a diameter, and a cubic curve
+ * lies inside its control hull). Returns 1 when the box is non-empty and
+ * finite; otherwise lo/hi are still grown by what was seen. */
+int coil_primitive_bound(const coil_primitive *prim, coil_vec3 *lo, coil_vec3 *hi);
+/* The union of coil_primitive_bound over scene->prims[first .. nprims),
+ * starting from an empty box; 1 when some primitive gave a finite box. */
+int coil_scene_bound(const coil_scene *scene, int first, coil_vec3 *lo, coil_vec3 *hi);
 /* Positions at (nu+1) x (nv+1) parameter points (for size estimates). */
 void coil_patch_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
 /* Fills g (P, N, Ng, dPdu, dPdv, u, v, s, t, du, dv, Cs, Os; not I) with
