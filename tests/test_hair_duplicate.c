@@ -4,7 +4,7 @@
 #include "hair/control.h"
 #include "hair/duplicate.h"
 #include "hair/style.h"
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "hair_meshes.h"
 
 #define LIMIT ((size_t)1 << 30)
@@ -18,7 +18,7 @@ static double turk_chi_square(uint64_t seed)
     const int n = 40000;
     int count[4] = {0, 0, 0, 0};
     for (int i = 0; i < n; i++) {
-        float r1 = coil_hair_random(seed, 99, (uint64_t)i, 0, 0), r2 = coil_hair_random(seed, 99, (uint64_t)i, 0, 1);
+        float r1 = coil_random4(seed, 99, (uint64_t)i, 0, 0), r2 = coil_random4(seed, 99, (uint64_t)i, 0, 1);
         coil_vec3 b = coil_triangle_uniform_bary(r1, r2);
         assert_true(b.x >= 0 && b.y >= 0 && b.z >= 0);
         assert_near(b.x + b.y + b.z, 1.0, 1e-6);

@@ -3,7 +3,7 @@
 #include <float.h>
 #include <string.h>
 #include "hair/control.h"
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "hair/head_sdf.h"
 #include "hair/duplicate.h"
 #include "hair/polyline.h"
@@ -67,9 +67,9 @@ static void sdf_matches_brute_force(void **state)
     fixture *f = *state;
     for (int i = 0; i < 600; i++) {
         /* Radii from 0.2 to 5: inside, near the surface, outside the grid. */
-        float r = 0.2f + 4.8f * coil_hair_random(7, 1, (uint64_t)i, 0, 0);
-        if (i % 3 == 0) r = 0.97f + 0.06f * coil_hair_random(7, 1, (uint64_t)i, 0, 0);
-        float z = 1 - 2 * coil_hair_random(7, 1, (uint64_t)i, 0, 1), phi = 2 * COIL_PI * coil_hair_random(7, 1, (uint64_t)i, 0, 2);
+        float r = 0.2f + 4.8f * coil_random4(7, 1, (uint64_t)i, 0, 0);
+        if (i % 3 == 0) r = 0.97f + 0.06f * coil_random4(7, 1, (uint64_t)i, 0, 0);
+        float z = 1 - 2 * coil_random4(7, 1, (uint64_t)i, 0, 1), phi = 2 * COIL_PI * coil_random4(7, 1, (uint64_t)i, 0, 2);
         coil_vec3 p = v3_scale(v3(sqrtf(1 - z * z) * cosf(phi), sqrtf(1 - z * z) * sinf(phi), z), r);
         coil_head_hit hit = coil_head_sdf_query(&f->sdf, p);
         float best = FLT_MAX;

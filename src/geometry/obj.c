@@ -23,6 +23,7 @@
 #include <string.h>
 
 #include "util/mem.h"
+#include "util/random.h"
 #include "util/vecmath.h"
 
 /* ---- messages ---------------------------------------------------------- */
@@ -427,13 +428,6 @@ static int read_face(obj_parser *P, const obj_token *keyword)
 
 /* ---- group and material names ------------------------------------------ */
 
-static uint64_t hash_bytes(const char *s, size_t len)
-{
-    uint64_t h = 0xCBF29CE484222325ull; /* FNV-1a */
-    for (size_t i = 0; i < len; i++) h = (h ^ (unsigned char)s[i]) * 0x100000001B3ull;
-    return h;
-}
-
 static void names_free(obj_names *t)
 {
     for (int i = 0; i < t->count; i++) free(t->names[i]);
@@ -448,7 +442,7 @@ static int names_rehash(obj_names *t, size_t nslots)
     if (!slots) return 0;
     for (size_t i = 0; i < nslots; i++) slots[i] = -1;
     for (int k = 0; k < t->count; k++) {
-        size_t slot = (size_t)hash_bytes(t->names[k], strlen(t->names[k])) & (nslots - 1);
+        size_t slot = (size_t)coil_hash_bytes(t->names[k], strlen(t->names[k])) & (nslots - 1);
         while (slots[slot] >= 0) slot = (slot + 1) & (nslots - 1);
         slots[slot] = k;
     }
@@ -463,7 +457,7 @@ static int names_intern(obj_names *t, const char *s, size_t len)
 {
     if (t->nslots == 0 && !names_rehash(t, 16)) return -1;
     size_t mask = t->nslots - 1;
-    size_t slot = (size_t)hash_bytes(s, len) & mask;
+    size_t slot = (size_t)coil_hash_bytes(s, len) & mask;
     for (int k; (k = t->slots[slot]) >= 0; slot = (slot + 1) & mask)
         if (strlen(t->names[k]) == len && memcmp(t->names[k], s, len) == 0) return k;
     if (t->count == INT_MAX) return -1;

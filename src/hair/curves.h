@@ -13,6 +13,18 @@
 #include <stddef.h>
 #include "coil/coil.h"
 #include "coil/shader.h"
+#include "util/random.h"
+
+/* Random streams of the hair operations (util/random.h coil_random4): each
+ * operation draws from its own, so adding one leaves the others' draws. */
+enum {
+    COIL_HAIR_STREAM_DUPLICATE = 1,
+    COIL_HAIR_STREAM_INTERPOLATE,
+    COIL_HAIR_STREAM_PHASE,
+    COIL_HAIR_STREAM_LENGTH,
+    COIL_HAIR_STREAM_JITTER,
+    COIL_HAIR_STREAM_COLOUR
+};
 
 typedef struct coil_hair_curves {
     int ncurves;

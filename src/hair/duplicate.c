@@ -4,7 +4,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "util/vecmath.h"
 
 coil_vec3 coil_triangle_uniform_bary(float r1, float r2)
@@ -56,8 +56,8 @@ coil_status coil_hair_duplicate(const coil_hair_curves *controls, const coil_sca
         for (int k = params->keep_controls ? -1 : 0; k < params->copies; k++) {
             coil_vec3 bary = controls->root_bary[c], normal = controls->root_N[c], move = v3(0, 0, 0);
             if (k >= 0) {
-                float r1 = coil_hair_random(params->seed, COIL_HAIR_STREAM_DUPLICATE, (uint64_t)c, (uint64_t)k, 0);
-                float r2 = coil_hair_random(params->seed, COIL_HAIR_STREAM_DUPLICATE, (uint64_t)c, (uint64_t)k, 1);
+                float r1 = coil_random4(params->seed, COIL_HAIR_STREAM_DUPLICATE, (uint64_t)c, (uint64_t)k, 0);
+                float r2 = coil_random4(params->seed, COIL_HAIR_STREAM_DUPLICATE, (uint64_t)c, (uint64_t)k, 1);
                 bary = coil_triangle_uniform_bary(r1, r2);
                 normal = coil_scalp_normal(scalp, tri, bary);
                 move = v3_sub(coil_scalp_point(scalp, tri, bary), anchor);

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "hair/duplicate.h"
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "hair/polyline.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -195,10 +195,10 @@ coil_status coil_hair_interpolate(const coil_hair_curves *controls, const coil_s
         first = controls->total_points;
     }
     for (int h = 0; h < params->count; h++, curve++) {
-        double x = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 0) * area;
+        double x = coil_random4(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 0) * area;
         int tri = pick_triangle(cumulative, scalp->ntris, x);
-        float r1 = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 1);
-        float r2 = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 2);
+        float r1 = coil_random4(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 1);
+        float r2 = coil_random4(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 2);
         coil_vec3 bary = coil_triangle_uniform_bary(r1, r2);
         coil_vec3 root = coil_scalp_point(scalp, tri, bary), normal = coil_scalp_normal(scalp, tri, bary);
         int index[COIL_INTERPOLATE_MAX_NEIGHBOURS];

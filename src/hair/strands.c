@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -80,7 +80,7 @@ coil_status coil_hair_emit(const coil_hair_curves *curves, const coil_emit_param
             w[j] = params->root_width + (params->tip_width - params->root_width) * u;
         }
         if (out->Cs) {
-            float u = coil_hair_random(params->seed, COIL_HAIR_STREAM_COLOUR, (uint64_t)i, 0, 0);
+            float u = coil_random4(params->seed, COIL_HAIR_STREAM_COLOUR, (uint64_t)i, 0, 0);
             out->Cs[i] = rgb_scale(params->colour, 1.0f + params->colour_variation * (2.0f * u - 1.0f));
         }
     }

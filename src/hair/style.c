@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "hair/polyline.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -235,7 +235,7 @@ static coil_status wave(coil_hair_curves *c, const coil_style_op *op, size_t mem
 
         arc_lengths(q, m, s);
         float phase = op->phase;
-        if (op->random_phase) phase += 2.0f * COIL_PI * coil_hair_random(op->seed, COIL_HAIR_STREAM_PHASE, (uint64_t)i, 0, 0);
+        if (op->random_phase) phase += 2.0f * COIL_PI * coil_random4(op->seed, COIL_HAIR_STREAM_PHASE, (uint64_t)i, 0, 0);
         coil_vec3 tangent = c->root_N[i], frame = v3(0, 0, 0);
         for (int j = 0; j < m; j++) {
             coil_vec3 d = v3_sub(q[j + 1 < m ? j + 1 : j], q[j > 0 ? j - 1 : j]);
@@ -272,7 +272,7 @@ static void scale_lengths(coil_hair_curves *c, const coil_style_op *op)
     for (int i = 0; i < c->ncurves; i++) {
         coil_vec3 *p = c->P + c->first_point[i];
         float f = op->min_factor +
-                  (op->max_factor - op->min_factor) * coil_hair_random(op->seed, COIL_HAIR_STREAM_LENGTH, (uint64_t)i, 0, 0);
+                  (op->max_factor - op->min_factor) * coil_random4(op->seed, COIL_HAIR_STREAM_LENGTH, (uint64_t)i, 0, 0);
         for (int j = 1; j < c->npoints[i]; j++) p[j] = v3_add(p[0], v3_scale(v3_sub(p[j], p[0]), f));
     }
 }
@@ -360,9 +360,9 @@ static void jitter(coil_hair_curves *c, const coil_style_op *op, float *s)
         if (!(length > 0.0f)) continue;
         for (int j = 1; j < n; j++) {
             /* Uniform in the unit ball: uniform direction, radius cbrt(u). */
-            float z = 1.0f - 2.0f * coil_hair_random(op->seed, COIL_HAIR_STREAM_JITTER, (uint64_t)i, (uint64_t)j, 0);
-            float phi = 2.0f * COIL_PI * coil_hair_random(op->seed, COIL_HAIR_STREAM_JITTER, (uint64_t)i, (uint64_t)j, 1);
-            float r = cbrtf(coil_hair_random(op->seed, COIL_HAIR_STREAM_JITTER, (uint64_t)i, (uint64_t)j, 2));
+            float z = 1.0f - 2.0f * coil_random4(op->seed, COIL_HAIR_STREAM_JITTER, (uint64_t)i, (uint64_t)j, 0);
+            float phi = 2.0f * COIL_PI * coil_random4(op->seed, COIL_HAIR_STREAM_JITTER, (uint64_t)i, (uint64_t)j, 1);
+            float r = cbrtf(coil_random4(op->seed, COIL_HAIR_STREAM_JITTER, (uint64_t)i, (uint64_t)j, 2));
             float xy = sqrtf(fmaxf(0.0f, 1.0f - z * z));
             coil_vec3 v = v3(xy * cosf(phi), xy * sinf(phi), z);
             p[j] = v3_add(p[j], v3_scale(v, op->amount * r * s[j] / length));

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "render/random.h"
+#include "util/random.h"
 #include "util/mem.h"
 
 /* The hash of a pixel, shared by its samples. */

@@ -11,7 +11,7 @@
 
 #include <stddef.h>
 #include "coil/coil.h"
-#include "scene/scene.h"
+#include "image/display.h"
 
 typedef struct coil_image_sink coil_image_sink;
 

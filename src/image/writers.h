@@ -5,7 +5,7 @@
 #define COIL_IMAGE_WRITERS_H
 
 #include <stddef.h>
-#include "scene/scene.h"
+#include "image/display.h"
 
 typedef struct coil_png_writer coil_png_writer;
 coil_png_writer *coil_png_writer_open(int fd, const coil_display *display, int width,

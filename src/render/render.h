@@ -3,7 +3,7 @@
 #define COIL_RENDER_RENDER_H
 
 #include "coil/coil.h"
-#include "render/random.h"
+#include "util/random.h"
 #include "scene/scene.h"
 #include "shadow/shadow.h"
 

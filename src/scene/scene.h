@@ -7,6 +7,7 @@
 
 #include "coil/coil.h"
 #include "coil/shader.h"
+#include "image/display.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -16,22 +17,6 @@ typedef enum coil_filter_kind {
     COIL_FILTER_BOX, COIL_FILTER_TRIANGLE, COIL_FILTER_CATMULL_ROM,
     COIL_FILTER_GAUSSIAN, COIL_FILTER_SINC
 } coil_filter_kind;
-
-typedef enum coil_display_format { COIL_DISPLAY_PNG, COIL_DISPLAY_EXR } coil_display_format;
-
-enum { COIL_CHANNEL_RGB = 1, COIL_CHANNEL_A = 2, COIL_CHANNEL_Z = 4 };
-
-typedef struct coil_display {
-    const char *path;          /* file name, as resolved */
-    coil_display_format format;
-    unsigned channels;         /* COIL_CHANNEL_* mask: "rgb", "rgba", "z", "rgbaz" */
-    int bits;                  /* PNG: 8 or 16 */
-    int zfile;                 /* Display type "zfile"/"shadow": an EXR depth map for shadows */
-    /* For zfiles, filled by the renderer: the camera that made the map, so
-     * a later render can look it up (see shadow/shadow_file.c). */
-    int shadow_camera_count;
-    float shadow_camera[32];
-} coil_display;
 
 typedef struct coil_options {
     int xres, yres;            /* Format; default 640 480 */

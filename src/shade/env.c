@@ -7,7 +7,7 @@
 
 #include "shade/shading.h"
 #include "shadow/shadow.h"
-#include "render/random.h"
+#include "util/random.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "render/random.h"
+#include "util/random.h"
 
 void coil_depth_map_free(coil_depth_map *m)
 {
