@@ -46,9 +46,8 @@ test-asan: $(ASAN_BUILD)/build.ninja
 	  $(MESON) test -C $(ASAN_BUILD) --print-errorlogs
 
 # The whole suite under valgrind memcheck: any error or definite leak fails.
-# COIL_TIME_SCALE stretches the tests' speed bounds for valgrind's slowdown.
 test-valgrind: all
-	COIL_TIME_SCALE=100 $(MESON) test -C $(BUILD) --print-errorlogs --timeout-multiplier=10 \
+	$(MESON) test -C $(BUILD) --print-errorlogs --timeout-multiplier=10 \
 	  --wrap='valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite'
 
 # libFuzzer targets (fuzz/, docs/robustness.md): clang with ASan + UBSan.

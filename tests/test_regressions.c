@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "coil/coil.h"
@@ -44,13 +43,6 @@ static void silent(void *user, const char *message)
 {
     (void)user;
     (void)message;
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
 /* fuzz_scene: `Curves "cubic" [] ...` read an empty integer array before
@@ -92,14 +84,11 @@ static void camera_inside_geometry_finishes(void **state)
     s.threads = 2;
     coil_image *img = NULL;
     s.image_out = &img;
-    double t0 = now();
+    /* The hang took minutes: the test harness's timeout catches it. */
     coil_status st = coil_render(ctx, scene, &s, NULL);
-    double seconds = now() - t0;
     if (st != COIL_OK) fail_msg("render: %s", coil_context_error(ctx));
     assert_non_null(img);
     assert_int_equal(img->width, 640);
-    /* Generous for valgrind; the hang took minutes even natively. */
-    if (seconds > 120.0) fail_msg("render took %.1f s", seconds);
     coil_image_free(img);
     coil_scene_free(scene);
     coil_context_free(ctx);

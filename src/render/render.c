@@ -13,7 +13,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "core/context.h"
@@ -23,16 +22,11 @@
 #include "render/render.h"
 #include "reyes/dice.h"
 #include "shade/shading.h"
+#include "shadow/make.h"
 #include "shadow/shadow.h"
 #include "shadow/shadow_file.h"
+#include "util/clock.h"
 #include "util/mem.h"
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
 
 void coil_render_settings_init(coil_render_settings *s)
 {
@@ -42,21 +36,12 @@ void coil_render_settings_init(coil_render_settings *s)
 
 /* ---- set-up: top-level patches and bucket lists ------------------------ */
 
-/* Which primitives a pass renders: all, only those not marked hair, or
- * only hair (LeBlanc's separate scene and hair shadow maps). */
-typedef enum prim_filter { PRIMS_ALL, PRIMS_SCENE, PRIMS_HAIR } prim_filter;
-
-static int wanted(const coil_primitive *p, prim_filter f)
-{
-    return f == PRIMS_ALL || (f == PRIMS_HAIR) == (p->attr->hair != 0);
-}
-
-static int count_top_patches(const coil_scene *scene, prim_filter f, size_t *out)
+static int count_top_patches(const coil_scene *scene, coil_prim_filter f, size_t *out)
 {
     size_t n = 0;
     for (int i = 0; i < scene->nprims; i++) {
         const coil_primitive *p = &scene->prims[i];
-        if (!wanted(p, f)) continue;
+        if (!coil_prim_wanted(p, f)) continue;
         switch (p->kind) {
         case COIL_PRIM_SPHERE: n += 1; break;
         case COIL_PRIM_MESH: n += (size_t)p->u.mesh->ntris; break;
@@ -70,7 +55,7 @@ static int count_top_patches(const coil_scene *scene, prim_filter f, size_t *out
     return 1;
 }
 
-static void fill_top_patches(const coil_scene *scene, prim_filter f, coil_vec3 eye, int eye_is_direction,
+static void fill_top_patches(const coil_scene *scene, coil_prim_filter f, coil_vec3 eye, int eye_is_direction,
                              coil_patch *patches)
 {
     size_t n = 0;
@@ -80,7 +65,7 @@ static void fill_top_patches(const coil_scene *scene, prim_filter f, coil_vec3 e
     base.eye_is_direction = eye_is_direction;
     for (int i = 0; i < scene->nprims; i++) {
         const coil_primitive *p = &scene->prims[i];
-        if (!wanted(p, f)) continue;
+        if (!coil_prim_wanted(p, f)) continue;
         base.prim = p;
         switch (p->kind) {
         case COIL_PRIM_SPHERE:
@@ -112,16 +97,8 @@ typedef struct strip {
     int done;                   /* buckets finished in this strip */
 } strip;
 
-/* What a pass makes: the image, a depth map or a deep shadow map. */
-typedef enum job_mode { JOB_IMAGE, JOB_DEPTH, JOB_DEEP } job_mode;
-
-/* A deep-map bucket's result: per texel a run of (z, visibility) steps. */
-typedef struct deep_bucket {
-    int x0, y0, w, h;
-    uint32_t *counts;           /* w*h */
-    float *z, *vis;
-    size_t n, cap;
-} deep_bucket;
+/* What a pass makes: the image, or a map from a light (shadow/make.c). */
+typedef enum job_mode { JOB_IMAGE, JOB_MAP } job_mode;
 
 typedef struct job {
     coil_context *ctx;
@@ -129,10 +106,8 @@ typedef struct job {
     job_mode mode;
     const coil_light_shadows *shadows; /* image passes: per scene light, or NULL */
     const volatile sig_atomic_t *cancel;
-    float opaque_threshold;     /* depth passes */
+    const coil_map_pass *map;   /* map passes: what to draw, where texels go */
     int midpoint;
-    coil_depth_map *depth_out;
-    deep_bucket *deep_out;      /* nbuckets */
     coil_camera camera;
     coil_filter_table filter;
     int xs, ys;
@@ -217,7 +192,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     job *j = w->job;
     coil_grid *g = &w->grid;
     const coil_camera *cam = &j->camera;
-    double t0 = now_seconds();
+    double t0 = coil_now_seconds();
     coil_patch_dice(patch, nu, nv, g);
     float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY;
     for (int k = 0; k < g->count; k++) {
@@ -231,7 +206,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
         miny = fminf(miny, r.y);
         maxy = fmaxf(maxy, r.y);
     }
-    double t1 = now_seconds();
+    double t1 = coil_now_seconds();
     w->stats.seconds_dice += t1 - t0;
     const float *reg = w->dicer.region;
     if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
@@ -257,14 +232,14 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     w->env.attr = attr;
     attr->surface->desc->shade(attr->surface->data, &sg, &w->env);
     if (ribbon) spread_rows(g, nv);
-    double t2 = now_seconds();
+    double t2 = coil_now_seconds();
     w->stats.seconds_shade += t2 - t1;
     w->stats.grids++;
     w->stats.shaded_points += (uint64_t)shaded;
     /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
     int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
-    w->stats.seconds_sample += now_seconds() - t2;
+    w->stats.seconds_sample += coil_now_seconds() - t2;
 }
 
 static int wait_for_strip(job *j, int row)
@@ -275,114 +250,6 @@ static int wait_for_strip(job *j, int row)
     int ok = !j->failed;
     pthread_mutex_unlock(&j->lock);
     return ok;
-}
-
-/* Depth map texels: the nearest opaque depth over the texel's samples, or
- * Woo's midpoint between the two nearest surfaces. */
-static void store_depth(job *j, const coil_sample_buffer *sb, int x0, int y0, int w, int h)
-{
-    coil_depth_map *m = j->depth_out;
-    for (int y = y0; y < y0 + h; y++)
-        for (int x = x0; x < x0 + w; x++) {
-            int s0 = ((y - sb->py0) * sb->pw + (x - sb->px0)) * sb->spp;
-            float d = INFINITY;
-            for (int s = s0; s < s0 + sb->spp; s++) {
-                float z = sb->zopaque[s];
-                if (sb->zsecond && z < INFINITY && sb->zsecond[s] < INFINITY) z = 0.5f * (z + sb->zsecond[s]);
-                d = fminf(d, z);
-            }
-            m->depth[(size_t)y * (size_t)m->width + (size_t)x] = d;
-        }
-}
-
-static int deep_push(deep_bucket *d, float z, float v)
-{
-    if (d->n == d->cap) {
-        size_t cap = d->cap ? d->cap * 2 : 4096;
-        float *nz = coil_realloc(d->z, cap, sizeof *nz);
-        if (!nz) return 0;
-        d->z = nz;
-        float *nv = coil_realloc(d->vis, cap, sizeof *nv);
-        if (!nv) return 0;
-        d->vis = nv;
-        d->cap = cap;
-    }
-    d->z[d->n] = z;
-    d->vis[d->n] = v;
-    d->n++;
-    return 1;
-}
-
-typedef struct deep_event {
-    float z, o;
-    int sample;
-} deep_event;
-
-static int cmp_event(const void *a, const void *b)
-{
-    const deep_event *x = a, *y = b;
-    if (x->z != y->z) return x->z < y->z ? -1 : 1;
-    return x->sample - y->sample;
-}
-
-/* The visibility of a texel is the mean over its samples of the product of
- * (1 - opacity) of everything in front (Lokovic & Veach 2000). Steps
- * smaller than DEEP_TOLERANCE are merged into the next. */
-#define DEEP_TOLERANCE 0.002f
-#define DEEP_MAX_EVENTS 4096
-
-static int store_deep(deep_bucket *d, const coil_sample_buffer *sb, int x0, int y0, int w, int h)
-{
-    d->x0 = x0;
-    d->y0 = y0;
-    d->w = w;
-    d->h = h;
-    d->n = 0;
-    d->counts = coil_calloc((size_t)w * (size_t)h, sizeof *d->counts);
-    deep_event *ev = coil_alloc(DEEP_MAX_EVENTS, sizeof *ev);
-    float *trans = coil_alloc((size_t)sb->spp, sizeof *trans);
-    if (!d->counts || !ev || !trans) {
-        free(ev);
-        free(trans);
-        return 0;
-    }
-    for (int y = y0; y < y0 + h; y++)
-        for (int x = x0; x < x0 + w; x++) {
-            int s0 = ((y - sb->py0) * sb->pw + (x - sb->px0)) * sb->spp;
-            int n = 0;
-            for (int k = 0; k < sb->spp; k++) {
-                int s = s0 + k;
-                trans[k] = 1.0f;
-                if (sb->zopaque[s] < INFINITY && n < DEEP_MAX_EVENTS) ev[n++] = (deep_event){sb->zopaque[s], 1.0f, k};
-                for (int f = sb->head[s]; f >= 0 && n < DEEP_MAX_EVENTS; f = sb->frags[f].next) {
-                    const coil_fragment *fr = &sb->frags[f];
-                    if (!(fr->z < sb->zopaque[s])) continue;
-                    ev[n++] = (deep_event){fr->z, (fr->o.r + fr->o.g + fr->o.b) * (1.0f / 3.0f), k};
-                }
-            }
-            qsort(ev, (size_t)n, sizeof *ev, cmp_event);
-            float mean = 1.0f, last = 1.0f, inv = 1.0f / (float)sb->spp;
-            uint32_t count = 0;
-            for (int e = 0; e < n; e++) {
-                float before = trans[ev[e].sample];
-                trans[ev[e].sample] = before * (1.0f - fminf(1.0f, fmaxf(0.0f, ev[e].o)));
-                mean += (trans[ev[e].sample] - before) * inv;
-                int final = e == n - 1;
-                if (last - mean >= DEEP_TOLERANCE || (final && mean != last)) {
-                    if (!deep_push(d, ev[e].z, fmaxf(0.0f, mean))) {
-                        free(ev);
-                        free(trans);
-                        return 0;
-                    }
-                    last = mean;
-                    count++;
-                }
-            }
-            d->counts[(y - y0) * w + (x - x0)] = count;
-        }
-    free(ev);
-    free(trans);
-    return 1;
 }
 
 static void render_bucket(worker *w, int b)
@@ -406,11 +273,9 @@ static void render_bucket(worker *w, int b)
     w->stats.sample_hits += w->samples.hits;
     w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
 
-    double t0 = now_seconds();
-    if (j->mode == JOB_DEPTH) {
-        store_depth(j, &w->samples, x0, y0, bw, bh);
-    } else if (j->mode == JOB_DEEP) {
-        if (!store_deep(&j->deep_out[b], &w->samples, x0, y0, bw, bh)) fail_job(j, "out of memory for a deep shadow map");
+    double t0 = coil_now_seconds();
+    if (j->mode == JOB_MAP) {
+        if (!j->map->store(j->map->user, &w->samples, x0, y0, bw, bh)) fail_job(j, j->map->store_failure);
     } else {
         coil_samples_resolve(&w->samples);
         strip *st = &j->strips[byi % STRIPS_IN_FLIGHT];
@@ -422,7 +287,7 @@ static void render_bucket(worker *w, int b)
         if (st->done == j->bx) pthread_cond_broadcast(&j->changed);
         pthread_mutex_unlock(&j->lock);
     }
-    w->stats.seconds_filter += now_seconds() - t0;
+    w->stats.seconds_filter += coil_now_seconds() - t0;
 }
 
 static void *worker_main(void *arg)
@@ -455,8 +320,8 @@ static int worker_init(worker *w, job *j)
     if (!coil_samples_init(&w->samples, j->xs, j->ys, max_w, max_h, j->seed, j->camera.near_clip,
                            j->camera.far_clip))
         return 0;
-    if (j->mode != JOB_IMAGE &&
-        !coil_samples_depth_mode(&w->samples, j->opaque_threshold, j->mode == JOB_DEEP, j->midpoint))
+    if (j->mode == JOB_MAP &&
+        !coil_samples_depth_mode(&w->samples, j->map->opaque_threshold, j->map->keep_transparent, j->midpoint))
         return 0;
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
@@ -640,15 +505,13 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
 /* Shared by every pass: patches of the wanted primitives, sorted into the
  * buckets their raster bounds touch (grown by the filter radius), in two
  * passes (count, then fill). */
-static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, prim_filter pf, coil_vec3 eye,
+static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
                                  int eye_is_direction, job *j)
 {
     const coil_options *opt = &scene->options;
     j->scene = scene;
     j->bucket_size = opt->bucket_size >= 4 && opt->bucket_size <= 1024 ? opt->bucket_size : 32;
-    /* Shadow maps have no filter margin and one sample a texel: bigger
-     * buckets split large surfaces fewer times. */
-    if (j->mode != JOB_IMAGE) j->bucket_size = 128;
+    if (j->mode == JOB_MAP) j->bucket_size = j->map->bucket_size;
     j->grid_size = opt->grid_size >= 4 && opt->grid_size <= 65536 ? opt->grid_size : 256;
     j->width = j->camera.x1 - j->camera.x0;
     j->height = j->camera.y1 - j->camera.y0;
@@ -722,10 +585,6 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, pri
             if (!j->strips[i].rgba || !j->strips[i].z)
                 return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
         }
-    if (j->mode == JOB_DEEP) {
-        j->deep_out = coil_calloc((size_t)j->nbuckets, sizeof *j->deep_out);
-        if (!j->deep_out) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a deep shadow map");
-    }
     return COIL_OK;
 }
 
@@ -739,13 +598,6 @@ static void free_job(job *j)
         free(j->strips[i].rgba);
         free(j->strips[i].z);
     }
-    if (j->deep_out)
-        for (int b = 0; b < j->nbuckets; b++) {
-            free(j->deep_out[b].counts);
-            free(j->deep_out[b].z);
-            free(j->deep_out[b].vis);
-        }
-    free(j->deep_out);
 }
 
 static void add_stats(coil_render_stats *total, const coil_render_stats *w)
@@ -816,9 +668,9 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
             int y = row * j->bucket_size;
             int rows = j->bucket_size;
             if (y + rows > j->height) rows = j->height - y;
-            double t0 = now_seconds();
+            double t0 = coil_now_seconds();
             if (!write_strip(j, out, sp, y, rows)) break;
-            stats->seconds_output += now_seconds() - t0;
+            stats->seconds_output += coil_now_seconds() - t0;
             pthread_mutex_lock(&j->lock);
             sp->done = 0;
             j->rows_written = row + 1;
@@ -842,140 +694,45 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     return st;
 }
 
-/* ---- shadow maps ------------------------------------------------------- */
+/* ---- passes from lights (shadow/make.c decides what they are) ---------- */
 
-/* The light's camera: a perspective frustum around a spotlight's cone, or
- * an orthographic box around the scene for a distant light. */
-static void light_camera(const coil_scene *scene, const coil_light *l, int res, coil_camera *cam, coil_vec3 *eye,
-                         int *eye_is_direction)
-{
-    if (l->is_spot) {
-        coil_mat4 view = coil_light_view(l->from, l->to);
-        float fov = 2.0f * l->coneangle * 180.0f / COIL_PI * 1.05f;
-        if (fov > 170.0f) fov = 170.0f;
-        coil_camera_init_view(cam, &view, 1, fov, 1.0f, res, res, 1e-4f, 1e30f);
-        *eye = l->from;
-        *eye_is_direction = 0;
-        return;
-    }
-    coil_vec3 lo, hi;
-    coil_scene_bound(scene, 0, &lo, &hi);
-    coil_vec3 centre = v3_scale(v3_add(lo, hi), 0.5f);
-    float radius = 0.5f * v3_length(v3_sub(hi, lo)) * 1.02f + 1e-6f;
-    coil_vec3 dir = v3_normalize(v3_sub(l->to, l->from));
-    coil_vec3 from = v3_sub(centre, v3_scale(dir, 2.0f * radius));
-    coil_mat4 view = coil_light_view(from, v3_add(from, dir));
-    coil_camera_init_view(cam, &view, 0, 0.0f, radius, res, res, 1e-6f, 1e30f);
-    *eye = dir;
-    *eye_is_direction = 1;
-}
+/* What a map pass needs from the renderer besides the pass itself. */
+typedef struct map_renderer {
+    coil_context *ctx;
+    const coil_scene *scene;
+    int threads;
+    const volatile sig_atomic_t *cancel;
+} map_renderer;
 
-/* Renders one map of a light's shadows: depth (min or midpoint) or deep. */
-static coil_status render_shadow_pass(coil_context *ctx, const coil_scene *scene, const coil_light *l,
-                                      prim_filter pf, job_mode mode, int threads, coil_light_shadows *out,
-                                      coil_depth_map *map, const volatile sig_atomic_t *cancel,
-                                      coil_render_stats *stats)
+static coil_status draw_map_pass(void *renderer, const coil_map_pass *pass, coil_render_stats *stats)
 {
+    const map_renderer *r = renderer;
+    coil_context *ctx = r->ctx;
     job *j = coil_calloc(1, sizeof *j);
     if (!j) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
     j->ctx = ctx;
-    j->mode = mode;
-    j->cancel = cancel; /* a big shadow map takes long too: SIGINT stops it */
-    int res = l->shadow.resolution;
-    coil_vec3 eye;
-    int eye_is_direction;
-    light_camera(scene, l, res, &j->camera, &eye, &eye_is_direction);
-    out->camera = j->camera;
-    j->xs = j->ys = mode == JOB_DEEP ? 2 : 1; /* one jittered sample a texel (LeBlanc) */
-    j->seed = coil_mix64(scene->options.seed ^ 0x5ad0ull);
-    j->opaque_threshold = mode == JOB_DEEP ? 1.0f : l->shadow.threshold;
-    j->midpoint = l->shadow.midpoint < 0 ? scene->options.depth_midpoint : l->shadow.midpoint;
-    coil_status st = coil_check_memory(ctx, (double)res * res * (mode == JOB_DEEP ? 64.0 : 4.0), "a shadow map");
-    if (st == COIL_OK && !coil_filter_table_init(&j->filter, COIL_FILTER_BOX, 1.0f, 1.0f))
+    j->mode = JOB_MAP;
+    j->map = pass;
+    j->cancel = r->cancel; /* a big shadow map takes long too: SIGINT stops it */
+    j->camera = pass->camera;
+    j->xs = j->ys = pass->samples;
+    j->seed = pass->seed;
+    j->midpoint = pass->midpoint;
+    coil_status st = COIL_OK;
+    if (!coil_filter_table_init(&j->filter, COIL_FILTER_BOX, 1.0f, 1.0f))
         st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
-    if (st == COIL_OK && mode == JOB_DEPTH) {
-        map->width = map->height = res;
-        map->depth = coil_alloc((size_t)res * (size_t)res, sizeof(float));
-        if (!map->depth) st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a %dx%d shadow map", res, res);
-        j->depth_out = map;
-    }
-    if (st == COIL_OK) st = setup_buckets(ctx, scene, pf, eye, eye_is_direction, j);
-    if (st == COIL_OK) st = run_job(ctx, j, threads, NULL, NULL, stats);
-    if (st == COIL_OK && mode == JOB_DEEP) {
-        /* Gather the buckets' step runs into one map, texel by texel. */
-        coil_deep_map *d = &out->deep;
-        size_t total = 0;
-        for (int b = 0; b < j->nbuckets; b++) total += j->deep_out[b].n;
-        d->width = d->height = res;
-        d->start = coil_calloc((size_t)res * (size_t)res + 1, sizeof *d->start);
-        d->z = coil_alloc(total ? total : 1, sizeof *d->z);
-        d->vis = coil_alloc(total ? total : 1, sizeof *d->vis);
-        if (!d->start || !d->z || !d->vis || total > UINT32_MAX) {
-            st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a deep shadow map");
-        } else {
-            for (int b = 0; b < j->nbuckets; b++) {
-                const deep_bucket *db = &j->deep_out[b];
-                for (int y = 0; y < db->h; y++)
-                    for (int x = 0; x < db->w; x++)
-                        d->start[(size_t)(db->y0 + y) * (size_t)res + (size_t)(db->x0 + x) + 1] = db->counts[y * db->w + x];
-            }
-            for (size_t t = 0; t < (size_t)res * (size_t)res; t++) d->start[t + 1] += d->start[t];
-            for (int b = 0; b < j->nbuckets; b++) {
-                const deep_bucket *db = &j->deep_out[b];
-                size_t k = 0;
-                for (int y = 0; y < db->h; y++)
-                    for (int x = 0; x < db->w; x++) {
-                        size_t t = (size_t)(db->y0 + y) * (size_t)res + (size_t)(db->x0 + x);
-                        uint32_t c = db->counts[y * db->w + x];
-                        if (c == 0) continue; /* a bucket with no steps has no z/vis arrays at all */
-                        memcpy(d->z + d->start[t], db->z + k, c * sizeof(float));
-                        memcpy(d->vis + d->start[t], db->vis + k, c * sizeof(float));
-                        k += c;
-                    }
-            }
-        }
-    }
+    if (st == COIL_OK) st = setup_buckets(ctx, r->scene, pass->prims, pass->eye, pass->eye_is_direction, j);
+    if (st == COIL_OK) st = run_job(ctx, j, r->threads, NULL, NULL, stats);
     free_job(j);
     free(j);
     return st;
 }
 
-/* Makes the maps of every light that asks for automatic shadows; `cancel`
- * as in coil_render_settings. */
 static coil_status shadow_maps(coil_context *ctx, const coil_scene *scene, int threads, coil_light_shadows *shadows,
                                const volatile sig_atomic_t *cancel, coil_render_stats *stats)
 {
-    int any_hair = 0;
-    for (int i = 0; i < scene->nprims; i++) any_hair |= scene->prims[i].attr->hair != 0;
-    for (int i = 0; i < scene->nlights; i++) {
-        const coil_light *l = &scene->lights[i];
-        if (l->shadow.source != COIL_SHADOW_AUTO) continue;
-        double t0 = now_seconds();
-        coil_light_shadows *s = &shadows[i];
-        s->samples = l->shadow.samples;
-        s->regular = l->shadow.regular;
-        s->blur = l->shadow.blur;
-        s->bias = isnan(l->shadow.bias) ? scene->options.shadow_bias : l->shadow.bias;
-        s->slope_bias = isnan(l->shadow.slope_bias) ? scene->options.shadow_slope_bias : l->shadow.slope_bias;
-        coil_status st;
-        coil_render_stats pass;
-        memset(&pass, 0, sizeof pass);
-        if (l->shadow.deep) {
-            s->is_deep = 1;
-            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEEP, threads, s, NULL, cancel, &pass);
-        } else if (l->shadow.composite && any_hair) {
-            st = render_shadow_pass(ctx, scene, l, PRIMS_SCENE, JOB_DEPTH, threads, s, &s->scene_map, cancel, &pass);
-            if (st == COIL_OK)
-                st = render_shadow_pass(ctx, scene, l, PRIMS_HAIR, JOB_DEPTH, threads, s, &s->hair_map, cancel, &pass);
-        } else {
-            st = render_shadow_pass(ctx, scene, l, PRIMS_ALL, JOB_DEPTH, threads, s, &s->scene_map, cancel, &pass);
-        }
-        if (st != COIL_OK) return st;
-        s->active = 1;
-        s->seconds_create = now_seconds() - t0;
-        stats->seconds_shadow += s->seconds_create;
-    }
-    return COIL_OK;
+    map_renderer r = {ctx, scene, threads, cancel};
+    return coil_shadow_make_maps(ctx, scene, draw_map_pass, &r, shadows, stats);
 }
 
 coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
@@ -989,7 +746,7 @@ coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, 
 static coil_status render_frame(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
                                 coil_render_stats *stats_out)
 {
-    double t_start = now_seconds();
+    double t_start = coil_now_seconds();
     coil_render_stats stats;
     memset(&stats, 0, sizeof stats);
     stats.primitives = (uint64_t)scene->nprims;
@@ -1012,15 +769,15 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
     if (st == COIL_OK) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
     if (st == COIL_OK)
-        st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
+        st = setup_buckets(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
                            !j->camera.perspective, j);
     if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, &out);
-    stats.seconds_setup = now_seconds() - t_start - stats.seconds_shadow;
+    stats.seconds_setup = coil_now_seconds() - t_start - stats.seconds_shadow;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, &out, settings, &stats);
     if (st == COIL_OK) {
-        double t0 = now_seconds();
+        double t0 = coil_now_seconds();
         st = finish_outputs(ctx, &out, settings);
-        stats.seconds_output += now_seconds() - t0;
+        stats.seconds_output += coil_now_seconds() - t0;
     } else {
         abort_outputs(&out);
     }
@@ -1028,7 +785,7 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     free(j);
     for (int i = 0; i < scene->nlights; i++) coil_light_shadows_free(&shadows[i]);
     free(shadows);
-    stats.seconds_total = now_seconds() - t_start;
+    stats.seconds_total = coil_now_seconds() - t_start;
     if (stats_out) *stats_out = stats;
     return st;
 }
@@ -1058,7 +815,7 @@ static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
 coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
                         coil_render_stats *stats_out)
 {
-    double t_start = now_seconds();
+    double t_start = coil_now_seconds();
     coil_render_settings defaults;
     if (!settings) {
         coil_render_settings_init(&defaults);
@@ -1087,7 +844,7 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
         sum_stats(&total, &stats);
         if (st == COIL_OK) st = run_make_shadow(ctx, frame->after, frame->nafter);
     }
-    total.seconds_total = now_seconds() - t_start;
+    total.seconds_total = coil_now_seconds() - t_start;
     if (stats_out) *stats_out = total;
     return st;
 }

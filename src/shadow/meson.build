@@ -1,1 +1,1 @@
-coil_sources += files('shadow.c', 'shadow_file.c')
+coil_sources += files('make.c', 'shadow.c', 'shadow_file.c')
