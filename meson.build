@@ -39,7 +39,7 @@ coil_deps = [m_dep, thread_dep, png_dep, exr_dep, embree_dep]
 libcoil = both_libraries('coil', coil_sources,
   include_directories : inc,
   dependencies : coil_deps,
-  gnu_symbol_visibility : 'default',
+  gnu_symbol_visibility : 'hidden',
   install : true)
 
 coil_dep = declare_dependency(link_with : libcoil.get_static_lib(),

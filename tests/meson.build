@@ -16,3 +16,9 @@ foreach name : tests
     dependencies : [coil_dep, cmocka_dep])
   test(name, exe, env : test_env, timeout : 300, depends : test_depends)
 endforeach
+
+# Checks that are scripts rather than CMocka programs.
+python = find_program('python3')
+nm = find_program('nm')
+test('exports', python, args : [meson.project_source_root() / 'tools/check_exports.py',
+  libcoil.get_shared_lib().full_path(), nm.full_path()], depends : [libcoil.get_shared_lib()])

@@ -19,6 +19,14 @@
 extern "C" {
 #endif
 
+/* Marks the library's public functions: libcoil is built with hidden
+ * visibility, so only what is declared with COIL_API is exported. */
+#if defined(__GNUC__) || defined(__clang__)
+#define COIL_API __attribute__((visibility("default")))
+#else
+#define COIL_API
+#endif
+
 #define COIL_VERSION_MAJOR 0
 #define COIL_VERSION_MINOR 1
 #define COIL_VERSION_PATCH 0
@@ -39,42 +47,42 @@ typedef struct coil_scene coil_scene;
 /* ---- context ---------------------------------------------------------- */
 
 /* A new context with the built-in shaders registered; NULL if out of memory. */
-coil_context *coil_context_new(void);
-void coil_context_free(coil_context *ctx);
+COIL_API coil_context *coil_context_new(void);
+COIL_API void coil_context_free(coil_context *ctx);
 
 /* The message of the last failure ("" if none). Valid until the next call. */
-const char *coil_context_error(const coil_context *ctx);
+COIL_API const char *coil_context_error(const coil_context *ctx);
 
 /* Warnings (unknown requests, substituted formats, ...) go to this callback;
  * by default they are written to stderr. Pass NULL to silence them. */
 typedef void (*coil_message_fn)(void *user, const char *message);
-void coil_context_set_warning_handler(coil_context *ctx, coil_message_fn fn, void *user);
+COIL_API void coil_context_set_warning_handler(coil_context *ctx, coil_message_fn fn, void *user);
 
 /* Upper bound, in bytes, on memory a single request may ask for (meshes,
  * hair counts, images). Requests beyond it fail with COIL_ERROR_LIMIT. */
-void coil_context_set_memory_limit(coil_context *ctx, size_t bytes);
-size_t coil_context_memory_limit(const coil_context *ctx);
+COIL_API void coil_context_set_memory_limit(coil_context *ctx, size_t bytes);
+COIL_API size_t coil_context_memory_limit(const coil_context *ctx);
 
 /* ---- scenes ----------------------------------------------------------- */
 
-coil_status coil_scene_load_file(coil_context *ctx, const char *path, coil_scene **out);
+COIL_API coil_status coil_scene_load_file(coil_context *ctx, const char *path, coil_scene **out);
 /* `name` is used in messages ("name:line:col: error: ..."); `dir` resolves
  * relative ReadArchive/Include paths (NULL: the working directory). */
-coil_status coil_scene_load_string(coil_context *ctx, const char *text, const char *name,
+COIL_API coil_status coil_scene_load_string(coil_context *ctx, const char *text, const char *name,
                                    const char *dir, coil_scene **out);
 /* The built-in demo: the built-in head lit by key, fill and back spotlights. */
-coil_status coil_scene_load_demo(coil_context *ctx, coil_scene **out);
-void coil_scene_free(coil_scene *scene);
+COIL_API coil_status coil_scene_load_demo(coil_context *ctx, coil_scene **out);
+COIL_API void coil_scene_free(coil_scene *scene);
 
 /* Frames in the scene file (FrameBegin/FrameEnd blocks; at least 1).
  * coil_render renders them in order; -o, image_out and the Display
  * queries below concern the last one. */
-int coil_scene_frame_count(const coil_scene *scene);
+COIL_API int coil_scene_frame_count(const coil_scene *scene);
 /* The image files the last frame's Display requests name (0 if none). */
-int coil_scene_display_count(const coil_scene *scene);
-const char *coil_scene_display_path(const coil_scene *scene, int index);
+COIL_API int coil_scene_display_count(const coil_scene *scene);
+COIL_API const char *coil_scene_display_path(const coil_scene *scene, int index);
 /* Warnings issued while loading. */
-int coil_scene_warning_count(const coil_scene *scene);
+COIL_API int coil_scene_warning_count(const coil_scene *scene);
 
 /* ---- images ----------------------------------------------------------- */
 
@@ -86,7 +94,7 @@ typedef struct coil_image {
     float *z;
 } coil_image;
 
-void coil_image_free(coil_image *image);
+COIL_API void coil_image_free(coil_image *image);
 
 /* ---- rendering -------------------------------------------------------- */
 
@@ -131,9 +139,9 @@ typedef struct coil_render_settings {
     const volatile sig_atomic_t *cancel;
 } coil_render_settings;
 
-void coil_render_settings_init(coil_render_settings *settings);
+COIL_API void coil_render_settings_init(coil_render_settings *settings);
 
-coil_status coil_render(coil_context *ctx, const coil_scene *scene,
+COIL_API coil_status coil_render(coil_context *ctx, const coil_scene *scene,
                         const coil_render_settings *settings, coil_render_stats *stats);
 
 #ifdef __cplusplus

@@ -50,12 +50,12 @@ typedef struct coil_param_list {
     int count;
 } coil_param_list;
 
-const coil_param *coil_param_find(const coil_param_list *list, const char *name);
-float coil_param_float(const coil_param_list *list, const char *name, float fallback);
-coil_color coil_param_color(const coil_param_list *list, const char *name, coil_color fallback);
+COIL_API const coil_param *coil_param_find(const coil_param_list *list, const char *name);
+COIL_API float coil_param_float(const coil_param_list *list, const char *name, float fallback);
+COIL_API coil_color coil_param_color(const coil_param_list *list, const char *name, coil_color fallback);
 /* Points, vectors and normals: the raw values as written, in shader space. */
-coil_vec3 coil_param_vec3(const coil_param_list *list, const char *name, coil_vec3 fallback);
-const char *coil_param_string(const coil_param_list *list, const char *name, const char *fallback);
+COIL_API coil_vec3 coil_param_vec3(const coil_param_list *list, const char *name, coil_vec3 fallback);
+COIL_API const char *coil_param_string(const coil_param_list *list, const char *name, const char *fallback);
 
 /* ---- grids ------------------------------------------------------------ */
 
@@ -87,31 +87,31 @@ enum {
 };
 
 /* Lights that shine on this grid. */
-int coil_light_count(const coil_shading_env *env);
+COIL_API int coil_light_count(const coil_shading_env *env);
 /* Flags (COIL_LIGHT_*) of light i. */
-unsigned coil_light_flags(const coil_shading_env *env, int i);
+COIL_API unsigned coil_light_flags(const coil_shading_env *env, int i);
 /* Evaluates light i over the grid. *L receives unit directions from each point
  * towards the light (zero for ambient lights), *Cl the light's colour there.
  * The arrays are scratch owned by env, valid until the next call. */
-unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_grid *grid,
+COIL_API unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_grid *grid,
                          const coil_vec3 **L, const coil_color **Cl);
 
 /* Scratch memory for a shader's own temporaries: count values, valid for the
  * current shade() call. slot 0..7 name distinct buffers. */
-coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot);
-coil_color *coil_scratch_color(const coil_shading_env *env, int slot);
-float *coil_scratch_float(const coil_shading_env *env, int slot);
+COIL_API coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot);
+COIL_API coil_color *coil_scratch_color(const coil_shading_env *env, int slot);
+COIL_API float *coil_scratch_float(const coil_shading_env *env, int slot);
 
 /* The RenderMan Shading Language built-ins, over a whole grid.
  * Nf: unit normals facing the viewer; V: unit vectors towards the viewer.
  * Results are written to out[count]. */
-void coil_ambient(const coil_shading_env *env, const coil_shading_grid *grid, coil_color *out);
-void coil_diffuse(const coil_shading_env *env, const coil_shading_grid *grid,
+COIL_API void coil_ambient(const coil_shading_env *env, const coil_shading_grid *grid, coil_color *out);
+COIL_API void coil_diffuse(const coil_shading_env *env, const coil_shading_grid *grid,
                   const coil_vec3 *Nf, coil_color *out);
-void coil_specular(const coil_shading_env *env, const coil_shading_grid *grid,
+COIL_API void coil_specular(const coil_shading_env *env, const coil_shading_grid *grid,
                    const coil_vec3 *Nf, const coil_vec3 *V, float roughness, coil_color *out);
 /* faceforward(normalize(N), I) and -normalize(I) for every point. */
-void coil_shading_normals(const coil_shading_grid *grid, coil_vec3 *Nf, coil_vec3 *V);
+COIL_API void coil_shading_normals(const coil_shading_grid *grid, coil_vec3 *Nf, coil_vec3 *V);
 
 /* ---- shader descriptors ----------------------------------------------- */
 
@@ -143,8 +143,8 @@ typedef struct coil_light_shader_desc {
 
 /* Register a shader under desc->name (a later one replaces an earlier one of
  * the same name). desc must outlive the context. */
-coil_status coil_register_surface_shader(coil_context *ctx, const coil_surface_shader_desc *desc);
-coil_status coil_register_light_shader(coil_context *ctx, const coil_light_shader_desc *desc);
+COIL_API coil_status coil_register_surface_shader(coil_context *ctx, const coil_surface_shader_desc *desc);
+COIL_API coil_status coil_register_light_shader(coil_context *ctx, const coil_light_shader_desc *desc);
 
 #ifdef __cplusplus
 }

@@ -134,7 +134,7 @@ coil_status coil_state_attributes(coil_state *s, const coil_attributes **out)
 
 static coil_status add_prim(coil_state *s, coil_prim_kind kind, const void *data)
 {
-    const coil_attributes *attr;
+    const coil_attributes *attr = NULL; /* set when st is COIL_OK */
     coil_status st = coil_state_attributes(s, &attr);
     if (st != COIL_OK) return st;
     coil_primitive *prim = coil_scene_add_primitive(s->scene);
