@@ -27,14 +27,13 @@ static coil_status distantlight_bind(void *instance, const coil_param_list *para
     if (st == COIL_OK) st = coil_shader_read_point(params, "to", &to, err, errlen);
     if (st != COIL_OK) return st;
     /* from and to are points: both take the translation, which cancels. */
-    coil_mat4 m = coil_shader_to_camera(shader_to_camera);
-    coil_vec3 direction = v3_sub(mat4_point(&m, from), mat4_point(&m, to));
-    float length = v3_length(direction);
+    coil_vec3 direction = coil_vec3_sub(coil_shader_point(shader_to_camera, from), coil_shader_point(shader_to_camera, to));
+    float length = coil_vec3_length(direction);
     if (!(length > 0.0f) || !isfinite(length)) {
         snprintf(err, errlen, "\"from\" and \"to\" must be distinct points");
         return COIL_ERROR_INPUT;
     }
-    light->towards_light = v3_scale(direction, 1.0f / length);
+    light->towards_light = coil_vec3_scale(direction, 1.0f / length);
     return COIL_OK;
 }
 

@@ -23,9 +23,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "shade/shading.h"
 #include "shaders.h"
-#include "util/vecmath.h"
 
 /* Below this squared length a cross product has no usable direction, and
  * kappa is taken as 0 (Fdir the mean of Fr and Ft): T is then (nearly)
@@ -168,7 +166,8 @@ static void add_light_specular(const hair_terms *k, int count, const coil_vec3 *
 void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid *grid,
                            const coil_shading_env *env, const coil_vec3 *T)
 {
-    int count = grid->count < env->capacity ? grid->count : env->capacity;
+    int capacity = coil_scratch_capacity(env);
+    int count = grid->count < capacity ? grid->count : capacity;
     if (count < 0) count = 0;
     coil_vec3 *unit_T = coil_scratch_vec3(env, 0);
     coil_vec3 *V = coil_scratch_vec3(env, 1);

@@ -22,8 +22,7 @@ static coil_status pointlight_bind(void *instance, const coil_param_list *params
     coil_status st = coil_shader_read_light_color(params, &light->Cl, err, errlen);
     if (st == COIL_OK) st = coil_shader_read_point(params, "from", &from, err, errlen);
     if (st != COIL_OK) return st;
-    coil_mat4 m = coil_shader_to_camera(shader_to_camera);
-    light->from = mat4_point(&m, from);
+    light->from = coil_shader_point(shader_to_camera, from);
     return COIL_OK;
 }
 

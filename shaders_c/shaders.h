@@ -1,12 +1,13 @@
-/* The standard RenderMan shaders written in C (RI Spec 3.2, Appendix A), and
- * the parameter checks their bind() functions share. */
+/* The standard RenderMan shaders written in C (RI Spec 3.2, Appendix A) and
+ * coil's hair shader. They use only the installed headers (coil/shader.h),
+ * exactly as a lab's own shader would. */
 #ifndef COIL_SHADERS_C_SHADERS_H
 #define COIL_SHADERS_C_SHADERS_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "coil/shader.h"
-#include "util/vecmath.h"
 
 extern const coil_surface_shader_desc coil_constant_shader;
 extern const coil_surface_shader_desc coil_matte_shader;
@@ -24,8 +25,8 @@ extern const coil_light_shader_desc coil_shadowdistant_shader;
 extern const coil_light_shader_desc coil_shadowpoint_shader;
 
 /* The thesis's hair illumination model (ch. 5.2, 6.3.1; shaders_c/hair.c),
- * shared by the "hair" surface and variants that bring their own tangents
- * (the textured layers' tangent map) or opacity. */
+ * used by the "hair" surface; a variant with its own tangents or opacity
+ * calls coil_hair_model_shade with them. */
 typedef struct coil_hair_model {
     float Ka, Kd, Ks;
     float Kn;                  /* Phong exponent 1/Kn; > 0 */
@@ -46,32 +47,9 @@ coil_status coil_hair_model_bind(coil_hair_model *model, const coil_param_list *
 void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid *grid,
                            const coil_shading_env *env, const coil_vec3 *T);
 
-/* Each reader leaves *value as it is (the shader's default) when `name` is
- * absent, and otherwise fails with COIL_ERROR_INPUT and a message naming the
- * parameter in err when the value has the wrong type or count or is not a
- * finite number. Integers count as floats; a single float is a grey colour. */
-coil_status coil_shader_read_float(const coil_param_list *params, const char *name,
-                                   float *value, char *err, size_t errlen);
-/* As coil_shader_read_float, and the value must be > 0: NaN, zero and
- * negative values fail with "NAME must be positive". */
-coil_status coil_shader_read_positive(const coil_param_list *params, const char *name,
-                                      float *value, char *err, size_t errlen);
-coil_status coil_shader_read_color(const coil_param_list *params, const char *name,
-                                   coil_color *value, char *err, size_t errlen);
-/* Points as written, in shader space (three floats). */
-coil_status coil_shader_read_point(const coil_param_list *params, const char *name,
-                                   coil_vec3 *value, char *err, size_t errlen);
-
-/* The shader-to-camera transform a light's bind() receives, as a matrix
- * (the identity when none is given). */
-static inline coil_mat4 coil_shader_to_camera(const float m[4][4])
-{
-    coil_mat4 r = mat4_identity();
-    if (m)
-        for (int i = 0; i < 4; i++)
-            for (int j = 0; j < 4; j++) r.m[i][j] = m[i][j];
-    return r;
-}
+/* Registers every shader above into ctx (render/ calls it for each new
+ * context). */
+coil_status coil_register_builtin_shaders(coil_context *ctx);
 
 /* 1/x, or 0 when x is not positive; and 1/sqrt(x) likewise. The division
  * is done on a safe value and the result selected, so that per-point loops
@@ -88,9 +66,5 @@ static inline float coil_shader_inverse_sqrt(float x)
     float inv = 1.0f / sqrtf(x > 0.0f ? x : 1.0f);
     return x > 0.0f ? inv : 0.0f;
 }
-
-/* intensity * lightcolor, the colour every standard light starts from. */
-coil_status coil_shader_read_light_color(const coil_param_list *params, coil_color *value,
-                                         char *err, size_t errlen);
 
 #endif

@@ -17,7 +17,6 @@
 #include <stdio.h>
 
 #include "shaders.h"
-#include "util/vecmath.h"
 
 typedef struct spotlight_params {
     coil_vec3 from;            /* camera space */
@@ -48,15 +47,14 @@ static coil_status spotlight_bind(void *instance, const coil_param_list *params,
         st = coil_shader_read_float(params, "beamdistribution", &beamdistribution, err, errlen);
     if (st != COIL_OK) return st;
 
-    coil_mat4 m = coil_shader_to_camera(shader_to_camera);
-    light->from = mat4_point(&m, from);
-    coil_vec3 axis = v3_sub(mat4_point(&m, to), light->from);
-    float length = v3_length(axis);
+    light->from = coil_shader_point(shader_to_camera, from);
+    coil_vec3 axis = coil_vec3_sub(coil_shader_point(shader_to_camera, to), light->from);
+    float length = coil_vec3_length(axis);
     if (!(length > 0.0f) || !isfinite(length)) {
         snprintf(err, errlen, "\"from\" and \"to\" must be distinct points");
         return COIL_ERROR_INPUT;
     }
-    light->axis = v3_scale(axis, 1.0f / length);
+    light->axis = coil_vec3_scale(axis, 1.0f / length);
     light->cos_outer = cosf(coneangle);
     /* smoothstep(min, max, x) with max <= min (no penumbra) is a hard edge:
      * a huge slope gives exactly that once clamped. */

@@ -14,6 +14,8 @@
 #ifndef COIL_SHADER_H
 #define COIL_SHADER_H
 
+#include <math.h>
+
 #include "coil.h"
 
 #ifdef __cplusplus
@@ -22,6 +24,38 @@ extern "C" {
 
 typedef struct { float x, y, z; } coil_vec3;
 typedef struct { float r, g, b; } coil_color;
+
+#define COIL_PI 3.14159265358979323846f
+
+/* ---- small maths for shaders (inline: nothing to link) ----------------- */
+
+static inline coil_vec3 coil_vec3_sub(coil_vec3 a, coil_vec3 b)
+{
+    coil_vec3 r = {a.x - b.x, a.y - b.y, a.z - b.z};
+    return r;
+}
+static inline coil_vec3 coil_vec3_scale(coil_vec3 a, float s)
+{
+    coil_vec3 r = {a.x * s, a.y * s, a.z * s};
+    return r;
+}
+static inline float coil_vec3_dot(coil_vec3 a, coil_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline float coil_vec3_length(coil_vec3 a) { return sqrtf(coil_vec3_dot(a, a)); }
+
+/* x^e for x >= 0: whole exponents up to 16 by multiplication (shaders'
+ * usual 2, 5, 10), others by powf. */
+static inline float coil_pow(float x, float e)
+{
+    int n = (int)e;
+    if ((float)n != e || n < 0 || n > 16) return powf(x, e);
+    float r = 1.0f, b = x;
+    while (n) {
+        if (n & 1) r *= b;
+        b *= b;
+        n >>= 1;
+    }
+    return r;
+}
 
 /* ---- parameters ------------------------------------------------------- */
 
@@ -56,6 +90,30 @@ COIL_API coil_color coil_param_color(const coil_param_list *list, const char *na
 /* Points, vectors and normals: the raw values as written, in shader space. */
 COIL_API coil_vec3 coil_param_vec3(const coil_param_list *list, const char *name, coil_vec3 fallback);
 COIL_API const char *coil_param_string(const coil_param_list *list, const char *name, const char *fallback);
+
+/* Checked readers for bind(). Each leaves *value as it is (the shader's
+ * default) when `name` is absent, and otherwise fails with COIL_ERROR_INPUT
+ * and a message naming the parameter in err when the value has the wrong
+ * type or count or is not a finite number. Integers count as floats; a
+ * single float is a grey colour. */
+COIL_API coil_status coil_shader_read_float(const coil_param_list *params, const char *name, float *value,
+                                            char *err, size_t errlen);
+/* As coil_shader_read_float, and the value must be > 0: NaN, zero and
+ * negative values fail with "NAME must be positive". */
+COIL_API coil_status coil_shader_read_positive(const coil_param_list *params, const char *name, float *value,
+                                               char *err, size_t errlen);
+COIL_API coil_status coil_shader_read_color(const coil_param_list *params, const char *name, coil_color *value,
+                                            char *err, size_t errlen);
+/* Points as written, in shader space (three floats). */
+COIL_API coil_status coil_shader_read_point(const coil_param_list *params, const char *name, coil_vec3 *value,
+                                            char *err, size_t errlen);
+/* intensity * lightcolor, the colour every standard light starts from. */
+COIL_API coil_status coil_shader_read_light_color(const coil_param_list *params, coil_color *value, char *err,
+                                                  size_t errlen);
+
+/* A point from shader space to camera space with the transform a light's
+ * bind() receives (row vectors, homogeneous divide; NULL is the identity). */
+COIL_API coil_vec3 coil_shader_point(const float shader_to_camera[4][4], coil_vec3 p);
 
 /* ---- grids ------------------------------------------------------------ */
 
@@ -98,6 +156,9 @@ COIL_API unsigned coil_light_eval(const coil_shading_env *env, int i, const coil
 
 /* Scratch memory for a shader's own temporaries: count values, valid for the
  * current shade() call. slot 0..7 name distinct buffers. */
+/* Points each scratch buffer (and each light's L and Cl) holds: a shader
+ * must not touch more than min(grid->count, coil_scratch_capacity(env)). */
+COIL_API int coil_scratch_capacity(const coil_shading_env *env);
 COIL_API coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot);
 COIL_API coil_color *coil_scratch_color(const coil_shading_env *env, int slot);
 COIL_API float *coil_scratch_float(const coil_shading_env *env, int slot);

@@ -14,16 +14,12 @@ static void warn_to_stderr(void *user, const char *message)
     fprintf(stderr, "%s\n", message);
 }
 
-coil_context *coil_context_new(void)
+coil_context *coil_context_create(void)
 {
     coil_context *ctx = calloc(1, sizeof *ctx);
     if (!ctx) return NULL;
     ctx->warn = warn_to_stderr;
     ctx->memory_limit = DEFAULT_MEMORY_LIMIT;
-    if (coil_register_builtin_shaders(ctx) != COIL_OK) {
-        coil_context_free(ctx);
-        return NULL;
-    }
     return ctx;
 }
 

@@ -23,7 +23,8 @@ struct coil_context {
 const coil_surface_shader_desc *coil_find_surface_shader(const coil_context *ctx, const char *name);
 const coil_light_shader_desc *coil_find_light_shader(const coil_context *ctx, const char *name);
 
-/* Defined in shaders_c/builtin.c: registers constant, matte, plastic, ... */
-coil_status coil_register_builtin_shaders(coil_context *ctx);
+/* A context with no shaders registered (coil_context_new, in render/, adds
+ * the built-in ones); NULL if out of memory. */
+coil_context *coil_context_create(void);
 
 #endif

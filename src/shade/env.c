@@ -143,6 +143,8 @@ unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_
     return light->flags;
 }
 
+int coil_scratch_capacity(const coil_shading_env *env) { return env->capacity; }
+
 coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot)
 {
     if (!env || slot < 0 || slot >= COIL_SCRATCH_SLOTS) return NULL;

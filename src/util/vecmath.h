@@ -7,22 +7,20 @@
 #define COIL_UTIL_VECMATH_H
 
 #include <math.h>
-#include "coil/shader.h"
-
-#define COIL_PI 3.14159265358979323846f
+#include "coil/shader.h" /* coil_vec3, coil_color, COIL_PI, coil_pow */
 
 typedef struct { float m[4][4]; } coil_mat4;
 
 static inline coil_vec3 v3(float x, float y, float z) { coil_vec3 r = {x, y, z}; return r; }
 static inline coil_vec3 v3_add(coil_vec3 a, coil_vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }
-static inline coil_vec3 v3_sub(coil_vec3 a, coil_vec3 b) { return v3(a.x - b.x, a.y - b.y, a.z - b.z); }
-static inline coil_vec3 v3_scale(coil_vec3 a, float s) { return v3(a.x * s, a.y * s, a.z * s); }
+static inline coil_vec3 v3_sub(coil_vec3 a, coil_vec3 b) { return coil_vec3_sub(a, b); }
+static inline coil_vec3 v3_scale(coil_vec3 a, float s) { return coil_vec3_scale(a, s); }
 static inline coil_vec3 v3_neg(coil_vec3 a) { return v3(-a.x, -a.y, -a.z); }
-static inline float v3_dot(coil_vec3 a, coil_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline float v3_dot(coil_vec3 a, coil_vec3 b) { return coil_vec3_dot(a, b); }
 static inline coil_vec3 v3_cross(coil_vec3 a, coil_vec3 b) {
     return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
-static inline float v3_length(coil_vec3 a) { return sqrtf(v3_dot(a, a)); }
+static inline float v3_length(coil_vec3 a) { return coil_vec3_length(a); }
 static inline coil_vec3 v3_normalize(coil_vec3 a) {
     float l = v3_length(a);
     return l > 0.0f ? v3_scale(a, 1.0f / l) : a;
@@ -45,21 +43,6 @@ static inline coil_color rgb_scale(coil_color a, float s) { return rgb(a.r * s, 
 /* min and max without libm's NaN rules, so hot loops inline them. */
 static inline float coil_minf(float a, float b) { return a < b ? a : b; }
 static inline float coil_maxf(float a, float b) { return a > b ? a : b; }
-
-/* x^e for x >= 0: whole exponents up to 16 by multiplication (shaders'
- * usual 2, 5, 10), others by powf. */
-static inline float coil_pow(float x, float e)
-{
-    int n = (int)e;
-    if ((float)n != e || n < 0 || n > 16) return powf(x, e);
-    float r = 1.0f, b = x;
-    while (n) {
-        if (n & 1) r *= b;
-        b *= b;
-        n >>= 1;
-    }
-    return r;
-}
 
 coil_mat4 mat4_identity(void);
 coil_mat4 mat4_mul(coil_mat4 a, coil_mat4 b);          /* a then b: p * a * b */

@@ -1,0 +1,16 @@
+/* coil_context_new: a context with coil's own shaders registered. It lives
+ * here, above both core/ and shaders_c/, so that the context does not call
+ * the shaders that call it (the shaders register through the public API). */
+#include "core/context.h"
+#include "shaders.h"
+
+coil_context *coil_context_new(void)
+{
+    coil_context *ctx = coil_context_create();
+    if (!ctx) return NULL;
+    if (coil_register_builtin_shaders(ctx) != COIL_OK) {
+        coil_context_free(ctx);
+        return NULL;
+    }
+    return ctx;
+}
