@@ -3,8 +3,7 @@ coil_sources += files(
   'core/context.c',
   'util/mem.c',
   'util/vecmath.c',
-  'scene/scene.c',
 )
-foreach stage : ['scene', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'filter', 'image', 'render']
+foreach stage : ['scene', 'state', 'rib', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'filter', 'image', 'render']
   subdir(stage)
 endforeach

@@ -8,7 +8,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "scene/lexer.h"
+#include "rib/lexer.h"
 
 typedef struct lexed {
     coil_lexer lx;

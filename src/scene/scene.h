@@ -1,6 +1,6 @@
 /* The scene as the renderer consumes it: options, lights, and primitives
- * whose geometry is already in camera space. The parser (scene/parser.c)
- * builds it through the graphics state (scene/state.c); render/ reads it and
+ * whose geometry is already in camera space. The RIB front end (src/rib/)
+ * builds it through the graphics state (src/state/); render/ reads it and
  * never changes it, so one scene can be rendered by several threads. */
 #ifndef COIL_SCENE_SCENE_H
 #define COIL_SCENE_SCENE_H
@@ -188,7 +188,7 @@ struct coil_scene {
 /* Options as RenderMan defines them before any request. */
 void coil_options_defaults(coil_options *opt);
 
-/* Scene storage helpers used by the builder (scene/state.c). */
+/* Scene storage helpers used by the builder (state/build.c). */
 coil_scene *coil_scene_alloc(void);
 coil_primitive *coil_scene_add_primitive(coil_scene *scene);
 coil_light *coil_scene_add_light(coil_scene *scene);

@@ -8,10 +8,13 @@
  * WorldBegin the CTM is the camera transform being built; WorldBegin stores it
  * as options.world_to_camera and resets the CTM to the identity.
  *
- * State functions that fail leave a message without file position in the
- * context; the request handlers add the position. */
-#ifndef COIL_SCENE_STATE_H
-#define COIL_SCENE_STATE_H
+ * The state knows nothing of the scene format: the RIB request handlers
+ * (src/rib/) drive it. Functions that fail return a coil_status and leave a
+ * message without file position in the context; the handlers add the
+ * position. The scene being built is tracked here only (`scene`): a new
+ * frame replaces it (coil_state_next_frame). */
+#ifndef COIL_STATE_STATE_H
+#define COIL_STATE_STATE_H
 
 #include "core/context.h"
 #include "scene/scene.h"
@@ -47,23 +50,9 @@ typedef struct coil_named_space {
     coil_mat4 to_camera;
 } coil_named_space;
 
-/* LightRig "threepoint": three spotlights reserved when the request is read
- * (so they are on for what follows) and placed at WorldEnd, when the
- * subject's bounds are known (scene/rig.c). */
-typedef struct coil_light_rig {
-    int active;
-    int lights[3];                     /* key, fill, back: indices into scene->lights */
-    int first_prim;                    /* the subject: primitives from here to WorldEnd */
-    const char *path;
-    int line, col;
-    float intensity, distance;         /* distance 0: four subject radii */
-    int shadows, resolution, samples;
-    float blur;
-} coil_light_rig;
-
 typedef struct coil_state {
     coil_context *ctx;
-    coil_scene *scene;
+    coil_scene *scene;                 /* the frame being built (the last of the chain) */
     coil_arena *work;                  /* scratch that lives as long as the load */
     coil_gstate cur;
     coil_block *blocks;
@@ -80,16 +69,36 @@ typedef struct coil_state {
     coil_named_space *spaces;
     int nspaces, spaces_cap;
     const coil_surface_instance *default_surface;
-    coil_light_rig rig;
-    struct coil_hair_block *hair;      /* the open HairBegin block (scene/hair_requests.c), or NULL */
 } coil_state;
 
 void coil_state_init(coil_state *state, coil_context *ctx, coil_scene *scene, coil_arena *work);
-/* Turns scene light `index` on or off in the current attributes. */
-coil_status coil_state_set_light(coil_state *state, int index, int on);
+void coil_state_free(coil_state *state);
+
+/* ---- frames and MakeShadow -------------------------------------------- */
+
+/* Queues MakeShadow zfile -> map for the next frame (copies the names). */
+coil_status coil_state_add_make_shadow(coil_state *state, const char *zfile, const char *map);
+/* Hands the queued MakeShadow steps to the current frame: to run before it
+ * (after 0) or after it (after 1). */
+coil_status coil_state_take_make_shadows(coil_state *state, int after);
+/* A second frame (or a second world outside frames): a new coil_scene
+ * chained after the current one, which becomes current, starting from the
+ * options given outside frames, with no lights and a fresh world. */
+coil_status coil_state_next_frame(coil_state *state);
 /* At the end of the file: MakeShadow requests after the last frame run after it. */
 coil_status coil_state_finish_frames(coil_state *state);
-void coil_state_free(coil_state *state);
+
+/* ---- lights and named spaces ------------------------------------------ */
+
+/* Turns scene light `index` on or off in the current attributes. */
+coil_status coil_state_set_light(coil_state *state, int index, int on);
+/* A light handle: by `name`, or by `number` when name is NULL. find: NULL
+ * when unknown; add: finds or adds one (light -1), NULL when out of memory. */
+coil_light_handle *coil_state_find_handle(coil_state *state, const char *name, int number);
+coil_light_handle *coil_state_add_handle(coil_state *state, const char *name, int number);
+/* A CoordinateSystem name. add: finds or adds one, NULL when out of memory. */
+coil_named_space *coil_state_find_space(coil_state *state, const char *name);
+coil_named_space *coil_state_add_space(coil_state *state, const char *name);
 
 /* ---- stack and transforms -------------------------------------------- */
 
@@ -97,14 +106,18 @@ coil_status coil_state_push(coil_state *state, coil_block_kind kind, const char 
 /* Pops a block of `kind`; fails (message in ctx) when the innermost open
  * block is another kind or none is open. */
 coil_status coil_state_pop(coil_state *state, coil_block_kind kind);
+/* "FrameBegin", ... and "FrameEnd", ...: for messages. */
 const char *coil_block_begin_name(coil_block_kind kind);
+const char *coil_block_end_name(coil_block_kind kind);
 void coil_state_concat(coil_state *state, coil_mat4 transform);
+/* Whether the CTM is exactly the identity (nothing concatenated yet). */
+int coil_state_ctm_is_identity(const coil_state *state);
 /* The current object-to-camera transform (before WorldBegin: the CTM). */
 coil_mat4 coil_state_object_to_camera(const coil_state *state);
 /* Marks the attributes changed: the next primitive gets a new snapshot. */
 static inline void coil_state_touch(coil_state *state) { state->cur.snapshot = NULL; }
 
-/* ---- building --------------------------------------------------------- */
+/* ---- building (state/build.c) ------------------------------------------------- */
 
 /* The attribute snapshot for the next primitive (copy-on-write: one arena
  * copy shared until an attribute changes). Fails when no Surface was given
@@ -159,65 +172,5 @@ int coil_curve_varying(int nverts, int cubic, int periodic, int vstep);
 coil_status coil_state_add_curves(coil_state *state, const coil_curves_input *in, const char *request);
 
 coil_status coil_state_add_sphere(coil_state *state, float radius, float zmin, float zmax, float thetamax);
-
-/* ---- request handlers (the table in scene/parser.c refers to these) --- */
-
-struct coil_parser;
-struct coil_request;
-#define COIL_HANDLER(fn) coil_status fn(struct coil_parser *p, const struct coil_request *req)
-
-COIL_HANDLER(coil_req_frame_begin);
-COIL_HANDLER(coil_req_frame_end);
-COIL_HANDLER(coil_req_make_shadow);
-COIL_HANDLER(coil_req_light_rig);
-/* Places a pending LightRig at WorldEnd. */
-coil_status coil_rig_resolve(struct coil_parser *p);
-COIL_HANDLER(coil_req_world_begin);
-COIL_HANDLER(coil_req_world_end);
-COIL_HANDLER(coil_req_attribute_begin);
-COIL_HANDLER(coil_req_attribute_end);
-COIL_HANDLER(coil_req_transform_begin);
-COIL_HANDLER(coil_req_transform_end);
-COIL_HANDLER(coil_req_format);
-COIL_HANDLER(coil_req_frame_aspect_ratio);
-COIL_HANDLER(coil_req_screen_window);
-COIL_HANDLER(coil_req_crop_window);
-COIL_HANDLER(coil_req_projection);
-COIL_HANDLER(coil_req_clipping);
-COIL_HANDLER(coil_req_pixel_samples);
-COIL_HANDLER(coil_req_pixel_filter);
-COIL_HANDLER(coil_req_display);
-COIL_HANDLER(coil_req_option);
-COIL_HANDLER(coil_req_hider);
-COIL_HANDLER(coil_req_exposure);
-COIL_HANDLER(coil_req_quantize);
-COIL_HANDLER(coil_req_imager);
-COIL_HANDLER(coil_req_shading_rate);
-COIL_HANDLER(coil_req_shading_interpolation);
-COIL_HANDLER(coil_req_sides);
-COIL_HANDLER(coil_req_color);
-COIL_HANDLER(coil_req_opacity);
-COIL_HANDLER(coil_req_surface);
-COIL_HANDLER(coil_req_atmosphere);
-COIL_HANDLER(coil_req_light_source);
-COIL_HANDLER(coil_req_illuminate);
-COIL_HANDLER(coil_req_attribute);
-COIL_HANDLER(coil_req_orientation);
-COIL_HANDLER(coil_req_reverse_orientation);
-COIL_HANDLER(coil_req_basis);
-COIL_HANDLER(coil_req_identity);
-COIL_HANDLER(coil_req_transform);
-COIL_HANDLER(coil_req_concat_transform);
-COIL_HANDLER(coil_req_translate);
-COIL_HANDLER(coil_req_rotate);
-COIL_HANDLER(coil_req_scale);
-COIL_HANDLER(coil_req_perspective);
-COIL_HANDLER(coil_req_coordinate_system);
-COIL_HANDLER(coil_req_coord_sys_transform);
-COIL_HANDLER(coil_req_sphere);
-COIL_HANDLER(coil_req_polygon);
-COIL_HANDLER(coil_req_points_polygons);
-COIL_HANDLER(coil_req_curves);
-COIL_HANDLER(coil_req_geometry);
 
 #endif

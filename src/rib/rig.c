@@ -5,54 +5,58 @@
  * right, and the back light (80%, casts shadows, no highlights) behind and
  * above. The subject is everything declared after the request, up to
  * WorldEnd; its bounds are known only then, so the lights are reserved (and
- * switched on) when the request is read and placed at WorldEnd. */
+ * switched on) when the request is read and placed at WorldEnd.
+ *
+ * LightRig is coil's own request: unknown parameters are errors. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "reyes/patch.h"
-#include "scene/parser.h"
+#include "rib/diag.h"
+#include "rib/handlers.h"
+#include "rib/params.h"
 #include "shade/shading.h"
 
-COIL_HANDLER(coil_req_light_rig)
+coil_status coil_req_light_rig(coil_parser *p, const coil_request *req)
 {
-    coil_state *s = &p->state;
+    coil_scene *scene = p->state.scene;
     const char *type = req->args[0].string;
     if (strcmp(type, "threepoint") != 0)
-        return coil_parse_error(p, req->args[0].line, req->args[0].col, COIL_ERROR_INPUT,
-                                "LightRig: unknown rig \"%s\" (coil has \"threepoint\")", type);
-    if (s->rig.active)
-        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "LightRig: one rig per world");
-    coil_light_rig *rig = &s->rig;
+        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown rig \"%s\" (coil has \"threepoint\")", type);
+    if (p->rig.active) return coil_req_error(p, req, COIL_ERROR_INPUT, "one rig per world");
+    coil_light_rig *rig = &p->rig;
     memset(rig, 0, sizeof *rig);
-    rig->intensity = coil_param_float(&req->params, "intensity", 1.0f);
-    rig->distance = coil_param_float(&req->params, "distance", 0.0f);
-    rig->shadows = coil_param_float(&req->params, "shadows", 1.0f) != 0.0f;
-    float res = coil_param_float(&req->params, "shadowmapsize", 1024.0f);
-    float samples = coil_param_float(&req->params, "samples", 16.0f);
-    rig->blur = coil_param_float(&req->params, "blur", 0.002f);
-    if (!(rig->intensity > 0.0f && rig->intensity < 1e6f))
-        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "LightRig: \"intensity\" must be positive");
-    if (!(rig->distance >= 0.0f && rig->distance < 1e30f))
-        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "LightRig: \"distance\" must be >= 0");
-    if (!(res >= 16.0f && res <= 16384.0f))
-        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "LightRig: \"shadowmapsize\" must be 16..16384");
-    if (!(samples >= 1.0f && samples <= 1024.0f))
-        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "LightRig: \"samples\" must be 1..1024");
-    if (!(rig->blur >= 0.0f && rig->blur <= 1.0f))
-        return coil_parse_error(p, req->line, req->col, COIL_ERROR_INPUT, "LightRig: \"blur\" must be 0..1");
+    float res = 1024.0f, samples = 16.0f;
+    rig->intensity = 1.0f;
+    rig->shadows = 1;
+    rig->blur = 0.002f;
+    const coil_param_spec specs[] = {
+        {"intensity", COIL_SPEC_FLOAT, .bound = COIL_BOUND_ABOVE_ZERO, .dest = &rig->intensity},
+        {"distance", COIL_SPEC_FLOAT, .bound = COIL_BOUND_AT_LEAST_ZERO, .dest = &rig->distance},
+        {"shadows", COIL_SPEC_FLAG, .dest = &rig->shadows},
+        {"shadowmapsize", COIL_SPEC_FLOAT, .bound = COIL_BOUND_RANGE, .lo = 16, .hi = 16384, .dest = &res},
+        {"samples", COIL_SPEC_FLOAT, .bound = COIL_BOUND_RANGE, .lo = 1, .hi = 1024, .dest = &samples},
+        {"blur", COIL_SPEC_FLOAT, .bound = COIL_BOUND_RANGE, .lo = 0, .hi = 1, .dest = &rig->blur},
+    };
+    coil_status st = coil_read_params(p, req, type, specs, COIL_SPECS(specs), COIL_PARAMS_REFUSE);
+    if (st != COIL_OK) return st;
+    /* Large enough to overflow the spotlights' intensity (distance squared) or their placement. */
+    if (!(rig->intensity < 1e6f))
+        return coil_req_param_error(p, req, "intensity", COIL_ERROR_INPUT, "\"intensity\" must be below 1e6");
+    if (!(rig->distance < 1e30f))
+        return coil_req_param_error(p, req, "distance", COIL_ERROR_INPUT, "\"distance\" must be below 1e30");
     rig->resolution = (int)res;
     rig->samples = (int)samples;
-    rig->path = coil_arena_strdup(s->work, p->path);
+    rig->path = coil_arena_strdup(&p->work, p->path);
     rig->line = req->line;
     rig->col = req->col;
-    rig->first_prim = p->scene->nprims;
+    rig->first_prim = scene->nprims;
     for (int i = 0; i < 3; i++) {
-        rig->lights[i] = p->scene->nlights;
-        if (!rig->path || !coil_scene_add_light(p->scene))
-            return coil_parse_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
-        coil_status st = coil_state_set_light(s, rig->lights[i], 1);
-        if (st != COIL_OK) return coil_parse_error_ctx(p, req->line, req->col, st, "LightRig");
+        rig->lights[i] = scene->nlights;
+        if (!rig->path || !coil_scene_add_light(scene)) return coil_req_error(p, req, COIL_ERROR_NOMEM, "out of memory");
+        st = coil_state_set_light(&p->state, rig->lights[i], 1);
+        if (st != COIL_OK) return coil_req_check(p, req, st);
     }
     rig->active = 1;
     return COIL_OK;
@@ -112,12 +116,12 @@ static coil_param number(coil_arena *a, const char *name, coil_param_type type, 
 
 coil_status coil_rig_resolve(coil_parser *p)
 {
-    coil_state *s = &p->state;
-    coil_light_rig *rig = &s->rig;
+    coil_scene *scene = p->state.scene;
+    coil_light_rig *rig = &p->rig;
     if (!rig->active) return COIL_OK;
     rig->active = 0;
     coil_vec3 lo, hi;
-    if (!subject_bound(p->scene, rig->first_prim, &lo, &hi) && !subject_bound(p->scene, 0, &lo, &hi))
+    if (!subject_bound(scene, rig->first_prim, &lo, &hi) && !subject_bound(scene, 0, &lo, &hi))
         return coil_fail(p->ctx, COIL_ERROR_INPUT, "%s:%d:%d: error: LightRig: nothing in the world to light",
                          rig->path, rig->line, rig->col);
     coil_vec3 centre = v3_scale(v3_add(lo, hi), 0.5f);
@@ -130,7 +134,7 @@ coil_status coil_rig_resolve(coil_parser *p)
     coil_vec3 r = v3_normalize(v3_cross(up, f)); /* to the camera's left */
     coil_vec3 u = v3_cross(f, r);
     if (u.y < 0.0f) u = v3_neg(u);
-    coil_arena *a = &p->scene->arena;
+    coil_arena *a = &scene->arena;
     for (int i = 0; i < 3; i++) {
         const rig_light *rl = &rig_lights[i];
         float az = rl->azimuth * COIL_PI / 180.0f, el = rl->elevation * COIL_PI / 180.0f;
@@ -166,7 +170,7 @@ coil_status coil_rig_resolve(coil_parser *p)
                 return coil_fail(p->ctx, COIL_ERROR_NOMEM, "out of memory");
         coil_param_list list = {items, n};
         coil_mat4 id = mat4_identity(); /* placed in camera space already */
-        coil_light *light = &p->scene->lights[rig->lights[i]];
+        coil_light *light = &scene->lights[rig->lights[i]];
         coil_status st = coil_light_instantiate(p->ctx, a, "spotlight", &list, &id, light);
         if (st != COIL_OK) {
             char msg[COIL_ERROR_MAX];

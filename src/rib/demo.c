@@ -9,7 +9,7 @@
  * The spotlights fall off with distance squared, so each intensity is the
  * squared distance to the head's centre (0 0.5 0) times the share wanted:
  * key 1 (|from - to|^2 = 12.7), fill 0.4 (9.4), back 0.8 (11.4). */
-#include "scene/parser.h"
+#include "rib/parser.h"
 
 const char coil_demo_scene_text[] =
     "##RenderMan RIB\n"

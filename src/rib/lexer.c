@@ -1,7 +1,7 @@
 /* The scene-file lexer. It is the inner loop of parsing big Curves files, so
  * numbers are converted by hand (no strtod: locale-independent and about
  * three times faster) and nothing is allocated per token. */
-#include "scene/lexer.h"
+#include "rib/lexer.h"
 
 #include <float.h>
 #include <stdarg.h>

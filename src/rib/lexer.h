@@ -5,8 +5,8 @@
  * The lexer never allocates per token: names and numbers point into the
  * source text, and decoded strings live in one buffer the lexer reuses (a
  * string token is valid until the next call). */
-#ifndef COIL_SCENE_LEXER_H
-#define COIL_SCENE_LEXER_H
+#ifndef COIL_RIB_LEXER_H
+#define COIL_RIB_LEXER_H
 
 #include <stddef.h>
 #include "coil/coil.h"

@@ -1,0 +1,92 @@
+/* The request handlers, by family: one file of src/rib/ per family. Each
+ * handler gets the parser (for messages, paths and the graphics state
+ * p->state) and the request as read; it checks its arguments, reads its
+ * parameters with coil_read_params (rib/params.h), and works on the graphics
+ * state. The table in rib/requests.c points at these. */
+#ifndef COIL_RIB_HANDLERS_H
+#define COIL_RIB_HANDLERS_H
+
+#include "rib/request.h"
+
+/* rib/req_frames.c: frames, world and attribute blocks, MakeShadow, archives, Declare */
+coil_status coil_req_frame_begin(coil_parser *p, const coil_request *req);
+coil_status coil_req_frame_end(coil_parser *p, const coil_request *req);
+coil_status coil_req_make_shadow(coil_parser *p, const coil_request *req);
+coil_status coil_req_world_begin(coil_parser *p, const coil_request *req);
+coil_status coil_req_world_end(coil_parser *p, const coil_request *req);
+coil_status coil_req_attribute_begin(coil_parser *p, const coil_request *req);
+coil_status coil_req_attribute_end(coil_parser *p, const coil_request *req);
+coil_status coil_req_transform_begin(coil_parser *p, const coil_request *req);
+coil_status coil_req_transform_end(coil_parser *p, const coil_request *req);
+coil_status coil_req_read_archive(coil_parser *p, const coil_request *req);
+coil_status coil_req_declare(coil_parser *p, const coil_request *req);
+coil_status coil_req_version(coil_parser *p, const coil_request *req);
+
+/* rib/req_options.c: options (camera, image, displays, Option, Hider) */
+coil_status coil_req_format(coil_parser *p, const coil_request *req);
+coil_status coil_req_frame_aspect_ratio(coil_parser *p, const coil_request *req);
+coil_status coil_req_screen_window(coil_parser *p, const coil_request *req);
+coil_status coil_req_crop_window(coil_parser *p, const coil_request *req);
+coil_status coil_req_projection(coil_parser *p, const coil_request *req);
+coil_status coil_req_clipping(coil_parser *p, const coil_request *req);
+coil_status coil_req_pixel_samples(coil_parser *p, const coil_request *req);
+coil_status coil_req_pixel_filter(coil_parser *p, const coil_request *req);
+coil_status coil_req_display(coil_parser *p, const coil_request *req);
+coil_status coil_req_option(coil_parser *p, const coil_request *req);
+coil_status coil_req_hider(coil_parser *p, const coil_request *req);
+coil_status coil_req_exposure(coil_parser *p, const coil_request *req);
+coil_status coil_req_quantize(coil_parser *p, const coil_request *req);
+coil_status coil_req_imager(coil_parser *p, const coil_request *req);
+
+/* rib/req_attributes.c: attributes and transforms */
+coil_status coil_req_shading_rate(coil_parser *p, const coil_request *req);
+coil_status coil_req_shading_interpolation(coil_parser *p, const coil_request *req);
+coil_status coil_req_sides(coil_parser *p, const coil_request *req);
+coil_status coil_req_color(coil_parser *p, const coil_request *req);
+coil_status coil_req_opacity(coil_parser *p, const coil_request *req);
+coil_status coil_req_attribute(coil_parser *p, const coil_request *req);
+coil_status coil_req_orientation(coil_parser *p, const coil_request *req);
+coil_status coil_req_reverse_orientation(coil_parser *p, const coil_request *req);
+coil_status coil_req_basis(coil_parser *p, const coil_request *req);
+coil_status coil_req_identity(coil_parser *p, const coil_request *req);
+coil_status coil_req_transform(coil_parser *p, const coil_request *req);
+coil_status coil_req_concat_transform(coil_parser *p, const coil_request *req);
+coil_status coil_req_translate(coil_parser *p, const coil_request *req);
+coil_status coil_req_rotate(coil_parser *p, const coil_request *req);
+coil_status coil_req_scale(coil_parser *p, const coil_request *req);
+coil_status coil_req_perspective(coil_parser *p, const coil_request *req);
+coil_status coil_req_coordinate_system(coil_parser *p, const coil_request *req);
+coil_status coil_req_coord_sys_transform(coil_parser *p, const coil_request *req);
+
+/* rib/req_shading.c: shaders and lights */
+coil_status coil_req_surface(coil_parser *p, const coil_request *req);
+coil_status coil_req_atmosphere(coil_parser *p, const coil_request *req);
+coil_status coil_req_light_source(coil_parser *p, const coil_request *req);
+coil_status coil_req_illuminate(coil_parser *p, const coil_request *req);
+
+/* rib/req_geometry.c: geometry */
+coil_status coil_req_sphere(coil_parser *p, const coil_request *req);
+coil_status coil_req_polygon(coil_parser *p, const coil_request *req);
+coil_status coil_req_points_polygons(coil_parser *p, const coil_request *req);
+coil_status coil_req_curves(coil_parser *p, const coil_request *req);
+coil_status coil_req_geometry(coil_parser *p, const coil_request *req);
+
+/* rib/req_hair.c: the hair block, scalp, control curves and HairEmit (docs/hair-straight.md) */
+coil_status coil_req_hair_begin(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_end(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_collision(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_scalp(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_control_curves(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_emit(coil_parser *p, const coil_request *req);
+
+/* rib/req_hair_style.c: the hair steps that reshape curves */
+coil_status coil_req_hair_style(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_duplicate(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_interpolate(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_stray(coil_parser *p, const coil_request *req);
+coil_status coil_req_hair_polyline(coil_parser *p, const coil_request *req);
+
+/* rib/rig.c: LightRig */
+coil_status coil_req_light_rig(coil_parser *p, const coil_request *req);
+
+#endif

@@ -1,0 +1,647 @@
+/* Requests and parameter lists (RenderMan Interface 3.2, section 2.2 and
+ * appendix C: the RIB binding): the parser reads each request into a
+ * coil_request and hands it to its handler through the request table. */
+#include "rib/parser.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rib/diag.h"
+#include "rib/req_hair.h"
+#include "rib/source.h"
+#include "util/mem.h"
+
+static int name_equals(const char *a, const char *b, size_t blen)
+{
+    return strncmp(a, b, blen) == 0 && a[blen] == '\0';
+}
+
+/* ---- buffers ----------------------------------------------------------- */
+
+static int grow(void **buf, size_t *cap, size_t need, size_t elem)
+{
+    if (need <= *cap) return 1;
+    size_t ncap = *cap ? *cap : 1024;
+    while (ncap < need) {
+        if (ncap > SIZE_MAX / 2) return 0;
+        ncap *= 2;
+    }
+    void *b = coil_realloc(*buf, ncap, elem);
+    if (!b) return 0;
+    *buf = b;
+    *cap = ncap;
+    return 1;
+}
+
+static coil_status out_of_memory(coil_parser *p)
+{
+    return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_NOMEM, "out of memory");
+}
+
+/* Appends a string (len bytes + NUL) to the string pool; returns its offset. */
+static int pool_string(coil_parser *p, const char *s, size_t len, size_t *offset)
+{
+    if (len > SIZE_MAX - p->slen - 1) return 0;
+    if (!grow((void **)&p->sbuf, &p->scap, p->slen + len + 1, 1)) return 0;
+    memcpy(p->sbuf + p->slen, s, len);
+    p->sbuf[p->slen + len] = '\0';
+    *offset = p->slen;
+    p->slen += len + 1;
+    return 1;
+}
+
+/* Adds a string value; returns its index among the request's strings. */
+static int push_string_value(coil_parser *p, const char *s, size_t len, size_t *index)
+{
+    size_t off;
+    if (!pool_string(p, s, len, &off)) return 0;
+    if (!grow((void **)&p->soff, &p->soff_cap, p->scount + 1, sizeof *p->soff)) return 0;
+    p->soff[p->scount] = off;
+    *index = p->scount++;
+    return 1;
+}
+
+/* ---- reading tokens ---------------------------------------------------- */
+
+static coil_status advance(coil_parser *p)
+{
+    if (coil_lexer_next(p->lexer, &p->tok) == COIL_TOKEN_ERROR)
+        return coil_rib_error(p, p->tok.line, p->tok.col, p->lexer->error_status, "%s", p->lexer->error);
+    return COIL_OK;
+}
+
+static const char *token_description(const coil_token *t)
+{
+    switch (t->kind) {
+    case COIL_TOKEN_NUMBER: return "a number";
+    case COIL_TOKEN_STRING: return "a string";
+    case COIL_TOKEN_LBRACKET: return "an array";
+    case COIL_TOKEN_RBRACKET: return "']'";
+    case COIL_TOKEN_NAME: return "a request name";
+    default: return "the end of the file";
+    }
+}
+
+static int fits_int(double v) { return v >= INT_MIN && v <= INT_MAX && v == floor(v); }
+
+/* Reads a bracketed array (p->tok is '['). Numbers go to fbuf (or ibuf when
+ * want_ints), strings to the string pool. */
+static coil_status read_array(coil_parser *p, const char *request, int want_ints, int *is_string,
+                              size_t *first, int *count)
+{
+    coil_token open = p->tok;
+    int strings = -1; /* unknown until the first value */
+    size_t start = want_ints ? p->icount : p->fcount;
+    size_t sstart = p->scount;
+    for (;;) {
+        coil_status st = advance(p);
+        if (st != COIL_OK) return st;
+        coil_token_kind k = p->tok.kind;
+        if (k == COIL_TOKEN_NUMBER) {
+            if (strings == 1) goto mixed;
+            strings = 0;
+            if (want_ints) {
+                if (!fits_int(p->tok.number))
+                    return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                                            "%s: expected an integer, got '%.*s'", request,
+                                            (int)p->tok.length, p->tok.text);
+                if (p->icount == p->icap && !grow((void **)&p->ibuf, &p->icap, p->icount + 1, sizeof *p->ibuf))
+                    return out_of_memory(p);
+                p->ibuf[p->icount++] = (int)p->tok.number;
+            } else {
+                if (p->fcount == p->fcap && !grow((void **)&p->fbuf, &p->fcap, p->fcount + 1, sizeof *p->fbuf))
+                    return out_of_memory(p);
+                p->fbuf[p->fcount++] = (float)p->tok.number;
+            }
+        } else if (k == COIL_TOKEN_STRING) {
+            if (strings == 0 || want_ints) goto mixed;
+            strings = 1;
+            size_t idx;
+            if (!push_string_value(p, p->tok.text, p->tok.length, &idx)) return out_of_memory(p);
+        } else if (k == COIL_TOKEN_RBRACKET) {
+            break;
+        } else if (k == COIL_TOKEN_LBRACKET) {
+            return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                                    "%s: '[' inside an array", request);
+        } else {
+            return coil_rib_error(p, open.line, open.col, COIL_ERROR_INPUT,
+                                    "%s: unmatched '[' (array not closed before %s)", request,
+                                    token_description(&p->tok));
+        }
+        continue;
+    mixed:
+        return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                                want_ints ? "%s: expected integers in the array, got a string"
+                                          : "%s: mixed numbers and strings in one array", request);
+    }
+    *is_string = strings == 1;
+    if (strings == 1) {
+        *first = sstart;
+        *count = (int)(p->scount - sstart);
+    } else {
+        size_t n = (want_ints ? p->icount : p->fcount) - start;
+        if (n > INT_MAX) return coil_rib_error(p, open.line, open.col, COIL_ERROR_LIMIT, "%s: array too long", request);
+        *first = start;
+        *count = (int)n;
+    }
+    return advance(p);
+}
+
+static coil_status read_args(coil_parser *p, coil_request *req)
+{
+    const char *sig = req->def->args;
+    const char *name = req->name;
+    int total = 0;
+    for (const char *s = sig; *s; s++) total += *s != '|';
+    int optional = 0;
+    for (const char *s = sig; *s; s++) {
+        char c = *s;
+        if (c == '|') {
+            optional = 1;
+            continue;
+        }
+        const coil_token *t = &p->tok;
+        int numeric = (c == 'f' || c == 'i' || c == 'M' || c == 'F' || c == 'I');
+        if (t->kind == COIL_TOKEN_NAME || t->kind == COIL_TOKEN_EOF ||
+            (optional && numeric && t->kind == COIL_TOKEN_STRING)) {
+            if (optional) break;
+            return coil_rib_error(p, req->line, req->col, COIL_ERROR_INPUT,
+                                    "%s: expected %d argument%s, got %d", name, total,
+                                    total == 1 ? "" : "s", req->nargs);
+        }
+        if (t->kind == COIL_TOKEN_RBRACKET)
+            return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT, "unmatched ']'");
+        coil_arg *a = &req->args[req->nargs];
+        memset(a, 0, sizeof *a);
+        a->line = t->line;
+        a->col = t->col;
+        int argno = req->nargs + 1;
+        switch (c) {
+        case 'f':
+        case 'i': {
+            if (t->kind == COIL_TOKEN_LBRACKET) {
+                /* a run of numbers given as one array */
+                int run = 0;
+                while (s[run] == 'f' || s[run] == 'i') run++;
+                int is_string, count;
+                size_t first;
+                coil_source_pos at = {t->line, t->col};
+                coil_status st = read_array(p, name, 0, &is_string, &first, &count);
+                if (st != COIL_OK) return st;
+                if (is_string || count != run)
+                    return coil_rib_error(p, at.line, at.col, COIL_ERROR_INPUT,
+                                            "%s: expected an array of %d numbers", name, run);
+                for (int k = 0; k < run; k++) {
+                    coil_arg *b = &req->args[req->nargs++];
+                    memset(b, 0, sizeof *b);
+                    b->kind = COIL_ARG_NUMBER;
+                    b->line = at.line;
+                    b->col = at.col;
+                    double v = p->fbuf[first + (size_t)k];
+                    if (s[k] == 'i' && !fits_int(v))
+                        return coil_rib_error(p, at.line, at.col, COIL_ERROR_INPUT,
+                                                "%s: argument %d should be an integer", name, req->nargs);
+                    b->number = (float)v;
+                    b->integer = s[k] == 'i' ? (int)v : 0;
+                }
+                s += run - 1;
+                continue;
+            }
+            if (t->kind != COIL_TOKEN_NUMBER)
+                return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT,
+                                        "%s: argument %d should be a number, not %s", name, argno,
+                                        token_description(t));
+            if (c == 'i' && !fits_int(t->number))
+                return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT,
+                                        "%s: argument %d should be an integer, not '%.*s'", name, argno,
+                                        (int)t->length, t->text);
+            a->kind = COIL_ARG_NUMBER;
+            a->number = (float)t->number;
+            a->integer = c == 'i' ? (int)t->number : 0;
+            break;
+        }
+        case 's':
+            if (t->kind != COIL_TOKEN_STRING)
+                return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT,
+                                        "%s: argument %d should be a string, not %s", name, argno,
+                                        token_description(t));
+            a->kind = COIL_ARG_STRING;
+            if (!push_string_value(p, t->text, t->length, &a->first)) return out_of_memory(p);
+            break;
+        case 'h':
+            if (t->kind == COIL_TOKEN_STRING) {
+                a->kind = COIL_ARG_STRING;
+                if (!push_string_value(p, t->text, t->length, &a->first)) return out_of_memory(p);
+            } else if (t->kind == COIL_TOKEN_NUMBER && fits_int(t->number)) {
+                a->kind = COIL_ARG_NUMBER;
+                a->number = (float)t->number;
+                a->integer = (int)t->number;
+            } else {
+                return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT,
+                                        "%s: argument %d should be a light handle (an integer or a string)",
+                                        name, argno);
+            }
+            break;
+        case 'b':
+            if (t->kind == COIL_TOKEN_STRING) {
+                a->kind = COIL_ARG_STRING;
+                if (!push_string_value(p, t->text, t->length, &a->first)) return out_of_memory(p);
+            } else if (t->kind == COIL_TOKEN_LBRACKET) {
+                int is_string, count;
+                coil_status st = read_array(p, name, 0, &is_string, &a->first, &count);
+                if (st != COIL_OK) return st;
+                if (is_string || count != 16)
+                    return coil_rib_error(p, a->line, a->col, COIL_ERROR_INPUT,
+                                            "%s: argument %d should be a basis name or 16 numbers", name, argno);
+                a->kind = COIL_ARG_NUMBERS;
+                a->count = 16;
+                req->nargs++;
+                continue;
+            } else {
+                return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT,
+                                        "%s: argument %d should be a basis name or 16 numbers", name, argno);
+            }
+            break;
+        case 'I':
+        case 'F':
+            if (t->kind == COIL_TOKEN_LBRACKET) {
+                int is_string, count;
+                coil_status st = read_array(p, name, c == 'I', &is_string, &a->first, &count);
+                if (st != COIL_OK) return st;
+                if (is_string)
+                    return coil_rib_error(p, a->line, a->col, COIL_ERROR_INPUT,
+                                            "%s: argument %d should be an array of numbers", name, argno);
+                a->kind = c == 'I' ? COIL_ARG_INTS : COIL_ARG_NUMBERS;
+                a->count = count;
+                req->nargs++;
+                continue;
+            }
+            if (t->kind != COIL_TOKEN_NUMBER)
+                return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT,
+                                        "%s: argument %d should be an array of %s, not %s", name, argno,
+                                        c == 'I' ? "integers" : "numbers", token_description(t));
+            if (c == 'I') {
+                if (!fits_int(t->number))
+                    return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT,
+                                            "%s: expected an integer, got '%.*s'", name, (int)t->length, t->text);
+                if (!grow((void **)&p->ibuf, &p->icap, p->icount + 1, sizeof *p->ibuf)) return out_of_memory(p);
+                a->first = p->icount;
+                p->ibuf[p->icount++] = (int)t->number;
+                a->kind = COIL_ARG_INTS;
+            } else {
+                if (!grow((void **)&p->fbuf, &p->fcap, p->fcount + 1, sizeof *p->fbuf)) return out_of_memory(p);
+                a->first = p->fcount;
+                p->fbuf[p->fcount++] = (float)t->number;
+                a->kind = COIL_ARG_NUMBERS;
+            }
+            a->count = 1;
+            break;
+        case 'M': {
+            int count = 0;
+            if (t->kind == COIL_TOKEN_LBRACKET) {
+                int is_string;
+                coil_status st = read_array(p, name, 0, &is_string, &a->first, &count);
+                if (st != COIL_OK) return st;
+                if (is_string) count = -1;
+            } else if (t->kind == COIL_TOKEN_NUMBER) {
+                a->first = p->fcount;
+                while (p->tok.kind == COIL_TOKEN_NUMBER && count < 16) {
+                    if (!grow((void **)&p->fbuf, &p->fcap, p->fcount + 1, sizeof *p->fbuf)) return out_of_memory(p);
+                    p->fbuf[p->fcount++] = (float)p->tok.number;
+                    count++;
+                    coil_status st = advance(p);
+                    if (st != COIL_OK) return st;
+                }
+            }
+            if (count != 16)
+                return coil_rib_error(p, a->line, a->col, COIL_ERROR_INPUT,
+                                        "%s: argument %d should be a matrix of 16 numbers", name, argno);
+            a->kind = COIL_ARG_NUMBERS;
+            a->count = 16;
+            req->nargs++;
+            continue;
+        }
+        default:
+            return coil_rib_error(p, req->line, req->col, COIL_ERROR_RENDER,
+                                    "%s: bad signature in the request table", name);
+        }
+        req->nargs++;
+        coil_status st = advance(p);
+        if (st != COIL_OK) return st;
+    }
+    return COIL_OK;
+}
+
+static coil_status read_params(coil_parser *p, coil_request *req)
+{
+    const char *rname = req->name;
+    while (p->tok.kind == COIL_TOKEN_STRING) {
+        coil_token nt = p->tok;
+        coil_decl decl;
+        int declared = 1;
+        size_t name_off;
+        if (memchr(nt.text, ' ', nt.length) || memchr(nt.text, '\t', nt.length)) {
+            char err[256];
+            const char *word;
+            size_t wlen;
+            if (!coil_decl_parse(nt.text, 1, &decl, &word, &wlen, err, sizeof err))
+                return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT, "%s: %s", rname, err);
+            if (!pool_string(p, word, wlen, &name_off)) return out_of_memory(p);
+        } else {
+            coil_decl tmp;
+            const coil_decl *d = coil_decl_find(&p->decls, nt.text, &tmp);
+            if (d) decl = *d;
+            else declared = 0;
+            if (!pool_string(p, nt.text, nt.length, &name_off)) return out_of_memory(p);
+        }
+        coil_status st = advance(p);
+        if (st != COIL_OK) return st;
+        int is_string = 0, count = 0;
+        size_t first = 0;
+        const char *pname = p->sbuf + name_off;
+        switch (p->tok.kind) {
+        case COIL_TOKEN_NUMBER:
+            if (!grow((void **)&p->fbuf, &p->fcap, p->fcount + 1, sizeof *p->fbuf)) return out_of_memory(p);
+            first = p->fcount;
+            p->fbuf[p->fcount++] = (float)p->tok.number;
+            count = 1;
+            st = advance(p);
+            break;
+        case COIL_TOKEN_STRING:
+            if (!push_string_value(p, p->tok.text, p->tok.length, &first)) return out_of_memory(p);
+            is_string = 1;
+            count = 1;
+            st = advance(p);
+            break;
+        case COIL_TOKEN_LBRACKET:
+            st = read_array(p, rname, 0, &is_string, &first, &count);
+            break;
+        case COIL_TOKEN_RBRACKET:
+            return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT, "unmatched ']'");
+        default:
+            return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT, "%s: parameter \"%s\" has no value",
+                                    rname, p->sbuf + name_off);
+        }
+        if (st != COIL_OK) return st;
+        pname = p->sbuf + name_off; /* the pool may have moved */
+        if (!declared) {
+            decl.storage = COIL_CLASS_UNIFORM;
+            decl.type = is_string ? COIL_PARAM_STRING : COIL_PARAM_FLOAT;
+            decl.size = 1;
+            char key[300];
+            snprintf(key, sizeof key, "undeclared:%s", pname);
+            if (coil_rib_first_time(p, key))
+                coil_rib_warn(p, nt.line, nt.col, "%s: parameter \"%s\" is not declared; assuming \"uniform %s\"",
+                                rname, pname, is_string ? "string" : "float");
+        }
+        if (count > 0 && is_string != (decl.type == COIL_PARAM_STRING))
+            return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT, "%s: \"%s\" should be %s, not %s",
+                                    rname, pname, decl.type == COIL_PARAM_STRING ? "strings" : "numbers",
+                                    is_string ? "strings" : "numbers");
+        if (decl.size > 1 && count % decl.size != 0)
+            return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT,
+                                    "%s: \"%s\" has %d values, not a multiple of %d", rname, pname, count,
+                                    decl.size);
+        if (p->nraw == p->raw_cap) {
+            size_t cap = (size_t)p->raw_cap;
+            if (!grow((void **)&p->raw, &cap, cap + 1, sizeof *p->raw) || cap > INT_MAX) return out_of_memory(p);
+            p->raw_cap = (int)cap;
+        }
+        coil_raw_param *r = &p->raw[p->nraw++];
+        r->name = name_off;
+        r->type = decl.type;
+        r->storage = decl.storage;
+        r->is_string = is_string || decl.type == COIL_PARAM_STRING;
+        r->first = first;
+        r->count = count;
+        r->pos.line = nt.line;
+        r->pos.col = nt.col;
+    }
+    return COIL_OK;
+}
+
+/* Turns offsets into pointers once the request's buffers stop growing. */
+static coil_status finalize_request(coil_parser *p, coil_request *req)
+{
+    if (!grow((void **)&p->sptr, &p->sptr_cap, p->scount + 1, sizeof *p->sptr)) return out_of_memory(p);
+    for (size_t k = 0; k < p->scount; k++) p->sptr[k] = p->sbuf + p->soff[k];
+    if (p->nraw > p->items_cap) {
+        coil_param *items = coil_realloc(p->items, (size_t)p->nraw, sizeof *items);
+        if (!items) return out_of_memory(p);
+        p->items = items;
+        coil_source_pos *pos = coil_realloc(p->item_pos, (size_t)p->nraw, sizeof *pos);
+        if (!pos) return out_of_memory(p);
+        p->item_pos = pos;
+        p->items_cap = p->nraw;
+    }
+    static const float no_floats[1] = {0.0f};
+    static const int no_ints[1] = {0};
+    for (int i = 0; i < p->nraw; i++) {
+        const coil_raw_param *r = &p->raw[i];
+        coil_param *it = &p->items[i];
+        it->name = p->sbuf + r->name;
+        it->type = r->type;
+        it->storage = r->storage;
+        it->count = r->count;
+        it->floats = r->is_string ? NULL : (p->fbuf ? p->fbuf + r->first : no_floats);
+        it->strings = r->is_string ? p->sptr + r->first : NULL;
+        p->item_pos[i] = r->pos;
+    }
+    req->params.items = p->items;
+    req->params.count = p->nraw;
+    req->param_pos = p->item_pos;
+    for (int i = 0; i < req->nargs; i++) {
+        coil_arg *a = &req->args[i];
+        if (a->kind == COIL_ARG_STRING) a->string = p->sptr[a->first];
+        /* An empty array before any number was read: the buffer may still
+         * be NULL, and NULL + 0 is undefined. */
+        else if (a->kind == COIL_ARG_NUMBERS) a->floats = p->fbuf ? p->fbuf + a->first : no_floats;
+        else if (a->kind == COIL_ARG_INTS) a->ints = p->ibuf ? p->ibuf + a->first : no_ints;
+    }
+    return COIL_OK;
+}
+
+/* Skips a request's arguments: everything up to the next request name. */
+static coil_status skip_request(coil_parser *p)
+{
+    coil_status st = advance(p);
+    while (st == COIL_OK && p->tok.kind != COIL_TOKEN_NAME && p->tok.kind != COIL_TOKEN_EOF) st = advance(p);
+    return st;
+}
+
+static coil_status parse_request(coil_parser *p)
+{
+    coil_token nt = p->tok;
+    if (nt.kind != COIL_TOKEN_NAME) {
+        if (nt.kind == COIL_TOKEN_RBRACKET)
+            return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT, "unmatched ']'");
+        return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT, "expected a request name, got %s",
+                                token_description(&nt));
+    }
+    if (p->skip_end) {
+        if (name_equals(p->skip_begin, nt.text, nt.length)) p->skip_depth++;
+        else if (name_equals(p->skip_end, nt.text, nt.length) && --p->skip_depth == 0) p->skip_end = NULL;
+        return skip_request(p);
+    }
+    int motion_end = nt.length == 9 && memcmp(nt.text, "MotionEnd", 9) == 0;
+    if (p->motion == 2 && !motion_end) return skip_request(p);
+
+    const coil_request_def *def = coil_find_request(nt.text, nt.length);
+    if (!def) {
+        const coil_unsupported_request *u = coil_find_unsupported_request(nt.text, nt.length);
+        if (u) {
+            /* A block's closer (MotionEnd, ObjectEnd, ...) was announced by its opener. */
+            size_t n = strlen(u->name);
+            int closer = n > 3 && strcmp(u->name + n - 3, "End") == 0;
+            if (!closer && coil_rib_first_time(p, u->name))
+                coil_rib_warn(p, nt.line, nt.col, "'%s' is not supported by coil; skipped", u->name);
+            if (u->end) {
+                p->skip_begin = u->name;
+                p->skip_end = u->end;
+                p->skip_depth = 1;
+            }
+            /* Motion blocks: keep the first time sample of the request inside. */
+            if (strcmp(u->name, "MotionBegin") == 0) p->motion = 1;
+            if (motion_end) p->motion = 0;
+            return skip_request(p);
+        }
+        const char *guess = coil_suggest_request(nt.text, nt.length);
+        if (guess)
+            return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT,
+                                    "unknown request '%.*s' (did you mean '%s'?)", (int)nt.length, nt.text, guess);
+        return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT, "unknown request '%.*s'",
+                                (int)nt.length, nt.text);
+    }
+    if (p->motion == 1) p->motion = 2;
+
+    coil_request req;
+    req.def = def;
+    req.name = def->name;
+    req.line = nt.line;
+    req.col = nt.col;
+    req.nargs = 0;
+    p->fcount = p->icount = p->slen = p->scount = 0;
+    p->nraw = 0;
+    coil_status st = advance(p);
+    if (st == COIL_OK) st = read_args(p, &req);
+    if (st == COIL_OK) st = read_params(p, &req);
+    if (st != COIL_OK) return st;
+    if (p->tok.kind == COIL_TOKEN_NUMBER || p->tok.kind == COIL_TOKEN_LBRACKET) {
+        if (p->nraw == 0)
+            return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                                    "%s: too many arguments (%s takes %d)", def->name, def->name, req.nargs);
+        return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                                "%s: expected a parameter name, got %s", def->name, token_description(&p->tok));
+    }
+    if (p->tok.kind == COIL_TOKEN_RBRACKET)
+        return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT, "unmatched ']'");
+    st = finalize_request(p, &req);
+    if (st != COIL_OK) return st;
+    if ((def->flags & COIL_REQ_OPTION) && (p->state.in_world || p->state.world_seen))
+        return coil_rib_error(p, req.line, req.col, COIL_ERROR_INPUT, "%s: options must come before WorldBegin",
+                                def->name);
+    if ((def->flags & COIL_REQ_WORLD) && !p->state.in_world)
+        return coil_rib_error(p, req.line, req.col, COIL_ERROR_INPUT,
+                                "%s: must be inside WorldBegin/WorldEnd", def->name);
+    return def->handler(p, &req);
+}
+
+/* ---- files ------------------------------------------------------------- */
+
+coil_status coil_parser_init(coil_parser *p, coil_context *ctx, coil_scene *scene)
+{
+    memset(p, 0, sizeof *p);
+    p->ctx = ctx;
+    coil_arena_init(&p->work);
+    coil_state_init(&p->state, ctx, scene, &p->work);
+    p->path = "";
+    p->dir = "";
+    return COIL_OK;
+}
+
+void coil_parser_free(coil_parser *p)
+{
+    coil_state_free(&p->state);
+    free(p->fbuf);
+    free(p->ibuf);
+    free(p->sbuf);
+    free(p->soff);
+    free(p->sptr);
+    free(p->raw);
+    free(p->items);
+    free(p->item_pos);
+    coil_decl_table_free(&p->decls);
+    coil_hair_block_free(p->hair);
+    p->hair = NULL;
+    free(p->warned);
+    coil_arena_free(&p->work);
+}
+
+static coil_status read_include(coil_parser *p);
+
+coil_status coil_parse_text(coil_parser *p, const char *text, size_t length, const char *path, const char *dir)
+{
+    const char *outer_path = p->path, *outer_dir = p->dir;
+    coil_lexer *outer_lexer = p->lexer;
+    coil_token outer_tok = p->tok;
+    coil_lexer lexer;
+    coil_lexer_init(&lexer, text, length);
+    p->lexer = &lexer;
+    p->path = path;
+    p->dir = dir ? dir : "";
+    coil_status st = advance(p);
+    while (st == COIL_OK && p->tok.kind != COIL_TOKEN_EOF) {
+        st = parse_request(p);
+        if (st == COIL_OK && p->include.path) st = read_include(p);
+    }
+    /* An ObjectBegin (or ArchiveBegin) left open swallows the rest of the
+     * file, WorldEnd included: name it rather than the world. */
+    if (st == COIL_OK && p->depth == 0 && p->skip_end)
+        st = coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                              "%s is never closed (no %s before the end of the file)", p->skip_begin, p->skip_end);
+    if (st == COIL_OK && p->depth == 0 && p->motion)
+        st = coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
+                              "MotionBegin is never closed (no MotionEnd before the end of the file)");
+    coil_lexer_free(&lexer);
+    p->lexer = outer_lexer;
+    p->tok = outer_tok;
+    p->path = outer_path;
+    p->dir = outer_dir;
+    return st;
+}
+
+coil_status coil_parse_finish(coil_parser *p)
+{
+    if (p->state.nblocks > 0) {
+        const coil_block *b = &p->state.blocks[p->state.nblocks - 1];
+        return coil_fail(p->ctx, COIL_ERROR_INPUT, "%s:%d:%d: error: %s is never closed (no %s before the end of the file)",
+                         b->path, b->line, b->col, coil_block_begin_name(b->kind), coil_block_end_name(b->kind));
+    }
+    return coil_state_finish_frames(&p->state);
+}
+
+coil_status coil_parse_file(coil_parser *p, const char *path, const char *shown, int line, int col)
+{
+    coil_source source;
+    coil_status st = coil_source_read(p, path, shown, line, col, &source);
+    if (st != COIL_OK) return st;
+    p->files[p->nfiles++] = source.id;
+    st = coil_parse_text(p, source.text, source.length, path, source.dir);
+    p->nfiles--;
+    coil_source_free(&source);
+    return st;
+}
+
+/* The ReadArchive the last request asked for (rib/req_frames.c). */
+static coil_status read_include(coil_parser *p)
+{
+    coil_include inc = p->include;
+    p->include.path = NULL;
+    p->depth++;
+    coil_status st = coil_parse_file(p, inc.path, inc.shown, inc.line, inc.col);
+    p->depth--;
+    return st;
+}

@@ -1,0 +1,99 @@
+/* The scene-file parser: reads requests (name, positional arguments, then a
+ * parameter list of "name" value pairs), resolves parameter declarations
+ * (rib/decls.c), and dispatches each request through the request table
+ * (rib/request.h, rib/requests.c) to its handler. Handlers work on the
+ * graphics state (state/state.h) held here; ReadArchive asks the parser to
+ * read another file (coil_parser.include), which the parse loop does itself,
+ * so that no handler calls back into the parser.
+ *
+ * Errors and warnings read "path:line:col: error: what" (rib/diag.h). */
+#ifndef COIL_RIB_PARSER_H
+#define COIL_RIB_PARSER_H
+
+#include <stdint.h>
+#include <sys/types.h>
+
+#include "coil/shader.h"
+#include "core/context.h"
+#include "rib/decls.h"
+#include "rib/lexer.h"
+#include "rib/request.h"
+#include "rib/rig.h"
+#include "scene/scene.h"
+#include "state/state.h"
+
+#define COIL_MAX_ARCHIVE_DEPTH 32
+
+/* A raw parameter while its request is being read (values as offsets). */
+typedef struct coil_raw_param {
+    size_t name;               /* offset into sbuf */
+    coil_param_type type;
+    coil_param_class storage;
+    int is_string;
+    size_t first;
+    int count;
+    coil_source_pos pos;
+} coil_raw_param;
+
+/* A file currently being read, for cycle detection. */
+typedef struct coil_open_file { dev_t dev; ino_t ino; } coil_open_file;
+
+/* A ReadArchive waiting to be read by the parse loop. */
+typedef struct coil_include {
+    const char *path;          /* resolved (work arena), NULL: none pending */
+    const char *shown;         /* as written, for messages */
+    int line, col;             /* of the request */
+} coil_include;
+
+struct coil_parser {
+    coil_context *ctx;
+    coil_state state;          /* the graphics state; state.scene is the frame being built */
+    coil_arena work;           /* paths, names and declarations of this load */
+
+    const char *path;          /* the file being read, for messages */
+    const char *dir;           /* its directory, for relative paths ("" : working dir) */
+    int depth;                 /* archive nesting: 0 for the top file */
+    coil_open_file files[COIL_MAX_ARCHIVE_DEPTH + 1];
+    int nfiles;
+    coil_lexer *lexer;
+    coil_token tok;            /* lookahead */
+    coil_include include;
+
+    /* Buffers for the request being read, reused by every request. */
+    float *fbuf; size_t fcount, fcap;
+    int *ibuf; size_t icount, icap;
+    char *sbuf; size_t slen, scap;
+    size_t *soff; size_t scount, soff_cap;
+    const char **sptr; size_t sptr_cap;
+    coil_raw_param *raw; int nraw, raw_cap;
+    coil_param *items; coil_source_pos *item_pos; int items_cap;
+
+    coil_decl_table decls;     /* Declare */
+    const char **warned; int nwarned, warned_cap; /* keys already warned about */
+
+    const char *skip_end;      /* skipping requests up to this name (ObjectEnd, ...) */
+    const char *skip_begin;
+    int skip_depth;
+    int motion;                /* 0 no motion block, 1 take the next request, 2 skip to MotionEnd */
+
+    coil_light_rig rig;        /* LightRig (rib/rig.c) */
+    struct coil_hair_block *hair; /* the open HairBegin block (rib/req_hair.c), or NULL */
+};
+
+coil_status coil_parser_init(coil_parser *p, coil_context *ctx, coil_scene *scene);
+void coil_parser_free(coil_parser *p);
+
+/* Parses `text` as the file `path` (for messages), resolving relative paths
+ * against `dir`. Used for the top file and for every archive. */
+coil_status coil_parse_text(coil_parser *p, const char *text, size_t length,
+                            const char *path, const char *dir);
+/* Reads and parses the file `path` (`shown` as written, for messages);
+ * (line, col) is the including request, or 0 for the top file. */
+coil_status coil_parse_file(coil_parser *p, const char *path, const char *shown, int line, int col);
+/* After the top file: fails if a block is still open. */
+coil_status coil_parse_finish(coil_parser *p);
+
+/* The built-in demo scene (rib/demo.c). */
+extern const char coil_demo_scene_text[];
+
+#endif

@@ -1,0 +1,350 @@
+/* Geometry (RenderMan Interface 3.2, section 5): Sphere, Polygon,
+ * PointsPolygons, Curves, and coil's Geometry "head" and "obj". Each
+ * handler checks its counts against the memory limit before reading the
+ * values, then hands object-space data to the builder (state/build.c). */
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "geometry/mesh_data.h"
+#include "rib/diag.h"
+#include "rib/handlers.h"
+#include "rib/params.h"
+#include "rib/source.h"
+#include "util/mem.h"
+
+static const char *storage_name(coil_param_class c)
+{
+    static const char *const names[] = {"constant", "uniform", "varying", "vertex", "facevarying"};
+    return names[c];
+}
+
+/* Looks up a numeric primitive variable and checks its count for its storage
+ * class: counts[class] values of k floats each. */
+static coil_status get_var(coil_parser *p, const coil_request *req, const char *name, int k,
+                           const int64_t counts[5], coil_prim_var *out)
+{
+    out->data = NULL;
+    out->storage = COIL_CLASS_CONSTANT;
+    const coil_param *prm = coil_request_param(req, name, NULL);
+    if (!prm) return COIL_OK;
+    if (prm->type == COIL_PARAM_STRING)
+        return coil_req_param_error(p, req, name, COIL_ERROR_INPUT, "\"%s\" should be numbers", name);
+    int64_t need = counts[prm->storage] * k;
+    if (prm->count != need)
+        return coil_req_param_error(p, req, name, COIL_ERROR_INPUT, "%s \"%s\" needs %lld values, got %d",
+                         storage_name(prm->storage), name, (long long)need, prm->count);
+    out->data = prm->floats;
+    out->storage = prm->storage;
+    return COIL_OK;
+}
+
+/* ---- geometry ---------------------------------------------------------- */
+
+coil_status coil_req_sphere(coil_parser *p, const coil_request *req)
+{
+    coil_state *state = &p->state;
+    float radius = req->args[0].number;
+    if (radius == 0.0f) return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "radius must not be 0");
+    coil_status st = coil_read_params(p, req, NULL, NULL, 0, COIL_PARAMS_WARN);
+    if (st != COIL_OK) return st;
+    st = coil_state_add_sphere(state, radius, req->args[1].number, req->args[2].number, req->args[3].number);
+    return coil_req_check(p, req, st);
+}
+
+/* The primitive variables of polygons, read by get_var and get_points. */
+static const coil_param_spec polygon_params[] = {
+    {"P", COIL_SPEC_OTHER, .dest = NULL}, {"N", COIL_SPEC_OTHER, .dest = NULL}, {"Cs", COIL_SPEC_OTHER, .dest = NULL}, {"Os", COIL_SPEC_OTHER, .dest = NULL},
+    {"st", COIL_SPEC_OTHER, .dest = NULL}, {"s", COIL_SPEC_OTHER, .dest = NULL}, {"t", COIL_SPEC_OTHER, .dest = NULL},
+};
+
+/* Reads the shading variables of Polygon / PointsPolygons into `in`. */
+static coil_status polygon_vars(coil_parser *p, const coil_request *req, coil_mesh_input *in)
+{
+    const int64_t counts[5] = {1, in->nfaces, in->npoints, in->npoints, in->ncorners};
+    coil_status st = get_var(p, req, "N", 3, counts, &in->N);
+    if (st == COIL_OK) st = get_var(p, req, "Cs", 3, counts, &in->Cs);
+    if (st == COIL_OK) st = get_var(p, req, "Os", 3, counts, &in->Os);
+    if (st == COIL_OK) st = get_var(p, req, "st", 2, counts, &in->st);
+    if (st == COIL_OK) st = get_var(p, req, "s", 1, counts, &in->s);
+    if (st == COIL_OK) st = get_var(p, req, "t", 1, counts, &in->t);
+    if (st == COIL_OK) st = coil_read_params(p, req, NULL, polygon_params, COIL_SPECS(polygon_params), COIL_PARAMS_WARN);
+    return st;
+}
+
+static coil_status get_points(coil_parser *p, const coil_request *req, const coil_param **out)
+{
+    const coil_param *P = coil_request_param(req, "P", NULL);
+    if (!P) return coil_rib_error(p, req->line, req->col, COIL_ERROR_INPUT, "%s: missing \"P\"", req->name);
+    if (P->type == COIL_PARAM_STRING || P->count % 3 != 0)
+        return coil_req_param_error(p, req, "P", COIL_ERROR_INPUT, "\"P\" has %d values, not a multiple of 3", P->count);
+    *out = P;
+    return COIL_OK;
+}
+
+coil_status coil_req_polygon(coil_parser *p, const coil_request *req)
+{
+    coil_state *state = &p->state;
+    const coil_param *P = NULL;
+    coil_status st = get_points(p, req, &P);
+    if (st != COIL_OK) return st;
+    int n = P->count / 3;
+    if (n < 3) return coil_req_param_error(p, req, "P", COIL_ERROR_INPUT, "a polygon needs at least 3 vertices, got %d", n);
+    int *verts = coil_alloc((size_t)n, sizeof *verts);
+    if (!verts) return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+    for (int i = 0; i < n; i++) verts[i] = i;
+    coil_mesh_input in;
+    memset(&in, 0, sizeof in);
+    in.npoints = n;
+    in.P = P->floats;
+    in.nfaces = 1;
+    in.face_nverts = &n;
+    in.verts = verts;
+    in.ncorners = n;
+    st = polygon_vars(p, req, &in);
+    if (st == COIL_OK) {
+        st = coil_state_add_mesh(state, &in, req->name);
+        if (st != COIL_OK) st = coil_req_check(p, req, st);
+    }
+    free(verts);
+    return st;
+}
+
+coil_status coil_req_points_polygons(coil_parser *p, const coil_request *req)
+{
+    coil_state *state = &p->state;
+    const coil_arg *nv = &req->args[0], *vi = &req->args[1];
+    int64_t corners = 0;
+    for (int f = 0; f < nv->count; f++) {
+        if (nv->ints[f] < 3)
+            return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "polygon %d has %d vertices (at least 3 needed)", f, nv->ints[f]);
+        corners += nv->ints[f];
+    }
+    /* What [nvertices] asks for, refused before anything else is read from
+     * it: a corner index and a camera-space point per corner, a triangle
+     * per corner beyond the first two of each face. */
+    coil_status lim = coil_check_memory(p->ctx, (double)corners * 16.0 + (double)(corners - 2 * (int64_t)nv->count) * 12.0,
+                                        "PointsPolygons");
+    if (lim != COIL_OK) return coil_rib_context_error(p, nv->line, nv->col, lim, NULL);
+    if (corners != vi->count)
+        return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "[vertices] has %d indices, but [nvertices] adds up to %lld", vi->count,
+                       (long long)corners);
+    const coil_param *P = NULL;
+    coil_status st = get_points(p, req, &P);
+    if (st != COIL_OK) return st;
+    int npoints = P->count / 3;
+    for (int i = 0; i < vi->count; i++) {
+        int v = vi->ints[i];
+        if (v < 0) return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "negative vertex index %d", v);
+        if (v >= npoints)
+            return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "vertex index %d out of range (\"P\" has %d points)", v, npoints);
+    }
+    coil_mesh_input in;
+    memset(&in, 0, sizeof in);
+    in.npoints = npoints;
+    in.P = P->floats;
+    in.nfaces = nv->count;
+    in.face_nverts = nv->ints;
+    in.verts = vi->ints;
+    in.ncorners = vi->count;
+    st = polygon_vars(p, req, &in);
+    if (st != COIL_OK) return st;
+    if (in.nfaces == 0) return COIL_OK;
+    st = coil_state_add_mesh(state, &in, req->name);
+    return coil_req_check(p, req, st);
+}
+
+coil_status coil_req_curves(coil_parser *p, const coil_request *req)
+{
+    coil_state *state = &p->state;
+    const char *type = req->args[0].string, *wrap = req->args[2].string;
+    const coil_arg *nv = &req->args[1];
+    coil_curves_input in;
+    memset(&in, 0, sizeof in);
+    if (strcmp(type, "linear") == 0) in.cubic = 0;
+    else if (strcmp(type, "cubic") == 0) in.cubic = 1;
+    else return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown type \"%s\" (use \"linear\" or \"cubic\")", type);
+    if (strcmp(wrap, "nonperiodic") == 0) in.periodic = 0;
+    else if (strcmp(wrap, "periodic") == 0) in.periodic = 1;
+    else return coil_req_arg_error(p, req, 2, COIL_ERROR_INPUT, "unknown wrap \"%s\" (use \"nonperiodic\" or \"periodic\")", wrap);
+    in.basis = state->cur.vbasis;
+    in.vstep = state->cur.vstep;
+    in.ncurves = nv->count;
+    in.nverts = nv->ints;
+    int64_t total_verts = 0, total_varying = 0;
+    for (int i = 0; i < nv->count; i++) {
+        int n = nv->ints[i];
+        int vary = coil_curve_varying(n, in.cubic, in.periodic, in.vstep);
+        if (vary < 0) {
+            if (!in.cubic) return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "curve %d has %d vertices (linear curves need at least 2)", i, n);
+            if (in.periodic)
+                return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "curve %d has %d vertices (periodic cubic curves with step %d need "
+                               "at least 4, a multiple of %d)", i, n, in.vstep, in.vstep);
+            return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "curve %d has %d vertices (cubic curves with step %d need 4 + %d k)", i, n,
+                           in.vstep, in.vstep);
+        }
+        total_verts += n;
+        total_varying += vary;
+    }
+    /* The declared counts alone can ask for more than the limit: refuse
+     * them before looking at "P" (a camera-space point per vertex, a
+     * width per varying value, three ints per curve). */
+    coil_status st = coil_check_memory(p->ctx, (double)total_verts * 12.0 + (double)total_varying * 4.0 +
+                                                   (double)nv->count * 12.0, "Curves");
+    if (st != COIL_OK) return coil_rib_context_error(p, nv->line, nv->col, st, NULL);
+    const coil_param *P = NULL;
+    st = get_points(p, req, &P);
+    if (st != COIL_OK) return st;
+    if (P->count / 3 != total_verts)
+        return coil_req_param_error(p, req, "P", COIL_ERROR_INPUT, "\"P\" has %d points, but [nvertices] adds up to %lld",
+                         P->count / 3, (long long)total_verts);
+    in.P = P->floats;
+    const int64_t counts[5] = {1, nv->count, total_varying, total_verts, total_varying};
+    st = get_var(p, req, "width", 1, counts, &in.width);
+    if (st == COIL_OK) st = get_var(p, req, "Cs", 3, counts, &in.Cs);
+    if (st == COIL_OK) st = get_var(p, req, "Os", 3, counts, &in.Os);
+    if (st == COIL_OK) st = get_var(p, req, "N", 3, counts, &in.N);
+    if (st != COIL_OK) return st;
+    in.constant_width = 1.0f;
+    const coil_param *cw = coil_request_param(req, "constantwidth", NULL);
+    if (cw && (cw->type == COIL_PARAM_STRING || cw->count != 1))
+        return coil_req_param_error(p, req, "constantwidth", COIL_ERROR_INPUT,
+                                    "\"constantwidth\" needs 1 value, got %d", cw->count);
+    const coil_param_spec specs[] = {
+        {"P", COIL_SPEC_OTHER, .dest = NULL}, {"width", COIL_SPEC_OTHER, .dest = NULL}, {"Cs", COIL_SPEC_OTHER, .dest = NULL}, {"Os", COIL_SPEC_OTHER, .dest = NULL},
+        {"N", COIL_SPEC_OTHER, .dest = NULL}, {"constantwidth", COIL_SPEC_FLOAT, .dest = &in.constant_width},
+    };
+    st = coil_read_params(p, req, NULL, specs, COIL_SPECS(specs), COIL_PARAMS_WARN);
+    if (st != COIL_OK) return st;
+    st = coil_state_add_curves(state, &in, req->name);
+    return coil_req_check(p, req, st);
+}
+
+/* Places an object-space mesh from geometry/ (the head, OBJ files). */
+static coil_status add_mesh_data(coil_parser *p, const coil_request *req, const coil_mesh_data *md,
+                                 const int *tris, int ntris)
+{
+    coil_state *state = &p->state;
+    coil_mesh_input in;
+    memset(&in, 0, sizeof in);
+    in.npoints = md->nverts;
+    in.P = (const float *)md->P;
+    in.nfaces = ntris;
+    in.verts = tris;
+    in.ncorners = ntris * 3;
+    if (md->N) in.N.data = (const float *)md->N, in.N.storage = COIL_CLASS_VERTEX;
+    if (md->st) in.st.data = md->st, in.st.storage = COIL_CLASS_VERTEX;
+    coil_status st = coil_state_add_mesh(state, &in, req->name);
+    return coil_req_check(p, req, st);
+}
+
+static int name_listed(const coil_param *groups, const char *name)
+{
+    for (int i = 0; i < groups->count; i++)
+        if (strcmp(groups->strings[i], name) == 0) return 1;
+    return 0;
+}
+
+/* Keeps the triangles whose OBJ group or material is listed in `groups`,
+ * and only the vertices they use. */
+static coil_status filter_groups(coil_parser *p, const coil_request *req, coil_mesh_data *md,
+                                 const coil_param *groups)
+{
+    int *remap = coil_alloc((size_t)md->nverts + 1, sizeof *remap);
+    if (!remap) return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+    for (int v = 0; v < md->nverts; v++) remap[v] = -1;
+    int kept = 0, nv = 0;
+    for (int t = 0; t < md->ntris; t++) {
+        int g = md->tri_group ? md->tri_group[t] : 0;
+        int m = md->tri_material ? md->tri_material[t] : 0;
+        int keep = (md->group_names && g >= 0 && g < md->ngroups && name_listed(groups, md->group_names[g])) ||
+                   (md->material_names && m >= 0 && m < md->nmaterials && name_listed(groups, md->material_names[m]));
+        if (!keep) continue;
+        for (int k = 0; k < 3; k++) {
+            int v = md->tris[t * 3 + k];
+            if (remap[v] < 0) remap[v] = nv++;
+            md->tris[kept * 3 + k] = remap[v];
+        }
+        kept++;
+    }
+    /* Compact the vertex arrays in place: remap[] only moves vertices down. */
+    for (int v = 0; v < md->nverts; v++) {
+        int to = remap[v];
+        if (to < 0) continue;
+        md->P[to] = md->P[v];
+        if (md->N) md->N[to] = md->N[v];
+        if (md->st) md->st[to * 2] = md->st[v * 2], md->st[to * 2 + 1] = md->st[v * 2 + 1];
+    }
+    free(remap);
+    md->nverts = nv;
+    md->ntris = kept;
+    if (kept == 0)
+        coil_rib_warn(p, req->line, req->col, "Geometry: no triangles of \"obj\" are in the listed groups");
+    return COIL_OK;
+}
+
+coil_status coil_req_geometry(coil_parser *p, const coil_request *req)
+{
+    const char *kind = req->args[0].string;
+    char err[COIL_ERROR_MAX] = "";
+    coil_mesh_data md;
+    memset(&md, 0, sizeof md);
+    coil_status st;
+    if (strcmp(kind, "head") == 0) {
+        /* coil's own geometry: unknown parameters are errors. */
+        int detail = 4;
+        const coil_param_spec specs[] = {{"detail", COIL_SPEC_INT, .lo = 1, .hi = 8, .dest = &detail}};
+        st = coil_read_params(p, req, kind, specs, COIL_SPECS(specs), COIL_PARAMS_REFUSE);
+        if (st != COIL_OK) return st;
+        st = coil_head_build(detail, &md, err, sizeof err);
+        if (st != COIL_OK) {
+            coil_mesh_data_free(&md);
+            return coil_rib_error(p, req->line, req->col, st, "Geometry \"head\": %s", err);
+        }
+    } else if (strcmp(kind, "obj") == 0) {
+        const char *file = NULL;
+        const coil_param *groups = NULL;
+        const coil_param_spec specs[] = {
+            {"filename", COIL_SPEC_STRING, .dest = &file},
+            {"groups", COIL_SPEC_STRINGS, .dest = &groups},
+        };
+        st = coil_read_params(p, req, kind, specs, COIL_SPECS(specs), COIL_PARAMS_REFUSE);
+        if (st != COIL_OK) return st;
+        if (!file)
+            return coil_rib_error(p, req->line, req->col, COIL_ERROR_INPUT, "Geometry \"obj\": missing \"filename\"");
+        const char *path = coil_rib_resolve_path(p, file);
+        if (!path) return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+        st = coil_obj_read(path, p->ctx->memory_limit, &md, err, sizeof err);
+        if (st != COIL_OK) {
+            coil_mesh_data_free(&md);
+            /* The reader's "<resolved path>[:line:col]: error: what" becomes
+             * "<filename as written>[:line:col]: what" after this request's
+             * own "path:line:col: error:". */
+            size_t n = strlen(path);
+            const char *rest = strncmp(err, path, n) == 0 ? err + n : NULL;
+            const char *tag = rest ? strstr(rest, ": error: ") : NULL;
+            if (tag)
+                return coil_rib_error(p, req->line, req->col, st, "Geometry \"obj\": %s%.*s: %s", file,
+                                        (int)(tag - rest), rest, tag + 9);
+            return coil_rib_error(p, req->line, req->col, st, "Geometry \"obj\": %s", err);
+        }
+        if (groups) {
+            st = filter_groups(p, req, &md, groups);
+            if (st != COIL_OK) {
+                coil_mesh_data_free(&md);
+                return st;
+            }
+        }
+        /* Scans and most exported meshes are smooth surfaces: without vn
+         * they get area-weighted vertex normals rather than flat facets. */
+        if (!md.N && !coil_mesh_compute_normals(&md)) {
+            coil_mesh_data_free(&md);
+            return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
+        }
+    } else {
+        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown geometry \"%s\" (coil has \"head\" and \"obj\")", kind);
+    }
+    st = md.ntris > 0 ? add_mesh_data(p, req, &md, md.tris, md.ntris) : COIL_OK;
+    coil_mesh_data_free(&md);
+    return st;
+}

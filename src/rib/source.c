@@ -1,0 +1,139 @@
+/* Reading scene files: whole files into memory under the context's memory
+ * limit, include cycles refused, and relative paths resolved against the
+ * including file's directory. Parsing is the parser's (rib/parser.c). */
+#include "rib/source.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "rib/diag.h"
+#include "util/mem.h"
+
+static void describe_errno(int err, char *buf, size_t len)
+{
+    if (strerror_r(err, buf, len) != 0) snprintf(buf, len, "error %d", err);
+}
+
+/* The directory part of path ("" for a bare name), in the work arena. */
+static const char *directory_of(coil_parser *p, const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash) return "";
+    size_t n = slash == path ? 1 : (size_t)(slash - path);
+    char *d = coil_arena_alloc(&p->work, n + 1, 1);
+    if (d) memcpy(d, path, n);
+    return d;
+}
+
+/* Fails at the request (line > 0) or, for the top file, without position. */
+static coil_status file_error(coil_parser *p, int line, int col, coil_status status, const char *fmt,
+                              const char *a, const char *b)
+{
+    if (line > 0) return coil_rib_error(p, line, col, status, fmt, a, b);
+    return coil_fail(p->ctx, status, fmt, a, b);
+}
+
+coil_status coil_source_read(coil_parser *p, const char *path, const char *shown, int line, int col,
+                             coil_source *out)
+{
+    memset(out, 0, sizeof *out);
+    char reason[256];
+    int fd = open(path, O_RDONLY);
+    if (fd < 0) {
+        describe_errno(errno, reason, sizeof reason);
+        return file_error(p, line, col, COIL_ERROR_INPUT, "cannot open '%s': %s", shown, reason);
+    }
+    struct stat sb;
+    if (fstat(fd, &sb) != 0 || S_ISDIR(sb.st_mode)) {
+        int e = S_ISDIR(sb.st_mode) ? EISDIR : errno;
+        close(fd);
+        describe_errno(e, reason, sizeof reason);
+        return file_error(p, line, col, COIL_ERROR_INPUT, "cannot open '%s': %s", shown, reason);
+    }
+    for (int i = 0; i < p->nfiles; i++)
+        if (p->files[i].dev == sb.st_dev && p->files[i].ino == sb.st_ino) {
+            close(fd);
+            return file_error(p, line, col, COIL_ERROR_INPUT, "%s'%s' is already being read (an include cycle)",
+                              line > 0 ? "ReadArchive: " : "", shown);
+        }
+    coil_status st = coil_check_memory(p->ctx, (double)sb.st_size + 1.0, "reading a scene file");
+    if (st != COIL_OK) {
+        close(fd);
+        return line > 0 ? coil_rib_context_error(p, line, col, st, NULL) : st;
+    }
+    size_t cap = (size_t)sb.st_size + 1, len = 0;
+    char *text = coil_alloc(cap, 1);
+    if (!text) {
+        close(fd);
+        return file_error(p, line, col, COIL_ERROR_NOMEM, "out of memory reading '%s'%s", shown, "");
+    }
+    for (;;) {
+        if (len + 1 >= cap) { /* the file grew, or st_size was 0 (a pipe) */
+            /* An endless source (a FIFO, /dev/zero) stops at the limit. */
+            st = coil_check_memory(p->ctx, (double)cap * 2.0, "reading a scene file");
+            if (st != COIL_OK) {
+                free(text);
+                close(fd);
+                return line > 0 ? coil_rib_context_error(p, line, col, st, NULL) : st;
+            }
+            char *t = cap <= SIZE_MAX / 2 ? coil_realloc(text, cap * 2, 1) : NULL;
+            if (!t) {
+                free(text);
+                close(fd);
+                return file_error(p, line, col, COIL_ERROR_NOMEM, "out of memory reading '%s'%s", shown, "");
+            }
+            text = t;
+            cap *= 2;
+        }
+        ssize_t n = read(fd, text + len, cap - 1 - len);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            describe_errno(errno, reason, sizeof reason);
+            free(text);
+            close(fd);
+            return file_error(p, line, col, COIL_ERROR_INPUT, "cannot read '%s': %s", shown, reason);
+        }
+        if (n == 0) break;
+        len += (size_t)n;
+    }
+    close(fd);
+    text[len] = '\0';
+
+    const char *dir = directory_of(p, path);
+    if (!dir) {
+        free(text);
+        return file_error(p, line, col, COIL_ERROR_NOMEM, "out of memory reading '%s'%s", shown, "");
+    }
+    out->text = text;
+    out->length = len;
+    out->dir = dir;
+    out->id.dev = sb.st_dev;
+    out->id.ino = sb.st_ino;
+    return COIL_OK;
+}
+
+void coil_source_free(coil_source *source)
+{
+    free(source->text);
+    source->text = NULL;
+}
+
+
+const char *coil_rib_resolve_path(coil_parser *p, const char *name)
+{
+    if (name[0] == '/' || !p->dir || !p->dir[0]) return coil_arena_strdup(&p->work, name);
+    size_t dl = strlen(p->dir), nl = strlen(name);
+    char *r = coil_arena_alloc(&p->work, dl + nl + 2, 1);
+    if (!r) return NULL;
+    memcpy(r, p->dir, dl);
+    size_t k = dl;
+    if (p->dir[dl - 1] != '/') r[k++] = '/';
+    memcpy(r + k, name, nl + 1);
+    return r;
+}
+

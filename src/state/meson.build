@@ -1,0 +1,4 @@
+coil_sources += files(
+  'state.c',
+  'build.c',
+)

@@ -1,0 +1,291 @@
+/* The graphics state (RenderMan Interface 3.2, section 4): the attribute and
+ * transform stacks, light handles, named spaces and frames. The builders that
+ * turn primitives into scene data are in state/build.c. Nothing here knows
+ * the scene format: the RIB handlers (src/rib/) call these functions. */
+#include "state/state.h"
+
+#include <ctype.h>
+#include <stdarg.h>
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "shade/shading.h"
+#include "util/mem.h"
+
+#define MAX_BLOCK_DEPTH 100000
+
+/* ---- state ------------------------------------------------------------- */
+
+void coil_state_init(coil_state *s, coil_context *ctx, coil_scene *scene, coil_arena *work)
+{
+    memset(s, 0, sizeof *s);
+    s->ctx = ctx;
+    s->scene = scene;
+    s->work = work;
+    s->cur.ctm = mat4_identity();
+    s->cur.attr.color = rgb(1.0f, 1.0f, 1.0f);
+    s->cur.attr.opacity = rgb(1.0f, 1.0f, 1.0f);
+    s->cur.attr.shading_rate = 1.0f;
+    s->cur.attr.smooth = 0;
+    s->cur.attr.two_sided = 1;
+    s->cur.ubasis = s->cur.vbasis = COIL_BASIS_BEZIER;
+    s->cur.ustep = s->cur.vstep = 3;
+    s->world_to_camera = mat4_identity();
+}
+
+void coil_state_free(coil_state *s)
+{
+    free(s->blocks);
+    free(s->handles);
+    free(s->spaces);
+    s->blocks = NULL;
+    s->handles = NULL;
+    s->spaces = NULL;
+}
+
+const char *coil_block_begin_name(coil_block_kind kind)
+{
+    switch (kind) {
+    case COIL_BLOCK_FRAME: return "FrameBegin";
+    case COIL_BLOCK_WORLD: return "WorldBegin";
+    case COIL_BLOCK_ATTRIBUTE: return "AttributeBegin";
+    case COIL_BLOCK_TRANSFORM: break;
+    }
+    return "TransformBegin";
+}
+
+coil_status coil_state_push(coil_state *s, coil_block_kind kind, const char *path, int line, int col)
+{
+    if (s->nblocks >= MAX_BLOCK_DEPTH)
+        return coil_fail(s->ctx, COIL_ERROR_LIMIT, "blocks nested deeper than %d", MAX_BLOCK_DEPTH);
+    if (s->nblocks == s->blocks_cap) {
+        int cap = s->blocks_cap ? s->blocks_cap * 2 : 16;
+        coil_block *b = coil_realloc(s->blocks, (size_t)cap, sizeof *b);
+        if (!b) return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory");
+        s->blocks = b;
+        s->blocks_cap = cap;
+    }
+    coil_block *b = &s->blocks[s->nblocks++];
+    b->kind = kind;
+    b->path = path;
+    b->line = line;
+    b->col = col;
+    b->saved = s->cur;
+    return COIL_OK;
+}
+
+coil_status coil_state_pop(coil_state *s, coil_block_kind kind)
+{
+    if (s->nblocks == 0)
+        return coil_fail(s->ctx, COIL_ERROR_INPUT, "no %s is open", coil_block_begin_name(kind));
+    const coil_block *b = &s->blocks[s->nblocks - 1];
+    if (b->kind != kind)
+        return coil_fail(s->ctx, COIL_ERROR_INPUT, "%s at %d:%d is still open", coil_block_begin_name(b->kind),
+                         b->line, b->col);
+    if (kind == COIL_BLOCK_TRANSFORM) {
+        s->cur.ctm = b->saved.ctm;
+    } else {
+        s->cur = b->saved;
+    }
+    if (kind == COIL_BLOCK_WORLD) s->in_world = 0;
+    s->nblocks--;
+    return COIL_OK;
+}
+
+int coil_state_ctm_is_identity(const coil_state *s)
+{
+    coil_mat4 id = mat4_identity();
+    return memcmp(&s->cur.ctm, &id, sizeof id) == 0;
+}
+
+void coil_state_concat(coil_state *s, coil_mat4 t) { s->cur.ctm = mat4_mul(t, s->cur.ctm); }
+
+coil_mat4 coil_state_object_to_camera(const coil_state *s)
+{
+    return s->in_world ? mat4_mul(s->cur.ctm, s->world_to_camera) : s->cur.ctm;
+}
+
+coil_status coil_state_attributes(coil_state *s, const coil_attributes **out)
+{
+    if (!s->cur.snapshot) {
+        if (!s->cur.attr.surface) {
+            if (!s->default_surface) {
+                if (!coil_find_surface_shader(s->ctx, "defaultsurface"))
+                    return coil_fail(s->ctx, COIL_ERROR_INPUT, "no Surface given and the default surface shader "
+                                                               "\"defaultsurface\" is not registered");
+                coil_param_list none = {NULL, 0};
+                coil_status st = coil_surface_instantiate(s->ctx, &s->scene->arena, "defaultsurface", &none,
+                                                          &s->default_surface);
+                if (st != COIL_OK) return st;
+            }
+            s->cur.attr.surface = s->default_surface;
+        }
+        coil_attributes *a = coil_arena_alloc(&s->scene->arena, 1, sizeof *a);
+        if (!a) return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory");
+        *a = s->cur.attr;
+        s->cur.snapshot = a;
+    }
+    *out = s->cur.snapshot;
+    return COIL_OK;
+}
+
+static coil_status nomem(coil_state *s) { return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory"); }
+
+const char *coil_block_end_name(coil_block_kind kind)
+{
+    switch (kind) {
+    case COIL_BLOCK_FRAME: return "FrameEnd";
+    case COIL_BLOCK_WORLD: return "WorldEnd";
+    case COIL_BLOCK_ATTRIBUTE: return "AttributeEnd";
+    case COIL_BLOCK_TRANSFORM: break;
+    }
+    return "TransformEnd";
+}
+
+/* ---- frames and MakeShadow ------------------------------------------------ */
+
+coil_status coil_state_add_make_shadow(coil_state *s, const char *zfile, const char *map)
+{
+    if (s->npending == s->pending_cap) {
+        int cap = s->pending_cap ? s->pending_cap * 2 : 4;
+        coil_make_shadow_step *list = coil_arena_alloc(s->work, (size_t)cap, sizeof *list);
+        if (!list) return nomem(s);
+        if (s->npending) memcpy(list, s->pending, (size_t)s->npending * sizeof *list);
+        s->pending = list;
+        s->pending_cap = cap;
+    }
+    coil_make_shadow_step *step = &s->pending[s->npending];
+    step->zfile = coil_arena_strdup(s->work, zfile);
+    step->map = coil_arena_strdup(s->work, map);
+    if (!step->zfile || !step->map) return nomem(s);
+    s->npending++;
+    return COIL_OK;
+}
+
+coil_status coil_state_take_make_shadows(coil_state *s, int after)
+{
+    if (s->npending == 0) return COIL_OK;
+    coil_scene *frame = s->scene;
+    coil_make_shadow_step *list = coil_arena_alloc(&frame->arena, (size_t)s->npending, sizeof *list);
+    if (!list) return nomem(s);
+    for (int i = 0; i < s->npending; i++) {
+        list[i].zfile = coil_arena_strdup(&frame->arena, s->pending[i].zfile);
+        list[i].map = coil_arena_strdup(&frame->arena, s->pending[i].map);
+        if (!list[i].zfile || !list[i].map) return nomem(s);
+    }
+    if (after) {
+        frame->after = list;
+        frame->nafter = s->npending;
+    } else {
+        frame->before = list;
+        frame->nbefore = s->npending;
+    }
+    s->npending = 0;
+    return COIL_OK;
+}
+
+coil_status coil_state_finish_frames(coil_state *s) { return coil_state_take_make_shadows(s, 1); }
+
+coil_status coil_state_next_frame(coil_state *s)
+{
+    coil_scene *next = coil_scene_alloc();
+    if (!next) return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory for a frame");
+    next->options = s->frame_options;
+    s->scene->next_frame = next;
+    s->scene = next;
+    s->in_world = s->world_seen = 0;
+    s->nhandles = 0;
+    s->cur.attr.nlights = 0;
+    s->cur.attr.lights = NULL;
+    coil_state_touch(s);
+    return coil_state_take_make_shadows(s, 0);
+}
+
+/* ---- lights ---------------------------------------------------------------- */
+
+/* The light list is copied, never changed in place: snapshots share it. */
+coil_status coil_state_set_light(coil_state *s, int index, int on)
+{
+    const coil_attributes *at = &s->cur.attr;
+    int pos = -1;
+    for (int i = 0; i < at->nlights; i++)
+        if (at->lights[i] == index) pos = i;
+    if ((pos >= 0) == (on != 0)) return COIL_OK;
+    int n = at->nlights + (on ? 1 : -1);
+    int *list = coil_arena_alloc(&s->scene->arena, (size_t)(n > 0 ? n : 1), sizeof *list);
+    if (!list) return nomem(s);
+    int k = 0;
+    for (int i = 0; i < at->nlights; i++)
+        if (i != pos) list[k++] = at->lights[i];
+    if (on) list[k++] = index;
+    s->cur.attr.lights = list;
+    s->cur.attr.nlights = n;
+    coil_state_touch(s);
+    return COIL_OK;
+}
+
+coil_light_handle *coil_state_find_handle(coil_state *s, const char *name, int number)
+{
+    for (int i = 0; i < s->nhandles; i++) {
+        coil_light_handle *h = &s->handles[i];
+        if (name ? (h->name && strcmp(h->name, name) == 0) : (!h->name && h->number == number)) return h;
+    }
+    return NULL;
+}
+
+coil_light_handle *coil_state_add_handle(coil_state *s, const char *name, int number)
+{
+    coil_light_handle *h = coil_state_find_handle(s, name, number);
+    if (h) return h;
+    if (s->nhandles == s->handles_cap) {
+        int cap = s->handles_cap ? s->handles_cap * 2 : 8;
+        coil_light_handle *hs = coil_realloc(s->handles, (size_t)cap, sizeof *hs);
+        if (!hs) return NULL;
+        s->handles = hs;
+        s->handles_cap = cap;
+    }
+    h = &s->handles[s->nhandles];
+    h->name = NULL;
+    h->number = 0;
+    h->light = -1;
+    if (name) {
+        h->name = coil_arena_strdup(s->work, name);
+        if (!h->name) return NULL;
+    } else {
+        h->number = number;
+    }
+    s->nhandles++;
+    return h;
+}
+
+/* ---- named coordinate systems ------------------------------------------------ */
+
+coil_named_space *coil_state_find_space(coil_state *s, const char *name)
+{
+    for (int i = 0; i < s->nspaces; i++)
+        if (strcmp(s->spaces[i].name, name) == 0) return &s->spaces[i];
+    return NULL;
+}
+
+coil_named_space *coil_state_add_space(coil_state *s, const char *name)
+{
+    coil_named_space *sp = coil_state_find_space(s, name);
+    if (sp) return sp;
+    if (s->nspaces == s->spaces_cap) {
+        int cap = s->spaces_cap ? s->spaces_cap * 2 : 8;
+        coil_named_space *n = coil_realloc(s->spaces, (size_t)cap, sizeof *n);
+        if (!n) return NULL;
+        s->spaces = n;
+        s->spaces_cap = cap;
+    }
+    sp = &s->spaces[s->nspaces];
+    sp->name = coil_arena_strdup(s->work, name);
+    if (!sp->name) return NULL;
+    sp->to_camera = mat4_identity();
+    s->nspaces++;
+    return sp;
+}
