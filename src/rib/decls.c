@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/array.h"
+
 typedef struct standard_decl {
     const char *name;
     coil_param_class storage;
@@ -122,13 +124,7 @@ void coil_decl_table_free(coil_decl_table *t)
 
 int coil_decl_table_add(coil_decl_table *t, const coil_decl *decl)
 {
-    if (t->count == t->cap) {
-        int cap = t->cap ? t->cap * 2 : 16;
-        coil_decl *items = coil_realloc(t->items, (size_t)cap, sizeof *items);
-        if (!items) return 0;
-        t->items = items;
-        t->cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(t->items, &t->cap, (size_t)t->count + 1, 0) != COIL_OK) return 0;
     t->items[t->count++] = *decl;
     return 1;
 }

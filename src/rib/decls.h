@@ -20,7 +20,8 @@ typedef struct coil_decl {
 /* The declarations made by Declare in one load. */
 typedef struct coil_decl_table {
     coil_decl *items;
-    int count, cap;
+    int count;
+    size_t cap;
 } coil_decl_table;
 
 void coil_decl_table_free(coil_decl_table *table);

@@ -1,19 +1,21 @@
-/* Errors and warnings of the scene format (rib/diag.h). */
+/* Errors and warnings of the scene format (rib/diag.h), on the library's
+ * error helpers (core/error.h). */
 #include "rib/diag.h"
 
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "util/array.h"
 #include "util/mem.h"
 
 static coil_status error_v(coil_parser *p, int line, int col, coil_status status, const char *request,
                            const char *fmt, va_list ap)
 {
+    if (!request) return coil_fail_atv(p->ctx, status, p->path, line, col, fmt, ap);
     char msg[COIL_ERROR_MAX];
     vsnprintf(msg, sizeof msg, fmt, ap);
-    if (request) return coil_fail(p->ctx, status, "%s:%d:%d: error: %s: %s", p->path, line, col, request, msg);
-    return coil_fail(p->ctx, status, "%s:%d:%d: error: %s", p->path, line, col, msg);
+    return coil_fail_at(p->ctx, status, p->path, line, col, "%s: %s", request, msg);
 }
 
 coil_status coil_rib_error(coil_parser *p, int line, int col, coil_status status, const char *fmt, ...)
@@ -58,9 +60,7 @@ coil_status coil_req_param_error(coil_parser *p, const coil_request *req, const 
 
 coil_status coil_rib_context_error(coil_parser *p, int line, int col, coil_status status, const char *request)
 {
-    char msg[COIL_ERROR_MAX];
-    snprintf(msg, sizeof msg, "%s", coil_context_error(p->ctx));
-    return coil_rib_error(p, line, col, status, request ? "%s: %s" : "%s%s", request ? request : "", msg);
+    return coil_fail_locate(p->ctx, status, p->path, line, col, request);
 }
 
 coil_status coil_req_check(coil_parser *p, const coil_request *req, coil_status status)
@@ -74,7 +74,7 @@ static void warn_v(coil_parser *p, int line, int col, const char *fmt, va_list a
     char msg[COIL_ERROR_MAX];
     vsnprintf(msg, sizeof msg, fmt, ap);
     p->state.scene->warnings++;
-    coil_warn(p->ctx, "%s:%d:%d: warning: %s", p->path, line, col, msg);
+    coil_warn_at(p->ctx, p->path, line, col, "%s", msg);
 }
 
 void coil_rib_warn(coil_parser *p, int line, int col, const char *fmt, ...)
@@ -96,15 +96,10 @@ void coil_req_warn_once(coil_parser *p, const coil_request *req, const char *key
 
 int coil_rib_first_time(coil_parser *p, const char *key)
 {
-    for (int i = 0; i < p->nwarned; i++)
+    for (size_t i = 0; i < p->nwarned; i++)
         if (strcmp(p->warned[i], key) == 0) return 0;
-    if (p->nwarned == p->warned_cap) {
-        int cap = p->warned_cap ? p->warned_cap * 2 : 16;
-        const char **w = coil_realloc(p->warned, (size_t)cap, sizeof *w);
-        if (!w) return 1; /* out of memory: warn again rather than fail */
-        p->warned = w;
-        p->warned_cap = cap;
-    }
+    /* Out of memory: warn again rather than fail. */
+    if (COIL_ARRAY_RESERVE(p->warned, &p->warned_cap, p->nwarned + 1, 0) != COIL_OK) return 1;
     const char *copy = coil_arena_strdup(&p->work, key);
     if (!copy) return 1;
     p->warned[p->nwarned++] = copy;

@@ -1,6 +1,7 @@
 /* Errors and warnings of the scene format, one family for every file of
  * src/rib/. Each error function fails the load: it writes
- * "path:line:col: error: what" into the context and returns `status`
+ * "path:line:col: error: what" into the context (core/error.h, coil_fail_at)
+ * and returns `status`
  * (COIL_ERROR_INPUT for bad input, COIL_ERROR_LIMIT for sizes over coil's
  * limits, COIL_ERROR_NOMEM). Library code below (state/, shade/, hair/)
  * returns a coil_status with a message but no position; coil_req_check adds
@@ -9,9 +10,8 @@
 #ifndef COIL_RIB_DIAG_H
 #define COIL_RIB_DIAG_H
 
+#include "core/error.h"
 #include "rib/parser.h"
-
-#define COIL_PRINTF(f, a) __attribute__((format(printf, f, a)))
 
 /* At a position of the current file. */
 coil_status coil_rib_error(coil_parser *p, int line, int col, coil_status status, const char *fmt, ...)

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/array.h"
 #include "util/mem.h"
 
 void coil_lexer_init(coil_lexer *lx, const char *text, size_t length)
@@ -200,13 +201,7 @@ static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
 
 static int buf_put(coil_lexer *lx, size_t *n, char c)
 {
-    if (*n + 1 >= lx->buf_cap) {
-        size_t cap = lx->buf_cap ? lx->buf_cap * 2 : 256;
-        char *b = coil_realloc(lx->buf, cap, 1);
-        if (!b) return 0;
-        lx->buf = b;
-        lx->buf_cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(lx->buf, &lx->buf_cap, *n + 2, 0) != COIL_OK) return 0;
     lx->buf[(*n)++] = c;
     return 1;
 }

@@ -12,6 +12,7 @@
 #include "rib/diag.h"
 #include "rib/req_hair.h"
 #include "rib/source.h"
+#include "util/array.h"
 #include "util/mem.h"
 
 static int name_equals(const char *a, const char *b, size_t blen)
@@ -20,21 +21,6 @@ static int name_equals(const char *a, const char *b, size_t blen)
 }
 
 /* ---- buffers ----------------------------------------------------------- */
-
-static int grow(void **buf, size_t *cap, size_t need, size_t elem)
-{
-    if (need <= *cap) return 1;
-    size_t ncap = *cap ? *cap : 1024;
-    while (ncap < need) {
-        if (ncap > SIZE_MAX / 2) return 0;
-        ncap *= 2;
-    }
-    void *b = coil_realloc(*buf, ncap, elem);
-    if (!b) return 0;
-    *buf = b;
-    *cap = ncap;
-    return 1;
-}
 
 static coil_status out_of_memory(coil_parser *p)
 {
@@ -45,7 +31,7 @@ static coil_status out_of_memory(coil_parser *p)
 static int pool_string(coil_parser *p, const char *s, size_t len, size_t *offset)
 {
     if (len > SIZE_MAX - p->slen - 1) return 0;
-    if (!grow((void **)&p->sbuf, &p->scap, p->slen + len + 1, 1)) return 0;
+    if (COIL_ARRAY_RESERVE(p->sbuf, &p->scap, p->slen + len + 1, 0) != COIL_OK) return 0;
     memcpy(p->sbuf + p->slen, s, len);
     p->sbuf[p->slen + len] = '\0';
     *offset = p->slen;
@@ -58,7 +44,7 @@ static int push_string_value(coil_parser *p, const char *s, size_t len, size_t *
 {
     size_t off;
     if (!pool_string(p, s, len, &off)) return 0;
-    if (!grow((void **)&p->soff, &p->soff_cap, p->scount + 1, sizeof *p->soff)) return 0;
+    if (COIL_ARRAY_RESERVE(p->soff, &p->soff_cap, p->scount + 1, 0) != COIL_OK) return 0;
     p->soff[p->scount] = off;
     *index = p->scount++;
     return 1;
@@ -108,11 +94,11 @@ static coil_status read_array(coil_parser *p, const char *request, int want_ints
                     return coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
                                             "%s: expected an integer, got '%.*s'", request,
                                             (int)p->tok.length, p->tok.text);
-                if (p->icount == p->icap && !grow((void **)&p->ibuf, &p->icap, p->icount + 1, sizeof *p->ibuf))
+                if (p->icount == p->icap && COIL_ARRAY_RESERVE(p->ibuf, &p->icap, p->icount + 1, 0) != COIL_OK)
                     return out_of_memory(p);
                 p->ibuf[p->icount++] = (int)p->tok.number;
             } else {
-                if (p->fcount == p->fcap && !grow((void **)&p->fbuf, &p->fcap, p->fcount + 1, sizeof *p->fbuf))
+                if (p->fcount == p->fcap && COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK)
                     return out_of_memory(p);
                 p->fbuf[p->fcount++] = (float)p->tok.number;
             }
@@ -287,12 +273,12 @@ static coil_status read_args(coil_parser *p, coil_request *req)
                 if (!fits_int(t->number))
                     return coil_rib_error(p, t->line, t->col, COIL_ERROR_INPUT,
                                             "%s: expected an integer, got '%.*s'", name, (int)t->length, t->text);
-                if (!grow((void **)&p->ibuf, &p->icap, p->icount + 1, sizeof *p->ibuf)) return out_of_memory(p);
+                if (COIL_ARRAY_RESERVE(p->ibuf, &p->icap, p->icount + 1, 0) != COIL_OK) return out_of_memory(p);
                 a->first = p->icount;
                 p->ibuf[p->icount++] = (int)t->number;
                 a->kind = COIL_ARG_INTS;
             } else {
-                if (!grow((void **)&p->fbuf, &p->fcap, p->fcount + 1, sizeof *p->fbuf)) return out_of_memory(p);
+                if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
                 a->first = p->fcount;
                 p->fbuf[p->fcount++] = (float)t->number;
                 a->kind = COIL_ARG_NUMBERS;
@@ -309,7 +295,7 @@ static coil_status read_args(coil_parser *p, coil_request *req)
             } else if (t->kind == COIL_TOKEN_NUMBER) {
                 a->first = p->fcount;
                 while (p->tok.kind == COIL_TOKEN_NUMBER && count < 16) {
-                    if (!grow((void **)&p->fbuf, &p->fcap, p->fcount + 1, sizeof *p->fbuf)) return out_of_memory(p);
+                    if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
                     p->fbuf[p->fcount++] = (float)p->tok.number;
                     count++;
                     coil_status st = advance(p);
@@ -364,7 +350,7 @@ static coil_status read_params(coil_parser *p, coil_request *req)
         const char *pname = p->sbuf + name_off;
         switch (p->tok.kind) {
         case COIL_TOKEN_NUMBER:
-            if (!grow((void **)&p->fbuf, &p->fcap, p->fcount + 1, sizeof *p->fbuf)) return out_of_memory(p);
+            if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
             first = p->fcount;
             p->fbuf[p->fcount++] = (float)p->tok.number;
             count = 1;
@@ -405,11 +391,8 @@ static coil_status read_params(coil_parser *p, coil_request *req)
             return coil_rib_error(p, nt.line, nt.col, COIL_ERROR_INPUT,
                                     "%s: \"%s\" has %d values, not a multiple of %d", rname, pname, count,
                                     decl.size);
-        if (p->nraw == p->raw_cap) {
-            size_t cap = (size_t)p->raw_cap;
-            if (!grow((void **)&p->raw, &cap, cap + 1, sizeof *p->raw) || cap > INT_MAX) return out_of_memory(p);
-            p->raw_cap = (int)cap;
-        }
+        if (p->nraw == INT_MAX || COIL_ARRAY_RESERVE(p->raw, &p->raw_cap, (size_t)p->nraw + 1, 0) != COIL_OK)
+            return out_of_memory(p);
         coil_raw_param *r = &p->raw[p->nraw++];
         r->name = name_off;
         r->type = decl.type;
@@ -426,17 +409,11 @@ static coil_status read_params(coil_parser *p, coil_request *req)
 /* Turns offsets into pointers once the request's buffers stop growing. */
 static coil_status finalize_request(coil_parser *p, coil_request *req)
 {
-    if (!grow((void **)&p->sptr, &p->sptr_cap, p->scount + 1, sizeof *p->sptr)) return out_of_memory(p);
+    if (COIL_ARRAY_RESERVE(p->sptr, &p->sptr_cap, p->scount + 1, 0) != COIL_OK) return out_of_memory(p);
     for (size_t k = 0; k < p->scount; k++) p->sptr[k] = p->sbuf + p->soff[k];
-    if (p->nraw > p->items_cap) {
-        coil_param *items = coil_realloc(p->items, (size_t)p->nraw, sizeof *items);
-        if (!items) return out_of_memory(p);
-        p->items = items;
-        coil_source_pos *pos = coil_realloc(p->item_pos, (size_t)p->nraw, sizeof *pos);
-        if (!pos) return out_of_memory(p);
-        p->item_pos = pos;
-        p->items_cap = p->nraw;
-    }
+    if (COIL_ARRAY_RESERVE(p->items, &p->items_cap, (size_t)p->nraw, 0) != COIL_OK ||
+        COIL_ARRAY_RESERVE(p->item_pos, &p->item_pos_cap, (size_t)p->nraw, 0) != COIL_OK)
+        return out_of_memory(p);
     static const float no_floats[1] = {0.0f};
     static const int no_ints[1] = {0};
     for (int i = 0; i < p->nraw; i++) {

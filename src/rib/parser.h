@@ -65,11 +65,12 @@ struct coil_parser {
     char *sbuf; size_t slen, scap;
     size_t *soff; size_t scount, soff_cap;
     const char **sptr; size_t sptr_cap;
-    coil_raw_param *raw; int nraw, raw_cap;
-    coil_param *items; coil_source_pos *item_pos; int items_cap;
+    coil_raw_param *raw; int nraw; size_t raw_cap;
+    coil_param *items; size_t items_cap;
+    coil_source_pos *item_pos; size_t item_pos_cap;
 
     coil_decl_table decls;     /* Declare */
-    const char **warned; int nwarned, warned_cap; /* keys already warned about */
+    const char **warned; size_t nwarned, warned_cap; /* keys already warned about */
 
     const char *skip_end;      /* skipping requests up to this name (ObjectEnd, ...) */
     const char *skip_begin;

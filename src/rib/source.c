@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "rib/diag.h"
+#include "util/array.h"
 #include "util/mem.h"
 
 static void describe_errno(int err, char *buf, size_t len)
@@ -81,14 +82,11 @@ coil_status coil_source_read(coil_parser *p, const char *path, const char *shown
                 close(fd);
                 return line > 0 ? coil_rib_context_error(p, line, col, st, NULL) : st;
             }
-            char *t = cap <= SIZE_MAX / 2 ? coil_realloc(text, cap * 2, 1) : NULL;
-            if (!t) {
+            if (cap > SIZE_MAX / 2 || COIL_ARRAY_RESERVE(text, &cap, cap * 2, 0) != COIL_OK) {
                 free(text);
                 close(fd);
                 return file_error(p, line, col, COIL_ERROR_NOMEM, "out of memory reading '%s'%s", shown, "");
             }
-            text = t;
-            cap *= 2;
         }
         ssize_t n = read(fd, text + len, cap - 1 - len);
         if (n < 0 && errno == EINTR) continue;

@@ -1,5 +1,7 @@
 #include "scene/scene.h"
 
+#include "util/array.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,13 +61,7 @@ void coil_scene_free(coil_scene *scene)
 
 coil_primitive *coil_scene_add_primitive(coil_scene *scene)
 {
-    if (scene->nprims == scene->prims_cap) {
-        int cap = scene->prims_cap ? scene->prims_cap * 2 : 64;
-        coil_primitive *p = coil_realloc(scene->prims, (size_t)cap, sizeof *p);
-        if (!p) return NULL;
-        scene->prims = p;
-        scene->prims_cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(scene->prims, &scene->prims_cap, (size_t)scene->nprims + 1, 0) != COIL_OK) return NULL;
     coil_primitive *p = &scene->prims[scene->nprims++];
     memset(p, 0, sizeof *p);
     return p;
@@ -73,13 +69,7 @@ coil_primitive *coil_scene_add_primitive(coil_scene *scene)
 
 coil_light *coil_scene_add_light(coil_scene *scene)
 {
-    if (scene->nlights == scene->lights_cap) {
-        int cap = scene->lights_cap ? scene->lights_cap * 2 : 8;
-        coil_light *l = coil_realloc(scene->lights, (size_t)cap, sizeof *l);
-        if (!l) return NULL;
-        scene->lights = l;
-        scene->lights_cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(scene->lights, &scene->lights_cap, (size_t)scene->nlights + 1, 0) != COIL_OK) return NULL;
     coil_light *l = &scene->lights[scene->nlights++];
     memset(l, 0, sizeof *l);
     l->handle = -1;

@@ -163,9 +163,11 @@ struct coil_scene {
     int nbefore, nafter;       /* MakeShadow requests to run before and after this frame */
     coil_make_shadow_step *before, *after;
     coil_options options;
-    int nlights, lights_cap;
+    int nlights;
+    size_t lights_cap;
     coil_light *lights;        /* heap array (realloc'ed while building) */
-    int nprims, prims_cap;
+    int nprims;
+    size_t prims_cap;
     coil_primitive *prims;     /* heap array */
     int warnings;              /* warnings issued while loading */
 };

@@ -16,7 +16,7 @@ static coil_status add_prim(coil_state *s, coil_prim_kind kind, const void *data
     coil_status st = coil_state_attributes(s, &attr);
     if (st != COIL_OK) return st;
     coil_primitive *prim = coil_scene_add_primitive(s->scene);
-    if (!prim) return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory");
+    if (!prim) return coil_fail_nomem(s->ctx, NULL);
     prim->kind = kind;
     prim->attr = attr;
     if (kind == COIL_PRIM_SPHERE) prim->u.sphere = data;
@@ -24,8 +24,6 @@ static coil_status add_prim(coil_state *s, coil_prim_kind kind, const void *data
     else prim->u.curves = data;
     return COIL_OK;
 }
-
-static coil_status nomem(coil_state *s) { return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory"); }
 
 /* ---- meshes ------------------------------------------------------------ */
 
@@ -115,7 +113,7 @@ coil_status coil_state_add_mesh(coil_state *s, const coil_mesh_input *in, const 
     int *tris = coil_arena_alloc(a, (size_t)ntris * 3, sizeof *tris);
     if (!mesh || !mf.P || !tris || (in->N.data && !mf.N) || (has_st && !mf.st) || (in->Cs.data && !mf.Cs) ||
         (in->Os.data && !mf.Os))
-        return nomem(s);
+        return coil_fail_nomem(s->ctx, NULL);
 
     if (split) {
         /* Every face corner gets its own vertex, so per-face and per-corner
@@ -274,7 +272,7 @@ coil_status coil_state_add_curves(coil_state *s, const coil_curves_input *in, co
     int *first_vertex = coil_arena_alloc(a, (size_t)in->ncurves, sizeof *first_vertex);
     int *first_varying = coil_arena_alloc(a, (size_t)in->ncurves, sizeof *first_varying);
     coil_vec3 *P = coil_arena_alloc(a, (size_t)total_verts, sizeof *P);
-    if (!c || !nverts || !first_vertex || !first_varying || !P) return nomem(s);
+    if (!c || !nverts || !first_vertex || !first_varying || !P) return coil_fail_nomem(s->ctx, NULL);
     int fv = 0, fy = 0;
     for (int i = 0; i < in->ncurves; i++) {
         nverts[i] = in->nverts[i];
@@ -303,26 +301,26 @@ coil_status coil_state_add_curves(coil_state *s, const coil_curves_input *in, co
         c->constant_width = in->width.data[0] * scale;
     } else if (in->width.data) {
         float *w = coil_arena_alloc(a, (size_t)total_varying, sizeof *w);
-        if (!w) return nomem(s);
+        if (!w) return coil_fail_nomem(s->ctx, NULL);
         curves_to_varying(in, first_vertex, first_varying, &in->width, 1, w);
         for (int64_t i = 0; i < total_varying; i++) w[i] *= scale;
         c->width = w;
     }
     if (in->Cs.data) {
         coil_color *v = coil_arena_alloc(a, (size_t)total_varying, sizeof *v);
-        if (!v) return nomem(s);
+        if (!v) return coil_fail_nomem(s->ctx, NULL);
         curves_to_varying(in, first_vertex, first_varying, &in->Cs, 3, (float *)v);
         c->Cs = v;
     }
     if (in->Os.data) {
         coil_color *v = coil_arena_alloc(a, (size_t)total_varying, sizeof *v);
-        if (!v) return nomem(s);
+        if (!v) return coil_fail_nomem(s->ctx, NULL);
         curves_to_varying(in, first_vertex, first_varying, &in->Os, 3, (float *)v);
         c->Os = v;
     }
     if (in->N.data) {
         coil_vec3 *v = coil_arena_alloc(a, (size_t)total_varying, sizeof *v);
-        if (!v) return nomem(s);
+        if (!v) return coil_fail_nomem(s->ctx, NULL);
         curves_to_varying(in, first_vertex, first_varying, &in->N, 3, (float *)v);
         for (int64_t i = 0; i < total_varying; i++) v[i] = mat4_normal(&inv, v[i]);
         c->N = v;
@@ -345,7 +343,7 @@ coil_status coil_state_add_sphere(coil_state *s, float radius, float zmin, float
     }
     if (zmin == zmax || thetamax == 0.0f) return COIL_OK; /* nothing to draw */
     coil_sphere *sp = coil_arena_alloc(&s->scene->arena, 1, sizeof *sp);
-    if (!sp) return nomem(s);
+    if (!sp) return coil_fail_nomem(s->ctx, NULL);
     sp->radius = radius;
     sp->zmin = zmin;
     sp->zmax = zmax;

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "shade/shading.h"
+#include "util/array.h"
 #include "util/mem.h"
 
 #define MAX_BLOCK_DEPTH 100000
@@ -42,9 +43,11 @@ void coil_state_free(coil_state *s)
     free(s->blocks);
     free(s->handles);
     free(s->spaces);
+    free(s->pending);
     s->blocks = NULL;
     s->handles = NULL;
     s->spaces = NULL;
+    s->pending = NULL;
 }
 
 const char *coil_block_begin_name(coil_block_kind kind)
@@ -62,13 +65,7 @@ coil_status coil_state_push(coil_state *s, coil_block_kind kind, const char *pat
 {
     if (s->nblocks >= MAX_BLOCK_DEPTH)
         return coil_fail(s->ctx, COIL_ERROR_LIMIT, "blocks nested deeper than %d", MAX_BLOCK_DEPTH);
-    if (s->nblocks == s->blocks_cap) {
-        int cap = s->blocks_cap ? s->blocks_cap * 2 : 16;
-        coil_block *b = coil_realloc(s->blocks, (size_t)cap, sizeof *b);
-        if (!b) return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory");
-        s->blocks = b;
-        s->blocks_cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(s->blocks, &s->blocks_cap, (size_t)s->nblocks + 1, 0) != COIL_OK) return coil_fail_nomem(s->ctx, NULL);
     coil_block *b = &s->blocks[s->nblocks++];
     b->kind = kind;
     b->path = path;
@@ -125,15 +122,13 @@ coil_status coil_state_attributes(coil_state *s, const coil_attributes **out)
             s->cur.attr.surface = s->default_surface;
         }
         coil_attributes *a = coil_arena_alloc(&s->scene->arena, 1, sizeof *a);
-        if (!a) return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory");
+        if (!a) return coil_fail_nomem(s->ctx, NULL);
         *a = s->cur.attr;
         s->cur.snapshot = a;
     }
     *out = s->cur.snapshot;
     return COIL_OK;
 }
-
-static coil_status nomem(coil_state *s) { return coil_fail(s->ctx, COIL_ERROR_NOMEM, "out of memory"); }
 
 const char *coil_block_end_name(coil_block_kind kind)
 {
@@ -150,18 +145,11 @@ const char *coil_block_end_name(coil_block_kind kind)
 
 coil_status coil_state_add_make_shadow(coil_state *s, const char *zfile, const char *map)
 {
-    if (s->npending == s->pending_cap) {
-        int cap = s->pending_cap ? s->pending_cap * 2 : 4;
-        coil_make_shadow_step *list = coil_arena_alloc(s->work, (size_t)cap, sizeof *list);
-        if (!list) return nomem(s);
-        if (s->npending) memcpy(list, s->pending, (size_t)s->npending * sizeof *list);
-        s->pending = list;
-        s->pending_cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(s->pending, &s->pending_cap, (size_t)s->npending + 1, 0) != COIL_OK) return coil_fail_nomem(s->ctx, NULL);
     coil_make_shadow_step *step = &s->pending[s->npending];
     step->zfile = coil_arena_strdup(s->work, zfile);
     step->map = coil_arena_strdup(s->work, map);
-    if (!step->zfile || !step->map) return nomem(s);
+    if (!step->zfile || !step->map) return coil_fail_nomem(s->ctx, NULL);
     s->npending++;
     return COIL_OK;
 }
@@ -171,11 +159,11 @@ coil_status coil_state_take_make_shadows(coil_state *s, int after)
     if (s->npending == 0) return COIL_OK;
     coil_scene *frame = s->scene;
     coil_make_shadow_step *list = coil_arena_alloc(&frame->arena, (size_t)s->npending, sizeof *list);
-    if (!list) return nomem(s);
+    if (!list) return coil_fail_nomem(s->ctx, NULL);
     for (int i = 0; i < s->npending; i++) {
         list[i].zfile = coil_arena_strdup(&frame->arena, s->pending[i].zfile);
         list[i].map = coil_arena_strdup(&frame->arena, s->pending[i].map);
-        if (!list[i].zfile || !list[i].map) return nomem(s);
+        if (!list[i].zfile || !list[i].map) return coil_fail_nomem(s->ctx, NULL);
     }
     if (after) {
         frame->after = list;
@@ -217,7 +205,7 @@ coil_status coil_state_set_light(coil_state *s, int index, int on)
     if ((pos >= 0) == (on != 0)) return COIL_OK;
     int n = at->nlights + (on ? 1 : -1);
     int *list = coil_arena_alloc(&s->scene->arena, (size_t)(n > 0 ? n : 1), sizeof *list);
-    if (!list) return nomem(s);
+    if (!list) return coil_fail_nomem(s->ctx, NULL);
     int k = 0;
     for (int i = 0; i < at->nlights; i++)
         if (i != pos) list[k++] = at->lights[i];
@@ -241,13 +229,7 @@ coil_light_handle *coil_state_add_handle(coil_state *s, const char *name, int nu
 {
     coil_light_handle *h = coil_state_find_handle(s, name, number);
     if (h) return h;
-    if (s->nhandles == s->handles_cap) {
-        int cap = s->handles_cap ? s->handles_cap * 2 : 8;
-        coil_light_handle *hs = coil_realloc(s->handles, (size_t)cap, sizeof *hs);
-        if (!hs) return NULL;
-        s->handles = hs;
-        s->handles_cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(s->handles, &s->handles_cap, (size_t)s->nhandles + 1, 0) != COIL_OK) return NULL;
     h = &s->handles[s->nhandles];
     h->name = NULL;
     h->number = 0;
@@ -275,13 +257,7 @@ coil_named_space *coil_state_add_space(coil_state *s, const char *name)
 {
     coil_named_space *sp = coil_state_find_space(s, name);
     if (sp) return sp;
-    if (s->nspaces == s->spaces_cap) {
-        int cap = s->spaces_cap ? s->spaces_cap * 2 : 8;
-        coil_named_space *n = coil_realloc(s->spaces, (size_t)cap, sizeof *n);
-        if (!n) return NULL;
-        s->spaces = n;
-        s->spaces_cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(s->spaces, &s->spaces_cap, (size_t)s->nspaces + 1, 0) != COIL_OK) return NULL;
     sp = &s->spaces[s->nspaces];
     sp->name = coil_arena_strdup(s->work, name);
     if (!sp->name) return NULL;

@@ -56,18 +56,22 @@ typedef struct coil_state {
     coil_arena *work;                  /* scratch that lives as long as the load */
     coil_gstate cur;
     coil_block *blocks;
-    int nblocks, blocks_cap;
+    int nblocks;
+    size_t blocks_cap;
     int in_world, world_seen, frame_seen;
     int in_frame;                      /* inside FrameBegin/FrameEnd */
     coil_options frame_options;        /* options outside frames: each new frame starts from them */
     coil_make_shadow_step *pending;    /* MakeShadow requests waiting for the next frame */
-    int npending, pending_cap;
+    int npending;
+    size_t pending_cap;
     int screen_window_set;             /* an explicit ScreenWindow (FrameAspectRatio must not override) */
     coil_mat4 world_to_camera;
     coil_light_handle *handles;
-    int nhandles, handles_cap;
+    int nhandles;
+    size_t handles_cap;
     coil_named_space *spaces;
-    int nspaces, spaces_cap;
+    int nspaces;
+    size_t spaces_cap;
     const coil_surface_instance *default_surface;
 } coil_state;
 
