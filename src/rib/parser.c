@@ -594,8 +594,9 @@ coil_status coil_parse_finish(coil_parser *p)
 {
     if (p->state.nblocks > 0) {
         const coil_block *b = &p->state.blocks[p->state.nblocks - 1];
-        return coil_fail(p->ctx, COIL_ERROR_INPUT, "%s:%d:%d: error: %s is never closed (no %s before the end of the file)",
-                         b->path, b->line, b->col, coil_block_begin_name(b->kind), coil_block_end_name(b->kind));
+        return coil_fail_at(p->ctx, COIL_ERROR_INPUT, b->path, b->line, b->col,
+                            "%s is never closed (no %s before the end of the file)", coil_block_begin_name(b->kind),
+                            coil_block_end_name(b->kind));
     }
     return coil_state_finish_frames(&p->state);
 }

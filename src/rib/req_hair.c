@@ -93,8 +93,8 @@ coil_status coil_hair_check_closed(coil_parser *p)
 {
     const coil_hair_block *b = p->hair;
     if (!b) return COIL_OK;
-    return coil_fail(p->ctx, COIL_ERROR_INPUT, "%s:%d:%d: error: HairBegin is never closed (no HairEnd before WorldEnd)",
-                     b->path, b->line, b->col);
+    return coil_fail_at(p->ctx, COIL_ERROR_INPUT, b->path, b->line, b->col,
+                        "HairBegin is never closed (no HairEnd before WorldEnd)");
 }
 
 /* ---- HairBegin, HairEnd, HairCollision --------------------------------------- */

@@ -62,36 +62,6 @@ coil_status coil_req_light_rig(coil_parser *p, const coil_request *req)
     return COIL_OK;
 }
 
-/* Camera-space bounds of primitives [first, scene->nprims). */
-static int subject_bound(const coil_scene *scene, int first, coil_vec3 *lo, coil_vec3 *hi)
-{
-    *lo = v3(INFINITY, INFINITY, INFINITY);
-    *hi = v3(-INFINITY, -INFINITY, -INFINITY);
-    int any = 0;
-    for (int i = first; i < scene->nprims; i++) {
-        const coil_primitive *prim = &scene->prims[i];
-        if (prim->kind == COIL_PRIM_SPHERE) {
-            coil_patch patch = {.prim = prim, .u1 = 1, .v1 = 1};
-            coil_vec3 a, b;
-            coil_patch_bound(&patch, &a, &b);
-            *lo = v3_min(*lo, a);
-            *hi = v3_max(*hi, b);
-            any = 1;
-        } else if (prim->kind == COIL_PRIM_MESH) {
-            for (int v = 0; v < prim->u.mesh->nverts; v++, any = 1) {
-                *lo = v3_min(*lo, prim->u.mesh->P[v]);
-                *hi = v3_max(*hi, prim->u.mesh->P[v]);
-            }
-        } else {
-            for (int v = 0; v < prim->u.curves->total_verts; v++, any = 1) {
-                *lo = v3_min(*lo, prim->u.curves->P[v]);
-                *hi = v3_max(*hi, prim->u.curves->P[v]);
-            }
-        }
-    }
-    return any && isfinite(lo->x + lo->y + lo->z + hi->x + hi->y + hi->z);
-}
-
 typedef struct rig_light {
     float azimuth, elevation;   /* degrees: from the subject towards the camera, left +, up + */
     float level;                /* share of the key's illumination at the subject */
@@ -121,9 +91,11 @@ coil_status coil_rig_resolve(coil_parser *p)
     if (!rig->active) return COIL_OK;
     rig->active = 0;
     coil_vec3 lo, hi;
-    if (!subject_bound(scene, rig->first_prim, &lo, &hi) && !subject_bound(scene, 0, &lo, &hi))
-        return coil_fail(p->ctx, COIL_ERROR_INPUT, "%s:%d:%d: error: LightRig: nothing in the world to light",
-                         rig->path, rig->line, rig->col);
+    /* The subject's bound is the renderer's own (reyes/patch.h): curves count
+     * with their width, as they are drawn. */
+    if (!coil_scene_bound(scene, rig->first_prim, &lo, &hi) && !coil_scene_bound(scene, 0, &lo, &hi))
+        return coil_fail_at(p->ctx, COIL_ERROR_INPUT, rig->path, rig->line, rig->col,
+                            "LightRig: nothing in the world to light");
     coil_vec3 centre = v3_scale(v3_add(lo, hi), 0.5f);
     float radius = 0.5f * v3_length(v3_sub(hi, lo));
     if (!(radius > 0.0f)) radius = 1.0f;
@@ -167,16 +139,12 @@ coil_status coil_rig_resolve(coil_parser *p)
         }
         for (int k = 0; k < n; k++)
             if (items[k].type != COIL_PARAM_STRING && !items[k].floats)
-                return coil_fail(p->ctx, COIL_ERROR_NOMEM, "out of memory");
+                return coil_fail_nomem(p->ctx, NULL);
         coil_param_list list = {items, n};
         coil_mat4 id = mat4_identity(); /* placed in camera space already */
         coil_light *light = &scene->lights[rig->lights[i]];
         coil_status st = coil_light_instantiate(p->ctx, a, "spotlight", &list, &id, light);
-        if (st != COIL_OK) {
-            char msg[COIL_ERROR_MAX];
-            snprintf(msg, sizeof msg, "%s", coil_context_error(p->ctx));
-            return coil_fail(p->ctx, st, "%s:%d:%d: error: LightRig: %s", rig->path, rig->line, rig->col, msg);
-        }
+        if (st != COIL_OK) return coil_fail_locate(p->ctx, st, rig->path, rig->line, rig->col, "LightRig");
         light->handle = -1;
     }
     return COIL_OK;
