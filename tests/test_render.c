@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "coil/coil.h"
+#include "coil/shader.h"
 #include "scene/scene.h"
 
 static coil_image *render_text(const char *text, int threads, int xs, int ys)
@@ -184,13 +185,76 @@ static void three_point_rig_follows_the_thesis(void **state)
     }
     assert_true(key->from.z < 5.0f && fill->from.z < 5.0f && back->from.z > 5.0f);
     assert_true(key->from.x < 0.0f && fill->from.x > 0.0f); /* key on the camera's left */
-    /* 100 : 40 : 80 at the subject: lit pixel values follow the levels */
     coil_render_settings s;
     coil_render_settings_init(&s);
     s.write_files = 0;
     assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
     coil_scene_free(scene);
     coil_context_free(ctx);
+}
+
+/* A surface that shows the light arriving from one light (parameter
+ * "light", its index on the grid), with no cosine: Ci = Cl of that light. */
+typedef struct probe {
+    float light;
+} probe;
+
+static coil_status probe_bind(void *instance, const coil_param_list *params, char *err, size_t errlen)
+{
+    return coil_shader_read_float(params, "light", &((probe *)instance)->light, err, errlen);
+}
+
+static void probe_shade(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env)
+{
+    int k = (int)((const probe *)instance)->light;
+    const coil_vec3 *L;
+    const coil_color *Cl;
+    int lit = k < coil_light_count(env);
+    if (lit) coil_light_eval(env, k, grid, &L, &Cl);
+    for (int i = 0; i < grid->count; i++) {
+        grid->Ci[i] = lit ? Cl[i] : (coil_color){0, 0, 0};
+        grid->Oi[i] = (coil_color){1, 1, 1};
+    }
+}
+
+static const coil_surface_shader_desc probe_shader = {"probe", sizeof(probe), probe_bind, probe_shade};
+
+/* Thesis ch. 5.1.1: key 100%, fill 40%, back 80% of the key's light at the
+ * subject. A card at the subject's centre, under the image's centre pixel,
+ * shows each light's colour there in turn. */
+static void three_point_rig_levels_in_pixels(void **state)
+{
+    (void)state;
+    double level[3];
+    for (int k = 0; k < 3; k++) {
+        char text[512];
+        snprintf(text, sizeof text,
+                 "Format 64 48 1\nDeclare \"light\" \"uniform float\"\nProjection \"perspective\" \"fov\" 40\nWorldBegin\n"
+                 "LightRig \"threepoint\" \"intensity\" 0.5 \"shadowmapsize\" 64\n"
+                 "Surface \"probe\" \"light\" %d\nTranslate 0 0 5\n"
+                 "Polygon \"P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]\nWorldEnd\n", k);
+        coil_context *ctx = coil_context_new();
+        assert_int_equal(coil_register_surface_shader(ctx, &probe_shader), COIL_OK);
+        coil_scene *scene = NULL;
+        if (coil_scene_load_string(ctx, text, "levels.rib", NULL, &scene) != COIL_OK)
+            fail_msg("%s", coil_context_error(ctx));
+        coil_render_settings s;
+        coil_render_settings_init(&s);
+        s.write_files = 0;
+        coil_image *img = NULL;
+        s.image_out = &img;
+        assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+        const float *px = &img->rgba[4 * ((img->height / 2) * img->width + img->width / 2)];
+        level[k] = px[0];
+        assert_near(px[0], px[2], 1e-6); /* white lights */
+        coil_image_free(img);
+        coil_scene_free(scene);
+        coil_context_free(ctx);
+    }
+    /* The key gives the rig's intensity at the subject; the others their shares. */
+    assert_near(level[0], 0.5, 0.01);
+    assert_near(level[1] / level[0], 0.4, 0.01);
+    assert_near(level[2] / level[0], 0.8, 0.01);
 }
 
 int main(void)
@@ -202,6 +266,7 @@ int main(void)
         cmocka_unit_test(same_image_for_any_thread_count),
         cmocka_unit_test(plain_rib_renders_unchanged),
         cmocka_unit_test(three_point_rig_follows_the_thesis),
+        cmocka_unit_test(three_point_rig_levels_in_pixels),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
