@@ -1,16 +1,23 @@
-/* The demo scene against a stored image, with a tolerance for floating-point
- * differences between compilers and optimisation levels. To update after an
- * intended change: COIL_GOLDEN_WRITE=1 meson test -C build golden, look at
- * the image, commit it. */
+/* The demo scene against a stored image. coil is deterministic (the same
+ * scene and seed give the same image for any thread count, and the build is
+ * ISO C without floating-point contraction), so the render is written as the
+ * golden file was, through the PNG sink, and the two files' 8-bit values
+ * must be equal; ONE_LEVEL allows one 8-bit step, the most a different
+ * compiler or libm's last-bit rounding can move a value across a
+ * quantisation boundary. To update after an intended change:
+ * COIL_GOLDEN_WRITE=1 meson test -C build golden, look at the image, commit it. */
 #include "test_common.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "coil/coil.h"
 #include "image/image.h"
 #include "scene/scene.h"
+
+#define ONE_LEVEL (1.0 / 255.0 + 1e-6)
 
 static void demo_matches_golden_image(void **state)
 {
@@ -28,15 +35,21 @@ static void demo_matches_golden_image(void **state)
     coil_render_settings s;
     coil_render_settings_init(&s);
     s.xsamples = s.ysamples = 3;
-    s.write_files = getenv("COIL_GOLDEN_WRITE") != NULL;
-    s.output = path;
-    coil_image *img = NULL;
-    s.image_out = &img;
+    /* The render goes through the same sink as the golden file did. */
+    char rendered[4096];
+    snprintf(rendered, sizeof rendered, "golden_render_%ld.png", (long)getpid());
+    int update = getenv("COIL_GOLDEN_WRITE") != NULL;
+    s.output = update ? path : rendered;
     assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+    coil_image img_file;
+    char err[512];
+    coil_status st = coil_image_read_png(s.output, &img_file, err, sizeof err);
+    if (st != COIL_OK) fail_msg("%s", err);
+    if (!update) remove(rendered);
+    const coil_image *img = &img_file;
 
     coil_image golden;
-    char err[512];
-    coil_status st = coil_image_read_png(path, &golden, err, sizeof err);
+    st = coil_image_read_png(path, &golden, err, sizeof err);
     if (st != COIL_OK) fail_msg("%s", err);
     assert_int_equal(golden.width, img->width);
     assert_int_equal(golden.height, img->height);
@@ -53,12 +66,12 @@ static void demo_matches_golden_image(void **state)
         sum += d;
         if (d > worst) worst = d;
     }
-    print_message("golden: mean difference %.5f, largest %.4f\n", sum / n, worst);
-    assert_true(sum / n < 1.0 / 255.0);
-    assert_true(worst < 0.15);
+    print_message("golden: mean difference %.6f, largest %.6f (8-bit steps: %.2f)\n", sum / n, worst, worst * 255.0);
+    assert_true(worst <= ONE_LEVEL);
     free(golden.rgba);
     free(golden.z);
-    coil_image_free(img);
+    free(img_file.rgba);
+    free(img_file.z);
     coil_scene_free(scene);
     coil_context_free(ctx);
 }
