@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/array.h"
 #include "util/mem.h"
 #include "util/random.h"
 #include "util/vecmath.h"
@@ -53,7 +54,8 @@ typedef struct obj_token {
 
 typedef struct obj_growable_names {
     char **names;
-    int count, cap;
+    int count;
+    size_t cap;
     int *slots;       /* open addressing: index into names, -1 empty */
     size_t nslots;    /* power of two */
 } obj_names;
@@ -461,13 +463,7 @@ static int names_intern(obj_names *t, const char *s, size_t len)
     for (int k; (k = t->slots[slot]) >= 0; slot = (slot + 1) & mask)
         if (strlen(t->names[k]) == len && memcmp(t->names[k], s, len) == 0) return k;
     if (t->count == INT_MAX) return -1;
-    if (t->count == t->cap) {
-        int cap = t->cap ? (t->cap > INT_MAX / 2 ? INT_MAX : t->cap * 2) : 8;
-        char **names = coil_realloc(t->names, (size_t)cap, sizeof *names);
-        if (!names) return -1;
-        t->names = names;
-        t->cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(t->names, &t->cap, (size_t)t->count + 1, 0) != COIL_OK) return -1;
     char *copy = coil_alloc(len + 1, 1);
     if (!copy) return -1;
     memcpy(copy, s, len);
@@ -773,22 +769,15 @@ coil_status coil_obj_read(const char *path, size_t memory_limit, coil_mesh_data 
         message(err, errlen, "%s: error: cannot open: %s", path, reason);
         return COIL_ERROR_INPUT;
     }
-    size_t cap = (size_t)1 << 16, len = 0;
+    size_t cap = 0, len = 0;
     char *text = NULL;
     coil_status status = COIL_OK;
     for (;;) {
-        if (!text || len == cap) {
-            if (text) {
-                if (cap > SIZE_MAX / 2) cap = SIZE_MAX;
-                else cap *= 2;
-            }
-            char *grown = coil_realloc(text, cap, 1);
-            if (!grown) {
-                message(err, errlen, "%s: error: out of memory reading the file", path);
-                status = COIL_ERROR_NOMEM;
-                break;
-            }
-            text = grown;
+        /* 64 KiB first, then doubling: a pipe has no size to ask for. */
+        if (len == cap && COIL_ARRAY_RESERVE(text, &cap, len < 65536 ? 65536 : len + 1, 0) != COIL_OK) {
+            message(err, errlen, "%s: error: out of memory reading the file", path);
+            status = COIL_ERROR_NOMEM;
+            break;
         }
         size_t got = fread(text + len, 1, cap - len, f);
         len += got;

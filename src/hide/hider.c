@@ -1,10 +1,12 @@
 #include "hide/hider.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "util/random.h"
+#include "util/array.h"
 #include "util/mem.h"
 
 /* The hash of a pixel, shared by its samples. */
@@ -55,9 +57,9 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->ra = coil_alloc(n, sizeof(float));
     b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
     b->frags_cap = 1024;
-    b->frags = coil_alloc((size_t)b->frags_cap, sizeof(coil_fragment));
+    b->frags = coil_alloc(b->frags_cap, sizeof(coil_fragment));
     b->sort_cap = 64;
-    b->sort_scratch = coil_alloc((size_t)b->sort_cap, sizeof(coil_fragment));
+    b->sort_scratch = coil_alloc(b->sort_cap, sizeof(coil_fragment));
     if (!b->sx || !b->sy || !b->zopaque || !b->copaque || !b->head || !b->rr || !b->rg || !b->rb || !b->ra || !b->pixel_used || !b->frags ||
         !b->sort_scratch) {
         coil_samples_free(b);
@@ -160,12 +162,8 @@ static inline int triangle_weights(const raster_triangle *t, float sx, float sy,
 
 static int grow_fragments(coil_sample_buffer *b)
 {
-    int cap = b->frags_cap * 2;
-    coil_fragment *f = coil_realloc(b->frags, (size_t)cap, sizeof *f);
-    if (!f) return 0;
-    b->frags = f;
-    b->frags_cap = cap;
-    return 1;
+    if (b->nfrags == INT_MAX) return 0;
+    return COIL_ARRAY_RESERVE(b->frags, &b->frags_cap, (size_t)b->nfrags + 1, 0) == COIL_OK;
 }
 
 static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
@@ -187,7 +185,7 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
         return;
     }
     if (!b->keep_transparent || !(z < b->zopaque[s])) return;
-    if (b->nfrags == b->frags_cap && !grow_fragments(b)) return; /* out of memory: drop the fragment */
+    if ((size_t)b->nfrags == b->frags_cap && !grow_fragments(b)) return; /* out of memory: drop the fragment */
     coil_fragment *f = &b->frags[b->nfrags];
     f->z = z;
     f->c = c;
@@ -310,12 +308,7 @@ void coil_samples_resolve(coil_sample_buffer *b)
             int n = 0;
             for (int k = h; k >= 0; k = b->frags[k].next) {
                 if (!(b->frags[k].z < b->zopaque[s])) continue;
-                if (n == b->sort_cap) {
-                    coil_fragment *p = coil_realloc(b->sort_scratch, (size_t)b->sort_cap * 2, sizeof *p);
-                    if (!p) break;
-                    b->sort_scratch = p;
-                    b->sort_cap *= 2;
-                }
+                if (COIL_ARRAY_RESERVE(b->sort_scratch, &b->sort_cap, (size_t)n + 1, 0) != COIL_OK) break;
                 b->sort_scratch[n++] = b->frags[k];
             }
             sort_by_depth(b->sort_scratch, n);
@@ -371,15 +364,9 @@ static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
 {
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1;
     size_t need = (size_t)b->nsamples * (size_t)(kx > ky ? kx : ky);
-    if (need > b->fw_cap) {
-        float *wx = coil_realloc(b->fwx, need, sizeof *wx);
-        if (!wx) return 0;
-        b->fwx = wx;
-        float *wy = coil_realloc(b->fwy, need, sizeof *wy);
-        if (!wy) return 0;
-        b->fwy = wy;
-        b->fw_cap = need;
-    }
+    if (COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, need, 0) != COIL_OK ||
+        COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, need, 0) != COIL_OK)
+        return 0;
     int s = 0;
     for (int py = b->py0; py < b->py0 + b->ph; py++)
         for (int px = b->px0; px < b->px0 + b->pw; px++)

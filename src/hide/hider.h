@@ -31,13 +31,14 @@ typedef struct coil_sample_buffer {
     coil_color *copaque;
     int *head;             /* first transparent fragment, or -1 */
     coil_fragment *frags;
-    int nfrags, frags_cap;
+    int nfrags;
+    size_t frags_cap;
     /* resolved: composited colour and alpha per sample, one array per
      * channel so the filter's gather vectorises */
     float *rr, *rg, *rb, *ra;
     unsigned char *pixel_used;  /* per pixel: any sample with colour or alpha */
     coil_fragment *sort_scratch;
-    int sort_cap;
+    size_t sort_cap;
     uint64_t hits;         /* fragments stored (statistics) */
     /* Depth-only use (shadow maps): a fragment whose smallest opacity
      * channel reaches opaque_threshold counts as opaque (1 for images);
@@ -48,7 +49,7 @@ typedef struct coil_sample_buffer {
     float *zsecond;
     /* separable filtering: each sample's weights towards the pixels around it */
     float *fwx, *fwy;
-    size_t fw_cap;
+    size_t fwx_cap, fwy_cap;
 } coil_sample_buffer;
 
 /* Sets the buffer up for xs x ys samples over pixels of at most

@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include "image/image.h"
+#include "util/array.h"
 #include "util/mem.h"
 
 /* As in sink.c: 2^28 pixels, 2^24 on a side (row strides are int32 bytes). */
@@ -333,12 +334,7 @@ static int bind_decoder_channels(exr_reader *r, int first_row)
         if (channel_slot(r, ch) == SLOT_COUNT && ch->width > 0 && ch->height > 0)
             unused += (size_t)ch->width * (size_t)ch->height;
     }
-    if (unused > r->scratch_cap) {
-        float *grown = coil_realloc(r->scratch, unused, sizeof *grown);
-        if (!grown) return 0;
-        r->scratch = grown;
-        r->scratch_cap = unused;
-    }
+    if (COIL_ARRAY_RESERVE(r->scratch, &r->scratch_cap, unused, 0) != COIL_OK) return 0;
     size_t used = 0;
     for (int i = 0; i < r->decoder.channel_count; i++) {
         exr_coding_channel_info_t *ch = &r->decoder.channels[i];
