@@ -12,11 +12,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     const char *path = fuzz_read_image("exr", coil_image_read_exr, data, size);
-    char err[1024] = "";
     /* the shadow-camera attribute reader opens the same files */
     float cam[32];
     int n = 0;
-    coil_image_read_exr_floats(path, COIL_EXR_SHADOW_CAMERA, cam, 32, &n, err, sizeof err);
+    coil_context *ctx = coil_context_new();
+    if (!ctx) abort();
+    coil_image_read_exr_floats(ctx, path, COIL_EXR_SHADOW_CAMERA, cam, 32, &n);
+    coil_context_free(ctx);
     if (n < 0 || n > 32) abort();
     return 0;
 }

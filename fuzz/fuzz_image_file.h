@@ -37,7 +37,7 @@ static const char *fuzz_write_file(const char *prefix, const uint8_t *data, size
     return fuzz_path;
 }
 
-typedef coil_status (*fuzz_image_reader)(const char *path, coil_image *out, char *err, size_t errlen);
+typedef coil_status (*fuzz_image_reader)(coil_context *ctx, const char *path, coil_image *out);
 
 /* Reads the input through `read`: a decoded image must have a sane size and
  * its buffers, a failure a message and nothing allocated. Returns the path
@@ -47,8 +47,10 @@ static const char *fuzz_read_image(const char *prefix, fuzz_image_reader read, c
     const char *path = fuzz_write_file(prefix, data, size);
     if (!path) abort();
     coil_image img;
-    char err[1024] = "";
-    coil_status st = read(path, &img, err, sizeof err);
+    coil_context *ctx = coil_context_new(); /* a fresh message for each input */
+    if (!ctx) abort();
+    coil_status st = read(ctx, path, &img);
+    const char *err = coil_context_error(ctx);
     if (st == COIL_OK) {
         if (img.width <= 0 || img.height <= 0 || !img.rgba) abort();
         /* touch the first and last pixel: the buffers must be that large */
@@ -60,6 +62,7 @@ static const char *fuzz_read_image(const char *prefix, fuzz_image_reader read, c
     }
     free(img.rgba);
     free(img.z);
+    coil_context_free(ctx);
     return path;
 }
 

@@ -41,13 +41,16 @@ static int write_seed(const char *dir, const char *name, coil_display_format for
             p[3] = a;
             z[y * w + x] = x == 0 ? 1e30f : 1.0f + (float)y;
         }
-    char err[1024];
-    coil_image_sink *sink = coil_sink_open(&d, w, h, err, sizeof err);
-    int ok = sink && coil_sink_write_rows(sink, h, rgba, z, err, sizeof err) && coil_sink_finish(sink, err, sizeof err);
-    if (!ok) {
-        if (sink) coil_sink_abort(sink);
-        fprintf(stderr, "%s\n", err);
+    coil_context *ctx = coil_context_new();
+    coil_image_sink *sink = NULL;
+    int ok = ctx && coil_sink_open(ctx, &d, w, h, &sink) == COIL_OK;
+    if (ok) {
+        ok = coil_sink_write_rows(ctx, sink, h, rgba, z) == COIL_OK;
+        if (ok) ok = coil_sink_finish(ctx, sink) == COIL_OK;
+        else coil_sink_abort(sink);
     }
+    if (!ok) fprintf(stderr, "%s\n", ctx ? coil_context_error(ctx) : "out of memory");
+    coil_context_free(ctx);
     free(rgba);
     free(z);
     return ok;

@@ -42,15 +42,14 @@ static void demo_matches_golden_image(void **state)
     s.output = update ? path : rendered;
     assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
     coil_image img_file;
-    char err[512];
-    coil_status st = coil_image_read_png(s.output, &img_file, err, sizeof err);
-    if (st != COIL_OK) fail_msg("%s", err);
+    coil_status st = coil_image_read_png(ctx, s.output, &img_file);
+    if (st != COIL_OK) fail_msg("%s", coil_context_error(ctx));
     if (!update) remove(rendered);
     const coil_image *img = &img_file;
 
     coil_image golden;
-    st = coil_image_read_png(path, &golden, err, sizeof err);
-    if (st != COIL_OK) fail_msg("%s", err);
+    st = coil_image_read_png(ctx, path, &golden);
+    if (st != COIL_OK) fail_msg("%s", coil_context_error(ctx));
     assert_int_equal(golden.width, img->width);
     assert_int_equal(golden.height, img->height);
     /* Compare in 8-bit sRGB, as the file stores it. */

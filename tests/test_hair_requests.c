@@ -270,12 +270,12 @@ static void mask_selection(void **state)
         grey[i] = v;
     }
     coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
-    coil_image_sink *sink = coil_sink_open(&display, 4, 4, err, sizeof err);
-    assert_non_null(sink);
-    assert_true(coil_sink_write_rows(sink, 4, rgba, NULL, err, sizeof err));
-    assert_true(coil_sink_finish(sink, err, sizeof err));
-
     coil_context *ctx = coil_context_new();
+    coil_image_sink *sink = NULL;
+    assert_int_equal(coil_sink_open(ctx, &display, 4, 4, &sink), COIL_OK);
+    assert_int_equal(coil_sink_write_rows(ctx, sink, 4, rgba, NULL), COIL_OK);
+    assert_int_equal(coil_sink_finish(ctx, sink), COIL_OK);
+
     coil_scene *scene = NULL;
     const char *text = "WorldBegin\nHairBegin \"builtin\" \"detail\" 2\n"
                        "HairScalp \"group\" [\"scalp\"] \"mask\" \"mask.png\"\nHairControlCurves\nHairEmit\n"

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "image/image.h"
+#include "image_fixture.h"
 
 /* ---- helpers ---------------------------------------------------------- */
 
@@ -130,13 +131,12 @@ static float *make_rgba(int width, int height)
 static void write_in_uneven_batches(coil_image_sink *sink, int width, int height,
                                     const float *rgba, const float *z)
 {
-    char err[512];
     int row = 0, batch = 1;
     while (row < height) {
         int n = batch < height - row ? batch : height - row;
-        int ok = coil_sink_write_rows(sink, n, rgba + (size_t)row * width * 4,
-                                      z ? z + (size_t)row * width : NULL, err, sizeof err);
-        if (!ok) fail_msg("write_rows: %s", err);
+        int ok = write_rows(sink, n, rgba + (size_t)row * width * 4,
+                                      z ? z + (size_t)row * width : NULL);
+        if (!ok) fail_msg("write_rows: %s", IMAGE_ERROR);
         row += n;
         batch = batch % 5 + 1;
     }
@@ -145,19 +145,17 @@ static void write_in_uneven_batches(coil_image_sink *sink, int width, int height
 static void write_image(const coil_display *display, int width, int height, const float *rgba,
                         const float *z)
 {
-    char err[512] = "";
-    coil_image_sink *sink = coil_sink_open(display, width, height, err, sizeof err);
-    if (!sink) fail_msg("open: %s", err);
+    coil_image_sink *sink = open_sink(display, width, height);
+    if (!sink) fail_msg("open: %s", IMAGE_ERROR);
     write_in_uneven_batches(sink, width, height, rgba, z);
-    if (!coil_sink_finish(sink, err, sizeof err)) fail_msg("finish: %s", err);
+    if (!finish_sink(sink)) fail_msg("finish: %s", IMAGE_ERROR);
 }
 
 static coil_image read_png_or_fail(const char *path)
 {
     coil_image image;
-    char err[512] = "";
-    coil_status status = coil_image_read_png(path, &image, err, sizeof err);
-    if (status != COIL_OK) fail_msg("read: %s", err);
+    coil_status status = coil_image_read_png(image_ctx(), path, &image);
+    if (status != COIL_OK) fail_msg("read: %s", IMAGE_ERROR);
     return image;
 }
 
@@ -344,11 +342,11 @@ static void test_png_ignores_z_with_colour(void **state)
 static void test_png_refuses_depth_only(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "z.png", path, sizeof path);
     coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_Z, .bits = 8};
-    assert_null(coil_sink_open(&display, 4, 4, err, sizeof err));
-    assert_non_null(strstr(err, "PNG cannot store depth; use an .exr Display for z"));
+    assert_null(open_sink(&display, 4, 4));
+    assert_non_null(strstr(IMAGE_ERROR, "PNG cannot store depth; use an .exr Display for z"));
     assert_int_equal(count_entries(dir, NULL, 0), 0);
 }
 
@@ -395,8 +393,7 @@ static void test_exr_round_trip_with_z(void **state)
     exr_finish(&ctx);
 
     coil_image image;
-    char err[512] = "";
-    if (coil_image_read_exr(path, &image, err, sizeof err) != COIL_OK) fail_msg("%s", err);
+    if (coil_image_read_exr(image_ctx(), path, &image) != COIL_OK) fail_msg("%s", IMAGE_ERROR);
     assert_int_equal(image.width, width);
     assert_int_equal(image.height, height);
     assert_non_null(image.z);
@@ -419,13 +416,13 @@ static void test_exr_round_trip_with_z(void **state)
 static void test_exr_rgb_without_alpha_or_z(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "rgb.exr", path, sizeof path);
     float rgba[2 * 4] = {0.5f, 0.25f, 0.125f, 0.5f, 2.0f, 3.0f, 4.0f, 1.0f};
     coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_RGB, .bits = 0};
     write_image(&display, 1, 2, rgba, NULL);
     coil_image image;
-    assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_OK);
     assert_null(image.z);
     assert_float_equal(image.rgba[0], 0.5f, 0.0); /* exact in HALF */
     assert_float_equal(image.rgba[2], 0.125f, 0.0);
@@ -437,14 +434,14 @@ static void test_exr_rgb_without_alpha_or_z(void **state)
 static void test_exr_depth_only(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "z.exr", path, sizeof path);
     float rgba[3 * 4] = {0};
     float z[3] = {2.5f, INFINITY, 1e30f};
     coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_Z, .bits = 0};
     write_image(&display, 3, 1, rgba, z);
     coil_image image;
-    assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_OK);
     assert_non_null(image.z);
     assert_true(image.z[0] == 2.5f);
     assert_true(isinf(image.z[1]));
@@ -503,7 +500,7 @@ static void write_raw_exr(const char *path, int width, const raw_channel *channe
 static void test_exr_reads_luminance_and_uint(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "y.exr", path, sizeof path);
     float y_values[2] = {0.75f, 3.0f};
     uint32_t z_values[2] = {3, 70000};
@@ -514,7 +511,7 @@ static void test_exr_reads_luminance_and_uint(void **state)
     write_raw_exr(path, 2, channels, 3);
 
     coil_image image;
-    assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_OK);
     for (int c = 0; c < 3; c++) {
         assert_float_equal(image.rgba[c], 0.75f, 0.0);
         assert_float_equal(image.rgba[4 + c], 3.0f, 0.0);
@@ -530,8 +527,8 @@ static void test_exr_reads_luminance_and_uint(void **state)
     /* Nothing coil can use. */
     raw_channel other = {"velocity.x", EXR_PIXEL_FLOAT, y_values};
     write_raw_exr(path, 2, &other, 1);
-    assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_ERROR_INPUT);
-    assert_non_null(strstr(err, "no R, G, B, A, Y or Z channel"));
+    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(IMAGE_ERROR, "no R, G, B, A, Y or Z channel"));
     assert_null(image.rgba);
 }
 
@@ -552,7 +549,7 @@ static void test_finish_leaves_only_the_target(void **state)
 static void test_abort_leaves_no_file(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "", name[256];
+    char path[512], name[256];
     int width = 8, height = 40;
     float *rgba = make_rgba(width, height);
     float *z = calloc((size_t)width * height, sizeof(float));
@@ -565,9 +562,9 @@ static void test_abort_leaves_no_file(void **state)
         coil_display display = displays[i];
         dir_file(dir, i == 0 ? "aborted.png" : "aborted.exr", path, sizeof path);
         display.path = path;
-        coil_image_sink *sink = coil_sink_open(&display, width, height, err, sizeof err);
+        coil_image_sink *sink = open_sink(&display, width, height);
         assert_non_null(sink);
-        assert_int_equal(coil_sink_write_rows(sink, 20, rgba, z, err, sizeof err), 1);
+        assert_int_equal(write_rows(sink, 20, rgba, z), 1);
         /* While writing, only the temporary file exists, never the target. */
         assert_int_equal(count_entries(dir, name, sizeof name), 1);
         assert_non_null(strstr(name, ".tmp-"));
@@ -581,30 +578,30 @@ static void test_abort_leaves_no_file(void **state)
 static void test_finish_before_all_rows_fails(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "short.exr", path, sizeof path);
     float rgba[4 * 4] = {0};
     coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 0};
-    coil_image_sink *sink = coil_sink_open(&display, 4, 3, err, sizeof err);
+    coil_image_sink *sink = open_sink(&display, 4, 3);
     assert_non_null(sink);
-    assert_int_equal(coil_sink_write_rows(sink, 1, rgba, NULL, err, sizeof err), 1);
-    assert_int_equal(coil_sink_finish(sink, err, sizeof err), 0);
-    assert_non_null(strstr(err, "only 1 of 3 rows"));
+    assert_int_equal(write_rows(sink, 1, rgba, NULL), 1);
+    assert_int_equal(finish_sink(sink), 0);
+    assert_non_null(strstr(IMAGE_ERROR, "only 1 of 3 rows"));
     assert_int_equal(count_entries(dir, NULL, 0), 0);
 }
 
 static void test_too_many_rows_fails(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "long.png", path, sizeof path);
     float rgba[3 * 4] = {0};
     coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
-    coil_image_sink *sink = coil_sink_open(&display, 1, 2, err, sizeof err);
+    coil_image_sink *sink = open_sink(&display, 1, 2);
     assert_non_null(sink);
-    assert_int_equal(coil_sink_write_rows(sink, 3, rgba, NULL, err, sizeof err), 0);
-    assert_non_null(strstr(err, "long.png"));
-    assert_int_equal(coil_sink_finish(sink, err, sizeof err), 0);
+    assert_int_equal(write_rows(sink, 3, rgba, NULL), 0);
+    assert_non_null(strstr(IMAGE_ERROR, "long.png"));
+    assert_int_equal(finish_sink(sink), 0);
     assert_int_equal(count_entries(dir, NULL, 0), 0);
 }
 
@@ -613,7 +610,7 @@ static void test_too_many_rows_fails(void **state)
 static void test_write_failure_removes_temporary(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     int width = 128, height = 128;
     float *rgba = malloc((size_t)width * height * 4 * sizeof(float));
     float *z = malloc((size_t)width * height * sizeof(float));
@@ -639,19 +636,19 @@ static void test_write_failure_removes_temporary(void **state)
         coil_display display = displays[i];
         dir_file(dir, i == 0 ? "big.png" : "big.exr", path, sizeof path);
         display.path = path;
-        coil_image_sink *sink = coil_sink_open(&display, width, height, err, sizeof err);
+        coil_image_sink *sink = open_sink(&display, width, height);
         assert_non_null(sink);
         assert_int_equal(setrlimit(RLIMIT_FSIZE, &small_limit), 0);
         int ok = 1;
         for (int row = 0; row < height && ok; row += 8)
-            ok = coil_sink_write_rows(sink, 8, rgba + (size_t)row * width * 4,
-                                      z + (size_t)row * width, err, sizeof err);
-        if (ok) ok = coil_sink_finish(sink, err, sizeof err);
+            ok = write_rows(sink, 8, rgba + (size_t)row * width * 4,
+                                      z + (size_t)row * width);
+        if (ok) ok = finish_sink(sink);
         else coil_sink_abort(sink);
         assert_int_equal(setrlimit(RLIMIT_FSIZE, &old_limit), 0);
         assert_int_equal(ok, 0);
-        assert_non_null(strstr(err, path));
-        assert_non_null(strstr(err, "File too large"));
+        assert_non_null(strstr(IMAGE_ERROR, path));
+        assert_non_null(strstr(IMAGE_ERROR, "File too large"));
         assert_int_equal(count_entries(dir, NULL, 0), 0);
     }
     signal(SIGXFSZ, old_handler);
@@ -662,38 +659,37 @@ static void test_write_failure_removes_temporary(void **state)
 static void test_open_in_missing_directory_fails(void **state)
 {
     (void)state;
-    char err[512] = "";
     coil_display display = {.path = "/nonexistent/dir/x.png", .format = COIL_DISPLAY_PNG,
                             .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 8};
-    assert_null(coil_sink_open(&display, 4, 4, err, sizeof err));
-    assert_non_null(strstr(err, "/nonexistent/dir/x.png"));
-    assert_non_null(strstr(err, "No such file or directory"));
+    assert_null(open_sink(&display, 4, 4));
+    assert_non_null(strstr(IMAGE_ERROR, "/nonexistent/dir/x.png"));
+    assert_non_null(strstr(IMAGE_ERROR, "No such file or directory"));
     display.format = COIL_DISPLAY_EXR;
     display.path = "/nonexistent/dir/x.exr";
-    assert_null(coil_sink_open(&display, 4, 4, err, sizeof err));
-    assert_non_null(strstr(err, "/nonexistent/dir/x.exr"));
+    assert_null(open_sink(&display, 4, 4));
+    assert_non_null(strstr(IMAGE_ERROR, "/nonexistent/dir/x.exr"));
 }
 
 static void test_open_refuses_bad_requests(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "bad.png", path, sizeof path);
     coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
-    assert_null(coil_sink_open(&display, 0, 4, err, sizeof err));
-    assert_non_null(strstr(err, "invalid image size"));
-    assert_null(coil_sink_open(&display, 20000, 20000, err, sizeof err));
-    assert_non_null(strstr(err, "exceeds the limit"));
+    assert_null(open_sink(&display, 0, 4));
+    assert_non_null(strstr(IMAGE_ERROR, "invalid image size"));
+    assert_null(open_sink(&display, 20000, 20000));
+    assert_non_null(strstr(IMAGE_ERROR, "exceeds the limit"));
     display.bits = 12;
-    assert_null(coil_sink_open(&display, 4, 4, err, sizeof err));
-    assert_non_null(strstr(err, "8 or 16"));
+    assert_null(open_sink(&display, 4, 4));
+    assert_non_null(strstr(IMAGE_ERROR, "8 or 16"));
     assert_int_equal(count_entries(dir, NULL, 0), 0);
 }
 
 static void test_read_truncated_png_fails(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "truncated.png", path, sizeof path);
     int width = 64, height = 64;
     float *rgba = make_rgba(width, height);
@@ -706,33 +702,33 @@ static void test_read_truncated_png_fails(void **state)
     free(bytes);
 
     coil_image image = {1, 1, NULL, NULL};
-    assert_int_equal(coil_image_read_png(path, &image, err, sizeof err), COIL_ERROR_INPUT);
-    assert_non_null(strstr(err, "truncated or corrupt PNG"));
-    assert_non_null(strstr(err, path));
+    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(IMAGE_ERROR, "truncated or corrupt PNG"));
+    assert_non_null(strstr(IMAGE_ERROR, path));
     assert_null(image.rgba);
 }
 
 static void test_read_text_file_as_png_fails(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "text.png", path, sizeof path);
     const char *text = "this is not an image\n";
     write_whole_file(path, text, strlen(text));
     coil_image image;
-    assert_int_equal(coil_image_read_png(path, &image, err, sizeof err), COIL_ERROR_INPUT);
+    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_INPUT);
     char want[600];
     snprintf(want, sizeof want, "%s: not a PNG file", path);
-    assert_string_equal(err, want);
+    assert_string_equal(IMAGE_ERROR, want);
     assert_null(image.rgba);
 
     write_whole_file(path, "", 0); /* empty */
-    assert_int_equal(coil_image_read_png(path, &image, err, sizeof err), COIL_ERROR_INPUT);
-    assert_string_equal(err, want);
+    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_string_equal(IMAGE_ERROR, want);
 
     dir_file(dir, "missing.png", path, sizeof path);
-    assert_int_equal(coil_image_read_png(path, &image, err, sizeof err), COIL_ERROR_INPUT);
-    assert_non_null(strstr(err, "No such file or directory"));
+    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(IMAGE_ERROR, "No such file or directory"));
 }
 
 /* A valid PNG header announcing 20000 x 20000 pixels (over 2^28), written with
@@ -740,7 +736,7 @@ static void test_read_text_file_as_png_fails(void **state)
 static void test_read_huge_png_is_refused(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "huge.png", path, sizeof path);
     FILE *f = fopen(path, "wb");
     assert_non_null(f);
@@ -758,15 +754,15 @@ static void test_read_huge_png_is_refused(void **state)
     fclose(f);
 
     coil_image image;
-    assert_int_equal(coil_image_read_png(path, &image, err, sizeof err), COIL_ERROR_LIMIT);
-    assert_non_null(strstr(err, "20000 x 20000"));
+    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_LIMIT);
+    assert_non_null(strstr(IMAGE_ERROR, "20000 x 20000"));
     assert_null(image.rgba);
 }
 
 static void test_read_palette_grey_and_interlaced_png(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     dir_file(dir, "palette.png", path, sizeof path);
     /* A 2x1 palette image with a transparent second entry, and a 4-bit grey one. */
     FILE *f = fopen(path, "wb");
@@ -790,7 +786,7 @@ static void test_read_palette_grey_and_interlaced_png(void **state)
     fclose(f);
 
     coil_image image;
-    assert_int_equal(coil_image_read_png(path, &image, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_OK);
     assert_float_equal(image.rgba[0], 1.0f, 1e-6);
     assert_float_equal(image.rgba[1], 0.0f, 0.0);
     assert_float_equal(image.rgba[2], 0.5028865f, 1e-5);
@@ -814,7 +810,7 @@ static void test_read_palette_grey_and_interlaced_png(void **state)
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
     fclose(f);
-    assert_int_equal(coil_image_read_png(path, &image, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_OK);
     for (int c = 0; c < 3; c++) {
         assert_float_equal(image.rgba[c], 1.0f, 1e-6);
         assert_float_equal(image.rgba[4 + c], 0.0f, 0.0);
@@ -852,7 +848,7 @@ static void test_read_palette_grey_and_interlaced_png(void **state)
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
     fclose(f);
-    assert_int_equal(coil_image_read_png(path, &image, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_OK);
     assert_int_equal(image.width, IW);
     assert_int_equal(image.height, IH);
     for (int y = 0; y < IH; y++)
@@ -869,14 +865,14 @@ static void test_read_palette_grey_and_interlaced_png(void **state)
 static void test_read_corrupt_exr_fails(void **state)
 {
     test_dir *dir = *state;
-    char path[512], err[512] = "";
+    char path[512];
     coil_image image;
 
     dir_file(dir, "garbage.exr", path, sizeof path);
     const char *text = "not an OpenEXR file at all, just text\n";
     write_whole_file(path, text, strlen(text));
-    assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_ERROR_INPUT);
-    assert_non_null(strstr(err, path));
+    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(IMAGE_ERROR, path));
     assert_null(image.rgba);
 
     /* A real file cut short: the header survives, the chunks do not. */
@@ -889,29 +885,29 @@ static void test_read_corrupt_exr_fails(void **state)
     size_t size;
     unsigned char *bytes = read_whole_file(path, &size);
     write_whole_file(path, bytes, size * 2 / 3);
-    assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_ERROR_INPUT);
-    assert_non_null(strstr(err, path));
+    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(IMAGE_ERROR, path));
     assert_null(image.rgba);
     assert_null(image.z);
 
     /* Cut inside the header. */
     write_whole_file(path, bytes, 40);
-    assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_ERROR_INPUT);
+    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
     assert_null(image.rgba);
 
     /* Scrambled compressed data past the header and offset table: must fail
      * or decode to something, never crash (zlib usually notices). */
     for (size_t i = size / 2; i < size; i += 7) bytes[i] ^= 0x5a;
     write_whole_file(path, bytes, size);
-    if (coil_image_read_exr(path, &image, err, sizeof err) == COIL_OK) {
+    if (coil_image_read_exr(image_ctx(), path, &image) == COIL_OK) {
         free(image.rgba);
         free(image.z);
     }
     free(bytes);
 
     dir_file(dir, "missing.exr", path, sizeof path);
-    assert_int_equal(coil_image_read_exr(path, &image, err, sizeof err), COIL_ERROR_INPUT);
-    assert_non_null(strstr(err, "No such file or directory"));
+    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(IMAGE_ERROR, "No such file or directory"));
 }
 
 static void test_image_free_releases_everything(void **state)

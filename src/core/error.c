@@ -58,6 +58,14 @@ coil_status coil_fail_locate(coil_context *ctx, coil_status status, const char *
     return coil_fail_at(ctx, status, file, line, col, "%s", msg);
 }
 
+coil_status coil_fail_prefix(coil_context *ctx, coil_status status, const char *prefix)
+{
+    if (!ctx) return status;
+    char msg[COIL_ERROR_MAX];
+    snprintf(msg, sizeof msg, "%s", ctx->error);
+    return coil_fail(ctx, status, "%s%s", prefix, msg);
+}
+
 coil_status coil_fail_nomem(coil_context *ctx, const char *what)
 {
     if (what) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory %s", what);

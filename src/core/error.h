@@ -38,6 +38,10 @@ coil_status coil_fail_atv(coil_context *ctx, coil_status status, const char *fil
 coil_status coil_fail_locate(coil_context *ctx, coil_status status, const char *file, int line, int col,
                              const char *prefix);
 
+/* Puts `prefix` (written as given, separator included) in front of the
+ * message already in the context: "<prefix><message>". Returns status. */
+coil_status coil_fail_prefix(coil_context *ctx, coil_status status, const char *prefix);
+
 /* Out of memory: "out of memory" or "out of memory <what>" ("for patches"). */
 coil_status coil_fail_nomem(coil_context *ctx, const char *what);
 

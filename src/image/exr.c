@@ -23,6 +23,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/error.h"
 #include "image/image.h"
 #include "util/array.h"
 #include "util/mem.h"
@@ -513,7 +514,7 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
 /* Fills the caller's *out (zeroed on failure); the caller frees out->rgba and
  * out->z with free(). Part 0 of a scanline file; HALF, FLOAT or UINT channels
  * R, G, B, A, Z, or Y as grey; missing colour reads as 0, missing A as 1. */
-coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, size_t errlen)
+static coil_status read_exr(const char *path, coil_image *out, char *err, size_t errlen)
 {
     out->width = out->height = 0;
     out->rgba = NULL;
@@ -566,8 +567,8 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
     return status;
 }
 
-coil_status coil_image_read_exr_floats(const char *path, const char *attribute, float *values, int max,
-                                       int *count, char *err, size_t errlen)
+static coil_status read_exr_floats(const char *path, const char *attribute, float *values, int max, int *count,
+                                   char *err, size_t errlen)
 {
     *count = 0;
     exr_message message;
@@ -595,4 +596,21 @@ coil_status coil_image_read_exr_floats(const char *path, const char *attribute, 
     }
     exr_finish(&ctx);
     return st;
+}
+
+/* The readers below fill a message buffer (OpenEXRCore reports into one);
+ * the interface moves it into the context. */
+coil_status coil_image_read_exr(coil_context *ctx, const char *path, coil_image *out)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = read_exr(path, out, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
+}
+
+coil_status coil_image_read_exr_floats(coil_context *ctx, const char *path, const char *attribute, float *values,
+                                       int max, int *count)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = read_exr_floats(path, attribute, values, max, count, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
 }

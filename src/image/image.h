@@ -15,32 +15,33 @@
 
 typedef struct coil_image_sink coil_image_sink;
 
+/* Every function that can fail returns a coil_status with the message in
+ * the context (core/error.h); sinks fail with COIL_ERROR_IO. */
+
 /* Opens a sink for `display` (format, channels, bits) of width x height
- * pixels. On failure returns NULL with a message in err. */
-coil_image_sink *coil_sink_open(const coil_display *display, int width, int height,
-                                char *err, size_t errlen);
+ * pixels into *out (NULL on failure). */
+coil_status coil_sink_open(coil_context *ctx, const coil_display *display, int width, int height,
+                           coil_image_sink **out);
 /* Appends nrows complete rows. rgba: nrows*width*4 floats, premultiplied,
- * linear; z: nrows*width floats (may be NULL if the display has no Z).
- * Returns 0 on failure with a message in err. */
-int coil_sink_write_rows(coil_image_sink *sink, int nrows, const float *rgba, const float *z,
-                         char *err, size_t errlen);
+ * linear; z: nrows*width floats (may be NULL if the display has no Z). */
+coil_status coil_sink_write_rows(coil_context *ctx, coil_image_sink *sink, int nrows, const float *rgba,
+                                 const float *z);
 /* Writes the rest of the file, closes it and renames it into place. Must be
- * called after exactly `height` rows. Frees the sink. Returns 0 on failure. */
-int coil_sink_finish(coil_image_sink *sink, char *err, size_t errlen);
+ * called after exactly `height` rows. Frees the sink, also on failure. */
+coil_status coil_sink_finish(coil_context *ctx, coil_image_sink *sink);
 /* Discards the temporary file and frees the sink. */
 void coil_sink_abort(coil_image_sink *sink);
 
 /* Reading whole images into a coil_image (rgba float, premultiplied; PNG is
- * decoded from sRGB to linear; z is NULL unless the EXR has a Z channel).
- * Return COIL_OK or an error status with a message in err. */
-coil_status coil_image_read_png(const char *path, coil_image *out, char *err, size_t errlen);
-coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, size_t errlen);
+ * decoded from sRGB to linear; z is NULL unless the EXR has a Z channel). */
+coil_status coil_image_read_png(coil_context *ctx, const char *path, coil_image *out);
+coil_status coil_image_read_exr(coil_context *ctx, const char *path, coil_image *out);
 
 /* The EXR attribute holding a zfile's shadow camera (a float vector), and
  * reading such an attribute: up to max values into values, *count set. */
 #define COIL_EXR_SHADOW_CAMERA "coilShadowCamera"
-coil_status coil_image_read_exr_floats(const char *path, const char *attribute, float *values, int max,
-                                       int *count, char *err, size_t errlen);
+coil_status coil_image_read_exr_floats(coil_context *ctx, const char *path, const char *attribute, float *values,
+                                       int max, int *count);
 
 /* sRGB transfer, used by PNG write/read. */
 float coil_linear_to_srgb(float v);

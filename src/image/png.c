@@ -21,6 +21,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/error.h"
 #include "image/image.h"
 #include "util/mem.h"
 
@@ -358,7 +359,7 @@ static void widen_row(const png_reader *r, float *row, const float *srgb_table)
 /* Fills the caller's *out (zeroed on failure); the caller frees out->rgba
  * with free(). Any PNG: palette, grey, with or without alpha or tRNS, 1 to 16
  * bits, interlaced or not, becomes premultiplied linear RGBA float. */
-coil_status coil_image_read_png(const char *path, coil_image *out, char *err, size_t errlen)
+static coil_status read_png(const char *path, coil_image *out, char *err, size_t errlen)
 {
     out->width = out->height = 0;
     out->rgba = NULL;
@@ -421,4 +422,13 @@ coil_status coil_image_read_png(const char *path, coil_image *out, char *err, si
     out->height = (int)r.height;
     out->rgba = r.rgba;
     return COIL_OK;
+}
+
+/* read_png fills a message buffer (libpng's error callback writes into
+ * one); the interface moves it into the context. */
+coil_status coil_image_read_png(coil_context *ctx, const char *path, coil_image *out)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = read_png(path, out, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
 }

@@ -15,6 +15,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
+#include "core/error.h"
 #include "image/image.h"
 #include "util/mem.h"
 
@@ -45,46 +46,45 @@ static void describe_errno(int errnum, char *buf, size_t len)
 }
 
 /* The reasons a display cannot be written at all, found before any file is made. */
-static int check_request(const coil_display *display, int width, int height, char *err,
-                         size_t errlen)
+static coil_status check_request(coil_context *ctx, const coil_display *display, int width, int height)
 {
     if (!display || !display->path || !display->path[0]) {
-        snprintf(err, errlen, "image output: no file name given");
-        return 0;
+        coil_fail(ctx, COIL_ERROR_IO, "image output: no file name given");
+        return COIL_ERROR_IO;
     }
     const char *path = display->path;
     if (width <= 0 || height <= 0) {
-        snprintf(err, errlen, "%s: invalid image size %d x %d", path, width, height);
-        return 0;
+        coil_fail(ctx, COIL_ERROR_IO, "%s: invalid image size %d x %d", path, width, height);
+        return COIL_ERROR_IO;
     }
     if ((int64_t)width * height > MAX_IMAGE_PIXELS || width > MAX_IMAGE_SIDE ||
         height > MAX_IMAGE_SIDE) {
-        snprintf(err, errlen, "%s: image of %d x %d pixels exceeds the limit of %" PRId64
+        coil_fail(ctx, COIL_ERROR_IO, "%s: image of %d x %d pixels exceeds the limit of %" PRId64
                  " pixels (%d on a side)", path, width, height, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE);
-        return 0;
+        return COIL_ERROR_IO;
     }
     unsigned known = COIL_CHANNEL_RGB | COIL_CHANNEL_A | COIL_CHANNEL_Z;
     if (display->channels == 0 || (display->channels & ~known) != 0) {
-        snprintf(err, errlen, "%s: invalid channel selection", path);
-        return 0;
+        coil_fail(ctx, COIL_ERROR_IO, "%s: invalid channel selection", path);
+        return COIL_ERROR_IO;
     }
     switch (display->format) {
     case COIL_DISPLAY_PNG:
         if ((display->channels & (COIL_CHANNEL_RGB | COIL_CHANNEL_A)) == 0) {
-            snprintf(err, errlen, "%s: PNG cannot store depth; use an .exr Display for z", path);
-            return 0;
+            coil_fail(ctx, COIL_ERROR_IO, "%s: PNG cannot store depth; use an .exr Display for z", path);
+            return COIL_ERROR_IO;
         }
         if (display->bits != 8 && display->bits != 16) {
-            snprintf(err, errlen, "%s: PNG bit depth must be 8 or 16, not %d", path,
+            coil_fail(ctx, COIL_ERROR_IO, "%s: PNG bit depth must be 8 or 16, not %d", path,
                      display->bits);
-            return 0;
+            return COIL_ERROR_IO;
         }
-        return 1;
+        return COIL_OK;
     case COIL_DISPLAY_EXR:
-        return 1;
+        return COIL_OK;
     }
-    snprintf(err, errlen, "%s: unknown image format", path);
-    return 0;
+    coil_fail(ctx, COIL_ERROR_IO, "%s: unknown image format", path);
+    return COIL_ERROR_IO;
 }
 
 /* Closes and removes the temporary file and frees the sink. */
@@ -99,15 +99,17 @@ static void discard(coil_image_sink *sink)
     free(sink);
 }
 
-coil_image_sink *coil_sink_open(const coil_display *display, int width, int height,
-                                char *err, size_t errlen)
+coil_status coil_sink_open(coil_context *ctx, const coil_display *display, int width, int height,
+                           coil_image_sink **out)
 {
-    if (!check_request(display, width, height, err, errlen)) return NULL;
+    *out = NULL;
+    coil_status st = check_request(ctx, display, width, height);
+    if (st != COIL_OK) return st;
 
     coil_image_sink *sink = coil_calloc(1, sizeof *sink);
     if (!sink) {
-        snprintf(err, errlen, "%s: out of memory", display->path);
-        return NULL;
+        coil_fail(ctx, COIL_ERROR_IO, "%s: out of memory", display->path);
+        return COIL_ERROR_IO;
     }
     sink->format = display->format;
     sink->channels = display->channels;
@@ -120,11 +122,11 @@ coil_image_sink *coil_sink_open(const coil_display *display, int width, int heig
                            (uintptr_t)sink);
     sink->temp_path = namelen > 0 ? coil_alloc((size_t)namelen + 1, 1) : NULL;
     if (!sink->target_path || !sink->temp_path) {
-        snprintf(err, errlen, "%s: out of memory", display->path);
+        coil_fail(ctx, COIL_ERROR_IO, "%s: out of memory", display->path);
         free(sink->temp_path);
         sink->temp_path = NULL; /* nothing on disk to remove yet */
         discard(sink);
-        return NULL;
+        return COIL_ERROR_IO;
     }
     snprintf(sink->temp_path, (size_t)namelen + 1, "%s.tmp-%ld-%" PRIxPTR, display->path,
              (long)getpid(), (uintptr_t)sink);
@@ -133,11 +135,11 @@ coil_image_sink *coil_sink_open(const coil_display *display, int width, int heig
     if (sink->fd < 0) {
         char reason[128];
         describe_errno(errno, reason, sizeof reason);
-        snprintf(err, errlen, "%s: cannot write image: %s", display->path, reason);
+        coil_fail(ctx, COIL_ERROR_IO, "%s: cannot write image: %s", display->path, reason);
         free(sink->temp_path);
         sink->temp_path = NULL; /* open failed, so there is no file to remove */
         discard(sink);
-        return NULL;
+        return COIL_ERROR_IO;
     }
 
     char msg[512] = "";
@@ -147,67 +149,68 @@ coil_image_sink *coil_sink_open(const coil_display *display, int width, int heig
         sink->exr = coil_exr_writer_open(sink->fd, display->path, display, width, height, msg,
                                          sizeof msg);
     if (!sink->png && !sink->exr) {
-        snprintf(err, errlen, "%s: %s", display->path, msg);
+        coil_fail(ctx, COIL_ERROR_IO, "%s: %s", display->path, msg);
         discard(sink);
-        return NULL;
+        return COIL_ERROR_IO;
     }
-    return sink;
+    *out = sink;
+    return COIL_OK;
 }
 
-int coil_sink_write_rows(coil_image_sink *sink, int nrows, const float *rgba, const float *z,
-                         char *err, size_t errlen)
+coil_status coil_sink_write_rows(coil_context *ctx, coil_image_sink *sink, int nrows, const float *rgba,
+                                 const float *z)
 {
     if (!sink) {
-        snprintf(err, errlen, "image output: no sink");
-        return 0;
+        coil_fail(ctx, COIL_ERROR_IO, "image output: no sink");
+        return COIL_ERROR_IO;
     }
     const char *path = sink->target_path;
     if (sink->failed) {
-        snprintf(err, errlen, "%s: an earlier write failed", path);
-        return 0;
+        coil_fail(ctx, COIL_ERROR_IO, "%s: an earlier write failed", path);
+        return COIL_ERROR_IO;
     }
     if (nrows <= 0 || nrows > sink->height - sink->rows_written) {
-        snprintf(err, errlen, "%s: %d rows given with %d of %d rows still to write", path,
+        coil_fail(ctx, COIL_ERROR_IO, "%s: %d rows given with %d of %d rows still to write", path,
                  nrows, sink->height - sink->rows_written, sink->height);
         sink->failed = 1;
-        return 0;
+        return COIL_ERROR_IO;
     }
     int needs_z = sink->format == COIL_DISPLAY_EXR && (sink->channels & COIL_CHANNEL_Z);
     if (!rgba || (needs_z && !z)) {
-        snprintf(err, errlen, "%s: missing %s data", path, rgba ? "depth" : "colour");
+        coil_fail(ctx, COIL_ERROR_IO, "%s: missing %s data", path, rgba ? "depth" : "colour");
         sink->failed = 1;
-        return 0;
+        return COIL_ERROR_IO;
     }
 
     char msg[512] = "";
     int ok = sink->png ? coil_png_writer_rows(sink->png, nrows, rgba, msg, sizeof msg)
                        : coil_exr_writer_rows(sink->exr, nrows, rgba, z, msg, sizeof msg);
     if (!ok) {
-        snprintf(err, errlen, "%s: %s", path, msg);
+        coil_fail(ctx, COIL_ERROR_IO, "%s: %s", path, msg);
         sink->failed = 1;
-        return 0;
+        return COIL_ERROR_IO;
     }
     sink->rows_written += nrows;
-    return 1;
+    return COIL_OK;
 }
 
-int coil_sink_finish(coil_image_sink *sink, char *err, size_t errlen)
+coil_status coil_sink_finish(coil_context *ctx, coil_image_sink *sink)
 {
     if (!sink) {
-        snprintf(err, errlen, "image output: no sink");
-        return 0;
+        coil_fail(ctx, COIL_ERROR_IO, "image output: no sink");
+        return COIL_ERROR_IO;
     }
     const char *path = sink->target_path;
     if (sink->failed) {
-        snprintf(err, errlen, "%s: an earlier write failed", path);
+        coil_fail(ctx, COIL_ERROR_IO, "%s: an earlier write failed", path);
         discard(sink);
-        return 0;
+        return COIL_ERROR_IO;
     }
     if (sink->rows_written != sink->height) {
-        snprintf(err, errlen, "%s: only %d of %d rows were written", path, sink->rows_written,
+        coil_fail(ctx, COIL_ERROR_IO, "%s: only %d of %d rows were written", path, sink->rows_written,
                  sink->height);
         discard(sink);
-        return 0;
+        return COIL_ERROR_IO;
     }
 
     char msg[512] = "";
@@ -220,9 +223,9 @@ int coil_sink_finish(coil_image_sink *sink, char *err, size_t errlen)
         sink->exr = NULL;
     }
     if (!ok) {
-        snprintf(err, errlen, "%s: %s", path, msg);
+        coil_fail(ctx, COIL_ERROR_IO, "%s: %s", path, msg);
         discard(sink);
-        return 0;
+        return COIL_ERROR_IO;
     }
 
     int fd = sink->fd;
@@ -230,22 +233,22 @@ int coil_sink_finish(coil_image_sink *sink, char *err, size_t errlen)
     if (close(fd) != 0) {
         char reason[128];
         describe_errno(errno, reason, sizeof reason);
-        snprintf(err, errlen, "%s: cannot write image: %s", path, reason);
+        coil_fail(ctx, COIL_ERROR_IO, "%s: cannot write image: %s", path, reason);
         discard(sink);
-        return 0;
+        return COIL_ERROR_IO;
     }
     if (rename(sink->temp_path, sink->target_path) != 0) {
         char reason[128];
         describe_errno(errno, reason, sizeof reason);
-        snprintf(err, errlen, "%s: cannot move %s into place: %s", path, sink->temp_path,
+        coil_fail(ctx, COIL_ERROR_IO, "%s: cannot move %s into place: %s", path, sink->temp_path,
                  reason);
         discard(sink);
-        return 0;
+        return COIL_ERROR_IO;
     }
     free(sink->temp_path);
     sink->temp_path = NULL; /* renamed: nothing left to remove */
     discard(sink);
-    return 1;
+    return COIL_OK;
 }
 
 void coil_sink_abort(coil_image_sink *sink)

@@ -382,9 +382,8 @@ static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, cons
         if (list[i].format == COIL_DISPLAY_PNG && (list[i].channels & COIL_CHANNEL_Z) &&
             (list[i].channels & (COIL_CHANNEL_RGB | COIL_CHANNEL_A)))
             coil_warn(ctx, "warning: %s: PNG cannot store depth; writing colour only", list[i].path);
-        char err[COIL_ERROR_MAX];
-        out->sinks[i] = coil_sink_open(&out->displays[i], width, height, err, sizeof err);
-        if (!out->sinks[i]) return coil_fail(ctx, COIL_ERROR_IO, "%s", err);
+        coil_status st = coil_sink_open(ctx, &out->displays[i], width, height, &out->sinks[i]);
+        if (st != COIL_OK) return st;
         out->n = i + 1;
     }
     if (s->image_out) {
@@ -416,9 +415,8 @@ static void abort_outputs(outputs *o)
 static int write_strip(job *j, outputs *o, const strip *st, int y, int rows)
 {
     for (int i = 0; i < o->n; i++) {
-        char err[COIL_ERROR_MAX];
-        if (!coil_sink_write_rows(o->sinks[i], rows, st->rgba, st->z, err, sizeof err)) {
-            fail_job(j, err);
+        if (coil_sink_write_rows(j->ctx, o->sinks[i], rows, st->rgba, st->z) != COIL_OK) {
+            fail_job(j, coil_context_error(j->ctx));
             return 0;
         }
     }
@@ -434,11 +432,10 @@ static coil_status finish_outputs(coil_context *ctx, outputs *o, const coil_rend
 {
     coil_status st = COIL_OK;
     for (int i = 0; i < o->n; i++) {
-        char err[COIL_ERROR_MAX];
         coil_image_sink *sink = o->sinks[i];
         o->sinks[i] = NULL;
         if (st == COIL_OK) {
-            if (!coil_sink_finish(sink, err, sizeof err)) st = coil_fail(ctx, COIL_ERROR_IO, "%s", err);
+            st = coil_sink_finish(ctx, sink);
         } else {
             coil_sink_abort(sink);
         }

@@ -228,8 +228,9 @@ static coil_status read_mask(coil_parser *p, const coil_request *req, const char
     coil_image img;
     memset(&img, 0, sizeof img);
     char err[COIL_ERROR_MAX] = "";
-    coil_status st = exr ? coil_image_read_exr(path, &img, err, sizeof err) : coil_image_read_png(path, &img, err, sizeof err);
+    coil_status st = exr ? coil_image_read_exr(p->ctx, path, &img) : coil_image_read_png(p->ctx, path, &img);
     if (st != COIL_OK) {
+        snprintf(err, sizeof err, "%s", coil_context_error(p->ctx));
         free_pixels(&img);
         return coil_req_param_error(p, req, "mask", st, "mask '%s': %s", file, err);
     }

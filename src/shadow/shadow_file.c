@@ -39,9 +39,10 @@ static coil_status read_map(coil_context *ctx, const char *path, coil_image *img
 {
     char err[COIL_ERROR_MAX];
     int n = 0;
-    coil_status st = coil_image_read_exr(path, img, err, sizeof err);
-    if (st != COIL_OK) return coil_fail(ctx, st, "shadow map %s", err);
-    st = coil_image_read_exr_floats(path, COIL_EXR_SHADOW_CAMERA, cam, CAM_COUNT, &n, err, sizeof err);
+    coil_status st = coil_image_read_exr(ctx, path, img);
+    if (st != COIL_OK) return coil_fail_prefix(ctx, st, "shadow map ");
+    st = coil_image_read_exr_floats(ctx, path, COIL_EXR_SHADOW_CAMERA, cam, CAM_COUNT, &n);
+    if (st != COIL_OK) snprintf(err, sizeof err, "%s", coil_context_error(ctx));
     if (st == COIL_OK && (n != CAM_COUNT || !img->z))
         snprintf(err, sizeof err, "%s: not a coil zfile or shadow map (no depth or camera)", path), st = COIL_ERROR_INPUT;
     for (int i = 0; st == COIL_OK && i < CAM_COUNT; i++)
@@ -72,15 +73,14 @@ coil_status coil_make_shadow(coil_context *ctx, const char *zfile, const char *s
     d.zfile = 1;
     memcpy(d.shadow_camera, cam, sizeof cam);
     d.shadow_camera_count = CAM_COUNT;
-    char err[COIL_ERROR_MAX];
-    coil_image_sink *sink = coil_sink_open(&d, img.width, img.height, err, sizeof err);
-    if (!sink) st = coil_fail(ctx, COIL_ERROR_IO, "MakeShadow: %s", err);
-    if (st == COIL_OK && !coil_sink_write_rows(sink, img.height, img.rgba, img.z, err, sizeof err)) {
-        coil_sink_abort(sink);
-        st = coil_fail(ctx, COIL_ERROR_IO, "MakeShadow: %s", err);
-    } else if (st == COIL_OK && !coil_sink_finish(sink, err, sizeof err)) {
-        st = coil_fail(ctx, COIL_ERROR_IO, "MakeShadow: %s", err);
+    coil_image_sink *sink = NULL;
+    st = coil_sink_open(ctx, &d, img.width, img.height, &sink);
+    if (st == COIL_OK) {
+        st = coil_sink_write_rows(ctx, sink, img.height, img.rgba, img.z);
+        if (st == COIL_OK) st = coil_sink_finish(ctx, sink);
+        else coil_sink_abort(sink);
     }
+    if (st != COIL_OK) st = coil_fail_prefix(ctx, st, "MakeShadow: ");
     free(img.rgba);
     free(img.z);
     return st;
