@@ -56,8 +56,9 @@ static void setup_camera(check *c, int perspective)
     opt.yres = 240;
     opt.projection = perspective ? COIL_PROJECTION_PERSPECTIVE : COIL_PROJECTION_ORTHOGRAPHIC;
     opt.fov = 40;
-    char err[256];
-    assert_int_equal(coil_camera_init(&c->cam, &opt, opt.crop, err, sizeof err), 1);
+    coil_context *ctx = coil_context_new();
+    assert_int_equal(coil_camera_init(ctx, &c->cam, &opt, opt.crop), COIL_OK);
+    coil_context_free(ctx);
     assert_int_equal(coil_grid_init(&c->grid, 4096), 1);
 }
 

@@ -463,10 +463,9 @@ static int default_threads(void)
 static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s, job *j)
 {
     const coil_options *opt = &scene->options;
-    char err[COIL_ERROR_MAX];
     const float *crop = s->has_crop ? s->crop : opt->crop;
-    if (!coil_camera_init(&j->camera, opt, crop, err, sizeof err))
-        return coil_fail(ctx, COIL_ERROR_INPUT, "%s", err);
+    coil_status st = coil_camera_init(ctx, &j->camera, opt, crop);
+    if (st != COIL_OK) return st;
     /* The image sinks' limit (image/sink.c), checked before any shadow map
      * is made: Format allows 65536 a side, but not 65536 x 65536. */
     int64_t pixels = (int64_t)(j->camera.x1 - j->camera.x0) * (int64_t)(j->camera.y1 - j->camera.y0);

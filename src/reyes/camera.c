@@ -1,11 +1,12 @@
 #include "reyes/camera.h"
 
+#include "core/error.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop[4],
-                     char *err, size_t errlen)
+coil_status coil_camera_init(coil_context *ctx, coil_camera *cam, const coil_options *opt, const float crop[4])
 {
     cam->perspective = opt->projection == COIL_PROJECTION_PERSPECTIVE;
     cam->xres = opt->xres;
@@ -26,8 +27,7 @@ int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop
         }
     }
     if (!(r != l) || !(t != b) || !isfinite(l + r + b + t)) {
-        snprintf(err, errlen, "degenerate ScreenWindow %g %g %g %g", l, r, b, t);
-        return 0;
+        return coil_fail(ctx, COIL_ERROR_INPUT, "degenerate ScreenWindow %g %g %g %g", l, r, b, t);
     }
     cam->scale_x = (float)opt->xres / (r - l);
     cam->offset_x = -l * cam->scale_x;
@@ -36,8 +36,7 @@ int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop
     if (cam->perspective) {
         float fov = opt->fov;
         if (!(fov > 0.0f && fov < 180.0f)) {
-            snprintf(err, errlen, "field of view %g is outside (0, 180) degrees", fov);
-            return 0;
+            return coil_fail(ctx, COIL_ERROR_INPUT, "field of view %g is outside (0, 180) degrees", fov);
         }
         cam->focal = 1.0f / tanf(fov * 0.5f * COIL_PI / 180.0f);
     } else {
@@ -53,10 +52,9 @@ int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop
     cam->y0 = (int)ceilf((float)opt->yres * fmaxf(cy0, 0.0f));
     cam->y1 = (int)ceilf((float)opt->yres * fminf(cy1, 1.0f));
     if (cam->x1 <= cam->x0 || cam->y1 <= cam->y0) {
-        snprintf(err, errlen, "crop window %g %g %g %g contains no pixels", crop[0], crop[1], crop[2], crop[3]);
-        return 0;
+        return coil_fail(ctx, COIL_ERROR_INPUT, "crop window %g %g %g %g contains no pixels", crop[0], crop[1], crop[2], crop[3]);
     }
-    return 1;
+    return COIL_OK;
 }
 
 void coil_camera_init_view(coil_camera *cam, const coil_mat4 *view, int perspective, float fov,

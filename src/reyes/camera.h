@@ -20,9 +20,8 @@ typedef struct coil_camera {
     coil_mat4 view;
 } coil_camera;
 
-/* Fails (returns 0, message in err) on a degenerate screen window or fov. */
-int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop[4],
-                     char *err, size_t errlen);
+/* Fails with COIL_ERROR_INPUT on a degenerate screen window, fov or crop. */
+coil_status coil_camera_init(coil_context *ctx, coil_camera *cam, const coil_options *opt, const float crop[4]);
 
 /* Projects a camera-space point; z stays camera-space depth. Perspective
  * projection needs p.z > 0. */
