@@ -14,8 +14,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     coil_mesh_data mesh;
-    char err[1024];
-    coil_status st = coil_obj_parse((const char *)data, size, "fuzz.obj", FUZZ_MEMORY_LIMIT, &mesh, err, sizeof err);
+    coil_context *ctx = coil_context_new(); /* a fresh message for each input */
+    if (!ctx) abort();
+    coil_status st = coil_obj_parse(ctx, (const char *)data, size, "fuzz.obj", FUZZ_MEMORY_LIMIT, &mesh);
+    const char *err = coil_context_error(ctx);
     if (st == COIL_OK) {
         if (mesh.nverts <= 0 || mesh.ntris <= 0 || !mesh.P || !mesh.tris) abort();
         for (long i = 0; i < 3L * mesh.ntris; i++)
@@ -28,5 +30,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort(); /* every failure explains itself */
     }
     coil_mesh_data_free(&mesh);
+    coil_context_free(ctx);
     return 0;
 }

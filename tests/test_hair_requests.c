@@ -3,6 +3,7 @@
  * widths, hair flag and placement on the head, the variants of each step,
  * and a small render. Bad inputs are in tests/bad/hair_*.rib. */
 #include "test_common.h"
+#include "ctx_fixture.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,7 +25,7 @@ static int scalp_triangles(int detail)
 {
     char err[256];
     coil_mesh_data head;
-    assert_int_equal(coil_head_build(detail, &head, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_head_build(test_ctx(), detail, &head), COIL_OK);
     coil_scalp_selection sel;
     coil_scalp_selection_defaults(&sel);
     const char *group[] = {"scalp"};
@@ -123,7 +124,7 @@ static void pipeline_gives_placed_hair(void **state)
 
     char err[256];
     coil_mesh_data head;
-    assert_int_equal(coil_head_build(1, &head, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_head_build(test_ctx(), 1, &head), COIL_OK);
     coil_head_sdf sdf;
     assert_int_equal(coil_head_sdf_build(&head, LIMIT, &sdf, err, sizeof err), COIL_OK);
     for (int i = 0; i < c->ncurves; i++) {
@@ -287,7 +288,7 @@ static void mask_selection(void **state)
     coil_context_free(ctx);
 
     coil_mesh_data head;
-    assert_int_equal(coil_head_build(2, &head, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_head_build(test_ctx(), 2, &head), COIL_OK);
     coil_scalp_selection sel;
     coil_scalp_selection_defaults(&sel);
     const char *group[] = {"scalp"};

@@ -1,4 +1,5 @@
 #include "test_common.h"
+#include "ctx_fixture.h"
 
 #include <float.h>
 #include <string.h>
@@ -333,7 +334,7 @@ static void builtin_head_pipeline(void **state)
     (void)state;
     char err[256];
     coil_mesh_data head;
-    assert_int_equal(coil_head_build(2, &head, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_head_build(test_ctx(), 2, &head), COIL_OK);
     coil_scalp_selection sel;
     coil_scalp_selection_defaults(&sel);
     const char *scalp_group[] = {"scalp"};

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "geometry/mesh_data.h"
+#include "ctx_fixture.h"
 
 static coil_vec3 sub(coil_vec3 a, coil_vec3 b) { coil_vec3 r = {a.x - b.x, a.y - b.y, a.z - b.z}; return r; }
 static float dot(coil_vec3 a, coil_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
@@ -21,9 +22,7 @@ static coil_vec3 cross(coil_vec3 a, coil_vec3 b)
 
 static void build(int detail, coil_mesh_data *m)
 {
-    char err[256];
-    assert_int_equal(coil_head_build(detail, m, err, sizeof err), COIL_OK);
-    assert_string_equal(err, "");
+    assert_int_equal(coil_head_build(test_ctx(), detail, m), COIL_OK);
 }
 
 static void triangle_counts_follow_detail(void **state)
@@ -45,11 +44,10 @@ static void rejects_detail_out_of_range(void **state)
 {
     (void)state;
     coil_mesh_data m;
-    char err[256];
-    assert_int_equal(coil_head_build(0, &m, err, sizeof err), COIL_ERROR_INPUT);
-    assert_string_equal(err, "head detail 0 is outside 1..8");
+    assert_int_equal(coil_head_build(test_ctx(), 0, &m), COIL_ERROR_INPUT);
+    assert_string_equal(TEST_ERROR, "head detail 0 is outside 1..8");
     assert_null(m.P);
-    assert_int_equal(coil_head_build(9, &m, err, sizeof err), COIL_ERROR_INPUT);
+    assert_int_equal(coil_head_build(test_ctx(), 9, &m), COIL_ERROR_INPUT);
 }
 
 typedef struct { int a, b; } edge;

@@ -18,7 +18,7 @@
 #include <unistd.h>
 
 #include "image/image.h"
-#include "image_fixture.h"
+#include "ctx_fixture.h"
 
 /* ---- helpers ---------------------------------------------------------- */
 
@@ -136,7 +136,7 @@ static void write_in_uneven_batches(coil_image_sink *sink, int width, int height
         int n = batch < height - row ? batch : height - row;
         int ok = write_rows(sink, n, rgba + (size_t)row * width * 4,
                                       z ? z + (size_t)row * width : NULL);
-        if (!ok) fail_msg("write_rows: %s", IMAGE_ERROR);
+        if (!ok) fail_msg("write_rows: %s", TEST_ERROR);
         row += n;
         batch = batch % 5 + 1;
     }
@@ -146,16 +146,16 @@ static void write_image(const coil_display *display, int width, int height, cons
                         const float *z)
 {
     coil_image_sink *sink = open_sink(display, width, height);
-    if (!sink) fail_msg("open: %s", IMAGE_ERROR);
+    if (!sink) fail_msg("open: %s", TEST_ERROR);
     write_in_uneven_batches(sink, width, height, rgba, z);
-    if (!finish_sink(sink)) fail_msg("finish: %s", IMAGE_ERROR);
+    if (!finish_sink(sink)) fail_msg("finish: %s", TEST_ERROR);
 }
 
 static coil_image read_png_or_fail(const char *path)
 {
     coil_image image;
-    coil_status status = coil_image_read_png(image_ctx(), path, &image);
-    if (status != COIL_OK) fail_msg("read: %s", IMAGE_ERROR);
+    coil_status status = coil_image_read_png(test_ctx(), path, &image);
+    if (status != COIL_OK) fail_msg("read: %s", TEST_ERROR);
     return image;
 }
 
@@ -346,7 +346,7 @@ static void test_png_refuses_depth_only(void **state)
     dir_file(dir, "z.png", path, sizeof path);
     coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_Z, .bits = 8};
     assert_null(open_sink(&display, 4, 4));
-    assert_non_null(strstr(IMAGE_ERROR, "PNG cannot store depth; use an .exr Display for z"));
+    assert_non_null(strstr(TEST_ERROR, "PNG cannot store depth; use an .exr Display for z"));
     assert_int_equal(count_entries(dir, NULL, 0), 0);
 }
 
@@ -393,7 +393,7 @@ static void test_exr_round_trip_with_z(void **state)
     exr_finish(&ctx);
 
     coil_image image;
-    if (coil_image_read_exr(image_ctx(), path, &image) != COIL_OK) fail_msg("%s", IMAGE_ERROR);
+    if (coil_image_read_exr(test_ctx(), path, &image) != COIL_OK) fail_msg("%s", TEST_ERROR);
     assert_int_equal(image.width, width);
     assert_int_equal(image.height, height);
     assert_non_null(image.z);
@@ -422,7 +422,7 @@ static void test_exr_rgb_without_alpha_or_z(void **state)
     coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_RGB, .bits = 0};
     write_image(&display, 1, 2, rgba, NULL);
     coil_image image;
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_OK);
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &image), COIL_OK);
     assert_null(image.z);
     assert_float_equal(image.rgba[0], 0.5f, 0.0); /* exact in HALF */
     assert_float_equal(image.rgba[2], 0.125f, 0.0);
@@ -441,7 +441,7 @@ static void test_exr_depth_only(void **state)
     coil_display display = {.path = path, .format = COIL_DISPLAY_EXR, .channels = COIL_CHANNEL_Z, .bits = 0};
     write_image(&display, 3, 1, rgba, z);
     coil_image image;
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_OK);
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &image), COIL_OK);
     assert_non_null(image.z);
     assert_true(image.z[0] == 2.5f);
     assert_true(isinf(image.z[1]));
@@ -511,7 +511,7 @@ static void test_exr_reads_luminance_and_uint(void **state)
     write_raw_exr(path, 2, channels, 3);
 
     coil_image image;
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_OK);
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &image), COIL_OK);
     for (int c = 0; c < 3; c++) {
         assert_float_equal(image.rgba[c], 0.75f, 0.0);
         assert_float_equal(image.rgba[4 + c], 3.0f, 0.0);
@@ -527,8 +527,8 @@ static void test_exr_reads_luminance_and_uint(void **state)
     /* Nothing coil can use. */
     raw_channel other = {"velocity.x", EXR_PIXEL_FLOAT, y_values};
     write_raw_exr(path, 2, &other, 1);
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "no R, G, B, A, Y or Z channel"));
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "no R, G, B, A, Y or Z channel"));
     assert_null(image.rgba);
 }
 
@@ -586,7 +586,7 @@ static void test_finish_before_all_rows_fails(void **state)
     assert_non_null(sink);
     assert_int_equal(write_rows(sink, 1, rgba, NULL), 1);
     assert_int_equal(finish_sink(sink), 0);
-    assert_non_null(strstr(IMAGE_ERROR, "only 1 of 3 rows"));
+    assert_non_null(strstr(TEST_ERROR, "only 1 of 3 rows"));
     assert_int_equal(count_entries(dir, NULL, 0), 0);
 }
 
@@ -600,7 +600,7 @@ static void test_too_many_rows_fails(void **state)
     coil_image_sink *sink = open_sink(&display, 1, 2);
     assert_non_null(sink);
     assert_int_equal(write_rows(sink, 3, rgba, NULL), 0);
-    assert_non_null(strstr(IMAGE_ERROR, "long.png"));
+    assert_non_null(strstr(TEST_ERROR, "long.png"));
     assert_int_equal(finish_sink(sink), 0);
     assert_int_equal(count_entries(dir, NULL, 0), 0);
 }
@@ -647,8 +647,8 @@ static void test_write_failure_removes_temporary(void **state)
         else coil_sink_abort(sink);
         assert_int_equal(setrlimit(RLIMIT_FSIZE, &old_limit), 0);
         assert_int_equal(ok, 0);
-        assert_non_null(strstr(IMAGE_ERROR, path));
-        assert_non_null(strstr(IMAGE_ERROR, "File too large"));
+        assert_non_null(strstr(TEST_ERROR, path));
+        assert_non_null(strstr(TEST_ERROR, "File too large"));
         assert_int_equal(count_entries(dir, NULL, 0), 0);
     }
     signal(SIGXFSZ, old_handler);
@@ -662,12 +662,12 @@ static void test_open_in_missing_directory_fails(void **state)
     coil_display display = {.path = "/nonexistent/dir/x.png", .format = COIL_DISPLAY_PNG,
                             .channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A, .bits = 8};
     assert_null(open_sink(&display, 4, 4));
-    assert_non_null(strstr(IMAGE_ERROR, "/nonexistent/dir/x.png"));
-    assert_non_null(strstr(IMAGE_ERROR, "No such file or directory"));
+    assert_non_null(strstr(TEST_ERROR, "/nonexistent/dir/x.png"));
+    assert_non_null(strstr(TEST_ERROR, "No such file or directory"));
     display.format = COIL_DISPLAY_EXR;
     display.path = "/nonexistent/dir/x.exr";
     assert_null(open_sink(&display, 4, 4));
-    assert_non_null(strstr(IMAGE_ERROR, "/nonexistent/dir/x.exr"));
+    assert_non_null(strstr(TEST_ERROR, "/nonexistent/dir/x.exr"));
 }
 
 static void test_open_refuses_bad_requests(void **state)
@@ -677,12 +677,12 @@ static void test_open_refuses_bad_requests(void **state)
     dir_file(dir, "bad.png", path, sizeof path);
     coil_display display = {.path = path, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
     assert_null(open_sink(&display, 0, 4));
-    assert_non_null(strstr(IMAGE_ERROR, "invalid image size"));
+    assert_non_null(strstr(TEST_ERROR, "invalid image size"));
     assert_null(open_sink(&display, 20000, 20000));
-    assert_non_null(strstr(IMAGE_ERROR, "exceeds the limit"));
+    assert_non_null(strstr(TEST_ERROR, "exceeds the limit"));
     display.bits = 12;
     assert_null(open_sink(&display, 4, 4));
-    assert_non_null(strstr(IMAGE_ERROR, "8 or 16"));
+    assert_non_null(strstr(TEST_ERROR, "8 or 16"));
     assert_int_equal(count_entries(dir, NULL, 0), 0);
 }
 
@@ -702,9 +702,9 @@ static void test_read_truncated_png_fails(void **state)
     free(bytes);
 
     coil_image image = {1, 1, NULL, NULL};
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "truncated or corrupt PNG"));
-    assert_non_null(strstr(IMAGE_ERROR, path));
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "truncated or corrupt PNG"));
+    assert_non_null(strstr(TEST_ERROR, path));
     assert_null(image.rgba);
 }
 
@@ -716,19 +716,19 @@ static void test_read_text_file_as_png_fails(void **state)
     const char *text = "this is not an image\n";
     write_whole_file(path, text, strlen(text));
     coil_image image;
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &image), COIL_ERROR_INPUT);
     char want[600];
     snprintf(want, sizeof want, "%s: not a PNG file", path);
-    assert_string_equal(IMAGE_ERROR, want);
+    assert_string_equal(TEST_ERROR, want);
     assert_null(image.rgba);
 
     write_whole_file(path, "", 0); /* empty */
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_INPUT);
-    assert_string_equal(IMAGE_ERROR, want);
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_string_equal(TEST_ERROR, want);
 
     dir_file(dir, "missing.png", path, sizeof path);
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "No such file or directory"));
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "No such file or directory"));
 }
 
 /* A valid PNG header announcing 20000 x 20000 pixels (over 2^28), written with
@@ -754,8 +754,8 @@ static void test_read_huge_png_is_refused(void **state)
     fclose(f);
 
     coil_image image;
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_ERROR_LIMIT);
-    assert_non_null(strstr(IMAGE_ERROR, "20000 x 20000"));
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &image), COIL_ERROR_LIMIT);
+    assert_non_null(strstr(TEST_ERROR, "20000 x 20000"));
     assert_null(image.rgba);
 }
 
@@ -786,7 +786,7 @@ static void test_read_palette_grey_and_interlaced_png(void **state)
     fclose(f);
 
     coil_image image;
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_OK);
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &image), COIL_OK);
     assert_float_equal(image.rgba[0], 1.0f, 1e-6);
     assert_float_equal(image.rgba[1], 0.0f, 0.0);
     assert_float_equal(image.rgba[2], 0.5028865f, 1e-5);
@@ -810,7 +810,7 @@ static void test_read_palette_grey_and_interlaced_png(void **state)
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
     fclose(f);
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_OK);
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &image), COIL_OK);
     for (int c = 0; c < 3; c++) {
         assert_float_equal(image.rgba[c], 1.0f, 1e-6);
         assert_float_equal(image.rgba[4 + c], 0.0f, 0.0);
@@ -848,7 +848,7 @@ static void test_read_palette_grey_and_interlaced_png(void **state)
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
     fclose(f);
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &image), COIL_OK);
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &image), COIL_OK);
     assert_int_equal(image.width, IW);
     assert_int_equal(image.height, IH);
     for (int y = 0; y < IH; y++)
@@ -871,8 +871,8 @@ static void test_read_corrupt_exr_fails(void **state)
     dir_file(dir, "garbage.exr", path, sizeof path);
     const char *text = "not an OpenEXR file at all, just text\n";
     write_whole_file(path, text, strlen(text));
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, path));
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, path));
     assert_null(image.rgba);
 
     /* A real file cut short: the header survives, the chunks do not. */
@@ -885,29 +885,29 @@ static void test_read_corrupt_exr_fails(void **state)
     size_t size;
     unsigned char *bytes = read_whole_file(path, &size);
     write_whole_file(path, bytes, size * 2 / 3);
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, path));
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, path));
     assert_null(image.rgba);
     assert_null(image.z);
 
     /* Cut inside the header. */
     write_whole_file(path, bytes, 40);
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &image), COIL_ERROR_INPUT);
     assert_null(image.rgba);
 
     /* Scrambled compressed data past the header and offset table: must fail
      * or decode to something, never crash (zlib usually notices). */
     for (size_t i = size / 2; i < size; i += 7) bytes[i] ^= 0x5a;
     write_whole_file(path, bytes, size);
-    if (coil_image_read_exr(image_ctx(), path, &image) == COIL_OK) {
+    if (coil_image_read_exr(test_ctx(), path, &image) == COIL_OK) {
         free(image.rgba);
         free(image.z);
     }
     free(bytes);
 
     dir_file(dir, "missing.exr", path, sizeof path);
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &image), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "No such file or directory"));
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &image), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "No such file or directory"));
 }
 
 static void test_image_free_releases_everything(void **state)

@@ -12,12 +12,16 @@
 #include <unistd.h>
 
 #include "geometry/mesh_data.h"
+#include "ctx_fixture.h"
 
 #define NO_LIMIT ((size_t)1 << 30)
 
+/* Parses text, leaving the message (or "") in err. */
 static coil_status parse(const char *text, coil_mesh_data *mesh, char *err, size_t errlen)
 {
-    return coil_obj_parse(text, strlen(text), "t.obj", NO_LIMIT, mesh, err, errlen);
+    coil_status st = coil_obj_parse(test_ctx(), text, strlen(text), "t.obj", NO_LIMIT, mesh);
+    snprintf(err, errlen, "%s", st == COIL_OK ? "" : TEST_ERROR);
+    return st;
 }
 
 static void assert_tri(const coil_mesh_data *m, int t, int a, int b, int c)
@@ -285,12 +289,11 @@ static void memory_limit_is_checked_before_allocating(void **state)
     (void)state;
     const char *text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
     coil_mesh_data m;
-    char err[256];
-    assert_int_equal(coil_obj_parse(text, strlen(text), "t.obj", 100, &m, err, sizeof err), COIL_ERROR_LIMIT);
-    assert_non_null(strstr(err, "t.obj: error: the mesh needs about "));
-    assert_non_null(strstr(err, "over the memory limit of 100 bytes"));
+    assert_int_equal(coil_obj_parse(test_ctx(), text, strlen(text), "t.obj", 100, &m), COIL_ERROR_LIMIT);
+    assert_non_null(strstr(TEST_ERROR, "t.obj: error: the mesh needs about "));
+    assert_non_null(strstr(TEST_ERROR, "over the memory limit of 100 bytes"));
     assert_null(m.P);
-    assert_int_equal(coil_obj_parse(text, strlen(text), "t.obj", 4096, &m, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_obj_parse(test_ctx(), text, strlen(text), "t.obj", 4096, &m), COIL_OK);
     coil_mesh_data_free(&m);
 }
 
@@ -315,14 +318,15 @@ static void prefixes_and_corruptions_never_crash(void **state)
             }
         }
         coil_mesh_data m;
-        char err[256];
-        coil_status status = coil_obj_parse(copy, n, "fuzz", NO_LIMIT, &m, err, sizeof err);
+        coil_context *ctx = coil_context_new(); /* its message is this round's */
+        coil_status status = coil_obj_parse(ctx, copy, n, "fuzz", NO_LIMIT, &m);
         if (status == COIL_OK) {
             for (int i = 0; i < 3 * m.ntris; i++) assert_true(m.tris[i] >= 0 && m.tris[i] < m.nverts);
             coil_mesh_data_free(&m);
         } else {
-            assert_true(err[0] != '\0');
+            assert_true(coil_context_error(ctx)[0] != '\0');
         }
+        coil_context_free(ctx);
         free(copy);
     }
 }
@@ -335,8 +339,7 @@ static void reads_a_file(void **state)
     char path[1024];
     snprintf(path, sizeof path, "%s/tetra.obj", dir);
     coil_mesh_data m;
-    char err[256];
-    assert_int_equal(coil_obj_read(path, NO_LIMIT, &m, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_obj_read(test_ctx(), path, &m), COIL_OK);
     assert_int_equal(m.nverts, 12);
     assert_int_equal(m.ntris, 4);
     assert_int_equal(m.ngroups, 3);
@@ -370,14 +373,14 @@ static void missing_file(void **state)
     char path[256];
     snprintf(path, sizeof path, "%s/absent.obj", dir);
     coil_mesh_data m;
-    char err[512], expected[512];
-    assert_int_equal(coil_obj_read(path, NO_LIMIT, &m, err, sizeof err), COIL_ERROR_INPUT);
+    char expected[512];
+    assert_int_equal(coil_obj_read(test_ctx(), path, &m), COIL_ERROR_INPUT);
     snprintf(expected, sizeof expected, "%s: error: cannot open: No such file or directory", path);
-    assert_string_equal(err, expected);
+    assert_string_equal(TEST_ERROR, expected);
     assert_null(m.P);
     /* A directory opens but cannot be read. */
-    assert_int_equal(coil_obj_read(dir, NO_LIMIT, &m, err, sizeof err), COIL_ERROR_INPUT);
-    assert_non_null(strstr(err, "error: cannot"));
+    assert_int_equal(coil_obj_read(test_ctx(), dir, &m), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "error: cannot"));
     rmdir(dir);
 }
 
@@ -405,8 +408,7 @@ static void reads_the_scanned_head(void **state)
         return;
     }
     coil_mesh_data m;
-    char err[512];
-    assert_int_equal(coil_obj_read(path, NO_LIMIT, &m, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_obj_read(test_ctx(), path, &m), COIL_OK);
     assert_int_equal(m.ntris, 2 * 8842);
     assert_non_null(m.st);
     assert_null(m.N);

@@ -3,7 +3,7 @@
  * robustness guarantees that need more than a tests/bad/ file: unreadable
  * files, and RIB written for other RenderMan renderers. */
 #include "test_common.h"
-#include "image_fixture.h"
+#include "ctx_fixture.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -155,8 +155,8 @@ static void exr_with_unused_first_channel_reads(void **state)
     char path[4096];
     data_path(path, sizeof path, "regressions/exr_unused_channel_first.exr");
     coil_image img;
-    coil_status st = coil_image_read_exr(image_ctx(), path, &img);
-    if (st != COIL_OK) fail_msg("%s", IMAGE_ERROR);
+    coil_status st = coil_image_read_exr(test_ctx(), path, &img);
+    if (st != COIL_OK) fail_msg("%s", TEST_ERROR);
     assert_int_equal(img.width, 4);
     assert_int_equal(img.height, 3);
     assert_null(img.z);
@@ -176,23 +176,23 @@ static void tiny_files_claiming_huge_images_are_refused(void **state)
     char path[4096];
     coil_image img;
     data_path(path, sizeof path, "regressions/exr_huge_window_no_chunks.exr");
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &img), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "truncated or corrupt OpenEXR file"));
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &img), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "truncated or corrupt OpenEXR file"));
     assert_null(img.rgba);
     /* Its chunks present, but the first claiming 1.6 GB of pixels from 459
      * bytes: more than any lossless codec packs, refused before allocating. */
     data_path(path, sizeof path, "regressions/exr_huge_window_bad_chunk.exr");
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &img), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "too few for its 1610613312 bytes of pixels"));
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &img), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "too few for its 1610613312 bytes of pixels"));
     assert_null(img.rgba);
     /* DWAA, which OpenEXRCore 3.1 cannot decode at all, over 8388611 x 20
      * pixels: refused from the header (newer libraries decode it). */
     data_path(path, sizeof path, "regressions/exr_dwaa_huge_window.exr");
-    assert_int_equal(coil_image_read_exr(image_ctx(), path, &img), COIL_ERROR_INPUT);
+    assert_int_equal(coil_image_read_exr(test_ctx(), path, &img), COIL_ERROR_INPUT);
     assert_null(img.rgba);
     data_path(path, sizeof path, "regressions/png_huge_header_no_data.png");
-    assert_int_equal(coil_image_read_png(image_ctx(), path, &img), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "truncated or corrupt PNG: the file is too short for the image its header describes"));
+    assert_int_equal(coil_image_read_png(test_ctx(), path, &img), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "truncated or corrupt PNG: the file is too short for the image its header describes"));
     assert_null(img.rgba);
 }
 
@@ -247,10 +247,10 @@ static void unreadable_files_fail_with_their_name(void **state)
 
     /* The readers coil uses for shadow maps and textures. */
     coil_image img;
-    assert_int_equal(coil_image_read_exr(image_ctx(), obj, &img), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "Permission denied"));
-    assert_int_equal(coil_image_read_png(image_ctx(), obj, &img), COIL_ERROR_INPUT);
-    assert_non_null(strstr(IMAGE_ERROR, "Permission denied"));
+    assert_int_equal(coil_image_read_exr(test_ctx(), obj, &img), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "Permission denied"));
+    assert_int_equal(coil_image_read_png(test_ctx(), obj, &img), COIL_ERROR_INPUT);
+    assert_non_null(strstr(TEST_ERROR, "Permission denied"));
 
     unlink(locked);
     unlink(obj);

@@ -16,6 +16,8 @@
  * about y = 0.035, neck cut at y = -0.6. */
 #include "geometry/mesh_data.h"
 
+#include "core/error.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -336,20 +338,10 @@ static void emit_triangle(coil_mesh_data *m, int t, int a, int b, int c)
     m->tris[3 * t + 2] = c;
 }
 
-static coil_status fail(char *err, size_t errlen, coil_status status, const char *what)
-{
-    if (err && errlen) snprintf(err, errlen, "%s", what);
-    return status;
-}
-
-coil_status coil_head_build(int detail, coil_mesh_data *out, char *err, size_t errlen)
+coil_status coil_head_build(coil_context *ctx, int detail, coil_mesh_data *out)
 {
     memset(out, 0, sizeof *out);
-    if (err && errlen) err[0] = '\0';
-    if (detail < 1 || detail > 8) {
-        if (err && errlen) snprintf(err, errlen, "head detail %d is outside 1..8", detail);
-        return COIL_ERROR_INPUT;
-    }
+    if (detail < 1 || detail > 8) return coil_fail(ctx, COIL_ERROR_INPUT, "head detail %d is outside 1..8", detail);
     /* 2 nlon (nlat - 1) triangles: about 10,000 at detail 4. Longitudes are a
      * little denser than latitudes because the head is wider around than it
      * is long from crown to neck. */
@@ -393,7 +385,7 @@ coil_status coil_head_build(int detail, coil_mesh_data *out, char *err, size_t e
         free(theta);
         coil_mesh_data_free(&m);
         coil_mesh_data_free(&welded);
-        return fail(err, errlen, COIL_ERROR_NOMEM, "out of memory building the head");
+        return coil_fail_nomem(ctx, "building the head");
     }
 
     for (int k = 0; k <= nlat; k++) {
@@ -432,7 +424,7 @@ coil_status coil_head_build(int detail, coil_mesh_data *out, char *err, size_t e
         free(theta);
         coil_mesh_data_free(&m);
         coil_mesh_data_free(&welded);
-        return fail(err, errlen, COIL_ERROR_NOMEM, "out of memory building the head");
+        return coil_fail_nomem(ctx, "building the head");
     }
     for (int i = 0; i < 3 * ntris; i++) m.N[m.tris[i]] = welded.N[welded.tris[i]];
 

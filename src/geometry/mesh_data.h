@@ -29,18 +29,18 @@ int coil_mesh_compute_normals(coil_mesh_data *mesh);
 /* Reads a Wavefront OBJ file: v, vt, vn, f (with v, v/vt, v//vn, v/vt/vn and
  * negative indices; polygons triangulated as fans), g, o, usemtl; other
  * statements are ignored. Vertices are split where one position is used with
- * different vt/vn. Errors read "path:line:col: error: ..." in err.
- * Refuses meshes whose size would exceed memory_limit bytes. */
-coil_status coil_obj_read(const char *path, size_t memory_limit, coil_mesh_data *out,
-                          char *err, size_t errlen);
-/* The same from memory; `name` is used in messages. */
-coil_status coil_obj_parse(const char *text, size_t length, const char *name, size_t memory_limit,
-                           coil_mesh_data *out, char *err, size_t errlen);
+ * different vt/vn. Errors read "path:line:col: error: ..." in the context.
+ * Refuses files and meshes over the context's memory limit. */
+coil_status coil_obj_read(coil_context *ctx, const char *path, coil_mesh_data *out);
+/* The same from memory, refusing meshes over memory_limit bytes; `name` is
+ * used in messages. */
+coil_status coil_obj_parse(coil_context *ctx, const char *text, size_t length, const char *name,
+                           size_t memory_limit, coil_mesh_data *out);
 
 /* The built-in head: a smooth closed head with neck, about unit size
  * (crown at y ~ 1, chin at y ~ 0.04, neck down to y = -0.6, facing +z), with vertex normals, st,
  * and the triangles of the scalp in group "scalp" (the rest in "skin").
  * `detail` (1..8) scales the tessellation; 4 gives about 10,000 triangles. */
-coil_status coil_head_build(int detail, coil_mesh_data *out, char *err, size_t errlen);
+coil_status coil_head_build(coil_context *ctx, int detail, coil_mesh_data *out);
 
 #endif

@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/error.h"
 #include "util/array.h"
 #include "util/mem.h"
 #include "util/random.h"
@@ -707,8 +708,8 @@ static int build_mesh(obj_parser *P, coil_mesh_data *out)
     return 1;
 }
 
-coil_status coil_obj_parse(const char *text, size_t length, const char *name, size_t memory_limit,
-                           coil_mesh_data *out, char *err, size_t errlen)
+static coil_status parse_obj(const char *text, size_t length, const char *name, size_t memory_limit,
+                             coil_mesh_data *out, char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
     if (err && errlen) err[0] = '\0';
@@ -757,8 +758,8 @@ static void describe_errno(int code, char *buf, size_t len)
     if (strerror_r(code, buf, len) != 0) snprintf(buf, len, "error %d", code);
 }
 
-coil_status coil_obj_read(const char *path, size_t memory_limit, coil_mesh_data *out, char *err,
-                          size_t errlen)
+static coil_status read_obj(const char *path, size_t memory_limit, coil_mesh_data *out, char *err,
+                            size_t errlen)
 {
     memset(out, 0, sizeof *out);
     if (err && errlen) err[0] = '\0';
@@ -798,7 +799,24 @@ coil_status coil_obj_read(const char *path, size_t memory_limit, coil_mesh_data 
     }
     fclose(f);
     if (status == COIL_OK)
-        status = coil_obj_parse(text, len, path, memory_limit - len, out, err, errlen);
+        status = parse_obj(text, len, path, memory_limit - len, out, err, errlen);
     free(text);
     return status;
+}
+
+/* The parser reports through a buffer that every statement handler
+ * shares; the interface moves its message into the context. */
+coil_status coil_obj_parse(coil_context *ctx, const char *text, size_t length, const char *name, size_t memory_limit,
+                           coil_mesh_data *out)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = parse_obj(text, length, name, memory_limit, out, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
+}
+
+coil_status coil_obj_read(coil_context *ctx, const char *path, coil_mesh_data *out)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = read_obj(path, coil_context_memory_limit(ctx), out, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
 }

@@ -3,6 +3,7 @@
  * handler checks its counts against the memory limit before reading the
  * values, then hands object-space data to the builder (state/build.c). */
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -296,8 +297,9 @@ coil_status coil_req_geometry(coil_parser *p, const coil_request *req)
         const coil_param_spec specs[] = {{"detail", COIL_SPEC_INT, .lo = 1, .hi = 8, .dest = &detail}};
         st = coil_read_params(p, req, kind, specs, COIL_SPECS(specs), COIL_PARAMS_REFUSE);
         if (st != COIL_OK) return st;
-        st = coil_head_build(detail, &md, err, sizeof err);
+        st = coil_head_build(p->ctx, detail, &md);
         if (st != COIL_OK) {
+            snprintf(err, sizeof err, "%s", coil_context_error(p->ctx));
             coil_mesh_data_free(&md);
             return coil_rib_error(p, req->line, req->col, st, "Geometry \"head\": %s", err);
         }
@@ -314,8 +316,9 @@ coil_status coil_req_geometry(coil_parser *p, const coil_request *req)
             return coil_rib_error(p, req->line, req->col, COIL_ERROR_INPUT, "Geometry \"obj\": missing \"filename\"");
         const char *path = coil_rib_resolve_path(p, file);
         if (!path) return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
-        st = coil_obj_read(path, p->ctx->memory_limit, &md, err, sizeof err);
+        st = coil_obj_read(p->ctx, path, &md);
         if (st != COIL_OK) {
+            snprintf(err, sizeof err, "%s", coil_context_error(p->ctx));
             coil_mesh_data_free(&md);
             /* The reader's "<resolved path>[:line:col]: error: what" becomes
              * "<filename as written>[:line:col]: what" after this request's

@@ -108,8 +108,8 @@ static coil_status read_head(coil_parser *p, const coil_request *req, coil_hair_
         int detail = 4;
         const coil_param_spec specs[] = {{"detail", COIL_SPEC_INT, .lo = 1, .hi = 8, .dest = &detail}};
         if ((st = coil_read_params(p, req, kind, specs, COIL_SPECS(specs), COIL_PARAMS_REFUSE)) != COIL_OK) return st;
-        st = coil_head_build(detail, &b->mesh, err, sizeof err);
-        if (st != COIL_OK) return coil_hair_step_error(p, req, st, err);
+        st = coil_head_build(p->ctx, detail, &b->mesh);
+        if (st != COIL_OK) return coil_req_check(p, req, st);
     } else if (strcmp(kind, "obj") == 0) {
         /* "filename" as Geometry "obj" spells it, "file" as the hair docs do. */
         const char *file = NULL;
@@ -129,8 +129,8 @@ static coil_status read_head(coil_parser *p, const coil_request *req, coil_hair_
                                         COIL_ERROR_INPUT, "cannot open '%s': %s", file, reason);
         }
         fclose(f);
-        st = coil_obj_read(path, coil_context_memory_limit(p->ctx), &b->mesh, err, sizeof err);
-        if (st != COIL_OK) return coil_hair_step_error(p, req, st, err);
+        st = coil_obj_read(p->ctx, path, &b->mesh);
+        if (st != COIL_OK) return coil_req_check(p, req, st);
     } else {
         return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown head \"%s\" (coil has \"builtin\" and \"obj\")",
                                   kind);
