@@ -57,6 +57,12 @@ coil_status coil_check_param_names(coil_parser *p, const coil_request *req, cons
     return COIL_OK;
 }
 
+static const char *storage_name(coil_param_class c)
+{
+    static const char *const names[] = {"constant", "uniform", "varying", "vertex", "facevarying"};
+    return names[c];
+}
+
 static int integer_in(double x, double lo, double hi) { return x >= lo && x <= hi && x == floor(x); }
 
 /* A numeric parameter with exactly n values (n 0: any count). */
@@ -165,6 +171,18 @@ static coil_status read_one(coil_parser *p, const coil_request *req, const coil_
         if ((st = check_numbers(p, req, prm, 0)) != COIL_OK) return st;
         *(const coil_param **)s->dest = prm;
         return COIL_OK;
+    case COIL_SPEC_PRIMVAR: {
+        if (prm->type == COIL_PARAM_STRING || !prm->floats)
+            return coil_req_param_error(p, req, s->name, COIL_ERROR_INPUT, "\"%s\" should be numbers", s->name);
+        int64_t need = s->class_counts[prm->storage] * s->count;
+        if (prm->count != need)
+            return coil_req_param_error(p, req, s->name, COIL_ERROR_INPUT, "%s \"%s\" needs %lld values, got %d",
+                                        storage_name(prm->storage), s->name, (long long)need, prm->count);
+        coil_prim_var *var = s->dest;
+        var->data = prm->floats;
+        var->storage = prm->storage;
+        return COIL_OK;
+    }
     case COIL_SPEC_OTHER:
         return COIL_OK;
     }

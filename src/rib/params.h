@@ -27,6 +27,7 @@
 #include <stdint.h>
 
 #include "rib/parser.h"
+#include "state/state.h"
 
 typedef enum coil_spec_kind {
     COIL_SPEC_FLOAT,    /* one number -> float, within `bound` */
@@ -38,6 +39,8 @@ typedef enum coil_spec_kind {
     COIL_SPEC_STRING,   /* one string -> const char * */
     COIL_SPEC_STRINGS,  /* one or more strings -> const coil_param * */
     COIL_SPEC_NUMBERS,  /* numbers, any count -> const coil_param * */
+    COIL_SPEC_PRIMVAR,  /* a primitive variable (RI 3.2, 5.1): `count` numbers per value, as many values
+                           as class_counts gives for its storage class -> coil_prim_var */
     COIL_SPEC_OTHER     /* known, read by the handler itself (primitive variables): dest unused */
 } coil_spec_kind;
 
@@ -54,6 +57,8 @@ typedef struct coil_param_spec {
     int count;                 /* COIL_SPEC_FLOATS: how many numbers */
     coil_spec_bound bound;     /* COIL_SPEC_FLOAT */
     double lo, hi;             /* COIL_SPEC_INT; COIL_SPEC_FLOAT with COIL_BOUND_RANGE */
+    const int64_t *class_counts; /* COIL_SPEC_PRIMVAR: values for constant, uniform, varying, vertex,
+                                    facevarying */
     void *dest;                /* holds the default; written only when given */
     int *given;                /* optional: 1 when the parameter is there */
 } coil_param_spec;

@@ -13,32 +13,6 @@
 #include "rib/source.h"
 #include "util/mem.h"
 
-static const char *storage_name(coil_param_class c)
-{
-    static const char *const names[] = {"constant", "uniform", "varying", "vertex", "facevarying"};
-    return names[c];
-}
-
-/* Looks up a numeric primitive variable and checks its count for its storage
- * class: counts[class] values of k floats each. */
-static coil_status get_var(coil_parser *p, const coil_request *req, const char *name, int k,
-                           const int64_t counts[5], coil_prim_var *out)
-{
-    out->data = NULL;
-    out->storage = COIL_CLASS_CONSTANT;
-    const coil_param *prm = coil_request_param(req, name, NULL);
-    if (!prm) return COIL_OK;
-    if (prm->type == COIL_PARAM_STRING)
-        return coil_req_param_error(p, req, name, COIL_ERROR_INPUT, "\"%s\" should be numbers", name);
-    int64_t need = counts[prm->storage] * k;
-    if (prm->count != need)
-        return coil_req_param_error(p, req, name, COIL_ERROR_INPUT, "%s \"%s\" needs %lld values, got %d",
-                         storage_name(prm->storage), name, (long long)need, prm->count);
-    out->data = prm->floats;
-    out->storage = prm->storage;
-    return COIL_OK;
-}
-
 /* ---- geometry ---------------------------------------------------------- */
 
 coil_status coil_req_sphere(coil_parser *p, const coil_request *req)
@@ -52,24 +26,20 @@ coil_status coil_req_sphere(coil_parser *p, const coil_request *req)
     return coil_req_check(p, req, st);
 }
 
-/* The primitive variables of polygons, read by get_var and get_points. */
-static const coil_param_spec polygon_params[] = {
-    {"P", COIL_SPEC_OTHER, .dest = NULL}, {"N", COIL_SPEC_OTHER, .dest = NULL}, {"Cs", COIL_SPEC_OTHER, .dest = NULL}, {"Os", COIL_SPEC_OTHER, .dest = NULL},
-    {"st", COIL_SPEC_OTHER, .dest = NULL}, {"s", COIL_SPEC_OTHER, .dest = NULL}, {"t", COIL_SPEC_OTHER, .dest = NULL},
-};
-
 /* Reads the shading variables of Polygon / PointsPolygons into `in`. */
 static coil_status polygon_vars(coil_parser *p, const coil_request *req, coil_mesh_input *in)
 {
     const int64_t counts[5] = {1, in->nfaces, in->npoints, in->npoints, in->ncorners};
-    coil_status st = get_var(p, req, "N", 3, counts, &in->N);
-    if (st == COIL_OK) st = get_var(p, req, "Cs", 3, counts, &in->Cs);
-    if (st == COIL_OK) st = get_var(p, req, "Os", 3, counts, &in->Os);
-    if (st == COIL_OK) st = get_var(p, req, "st", 2, counts, &in->st);
-    if (st == COIL_OK) st = get_var(p, req, "s", 1, counts, &in->s);
-    if (st == COIL_OK) st = get_var(p, req, "t", 1, counts, &in->t);
-    if (st == COIL_OK) st = coil_read_params(p, req, NULL, polygon_params, COIL_SPECS(polygon_params), COIL_PARAMS_WARN);
-    return st;
+    const coil_param_spec specs[] = {
+        {"P", COIL_SPEC_OTHER, .dest = NULL}, /* get_points */
+        {"N", COIL_SPEC_PRIMVAR, .count = 3, .class_counts = counts, .dest = &in->N},
+        {"Cs", COIL_SPEC_PRIMVAR, .count = 3, .class_counts = counts, .dest = &in->Cs},
+        {"Os", COIL_SPEC_PRIMVAR, .count = 3, .class_counts = counts, .dest = &in->Os},
+        {"st", COIL_SPEC_PRIMVAR, .count = 2, .class_counts = counts, .dest = &in->st},
+        {"s", COIL_SPEC_PRIMVAR, .count = 1, .class_counts = counts, .dest = &in->s},
+        {"t", COIL_SPEC_PRIMVAR, .count = 1, .class_counts = counts, .dest = &in->t},
+    };
+    return coil_read_params(p, req, NULL, specs, COIL_SPECS(specs), COIL_PARAMS_WARN);
 }
 
 static coil_status get_points(coil_parser *p, const coil_request *req, const coil_param **out)
@@ -200,19 +170,14 @@ coil_status coil_req_curves(coil_parser *p, const coil_request *req)
                          P->count / 3, (long long)total_verts);
     in.P = P->floats;
     const int64_t counts[5] = {1, nv->count, total_varying, total_verts, total_varying};
-    st = get_var(p, req, "width", 1, counts, &in.width);
-    if (st == COIL_OK) st = get_var(p, req, "Cs", 3, counts, &in.Cs);
-    if (st == COIL_OK) st = get_var(p, req, "Os", 3, counts, &in.Os);
-    if (st == COIL_OK) st = get_var(p, req, "N", 3, counts, &in.N);
-    if (st != COIL_OK) return st;
     in.constant_width = 1.0f;
-    const coil_param *cw = coil_request_param(req, "constantwidth", NULL);
-    if (cw && (cw->type == COIL_PARAM_STRING || cw->count != 1))
-        return coil_req_param_error(p, req, "constantwidth", COIL_ERROR_INPUT,
-                                    "\"constantwidth\" needs 1 value, got %d", cw->count);
     const coil_param_spec specs[] = {
-        {"P", COIL_SPEC_OTHER, .dest = NULL}, {"width", COIL_SPEC_OTHER, .dest = NULL}, {"Cs", COIL_SPEC_OTHER, .dest = NULL}, {"Os", COIL_SPEC_OTHER, .dest = NULL},
-        {"N", COIL_SPEC_OTHER, .dest = NULL}, {"constantwidth", COIL_SPEC_FLOAT, .dest = &in.constant_width},
+        {"P", COIL_SPEC_OTHER, .dest = NULL}, /* get_points */
+        {"width", COIL_SPEC_PRIMVAR, .count = 1, .class_counts = counts, .dest = &in.width},
+        {"Cs", COIL_SPEC_PRIMVAR, .count = 3, .class_counts = counts, .dest = &in.Cs},
+        {"Os", COIL_SPEC_PRIMVAR, .count = 3, .class_counts = counts, .dest = &in.Os},
+        {"N", COIL_SPEC_PRIMVAR, .count = 3, .class_counts = counts, .dest = &in.N},
+        {"constantwidth", COIL_SPEC_FLOAT, .dest = &in.constant_width},
     };
     st = coil_read_params(p, req, NULL, specs, COIL_SPECS(specs), COIL_PARAMS_WARN);
     if (st != COIL_OK) return st;
