@@ -16,7 +16,8 @@ coil_status coil_req_shading_rate(coil_parser *p, const coil_request *req)
 {
     coil_state *state = &p->state;
     float r = req->args[0].number;
-    if (!(r > 0.0f)) return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "shading rate must be positive, got %g", (double)r);
+    if (!(r > 0.0f)) return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                               "shading rate must be positive, got %g", (double)r);
     state->cur.attr.shading_rate = r;
     coil_state_touch(state);
     return COIL_OK;
@@ -28,7 +29,8 @@ coil_status coil_req_shading_interpolation(coil_parser *p, const coil_request *r
     const char *mode = req->args[0].string;
     if (strcmp(mode, "smooth") == 0) state->cur.attr.smooth = 1;
     else if (strcmp(mode, "constant") == 0) state->cur.attr.smooth = 0;
-    else return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown interpolation \"%s\" (use \"constant\" or \"smooth\")", mode);
+    else return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                   "unknown interpolation \"%s\" (use \"constant\" or \"smooth\")", mode);
     coil_state_touch(state);
     return COIL_OK;
 }
@@ -94,15 +96,20 @@ coil_status coil_req_orientation(coil_parser *p, const coil_request *req)
     const char *o = req->args[0].string;
     if (strcmp(o, "outside") == 0 || strcmp(o, "lh") == 0) return COIL_OK;
     if (strcmp(o, "inside") == 0 || strcmp(o, "rh") == 0) {
-        coil_req_warn_once(p, req, "Orientation", "Orientation \"%s\" is ignored by coil (surfaces are shaded from both sides)", o);
+        coil_req_warn_once(p, req,
+                           "Orientation",
+                           "Orientation \"%s\" is ignored by coil (surfaces are shaded from both sides)", o);
         return COIL_OK;
     }
-    return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown orientation \"%s\" (use outside, inside, lh or rh)", o);
+    return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                              "unknown orientation \"%s\" (use outside, inside, lh or rh)", o);
 }
 
 coil_status coil_req_reverse_orientation(coil_parser *p, const coil_request *req)
 {
-    coil_req_warn_once(p, req, "ReverseOrientation", "ReverseOrientation is ignored by coil (surfaces are shaded from both sides)");
+    coil_req_warn_once(p, req,
+                       "ReverseOrientation",
+                       "ReverseOrientation is ignored by coil (surfaces are shaded from both sides)");
     return COIL_OK;
 }
 
@@ -126,7 +133,8 @@ static coil_status read_basis(coil_parser *p, const coil_request *req, int i, co
             *step = s;
             return COIL_OK;
         }
-    return coil_req_arg_error(p, req, i, COIL_ERROR_INPUT, "unknown basis \"%s\" (use bezier, b-spline, catmull-rom, hermite or power)", name);
+    return coil_req_arg_error(p, req, i, COIL_ERROR_INPUT,
+                              "unknown basis \"%s\" (use bezier, b-spline, catmull-rom, hermite or power)", name);
 }
 
 coil_status coil_req_basis(coil_parser *p, const coil_request *req)

@@ -131,7 +131,8 @@ coil_status coil_req_declare(coil_parser *p, const coil_request *req)
     if (!coil_decl_parse(req->args[1].string, 0, &d, NULL, NULL, err, sizeof err))
         return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "%s", err);
     d.name = coil_arena_strdup(&p->work, name);
-    if (!d.name || !coil_decl_table_add(&p->decls, &d)) return coil_req_error(p, req, COIL_ERROR_NOMEM, "out of memory");
+    if (!d.name || !coil_decl_table_add(&p->decls, &d)) return coil_req_error(p, req, COIL_ERROR_NOMEM,
+                                                                              "out of memory");
     return COIL_OK;
 }
 

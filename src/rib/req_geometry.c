@@ -47,7 +47,8 @@ static coil_status get_points(coil_parser *p, const coil_request *req, const coi
     const coil_param *P = coil_request_param(req, "P", NULL);
     if (!P) return coil_rib_error(p, req->line, req->col, COIL_ERROR_INPUT, "%s: missing \"P\"", req->name);
     if (P->type == COIL_PARAM_STRING || P->count % 3 != 0)
-        return coil_req_param_error(p, req, "P", COIL_ERROR_INPUT, "\"P\" has %d values, not a multiple of 3", P->count);
+        return coil_req_param_error(p, req,
+                                    "P", COIL_ERROR_INPUT, "\"P\" has %d values, not a multiple of 3", P->count);
     *out = P;
     return COIL_OK;
 }
@@ -59,7 +60,8 @@ coil_status coil_req_polygon(coil_parser *p, const coil_request *req)
     coil_status st = get_points(p, req, &P);
     if (st != COIL_OK) return st;
     int n = P->count / 3;
-    if (n < 3) return coil_req_param_error(p, req, "P", COIL_ERROR_INPUT, "a polygon needs at least 3 vertices, got %d", n);
+    if (n < 3) return coil_req_param_error(p, req,
+                                           "P", COIL_ERROR_INPUT, "a polygon needs at least 3 vertices, got %d", n);
     int *verts = coil_alloc((size_t)n, sizeof *verts);
     if (!verts) return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
     for (int i = 0; i < n; i++) verts[i] = i;
@@ -87,17 +89,19 @@ coil_status coil_req_points_polygons(coil_parser *p, const coil_request *req)
     int64_t corners = 0;
     for (int f = 0; f < nv->count; f++) {
         if (nv->ints[f] < 3)
-            return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "polygon %d has %d vertices (at least 3 needed)", f, nv->ints[f]);
+            return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                      "polygon %d has %d vertices (at least 3 needed)", f, nv->ints[f]);
         corners += nv->ints[f];
     }
     /* What [nvertices] asks for, refused before anything else is read from
      * it: a corner index and a camera-space point per corner, a triangle
      * per corner beyond the first two of each face. */
-    coil_status lim = coil_check_memory(p->ctx, (double)corners * 16.0 + (double)(corners - 2 * (int64_t)nv->count) * 12.0,
-                                        "PointsPolygons");
+    double bytes = (double)corners * 16.0 + (double)(corners - 2 * (int64_t)nv->count) * 12.0;
+    coil_status lim = coil_check_memory(p->ctx, bytes, "PointsPolygons");
     if (lim != COIL_OK) return coil_rib_context_error(p, nv->line, nv->col, lim, NULL);
     if (corners != vi->count)
-        return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "[vertices] has %d indices, but [nvertices] adds up to %lld", vi->count,
+        return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT,
+                                  "[vertices] has %d indices, but [nvertices] adds up to %lld", vi->count,
                        (long long)corners);
     const coil_param *P = NULL;
     coil_status st = get_points(p, req, &P);
@@ -107,7 +111,8 @@ coil_status coil_req_points_polygons(coil_parser *p, const coil_request *req)
         int v = vi->ints[i];
         if (v < 0) return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "negative vertex index %d", v);
         if (v >= npoints)
-            return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "vertex index %d out of range (\"P\" has %d points)", v, npoints);
+            return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT,
+                                      "vertex index %d out of range (\"P\" has %d points)", v, npoints);
     }
     coil_mesh_input in;
     memset(&in, 0, sizeof in);
@@ -133,10 +138,12 @@ coil_status coil_req_curves(coil_parser *p, const coil_request *req)
     memset(&in, 0, sizeof in);
     if (strcmp(type, "linear") == 0) in.cubic = 0;
     else if (strcmp(type, "cubic") == 0) in.cubic = 1;
-    else return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown type \"%s\" (use \"linear\" or \"cubic\")", type);
+    else return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                   "unknown type \"%s\" (use \"linear\" or \"cubic\")", type);
     if (strcmp(wrap, "nonperiodic") == 0) in.periodic = 0;
     else if (strcmp(wrap, "periodic") == 0) in.periodic = 1;
-    else return coil_req_arg_error(p, req, 2, COIL_ERROR_INPUT, "unknown wrap \"%s\" (use \"nonperiodic\" or \"periodic\")", wrap);
+    else return coil_req_arg_error(p, req, 2, COIL_ERROR_INPUT,
+                                   "unknown wrap \"%s\" (use \"nonperiodic\" or \"periodic\")", wrap);
     in.basis = state->cur.vbasis;
     in.vstep = state->cur.vstep;
     in.ncurves = nv->count;
@@ -146,11 +153,14 @@ coil_status coil_req_curves(coil_parser *p, const coil_request *req)
         int n = nv->ints[i];
         int vary = coil_curve_varying(n, in.cubic, in.periodic, in.vstep);
         if (vary < 0) {
-            if (!in.cubic) return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "curve %d has %d vertices (linear curves need at least 2)", i, n);
+            if (!in.cubic) return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT,
+                                                     "curve %d has %d vertices (linear curves need at least 2)", i, n);
             if (in.periodic)
-                return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "curve %d has %d vertices (periodic cubic curves with step %d need "
+                return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT,
+                                          "curve %d has %d vertices (periodic cubic curves with step %d need "
                                "at least 4, a multiple of %d)", i, n, in.vstep, in.vstep);
-            return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "curve %d has %d vertices (cubic curves with step %d need 4 + %d k)", i, n,
+            return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT,
+                                      "curve %d has %d vertices (cubic curves with step %d need 4 + %d k)", i, n,
                            in.vstep, in.vstep);
         }
         total_verts += n;
@@ -166,7 +176,8 @@ coil_status coil_req_curves(coil_parser *p, const coil_request *req)
     st = get_points(p, req, &P);
     if (st != COIL_OK) return st;
     if (P->count / 3 != total_verts)
-        return coil_req_param_error(p, req, "P", COIL_ERROR_INPUT, "\"P\" has %d points, but [nvertices] adds up to %lld",
+        return coil_req_param_error(p, req,
+                                    "P", COIL_ERROR_INPUT, "\"P\" has %d points, but [nvertices] adds up to %lld",
                          P->count / 3, (long long)total_verts);
     in.P = P->floats;
     const int64_t counts[5] = {1, nv->count, total_varying, total_verts, total_varying};
@@ -307,7 +318,8 @@ coil_status coil_req_geometry(coil_parser *p, const coil_request *req)
             return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
         }
     } else {
-        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown geometry \"%s\" (coil has \"head\" and \"obj\")", kind);
+        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                  "unknown geometry \"%s\" (coil has \"head\" and \"obj\")", kind);
     }
     st = md.ntris > 0 ? add_mesh_data(p, req, &md, md.tris, md.ntris) : COIL_OK;
     coil_mesh_data_free(&md);

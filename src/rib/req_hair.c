@@ -228,7 +228,8 @@ static coil_status read_mask(coil_parser *p, const coil_request *req, const char
     coil_image img;
     memset(&img, 0, sizeof img);
     char err[COIL_ERROR_MAX] = "";
-    coil_status st = exr ? coil_image_read_exr(path, &img, err, sizeof err) : coil_image_read_png(path, &img, err, sizeof err);
+    coil_status st = exr ? coil_image_read_exr(path, &img, err, sizeof err)
+                         : coil_image_read_png(path, &img, err, sizeof err);
     if (st != COIL_OK) {
         free_pixels(&img);
         return coil_req_param_error(p, req, "mask", st, "mask '%s': %s", file, err);
@@ -355,7 +356,8 @@ static coil_status explicit_controls(coil_parser *p, const coil_request *req, co
     }
     if (P->count % 3 != 0 || P->count / 3 != total) {
         free(counts);
-        return coil_req_param_error(p, req, "P", COIL_ERROR_INPUT, "\"P\" has %d numbers, but [nvertices] needs %lld points",
+        return coil_req_param_error(p, req,
+                                    "P", COIL_ERROR_INPUT, "\"P\" has %d numbers, but [nvertices] needs %lld points",
                                     P->count, (long long)total);
     }
     char err[COIL_ERROR_MAX] = "";

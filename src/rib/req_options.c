@@ -39,7 +39,8 @@ coil_status coil_req_frame_aspect_ratio(coil_parser *p, const coil_request *req)
 {
     coil_state *state = &p->state;
     float a = req->args[0].number;
-    if (!(a > 0.0f)) return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "aspect ratio must be positive, got %g", (double)a);
+    if (!(a > 0.0f)) return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                               "aspect ratio must be positive, got %g", (double)a);
     if (!state->screen_window_set) {
         /* RI 3.2 section 4.1.1: the default screen window for this frame aspect. */
         coil_options *o = &state->scene->options;
@@ -93,14 +94,16 @@ coil_status coil_req_projection(coil_parser *p, const coil_request *req)
         coil_status st = coil_read_params(p, req, NULL, specs, COIL_SPECS(specs), COIL_PARAMS_WARN);
         if (st != COIL_OK) return st;
         if (!(fov > 0.0f && fov < 180.0f))
-            return coil_req_param_error(p, req, "fov", COIL_ERROR_INPUT, "\"fov\" must be between 0 and 180 degrees, got %g",
+            return coil_req_param_error(p, req,
+                                        "fov", COIL_ERROR_INPUT, "\"fov\" must be between 0 and 180 degrees, got %g",
                              (double)fov);
         o->projection = COIL_PROJECTION_PERSPECTIVE;
         o->fov = fov;
     } else if (strcmp(name, "orthographic") == 0) {
         o->projection = COIL_PROJECTION_ORTHOGRAPHIC;
     } else {
-        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown projection \"%s\" (coil has \"perspective\" and \"orthographic\")", name);
+        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                  "unknown projection \"%s\" (coil has \"perspective\" and \"orthographic\")", name);
     }
     /* RI 3.2: the CTM so far becomes part of the screen transform, and the
      * CTM restarts from the identity; coil has no screen transform. */
@@ -148,10 +151,12 @@ coil_status coil_req_pixel_filter(coil_parser *p, const coil_request *req)
     for (int i = 0; i < 5; i++)
         if (strcmp(filters[i].name, name) == 0) found = i;
     if (found < 0)
-        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown filter \"%s\" (coil has box, triangle, catmull-rom, gaussian, sinc)", name);
+        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                  "unknown filter \"%s\" (coil has box, triangle, catmull-rom, gaussian, sinc)", name);
     float xw = req->args[1].number, yw = req->args[2].number;
     if (!(xw > 0.0f && xw <= 64.0f) || !(yw > 0.0f && yw <= 64.0f))
-        return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "filter widths %g %g out of range (0 to 64 pixels)", (double)xw, (double)yw);
+        return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT,
+                                  "filter widths %g %g out of range (0 to 64 pixels)", (double)xw, (double)yw);
     state->scene->options.filter = filters[found].kind;
     state->scene->options.filter_xwidth = xw;
     state->scene->options.filter_ywidth = yw;
@@ -224,7 +229,8 @@ coil_status coil_req_display(coil_parser *p, const coil_request *req)
     int found = -1;
     for (int i = 0; i < 5; i++)
         if (strcmp(modes[i].name, mode) == 0) found = i;
-    if (found < 0) return coil_req_arg_error(p, req, 2, COIL_ERROR_INPUT, "unknown mode \"%s\" (coil has rgb, rgba, z, rgbz, rgbaz)", mode);
+    if (found < 0) return coil_req_arg_error(p, req, 2, COIL_ERROR_INPUT,
+                                             "unknown mode \"%s\" (coil has rgb, rgba, z, rgbz, rgbaz)", mode);
     d.channels = modes[found].channels;
     if (d.zfile) d.channels = COIL_CHANNEL_Z;
     float bits = 8.0f;
@@ -266,7 +272,8 @@ coil_status coil_req_option(coil_parser *p, const coil_request *req)
                 continue;
             }
             if (prm->type == COIL_PARAM_STRING || prm->count < 1 || !isfinite(prm->floats[0]) || prm->floats[0] < 0)
-                return coil_req_param_error(p, req, prm->name, COIL_ERROR_INPUT, "\"%s\" must be a number >= 0", prm->name);
+                return coil_req_param_error(p, req, prm->name, COIL_ERROR_INPUT,
+                                            "\"%s\" must be a number >= 0", prm->name);
             if (constant) o->shadow_bias = prm->floats[0];
             else o->shadow_slope_bias = prm->floats[0];
         }

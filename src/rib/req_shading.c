@@ -106,7 +106,8 @@ coil_status coil_req_light_source(coil_parser *p, const coil_request *req)
     int index = state->scene->nlights;
     coil_light *light = coil_scene_add_light(state->scene);
     if (!light) return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
-    coil_status st = coil_light_instantiate(p->ctx, &state->scene->arena, req->args[0].string, &params, &to_camera, light);
+    coil_status st =
+        coil_light_instantiate(p->ctx, &state->scene->arena, req->args[0].string, &params, &to_camera, light);
     if (st != COIL_OK) return coil_rib_context_error(p, req->args[0].line, req->args[0].col, st, req->name);
     if (light->shadow.source == COIL_SHADOW_AUTO) {
         /* The renderer's estimate for the light's map (render.c): 4 bytes a
@@ -134,7 +135,8 @@ coil_status coil_req_illuminate(coil_parser *p, const coil_request *req)
     const coil_arg *handle = &req->args[0];
     coil_light_handle *h = coil_state_find_handle(state, handle_name(handle), handle->integer);
     if (!h) {
-        if (handle->kind == COIL_ARG_STRING) return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown light handle \"%s\"", handle->string);
+        if (handle->kind == COIL_ARG_STRING) return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                                                       "unknown light handle \"%s\"", handle->string);
         return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown light handle %d", handle->integer);
     }
     if (h->light < 0) return COIL_OK; /* its light shader was not found */

@@ -54,7 +54,8 @@ coil_status coil_req_light_rig(coil_parser *p, const coil_request *req)
     rig->first_prim = scene->nprims;
     for (int i = 0; i < 3; i++) {
         rig->lights[i] = scene->nlights;
-        if (!rig->path || !coil_scene_add_light(scene)) return coil_req_error(p, req, COIL_ERROR_NOMEM, "out of memory");
+        if (!rig->path || !coil_scene_add_light(scene)) return coil_req_error(p, req, COIL_ERROR_NOMEM,
+                                                                              "out of memory");
         st = coil_state_set_light(&p->state, rig->lights[i], 1);
         if (st != COIL_OK) return coil_req_check(p, req, st);
     }

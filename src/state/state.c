@@ -65,7 +65,8 @@ coil_status coil_state_push(coil_state *s, coil_block_kind kind, const char *pat
 {
     if (s->nblocks >= MAX_BLOCK_DEPTH)
         return coil_fail(s->ctx, COIL_ERROR_LIMIT, "blocks nested deeper than %d", MAX_BLOCK_DEPTH);
-    if (COIL_ARRAY_RESERVE(s->blocks, &s->blocks_cap, (size_t)s->nblocks + 1, 0) != COIL_OK) return coil_fail_nomem(s->ctx, NULL);
+    if (COIL_ARRAY_RESERVE(s->blocks, &s->blocks_cap, (size_t)s->nblocks + 1, 0) != COIL_OK)
+        return coil_fail_nomem(s->ctx, NULL);
     coil_block *b = &s->blocks[s->nblocks++];
     b->kind = kind;
     b->path = path;
@@ -145,7 +146,8 @@ const char *coil_block_end_name(coil_block_kind kind)
 
 coil_status coil_state_add_make_shadow(coil_state *s, const char *zfile, const char *map)
 {
-    if (COIL_ARRAY_RESERVE(s->pending, &s->pending_cap, (size_t)s->npending + 1, 0) != COIL_OK) return coil_fail_nomem(s->ctx, NULL);
+    if (COIL_ARRAY_RESERVE(s->pending, &s->pending_cap, (size_t)s->npending + 1, 0) != COIL_OK)
+        return coil_fail_nomem(s->ctx, NULL);
     coil_make_shadow_step *step = &s->pending[s->npending];
     step->zfile = coil_arena_strdup(s->work, zfile);
     step->map = coil_arena_strdup(s->work, map);
