@@ -583,6 +583,44 @@ static void test_declarations(void **state)
                                          "assuming \"uniform float\"");
 }
 
+/* The parameter reader: RenderMan's own requests warn about a parameter they
+ * do not take (once per request and name) and load; coil's own requests
+ * refuse it, naming the nearest known parameter. */
+static void test_unknown_parameters(void **state)
+{
+    fixture *f = *state;
+    f->nwarnings = 0;
+    const coil_scene *s = load(f, "WorldBegin\n"
+                                  "Sphere 1 -1 1 360 \"float bumpiness\" 2\n"
+                                  "Sphere 2 -2 2 360 \"float bumpiness\" 3\n"
+                                  "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 0 0 1 0 0] \"float taper\" 1\n"
+                                  "WorldEnd\n");
+    assert_int_equal(s->nprims, 3);
+    assert_int_equal(s->warnings, 2);
+    assert_int_equal(f->nwarnings, 2);
+    assert_string_equal(f->last_warning,
+                        "test.rib:4:53: warning: Curves: parameter \"taper\" is not used by coil; ignored");
+
+    coil_scene *bad = NULL;
+    assert_int_equal(coil_scene_load_string(f->ctx, "WorldBegin\nLightRig \"threepoint\" \"float intensty\" 2\n",
+                                            "rig.rib", NULL, &bad),
+                     COIL_ERROR_INPUT);
+    assert_null(bad);
+    assert_string_equal(coil_context_error(f->ctx), "rig.rib:2:23: error: LightRig: unknown parameter \"intensty\" "
+                                                    "for \"threepoint\" (did you mean \"intensity\"?)");
+    assert_int_equal(coil_scene_load_string(f->ctx, "WorldBegin\nGeometry \"head\" \"float detial\" 2\n", "geo.rib",
+                                            NULL, &bad),
+                     COIL_ERROR_INPUT);
+    assert_string_equal(coil_context_error(f->ctx), "geo.rib:2:17: error: Geometry: unknown parameter \"detial\" "
+                                                    "for \"head\" (did you mean \"detail\"?)");
+    /* A value of the wrong count is an error for RenderMan's requests too. */
+    assert_int_equal(coil_scene_load_string(f->ctx, "Projection \"perspective\" \"fov\" [30 40]\n", "fov.rib", NULL,
+                                            &bad),
+                     COIL_ERROR_INPUT);
+    assert_string_equal(coil_context_error(f->ctx),
+                        "fov.rib:1:26: error: Projection: \"fov\" needs 1 number, got 2");
+}
+
 static void test_demo(void **state)
 {
     fixture *f = *state;
@@ -640,6 +678,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_obj_groups, setup, teardown),
         cmocka_unit_test_setup_teardown(test_unsupported_requests, setup, teardown),
         cmocka_unit_test_setup_teardown(test_declarations, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_unknown_parameters, setup, teardown),
         cmocka_unit_test_setup_teardown(test_demo, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
