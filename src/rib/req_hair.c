@@ -356,7 +356,8 @@ static coil_status explicit_controls(coil_parser *p, const coil_request *req, co
     }
     if (P->count % 3 != 0 || P->count / 3 != total) {
         free(counts);
-        return coil_req_param_error(p, req, "P", COIL_ERROR_INPUT, "\"P\" has %d numbers, but [nvertices] needs %lld points",
+        return coil_req_param_error(p, req,
+                                    "P", COIL_ERROR_INPUT, "\"P\" has %d numbers, but [nvertices] needs %lld points",
                                     P->count, (long long)total);
     }
     char err[COIL_ERROR_MAX] = "";
