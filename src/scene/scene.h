@@ -1,12 +1,13 @@
 /* The scene as the renderer consumes it: options, lights, and primitives
- * whose geometry is already in camera space. The parser (scene/parser.c)
- * builds it through the graphics state (scene/state.c); render/ reads it and
+ * whose geometry is already in camera space. The RIB front end (src/rib/)
+ * builds it through the graphics state (src/state/); render/ reads it and
  * never changes it, so one scene can be rendered by several threads. */
 #ifndef COIL_SCENE_SCENE_H
 #define COIL_SCENE_SCENE_H
 
 #include "coil/coil.h"
 #include "coil/shader.h"
+#include "image/display.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -16,22 +17,6 @@ typedef enum coil_filter_kind {
     COIL_FILTER_BOX, COIL_FILTER_TRIANGLE, COIL_FILTER_CATMULL_ROM,
     COIL_FILTER_GAUSSIAN, COIL_FILTER_SINC
 } coil_filter_kind;
-
-typedef enum coil_display_format { COIL_DISPLAY_PNG, COIL_DISPLAY_EXR } coil_display_format;
-
-enum { COIL_CHANNEL_RGB = 1, COIL_CHANNEL_A = 2, COIL_CHANNEL_Z = 4 };
-
-typedef struct coil_display {
-    const char *path;          /* file name, as resolved */
-    coil_display_format format;
-    unsigned channels;         /* COIL_CHANNEL_* mask: "rgb", "rgba", "z", "rgbaz" */
-    int bits;                  /* PNG: 8 or 16 */
-    int zfile;                 /* Display type "zfile"/"shadow": an EXR depth map for shadows */
-    /* For zfiles, filled by the renderer: the camera that made the map, so
-     * a later render can look it up (see shadow/shadow_file.c). */
-    int shadow_camera_count;
-    float shadow_camera[32];
-} coil_display;
 
 typedef struct coil_options {
     int xres, yres;            /* Format; default 640 480 */
@@ -178,9 +163,11 @@ struct coil_scene {
     int nbefore, nafter;       /* MakeShadow requests to run before and after this frame */
     coil_make_shadow_step *before, *after;
     coil_options options;
-    int nlights, lights_cap;
+    int nlights;
+    size_t lights_cap;
     coil_light *lights;        /* heap array (realloc'ed while building) */
-    int nprims, prims_cap;
+    int nprims;
+    size_t prims_cap;
     coil_primitive *prims;     /* heap array */
     int warnings;              /* warnings issued while loading */
 };
@@ -188,7 +175,7 @@ struct coil_scene {
 /* Options as RenderMan defines them before any request. */
 void coil_options_defaults(coil_options *opt);
 
-/* Scene storage helpers used by the builder (scene/state.c). */
+/* Scene storage helpers used by the builder (state/build.c). */
 coil_scene *coil_scene_alloc(void);
 coil_primitive *coil_scene_add_primitive(coil_scene *scene);
 coil_light *coil_scene_add_light(coil_scene *scene);
