@@ -71,6 +71,18 @@ static const standard_decl standard_decls[] = {
     {"depthfilter", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"shadows", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"distance", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    /* texture() options as shader parameters (docs/textures.md); "blur" and
+     * "width" are above */
+    {"sblur", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"tblur", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"swidth", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"twidth", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"wrap", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"swrap", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"twrap", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"filter", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"fill", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"firstchannel", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
     /* the "hair" surface shader (docs/shaders.md) */
     {"Kn", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"Kb", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
