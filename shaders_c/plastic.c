@@ -9,15 +9,9 @@
  * } */
 #include "shaders.h"
 
-typedef struct plastic_params {
-    float Ka, Kd, Ks, roughness;
-    coil_color specularcolor;
-} plastic_params;
-
-static coil_status plastic_bind(void *instance, const coil_param_list *params, char *err,
-                                size_t errlen)
+coil_status coil_plastic_model_bind(coil_plastic_model *m, const coil_param_list *params, char *err,
+                                   size_t errlen)
 {
-    plastic_params *m = instance;
     m->Ka = 1.0f;
     m->Kd = 0.5f;
     m->Ks = 0.5f;
@@ -33,10 +27,9 @@ static coil_status plastic_bind(void *instance, const coil_param_list *params, c
     return st;
 }
 
-static void plastic_shade(const void *instance, const coil_shading_grid *grid,
-                          const coil_shading_env *env)
+void coil_plastic_model_shade(const coil_plastic_model *m, const coil_shading_grid *grid,
+                              const coil_shading_env *env, const coil_color *Cs)
 {
-    const plastic_params *m = instance;
     coil_vec3 *Nf = coil_scratch_vec3(env, 0);
     coil_vec3 *V = coil_scratch_vec3(env, 1);
     coil_color *ambient = coil_scratch_color(env, 0);
@@ -50,7 +43,7 @@ static void plastic_shade(const void *instance, const coil_shading_grid *grid,
     const float Ka = m->Ka, Kd = m->Kd;
     const coil_color Ks = {m->Ks * m->specularcolor.r, m->Ks * m->specularcolor.g,
                            m->Ks * m->specularcolor.b};
-    const coil_color *Cs = grid->Cs, *Os = grid->Os;
+    const coil_color *Os = grid->Os;
     coil_color *Ci = grid->Ci, *Oi = grid->Oi;
     for (int p = 0; p < grid->count; p++) {
         Oi[p].r = Os[p].r;
@@ -62,9 +55,19 @@ static void plastic_shade(const void *instance, const coil_shading_grid *grid,
     }
 }
 
+static coil_status plastic_bind(void *instance, const coil_param_list *params, char *err, size_t errlen)
+{
+    return coil_plastic_model_bind(instance, params, err, errlen);
+}
+
+static void plastic_shade(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env)
+{
+    coil_plastic_model_shade(instance, grid, env, grid->Cs);
+}
+
 const coil_surface_shader_desc coil_plastic_shader = {
     .name = "plastic",
-    .instance_size = sizeof(plastic_params),
+    .instance_size = sizeof(coil_plastic_model),
     .bind = plastic_bind,
     .shade = plastic_shade,
 };

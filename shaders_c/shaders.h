@@ -25,6 +25,24 @@ extern const coil_light_shader_desc coil_shadowspot_shader;
 extern const coil_light_shader_desc coil_shadowdistant_shader;
 extern const coil_light_shader_desc coil_shadowpoint_shader;
 
+/* RenderMan's plastic (RI Spec 3.2, Appendix A; shaders_c/plastic.c),
+ * shared by "plastic" and "paintedplastic". */
+typedef struct coil_plastic_model {
+    float Ka, Kd, Ks, roughness;
+    coil_color specularcolor;
+} coil_plastic_model;
+
+/* Sets plastic's defaults (Ka 1, Kd .5, Ks .5, roughness .1, specularcolor
+ * 1) and reads the parameters over them. */
+coil_status coil_plastic_model_bind(coil_plastic_model *model, const coil_param_list *params, char *err,
+                                    size_t errlen);
+/* Writes grid->Ci and grid->Oi: Oi = Os, Ci = Os * (Cs * (Ka ambient() +
+ * Kd diffuse(Nf)) + specularcolor Ks specular(Nf, V, roughness)) with the
+ * surface colour Cs given per point. Uses vec3 and color scratch slots 0-2;
+ * Cs may be in another color slot. */
+void coil_plastic_model_shade(const coil_plastic_model *model, const coil_shading_grid *grid,
+                              const coil_shading_env *env, const coil_color *Cs);
+
 /* The thesis's hair illumination model (ch. 5.2, 6.3.1; shaders_c/hair.c),
  * used by the "hair" surface; a variant with its own tangents or opacity
  * calls coil_hair_model_shade with them. */
