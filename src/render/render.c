@@ -451,6 +451,7 @@ static int worker_init(worker *w, job *j)
     /* Depth is linear across a micropolygon, so shadow maps need no more
      * than one per 2x2 texels. */
     if (j->mode != JOB_IMAGE) w->dicer.rate_scale = 4.0f;
+    w->dicer.min_shading_rate = 1.0f / (float)(j->xs * j->ys);
     if (!coil_grid_init(&w->grid, j->grid_size)) return 0;
     if (!coil_samples_init(&w->samples, j->xs, j->ys, max_w, max_h, j->seed, j->camera.near_clip,
                            j->camera.far_clip))

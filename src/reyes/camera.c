@@ -40,6 +40,19 @@ int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop
             return 0;
         }
         cam->focal = 1.0f / tanf(fov * 0.5f * COIL_PI / 180.0f);
+        /* A pixel's angle against what 32-bit camera-space positions can
+         * tell apart (2^-24 relative): below about 16 steps a pixel,
+         * neighbouring pixels see the same positions and every piece
+         * splits to the limit without shrinking (fov 1e-7 never finished). */
+        double pixel_angle = 1.0 / ((double)cam->focal * fabs((double)cam->scale_x));
+        double pixel_angle_y = 1.0 / ((double)cam->focal * fabs((double)cam->scale_y));
+        if (pixel_angle_y < pixel_angle) pixel_angle = pixel_angle_y;
+        if (!(pixel_angle >= COIL_MIN_PIXEL_ANGLE)) {
+            snprintf(err, errlen, "degenerate camera: fov %g with ScreenWindow %g %g %g %g makes a pixel "
+                     "%.2g radians wide, below the %.0e that 32-bit positions resolve; widen the "
+                     "field of view or the ScreenWindow", fov, l, r, b, t, pixel_angle, COIL_MIN_PIXEL_ANGLE);
+            return 0;
+        }
     } else {
         cam->focal = 1.0f;
     }

@@ -20,7 +20,12 @@ typedef struct coil_camera {
     coil_mat4 view;
 } coil_camera;
 
-/* Fails (returns 0, message in err) on a degenerate screen window or fov. */
+/* Narrowest pixel a perspective camera may have, in radians: 16 steps of
+ * a 32-bit float's 2^-24 relative precision. */
+#define COIL_MIN_PIXEL_ANGLE 1e-6
+
+/* Fails (returns 0, message in err) on a degenerate screen window or fov,
+ * including a perspective view too narrow for 32-bit positions. */
 int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop[4],
                      char *err, size_t errlen);
 

@@ -7,12 +7,21 @@
 
 /* Splitting stops here: a piece this deep is diced (if projectable) or dropped. */
 #define MAX_SPLIT_DEPTH 40
-/* A piece still crossing the eye plane after this many splits is dropped
- * (RenderMan's "eyesplits" limit, PRMan's default 10). Each split halves
- * only one side, and a plane crosses about 2^(depth/2) pieces of a patch,
- * so splitting them to MAX_SPLIT_DEPTH took ~10^6 pieces per primitive
- * and bucket: a camera inside the geometry never finished. */
-#define MAX_EYE_SPLITS 10
+/* Pieces crossing the eye plane are split until they no longer cross it or
+ * leave the region's frustum (outside_region_planes): inside one bucket's
+ * frustum only pieces near the eye survive, so this costs a few splits per
+ * level. A fixed "eyesplits" limit (PRMan's 10) dropped visible ground:
+ * a 2,000-unit floor needs about 17 levels before its pieces near the
+ * camera stop crossing the eye plane. The split budget below bounds the
+ * worst case (geometry through the eye point itself). */
+/* Splits allowed for one top-level patch in one region, beyond what the
+ * region can show: a region of A pixels at ShadingRate r holds about
+ * A / (r * gridsize) grids. Past the budget, what is left is diced as it
+ * is (coarser, never dropped): degenerate cameras (fov 1e-7, where float
+ * positions no longer separate pixels) and tiny shading rates otherwise
+ * split to MAX_SPLIT_DEPTH everywhere. */
+#define SPLIT_BUDGET_BASE 4096
+#define SPLIT_BUDGET_PER_GRID 16
 /* Sample lattice used to estimate a piece's size on screen. */
 #define ESTIMATE_N 4
 
@@ -21,6 +30,7 @@ int coil_dicer_init(coil_dicer *d, const coil_camera *camera, int grid_size)
     d->camera = camera;
     d->grid_size = grid_size < 4 ? 4 : grid_size;
     d->rate_scale = 1.0f;
+    d->min_shading_rate = 0.0f;
     d->stack_cap = 2 * MAX_SPLIT_DEPTH + 8;
     d->stack = coil_alloc((size_t)d->stack_cap, sizeof *d->stack);
     d->splits = d->culled = 0;
@@ -140,16 +150,27 @@ static int outside_region_planes(const coil_camera *cam, coil_vec3 lo, coil_vec3
     return left | right | below | above;
 }
 
+/* The ShadingRate a primitive is diced at: its own, scaled for shadow
+ * passes, and never finer than the sample spacing (micropolygons smaller
+ * than a sample add no visible detail; ShadingRate 1e-30 took minutes). */
+static float effective_rate(const coil_dicer *d, float shading_rate)
+{
+    float rate = shading_rate * d->rate_scale;
+    return rate >= d->min_shading_rate ? rate : d->min_shading_rate;
+}
+
 static int overlaps(const float a[4], const float b[4])
 {
     return a[0] < b[2] && a[2] >= b[0] && a[1] < b[3] && a[3] >= b[1];
 }
 
-static void split(const coil_patch *p, int along_u, coil_patch *a, coil_patch *b)
+static void split(const coil_patch *p, int along_u, float size, coil_patch *a, coil_patch *b)
 {
     *a = *p;
     *b = *p;
     a->depth = b->depth = p->depth + 1;
+    a->grandparent_size = b->grandparent_size = p->parent_size;
+    a->parent_size = b->parent_size = size;
     float m = coil_patch_split_point(p, along_u);
     if (along_u) {
         a->u1 = m;
@@ -163,6 +184,11 @@ static void split(const coil_patch *p, int along_u, coil_patch *a, coil_patch *b
 int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, void *user)
 {
     const coil_camera *cam = d->camera;
+    float rate = effective_rate(d, patch->prim->attr->shading_rate);
+    double region_area = (double)(d->region[2] - d->region[0]) * (double)(d->region[3] - d->region[1]);
+    double grids = region_area / ((double)rate * (double)d->grid_size);
+    uint64_t budget = SPLIT_BUDGET_BASE + (uint64_t)(SPLIT_BUDGET_PER_GRID * (grids < 1e9 ? grids : 1e9));
+    uint64_t splits = 0;
     int top = 0;
     d->stack[top++] = *patch;
     while (top > 0) {
@@ -175,25 +201,26 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
             d->culled++;
             continue;
         }
-        int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap;
+        int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap && splits < budget;
         if (straddles) {
             /* A piece reaching behind the eye has no raster bound; it can
              * still be culled by the planes through the eye and the
              * region's edges, which is what keeps eye splits few. */
-            if (!can_split || p.depth >= MAX_EYE_SPLITS || outside_region_planes(cam, lo, hi, d->region)) {
+            if (!can_split || outside_region_planes(cam, lo, hi, d->region)) {
                 d->culled++;
                 continue;
             }
             int along_u = coil_patch_splits_u(&p) && (p.u1 - p.u0) >= (p.v1 - p.v0);
-            split(&p, along_u, &d->stack[top], &d->stack[top + 1]);
+            split(&p, along_u, 0.0f, &d->stack[top], &d->stack[top + 1]);
             top += 2;
             d->splits++;
+            splits++;
             continue;
         }
         float lu, lv;
         estimate_extent(cam, &p, &lu, &lv);
         int nu, nv;
-        coil_dice_rates(lu, lv, p.prim->attr->shading_rate * d->rate_scale, &nu, &nv);
+        coil_dice_rates(lu, lv, rate, &nu, &nv);
         coil_patch_adjust_rates(&p, &nu, &nv);
         /* Buckets do not share grids, so a piece reaching far outside this
          * bucket is split first and its outside part culled, rather than
@@ -204,6 +231,11 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         int worth_it = r[2] - r[0] > 4.0f * margin || r[3] - r[1] > 4.0f * margin;
         int fits = (double)(nu + 1) * (double)(nv + 1) <= (double)d->grid_size;
         if (fits && reaches_out && worth_it && can_split && (nu > 1 || nv > 1)) fits = 0;
+        /* Two splits that did not shrink the piece on screen: its positions
+         * no longer separate at this zoom (float precision), or its width
+         * is what makes it big (a curve far wider than long). Dice it. */
+        float size = (r[2] - r[0]) + (r[3] - r[1]);
+        if (p.grandparent_size > 0.0f && size >= 0.9f * p.grandparent_size) can_split = 0;
         if (fits || !can_split) {
             /* Too deep to split further: dice at the largest grid that fits. */
             while ((double)(nu + 1) * (double)(nv + 1) > (double)d->grid_size) {
@@ -214,9 +246,10 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
             continue;
         }
         int along_u = coil_patch_splits_u(&p) && nu >= nv;
-        split(&p, along_u, &d->stack[top], &d->stack[top + 1]);
+        split(&p, along_u, size, &d->stack[top], &d->stack[top + 1]);
         top += 2;
         d->splits++;
+        splits++;
     }
     return 1;
 }

@@ -15,6 +15,7 @@ typedef struct coil_dicer {
     const coil_camera *camera;
     int grid_size;              /* max vertices per grid */
     float rate_scale;           /* multiplies every ShadingRate (shadow passes dice coarser) */
+    float min_shading_rate;     /* floor of the scaled rate: one sample's area (0: none) */
     float region[4];            /* raster region of interest: x0 y0 x1 y1 */
     coil_patch *stack;
     int stack_cap;

@@ -33,6 +33,7 @@ void coil_patch_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
 void coil_patch_adjust_rates(const coil_patch *p, int *nu, int *nv)
 {
     if (p->prim->kind == COIL_PRIM_CURVES) coil_curve_adjust_rates(p, nu, nv);
+    if (p->prim->kind == COIL_PRIM_SPHERE) coil_sphere_adjust_rates(p, nu, nv);
 }
 
 float coil_patch_split_point(const coil_patch *p, int along_u)

@@ -14,6 +14,10 @@ typedef struct coil_patch {
     int element;                 /* triangle index, or curve index */
     float u0, u1, v0, v1;
     int depth;                   /* times split */
+    /* Raster size (width + height) of the parent and grandparent when they
+     * were split: a piece no smaller than its grandparent is not helped by
+     * splitting (dice.c). 0 = unknown. */
+    float parent_size, grandparent_size;
     /* Where curves face: ribbons turn towards the eye point `eye` (camera
      * space), or across the direction `eye` when eye_is_direction
      * (orthographic views). Shadow cameras set their own. */
@@ -48,6 +52,7 @@ void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
 void coil_patch_adjust_rates(const coil_patch *p, int *nu, int *nv);
 float coil_patch_split_point(const coil_patch *p, int along_u);
 void coil_curve_adjust_rates(const coil_patch *p, int *nu, int *nv);
+void coil_sphere_adjust_rates(const coil_patch *p, int *nu, int *nv);
 float coil_curve_split_point(const coil_patch *p);
 
 /* Number of segments of one curve (RI spec: linear n-1, cubic (n-4)/vstep+1;

@@ -73,6 +73,24 @@ void coil_sphere_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
     }
 }
 
+/* Micropolygons are flat, so each may span at most this angle of the
+ * sphere: a silhouette of 24 chords a circle loses 1.1% of its area
+ * (1 - sin(a)/a). Diced by screen size alone, a sphere under a few pixels
+ * (or at a huge ShadingRate) became one degenerate micropolygon from pole
+ * to pole and vanished. */
+#define MAX_ANGLE_PER_MICROPOLYGON (COIL_PI / 12.0f)
+
+void coil_sphere_adjust_rates(const coil_patch *p, int *nu, int *nv)
+{
+    sphere_frame f = frame_of(p->prim->u.sphere);
+    float su = fabsf(f.theta_max * (p->u1 - p->u0)) / MAX_ANGLE_PER_MICROPOLYGON;
+    float sv = fabsf(f.phi_range * (p->v1 - p->v0)) / MAX_ANGLE_PER_MICROPOLYGON;
+    int mu = su < 1.0f ? 1 : su > 64.0f ? 64 : (int)ceilf(su);
+    int mv = sv < 1.0f ? 1 : sv > 64.0f ? 64 : (int)ceilf(sv);
+    if (*nu < mu) *nu = mu;
+    if (*nv < mv) *nv = mv;
+}
+
 void coil_sphere_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
 {
     const coil_sphere *s = p->prim->u.sphere;
