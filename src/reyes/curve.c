@@ -212,6 +212,54 @@ void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
     }
 }
 
+/* Is half-width r large against the distance from the eye to the box
+ * [lo, hi]? Then a cube of side 2r around the centre line reaches far
+ * nearer the eye than the camera-facing ribbon does (past the eye plane
+ * once r exceeds the depth: a curve 10.1 wide at z = 5 vanished). */
+static int wide_for_its_distance(const coil_patch *p, coil_vec3 lo, coil_vec3 hi, float r)
+{
+    if (p->eye_is_direction) return 0;
+    coil_vec3 e = p->eye;
+    float dx = coil_maxf(coil_maxf(lo.x - e.x, e.x - hi.x), 0.0f);
+    float dy = coil_maxf(coil_maxf(lo.y - e.y, e.y - hi.y), 0.0f);
+    float dz = coil_maxf(coil_maxf(lo.z - e.z, e.z - hi.z), 0.0f);
+    return r > 0.01f * sqrtf(dx * dx + dy * dy + dz * dz);
+}
+
+/* The box of the ribbon itself over t in [a0, a1] of segment k: its edges
+ * sampled at RIBBON_BOUND_STEPS + 1 rows, grown by what the edges can bow
+ * between samples (the turn of the side vector from one to the next, and
+ * the centre line's distance from its chord). */
+#define RIBBON_BOUND_STEPS 8
+static void ribbon_bound(const coil_patch *p, int k, float a0, float a1, coil_vec3 *lo, coil_vec3 *hi)
+{
+    const coil_curves *c = p->prim->u.curves;
+    segment sg;
+    load_segment(p, k, &sg);
+    *lo = v3(INFINITY, INFINITY, INFINITY);
+    *hi = v3(-INFINITY, -INFINITY, -INFINITY);
+    coil_vec3 prev_side = v3(0, 0, 0);
+    float h = (a1 - a0) / RIBBON_BOUND_STEPS;
+    /* between samples h apart a curve strays from its chord by at most
+     * max|P''| h^2 / 8; P'' = 6 coef0 t + 2 coef1 (zero for linear curves) */
+    float bow = (6.0f * v3_length(sg.coef[0]) + 2.0f * v3_length(sg.coef[1])) * h * h / 8.0f;
+    float grow = bow;
+    for (int i = 0; i <= RIBBON_BOUND_STEPS; i++) {
+        float t = a0 + h * (float)i;
+        coil_vec3 ctr = seg_point(&sg, t), T = shading_tangent(c, &sg, t);
+        coil_vec3 side = ribbon_side(p, &sg, t, ctr, T);
+        float half = 0.5f * fabsf(sg.width0 + (sg.width1 - sg.width0) * t);
+        coil_vec3 e0 = v3_add(ctr, v3_scale(side, half)), e1 = v3_sub(ctr, v3_scale(side, half));
+        *lo = v3_min(*lo, v3_min(e0, e1));
+        *hi = v3_max(*hi, v3_max(e0, e1));
+        if (i > 0) grow = coil_maxf(grow, bow + half * v3_length(v3_sub(side, prev_side)));
+        prev_side = side;
+    }
+    coil_vec3 g = v3(grow, grow, grow);
+    *lo = v3_sub(*lo, g);
+    *hi = v3_add(*hi, g);
+}
+
 /* Each overlapped segment's piece is bounded by its Bezier control points
  * (convex hull), grown by half the widest width. */
 void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
@@ -235,9 +283,16 @@ void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
         float wa = sg.width0 + (sg.width1 - sg.width0) * a0;
         float wd = sg.width0 + (sg.width1 - sg.width0) * a1;
         float r = 0.5f * coil_maxf(fabsf(wa), fabsf(wd));
-        coil_vec3 pad = v3(r, r, r);
-        *lo = v3_min(*lo, v3_sub(v3_min(v3_min(a, b), v3_min(c, d)), pad));
-        *hi = v3_max(*hi, v3_add(v3_max(v3_max(a, b), v3_max(c, d)), pad));
+        coil_vec3 hlo = v3_min(v3_min(a, b), v3_min(c, d)), hhi = v3_max(v3_max(a, b), v3_max(c, d));
+        if (wide_for_its_distance(p, hlo, hhi, r)) {
+            ribbon_bound(p, k, a0, a1, &hlo, &hhi);
+        } else {
+            coil_vec3 pad = v3(r, r, r);
+            hlo = v3_sub(hlo, pad);
+            hhi = v3_add(hhi, pad);
+        }
+        *lo = v3_min(*lo, hlo);
+        *hi = v3_max(*hi, hhi);
     }
 }
 
