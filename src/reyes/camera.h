@@ -24,10 +24,9 @@ typedef struct coil_camera {
  * a 32-bit float's 2^-24 relative precision. */
 #define COIL_MIN_PIXEL_ANGLE 1e-6
 
-/* Fails (returns 0, message in err) on a degenerate screen window or fov,
+/* Fails with COIL_ERROR_INPUT on a degenerate screen window, fov or crop,
  * including a perspective view too narrow for 32-bit positions. */
-int coil_camera_init(coil_camera *cam, const coil_options *opt, const float crop[4],
-                     char *err, size_t errlen);
+coil_status coil_camera_init(coil_context *ctx, coil_camera *cam, const coil_options *opt, const float crop[4]);
 
 /* Projects a camera-space point; z stays camera-space depth. Perspective
  * projection needs p.z > 0. */
