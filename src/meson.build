@@ -5,6 +5,6 @@ coil_sources += files(
   'util/vecmath.c',
   'scene/scene.c',
 )
-foreach stage : ['scene', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'filter', 'image', 'render']
+foreach stage : ['scene', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'raytrace', 'filter', 'image', 'render']
   subdir(stage)
 endforeach

@@ -197,6 +197,11 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
     b->hits++;
 }
 
+void coil_samples_store(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
+{
+    store_sample(b, s, z, c, o);
+}
+
 /* Samples one micropolygon: the quad a, b, c, d (grid order) as the two
  * triangles (a, b, d) and (a, d, c) sharing the diagonal. Each sample in the
  * quad's bound is tested once: first against the quad's nearest depth, then

@@ -68,6 +68,12 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
  * the number of micropolygons that reached the buffer's region. */
 uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back);
 
+/* Stores one surface seen by sample s at depth z (premultiplied colour c,
+ * opacity o), as a micropolygon's sample is stored: the nearest opaque
+ * surface, or a transparent fragment in front of it. For hiders that find
+ * surfaces by other means (the ray tracer, src/raytrace/). */
+void coil_samples_store(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o);
+
 /* Composites every sample front to back into rc/ra. */
 void coil_samples_resolve(coil_sample_buffer *b);
 

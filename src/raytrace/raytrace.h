@@ -1,0 +1,115 @@
+/* Ray tracing with Embree 3: the scene's primitives as one Embree scene,
+ * for the ray-traced hider (Hider "raytrace") and for ray-traced shadows
+ * ("shadowname" "raytrace"), with either hider.
+ *
+ * Meshes are Embree triangles; spheres are tessellated to the shading rate
+ * and hits are taken back to the sphere's (u, v), so shading sees the true
+ * surface, as REYES's micropolygons do; curves are Embree curves of their
+ * true width (flat ray-facing ribbons, or round tubes), cubic curves as
+ * Bezier curves. A hit is shaded by evaluating the primitive's patch at the
+ * hit's parameters (reyes/patch.h), so the shaders receive the same P, N,
+ * Ng, dPdu, dPdv (the hair tangent), s, t, Cs and Os as from dicing.
+ *
+ * Each render (or context) owns its Embree device: no global state. Embree
+ * errors are caught by the device's error callback and come back as coil
+ * errors. */
+#ifndef COIL_RAYTRACE_RAYTRACE_H
+#define COIL_RAYTRACE_RAYTRACE_H
+
+#include <stdint.h>
+
+#include "coil/coil.h"
+#include "core/context.h"
+#include "hide/hider.h"
+#include "reyes/camera.h"
+#include "reyes/grid.h"
+#include "scene/scene.h"
+
+/* How curves are traced: flat ribbons facing each ray (as REYES's ribbons
+ * face the eye), or round tubes of the curve's width. */
+typedef enum coil_rt_curves { COIL_RT_CURVES_FLAT, COIL_RT_CURVES_ROUND } coil_rt_curves;
+
+typedef struct coil_rt_scene coil_rt_scene;
+
+/* Builds the Embree scene of every primitive of `scene`, camera space.
+ * `camera` sets the spheres' tessellation (micropolygons of about the
+ * shading rate in its raster space). `threads` caps Embree's build threads
+ * (0: all cores). `device_config` is Embree's device configuration string
+ * (NULL: coil's own). Fails with a coil error, never a crash. */
+coil_status coil_rt_scene_build(coil_context *ctx, const coil_scene *scene, const coil_camera *camera,
+                                coil_rt_curves curves, int threads, const char *device_config,
+                                coil_rt_scene **out);
+void coil_rt_scene_free(coil_rt_scene *rt);
+
+/* The first Embree error reported since the scene was built (rendering
+ * threads may report errors too), as a coil error in ctx; COIL_OK if none. */
+coil_status coil_rt_scene_check(coil_context *ctx, coil_rt_scene *rt);
+
+/* ---- primary rays: the ray-traced hider -------------------------------- */
+
+/* Layers of semi-transparent surfaces kept per ray, nearest first. */
+#define COIL_RT_MAX_LAYERS 64
+
+typedef struct coil_rt_hit {
+    int sample;                 /* index in the sample buffer */
+    int geom;                   /* Embree geometry: index of the primitive */
+    unsigned primID;
+    float t;                    /* camera-space depth */
+    float u, v;                 /* Embree's hit parameters */
+    coil_color ci, oi;          /* shaded */
+} coil_rt_hit;
+
+/* One per rendering thread. */
+typedef struct coil_rt_tracer {
+    const coil_rt_scene *rt;
+    coil_grid batch;            /* the shading grid (structure of arrays) */
+    coil_grid eval;             /* 2x2 scratch for one patch evaluation */
+    coil_rt_hit *hits;
+    size_t nhits, cap;
+    uint32_t *order;            /* hits grouped by primitive, for shading */
+    size_t order_cap;
+    uint32_t *geom_start;       /* per primitive + 1 */
+    struct coil_rt_layer *layers; /* per-ray scratch: COIL_RT_MAX_LAYERS records */
+} coil_rt_tracer;
+
+/* Returns 0 if out of memory. grid_size bounds a shading grid, as for REYES. */
+int coil_rt_tracer_init(coil_rt_tracer *t, const coil_rt_scene *rt, int grid_size);
+void coil_rt_tracer_free(coil_rt_tracer *t);
+
+/* Traces a ray through every sample of the bucket buffer `b` (after
+ * coil_samples_begin), shades the hits in grids of up to grid_size points
+ * with the primitives' surface shaders, and stores colour and opacity in
+ * `b` as the REYES hider would (opaque depth, transparent fragments), so
+ * coil_samples_resolve and coil_samples_filter finish the bucket. Returns 0
+ * if out of memory. */
+int coil_rt_trace_bucket(coil_rt_tracer *t, coil_sample_buffer *b, coil_shading_env *env,
+                         coil_render_stats *stats);
+
+/* The raster point (rx, ry) of `camera` as a camera-space ray whose
+ * parameter is camera-space depth (dir.z = 1). */
+void coil_rt_camera_ray(const coil_camera *camera, float rx, float ry, coil_vec3 *org, coil_vec3 *dir);
+
+/* Traces one camera ray and fills `hits` (up to max) nearest first, the
+ * last one opaque if the ray ends on an opaque surface; returns the number.
+ * For tests and tools; the hider batches rays per bucket. */
+int coil_rt_trace_ray(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, float tnear, float tfar,
+                      coil_rt_hit *hits, int max);
+
+/* Evaluates the shading inputs of `hit` into point k of `g` (P, N, Ng,
+ * dPdu, dPdv, u, v, s, t, Cs, Os; du, dv from the footprint `width`, the
+ * size in camera space that the hit's sample stands for). */
+void coil_rt_hit_geometry(const coil_rt_scene *rt, const coil_rt_hit *hit, coil_vec3 org, coil_vec3 dir,
+                          float width, coil_grid *eval, coil_grid *g, int k);
+
+/* ---- shadow rays ------------------------------------------------------- */
+
+/* The colour fraction of light that passes from P towards a light: at
+ * `target` (a point), or along the unit direction `target` when
+ * is_direction. Semi-transparent surfaces multiply it by 1 - Os; opaque ones
+ * stop it. radius > 0: an area light, a disk of that radius facing P (for
+ * directions: a cone of that half-angle, radians), sampled by `samples`
+ * rays placed by `key` (the same P gives the same result). */
+coil_color coil_rt_transmittance(const coil_rt_scene *rt, coil_vec3 P, coil_vec3 target, int is_direction,
+                                 float radius, int samples, uint64_t key);
+
+#endif

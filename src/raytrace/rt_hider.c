@@ -1,0 +1,137 @@
+/* The ray-traced hider: one camera ray per sub-pixel sample of the REYES
+ * hider's buffer (the same jittered positions), every semi-transparent
+ * layer along it and the opaque surface that ends it, shaded in grids of
+ * hits that share a primitive (structure of arrays, so one shader serves
+ * both hiders), and stored in the buffer as the REYES hider stores
+ * micropolygon samples: the resolve (front-to-back compositing) and the
+ * pixel filter are the REYES hider's own. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "raytrace/raytrace_internal.h"
+#include "shade/shading.h"
+#include "util/mem.h"
+#include "util/vecmath.h"
+
+int coil_rt_tracer_init(coil_rt_tracer *t, const coil_rt_scene *rt, int grid_size)
+{
+    memset(t, 0, sizeof *t);
+    t->rt = rt;
+    t->geom_start = coil_calloc((size_t)rt->ngeoms + 1, sizeof *t->geom_start);
+    t->layers = coil_alloc(COIL_RT_MAX_LAYERS, sizeof *t->layers);
+    if (!t->geom_start || !t->layers || !coil_grid_init(&t->batch, grid_size) || !coil_grid_init(&t->eval, 4)) {
+        coil_rt_tracer_free(t);
+        return 0;
+    }
+    return 1;
+}
+
+void coil_rt_tracer_free(coil_rt_tracer *t)
+{
+    coil_grid_free(&t->batch);
+    coil_grid_free(&t->eval);
+    free(t->hits);
+    free(t->order);
+    free(t->geom_start);
+    free(t->layers);
+    memset(t, 0, sizeof *t);
+}
+
+static int push_hit(coil_rt_tracer *t, const coil_rt_hit *h)
+{
+    if (t->nhits == t->cap) {
+        size_t cap = t->cap ? 2 * t->cap : 4096;
+        coil_rt_hit *n = coil_realloc(t->hits, cap, sizeof *n);
+        if (!n) return 0;
+        t->hits = n;
+        t->cap = cap;
+    }
+    t->hits[t->nhits++] = *h;
+    return 1;
+}
+
+/* The camera-space width one pixel covers at depth z. */
+static float footprint(const coil_camera *cam, float z)
+{
+    float s = fabsf(cam->scale_x);
+    if (!(s > 0.0f)) return 1.0f;
+    return cam->perspective ? z / (cam->focal * s) : 1.0f / s;
+}
+
+/* Shades hits order[first .. first+n) (one primitive) as one grid. */
+static void shade_batch(coil_rt_tracer *t, const coil_sample_buffer *b, coil_shading_env *env, size_t first,
+                        int n, coil_render_stats *stats)
+{
+    const coil_rt_scene *rt = t->rt;
+    const coil_camera *cam = &rt->camera;
+    coil_grid *g = &t->batch;
+    const coil_primitive *prim = rt->geoms[t->hits[t->order[first]].geom].prim;
+    for (int k = 0; k < n; k++) {
+        const coil_rt_hit *h = &t->hits[t->order[first + (size_t)k]];
+        coil_vec3 org, dir;
+        coil_rt_camera_ray(cam, b->sx[h->sample], b->sy[h->sample], &org, &dir);
+        coil_rt_hit_geometry(rt, h, org, dir, footprint(cam, h->t), &t->eval, g, k);
+        g->I[k] = cam->perspective ? g->P[k] : v3(0.0f, 0.0f, g->P[k].z);
+    }
+    coil_shading_grid sg = {
+        .count = n, .nu = n, .nv = 1,
+        .P = g->P, .N = g->N, .Ng = g->Ng, .I = g->I, .dPdu = g->dPdu, .dPdv = g->dPdv,
+        .u = g->u, .v = g->v, .s = g->s, .t = g->t, .du = g->du, .dv = g->dv,
+        .Cs = g->Cs, .Os = g->Os, .Ci = g->Ci, .Oi = g->Oi,
+    };
+    env->attr = prim->attr;
+    prim->attr->surface->desc->shade(prim->attr->surface->data, &sg, env);
+    for (int k = 0; k < n; k++) {
+        coil_rt_hit *h = &t->hits[t->order[first + (size_t)k]];
+        h->ci = g->Ci[k];
+        h->oi = g->Oi[k];
+    }
+    stats->grids++;
+    stats->shaded_points += (uint64_t)n;
+}
+
+int coil_rt_trace_bucket(coil_rt_tracer *t, coil_sample_buffer *b, coil_shading_env *env, coil_render_stats *stats)
+{
+    const coil_rt_scene *rt = t->rt;
+    const coil_camera *cam = &rt->camera;
+    t->nhits = 0;
+    for (int s = 0; s < b->nsamples; s++) {
+        coil_vec3 org, dir;
+        coil_rt_camera_ray(cam, b->sx[s], b->sy[s], &org, &dir);
+        int n = coil_rt_trace_layers(rt, org, dir, cam->near_clip, cam->far_clip, t->layers);
+        for (int k = 0; k < n; k++) {
+            const coil_rt_layer *l = &t->layers[k];
+            coil_rt_hit h = {.sample = s, .geom = (int)l->geom, .primID = l->primID, .t = l->t, .u = l->u, .v = l->v};
+            if (!push_hit(t, &h)) return 0;
+        }
+    }
+    /* group by primitive (a counting sort keeps sample order within each) */
+    if (t->nhits > t->order_cap) {
+        uint32_t *o = coil_realloc(t->order, t->nhits, sizeof *o);
+        if (!o) return 0;
+        t->order = o;
+        t->order_cap = t->nhits;
+    }
+    memset(t->geom_start, 0, ((size_t)rt->ngeoms + 1) * sizeof *t->geom_start);
+    for (size_t k = 0; k < t->nhits; k++) t->geom_start[t->hits[k].geom + 1]++;
+    for (int g = 0; g < rt->ngeoms; g++) t->geom_start[g + 1] += t->geom_start[g];
+    for (size_t k = 0; k < t->nhits; k++) t->order[t->geom_start[t->hits[k].geom]++] = (uint32_t)k;
+    /* geom_start[g] now ends primitive g's run */
+    size_t first = 0;
+    int cap = t->batch.capacity < env->capacity ? t->batch.capacity : env->capacity;
+    for (int g = 0; g < rt->ngeoms; g++) {
+        size_t end = t->geom_start[g];
+        while (first < end) {
+            int n = end - first > (size_t)cap ? cap : (int)(end - first);
+            shade_batch(t, b, env, first, n, stats);
+            first += (size_t)n;
+        }
+    }
+    for (size_t k = 0; k < t->nhits; k++) {
+        const coil_rt_hit *h = &t->hits[k];
+        coil_samples_store(b, h->sample, h->t, h->ci, h->oi);
+    }
+    stats->micropolygons += t->nhits;
+    return 1;
+}
