@@ -94,6 +94,9 @@ static void help_and_version(void **state)
     assert_non_null(strstr(r.err, "unknown option '--bogus'"));
     r = run("render --samples 0x4");
     assert_int_equal(r.code, 2);
+    r = run("render --hider zbuffer");
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "--hider needs hidden, blend or raytrace"));
 }
 
 static void renders_a_scene_to_png_and_exr(void **state)
@@ -106,6 +109,8 @@ static void renders_a_scene_to_png_and_exr(void **state)
     snprintf(args, sizeof args, "render %s/ok.rib -o %s/ok.png --quiet --threads 2 --samples 2x2 "
              "--filter catmull-rom", tmpdir, tmpdir);
     assert_int_equal(run(args).code, 0);
+    snprintf(args, sizeof args, "render %s/ok.rib -o %s/hidden.png --quiet --hider hidden", tmpdir, tmpdir);
+    assert_int_equal(run(args).code, 0);
     snprintf(args, sizeof args, "render %s/ok.rib -o %s/ok.exr --quiet --stats --filter sinc:3", tmpdir, tmpdir);
     run_result r = run(args);
     assert_int_equal(r.code, 0);
@@ -116,7 +121,7 @@ static void renders_a_scene_to_png_and_exr(void **state)
     assert_int_equal(stat(path, &st), 0);
     snprintf(path, sizeof path, "%s/ok.exr", tmpdir);
     assert_int_equal(stat(path, &st), 0);
-    assert_int_equal(count_files(), 3); /* no temporary files left */
+    assert_int_equal(count_files(), 4); /* no temporary files left */
 }
 
 static void malformed_scene_exits_2_and_writes_nothing(void **state)

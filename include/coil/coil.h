@@ -109,6 +109,20 @@ typedef struct coil_render_stats {
     int threads;               /* threads used */
 } coil_render_stats;
 
+/* The hider: how the visible surfaces of a scene become pixels. */
+typedef enum coil_hider {
+    COIL_HIDER_DEFAULT = 0,    /* settings: the scene's Hider; scene: "hidden" */
+    COIL_HIDER_HIDDEN,         /* REYES stochastic sampling ("hidden") */
+    COIL_HIDER_BLEND,          /* LeBlanc pixel blending of curves over a REYES background ("blend") */
+    COIL_HIDER_RAYTRACE        /* ray tracing ("raytrace") */
+} coil_hider;
+
+/* The hider called `name` ("hidden", "blend", "raytrace") into *out;
+ * returns 0 if there is none of that name. */
+int coil_hider_from_name(const char *name, coil_hider *out);
+/* The name of a hider ("hidden" for COIL_HIDER_DEFAULT). */
+const char *coil_hider_name(coil_hider hider);
+
 /* Called from the rendering thread with the fraction done (0..1). */
 typedef void (*coil_progress_fn)(void *user, double fraction);
 
@@ -129,6 +143,7 @@ typedef struct coil_render_settings {
      * stops with COIL_ERROR_RENDER ("interrupted") and writes no file (a
      * signal handler may set it). */
     const volatile sig_atomic_t *cancel;
+    coil_hider hider;          /* COIL_HIDER_DEFAULT: the scene's Hider */
 } coil_render_settings;
 
 void coil_render_settings_init(coil_render_settings *settings);

@@ -21,6 +21,7 @@ static const char usage_text[] =
     "  -o, --output FILE        write FILE instead of the scene's Display (.png or .exr)\n"
     "  --samples XxY            pixel samples, e.g. 4x4 (default: the scene's PixelSamples)\n"
     "  --filter NAME[:WIDTH]    box, triangle, catmull-rom, gaussian or sinc, optional width\n"
+    "  --hider NAME             hidden (REYES sampling), blend or raytrace (default: the scene's Hider)\n"
     "  --threads N              render threads (default: all cores)\n"
     "  --seed S                 added to the sample seeds (default 0)\n"
     "  --crop X0 X1 Y0 Y1       crop window in NDC (0..1), as CropWindow\n"
@@ -118,6 +119,10 @@ static int parse_args(int argc, char **argv, cli_options *o, char *filter_name, 
                 o->settings.filter_xwidth = o->settings.filter_ywidth = w;
             }
             o->settings.filter = filter_name;
+            i++;
+        } else if (strcmp(a, "--hider") == 0) {
+            if (!next || !coil_hider_from_name(next, &o->settings.hider))
+                return bad_usage("--hider needs hidden, blend or raytrace", a);
             i++;
         } else if (strcmp(a, "--threads") == 0) {
             long n;

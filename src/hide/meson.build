@@ -1,1 +1,1 @@
-coil_sources += files('hider.c')
+coil_sources += files('hider.c', 'hiders.c')

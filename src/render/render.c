@@ -1022,6 +1022,49 @@ coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, 
 
 /* ---- the entry point --------------------------------------------------- */
 
+/* The hider of a frame: the settings' (--hider), else the scene's Hider,
+ * else REYES's "hidden". */
+static coil_hider frame_hider(const coil_scene *scene, const coil_render_settings *settings)
+{
+    if (settings->hider != COIL_HIDER_DEFAULT) return settings->hider;
+    if (scene->options.hider != COIL_HIDER_DEFAULT) return scene->options.hider;
+    return COIL_HIDER_HIDDEN;
+}
+
+/* Refuses a hider this build cannot run, before any shadow map is made. */
+static coil_status hider_available(coil_context *ctx, coil_hider hider)
+{
+    switch (hider) {
+    case COIL_HIDER_BLEND:
+    case COIL_HIDER_RAYTRACE:
+        return coil_fail(ctx, COIL_ERROR_INPUT, "Hider \"%s\" is not available in this build of coil",
+                         coil_hider_name(hider));
+    default:
+        return COIL_OK;
+    }
+}
+
+/* The hider dispatch point: after the shadow maps, "hidden" (REYES) sorts
+ * every primitive into the buckets and samples them; another hider
+ * (src/hide/) takes the image pass over here, writing the same strips to
+ * the same outputs. */
+static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_hider hider, job *j, int nthreads,
+                              outputs *out, const coil_render_settings *settings, double t_start,
+                              coil_render_stats *stats)
+{
+    coil_status st = COIL_OK;
+    switch (hider) {
+    default:
+        st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
+                           !j->camera.perspective, j);
+        break;
+    }
+    if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, out);
+    stats->seconds_setup = now_seconds() - t_start - stats->seconds_shadow;
+    if (st == COIL_OK) st = run_job(ctx, j, nthreads, out, settings, stats);
+    return st;
+}
+
 static coil_status render_frame(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
                                 coil_render_stats *stats_out)
 {
@@ -1044,15 +1087,12 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     j->cancel = settings->cancel;
     outputs out;
     memset(&out, 0, sizeof out);
+    coil_hider hider = frame_hider(scene, settings);
     coil_status st = setup_image(ctx, scene, settings, j);
+    if (st == COIL_OK) st = hider_available(ctx, hider);
     if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
     if (st == COIL_OK) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
-    if (st == COIL_OK)
-        st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
-                           !j->camera.perspective, j);
-    if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, &out);
-    stats.seconds_setup = now_seconds() - t_start - stats.seconds_shadow;
-    if (st == COIL_OK) st = run_job(ctx, j, nthreads, &out, settings, &stats);
+    if (st == COIL_OK) st = image_pass(ctx, scene, hider, j, nthreads, &out, settings, t_start, &stats);
     if (st == COIL_OK) {
         double t0 = now_seconds();
         st = finish_outputs(ctx, &out, settings);

@@ -54,6 +54,7 @@ typedef struct coil_options {
     float shadow_bias;         /* Option "shadow" "bias" (Aqsis "bias0"); default 0.01 */
     float shadow_slope_bias;   /* Option "shadow" "slopebias" (Aqsis "bias1"); default 1 */
     int depth_midpoint;        /* Hider "hidden" "depthfilter" "midpoint" */
+    coil_hider hider;          /* Hider; COIL_HIDER_DEFAULT: "hidden" */
 } coil_options;
 
 typedef struct coil_surface_instance {
