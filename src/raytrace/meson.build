@@ -1,1 +1,1 @@
-coil_sources += files('raytrace.c', 'rt_hider.c')
+coil_sources += files('raytrace.c', 'rt_hider.c', 'rt_shadow.c')

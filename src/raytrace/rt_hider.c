@@ -8,6 +8,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "raytrace/raytrace_internal.h"
 #include "shade/shading.h"
@@ -57,6 +58,13 @@ static float footprint(const coil_camera *cam, float z)
     float s = fabsf(cam->scale_x);
     if (!(s > 0.0f)) return 1.0f;
     return cam->perspective ? z / (cam->focal * s) : 1.0f / s;
+}
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
 /* Shades hits order[first .. first+n) (one primitive) as one grid. */
@@ -118,6 +126,7 @@ int coil_rt_trace_bucket(coil_rt_tracer *t, coil_sample_buffer *b, coil_shading_
     for (int g = 0; g < rt->ngeoms; g++) t->geom_start[g + 1] += t->geom_start[g];
     for (size_t k = 0; k < t->nhits; k++) t->order[t->geom_start[t->hits[k].geom]++] = (uint32_t)k;
     /* geom_start[g] now ends primitive g's run */
+    double t0 = now_seconds();
     size_t first = 0;
     int cap = t->batch.capacity < env->capacity ? t->batch.capacity : env->capacity;
     for (int g = 0; g < rt->ngeoms; g++) {
@@ -128,6 +137,9 @@ int coil_rt_trace_bucket(coil_rt_tracer *t, coil_sample_buffer *b, coil_shading_
             first += (size_t)n;
         }
     }
+    /* the caller counts this bucket's time as sampling: shading is apart */
+    stats->seconds_shade += now_seconds() - t0;
+    stats->seconds_sample -= now_seconds() - t0;
     for (size_t k = 0; k < t->nhits; k++) {
         const coil_rt_hit *h = &t->hits[k];
         coil_samples_store(b, h->sample, h->t, h->ci, h->oi);

@@ -20,6 +20,7 @@
 #include "filter/filter.h"
 #include "hide/hider.h"
 #include "image/image.h"
+#include "raytrace/raytrace.h"
 #include "render/render.h"
 #include "reyes/dice.h"
 #include "shade/shading.h"
@@ -44,10 +45,11 @@ void coil_render_settings_init(coil_render_settings *s)
 
 /* Which primitives a pass renders: all, only those not marked hair, or
  * only hair (LeBlanc's separate scene and hair shadow maps). */
-typedef enum prim_filter { PRIMS_ALL, PRIMS_SCENE, PRIMS_HAIR } prim_filter;
+typedef enum prim_filter { PRIMS_ALL, PRIMS_SCENE, PRIMS_HAIR, PRIMS_NONE } prim_filter;
 
 static int wanted(const coil_primitive *p, prim_filter f)
 {
+    if (f == PRIMS_NONE) return 0;
     return f == PRIMS_ALL || (f == PRIMS_HAIR) == (p->attr->hair != 0);
 }
 
@@ -151,6 +153,8 @@ typedef struct job {
     int failed;
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
+    coil_hider hider;           /* image passes: COIL_HIDER_RAYTRACE traces the samples */
+    coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */
 } job;
 
 typedef struct worker {
@@ -162,6 +166,7 @@ typedef struct worker {
     coil_shading_env env;
     coil_render_stats stats;
     coil_attributes unlit;      /* depth passes shade opacity without lights */
+    coil_rt_tracer tracer;      /* the ray-traced hider's per-thread buffers */
     int ok;
 } worker;
 
@@ -400,8 +405,15 @@ static void render_bucket(worker *w, int b)
     w->dicer.region[2] = (float)(x0 + bw + rx);
     w->dicer.region[3] = (float)(y0 + bh + ry);
     uint64_t splits0 = w->dicer.splits;
-    for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
-        coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE) {
+        double t0 = now_seconds();
+        if (!coil_rt_trace_bucket(&w->tracer, &w->samples, &w->env, &w->stats))
+            fail_job(j, "out of memory tracing a bucket's rays");
+        w->stats.seconds_sample += now_seconds() - t0;
+    } else {
+        for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
+            coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    }
     w->stats.splits += w->dicer.splits - splits0;
     w->stats.sample_hits += w->samples.hits;
     w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
@@ -461,11 +473,15 @@ static int worker_init(worker *w, job *j)
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
+    w->env.raytrace = j->rt;
+    if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE && !coil_rt_tracer_init(&w->tracer, j->rt, j->grid_size))
+        return 0;
     return 1;
 }
 
 static void worker_free(worker *w)
 {
+    if (w->tracer.rt) coil_rt_tracer_free(&w->tracer);
     coil_dicer_free(&w->dicer);
     coil_grid_free(&w->grid);
     coil_samples_free(&w->samples);
@@ -1036,7 +1052,6 @@ static coil_status hider_available(coil_context *ctx, coil_hider hider)
 {
     switch (hider) {
     case COIL_HIDER_BLEND:
-    case COIL_HIDER_RAYTRACE:
         return coil_fail(ctx, COIL_ERROR_INPUT, "Hider \"%s\" is not available in this build of coil",
                          coil_hider_name(hider));
     default:
@@ -1053,15 +1068,25 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
                               coil_render_stats *stats)
 {
     coil_status st = COIL_OK;
+    j->hider = hider;
+    /* The Embree scene serves the ray-traced hider and ray-traced shadows
+     * under any hider (src/raytrace/). */
+    if (hider == COIL_HIDER_RAYTRACE || coil_rt_shadows_wanted(scene))
+        st = coil_rt_scene_build(ctx, scene, &j->camera, scene->options.round_curves ? COIL_RT_CURVES_ROUND : COIL_RT_CURVES_FLAT,
+                                 nthreads, NULL, &j->rt);
     switch (hider) {
-    default:
-        st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
-                           !j->camera.perspective, j);
+    default: /* the ray-traced hider uses the buckets but not their patch lists */
+        if (st == COIL_OK)
+            st = setup_buckets(ctx, scene, hider == COIL_HIDER_RAYTRACE ? PRIMS_NONE : PRIMS_ALL,
+                               v3(0, 0, j->camera.perspective ? 0.0f : 1.0f), !j->camera.perspective, j);
         break;
     }
     if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, out);
     stats->seconds_setup = now_seconds() - t_start - stats->seconds_shadow;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, out, settings, stats);
+    if (st == COIL_OK && j->rt) st = coil_rt_scene_check(ctx, j->rt);
+    coil_rt_scene_free(j->rt);
+    j->rt = NULL;
     return st;
 }
 

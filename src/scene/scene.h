@@ -55,6 +55,7 @@ typedef struct coil_options {
     float shadow_slope_bias;   /* Option "shadow" "slopebias" (Aqsis "bias1"); default 1 */
     int depth_midpoint;        /* Hider "hidden" "depthfilter" "midpoint" */
     coil_hider hider;          /* Hider; COIL_HIDER_DEFAULT: "hidden" */
+    int round_curves;          /* Hider "raytrace" "curves" "round" (1) or "flat" (0, default) */
 } coil_options;
 
 typedef struct coil_surface_instance {
@@ -65,7 +66,8 @@ typedef struct coil_surface_instance {
 typedef enum coil_shadow_source {
     COIL_SHADOW_NONE,          /* the light casts no shadows */
     COIL_SHADOW_AUTO,          /* "shadowname" "auto": a map made in the same render */
-    COIL_SHADOW_FILE           /* "shadowname" "file": a map from MakeShadow or a zfile */
+    COIL_SHADOW_FILE,          /* "shadowname" "file": a map from MakeShadow or a zfile */
+    COIL_SHADOW_RAYTRACE       /* "shadowname" "raytrace": shadow rays (src/raytrace/) */
 } coil_shadow_source;
 
 /* How a light casts shadows, from its parameters (shade/instance.c). */

@@ -7,6 +7,7 @@
 
 #include "shade/shading.h"
 #include "shadow/shadow.h"
+#include "raytrace/raytrace.h"
 #include "render/random.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -138,7 +139,10 @@ unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_
         memset(env->L, 0, (size_t)count * sizeof *env->L);
     } else {
         normalize_directions(env->L, count);
-        if (env->shadows) apply_shadows(&env->shadows[env->attr->lights[i]], grid, count, env->L, env->Cl);
+        if (light->shadow.source == COIL_SHADOW_RAYTRACE && env->raytrace)
+            coil_rt_light_shadows(env->raytrace, light, grid, count, env->L, env->Cl);
+        else if (env->shadows)
+            apply_shadows(&env->shadows[env->attr->lights[i]], grid, count, env->L, env->Cl);
     }
     return light->flags;
 }

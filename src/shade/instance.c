@@ -82,6 +82,8 @@ static coil_status coil_light_shadow_params(coil_context *ctx, coil_arena *arena
         sh->source = COIL_SHADOW_NONE;
     } else if (strcmp(shadowname, "auto") == 0) {
         sh->source = COIL_SHADOW_AUTO;
+    } else if (strcmp(shadowname, "raytrace") == 0) {
+        sh->source = COIL_SHADOW_RAYTRACE; /* RenderMan's name for shadows by rays */
     } else {
         sh->source = COIL_SHADOW_FILE;
         sh->file = coil_arena_strdup(arena, shadowname);

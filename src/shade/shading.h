@@ -11,6 +11,7 @@
 
 /* One per rendering thread; reused for every grid. */
 struct coil_light_shadows;
+struct coil_rt_scene;
 
 struct coil_shading_env {
     const coil_scene *scene;
@@ -18,6 +19,8 @@ struct coil_shading_env {
      * after the light's illuminate(). */
     const struct coil_light_shadows *shadows;
     const coil_attributes *attr;   /* attributes of the grid being shaded: its lights */
+    /* The Embree scene for lights with "shadowname" "raytrace", or NULL. */
+    const struct coil_rt_scene *raytrace;
     int capacity;                  /* points the buffers hold */
     coil_vec3 *L;                  /* light eval output */
     coil_color *Cl;

@@ -1,0 +1,46 @@
+/* Ray-traced shadows: a light with "shadowname" "raytrace" scales Cl at
+ * every shading point by the transmittance of a shadow ray (or, with
+ * "blur", of "samples" rays in a cone) towards the light, under either
+ * hider. Semi-transparent surfaces (hair with Os < 1, layers) transmit
+ * 1 - Os each, in the occlusion filter (raytrace.c). */
+#include <math.h>
+#include <string.h>
+
+#include "raytrace/raytrace_internal.h"
+#include "render/random.h"
+#include "util/vecmath.h"
+
+int coil_rt_shadows_wanted(const coil_scene *scene)
+{
+    for (int i = 0; i < scene->nlights; i++)
+        if (scene->lights[i].shadow.source == COIL_SHADOW_RAYTRACE) return 1;
+    return 0;
+}
+
+void coil_rt_light_shadows(const coil_rt_scene *rt, const coil_light *light, const coil_shading_grid *grid,
+                           int count, const coil_vec3 *L, coil_color *Cl)
+{
+    /* "blur": the cone's half-angle, radians (RenderMan's ray-traced shadow blur) */
+    float spread = tanf(coil_minf(light->shadow.blur, 1.0f));
+    int samples = light->shadow.blur > 0.0f ? light->shadow.samples : 1;
+    coil_vec3 towards = v3_normalize(v3_sub(light->from, light->to));
+    int positional = !light->is_distant && (light->is_spot || light->is_point);
+    for (int k = 0; k < count; k++) {
+        if (Cl[k].r == 0.0f && Cl[k].g == 0.0f && Cl[k].b == 0.0f) continue;
+        coil_vec3 P = grid->P[k];
+        /* the same point gets the same rays, whichever grid shades it */
+        uint32_t bits[3];
+        memcpy(bits, &P, sizeof bits);
+        uint64_t key = coil_mix64(((uint64_t)bits[0] << 32) ^ bits[1] ^ ((uint64_t)bits[2] << 16));
+        coil_color tr;
+        if (positional) {
+            float dist = v3_length(v3_sub(light->from, P));
+            tr = coil_rt_transmittance(rt, P, light->from, 0, dist * spread, samples, key);
+        } else {
+            /* distant lights shine along to - from; others towards their L */
+            coil_vec3 d = light->is_distant ? towards : L[k];
+            tr = coil_rt_transmittance(rt, P, d, 1, spread, samples, key);
+        }
+        Cl[k] = rgb_mul(Cl[k], tr);
+    }
+}
