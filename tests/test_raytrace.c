@@ -1,0 +1,318 @@
+/* The Embree ray tracer (src/raytrace/): the ray-traced hider against the
+ * REYES hider, ray-traced shadows against analytic ones, transmittance
+ * through layers, curve hits, determinism, and Embree's errors. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test_common.h"
+
+#include "coil/coil.h"
+#include "image/image.h"
+#include "raytrace/raytrace_internal.h"
+#include "reyes/grid.h"
+#include "scene/scene.h"
+#include "shade/shading.h"
+#include "util/vecmath.h"
+
+static coil_image *render_text(const char *text, coil_hider hider, int threads)
+{
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    coil_status st = coil_scene_load_string(ctx, text, "raytrace.rib", NULL, &scene);
+    if (st != COIL_OK) fail_msg("load: %s", coil_context_error(ctx));
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    coil_image *img = NULL;
+    s.image_out = &img;
+    s.write_files = 0;
+    s.hider = hider;
+    s.threads = threads;
+    st = coil_render(ctx, scene, &s, NULL);
+    if (st != COIL_OK) fail_msg("render: %s", coil_context_error(ctx));
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return img;
+}
+
+static double mean_difference(const coil_image *a, const coil_image *b)
+{
+    assert_int_equal(a->width, b->width);
+    assert_int_equal(a->height, b->height);
+    double sum = 0;
+    size_t n = (size_t)a->width * (size_t)a->height * 4;
+    for (size_t k = 0; k < n; k++) sum += fabs((double)a->rgba[k] - (double)b->rgba[k]);
+    return sum / (double)n;
+}
+
+static const char *spheres_scene =
+    "Format 96 72 1\nPixelSamples 3 3\nProjection \"perspective\" \"fov\" 40\n"
+    "WorldBegin\n"
+    "LightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [0.3 -1 0.6] \"intensity\" 0.9\n"
+    "LightSource \"ambientlight\" 2 \"intensity\" 0.1\n"
+    "Surface \"plastic\"\n"
+    "Polygon \"P\" [-4 -1 4  4 -1 4  4 -1 14  -4 -1 14]\n"
+    "AttributeBegin\nTranslate -0.8 0 7\nColor [0.9 0.4 0.3]\nSphere 1 -1 1 360\nAttributeEnd\n"
+    "AttributeBegin\nTranslate 1.2 -0.3 6\nColor [0.3 0.5 0.9]\nOpacity [0.5 0.5 0.5]\nSphere 0.6 -0.6 0.6 360\nAttributeEnd\n"
+    "WorldEnd\n";
+
+static void both_hiders_agree(void **state)
+{
+    (void)state;
+    coil_image *reyes = render_text(spheres_scene, COIL_HIDER_HIDDEN, 1);
+    coil_image *ray = render_text(spheres_scene, COIL_HIDER_RAYTRACE, 1);
+    /* the same samples and filter: only micropolygon against exact hit differ */
+    assert_true(mean_difference(reyes, ray) < 0.01);
+    /* and the picture is not empty */
+    double lum = 0;
+    for (int k = 0; k < ray->width * ray->height; k++) lum += ray->rgba[4 * k];
+    assert_true(lum / (ray->width * ray->height) > 0.1);
+    coil_image_free(reyes);
+    coil_image_free(ray);
+}
+
+static const char *hair_scene =
+    "Format 48 32 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 30\n"
+    "WorldBegin\n"
+    "LightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [0 -1 1] \"shadowname\" \"raytrace\"\n"
+    "Surface \"hair\"\nOpacity [0.6 0.6 0.6]\nColor [0.3 0.2 0.1]\n"
+    "Curves \"linear\" [3 3 3] \"nonperiodic\" \"P\" [-1 -0.5 6  0 0.1 6  1 0.4 6  -1 0.3 6.2  0 -0.2 6.1  1 -0.4 6"
+    "  -0.5 -1 6.3  0 0 6.3  0.5 1 6.3] \"constantwidth\" 0.08\n"
+    "Surface \"matte\"\nOpacity [1 1 1]\nPolygon \"P\" [-3 -2 7  3 -2 7  3 2 7  -3 2 7]\n"
+    "WorldEnd\n";
+
+static void same_image_for_any_thread_count(void **state)
+{
+    (void)state;
+    coil_image *one = render_text(hair_scene, COIL_HIDER_RAYTRACE, 1);
+    coil_image *two = render_text(hair_scene, COIL_HIDER_RAYTRACE, 2);
+    assert_memory_equal(one->rgba, two->rgba, (size_t)one->width * (size_t)one->height * 4 * sizeof(float));
+    coil_image_free(one);
+    coil_image_free(two);
+}
+
+/* ---- scenes built by hand ---------------------------------------------- */
+
+typedef struct fixture {
+    coil_context *ctx;
+    coil_scene *scene;
+    coil_attributes *attr;
+} fixture;
+
+static fixture *make_fixture(void)
+{
+    fixture *f = calloc(1, sizeof *f);
+    f->ctx = coil_context_new();
+    f->scene = coil_scene_alloc();
+    f->attr = coil_arena_alloc(&f->scene->arena, 1, sizeof *f->attr);
+    f->attr->color = rgb(1, 1, 1);
+    f->attr->opacity = rgb(1, 1, 1);
+    f->attr->shading_rate = 1;
+    f->attr->two_sided = 1;
+    return f;
+}
+
+static void free_fixture(fixture *f)
+{
+    coil_scene_free(f->scene);
+    coil_context_free(f->ctx);
+    free(f);
+}
+
+static coil_attributes *with_opacity(fixture *f, float alpha)
+{
+    coil_attributes *a = coil_arena_alloc(&f->scene->arena, 1, sizeof *a);
+    *a = *f->attr;
+    a->opacity = rgb(alpha, alpha, alpha);
+    return a;
+}
+
+/* A square in the plane y = height, side 2*half, centred on (0, height, 10). */
+static void add_square(fixture *f, float height, float half, const coil_attributes *attr)
+{
+    coil_vec3 *P = coil_arena_alloc(&f->scene->arena, 4, sizeof *P);
+    int *tris = coil_arena_alloc(&f->scene->arena, 6, sizeof *tris);
+    coil_mesh *m = coil_arena_alloc(&f->scene->arena, 1, sizeof *m);
+    P[0] = v3(-half, height, 10 - half);
+    P[1] = v3(half, height, 10 - half);
+    P[2] = v3(half, height, 10 + half);
+    P[3] = v3(-half, height, 10 + half);
+    int t[6] = {0, 1, 2, 0, 2, 3};
+    memcpy(tris, t, sizeof t);
+    m->nverts = 4;
+    m->ntris = 2;
+    m->P = P;
+    m->tris = tris;
+    coil_primitive *p = coil_scene_add_primitive(f->scene);
+    p->kind = COIL_PRIM_MESH;
+    p->attr = attr;
+    p->u.mesh = m;
+}
+
+static void add_sphere(fixture *f, coil_vec3 centre, float radius)
+{
+    coil_sphere *s = coil_arena_alloc(&f->scene->arena, 1, sizeof *s);
+    s->radius = radius;
+    s->zmin = -radius;
+    s->zmax = radius;
+    s->thetamax = 360;
+    s->to_camera = mat4_translate(centre.x, centre.y, centre.z);
+    mat4_invert(s->to_camera, &s->from_camera);
+    coil_primitive *p = coil_scene_add_primitive(f->scene);
+    p->kind = COIL_PRIM_SPHERE;
+    p->attr = f->attr;
+    p->u.sphere = s;
+}
+
+/* One linear curve through points P[n] of constant width w. */
+static void add_curve(fixture *f, const coil_vec3 *pts, int n, float w)
+{
+    coil_curves *c = coil_arena_alloc(&f->scene->arena, 1, sizeof *c);
+    int *nv = coil_arena_alloc(&f->scene->arena, 3, sizeof *nv);
+    coil_vec3 *P = coil_arena_alloc(&f->scene->arena, (size_t)n, sizeof *P);
+    memcpy(P, pts, (size_t)n * sizeof *P);
+    nv[0] = n;
+    nv[1] = 0;
+    nv[2] = 0;
+    c->ncurves = 1;
+    c->nverts = nv;
+    c->first_vertex = &nv[1];
+    c->first_varying = &nv[2];
+    c->total_verts = c->total_varying = n;
+    c->P = P;
+    c->constant_width = w;
+    c->vstep = 1;
+    coil_primitive *p = coil_scene_add_primitive(f->scene);
+    p->kind = COIL_PRIM_CURVES;
+    p->attr = f->attr;
+    p->u.curves = c;
+}
+
+static coil_rt_scene *build(fixture *f, coil_rt_curves curves)
+{
+    coil_rt_scene *rt = NULL;
+    coil_status st = coil_rt_scene_build(f->ctx, f->scene, NULL, curves, 1, NULL, &rt);
+    if (st != COIL_OK) fail_msg("build: %s", coil_context_error(f->ctx));
+    return rt;
+}
+
+static void sphere_shadow_matches_analytic(void **state)
+{
+    (void)state;
+    fixture *f = make_fixture();
+    add_square(f, 0.0f, 6.0f, f->attr);
+    add_sphere(f, v3(0, 2, 10), 1.0f);
+    coil_rt_scene *rt = build(f, COIL_RT_CURVES_FLAT);
+    /* Light 30 degrees from the plane's normal: the shadow is an ellipse
+     * with semi-axes r and r / cos 30, area pi r^2 / cos 30. */
+    float a = 30.0f * COIL_PI / 180.0f;
+    coil_vec3 towards = v3(-sinf(a), cosf(a), 0);
+    const int n = 160;
+    double cell = 8.0 / n, area = 0;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            coil_vec3 p = v3(-4.0f + (float)((i + 0.5) * cell), 0.0f, 6.0f + (float)((j + 0.5) * cell));
+            coil_color t = coil_rt_transmittance(rt, p, towards, 1, 0.0f, 1, 0);
+            area += (1.0 - t.r) * cell * cell;
+        }
+    assert_near(area, COIL_PI / cos(a), 0.01 * COIL_PI / cos(a));
+    /* a point in the middle of the shadow and one well outside it */
+    assert_near(coil_rt_transmittance(rt, v3(2.0f * tanf(a), 0, 10), towards, 1, 0.0f, 1, 0).g, 0.0, 0.0);
+    assert_near(coil_rt_transmittance(rt, v3(-3, 0, 10), towards, 1, 0.0f, 1, 0).g, 1.0, 0.0);
+    /* a wide light softens the edge: half lit on the ellipse's rim */
+    double soft = coil_rt_transmittance(rt, v3(2.0f * tanf(a) + 1.0f / cosf(a), 0, 10), towards, 1,
+                                        0.1f, 64, 7).r;
+    assert_true(soft > 0.25 && soft < 0.75);
+    coil_rt_scene_free(rt);
+    free_fixture(f);
+}
+
+static void layers_transmit_powers(void **state)
+{
+    (void)state;
+    const float alpha = 0.3f;
+    for (int layers = 1; layers <= 5; layers += 2) {
+        fixture *f = make_fixture();
+        coil_attributes *a = with_opacity(f, alpha);
+        for (int k = 0; k < layers; k++) add_square(f, 1.0f + (float)k, 3.0f, a);
+        coil_rt_scene *rt = build(f, COIL_RT_CURVES_FLAT);
+        coil_color t = coil_rt_transmittance(rt, v3(0.1f, 0, 10.2f), v3(0, 1, 0), 1, 0.0f, 1, 0);
+        assert_near(t.r, pow(1.0 - alpha, layers), 1e-5);
+        /* a point light between the layers sees only those below it */
+        t = coil_rt_transmittance(rt, v3(0.1f, 0, 10.2f), v3(0.1f, 1.5f, 10.2f), 0, 0.0f, 1, 0);
+        assert_near(t.r, 1.0 - alpha, 1e-5);
+        /* a primary ray down through them finds every layer, nearest first */
+        coil_rt_hit hits[COIL_RT_MAX_LAYERS];
+        int n = coil_rt_trace_ray(rt, v3(0.1f, 10, 10.2f), v3(0, -1, 0), 0.0f, 100.0f, hits, COIL_RT_MAX_LAYERS);
+        assert_int_equal(n, layers);
+        for (int k = 0; k < n; k++) assert_near(hits[k].t, 10.0 - (layers - k), 1e-4);
+        coil_rt_scene_free(rt);
+        free_fixture(f);
+    }
+}
+
+static void curve_hits_have_tangent_and_width(void **state)
+{
+    (void)state;
+    const coil_rt_curves kinds[2] = {COIL_RT_CURVES_FLAT, COIL_RT_CURVES_ROUND};
+    for (int kind = 0; kind < 2; kind++) {
+        fixture *f = make_fixture();
+        const float w = 0.2f;
+        coil_vec3 pts[3] = {v3(-2, 0, 10), v3(0, 0, 10), v3(2, 1, 10)};
+        add_curve(f, pts, 3, w);
+        coil_rt_scene *rt = build(f, kinds[kind]);
+        coil_rt_hit hit;
+        /* inside the width, on the first segment */
+        coil_vec3 org = v3(-1.0f, 0.09f, 0), dir = v3(0, 0, 1);
+        assert_int_equal(coil_rt_trace_ray(rt, org, dir, 0.0f, 100.0f, &hit, 1), 1);
+        assert_near(hit.t, 10.0, kind ? w : 1e-3);
+        /* just beyond half the width: a miss */
+        assert_int_equal(coil_rt_trace_ray(rt, v3(-1.0f, 0.11f, 0), dir, 0.0f, 100.0f, &hit, 1), 0);
+        assert_int_equal(coil_rt_trace_ray(rt, v3(-1.0f, -0.11f, 0), dir, 0.0f, 100.0f, &hit, 1), 0);
+        /* the tangent (dPdv) runs along the segment; v a quarter along the curve */
+        coil_grid eval, g;
+        assert_true(coil_grid_init(&eval, 4));
+        assert_true(coil_grid_init(&g, 1));
+        assert_int_equal(coil_rt_trace_ray(rt, org, dir, 0.0f, 100.0f, &hit, 1), 1);
+        coil_rt_hit_geometry(rt, &hit, org, dir, 0.01f, &eval, &g, 0);
+        coil_vec3 T = v3_normalize(g.dPdv[0]);
+        /* a linear curve's tangent blends towards the joint's average */
+        assert_true(T.x > 0.9f && fabsf(T.z) < 1e-4f);
+        assert_near(g.v[0], 0.25, 0.01);
+        assert_near(g.P[0].y, 0.0, 1e-4);
+        coil_grid_free(&eval);
+        coil_grid_free(&g);
+        coil_rt_scene_free(rt);
+        free_fixture(f);
+    }
+}
+
+static void embree_errors_become_coil_errors(void **state)
+{
+    (void)state;
+    fixture *f = make_fixture();
+    add_sphere(f, v3(0, 0, 5), 1.0f);
+    coil_rt_scene *rt = build(f, COIL_RT_CURVES_FLAT);
+    assert_int_equal(coil_rt_scene_check(f->ctx, rt), COIL_OK);
+    /* a call Embree refuses reaches its error callback, not a crash ... */
+    RTCGeometry bad = rtcNewGeometry(rt->device, (enum RTCGeometryType)999);
+    assert_null(bad);
+    /* ... and comes back as a coil error with Embree's message */
+    assert_int_equal(coil_rt_scene_check(f->ctx, rt), COIL_ERROR_RENDER);
+    if (!strstr(coil_context_error(f->ctx), "Embree: ")) fail_msg("%s", coil_context_error(f->ctx));
+    coil_rt_scene_free(rt);
+    free_fixture(f);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(both_hiders_agree),
+        cmocka_unit_test(same_image_for_any_thread_count),
+        cmocka_unit_test(sphere_shadow_matches_analytic),
+        cmocka_unit_test(layers_transmit_powers),
+        cmocka_unit_test(curve_hits_have_tangent_and_width),
+        cmocka_unit_test(embree_errors_become_coil_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
