@@ -8,7 +8,10 @@
 #include "test_common.h"
 
 #include "coil/coil.h"
+#include "geometry/mesh_data.h"
+#include "hair/head_sdf.h"
 #include "image/image.h"
+#include "raytrace/rt_head.h"
 #include "raytrace/raytrace_internal.h"
 #include "reyes/grid.h"
 #include "scene/scene.h"
@@ -304,6 +307,42 @@ static void embree_errors_become_coil_errors(void **state)
     free_fixture(f);
 }
 
+/* The head as an Embree scene answers as the collision grid does. */
+static void head_queries_match_the_grid(void **state)
+{
+    (void)state;
+    coil_mesh_data m;
+    char err[256];
+    assert_int_equal(coil_head_build(1, &m, err, sizeof err), COIL_OK);
+    coil_head_sdf sdf;
+    coil_rt_head *rt = NULL;
+    assert_int_equal(coil_head_sdf_build(&m, (size_t)1 << 30, &sdf, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_rt_head_build(&m, (size_t)1 << 30, &rt, err, sizeof err), COIL_OK);
+    unsigned seed = 7u;
+    int inside = 0, near = 0;
+    for (int k = 0; k < 400; k++) {
+        float c[3];
+        for (int a = 0; a < 3; a++) {
+            seed = seed * 1664525u + 1013904223u;
+            c[a] = -1.2f + 2.4f * (float)(seed >> 8) / 16777216.0f;
+        }
+        coil_vec3 p = v3(c[0] * 0.7f, 0.3f + c[1], c[2] * 0.8f);
+        coil_head_hit a = coil_head_sdf_query(&sdf, p), b = coil_rt_head_query(rt, p);
+        assert_near(b.distance, a.distance, 1e-5);
+        coil_head_hit ha, hb;
+        int wa = coil_head_sdf_within(&sdf, p, 0.05f, &ha), wb = coil_rt_head_within(rt, p, 0.05f, &hb);
+        assert_int_equal(wa, wb);
+        if (wa) assert_near(hb.distance, ha.distance, 1e-5);
+        inside += a.distance < 0.0f;
+        near += wa;
+    }
+    /* the points tried both sides of the surface */
+    assert_true(inside > 10 && near > inside);
+    coil_rt_head_free(rt);
+    coil_head_sdf_free(&sdf);
+    coil_mesh_data_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -313,6 +352,7 @@ int main(void)
         cmocka_unit_test(layers_transmit_powers),
         cmocka_unit_test(curve_hits_have_tangent_and_width),
         cmocka_unit_test(embree_errors_become_coil_errors),
+        cmocka_unit_test(head_queries_match_the_grid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
