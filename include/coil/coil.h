@@ -144,6 +144,7 @@ typedef struct coil_render_settings {
      * signal handler may set it). */
     const volatile sig_atomic_t *cancel;
     coil_hider hider;          /* COIL_HIDER_DEFAULT: the scene's Hider */
+    int raytrace_shadows;      /* 1: every light that casts shadows does so by rays ("shadowname" "raytrace") */
 } coil_render_settings;
 
 void coil_render_settings_init(coil_render_settings *settings);

@@ -22,6 +22,7 @@ static const char usage_text[] =
     "  --samples XxY            pixel samples, e.g. 4x4 (default: the scene's PixelSamples)\n"
     "  --filter NAME[:WIDTH]    box, triangle, catmull-rom, gaussian or sinc, optional width\n"
     "  --hider NAME             hidden (REYES sampling), blend or raytrace (default: the scene's Hider)\n"
+    "  --raytrace-shadows       every shadow-casting light traces shadow rays instead of maps\n"
     "  --threads N              render threads (default: all cores)\n"
     "  --seed S                 added to the sample seeds (default 0)\n"
     "  --crop X0 X1 Y0 Y1       crop window in NDC (0..1), as CropWindow\n"
@@ -124,6 +125,8 @@ static int parse_args(int argc, char **argv, cli_options *o, char *filter_name, 
             if (!next || !coil_hider_from_name(next, &o->settings.hider))
                 return bad_usage("--hider needs hidden, blend or raytrace", a);
             i++;
+        } else if (strcmp(a, "--raytrace-shadows") == 0) {
+            o->settings.raytrace_shadows = 1;
         } else if (strcmp(a, "--threads") == 0) {
             long n;
             if (!next || !parse_int(next, 1, 256, &n)) return bad_usage("--threads needs a count 1..256", a);

@@ -112,12 +112,14 @@ void coil_rt_hit_geometry(const coil_rt_scene *rt, const coil_rt_hit *hit, coil_
 coil_color coil_rt_transmittance(const coil_rt_scene *rt, coil_vec3 P, coil_vec3 target, int is_direction,
                                  float radius, int samples, uint64_t key);
 
-/* Whether any light of the scene asks for "shadowname" "raytrace". */
-int coil_rt_shadows_wanted(const coil_scene *scene);
+/* Whether any light of the scene asks for "shadowname" "raytrace" (or,
+ * with `all`, casts shadows at all). */
+int coil_rt_shadows_wanted(const coil_scene *scene, int all);
 
 /* Scales Cl[count] (light `light` at grid's points, unit directions L) by
- * the transmittance of shadow rays towards the light. */
+ * the transmittance of shadow rays towards the light. offset_surface:
+ * start each ray the light's shadow bias off the surface (not for hair). */
 void coil_rt_light_shadows(const coil_rt_scene *rt, const coil_light *light, const coil_shading_grid *grid,
-                           int count, const coil_vec3 *L, coil_color *Cl);
+                           int count, const coil_vec3 *L, coil_color *Cl, int offset_surface);
 
 #endif

@@ -10,24 +10,41 @@
 #include "render/random.h"
 #include "util/vecmath.h"
 
-int coil_rt_shadows_wanted(const coil_scene *scene)
+int coil_rt_shadows_wanted(const coil_scene *scene, int all)
 {
-    for (int i = 0; i < scene->nlights; i++)
-        if (scene->lights[i].shadow.source == COIL_SHADOW_RAYTRACE) return 1;
+    for (int i = 0; i < scene->nlights; i++) {
+        coil_shadow_source s = scene->lights[i].shadow.source;
+        if (s == COIL_SHADOW_RAYTRACE || (all && s != COIL_SHADOW_NONE)) return 1;
+    }
     return 0;
 }
 
 void coil_rt_light_shadows(const coil_rt_scene *rt, const coil_light *light, const coil_shading_grid *grid,
-                           int count, const coil_vec3 *L, coil_color *Cl)
+                           int count, const coil_vec3 *L, coil_color *Cl, int offset_surface)
 {
-    /* "blur": the cone's half-angle, radians (RenderMan's ray-traced shadow blur) */
-    float spread = tanf(coil_minf(light->shadow.blur, 1.0f));
-    int samples = light->shadow.blur > 0.0f ? light->shadow.samples : 1;
+    /* Surfaces start their rays the shadow bias off the surface, along the
+     * shading normal turned to the light: a smooth-shaded coarse mesh
+     * otherwise shadows itself in facets near the terminator. Hair keeps
+     * its own points (its N faces the eye, and strands are thinner than
+     * any bias). */
+    float bias = isnan(light->shadow.bias) ? rt->source->options.shadow_bias : light->shadow.bias;
+    if (!offset_surface || !(bias > 0.0f) || !grid->N) bias = 0.0f;
+    /* "blur": the cone's half-angle, radians (RenderMan's ray-traced shadow
+     * blur); a map light traced by --raytrace-shadows keeps hard shadows,
+     * as its blur is a fraction of a map */
+    int own = light->shadow.source == COIL_SHADOW_RAYTRACE;
+    float spread = own ? tanf(coil_minf(light->shadow.blur, 1.0f)) : 0.0f;
+    int samples = spread > 0.0f ? light->shadow.samples : 1;
     coil_vec3 towards = v3_normalize(v3_sub(light->from, light->to));
     int positional = !light->is_distant && (light->is_spot || light->is_point);
     for (int k = 0; k < count; k++) {
         if (Cl[k].r == 0.0f && Cl[k].g == 0.0f && Cl[k].b == 0.0f) continue;
         coil_vec3 P = grid->P[k];
+        if (bias > 0.0f) {
+            coil_vec3 n = v3_normalize(grid->N[k]);
+            if (v3_dot(n, L[k]) < 0.0f) n = v3_neg(n);
+            P = v3_add(P, v3_scale(n, bias));
+        }
         /* the same point gets the same rays, whichever grid shades it */
         uint32_t bits[3];
         memcpy(bits, &P, sizeof bits);

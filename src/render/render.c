@@ -155,6 +155,7 @@ typedef struct job {
     strip strips[STRIPS_IN_FLIGHT];
     coil_hider hider;           /* image passes: COIL_HIDER_RAYTRACE traces the samples */
     coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */
+    int raytrace_shadows;       /* settings: all shadows by rays */
 } job;
 
 typedef struct worker {
@@ -474,6 +475,7 @@ static int worker_init(worker *w, job *j)
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
     w->env.raytrace = j->rt;
+    w->env.raytrace_all_shadows = j->raytrace_shadows;
     if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE && !coil_rt_tracer_init(&w->tracer, j->rt, j->grid_size))
         return 0;
     return 1;
@@ -1071,7 +1073,7 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
     j->hider = hider;
     /* The Embree scene serves the ray-traced hider and ray-traced shadows
      * under any hider (src/raytrace/). */
-    if (hider == COIL_HIDER_RAYTRACE || coil_rt_shadows_wanted(scene))
+    if (hider == COIL_HIDER_RAYTRACE || coil_rt_shadows_wanted(scene, j->raytrace_shadows))
         st = coil_rt_scene_build(ctx, scene, &j->camera, scene->options.round_curves ? COIL_RT_CURVES_ROUND : COIL_RT_CURVES_FLAT,
                                  nthreads, NULL, &j->rt);
     switch (hider) {
@@ -1115,8 +1117,10 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     coil_hider hider = frame_hider(scene, settings);
     coil_status st = setup_image(ctx, scene, settings, j);
     if (st == COIL_OK) st = hider_available(ctx, hider);
-    if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
-    if (st == COIL_OK) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
+    /* with --raytrace-shadows no map is read or made: rays replace them */
+    j->raytrace_shadows = settings->raytrace_shadows;
+    if (st == COIL_OK && !j->raytrace_shadows) st = coil_load_shadow_files(ctx, scene, shadows);
+    if (st == COIL_OK && !j->raytrace_shadows) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
     if (st == COIL_OK) st = image_pass(ctx, scene, hider, j, nthreads, &out, settings, t_start, &stats);
     if (st == COIL_OK) {
         double t0 = now_seconds();

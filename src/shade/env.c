@@ -139,8 +139,10 @@ unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_
         memset(env->L, 0, (size_t)count * sizeof *env->L);
     } else {
         normalize_directions(env->L, count);
-        if (light->shadow.source == COIL_SHADOW_RAYTRACE && env->raytrace)
-            coil_rt_light_shadows(env->raytrace, light, grid, count, env->L, env->Cl);
+        int by_rays = light->shadow.source == COIL_SHADOW_RAYTRACE ||
+                      (env->raytrace_all_shadows && light->shadow.source != COIL_SHADOW_NONE);
+        if (by_rays && env->raytrace)
+            coil_rt_light_shadows(env->raytrace, light, grid, count, env->L, env->Cl, !env->attr->hair);
         else if (env->shadows)
             apply_shadows(&env->shadows[env->attr->lights[i]], grid, count, env->L, env->Cl);
     }

@@ -21,6 +21,7 @@ struct coil_shading_env {
     const coil_attributes *attr;   /* attributes of the grid being shaded: its lights */
     /* The Embree scene for lights with "shadowname" "raytrace", or NULL. */
     const struct coil_rt_scene *raytrace;
+    int raytrace_all_shadows;      /* every shadow-casting light by rays (--raytrace-shadows) */
     int capacity;                  /* points the buffers hold */
     coil_vec3 *L;                  /* light eval output */
     coil_color *Cl;
