@@ -222,9 +222,11 @@ static void occlusion_filter(const struct RTCFilterFunctionNArguments *args)
 
 /* ---- building --------------------------------------------------------- */
 
-/* Tessellation of a sphere: micropolygon sides of sqrt(ShadingRate) pixels
- * at its size on screen, within [48, 2048] x [24, 1024] (shadows and
- * off-screen spheres need a fair silhouette too). */
+/* Tessellation of a sphere: quads of 4 sqrt(ShadingRate) pixels a side at
+ * its size on screen, within [48, 1024] x [24, 512] (shadows and off-screen
+ * spheres need a fair silhouette too). Shading uses the true sphere, so the
+ * facets only move the silhouette, by r (1 - cos(pi / n)): a fiftieth of a
+ * pixel for a sphere 200 pixels across. */
 static void sphere_rates(const coil_primitive *p, const coil_camera *cam, int *nu, int *nv)
 {
     coil_patch patch = {0};
@@ -237,10 +239,10 @@ static void sphere_rates(const coil_primitive *p, const coil_camera *cam, int *n
     float d = 256.0f;
     if (cam && coil_raster_bound(cam, lo, hi, r, &straddles) && !straddles && r[0] <= r[2] && r[1] <= r[3])
         d = coil_maxf(r[2] - r[0], r[3] - r[1]);
-    float step = sqrtf(coil_maxf(p->attr->shading_rate, 0.01f));
+    float step = 4.0f * sqrtf(coil_maxf(p->attr->shading_rate, 0.01f));
     float lu = COIL_PI * d * fabsf(p->u.sphere->thetamax) / 360.0f, lv = 0.5f * COIL_PI * d;
-    float fu = coil_minf(2048.0f, coil_maxf(48.0f, ceilf(lu / step)));
-    float fv = coil_minf(1024.0f, coil_maxf(24.0f, ceilf(lv / step)));
+    float fu = coil_minf(1024.0f, coil_maxf(48.0f, ceilf(lu / step)));
+    float fv = coil_minf(512.0f, coil_maxf(24.0f, ceilf(lv / step)));
     *nu = (int)fu;
     *nv = (int)fv;
 }
