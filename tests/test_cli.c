@@ -111,6 +111,9 @@ static void renders_a_scene_to_png_and_exr(void **state)
     assert_int_equal(run(args).code, 0);
     snprintf(args, sizeof args, "render %s/ok.rib -o %s/hidden.png --quiet --hider hidden", tmpdir, tmpdir);
     assert_int_equal(run(args).code, 0);
+    snprintf(args, sizeof args, "render %s/ok.rib -o %s/ray.png --quiet --hider raytrace --raytrace-shadows",
+             tmpdir, tmpdir);
+    assert_int_equal(run(args).code, 0);
     snprintf(args, sizeof args, "render %s/ok.rib -o %s/ok.exr --quiet --stats --filter sinc:3", tmpdir, tmpdir);
     run_result r = run(args);
     assert_int_equal(r.code, 0);
@@ -121,7 +124,9 @@ static void renders_a_scene_to_png_and_exr(void **state)
     assert_int_equal(stat(path, &st), 0);
     snprintf(path, sizeof path, "%s/ok.exr", tmpdir);
     assert_int_equal(stat(path, &st), 0);
-    assert_int_equal(count_files(), 4); /* no temporary files left */
+    snprintf(path, sizeof path, "%s/ray.png", tmpdir);
+    assert_int_equal(stat(path, &st), 0);
+    assert_int_equal(count_files(), 5); /* no temporary files left */
 }
 
 static void malformed_scene_exits_2_and_writes_nothing(void **state)

@@ -307,6 +307,18 @@ static void embree_errors_become_coil_errors(void **state)
     free_fixture(f);
 }
 
+static void scene_over_the_memory_limit_is_refused(void **state)
+{
+    (void)state;
+    fixture *f = make_fixture();
+    for (int k = 0; k < 40; k++) add_sphere(f, v3((float)k, 0, 5), 0.5f);
+    coil_context_set_memory_limit(f->ctx, (size_t)1 << 20);
+    coil_rt_scene *rt = NULL;
+    assert_int_equal(coil_rt_scene_build(f->ctx, f->scene, NULL, COIL_RT_CURVES_FLAT, 1, NULL, &rt), COIL_ERROR_LIMIT);
+    assert_null(rt);
+    free_fixture(f);
+}
+
 /* The head as an Embree scene answers as the collision grid does. */
 static void head_queries_match_the_grid(void **state)
 {
@@ -353,6 +365,7 @@ int main(void)
         cmocka_unit_test(curve_hits_have_tangent_and_width),
         cmocka_unit_test(embree_errors_become_coil_errors),
         cmocka_unit_test(head_queries_match_the_grid),
+        cmocka_unit_test(scene_over_the_memory_limit_is_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -222,6 +222,15 @@ static void occlusion_filter(const struct RTCFilterFunctionNArguments *args)
 
 /* ---- building --------------------------------------------------------- */
 
+/* Geometry buffers add up over the scene, and Embree's BVH takes about
+ * twice as much again: all of it is checked against the memory limit
+ * before each primitive is built. */
+static coil_status budget(coil_context *ctx, coil_rt_scene *rt, double bytes)
+{
+    rt->bytes += 3.0 * bytes;
+    return coil_check_memory(ctx, rt->bytes, "the ray-tracing scene");
+}
+
 /* Tessellation of a sphere: quads of 4 sqrt(ShadingRate) pixels a side at
  * its size on screen, within [48, 1024] x [24, 512] (shadows and off-screen
  * spheres need a fair silhouette too). Shading uses the true sphere, so the
@@ -247,12 +256,12 @@ static void sphere_rates(const coil_primitive *p, const coil_camera *cam, int *n
     *nv = (int)fv;
 }
 
-static coil_status build_sphere(coil_context *ctx, coil_rt_geom *g, RTCGeometry geom,
+static coil_status build_sphere(coil_context *ctx, coil_rt_scene *rt, coil_rt_geom *g, RTCGeometry geom,
                                 const coil_camera *cam)
 {
     sphere_rates(g->prim, cam, &g->nu, &g->nv);
     size_t nverts = (size_t)(g->nu + 1) * (size_t)(g->nv + 1), ntris = 2 * (size_t)g->nu * (size_t)g->nv;
-    coil_status st = coil_check_memory(ctx, (double)nverts * 16.0 + (double)ntris * 12.0, "a ray-traced sphere");
+    coil_status st = budget(ctx, rt, (double)nverts * 16.0 + (double)ntris * 12.0);
     if (st != COIL_OK) return st;
     float *V = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), nverts);
     unsigned *I = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), ntris);
@@ -281,10 +290,10 @@ static coil_status build_sphere(coil_context *ctx, coil_rt_geom *g, RTCGeometry 
     return COIL_OK;
 }
 
-static coil_status build_mesh(coil_context *ctx, coil_rt_geom *g, RTCGeometry geom)
+static coil_status build_mesh(coil_context *ctx, coil_rt_scene *rt, coil_rt_geom *g, RTCGeometry geom)
 {
     const coil_mesh *m = g->prim->u.mesh;
-    coil_status st = coil_check_memory(ctx, (double)m->nverts * 12.0 + (double)m->ntris * 12.0, "a ray-traced mesh");
+    coil_status st = budget(ctx, rt, (double)m->nverts * 12.0 + (double)m->ntris * 12.0);
     if (st != COIL_OK) return st;
     float *V = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                        (size_t)m->nverts);
@@ -308,7 +317,7 @@ static float curve_width(const coil_curves *c, int varying)
 /* Linear curves keep their control points (a periodic curve repeats its
  * first); cubic segments become Bezier segments through four points of
  * the curve, so every RenderMan basis is traced as Embree's Bezier. */
-static coil_status build_curves(coil_context *ctx, coil_rt_geom *g, RTCGeometry geom, int nsegs)
+static coil_status build_curves(coil_context *ctx, coil_rt_scene *rt, coil_rt_geom *g, RTCGeometry geom, int nsegs)
 {
     const coil_curves *c = g->prim->u.curves;
     size_t nverts = 0;
@@ -317,7 +326,7 @@ static coil_status build_curves(coil_context *ctx, coil_rt_geom *g, RTCGeometry 
         if (segs <= 0) continue;
         nverts += c->cubic ? 4 * (size_t)segs : (size_t)segs + 1;
     }
-    coil_status st = coil_check_memory(ctx, (double)nverts * 16.0 + (double)nsegs * 12.0, "ray-traced curves");
+    coil_status st = budget(ctx, rt, (double)nverts * 16.0 + (double)nsegs * 24.0);
     if (st != COIL_OK) return st;
     g->segments = coil_alloc((size_t)nsegs, sizeof *g->segments);
     if (!g->segments) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for ray-traced curves");
@@ -482,9 +491,9 @@ coil_status coil_rt_scene_build(coil_context *ctx, const coil_scene *scene, cons
             if (st == COIL_OK) st = coil_fail(ctx, COIL_ERROR_RENDER, "Embree: could not create a geometry");
             break;
         }
-        if (p->kind == COIL_PRIM_SPHERE) st = build_sphere(ctx, g, geom, camera);
-        else if (p->kind == COIL_PRIM_MESH) st = build_mesh(ctx, g, geom);
-        else st = build_curves(ctx, g, geom, nsegs);
+        if (p->kind == COIL_PRIM_SPHERE) st = build_sphere(ctx, rt, g, geom, camera);
+        else if (p->kind == COIL_PRIM_MESH) st = build_mesh(ctx, rt, g, geom);
+        else st = build_curves(ctx, rt, g, geom, nsegs);
         if (st == COIL_OK) {
             rtcSetGeometryUserData(geom, g);
             if (g->transparent || g->one_sided) rtcSetGeometryIntersectFilterFunction(geom, intersect_filter);

@@ -33,6 +33,7 @@ struct coil_rt_scene {
     int ngeoms;
     coil_rt_geom *geoms;
     float epsilon;              /* shadow rays start this far out, relative to |P| + 1 */
+    double bytes;               /* geometry and BVH so far, for the memory limit */
     pthread_mutex_t error_lock;
     enum RTCError error_code;
     char error[COIL_ERROR_MAX];
