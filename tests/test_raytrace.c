@@ -18,9 +18,24 @@
 #include "shade/shading.h"
 #include "util/vecmath.h"
 
+/* A shader that makes an opaque surface half see-through, as an opacity
+ * map does: Oi = Os / 2. */
+static void halfopaque_shade(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env)
+{
+    (void)instance;
+    (void)env;
+    for (int p = 0; p < grid->count; p++) {
+        grid->Oi[p] = (coil_color){0.5f * grid->Os[p].r, 0.5f * grid->Os[p].g, 0.5f * grid->Os[p].b};
+        grid->Ci[p] = (coil_color){0.5f * grid->Oi[p].r, 0.1f * grid->Oi[p].g, 0.1f * grid->Oi[p].b};
+    }
+}
+
+static const coil_surface_shader_desc halfopaque = {"halfopaque", 0, NULL, halfopaque_shade};
+
 static coil_image *render_text(const char *text, coil_hider hider, int threads)
 {
     coil_context *ctx = coil_context_new();
+    assert_int_equal(coil_register_surface_shader(ctx, &halfopaque), COIL_OK);
     coil_scene *scene = NULL;
     coil_status st = coil_scene_load_string(ctx, text, "raytrace.rib", NULL, &scene);
     if (st != COIL_OK) fail_msg("load: %s", coil_context_error(ctx));
@@ -57,6 +72,8 @@ static const char *spheres_scene =
     "Polygon \"P\" [-4 -1 4  4 -1 4  4 -1 14  -4 -1 14]\n"
     "AttributeBegin\nTranslate -0.8 0 7\nColor [0.9 0.4 0.3]\nSphere 1 -1 1 360\nAttributeEnd\n"
     "AttributeBegin\nTranslate 1.2 -0.3 6\nColor [0.3 0.5 0.9]\nOpacity [0.5 0.5 0.5]\nSphere 0.6 -0.6 0.6 360\nAttributeEnd\n"
+    /* opaque by its Os, see-through by its shader: rays go on behind it */
+    "AttributeBegin\nSurface \"halfopaque\"\nPolygon \"P\" [-3 -3 4  0 -3 4  0 3 4  -3 3 4]\nAttributeEnd\n"
     "WorldEnd\n";
 
 static void both_hiders_agree(void **state)

@@ -541,8 +541,9 @@ static int cmp_layer(const void *a, const void *b)
 }
 
 int coil_rt_trace_layers(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, float tnear, float tfar,
-                         coil_rt_layer *layers)
+                         coil_rt_layer *layers, int *ends_opaque)
 {
+    *ends_opaque = 0;
     coil_rt_ray_context rc;
     rtcInitIntersectContext(&rc.base);
     rc.rt = rt;
@@ -565,6 +566,7 @@ int coil_rt_trace_layers(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, 
     if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
         if (n == COIL_RT_MAX_LAYERS) n--; /* the opaque surface closes the list */
         layers[n++] = (coil_rt_layer){rh.ray.tfar, rh.hit.u, rh.hit.v, rh.hit.geomID, rh.hit.primID};
+        *ends_opaque = 1;
     }
     return n;
 }
@@ -573,7 +575,8 @@ int coil_rt_trace_ray(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, flo
                       coil_rt_hit *hits, int max)
 {
     coil_rt_layer layers[COIL_RT_MAX_LAYERS];
-    int n = coil_rt_trace_layers(rt, org, dir, tnear, tfar, layers);
+    int opaque;
+    int n = coil_rt_trace_layers(rt, org, dir, tnear, tfar, layers, &opaque);
     if (n > max) n = max;
     for (int k = 0; k < n; k++) {
         memset(&hits[k], 0, sizeof hits[k]);

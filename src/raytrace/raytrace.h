@@ -56,6 +56,7 @@ typedef struct coil_rt_hit {
     unsigned primID;
     float t;                    /* camera-space depth */
     float u, v;                 /* Embree's hit parameters */
+    int ends_ray;               /* the opaque (by Os) surface that ended the ray */
     coil_color ci, oi;          /* shaded */
 } coil_rt_hit;
 

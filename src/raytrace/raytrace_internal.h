@@ -68,8 +68,9 @@ typedef struct coil_rt_shadow_context {
 coil_color coil_rt_hit_opacity(const coil_rt_geom *g, unsigned primID, float u, float v);
 
 /* Traces a primary ray into layers[COIL_RT_MAX_LAYERS]: nearest first,
- * ending with the opaque surface if there is one. Returns the count. */
+ * ending with the opaque surface if there is one (then *ends_opaque is
+ * 1). Returns the count. */
 int coil_rt_trace_layers(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, float tnear, float tfar,
-                         coil_rt_layer *layers);
+                         coil_rt_layer *layers, int *ends_opaque);
 
 #endif

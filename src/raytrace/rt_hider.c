@@ -99,47 +99,81 @@ static void shade_batch(coil_rt_tracer *t, const coil_sample_buffer *b, coil_sha
     stats->shaded_points += (uint64_t)n;
 }
 
-int coil_rt_trace_bucket(coil_rt_tracer *t, coil_sample_buffer *b, coil_shading_env *env, coil_render_stats *stats)
+/* Appends the layers of one ray of sample s, from tnear on. */
+static int trace_sample(coil_rt_tracer *t, const coil_sample_buffer *b, int s, float tnear)
+{
+    const coil_camera *cam = &t->rt->camera;
+    coil_vec3 org, dir;
+    coil_rt_camera_ray(cam, b->sx[s], b->sy[s], &org, &dir);
+    int opaque;
+    int n = coil_rt_trace_layers(t->rt, org, dir, tnear, cam->far_clip, t->layers, &opaque);
+    for (int k = 0; k < n; k++) {
+        const coil_rt_layer *l = &t->layers[k];
+        coil_rt_hit h = {.sample = s, .geom = (int)l->geom, .primID = l->primID, .t = l->t, .u = l->u, .v = l->v,
+                         .ends_ray = opaque && k == n - 1};
+        if (!push_hit(t, &h)) return 0;
+    }
+    return 1;
+}
+
+/* Shades hits [from, nhits), grouped by primitive (a counting sort keeps
+ * sample order within each) in grids of up to the grid size. */
+static int shade_hits(coil_rt_tracer *t, const coil_sample_buffer *b, coil_shading_env *env, size_t from,
+                      coil_render_stats *stats)
 {
     const coil_rt_scene *rt = t->rt;
-    const coil_camera *cam = &rt->camera;
-    t->nhits = 0;
-    for (int s = 0; s < b->nsamples; s++) {
-        coil_vec3 org, dir;
-        coil_rt_camera_ray(cam, b->sx[s], b->sy[s], &org, &dir);
-        int n = coil_rt_trace_layers(rt, org, dir, cam->near_clip, cam->far_clip, t->layers);
-        for (int k = 0; k < n; k++) {
-            const coil_rt_layer *l = &t->layers[k];
-            coil_rt_hit h = {.sample = s, .geom = (int)l->geom, .primID = l->primID, .t = l->t, .u = l->u, .v = l->v};
-            if (!push_hit(t, &h)) return 0;
-        }
-    }
-    /* group by primitive (a counting sort keeps sample order within each) */
-    if (t->nhits > t->order_cap) {
-        uint32_t *o = coil_realloc(t->order, t->nhits, sizeof *o);
+    size_t n = t->nhits - from;
+    if (n > t->order_cap) {
+        uint32_t *o = coil_realloc(t->order, n, sizeof *o);
         if (!o) return 0;
         t->order = o;
-        t->order_cap = t->nhits;
+        t->order_cap = n;
     }
     memset(t->geom_start, 0, ((size_t)rt->ngeoms + 1) * sizeof *t->geom_start);
-    for (size_t k = 0; k < t->nhits; k++) t->geom_start[t->hits[k].geom + 1]++;
+    for (size_t k = from; k < t->nhits; k++) t->geom_start[t->hits[k].geom + 1]++;
     for (int g = 0; g < rt->ngeoms; g++) t->geom_start[g + 1] += t->geom_start[g];
-    for (size_t k = 0; k < t->nhits; k++) t->order[t->geom_start[t->hits[k].geom]++] = (uint32_t)k;
+    for (size_t k = from; k < t->nhits; k++) t->order[t->geom_start[t->hits[k].geom]++] = (uint32_t)k;
     /* geom_start[g] now ends primitive g's run */
-    double t0 = now_seconds();
     size_t first = 0;
     int cap = t->batch.capacity < env->capacity ? t->batch.capacity : env->capacity;
     for (int g = 0; g < rt->ngeoms; g++) {
         size_t end = t->geom_start[g];
         while (first < end) {
-            int n = end - first > (size_t)cap ? cap : (int)(end - first);
-            shade_batch(t, b, env, first, n, stats);
-            first += (size_t)n;
+            int m = end - first > (size_t)cap ? cap : (int)(end - first);
+            shade_batch(t, b, env, first, m, stats);
+            first += (size_t)m;
         }
     }
-    /* the caller counts this bucket's time as sampling: shading is apart */
-    stats->seconds_shade += now_seconds() - t0;
-    stats->seconds_sample -= now_seconds() - t0;
+    return 1;
+}
+
+/* Rounds of continued rays: a surface opaque by its Os that its shader
+ * made see-through (an opacity map, the null shader) lets the ray go on
+ * behind it. */
+#define CONTINUATIONS 8
+
+int coil_rt_trace_bucket(coil_rt_tracer *t, coil_sample_buffer *b, coil_shading_env *env, coil_render_stats *stats)
+{
+    t->nhits = 0;
+    for (int s = 0; s < b->nsamples; s++)
+        if (!trace_sample(t, b, s, t->rt->camera.near_clip)) return 0;
+    size_t from = 0;
+    for (int round = 0;; round++) {
+        double t0 = now_seconds();
+        if (!shade_hits(t, b, env, from, stats)) return 0;
+        /* the caller counts this bucket's time as sampling: shading is apart */
+        stats->seconds_shade += now_seconds() - t0;
+        stats->seconds_sample -= now_seconds() - t0;
+        size_t end = t->nhits;
+        for (size_t k = from; k < end && round < CONTINUATIONS; k++) {
+            coil_rt_hit h = t->hits[k];
+            if (!h.ends_ray || coil_minf(h.oi.r, coil_minf(h.oi.g, h.oi.b)) >= 1.0f) continue;
+            t->hits[k].ends_ray = 0;
+            if (!trace_sample(t, b, h.sample, h.t + 1e-5f * (h.t + 1.0f))) return 0;
+        }
+        if (t->nhits == end) break;
+        from = end;
+    }
     for (size_t k = 0; k < t->nhits; k++) {
         const coil_rt_hit *h = &t->hits[k];
         coil_samples_store(b, h->sample, h->t, h->ci, h->oi);
