@@ -11,7 +11,7 @@
 #include "geometry/mesh_data.h"
 #include "hair/head_sdf.h"
 #include "image/image.h"
-#include "raytrace/rt_head.h"
+#include "hair/head_embree.h"
 #include "raytrace/raytrace_internal.h"
 #include "reyes/grid.h"
 #include "scene/scene.h"
@@ -344,9 +344,9 @@ static void head_queries_match_the_grid(void **state)
     char err[256];
     assert_int_equal(coil_head_build(1, &m, err, sizeof err), COIL_OK);
     coil_head_sdf sdf;
-    coil_rt_head *rt = NULL;
-    assert_int_equal(coil_head_sdf_build(&m, (size_t)1 << 30, &sdf, err, sizeof err), COIL_OK);
-    assert_int_equal(coil_rt_head_build(&m, (size_t)1 << 30, &rt, err, sizeof err), COIL_OK);
+    coil_head_embree *rt = NULL;
+    assert_int_equal(coil_head_sdf_build_grid(&m, (size_t)1 << 30, &sdf, err, sizeof err), COIL_OK);
+    assert_int_equal(coil_head_embree_build(&m, (size_t)1 << 30, &rt, err, sizeof err), COIL_OK);
     unsigned seed = 7u;
     int inside = 0, near = 0;
     for (int k = 0; k < 400; k++) {
@@ -356,10 +356,10 @@ static void head_queries_match_the_grid(void **state)
             c[a] = -1.2f + 2.4f * (float)(seed >> 8) / 16777216.0f;
         }
         coil_vec3 p = v3(c[0] * 0.7f, 0.3f + c[1], c[2] * 0.8f);
-        coil_head_hit a = coil_head_sdf_query(&sdf, p), b = coil_rt_head_query(rt, p);
+        coil_head_hit a = coil_head_sdf_query(&sdf, p), b = coil_head_embree_query(rt, p);
         assert_near(b.distance, a.distance, 1e-5);
         coil_head_hit ha, hb;
-        int wa = coil_head_sdf_within(&sdf, p, 0.05f, &ha), wb = coil_rt_head_within(rt, p, 0.05f, &hb);
+        int wa = coil_head_sdf_within(&sdf, p, 0.05f, &ha), wb = coil_head_embree_within(rt, p, 0.05f, &hb);
         assert_int_equal(wa, wb);
         if (wa) assert_near(hb.distance, ha.distance, 1e-5);
         inside += a.distance < 0.0f;
@@ -367,7 +367,7 @@ static void head_queries_match_the_grid(void **state)
     }
     /* the points tried both sides of the surface */
     assert_true(inside > 10 && near > inside);
-    coil_rt_head_free(rt);
+    coil_head_embree_free(rt);
     coil_head_sdf_free(&sdf);
     coil_mesh_data_free(&m);
 }

@@ -30,7 +30,7 @@
 #include "coil/coil.h"
 #include "geometry/mesh_data.h"
 #include "hair/head_sdf.h"
-#include "raytrace/rt_head.h"
+#include "hair/head_embree.h"
 #include "scene/scene.h"
 
 typedef struct bench_args {
@@ -610,12 +610,12 @@ static void bench_head_queries(int runs)
     char err[256];
     if (coil_head_build(2, &m, err, sizeof err) != COIL_OK || !coil_mesh_compute_normals(&m)) exit(1);
     coil_head_sdf sdf;
-    coil_rt_head *rt = NULL;
+    coil_head_embree *rt = NULL;
     double t0 = seconds_now();
-    if (coil_head_sdf_build(&m, (size_t)1 << 32, &sdf, err, sizeof err) != COIL_OK) exit(1);
+    if (coil_head_sdf_build_grid(&m, (size_t)1 << 32, &sdf, err, sizeof err) != COIL_OK) exit(1);
     double build_sdf = seconds_now() - t0;
     t0 = seconds_now();
-    if (coil_rt_head_build(&m, (size_t)1 << 32, &rt, err, sizeof err) != COIL_OK) {
+    if (coil_head_embree_build(&m, (size_t)1 << 32, &rt, err, sizeof err) != COIL_OK) {
         fprintf(stderr, "coil-bench: %s\n", err);
         exit(1);
     }
@@ -627,7 +627,7 @@ static void bench_head_queries(int runs)
     int sign_sdf = 0, sign_rt = 0, checked = 0;
     for (int k = 0; k < n; k += 20, checked++) {
         float exact = exact_distance(&m, p[k]);
-        float a = coil_head_sdf_query(&sdf, p[k]).distance, b = coil_rt_head_query(rt, p[k]).distance;
+        float a = coil_head_sdf_query(&sdf, p[k]).distance, b = coil_head_embree_query(rt, p[k]).distance;
         if (fabs(fabs(a) - fabs(exact)) > worst_sdf) worst_sdf = fabs(fabs(a) - fabs(exact));
         if (fabs(fabs(b) - fabs(exact)) > worst_rt) worst_rt = fabs(fabs(b) - fabs(exact));
         sign_sdf += (a < 0) != (exact < 0);
@@ -642,7 +642,7 @@ static void bench_head_queries(int runs)
         for (int k = 0; k < n; k++) found_sdf += coil_head_sdf_within(&sdf, p[k], 0.01f, &hit);
         ts[i] = seconds_now() - t0;
         t0 = seconds_now();
-        for (int k = 0; k < n; k++) found_rt += coil_rt_head_within(rt, p[k], 0.01f, &hit);
+        for (int k = 0; k < n; k++) found_rt += coil_head_embree_within(rt, p[k], 0.01f, &hit);
         tr[i] = seconds_now() - t0;
     }
     printf("          head queries, built-in head detail 2 (%d triangles), %d hair-like points:\n"
@@ -653,7 +653,7 @@ static void bench_head_queries(int runs)
            m.ntris, n, build_sdf, median(ts, runs), found_sdf, worst_sdf, sign_sdf, checked, build_rt,
            median(tr, runs), found_rt, worst_rt, sign_rt, checked);
     free(p);
-    coil_rt_head_free(rt);
+    coil_head_embree_free(rt);
     coil_head_sdf_free(&sdf);
     coil_mesh_data_free(&m);
 }

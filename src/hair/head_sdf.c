@@ -1,4 +1,5 @@
 #include "hair/head_sdf.h"
+#include "hair/head_embree.h"
 
 #include <float.h>
 #include <limits.h>
@@ -61,6 +62,7 @@ coil_vec3 coil_closest_point_triangle(coil_vec3 p, coil_vec3 a, coil_vec3 b, coi
 
 void coil_head_sdf_free(coil_head_sdf *sdf)
 {
+    coil_head_embree_free(sdf->embree);
     free(sdf->P);
     free(sdf->face_N);
     free(sdf->cell_start);
@@ -135,6 +137,15 @@ static int classify_cells(coil_head_sdf *s)
 
 coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit, coil_head_sdf *out,
                                 char *err, size_t errlen)
+{
+    coil_status st = coil_head_sdf_build_grid(mesh, memory_limit, out, err, errlen);
+    if (st == COIL_OK) st = coil_head_embree_build(mesh, memory_limit, &out->embree, err, errlen);
+    if (st != COIL_OK) coil_head_sdf_free(out);
+    return st;
+}
+
+coil_status coil_head_sdf_build_grid(const coil_mesh_data *mesh, size_t memory_limit, coil_head_sdf *out,
+                                     char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
     if (!mesh || mesh->ntris <= 0 || mesh->nverts <= 0 || !mesh->P || !mesh->tris) {
@@ -274,6 +285,7 @@ static void visit_cell(const coil_head_sdf *s, coil_vec3 p, int x, int y, int z,
 
 coil_head_hit coil_head_sdf_query(const coil_head_sdf *s, coil_vec3 p)
 {
+    if (s->embree) return coil_head_embree_query(s->embree, p);
     nearest best = {FLT_MAX, 0.0f, p, -1};
     int finite = isfinite(p.x) && isfinite(p.y) && isfinite(p.z);
     int c[3] = {cell_coord(p.x, s->lo.x, s->cell.x, s->nx), cell_coord(p.y, s->lo.y, s->cell.y, s->ny),
@@ -329,6 +341,7 @@ static float box_distance(const coil_head_sdf *s, coil_vec3 p)
 
 int coil_head_sdf_within(const coil_head_sdf *s, coil_vec3 p, float radius, coil_head_hit *hit)
 {
+    if (s->embree) return coil_head_embree_within(s->embree, p, radius, hit);
     if (!isfinite(p.x) || !isfinite(p.y) || !isfinite(p.z)) return 0;
     float outside_box = box_distance(s, p);
     if (outside_box >= radius) return 0; /* the box holds the whole mesh */

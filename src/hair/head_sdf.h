@@ -24,6 +24,10 @@ typedef struct coil_head_sdf {
     int *cell_start;         /* nx*ny*nz + 1 offsets into cell_tris */
     int *cell_tris;
     unsigned char *cell_state; /* per cell: COIL_HEAD_CELL_* */
+    /* The head as an Embree scene (hair/head_embree.h), which answers the
+     * queries when present: the same exact results, several times faster
+     * (coil-bench --only raytrace). NULL: the grid answers. */
+    struct coil_head_embree *embree;
 } coil_head_sdf;
 
 /* Cells that hold triangles, and empty cells outside or enclosed by the
@@ -40,11 +44,15 @@ typedef struct coil_head_hit {
     int tri;                 /* its index in coil_head_sdf.P / face_N */
 } coil_head_hit;
 
-/* Builds the grid (about 2 triangles per cell). Zero-area triangles are
- * skipped. Errors: no triangles, indices out of range (COIL_ERROR_INPUT);
- * over memory_limit (COIL_ERROR_LIMIT). */
+/* Builds the grid (about 2 triangles per cell) and the Embree scene that
+ * answers the queries. Zero-area triangles are skipped. Errors: no
+ * triangles, indices out of range (COIL_ERROR_INPUT); over memory_limit
+ * (COIL_ERROR_LIMIT); Embree's own (COIL_ERROR_RENDER). */
 coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit, coil_head_sdf *out,
                                 char *err, size_t errlen);
+/* The grid alone (the hand-written search), for comparisons. */
+coil_status coil_head_sdf_build_grid(const coil_mesh_data *mesh, size_t memory_limit, coil_head_sdf *out,
+                                     char *err, size_t errlen);
 void coil_head_sdf_free(coil_head_sdf *sdf);
 
 /* The signed distance from p to the head, and where it was measured. A

@@ -4,6 +4,7 @@ coil_sources += files(
   'control.c',
   'curves.c',
   'duplicate.c',
+  'head_embree.c',
   'head_sdf.c',
   'interpolate.c',
   'polyline.c',

@@ -1,1 +1,1 @@
-coil_sources += files('raytrace.c', 'rt_hider.c', 'rt_shadow.c', 'rt_head.c')
+coil_sources += files('raytrace.c', 'rt_hider.c', 'rt_shadow.c')

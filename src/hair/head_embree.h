@@ -1,10 +1,11 @@
 /* The head as an Embree scene for closest-point (rtcPointQuery) and ray
  * queries, with the interface of the collision grid (hair/head_sdf.h):
  * the same results (distance, closest point, face normal, sign from the
- * nearest face) for the same points, so either can keep hair out of the
- * head. coil-bench --only raytrace compares their accuracy and time. */
-#ifndef COIL_RAYTRACE_RT_HEAD_H
-#define COIL_RAYTRACE_RT_HEAD_H
+ * nearest face) for the same points. coil_head_sdf_build makes one and
+ * the collision passes' queries go to it (several times faster than the
+ * grid: coil-bench --only raytrace). Queries are safe from many threads. */
+#ifndef COIL_HAIR_HEAD_EMBREE_H
+#define COIL_HAIR_HEAD_EMBREE_H
 
 #include <stddef.h>
 
@@ -12,19 +13,19 @@
 #include "geometry/mesh_data.h"
 #include "hair/head_sdf.h"
 
-typedef struct coil_rt_head coil_rt_head;
+typedef struct coil_head_embree coil_head_embree;
 
 /* Builds the query scene (its own Embree device). Errors as
  * coil_head_sdf_build, plus Embree's own (COIL_ERROR_RENDER). */
-coil_status coil_rt_head_build(const coil_mesh_data *mesh, size_t memory_limit, coil_rt_head **out, char *err,
+coil_status coil_head_embree_build(const coil_mesh_data *mesh, size_t memory_limit, coil_head_embree **out, char *err,
                                size_t errlen);
-void coil_rt_head_free(coil_rt_head *h);
+void coil_head_embree_free(coil_head_embree *h);
 
 /* As coil_head_sdf_query: signed distance, closest point, normal. */
-coil_head_hit coil_rt_head_query(const coil_rt_head *h, coil_vec3 p);
+coil_head_hit coil_head_embree_query(const coil_head_embree *h, coil_vec3 p);
 
 /* As coil_head_sdf_within: 1 and *hit if p is inside the head (by a ray:
  * the first face it meets faces away) or nearer than radius. */
-int coil_rt_head_within(const coil_rt_head *h, coil_vec3 p, float radius, coil_head_hit *hit);
+int coil_head_embree_within(const coil_head_embree *h, coil_vec3 p, float radius, coil_head_hit *hit);
 
 #endif

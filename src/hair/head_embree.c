@@ -1,9 +1,7 @@
-/* The head as an Embree scene for geometry queries (issue 12, "geometry
- * queries for hair"): closest points by rtcPointQuery and inside/outside
- * by a ray, answering the questions of the hand-written collision grid
- * (hair/head_sdf.h) with the same results, so the two can be compared
- * (coil-bench --only raytrace) and either serve the hair passes. */
-#include "raytrace/rt_head.h"
+/* The head as an Embree scene for geometry queries: closest points by
+ * rtcPointQuery and inside/outside by a ray, answering the questions of the
+ * hand-written collision grid (hair/head_sdf.h) with the same results. */
+#include "hair/head_embree.h"
 
 #include <embree3/rtcore.h>
 #include <float.h>
@@ -15,7 +13,7 @@
 #include "util/mem.h"
 #include "util/vecmath.h"
 
-struct coil_rt_head {
+struct coil_head_embree {
     RTCDevice device;
     RTCScene scene;
     int ntris;
@@ -27,13 +25,13 @@ struct coil_rt_head {
 
 static void on_error(void *user, enum RTCError code, const char *str)
 {
-    coil_rt_head *h = user;
+    coil_head_embree *h = user;
     if (h->error) return; /* building is single-threaded: no lock needed */
     h->error = 1;
     snprintf(h->message, sizeof h->message, "Embree error %d: %s", (int)code, str ? str : "");
 }
 
-void coil_rt_head_free(coil_rt_head *h)
+void coil_head_embree_free(coil_head_embree *h)
 {
     if (!h) return;
     if (h->scene) rtcReleaseScene(h->scene);
@@ -43,7 +41,7 @@ void coil_rt_head_free(coil_rt_head *h)
     free(h);
 }
 
-coil_status coil_rt_head_build(const coil_mesh_data *mesh, size_t memory_limit, coil_rt_head **out, char *err,
+coil_status coil_head_embree_build(const coil_mesh_data *mesh, size_t memory_limit, coil_head_embree **out, char *err,
                                size_t errlen)
 {
     *out = NULL;
@@ -55,7 +53,7 @@ coil_status coil_rt_head_build(const coil_mesh_data *mesh, size_t memory_limit, 
         snprintf(err, errlen, "the head's query scene is over the memory limit");
         return COIL_ERROR_LIMIT;
     }
-    coil_rt_head *h = coil_calloc(1, sizeof *h);
+    coil_head_embree *h = coil_calloc(1, sizeof *h);
     if (!h) goto nomem;
     h->P = coil_alloc((size_t)mesh->ntris * 3, sizeof *h->P);
     h->face_N = coil_alloc((size_t)mesh->ntris, sizeof *h->face_N);
@@ -64,7 +62,7 @@ coil_status coil_rt_head_build(const coil_mesh_data *mesh, size_t memory_limit, 
         const int *idx = &mesh->tris[3 * t];
         for (int k = 0; k < 3; k++) {
             if (idx[k] < 0 || idx[k] >= mesh->nverts) {
-                coil_rt_head_free(h);
+                coil_head_embree_free(h);
                 snprintf(err, errlen, "head triangle %d: vertex index out of range", t);
                 return COIL_ERROR_INPUT;
             }
@@ -77,7 +75,7 @@ coil_status coil_rt_head_build(const coil_mesh_data *mesh, size_t memory_limit, 
     h->ntris = mesh->ntris;
     h->device = rtcNewDevice("threads=1,set_affinity=0,verbose=0");
     if (!h->device) {
-        coil_rt_head_free(h);
+        coil_head_embree_free(h);
         snprintf(err, errlen, "Embree: could not create a device");
         return COIL_ERROR_RENDER;
     }
@@ -104,14 +102,14 @@ coil_status coil_rt_head_build(const coil_mesh_data *mesh, size_t memory_limit, 
     rtcCommitScene(h->scene);
     if (h->error || !V || !I) {
         snprintf(err, errlen, "%s", h->error ? h->message : "Embree: out of memory for the head");
-        coil_rt_head_free(h);
+        coil_head_embree_free(h);
         return COIL_ERROR_RENDER;
     }
     *out = h;
     return COIL_OK;
 
 nomem:
-    coil_rt_head_free(h);
+    coil_head_embree_free(h);
     snprintf(err, errlen, "out of memory for the head's query scene");
     return COIL_ERROR_NOMEM;
 }
@@ -120,7 +118,7 @@ nomem:
  * among equally near triangles, the one whose normal is most nearly
  * parallel to p - closest decides the sign. */
 typedef struct nearest {
-    const coil_rt_head *head;
+    const coil_head_embree *head;
     coil_vec3 p;
     float d2, align;
     coil_vec3 closest;
@@ -130,7 +128,7 @@ typedef struct nearest {
 static bool visit(struct RTCPointQueryFunctionArguments *args)
 {
     nearest *best = args->userPtr;
-    const coil_rt_head *h = best->head;
+    const coil_head_embree *h = best->head;
     int t = (int)args->primID;
     coil_vec3 bary;
     coil_vec3 q = coil_closest_point_triangle(best->p, h->P[3 * t], h->P[3 * t + 1], h->P[3 * t + 2], &bary);
@@ -155,7 +153,7 @@ static bool visit(struct RTCPointQueryFunctionArguments *args)
     return false;
 }
 
-static int nearest_within(const coil_rt_head *h, coil_vec3 p, float radius, nearest *best)
+static int nearest_within(const coil_head_embree *h, coil_vec3 p, float radius, nearest *best)
 {
     best->head = h;
     best->p = p;
@@ -175,7 +173,7 @@ static int nearest_within(const coil_rt_head *h, coil_vec3 p, float radius, near
     return best->tri >= 0;
 }
 
-static coil_head_hit hit_of(const coil_rt_head *h, const nearest *best)
+static coil_head_hit hit_of(const coil_head_embree *h, const nearest *best)
 {
     coil_head_hit hit;
     hit.tri = best->tri;
@@ -186,7 +184,7 @@ static coil_head_hit hit_of(const coil_rt_head *h, const nearest *best)
     return hit;
 }
 
-coil_head_hit coil_rt_head_query(const coil_rt_head *h, coil_vec3 p)
+coil_head_hit coil_head_embree_query(const coil_head_embree *h, coil_vec3 p)
 {
     nearest best;
     if (!isfinite(p.x) || !isfinite(p.y) || !isfinite(p.z) || !nearest_within(h, p, INFINITY, &best)) {
@@ -197,7 +195,7 @@ coil_head_hit coil_rt_head_query(const coil_rt_head *h, coil_vec3 p)
 }
 
 /* Inside a closed head: the first surface a ray meets faces away from it. */
-static int inside(const coil_rt_head *h, coil_vec3 p)
+static int inside(const coil_head_embree *h, coil_vec3 p)
 {
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -219,7 +217,7 @@ static int inside(const coil_rt_head *h, coil_vec3 p)
     return n.x * rh.ray.dir_x + n.y * rh.ray.dir_y + n.z * rh.ray.dir_z > 0.0f;
 }
 
-int coil_rt_head_within(const coil_rt_head *h, coil_vec3 p, float radius, coil_head_hit *hit)
+int coil_head_embree_within(const coil_head_embree *h, coil_vec3 p, float radius, coil_head_hit *hit)
 {
     if (!isfinite(p.x) || !isfinite(p.y) || !isfinite(p.z)) return 0;
     nearest best;
@@ -228,6 +226,6 @@ int coil_rt_head_within(const coil_rt_head *h, coil_vec3 p, float radius, coil_h
         return 1;
     }
     if (!inside(h, p)) return 0;
-    *hit = coil_rt_head_query(h, p); /* deep inside: find the way out */
+    *hit = coil_head_embree_query(h, p); /* deep inside: find the way out */
     return 1;
 }
