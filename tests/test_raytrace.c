@@ -17,6 +17,7 @@
 #include "scene/scene.h"
 #include "shade/shading.h"
 #include "util/vecmath.h"
+#include "scene_fixture.h"
 
 /* A shader that makes an opaque surface half see-through, as an opacity
  * map does: Oi = Os / 2. */
@@ -113,75 +114,12 @@ static void same_image_for_any_thread_count(void **state)
 
 /* ---- scenes built by hand ---------------------------------------------- */
 
-typedef struct fixture {
-    coil_context *ctx;
-    coil_scene *scene;
-    coil_attributes *attr;
-} fixture;
-
-static fixture *make_fixture(void)
-{
-    fixture *f = calloc(1, sizeof *f);
-    f->ctx = coil_context_new();
-    f->scene = coil_scene_alloc();
-    f->attr = coil_arena_alloc(&f->scene->arena, 1, sizeof *f->attr);
-    f->attr->color = rgb(1, 1, 1);
-    f->attr->opacity = rgb(1, 1, 1);
-    f->attr->shading_rate = 1;
-    f->attr->two_sided = 1;
-    return f;
-}
-
-static void free_fixture(fixture *f)
-{
-    coil_scene_free(f->scene);
-    coil_context_free(f->ctx);
-    free(f);
-}
-
 static coil_attributes *with_opacity(fixture *f, float alpha)
 {
     coil_attributes *a = coil_arena_alloc(&f->scene->arena, 1, sizeof *a);
     *a = *f->attr;
     a->opacity = rgb(alpha, alpha, alpha);
     return a;
-}
-
-/* A square in the plane y = height, side 2*half, centred on (0, height, 10). */
-static void add_square(fixture *f, float height, float half, const coil_attributes *attr)
-{
-    coil_vec3 *P = coil_arena_alloc(&f->scene->arena, 4, sizeof *P);
-    int *tris = coil_arena_alloc(&f->scene->arena, 6, sizeof *tris);
-    coil_mesh *m = coil_arena_alloc(&f->scene->arena, 1, sizeof *m);
-    P[0] = v3(-half, height, 10 - half);
-    P[1] = v3(half, height, 10 - half);
-    P[2] = v3(half, height, 10 + half);
-    P[3] = v3(-half, height, 10 + half);
-    int t[6] = {0, 1, 2, 0, 2, 3};
-    memcpy(tris, t, sizeof t);
-    m->nverts = 4;
-    m->ntris = 2;
-    m->P = P;
-    m->tris = tris;
-    coil_primitive *p = coil_scene_add_primitive(f->scene);
-    p->kind = COIL_PRIM_MESH;
-    p->attr = attr;
-    p->u.mesh = m;
-}
-
-static void add_sphere(fixture *f, coil_vec3 centre, float radius)
-{
-    coil_sphere *s = coil_arena_alloc(&f->scene->arena, 1, sizeof *s);
-    s->radius = radius;
-    s->zmin = -radius;
-    s->zmax = radius;
-    s->thetamax = 360;
-    s->to_camera = mat4_translate(centre.x, centre.y, centre.z);
-    mat4_invert(s->to_camera, &s->from_camera);
-    coil_primitive *p = coil_scene_add_primitive(f->scene);
-    p->kind = COIL_PRIM_SPHERE;
-    p->attr = f->attr;
-    p->u.sphere = s;
 }
 
 /* One linear curve through points P[n] of constant width w. */
