@@ -1,1 +1,1 @@
-coil_sources += files('raytrace.c', 'rt_hider.c', 'rt_shadow.c')
+coil_sources += files('raytrace.c', 'rt_shadow.c')

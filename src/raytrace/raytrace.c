@@ -518,6 +518,12 @@ coil_status coil_rt_scene_build(coil_context *ctx, const coil_scene *scene, cons
     return COIL_OK;
 }
 
+const coil_camera *coil_rt_scene_camera(const coil_rt_scene *rt) { return &rt->camera; }
+
+const coil_primitive *coil_rt_scene_primitive(const coil_rt_scene *rt, int geom) { return rt->geoms[geom].prim; }
+
+int coil_rt_scene_geometry_count(const coil_rt_scene *rt) { return rt->ngeoms; }
+
 /* ---- single rays ------------------------------------------------------ */
 
 void coil_rt_camera_ray(const coil_camera *cam, float rx, float ry, coil_vec3 *org, coil_vec3 *dir)

@@ -20,7 +20,6 @@
 
 #include "coil/coil.h"
 #include "core/context.h"
-#include "hide/hider.h"
 #include "reyes/camera.h"
 #include "reyes/grid.h"
 #include "scene/scene.h"
@@ -60,32 +59,6 @@ typedef struct coil_rt_hit {
     coil_color ci, oi;          /* shaded */
 } coil_rt_hit;
 
-/* One per rendering thread. */
-typedef struct coil_rt_tracer {
-    const coil_rt_scene *rt;
-    coil_grid batch;            /* the shading grid (structure of arrays) */
-    coil_grid eval;             /* 2x2 scratch for one patch evaluation */
-    coil_rt_hit *hits;
-    size_t nhits, cap;
-    uint32_t *order;            /* hits grouped by primitive, for shading */
-    size_t order_cap;
-    uint32_t *geom_start;       /* per primitive + 1 */
-    struct coil_rt_layer *layers; /* per-ray scratch: COIL_RT_MAX_LAYERS records */
-} coil_rt_tracer;
-
-/* Returns 0 if out of memory. grid_size bounds a shading grid, as for REYES. */
-int coil_rt_tracer_init(coil_rt_tracer *t, const coil_rt_scene *rt, int grid_size);
-void coil_rt_tracer_free(coil_rt_tracer *t);
-
-/* Traces a ray through every sample of the bucket buffer `b` (after
- * coil_samples_begin), shades the hits in grids of up to grid_size points
- * with the primitives' surface shaders, and stores colour and opacity in
- * `b` as the REYES hider would (opaque depth, transparent fragments), so
- * coil_samples_resolve and coil_samples_filter finish the bucket. Returns 0
- * if out of memory. */
-int coil_rt_trace_bucket(coil_rt_tracer *t, coil_sample_buffer *b, coil_shading_env *env,
-                         coil_render_stats *stats);
-
 /* The raster point (rx, ry) of `camera` as a camera-space ray whose
  * parameter is camera-space depth (dir.z = 1). */
 void coil_rt_camera_ray(const coil_camera *camera, float rx, float ry, coil_vec3 *org, coil_vec3 *dir);
@@ -101,6 +74,25 @@ int coil_rt_trace_ray(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, flo
  * size in camera space that the hit's sample stands for). */
 void coil_rt_hit_geometry(const coil_rt_scene *rt, const coil_rt_hit *hit, coil_vec3 org, coil_vec3 dir,
                           float width, coil_grid *eval, coil_grid *g, int k);
+
+/* A hit along a ray, before shading. */
+typedef struct coil_rt_layer {
+    float t, u, v;
+    unsigned geom, primID;
+} coil_rt_layer;
+
+/* Traces a primary ray into layers[COIL_RT_MAX_LAYERS]: nearest first,
+ * ending with the opaque surface if there is one (then *ends_opaque is
+ * 1). Returns the count. */
+int coil_rt_trace_layers(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, float tnear, float tfar,
+                         coil_rt_layer *layers, int *ends_opaque);
+
+/* The camera the scene was built for (camera rays, footprints). */
+const coil_camera *coil_rt_scene_camera(const coil_rt_scene *rt);
+/* The primitive behind Embree geometry `geom`. */
+const coil_primitive *coil_rt_scene_primitive(const coil_rt_scene *rt, int geom);
+/* Embree geometries: one per primitive of the scene. */
+int coil_rt_scene_geometry_count(const coil_rt_scene *rt);
 
 /* ---- shadow rays ------------------------------------------------------- */
 

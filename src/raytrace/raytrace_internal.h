@@ -39,12 +39,6 @@ struct coil_rt_scene {
     char error[COIL_ERROR_MAX];
 };
 
-/* A hit along a ray, before shading. */
-typedef struct coil_rt_layer {
-    float t, u, v;
-    unsigned geom, primID;
-} coil_rt_layer;
-
 /* The intersect context of a primary ray (Embree passes it to the
  * filters; the base must come first). */
 typedef struct coil_rt_ray_context {
@@ -66,11 +60,5 @@ typedef struct coil_rt_shadow_context {
 
 /* Opacity of geometry g at Embree hit (primID, u, v). */
 coil_color coil_rt_hit_opacity(const coil_rt_geom *g, unsigned primID, float u, float v);
-
-/* Traces a primary ray into layers[COIL_RT_MAX_LAYERS]: nearest first,
- * ending with the opaque surface if there is one (then *ends_opaque is
- * 1). Returns the count. */
-int coil_rt_trace_layers(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, float tnear, float tfar,
-                         coil_rt_layer *layers, int *ends_opaque);
 
 #endif

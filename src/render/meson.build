@@ -1,1 +1,1 @@
-coil_sources += files('render.c')
+coil_sources += files('render.c', 'raytrace_hider.c')

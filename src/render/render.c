@@ -21,6 +21,7 @@
 #include "hide/hider.h"
 #include "image/image.h"
 #include "raytrace/raytrace.h"
+#include "render/raytrace_hider.h"
 #include "render/render.h"
 #include "reyes/dice.h"
 #include "shade/shading.h"

@@ -10,7 +10,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "raytrace/raytrace_internal.h"
+#include "render/raytrace_hider.h"
 #include "shade/shading.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -19,7 +19,7 @@ int coil_rt_tracer_init(coil_rt_tracer *t, const coil_rt_scene *rt, int grid_siz
 {
     memset(t, 0, sizeof *t);
     t->rt = rt;
-    t->geom_start = coil_calloc((size_t)rt->ngeoms + 1, sizeof *t->geom_start);
+    t->geom_start = coil_calloc((size_t)coil_rt_scene_geometry_count(rt) + 1, sizeof *t->geom_start);
     t->layers = coil_alloc(COIL_RT_MAX_LAYERS, sizeof *t->layers);
     if (!t->geom_start || !t->layers || !coil_grid_init(&t->batch, grid_size) || !coil_grid_init(&t->eval, 4)) {
         coil_rt_tracer_free(t);
@@ -72,9 +72,9 @@ static void shade_batch(coil_rt_tracer *t, const coil_sample_buffer *b, coil_sha
                         int n, coil_render_stats *stats)
 {
     const coil_rt_scene *rt = t->rt;
-    const coil_camera *cam = &rt->camera;
+    const coil_camera *cam = coil_rt_scene_camera(rt);
     coil_grid *g = &t->batch;
-    const coil_primitive *prim = rt->geoms[t->hits[t->order[first]].geom].prim;
+    const coil_primitive *prim = coil_rt_scene_primitive(rt, t->hits[t->order[first]].geom);
     for (int k = 0; k < n; k++) {
         const coil_rt_hit *h = &t->hits[t->order[first + (size_t)k]];
         coil_vec3 org, dir;
@@ -102,7 +102,7 @@ static void shade_batch(coil_rt_tracer *t, const coil_sample_buffer *b, coil_sha
 /* Appends the layers of one ray of sample s, from tnear on. */
 static int trace_sample(coil_rt_tracer *t, const coil_sample_buffer *b, int s, float tnear)
 {
-    const coil_camera *cam = &t->rt->camera;
+    const coil_camera *cam = coil_rt_scene_camera(t->rt);
     coil_vec3 org, dir;
     coil_rt_camera_ray(cam, b->sx[s], b->sy[s], &org, &dir);
     int opaque;
@@ -121,7 +121,7 @@ static int trace_sample(coil_rt_tracer *t, const coil_sample_buffer *b, int s, f
 static int shade_hits(coil_rt_tracer *t, const coil_sample_buffer *b, coil_shading_env *env, size_t from,
                       coil_render_stats *stats)
 {
-    const coil_rt_scene *rt = t->rt;
+    int ngeoms = coil_rt_scene_geometry_count(t->rt);
     size_t n = t->nhits - from;
     if (n > t->order_cap) {
         uint32_t *o = coil_realloc(t->order, n, sizeof *o);
@@ -129,14 +129,14 @@ static int shade_hits(coil_rt_tracer *t, const coil_sample_buffer *b, coil_shadi
         t->order = o;
         t->order_cap = n;
     }
-    memset(t->geom_start, 0, ((size_t)rt->ngeoms + 1) * sizeof *t->geom_start);
+    memset(t->geom_start, 0, ((size_t)ngeoms + 1) * sizeof *t->geom_start);
     for (size_t k = from; k < t->nhits; k++) t->geom_start[t->hits[k].geom + 1]++;
-    for (int g = 0; g < rt->ngeoms; g++) t->geom_start[g + 1] += t->geom_start[g];
+    for (int g = 0; g < ngeoms; g++) t->geom_start[g + 1] += t->geom_start[g];
     for (size_t k = from; k < t->nhits; k++) t->order[t->geom_start[t->hits[k].geom]++] = (uint32_t)k;
     /* geom_start[g] now ends primitive g's run */
     size_t first = 0;
     int cap = t->batch.capacity < env->capacity ? t->batch.capacity : env->capacity;
-    for (int g = 0; g < rt->ngeoms; g++) {
+    for (int g = 0; g < ngeoms; g++) {
         size_t end = t->geom_start[g];
         while (first < end) {
             int m = end - first > (size_t)cap ? cap : (int)(end - first);
@@ -156,7 +156,7 @@ int coil_rt_trace_bucket(coil_rt_tracer *t, coil_sample_buffer *b, coil_shading_
 {
     t->nhits = 0;
     for (int s = 0; s < b->nsamples; s++)
-        if (!trace_sample(t, b, s, t->rt->camera.near_clip)) return 0;
+        if (!trace_sample(t, b, s, coil_rt_scene_camera(t->rt)->near_clip)) return 0;
     size_t from = 0;
     for (int round = 0;; round++) {
         double t0 = now_seconds();
