@@ -513,10 +513,12 @@ static coil_scene *rt_case_load(coil_context *ctx, const rt_case *c)
 }
 
 /* One render of a loaded scene by `hider` on one thread; the image and the stats. */
-static coil_image *render_hider(coil_context *ctx, const coil_scene *scene, coil_hider hider, coil_render_stats *st)
+static coil_image *render_shadowed(coil_context *ctx, const coil_scene *scene, coil_hider hider, int rays,
+                                   coil_render_stats *st)
 {
     coil_render_settings s;
     coil_render_settings_init(&s);
+    s.raytrace_shadows = rays;
     s.threads = 1;
     s.write_files = 0;
     s.hider = hider;
@@ -527,6 +529,11 @@ static coil_image *render_hider(coil_context *ctx, const coil_scene *scene, coil
         exit(1);
     }
     return img;
+}
+
+static coil_image *render_hider(coil_context *ctx, const coil_scene *scene, coil_hider hider, coil_render_stats *st)
+{
+    return render_shadowed(ctx, scene, hider, 0, st);
 }
 
 /* Mean absolute difference of the colour channels, and the fraction of
@@ -716,6 +723,24 @@ static void bench_raytrace(const bench_args *a)
         coil_image_free(img);
     }
     coil_image_free(ref);
+    /* The hair scene's own maps (the rig's 1024^2 key and back maps) against rays. */
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    rt_case straight = {"scenes/straight.coil", "scenes/straight.coil", NULL};
+    coil_scene *scene = rt_case_load(ctx, &straight);
+    if (scene) {
+        coil_render_stats sm, sr;
+        coil_image *maps = render_shadowed(ctx, scene, COIL_HIDER_HIDDEN, 0, &sm);
+        coil_image *rays = render_shadowed(ctx, scene, COIL_HIDER_HIDDEN, 1, &sr);
+        double over, diff = mean_difference(maps, rays, 0.01, &over);
+        printf("          scenes/straight.coil, its 1024^2 maps against --raytrace-shadows: mean |difference| %.5f, "
+               "RMS %.5f, pixels off by > 0.01: %.2f%% (%.3f s, %.3f s)\n", diff, rms_difference(maps, rays),
+               100.0 * over, sm.seconds_total, sr.seconds_total);
+        coil_image_free(maps);
+        coil_image_free(rays);
+        coil_scene_free(scene);
+    }
+    coil_context_free(ctx);
     bench_head_queries(runs);
 }
 
