@@ -168,6 +168,13 @@ static int grow_fragments(coil_sample_buffer *b)
     return 1;
 }
 
+static inline float interpolate_in_range(const float w[3], float a, float b, float c)
+{
+    float v = w[0] * a + w[1] * b + w[2] * c;
+    float lo = coil_minf(a, coil_minf(b, c)), hi = coil_maxf(a, coil_maxf(b, c));
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
 static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
 {
     if (coil_minf(o.r, coil_minf(o.g, o.b)) >= b->opaque_threshold) {
@@ -253,9 +260,12 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
                 col = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
                           w[0] * ci[t->va].g + w[1] * ci[t->vb].g + w[2] * ci[t->vc].g,
                           w[0] * ci[t->va].b + w[1] * ci[t->vb].b + w[2] * ci[t->vc].b);
-                op = rgb(w[0] * oi[t->va].r + w[1] * oi[t->vb].r + w[2] * oi[t->vc].r,
-                         w[0] * oi[t->va].g + w[1] * oi[t->vb].g + w[2] * oi[t->vc].g,
-                         w[0] * oi[t->va].b + w[1] * oi[t->vb].b + w[2] * oi[t->vc].b);
+                /* Kept within the corners' range: rounding must not make
+                 * three opaque corners a 0.99999994 fragment that hides
+                 * nothing behind it (zopaque). */
+                op = rgb(interpolate_in_range(w, oi[t->va].r, oi[t->vb].r, oi[t->vc].r),
+                         interpolate_in_range(w, oi[t->va].g, oi[t->vb].g, oi[t->vc].g),
+                         interpolate_in_range(w, oi[t->va].b, oi[t->vb].b, oi[t->vc].b));
             } else {
                 col = ci[a];
                 op = oi[a];

@@ -18,6 +18,7 @@
 
 #include "core/context.h"
 #include "filter/filter.h"
+#include "hide/blend.h"
 #include "hide/hider.h"
 #include "image/image.h"
 #include "render/render.h"
@@ -140,6 +141,8 @@ typedef struct job {
     int bucket_size, grid_size;
     int width, height;          /* output image (crop region) */
     int bx, by, nbuckets;       /* bucket grid */
+    coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h) */
+    size_t blend_max_bytes;     /* each worker's bound on one bucket's blend fragments */
     coil_patch *patches;
     size_t npatches;
     size_t *bucket_start;       /* nbuckets+1 offsets into bucket_items */
@@ -159,6 +162,7 @@ typedef struct worker {
     coil_dicer dicer;
     coil_grid grid;
     coil_sample_buffer samples;
+    coil_blend_buffer blend;    /* Hider "blend" only */
     coil_shading_env env;
     coil_render_stats stats;
     coil_attributes unlit;      /* depth passes shade opacity without lights */
@@ -261,6 +265,17 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     w->stats.seconds_shade += t2 - t1;
     w->stats.grids++;
     w->stats.shaded_points += (uint64_t)shaded;
+    if (ribbon && j->hider == COIL_HIDER_BLEND) {
+        /* LeBlanc: curves are drawn over the background once it is done */
+        uint64_t q0 = w->blend.quads;
+        if (!coil_blend_add_grid(&w->blend, g, coil_curve_segment_count(patch->prim->u.curves, patch->element),
+                                 attr->smooth, cam->near_clip, cam->far_clip))
+            fail_job(j, "the hair in one bucket needs more blend fragments than the memory limit allows "
+                        "(use a smaller Option \"limits\" \"bucketsize\" or a larger --max-memory)");
+        w->stats.micropolygons += w->blend.quads - q0;
+        w->stats.seconds_sample += now_seconds() - t2;
+        return;
+    }
     /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
     int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
@@ -395,6 +410,7 @@ static void render_bucket(worker *w, int b)
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
+    if (j->hider == COIL_HIDER_BLEND) coil_blend_begin(&w->blend, x0, y0, bw, bh);
     w->dicer.region[0] = (float)(x0 - rx);
     w->dicer.region[1] = (float)(y0 - ry);
     w->dicer.region[2] = (float)(x0 + bw + rx);
@@ -417,6 +433,10 @@ static void render_bucket(worker *w, int b)
         int ox = x0 - j->camera.x0;
         coil_samples_filter(&w->samples, &j->filter, x0, y0, bw, bh, st->rgba + (size_t)ox * 4,
                             st->z + ox, j->width);
+        if (j->hider == COIL_HIDER_BLEND) {
+            w->stats.sample_hits += w->blend.nfrags;
+            coil_blend_resolve(&w->blend, &w->samples, st->rgba + (size_t)ox * 4, st->z + ox, j->width);
+        }
         pthread_mutex_lock(&j->lock);
         st->done++;
         if (st->done == j->bx) pthread_cond_broadcast(&j->changed);
@@ -461,6 +481,11 @@ static int worker_init(worker *w, job *j)
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
+    if (j->hider == COIL_HIDER_BLEND &&
+        !coil_blend_init(&w->blend, j->bucket_size, j->bucket_size,
+                         j->scene->options.blend_order_pixel ? COIL_BLEND_ORDER_PIXEL : COIL_BLEND_ORDER_SEGMENT,
+                         j->blend_max_bytes))
+        return 0;
     return 1;
 }
 
@@ -469,6 +494,7 @@ static void worker_free(worker *w)
     coil_dicer_free(&w->dicer);
     coil_grid_free(&w->grid);
     coil_samples_free(&w->samples);
+    coil_blend_free(&w->blend);
     coil_shading_env_free(&w->env);
 }
 
@@ -783,6 +809,8 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
                   nthreads, (int)fit);
         nthreads = (int)fit;
     }
+    /* Blend fragments (hide/blend.h) may take half of each worker's share. */
+    j->blend_max_bytes = ctx->memory_limit / (size_t)nthreads / 2;
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
     coil_status st = COIL_OK;
@@ -1035,7 +1063,6 @@ static coil_hider frame_hider(const coil_scene *scene, const coil_render_setting
 static coil_status hider_available(coil_context *ctx, coil_hider hider)
 {
     switch (hider) {
-    case COIL_HIDER_BLEND:
     case COIL_HIDER_RAYTRACE:
         return coil_fail(ctx, COIL_ERROR_INPUT, "Hider \"%s\" is not available in this build of coil",
                          coil_hider_name(hider));
@@ -1053,6 +1080,7 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
                               coil_render_stats *stats)
 {
     coil_status st = COIL_OK;
+    j->hider = hider;
     switch (hider) {
     default:
         st = setup_buckets(ctx, scene, PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),

@@ -55,6 +55,7 @@ typedef struct coil_options {
     float shadow_slope_bias;   /* Option "shadow" "slopebias" (Aqsis "bias1"); default 1 */
     int depth_midpoint;        /* Hider "hidden" "depthfilter" "midpoint" */
     coil_hider hider;          /* Hider; COIL_HIDER_DEFAULT: "hidden" */
+    int blend_order_pixel;     /* Hider "blend" "order": "pixel" (1) or "segment" (0, default) */
 } coil_options;
 
 typedef struct coil_surface_instance {
