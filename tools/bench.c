@@ -14,6 +14,11 @@
  *            segments) from scenes/straight_sample.coil, four modes, with
  *            and without the head (run from the repository root, or set
  *            COIL_SOURCE_ROOT)
+ *   blend    LeBlanc pixel blending against supersampling on scenes/straight.coil
+ *            and a frame-filling close-up of it: RMSE and SSIM against a
+ *            256-sample reference, with times. By default at 320x240 with
+ *            1, 4 and 16 samples; COIL_BENCH_FULL=1 (or --full) renders
+ *            640x480 with 64 samples too.
  */
 #include <math.h>
 #include <stdio.h>
@@ -24,10 +29,12 @@
 #include <unistd.h>
 
 #include "coil/coil.h"
+#include "image/image.h"
 #include "scene/scene.h"
 
 typedef struct bench_args {
     int quick;
+    int full;
     const char *only;
 } bench_args;
 
@@ -361,11 +368,11 @@ static void bench_shadows(const bench_args *a)
 
 /* scenes/straight_sample.coil, read once; each configuration is a copy with
  * its marked lines replaced. */
-static char *read_sample(void)
+static char *read_scene(const char *name)
 {
     const char *root = getenv("COIL_SOURCE_ROOT");
     char path[4096];
-    snprintf(path, sizeof path, "%s%sscenes/straight_sample.coil", root ? root : "", root ? "/" : "");
+    snprintf(path, sizeof path, "%s%sscenes/%s", root ? root : "", root ? "/" : "", name);
     FILE *f = fopen(path, "rb");
     if (!f) {
         fprintf(stderr, "coil-bench: cannot open %s (run from the repository root or set COIL_SOURCE_ROOT)\n", path);
@@ -391,7 +398,7 @@ static void replace_once(char *text, size_t cap, const char *from, const char *t
 {
     char *at = strstr(text, from);
     if (!at) {
-        fprintf(stderr, "coil-bench: scenes/straight_sample.coil has no '%s'\n", from);
+        fprintf(stderr, "coil-bench: the scene has no '%s'\n", from);
         exit(1);
     }
     size_t lf = strlen(from), lt = strlen(to), rest = strlen(at + lf);
@@ -458,7 +465,7 @@ static void sweep_row(const char *sample, sweep_config c, int runs)
 static void bench_sweeps(const bench_args *a)
 {
     int runs = a->quick ? 1 : 3;
-    char *sample = read_sample();
+    char *sample = read_scene("straight_sample.coil");
     const char *header = "            NN      NS      AN      AS |    NN      NS      AN      AS   (s)\n";
     printf("sweeps  : scenes/straight_sample.coil, 640x480, 1 thread, medians of %d; N/A: 1 or 16 samples per pixel,"
            " N/S: no shadows or the rig's two 1024^2 maps; with the head (600 triangles) | hair alone\n", runs);
@@ -479,6 +486,168 @@ static void bench_sweeps(const bench_args *a)
     free(sample);
 }
 
+/* ---- pixel blending against supersampling (issue 11) -------------------- */
+
+/* sRGB-encoded value in [0, 1] of a linear premultiplied channel. */
+static double display_value(float v)
+{
+    return (double)coil_linear_to_srgb(v < 0.0f ? 0.0f : v > 1.0f ? 1.0f : v);
+}
+
+/* RMSE of the sRGB-encoded RGB on the 0..255 scale. */
+static double rmse_255(const coil_image *a, const coil_image *ref)
+{
+    double sum = 0;
+    size_t n = (size_t)a->width * (size_t)a->height;
+    for (size_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            double d = 255.0 * (display_value(a->rgba[4 * i + c]) - display_value(ref->rgba[4 * i + c]));
+            sum += d * d;
+        }
+    return sqrt(sum / (double)(3 * n));
+}
+
+/* Mean SSIM (Wang et al. 2004) of the sRGB luma over 7x7 windows. */
+static double ssim(const coil_image *a, const coil_image *ref)
+{
+    int w = a->width, h = a->height, r = 3;
+    double *ya = malloc((size_t)w * (size_t)h * sizeof *ya), *yb = malloc((size_t)w * (size_t)h * sizeof *yb);
+    if (!ya || !yb) exit(1);
+    for (size_t i = 0; i < (size_t)w * (size_t)h; i++) {
+        const float *p = a->rgba + 4 * i, *q = ref->rgba + 4 * i;
+        ya[i] = 0.2126 * display_value(p[0]) + 0.7152 * display_value(p[1]) + 0.0722 * display_value(p[2]);
+        yb[i] = 0.2126 * display_value(q[0]) + 0.7152 * display_value(q[1]) + 0.0722 * display_value(q[2]);
+    }
+    const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+    double total = 0;
+    int count = 0;
+    for (int y = r; y < h - r; y++)
+        for (int x = r; x < w - r; x++) {
+            double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+            for (int dy = -r; dy <= r; dy++)
+                for (int dx = -r; dx <= r; dx++) {
+                    double u = ya[(y + dy) * w + x + dx], v = yb[(y + dy) * w + x + dx];
+                    sa += u;
+                    sb += v;
+                    saa += u * u;
+                    sbb += v * v;
+                    sab += u * v;
+                }
+            double n = (2 * r + 1) * (2 * r + 1);
+            double ma = sa / n, mb = sb / n;
+            double va = saa / n - ma * ma, vb = sbb / n - mb * mb, cov = sab / n - ma * mb;
+            total += (2 * ma * mb + c1) * (2 * cov + c2) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+            count++;
+        }
+    free(ya);
+    free(yb);
+    return count ? total / count : 1.0;
+}
+
+typedef struct blend_case {
+    coil_hider hider;
+    int xs;                      /* background (blend) or image samples per side */
+    int pixel_order;
+} blend_case;
+
+/* Renders the loaded scene as `c` on `threads` threads; returns the image
+ * and the render's stats. */
+static coil_image *blend_render(coil_context *ctx, coil_scene *scene, const blend_case *c, int threads,
+                                coil_render_stats *st)
+{
+    scene->options.blend_order_pixel = c->pixel_order;
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.threads = threads;
+    s.write_files = 0;
+    s.xsamples = s.ysamples = c->xs;
+    s.hider = c->hider;
+    s.filter = "box";
+    s.filter_xwidth = s.filter_ywidth = 1.0f;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    if (coil_render(ctx, scene, &s, st) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    return img;
+}
+
+/* One scene: the reference, then each case `runs` times (median time);
+ * 64 samples only in full runs. */
+static void blend_scene(const char *label, char *text, int runs, int full)
+{
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = NULL;
+    if (coil_scene_load_string(ctx, text, label, NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s: %s\n", label, coil_context_error(ctx));
+        exit(1);
+    }
+    coil_render_stats st;
+    blend_case refc = {COIL_HIDER_HIDDEN, 16, 0};
+    coil_image *ref = blend_render(ctx, scene, &refc, 0, &st);
+    printf("          %s, %dx%d (reference: 256 samples, %.1f s on all cores)\n", label, ref->width, ref->height,
+           st.seconds_total);
+    const blend_case cases[] = {
+        {COIL_HIDER_HIDDEN, 1, 0}, {COIL_HIDER_HIDDEN, 2, 0}, {COIL_HIDER_HIDDEN, 4, 0}, {COIL_HIDER_HIDDEN, 8, 0},
+        {COIL_HIDER_BLEND, 1, 0}, {COIL_HIDER_BLEND, 2, 0}, {COIL_HIDER_BLEND, 2, 1},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        const blend_case *c = &cases[k];
+        if (c->hider == COIL_HIDER_HIDDEN && c->xs == 8 && !full) continue; /* 64 samples: full runs only */
+        double total[8], hider[8];
+        coil_image *img = NULL;
+        for (int i = 0; i < runs; i++) {
+            if (img) coil_image_free(img);
+            img = blend_render(ctx, scene, c, 1, &st);
+            total[i] = st.seconds_total;
+            hider[i] = st.seconds_sample + st.seconds_filter;
+        }
+        char name[64];
+        if (c->hider == COIL_HIDER_BLEND)
+            snprintf(name, sizeof name, "blend, %s order, %d-sample background", c->pixel_order ? "pixel" : "segment",
+                     c->xs * c->xs);
+        else
+            snprintf(name, sizeof name, "%d samples", c->xs * c->xs);
+        printf("            %-42s RMSE %6.3f  SSIM %.4f  time %7.3f s (hider %6.3f s)\n", name, rmse_255(img, ref),
+               ssim(img, ref), median(total, runs), median(hider, runs));
+        coil_image_free(img);
+    }
+    coil_image_free(ref);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+}
+
+/* LeBlanc pixel blending against supersampling (docs/blending.md): the
+ * straight-hair scene and a frame-filling close-up of it (twice the zoom,
+ * half the hair width: the same hair widths in pixels), box filter 1x1
+ * throughout, since blending's coverage is the box-filtered pixel. */
+static void bench_blend(const bench_args *a)
+{
+    int runs = a->quick ? 1 : 3;
+    int full = a->full || getenv("COIL_BENCH_FULL");
+    printf("blend   : pixel blending against supersampling, box filter 1x1, 1 thread; RMSE of sRGB 0..255, "
+           "SSIM of sRGB luma%s\n", full ? "" : " (COIL_BENCH_FULL=1: 640x480 and 64 samples)");
+    const char *format = full ? "Format 640 480 1" : "Format 320 240 1";
+    for (int fill = 0; fill < 2; fill++) {
+        char *scene = read_scene("straight.coil");
+        size_t cap = strlen(scene) + 256;
+        char *text = malloc(cap);
+        if (!text) exit(1);
+        memcpy(text, scene, strlen(scene) + 1);
+        free(scene);
+        replace_once(text, cap, "Format 640 480 1", format);
+        if (fill) {
+            replace_once(text, cap, "Projection \"perspective\" \"fov\" 30",
+                         "Projection \"perspective\" \"fov\" 30\nScreenWindow -0.209 1.125 -0.333 0.667");
+            replace_once(text, cap, "\"rootwidth\" 0.005 \"tipwidth\" 0.001", "\"rootwidth\" 0.0025 \"tipwidth\" 0.0005");
+        }
+        blend_scene(fill ? "close-up (frame-filling)" : "scenes/straight.coil", text, runs, full);
+        free(text);
+    }
+}
+
 typedef struct bench {
     const char *name;
     void (*run)(const bench_args *);
@@ -492,6 +661,7 @@ static const bench benches[] = {
     {"shadows", bench_shadows},
     {"aa", bench_antialiasing},
     {"sweeps", bench_sweeps},
+    {"blend", bench_blend},
 };
 
 int main(int argc, char **argv)
@@ -499,9 +669,10 @@ int main(int argc, char **argv)
     bench_args a = {0};
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
+        else if (strcmp(argv[i], "--full") == 0) a.full = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|sweeps]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|shadows|aa|sweeps|blend]\n");
             return 2;
         }
     }
