@@ -13,8 +13,11 @@ int coil_blend_init(coil_blend_buffer *b, int max_w, int max_h, coil_blend_order
     b->max_w = max_w;
     b->max_h = max_h;
     b->order = order;
-    b->max_frags = max_bytes / sizeof(coil_blend_fragment);
+    /* the fragments and their sorted copy */
+    b->max_frags = max_bytes / (2 * sizeof(coil_blend_fragment));
     size_t n = (size_t)max_w * (size_t)max_h;
+    b->pixel_start = coil_alloc(n + 1, sizeof *b->pixel_start);
+    b->zmin = coil_alloc((size_t)(max_w + 2) * (size_t)(max_h + 2), sizeof *b->zmin);
     b->acc_cover = coil_calloc(n, sizeof *b->acc_cover);
     b->acc_z = coil_calloc(n, sizeof *b->acc_z);
     b->acc_x = coil_calloc(n, sizeof *b->acc_x);
@@ -22,12 +25,15 @@ int coil_blend_init(coil_blend_buffer *b, int max_w, int max_h, coil_blend_order
     b->acc_c = coil_calloc(n, sizeof *b->acc_c);
     b->acc_o = coil_calloc(n, sizeof *b->acc_o);
     b->touched = coil_alloc(n, sizeof *b->touched);
-    return b->acc_cover && b->acc_z && b->acc_x && b->acc_y && b->acc_c && b->acc_o && b->touched;
+    return b->pixel_start && b->zmin && b->acc_cover && b->acc_z && b->acc_x && b->acc_y && b->acc_c && b->acc_o && b->touched;
 }
 
 void coil_blend_free(coil_blend_buffer *b)
 {
     free(b->frags);
+    free(b->sorted);
+    free(b->pixel_start);
+    free(b->zmin);
     free(b->acc_cover);
     free(b->acc_z);
     free(b->acc_x);
@@ -184,11 +190,11 @@ static int emit_segment(coil_blend_buffer *b, float segment_key)
             size_t cap = b->cap ? b->cap * 2 : 1024;
             if (cap > b->max_frags) cap = b->max_frags;
             coil_blend_fragment *f = cap > b->cap ? coil_realloc(b->frags, cap, sizeof *f) : NULL;
-            if (!f) ok = 0;
-            else {
-                b->frags = f;
-                b->cap = cap;
-            }
+            if (f) b->frags = f;
+            coil_blend_fragment *g = f ? coil_realloc(b->sorted, cap, sizeof *g) : NULL;
+            if (g) b->sorted = g;
+            if (!f || !g) ok = 0;
+            else b->cap = cap;
         }
         if (ok) {
             float inv = 1.0f / a;
@@ -234,24 +240,47 @@ int coil_blend_add_grid(coil_blend_buffer *b, const coil_grid *g, int segments, 
 
 /* ---- blending ----------------------------------------------------------- */
 
-/* Pixel by pixel, back to front: larger keys first, then creation order. */
-static int cmp_fragment(const void *pa, const void *pb)
+/* Sorts the fragments into `sorted` pixel by pixel (counting sort, which
+ * keeps creation order), each pixel's back to front: larger keys first,
+ * equal keys in creation order (insertion sort: a pixel holds few). */
+static void sort_fragments(coil_blend_buffer *b)
 {
-    const coil_blend_fragment *a = pa, *b = pb;
-    if (a->pixel != b->pixel) return a->pixel < b->pixel ? -1 : 1;
-    if (a->key != b->key) return a->key > b->key ? -1 : 1;
-    return a->seq < b->seq ? -1 : a->seq > b->seq;
+    int npix = b->w * b->h;
+    memset(b->pixel_start, 0, ((size_t)npix + 1) * sizeof *b->pixel_start);
+    for (size_t i = 0; i < b->nfrags; i++) b->pixel_start[b->frags[i].pixel + 1]++;
+    for (int p = 0; p < npix; p++) b->pixel_start[p + 1] += b->pixel_start[p];
+    for (size_t i = 0; i < b->nfrags; i++) b->sorted[b->pixel_start[b->frags[i].pixel]++] = b->frags[i];
+    for (int p = npix; p > 0; p--) b->pixel_start[p] = b->pixel_start[p - 1];
+    b->pixel_start[0] = 0;
+    for (int p = 0; p < npix; p++) {
+        coil_blend_fragment *f = b->sorted + b->pixel_start[p];
+        size_t n = b->pixel_start[p + 1] - b->pixel_start[p];
+        for (size_t i = 1; i < n; i++) {
+            coil_blend_fragment x = f[i];
+            size_t j = i;
+            while (j > 0 && f[j - 1].key < x.key) {
+                f[j] = f[j - 1];
+                j--;
+            }
+            f[j] = x;
+        }
+    }
 }
 
-/* The nearest opaque depth among a background pixel's samples (+inf: none,
- * or outside the buffer). */
-static float pixel_depth(const coil_sample_buffer *bg, int px, int py)
+/* The nearest opaque depth among each background pixel's samples, for the
+ * bucket and a one-pixel border (+inf: none, or outside the buffer). */
+static void background_depths(coil_blend_buffer *b, const coil_sample_buffer *bg)
 {
-    if (px < bg->px0 || py < bg->py0 || px >= bg->px0 + bg->pw || py >= bg->py0 + bg->ph) return INFINITY;
-    const float *zs = bg->zopaque + ((size_t)(py - bg->py0) * (size_t)bg->pw + (size_t)(px - bg->px0)) * (size_t)bg->spp;
-    float z = INFINITY;
-    for (int s = 0; s < bg->spp; s++) z = fminf(z, zs[s]);
-    return z;
+    int W = b->w + 2;
+    for (int y = b->y0 - 1; y <= b->y0 + b->h; y++)
+        for (int x = b->x0 - 1; x <= b->x0 + b->w; x++) {
+            float z = INFINITY;
+            if (x >= bg->px0 && y >= bg->py0 && x < bg->px0 + bg->pw && y < bg->py0 + bg->ph) {
+                const float *zs = bg->zopaque + ((size_t)(y - bg->py0) * (size_t)bg->pw + (size_t)(x - bg->px0)) * (size_t)bg->spp;
+                for (int s = 0; s < bg->spp; s++) z = zs[s] < z ? zs[s] : z;
+            }
+            b->zmin[(y - b->y0 + 1) * W + (x - b->x0 + 1)] = z;
+        }
 }
 
 /* The background's depth slope at a pixel from its neighbours: the smaller
@@ -272,13 +301,16 @@ static float minmod_slope(float zl, float zc, float zr)
  * Each sample's depth is carried to (cx, cy) along the background's slope:
  * hair lying on skin seen at a grazing angle is in front of the skin under
  * it, though behind the skin a sample's width away. */
-static float visible_fraction(const coil_sample_buffer *bg, int px, int py, float z, float cx, float cy)
+static float visible_fraction(const coil_blend_buffer *b, const coil_sample_buffer *bg, int lx, int ly, float z,
+                              float cx, float cy)
 {
-    const size_t s0 = ((size_t)(py - bg->py0) * (size_t)bg->pw + (size_t)(px - bg->px0)) * (size_t)bg->spp;
-    float zc = pixel_depth(bg, px, py);
+    int px = b->x0 + lx, py = b->y0 + ly, W = b->w + 2;
+    const float *zm = b->zmin + (ly + 1) * W + lx + 1;
+    float zc = zm[0];
     if (!isfinite(zc)) return 1.0f;
-    float gx = minmod_slope(pixel_depth(bg, px - 1, py), zc, pixel_depth(bg, px + 1, py));
-    float gy = minmod_slope(pixel_depth(bg, px, py - 1), zc, pixel_depth(bg, px, py + 1));
+    const size_t s0 = ((size_t)(py - bg->py0) * (size_t)bg->pw + (size_t)(px - bg->px0)) * (size_t)bg->spp;
+    float gx = minmod_slope(zm[-1], zc, zm[1]);
+    float gy = minmod_slope(zm[-W], zc, zm[W]);
     int behind = 0;
     for (int s = 0; s < bg->spp; s++) {
         float zs = bg->zopaque[s0 + (size_t)s];
@@ -292,13 +324,14 @@ void coil_blend_resolve(coil_blend_buffer *b, const coil_sample_buffer *bg, floa
     if (b->nfrags == 0) return;
     /* Blending pixel by pixel in each pixel's back-to-front order gives the
      * same image as drawing whole segments in the global order. */
-    qsort(b->frags, b->nfrags, sizeof *b->frags, cmp_fragment);
+    sort_fragments(b);
+    if (bg) background_depths(b, bg);
     for (size_t i = 0; i < b->nfrags; i++) {
-        const coil_blend_fragment *f = &b->frags[i];
+        const coil_blend_fragment *f = &b->sorted[i];
         int lx = f->pixel % b->w, ly = f->pixel / b->w;
         /* The depth test against the background: hair behind the head is
          * hidden, and at the head's silhouette partly so. */
-        float vis = bg ? visible_fraction(bg, b->x0 + lx, b->y0 + ly, f->z, f->cx, f->cy) : 1.0f;
+        float vis = bg ? visible_fraction(b, bg, lx, ly, f->z, f->cx, f->cy) : 1.0f;
         float P = f->cover * vis;
         if (!(P > 0.0f)) continue;
         float *q = rgba + ((size_t)ly * (size_t)stride + (size_t)lx) * 4;

@@ -41,8 +41,10 @@ typedef struct coil_blend_buffer {
     int x0, y0, w, h;          /* the bucket's pixels */
     int max_w, max_h;
     coil_blend_order order;
-    coil_blend_fragment *frags;
+    coil_blend_fragment *frags, *sorted;
     size_t nfrags, cap;
+    size_t *pixel_start;       /* w*h+1: each pixel's run in `sorted` */
+    float *zmin;               /* (w+2)*(h+2): the background's nearest depth per pixel */
     size_t max_frags;          /* the memory bound for one bucket */
     uint32_t seq;
     /* one segment's coverage per pixel, summed over its ribbon quads */
