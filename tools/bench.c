@@ -26,6 +26,7 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "coil/coil.h"
@@ -550,11 +551,20 @@ typedef struct blend_case {
     int pixel_order;
 } blend_case;
 
-/* Renders the loaded scene as `c` on `threads` threads; returns the image
- * and the render's stats. */
-static coil_image *blend_render(coil_context *ctx, coil_scene *scene, const blend_case *c, int threads,
-                                coil_render_stats *st)
+static double cpu_seconds(void)
 {
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Renders the loaded scene as `c` on `threads` threads; returns the image,
+ * the render's stats and the process's CPU seconds for it (on one thread,
+ * a figure the other jobs on a shared machine disturb less than wall time). */
+static coil_image *blend_render(coil_context *ctx, coil_scene *scene, const blend_case *c, int threads,
+                                coil_render_stats *st, double *cpu)
+{
+    double cpu0 = cpu_seconds();
     scene->options.blend_order_pixel = c->pixel_order;
     coil_render_settings s;
     coil_render_settings_init(&s);
@@ -570,6 +580,7 @@ static coil_image *blend_render(coil_context *ctx, coil_scene *scene, const blen
         fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
         exit(1);
     }
+    if (cpu) *cpu = cpu_seconds() - cpu0;
     return img;
 }
 
@@ -586,23 +597,23 @@ static void blend_scene(const char *label, char *text, int runs, int full)
     }
     coil_render_stats st;
     blend_case refc = {COIL_HIDER_HIDDEN, 16, 0};
-    coil_image *ref = blend_render(ctx, scene, &refc, 0, &st);
+    coil_image *ref = blend_render(ctx, scene, &refc, 0, &st, NULL);
     printf("          %s, %dx%d (reference: 256 samples, %.1f s on all cores)\n", label, ref->width, ref->height,
            st.seconds_total);
     const blend_case cases[] = {
         {COIL_HIDER_HIDDEN, 1, 0}, {COIL_HIDER_HIDDEN, 2, 0}, {COIL_HIDER_HIDDEN, 4, 0}, {COIL_HIDER_HIDDEN, 8, 0},
         {COIL_HIDER_BLEND, 1, 0}, {COIL_HIDER_BLEND, 2, 0}, {COIL_HIDER_BLEND, 2, 1},
     };
+    double base = 0;
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         const blend_case *c = &cases[k];
         if (c->hider == COIL_HIDER_HIDDEN && c->xs == 8 && !full) continue; /* 64 samples: full runs only */
-        double total[8], hider[8];
+        double total[8], cpu[8];
         coil_image *img = NULL;
         for (int i = 0; i < runs; i++) {
             if (img) coil_image_free(img);
-            img = blend_render(ctx, scene, c, 1, &st);
+            img = blend_render(ctx, scene, c, 1, &st, &cpu[i]);
             total[i] = st.seconds_total;
-            hider[i] = st.seconds_sample + st.seconds_filter;
         }
         char name[64];
         if (c->hider == COIL_HIDER_BLEND)
@@ -610,8 +621,10 @@ static void blend_scene(const char *label, char *text, int runs, int full)
                      c->xs * c->xs);
         else
             snprintf(name, sizeof name, "%d samples", c->xs * c->xs);
-        printf("            %-42s RMSE %6.3f  SSIM %.4f  time %7.3f s (hider %6.3f s)\n", name, rmse_255(img, ref),
-               ssim(img, ref), median(total, runs), median(hider, runs));
+        double t = median(cpu, runs);
+        if (k == 0) base = t;
+        printf("            %-42s RMSE %6.3f  SSIM %.4f  wall %7.3f s  cpu %7.3f s (%+.3f s over 1 sample)\n", name,
+               rmse_255(img, ref), ssim(img, ref), median(total, runs), t, t - base);
         coil_image_free(img);
     }
     coil_image_free(ref);

@@ -81,18 +81,29 @@ static int clip_side(const point *in, int n, point *out, int axis, double bound,
 double coil_blend_pixel_coverage(const float *x, const float *y, int n, int px, int py, double *cx, double *cy)
 {
     /* Pixel-local coordinates keep the clipping exact far from the origin. */
-    point poly[16], tmp[16];
-    int inside = 1;
+    point buf[2][16];
+    point *poly = buf[0], *tmp = buf[1];
+    double lox = INFINITY, hix = -INFINITY, loy = INFINITY, hiy = -INFINITY;
     for (int i = 0; i < n; i++) {
         poly[i] = (point){(double)x[i] - px, (double)y[i] - py};
-        inside &= poly[i].x >= 0.0 && poly[i].x <= 1.0 && poly[i].y >= 0.0 && poly[i].y <= 1.0;
+        lox = poly[i].x < lox ? poly[i].x : lox;
+        hix = poly[i].x > hix ? poly[i].x : hix;
+        loy = poly[i].y < loy ? poly[i].y : loy;
+        hiy = poly[i].y > hiy ? poly[i].y : hiy;
     }
+    /* Clip only against the sides the polygon crosses (a thin hair's quad
+     * mostly crosses one or two). */
     int m = n;
-    if (!inside) {
-        m = clip_side(poly, m, tmp, 0, 0.0, 1.0);
-        m = clip_side(tmp, m, poly, 0, 1.0, -1.0);
-        m = clip_side(poly, m, tmp, 1, 0.0, 1.0);
-        m = clip_side(tmp, m, poly, 1, 1.0, -1.0);
+    const struct {
+        int axis, crossed;
+        double bound, sign;
+    } sides[4] = {{0, lox < 0.0, 0.0, 1.0}, {0, hix > 1.0, 1.0, -1.0}, {1, loy < 0.0, 0.0, 1.0}, {1, hiy > 1.0, 1.0, -1.0}};
+    for (int k = 0; k < 4 && m > 0; k++) {
+        if (!sides[k].crossed) continue;
+        m = clip_side(poly, m, tmp, sides[k].axis, sides[k].bound, sides[k].sign);
+        point *t = poly;
+        poly = tmp;
+        tmp = t;
     }
     double area2 = 0.0, sx = 0.0, sy = 0.0;
     for (int i = 0; i < m; i++) {
@@ -139,18 +150,18 @@ static void draw_quad(coil_blend_buffer *b, const coil_grid *g, int j, int smoot
         x[i] = g->rx[idx[i]];
         y[i] = g->ry[idx[i]];
         if (!isfinite(x[i]) || !isfinite(y[i])) return;
-        minx = fminf(minx, x[i]);
-        maxx = fmaxf(maxx, x[i]);
-        miny = fminf(miny, y[i]);
-        maxy = fmaxf(maxy, y[i]);
+        minx = x[i] < minx ? x[i] : minx;
+        maxx = x[i] > maxx ? x[i] : maxx;
+        miny = y[i] < miny ? y[i] : miny;
+        maxy = y[i] > maxy ? y[i] : maxy;
     }
     if (maxx <= (float)b->x0 || minx >= (float)(b->x0 + b->w) || maxy <= (float)b->y0 ||
         miny >= (float)(b->y0 + b->h))
         return;
     b->quads++;
-    int ix0 = (int)floorf(fmaxf(minx, (float)b->x0)), iy0 = (int)floorf(fmaxf(miny, (float)b->y0));
-    int ix1 = (int)ceilf(fminf(maxx, (float)(b->x0 + b->w))) - 1;
-    int iy1 = (int)ceilf(fminf(maxy, (float)(b->y0 + b->h))) - 1;
+    int ix0 = (int)floorf(coil_maxf(minx, (float)b->x0)), iy0 = (int)floorf(coil_maxf(miny, (float)b->y0));
+    int ix1 = (int)ceilf(coil_minf(maxx, (float)(b->x0 + b->w))) - 1;
+    int iy1 = (int)ceilf(coil_minf(maxy, (float)(b->y0 + b->h))) - 1;
     /* The quad's centre line, to place a covered part along the ribbon. */
     double m0x = 0.5 * (x[0] + x[1]), m0y = 0.5 * (y[0] + y[1]);
     double ax = 0.5 * (x[2] + x[3]) - m0x, ay = 0.5 * (y[2] + y[3]) - m0y;
