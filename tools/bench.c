@@ -602,7 +602,7 @@ static void blend_scene(const char *label, char *text, int runs, int full)
            st.seconds_total);
     const blend_case cases[] = {
         {COIL_HIDER_HIDDEN, 1, 0}, {COIL_HIDER_HIDDEN, 2, 0}, {COIL_HIDER_HIDDEN, 4, 0}, {COIL_HIDER_HIDDEN, 8, 0},
-        {COIL_HIDER_BLEND, 1, 0}, {COIL_HIDER_BLEND, 2, 0}, {COIL_HIDER_BLEND, 2, 1},
+        {COIL_HIDER_BLEND, 1, 0}, {COIL_HIDER_BLEND, 2, 0}, {COIL_HIDER_BLEND, 2, 1}, {COIL_HIDER_BLEND, 4, 1},
     };
     double base = 0;
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
@@ -632,6 +632,73 @@ static void blend_scene(const char *label, char *text, int runs, int full)
     coil_context_free(ctx);
 }
 
+/* The largest difference of a channel on the 0..255 sRGB scale. */
+static double worst_255(const coil_image *a, const coil_image *ref)
+{
+    double worst = 0;
+    for (size_t i = 0; i < (size_t)a->width * (size_t)a->height; i++)
+        for (int c = 0; c < 3; c++) {
+            double d = fabs(255.0 * (display_value(a->rgba[4 * i + c]) - display_value(ref->rgba[4 * i + c])));
+            if (d > worst) worst = d;
+        }
+    return worst;
+}
+
+/* The two artefacts of blending, each in a 96x64 scene of its own against
+ * 256 samples: "crossing": pairs of hairs 0.4 pixels wide crossing at a
+ * shallow angle, each running from far to near so their depth order flips
+ * where they cross (equal mean depths: segment order gets one side wrong);
+ * "parallel": pairs lying 0.15 pixels apart along the same line, where the
+ * blend formula's independent coverage overstates their union (both orders
+ * alike). */
+static void blend_artefacts(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        char text[16384];
+        int n = snprintf(text, sizeof text,
+                         "Format 96 64 1\nProjection \"orthographic\"\nScreenWindow 0 96 0 64\nPixelFilter \"box\" 1 1\n"
+                         "WorldBegin\nSurface \"constant\"\nColor [0.8 0.8 0.8]\n"
+                         "Polygon \"P\" [0 0 50 96 0 50 96 64 50 0 64 50]\n");
+        for (int k = 0; k < 12; k++) {
+            float y = 4.3f + 5.0f * (float)k, x = 8.0f + 0.37f * (float)k;
+            if (kind == 0)
+                n += snprintf(text + n, sizeof text - (size_t)n,
+                              "Color [0.9 0.1 0.05]\nCurves \"linear\" [2] \"nonperiodic\" \"P\" [%g %g 10 %g %g 20] "
+                              "\"constantwidth\" 0.4\nColor [0.05 0.2 0.9]\nCurves \"linear\" [2] \"nonperiodic\" "
+                              "\"P\" [%g %g 20 %g %g 10] \"constantwidth\" 0.4\n",
+                              x, y, x + 80.0f, y + 3.0f, x, y + 3.0f, x + 80.0f, y);
+            else
+                n += snprintf(text + n, sizeof text - (size_t)n,
+                              "Color [0.9 0.1 0.05]\nCurves \"linear\" [2] \"nonperiodic\" \"P\" [%g %g 10 %g %g 10] "
+                              "\"constantwidth\" 0.4\nColor [0.05 0.2 0.9]\nCurves \"linear\" [2] \"nonperiodic\" "
+                              "\"P\" [%g %g 12 %g %g 12] \"constantwidth\" 0.4\n",
+                              x, y, x + 80.0f, y + 1.0f, x, y + 0.15f, x + 80.0f, y + 1.15f);
+        }
+        snprintf(text + n, sizeof text - (size_t)n, "WorldEnd\n");
+        coil_context *ctx = coil_context_new();
+        coil_scene *scene = NULL;
+        if (coil_scene_load_string(ctx, text, "artefacts", NULL, &scene) != COIL_OK) {
+            fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+            exit(1);
+        }
+        coil_render_stats st;
+        const blend_case ref_case = {COIL_HIDER_HIDDEN, 16, 0};
+        coil_image *ref = blend_render(ctx, scene, &ref_case, 1, &st, NULL);
+        const blend_case cases[3] = {{COIL_HIDER_HIDDEN, 4, 0}, {COIL_HIDER_BLEND, 1, 0}, {COIL_HIDER_BLEND, 1, 1}};
+        const char *names[3] = {"16 samples", "blend, segment order", "blend, pixel order"};
+        printf("          %s hairs:", kind == 0 ? "crossing" : "parallel");
+        for (int c = 0; c < 3; c++) {
+            coil_image *img = blend_render(ctx, scene, &cases[c], 1, &st, NULL);
+            printf(" %s RMSE %.3f worst %.1f;", names[c], rmse_255(img, ref), worst_255(img, ref));
+            coil_image_free(img);
+        }
+        printf("\n");
+        coil_image_free(ref);
+        coil_scene_free(scene);
+        coil_context_free(ctx);
+    }
+}
+
 /* LeBlanc pixel blending against supersampling (docs/blending.md): the
  * straight-hair scene and a frame-filling close-up of it (twice the zoom,
  * half the hair width: the same hair widths in pixels), box filter 1x1
@@ -659,6 +726,7 @@ static void bench_blend(const bench_args *a)
         blend_scene(fill ? "close-up (frame-filling)" : "scenes/straight.coil", text, runs, full);
         free(text);
     }
+    blend_artefacts();
 }
 
 typedef struct bench {
