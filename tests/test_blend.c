@@ -315,6 +315,40 @@ static void same_image_on_one_and_two_threads(void **state)
     coil_image_free(c);
 }
 
+/* A bucket's fragments are bounded by the memory limit: past it the render
+ * stops with a message, rather than growing without end. */
+static void bucket_fragments_are_bounded(void **state)
+{
+    (void)state;
+    static char text[65536];
+    int n = snprintf(text, sizeof text, ORTHO "WorldBegin\nSurface \"constant\"\n");
+    for (int k = 0; k < 200; k++)
+        n += snprintf(text + n, sizeof text - (size_t)n,
+                      "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 %g 10 32 %g 10] \"constantwidth\" 30\n",
+                      16.0f + 0.01f * (float)k, 16.0f - 0.01f * (float)k);
+    snprintf(text + n, sizeof text - (size_t)n, "WorldEnd\n");
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    if (coil_scene_load_string(ctx, text, "test.rib", NULL, &scene) != COIL_OK) fail_msg("%s", coil_context_error(ctx));
+    coil_context_set_memory_limit(ctx, 2u << 20);
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.write_files = 0;
+    s.threads = 1;
+    s.hider = COIL_HIDER_BLEND;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_ERROR_RENDER);
+    assert_non_null(strstr(coil_context_error(ctx), "bucketsize"));
+    assert_null(img);
+    /* the same scene within the default limit renders */
+    coil_context_set_memory_limit(ctx, (size_t)1 << 30);
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+    coil_image_free(img);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -328,6 +362,7 @@ int main(void)
         cmocka_unit_test(curve_area_is_its_ribbon),
         cmocka_unit_test(hair_behind_an_opaque_surface_is_hidden),
         cmocka_unit_test(same_image_on_one_and_two_threads),
+        cmocka_unit_test(bucket_fragments_are_bounded),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
