@@ -141,8 +141,6 @@ typedef struct job {
     int bucket_size, grid_size;
     int width, height;          /* output image (crop region) */
     int bx, by, nbuckets;       /* bucket grid */
-    coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h) */
-    size_t blend_max_bytes;     /* each worker's bound on one bucket's blend fragments */
     coil_patch *patches;
     size_t npatches;
     size_t *bucket_start;       /* nbuckets+1 offsets into bucket_items */
@@ -154,6 +152,8 @@ typedef struct job {
     int failed;
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
+    coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h) */
+    size_t blend_max_bytes;     /* each worker's bound on one bucket's blend fragments */
 } job;
 
 typedef struct worker {
