@@ -18,6 +18,7 @@
 
 #include "core/context.h"
 #include "filter/filter.h"
+#include "hide/blend.h"
 #include "hide/hider.h"
 #include "image/image.h"
 #include "raytrace/raytrace.h"
@@ -154,9 +155,11 @@ typedef struct job {
     int failed;
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
-    coil_hider hider;           /* image passes: COIL_HIDER_RAYTRACE traces the samples */
+    coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h),
+                                 * COIL_HIDER_RAYTRACE traces the samples */
     coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */
     int raytrace_shadows;       /* settings: all shadows by rays */
+    size_t blend_max_bytes;     /* each worker's bound on one bucket's blend fragments */
 } job;
 
 typedef struct worker {
@@ -165,6 +168,7 @@ typedef struct worker {
     coil_dicer dicer;
     coil_grid grid;
     coil_sample_buffer samples;
+    coil_blend_buffer blend;    /* Hider "blend" only */
     coil_shading_env env;
     coil_render_stats stats;
     coil_attributes unlit;      /* depth passes shade opacity without lights */
@@ -268,6 +272,17 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     w->stats.seconds_shade += t2 - t1;
     w->stats.grids++;
     w->stats.shaded_points += (uint64_t)shaded;
+    if (ribbon && j->hider == COIL_HIDER_BLEND) {
+        /* LeBlanc: curves are drawn over the background once it is done */
+        uint64_t q0 = w->blend.quads;
+        if (!coil_blend_add_grid(&w->blend, g, coil_curve_segment_count(patch->prim->u.curves, patch->element),
+                                 attr->smooth, cam->near_clip, cam->far_clip))
+            fail_job(j, "the hair in one bucket needs more blend fragments than the memory limit allows "
+                        "(use a smaller Option \"limits\" \"bucketsize\" or a larger --max-memory)");
+        w->stats.micropolygons += w->blend.quads - q0;
+        w->stats.seconds_sample += now_seconds() - t2;
+        return;
+    }
     /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
     int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
@@ -402,6 +417,7 @@ static void render_bucket(worker *w, int b)
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
+    if (j->hider == COIL_HIDER_BLEND) coil_blend_begin(&w->blend, x0, y0, bw, bh);
     w->dicer.region[0] = (float)(x0 - rx);
     w->dicer.region[1] = (float)(y0 - ry);
     w->dicer.region[2] = (float)(x0 + bw + rx);
@@ -431,6 +447,10 @@ static void render_bucket(worker *w, int b)
         int ox = x0 - j->camera.x0;
         coil_samples_filter(&w->samples, &j->filter, x0, y0, bw, bh, st->rgba + (size_t)ox * 4,
                             st->z + ox, j->width);
+        if (j->hider == COIL_HIDER_BLEND) {
+            w->stats.sample_hits += w->blend.nfrags;
+            coil_blend_resolve(&w->blend, &w->samples, st->rgba + (size_t)ox * 4, st->z + ox, j->width);
+        }
         pthread_mutex_lock(&j->lock);
         st->done++;
         if (st->done == j->bx) pthread_cond_broadcast(&j->changed);
@@ -479,6 +499,11 @@ static int worker_init(worker *w, job *j)
     w->env.raytrace_all_shadows = j->raytrace_shadows;
     if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE && !coil_rt_tracer_init(&w->tracer, j->rt, j->grid_size))
         return 0;
+    if (j->hider == COIL_HIDER_BLEND &&
+        !coil_blend_init(&w->blend, j->bucket_size, j->bucket_size,
+                         j->scene->options.blend_order_pixel ? COIL_BLEND_ORDER_PIXEL : COIL_BLEND_ORDER_SEGMENT,
+                         j->blend_max_bytes))
+        return 0;
     return 1;
 }
 
@@ -488,6 +513,7 @@ static void worker_free(worker *w)
     coil_dicer_free(&w->dicer);
     coil_grid_free(&w->grid);
     coil_samples_free(&w->samples);
+    coil_blend_free(&w->blend);
     coil_shading_env_free(&w->env);
 }
 
@@ -802,6 +828,8 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
                   nthreads, (int)fit);
         nthreads = (int)fit;
     }
+    /* Blend fragments (hide/blend.h) may take half of each worker's share. */
+    j->blend_max_bytes = ctx->memory_limit / (size_t)nthreads / 2;
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
     coil_status st = COIL_OK;
@@ -1050,18 +1078,6 @@ static coil_hider frame_hider(const coil_scene *scene, const coil_render_setting
     return COIL_HIDER_HIDDEN;
 }
 
-/* Refuses a hider this build cannot run, before any shadow map is made. */
-static coil_status hider_available(coil_context *ctx, coil_hider hider)
-{
-    switch (hider) {
-    case COIL_HIDER_BLEND:
-        return coil_fail(ctx, COIL_ERROR_INPUT, "Hider \"%s\" is not available in this build of coil",
-                         coil_hider_name(hider));
-    default:
-        return COIL_OK;
-    }
-}
-
 /* The hider dispatch point: after the shadow maps, "hidden" (REYES) sorts
  * every primitive into the buckets and samples them; another hider
  * (src/hide/) takes the image pass over here, writing the same strips to
@@ -1117,7 +1133,6 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     memset(&out, 0, sizeof out);
     coil_hider hider = frame_hider(scene, settings);
     coil_status st = setup_image(ctx, scene, settings, j);
-    if (st == COIL_OK) st = hider_available(ctx, hider);
     /* with --raytrace-shadows no map is read or made: rays replace them */
     j->raytrace_shadows = settings->raytrace_shadows;
     if (st == COIL_OK && !j->raytrace_shadows) st = coil_load_shadow_files(ctx, scene, shadows);

@@ -56,6 +56,7 @@ typedef struct coil_options {
     int depth_midpoint;        /* Hider "hidden" "depthfilter" "midpoint" */
     coil_hider hider;          /* Hider; COIL_HIDER_DEFAULT: "hidden" */
     int round_curves;          /* Hider "raytrace" "curves" "round" (1) or "flat" (0, default) */
+    int blend_order_pixel;     /* Hider "blend" "order": "pixel" (1) or "segment" (0, default) */
 } coil_options;
 
 typedef struct coil_surface_instance {
