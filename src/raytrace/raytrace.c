@@ -628,18 +628,16 @@ void coil_rt_hit_geometry(const coil_rt_scene *rt, const coil_rt_hit *hit, coil_
         const coil_rt_segment *s = &geo->segments[hit->primID];
         p.element = s->curve;
         pv = ((float)s->k + coil_minf(1.0f, coil_maxf(0.0f, hit->u))) / (float)s->nsegs;
-        /* ribbons face the ray's origin, as REYES's face the eye */
-        p.eye = org;
-        p.eye_is_direction = 0;
-        if (org.x == 0.0f && org.y == 0.0f && org.z == 0.0f && rt->has_camera && !rt->camera.perspective) {
-            p.eye = dir;
-            p.eye_is_direction = 1;
-        }
+        /* ribbons face the ray's origin, as REYES's face the eye (or, for an
+         * orthographic camera, across the view direction) */
+        int ortho = rt->has_camera && !rt->camera.perspective;
+        p.eye = ortho ? dir : org;
+        p.eye_is_direction = ortho;
     }
     p.u0 = p.u1 = pu;
     p.v0 = p.v1 = pv;
     coil_patch_dice(&p, 1, 1, eval);
-    int a = 0;
+    const int a = 0; /* the 1 x 1 dice puts every point at (pu, pv); curves: across the ribbon */
     coil_vec3 P = eval->P[0];
     if (curve) P = v3_scale(v3_add(eval->P[0], eval->P[1]), 0.5f); /* the centre line, as REYES shades */
     g->P[k] = P;
@@ -658,7 +656,6 @@ void coil_rt_hit_geometry(const coil_rt_scene *rt, const coil_rt_hit *hit, coil_
     float lu = v3_length(g->dPdu[k]), lv = v3_length(g->dPdv[k]);
     g->du[k] = curve ? 1.0f : (lu > 0.0f ? coil_minf(1.0f, width / lu) : 1.0f);
     g->dv[k] = lv > 0.0f ? coil_minf(1.0f, width / lv) : 1.0f;
-    (void)dir;
 }
 
 /* ---- shadow rays ------------------------------------------------------ */
