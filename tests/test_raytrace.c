@@ -122,8 +122,8 @@ static coil_attributes *with_opacity(fixture *f, float alpha)
     return a;
 }
 
-/* One linear curve through points P[n] of constant width w. */
-static void add_curve(fixture *f, const coil_vec3 *pts, int n, float w)
+/* One linear (or cubic Bezier) curve through points P[n] of constant width w. */
+static coil_curves *add_curve(fixture *f, const coil_vec3 *pts, int n, float w)
 {
     coil_curves *c = coil_arena_alloc(&f->scene->arena, 1, sizeof *c);
     int *nv = coil_arena_alloc(&f->scene->arena, 3, sizeof *nv);
@@ -144,6 +144,7 @@ static void add_curve(fixture *f, const coil_vec3 *pts, int n, float w)
     p->kind = COIL_PRIM_CURVES;
     p->attr = f->attr;
     p->u.curves = c;
+    return c;
 }
 
 static coil_rt_scene *build(fixture *f, coil_rt_curves curves)
@@ -245,6 +246,36 @@ static void curve_hits_have_tangent_and_width(void **state)
     }
 }
 
+static void cubic_curves_follow_their_basis(void **state)
+{
+    (void)state;
+    fixture *f = make_fixture();
+    coil_vec3 pts[4] = {v3(-1.5f, 0, 10), v3(-0.5f, 1.2f, 10), v3(0.5f, -1.2f, 10), v3(1.5f, 0, 10)};
+    coil_curves *c = add_curve(f, pts, 4, 0.01f);
+    c->cubic = 1;
+    c->basis = COIL_BASIS_BEZIER;
+    c->vstep = 3;
+    c->total_varying = 2;
+    coil_rt_scene *rt = build(f, COIL_RT_CURVES_FLAT);
+    /* the Bezier point at t = 1/4 is (-0.75, 0.3375); its tangent runs along (1, -0.15) */
+    coil_vec3 org = v3(-0.75f, 0.3375f, 0), dir = v3(0, 0, 1);
+    coil_rt_hit hit;
+    assert_int_equal(coil_rt_trace_ray(rt, org, dir, 0.0f, 100.0f, &hit, 1), 1);
+    assert_near(hit.u, 0.25, 0.01);
+    assert_int_equal(coil_rt_trace_ray(rt, v3(-0.75f, 0.3475f, 0), dir, 0.0f, 100.0f, &hit, 1), 0);
+    coil_grid eval, g;
+    assert_true(coil_grid_init(&eval, 4));
+    assert_true(coil_grid_init(&g, 1));
+    assert_int_equal(coil_rt_trace_ray(rt, org, dir, 0.0f, 100.0f, &hit, 1), 1);
+    coil_rt_hit_geometry(rt, &hit, org, dir, 0.01f, &eval, &g, 0);
+    coil_vec3 T = v3_normalize(g.dPdv[0]);
+    assert_near(T.y / T.x, -0.15, 0.01);
+    coil_grid_free(&eval);
+    coil_grid_free(&g);
+    coil_rt_scene_free(rt);
+    free_fixture(f);
+}
+
 static void embree_errors_become_coil_errors(void **state)
 {
     (void)state;
@@ -318,6 +349,7 @@ int main(void)
         cmocka_unit_test(sphere_shadow_matches_analytic),
         cmocka_unit_test(layers_transmit_powers),
         cmocka_unit_test(curve_hits_have_tangent_and_width),
+        cmocka_unit_test(cubic_curves_follow_their_basis),
         cmocka_unit_test(embree_errors_become_coil_errors),
         cmocka_unit_test(head_queries_match_the_grid),
         cmocka_unit_test(scene_over_the_memory_limit_is_refused),

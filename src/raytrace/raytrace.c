@@ -317,6 +317,27 @@ static float curve_width(const coil_curves *c, int varying)
 /* Linear curves keep their control points (a periodic curve repeats its
  * first); cubic segments become Bezier segments through four points of
  * the curve, so every RenderMan basis is traced as Embree's Bezier. */
+/* Embree draws a flat cubic segment as this many ray-facing quads: enough
+ * that the longest segment's pieces are about 3 pixels on screen. */
+static float cubic_tessellation(const coil_camera *cam, const coil_vec3 *pts, size_t n)
+{
+    float longest = 0.0f;
+    for (size_t k = 0; k + 1 < n; k += 4) {
+        float len = 0.0f;
+        for (int m = 0; m < 3; m++) {
+            coil_vec3 a = pts[k + (size_t)m], b = pts[k + (size_t)m + 1];
+            if (cam && (!cam->perspective || (a.z > COIL_EYE_EPSILON && b.z > COIL_EYE_EPSILON))) {
+                coil_vec3 ra = coil_camera_project(cam, a), rb = coil_camera_project(cam, b);
+                len += hypotf(rb.x - ra.x, rb.y - ra.y);
+            } else {
+                len = 192.0f; /* no camera, or at the eye: fine enough anywhere */
+            }
+        }
+        longest = coil_maxf(longest, len);
+    }
+    return coil_minf(64.0f, coil_maxf(4.0f, ceilf(longest / 3.0f)));
+}
+
 static coil_status build_curves(coil_context *ctx, coil_rt_scene *rt, coil_rt_geom *g, RTCGeometry geom, int nsegs)
 {
     const coil_curves *c = g->prim->u.curves;
@@ -389,6 +410,14 @@ static coil_status build_curves(coil_context *ctx, coil_rt_scene *rt, coil_rt_ge
         }
     }
     g->joint_depth = 4.0f * widest;
+    if (c->cubic) {
+        /* the Bezier control points, for their length on screen */
+        coil_vec3 *pts = coil_alloc(v ? v : 1, sizeof *pts);
+        if (!pts) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for ray-traced curves");
+        for (size_t k = 0; k < v; k++) pts[k] = v3(V[4 * k], V[4 * k + 1], V[4 * k + 2]);
+        rtcSetGeometryTessellationRate(geom, cubic_tessellation(rt->has_camera ? &rt->camera : NULL, pts, v));
+        free(pts);
+    }
     return COIL_OK;
 }
 
