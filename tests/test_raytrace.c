@@ -276,6 +276,27 @@ static void cubic_curves_follow_their_basis(void **state)
     free_fixture(f);
 }
 
+static void hider_request_selects_ray_tracing(void **state)
+{
+    (void)state;
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = NULL;
+    assert_int_equal(coil_scene_load_string(ctx, "Hider \"raytrace\" \"curves\" \"round\"\nWorldBegin\nWorldEnd\n",
+                                            "h.rib", NULL, &scene),
+                     COIL_OK);
+    assert_int_equal(scene->options.hider, COIL_HIDER_RAYTRACE);
+    assert_int_equal(scene->options.round_curves, 1);
+    coil_scene_free(scene);
+    scene = NULL;
+    assert_int_equal(coil_scene_load_string(ctx, "Hider \"raytrace\" \"curves\" \"square\"\nWorldBegin\nWorldEnd\n",
+                                            "h.rib", NULL, &scene),
+                     COIL_ERROR_INPUT);
+    assert_null(scene);
+    assert_non_null(strstr(coil_context_error(ctx), "h.rib:1:"));
+    assert_non_null(strstr(coil_context_error(ctx), "\"flat\" or \"round\""));
+    coil_context_free(ctx);
+}
+
 static void embree_errors_become_coil_errors(void **state)
 {
     (void)state;
@@ -311,7 +332,9 @@ static void head_queries_match_the_grid(void **state)
     (void)state;
     coil_mesh_data m;
     char err[256];
-    assert_int_equal(coil_head_build(1, &m, err, sizeof err), COIL_OK);
+    coil_context *ctx = coil_context_new();
+    assert_int_equal(coil_head_build(ctx, 1, &m), COIL_OK);
+    coil_context_free(ctx);
     coil_head_sdf sdf;
     coil_head_embree *rt = NULL;
     assert_int_equal(coil_head_sdf_build_grid(&m, (size_t)1 << 30, &sdf, err, sizeof err), COIL_OK);
@@ -350,6 +373,7 @@ int main(void)
         cmocka_unit_test(layers_transmit_powers),
         cmocka_unit_test(curve_hits_have_tangent_and_width),
         cmocka_unit_test(cubic_curves_follow_their_basis),
+        cmocka_unit_test(hider_request_selects_ray_tracing),
         cmocka_unit_test(embree_errors_become_coil_errors),
         cmocka_unit_test(head_queries_match_the_grid),
         cmocka_unit_test(scene_over_the_memory_limit_is_refused),

@@ -864,7 +864,9 @@ static void bench_head_queries(int runs)
 {
     coil_mesh_data m;
     char err[256];
-    if (coil_head_build(2, &m, err, sizeof err) != COIL_OK || !coil_mesh_compute_normals(&m)) exit(1);
+    coil_context *ctx = coil_context_new();
+    if (coil_head_build(ctx, 2, &m) != COIL_OK || !coil_mesh_compute_normals(&m)) exit(1);
+    coil_context_free(ctx);
     coil_head_sdf sdf;
     coil_head_embree *rt = NULL;
     double t0 = seconds_now();

@@ -11,7 +11,7 @@
 
 #include "reyes/dice.h"
 #include "reyes/patch.h"
-#include "render/random.h"
+#include "util/random.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 

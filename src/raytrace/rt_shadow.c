@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "raytrace/raytrace_internal.h"
-#include "render/random.h"
+#include "util/random.h"
 #include "util/vecmath.h"
 
 int coil_rt_shadows_wanted(const coil_scene *scene, int all)
