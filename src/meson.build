@@ -1,10 +1,11 @@
 # One list per pipeline stage; each stage's folder owns its meson.build.
 coil_sources += files(
   'core/context.c',
+  'core/error.c',
+  'util/array.c',
   'util/mem.c',
   'util/vecmath.c',
-  'scene/scene.c',
 )
-foreach stage : ['scene', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'filter', 'image', 'render']
+foreach stage : ['scene', 'state', 'rib', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'filter', 'image', 'render']
   subdir(stage)
 endforeach

@@ -22,7 +22,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/error.h"
+#include "util/array.h"
 #include "util/mem.h"
+#include "util/random.h"
 #include "util/vecmath.h"
 
 /* ---- messages ---------------------------------------------------------- */
@@ -52,7 +55,8 @@ typedef struct obj_token {
 
 typedef struct obj_growable_names {
     char **names;
-    int count, cap;
+    int count;
+    size_t cap;
     int *slots;       /* open addressing: index into names, -1 empty */
     size_t nslots;    /* power of two */
 } obj_names;
@@ -427,13 +431,6 @@ static int read_face(obj_parser *P, const obj_token *keyword)
 
 /* ---- group and material names ------------------------------------------ */
 
-static uint64_t hash_bytes(const char *s, size_t len)
-{
-    uint64_t h = 0xCBF29CE484222325ull; /* FNV-1a */
-    for (size_t i = 0; i < len; i++) h = (h ^ (unsigned char)s[i]) * 0x100000001B3ull;
-    return h;
-}
-
 static void names_free(obj_names *t)
 {
     for (int i = 0; i < t->count; i++) free(t->names[i]);
@@ -448,7 +445,7 @@ static int names_rehash(obj_names *t, size_t nslots)
     if (!slots) return 0;
     for (size_t i = 0; i < nslots; i++) slots[i] = -1;
     for (int k = 0; k < t->count; k++) {
-        size_t slot = (size_t)hash_bytes(t->names[k], strlen(t->names[k])) & (nslots - 1);
+        size_t slot = (size_t)coil_hash_bytes(t->names[k], strlen(t->names[k])) & (nslots - 1);
         while (slots[slot] >= 0) slot = (slot + 1) & (nslots - 1);
         slots[slot] = k;
     }
@@ -463,17 +460,11 @@ static int names_intern(obj_names *t, const char *s, size_t len)
 {
     if (t->nslots == 0 && !names_rehash(t, 16)) return -1;
     size_t mask = t->nslots - 1;
-    size_t slot = (size_t)hash_bytes(s, len) & mask;
+    size_t slot = (size_t)coil_hash_bytes(s, len) & mask;
     for (int k; (k = t->slots[slot]) >= 0; slot = (slot + 1) & mask)
         if (strlen(t->names[k]) == len && memcmp(t->names[k], s, len) == 0) return k;
     if (t->count == INT_MAX) return -1;
-    if (t->count == t->cap) {
-        int cap = t->cap ? (t->cap > INT_MAX / 2 ? INT_MAX : t->cap * 2) : 8;
-        char **names = coil_realloc(t->names, (size_t)cap, sizeof *names);
-        if (!names) return -1;
-        t->names = names;
-        t->cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(t->names, &t->cap, (size_t)t->count + 1, 0) != COIL_OK) return -1;
     char *copy = coil_alloc(len + 1, 1);
     if (!copy) return -1;
     memcpy(copy, s, len);
@@ -717,8 +708,8 @@ static int build_mesh(obj_parser *P, coil_mesh_data *out)
     return 1;
 }
 
-coil_status coil_obj_parse(const char *text, size_t length, const char *name, size_t memory_limit,
-                           coil_mesh_data *out, char *err, size_t errlen)
+static coil_status parse_obj(const char *text, size_t length, const char *name, size_t memory_limit,
+                             coil_mesh_data *out, char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
     if (err && errlen) err[0] = '\0';
@@ -767,8 +758,8 @@ static void describe_errno(int code, char *buf, size_t len)
     if (strerror_r(code, buf, len) != 0) snprintf(buf, len, "error %d", code);
 }
 
-coil_status coil_obj_read(const char *path, size_t memory_limit, coil_mesh_data *out, char *err,
-                          size_t errlen)
+static coil_status read_obj(const char *path, size_t memory_limit, coil_mesh_data *out, char *err,
+                            size_t errlen)
 {
     memset(out, 0, sizeof *out);
     if (err && errlen) err[0] = '\0';
@@ -779,22 +770,15 @@ coil_status coil_obj_read(const char *path, size_t memory_limit, coil_mesh_data 
         message(err, errlen, "%s: error: cannot open: %s", path, reason);
         return COIL_ERROR_INPUT;
     }
-    size_t cap = (size_t)1 << 16, len = 0;
+    size_t cap = 0, len = 0;
     char *text = NULL;
     coil_status status = COIL_OK;
     for (;;) {
-        if (!text || len == cap) {
-            if (text) {
-                if (cap > SIZE_MAX / 2) cap = SIZE_MAX;
-                else cap *= 2;
-            }
-            char *grown = coil_realloc(text, cap, 1);
-            if (!grown) {
-                message(err, errlen, "%s: error: out of memory reading the file", path);
-                status = COIL_ERROR_NOMEM;
-                break;
-            }
-            text = grown;
+        /* 64 KiB first, then doubling: a pipe has no size to ask for. */
+        if (len == cap && COIL_ARRAY_RESERVE(text, &cap, len < 65536 ? 65536 : len + 1, 0) != COIL_OK) {
+            message(err, errlen, "%s: error: out of memory reading the file", path);
+            status = COIL_ERROR_NOMEM;
+            break;
         }
         size_t got = fread(text + len, 1, cap - len, f);
         len += got;
@@ -815,7 +799,24 @@ coil_status coil_obj_read(const char *path, size_t memory_limit, coil_mesh_data 
     }
     fclose(f);
     if (status == COIL_OK)
-        status = coil_obj_parse(text, len, path, memory_limit - len, out, err, errlen);
+        status = parse_obj(text, len, path, memory_limit - len, out, err, errlen);
     free(text);
     return status;
+}
+
+/* The parser reports through a buffer that every statement handler
+ * shares; the interface moves its message into the context. */
+coil_status coil_obj_parse(coil_context *ctx, const char *text, size_t length, const char *name, size_t memory_limit,
+                           coil_mesh_data *out)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = parse_obj(text, length, name, memory_limit, out, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
+}
+
+coil_status coil_obj_read(coil_context *ctx, const char *path, coil_mesh_data *out)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = read_obj(path, coil_context_memory_limit(ctx), out, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
 }
