@@ -264,6 +264,15 @@ static void curve_area_is_its_ribbon(void **state)
     int row = 32 - 9; /* camera y 8.3 is raster y 23.7 */
     for (int x = 11; x < 21; x++) assert_near(img->rgba[4 * (row * 32 + x) + 3], 0.3, 1e-5);
     coil_image_free(img);
+    /* a cubic (Bezier) curve along a straight line, 12 long, 0.25 wide */
+    img = render(ORTHO "WorldBegin\nSurface \"constant\"\nBasis \"bezier\" 3 \"bezier\" 3\n"
+                       "Curves \"cubic\" [4] \"nonperiodic\" \"P\" [10 20.5 5 14 20.5 5 18 20.5 5 22 20.5 5] "
+                       "\"constantwidth\" 0.25\nWorldEnd\n",
+                 COIL_HIDER_BLEND, 1);
+    sum = 0;
+    for (int i = 0; i < 32 * 32; i++) sum += img->rgba[4 * i + 3];
+    assert_near(sum, 3.0, 1e-3);
+    coil_image_free(img);
 }
 
 static void hair_behind_an_opaque_surface_is_hidden(void **state)
@@ -349,6 +358,60 @@ static void bucket_fragments_are_bounded(void **state)
     coil_context_free(ctx);
 }
 
+/* ---- the Hider request ------------------------------------------------- */
+
+static coil_scene *load(coil_context *ctx, const char *text)
+{
+    coil_scene *scene = NULL;
+    if (coil_scene_load_string(ctx, text, "test.rib", NULL, &scene) != COIL_OK) return NULL;
+    return scene;
+}
+
+static void hider_request_sets_the_hider_and_order(void **state)
+{
+    (void)state;
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = load(ctx, "Hider \"blend\" \"order\" \"pixel\"\nWorldBegin\nWorldEnd\n");
+    assert_non_null(scene);
+    assert_int_equal(scene->options.hider, COIL_HIDER_BLEND);
+    assert_int_equal(scene->options.blend_order_pixel, 1);
+    coil_scene_free(scene);
+    scene = load(ctx, "Hider \"blend\"\nWorldBegin\nWorldEnd\n");
+    assert_non_null(scene);
+    assert_int_equal(scene->options.hider, COIL_HIDER_BLEND);
+    assert_int_equal(scene->options.blend_order_pixel, 0);
+    coil_scene_free(scene);
+    scene = load(ctx, "Hider \"hidden\"\nWorldBegin\nWorldEnd\n");
+    assert_non_null(scene);
+    assert_int_equal(scene->options.hider, COIL_HIDER_HIDDEN);
+    coil_scene_free(scene);
+    assert_null(load(ctx, "Format 8 8 1\nHider \"blend\" \"order\" \"zigzag\"\nWorldBegin\nWorldEnd\n"));
+    assert_non_null(strstr(coil_context_error(ctx), "test.rib:2:"));
+    assert_non_null(strstr(coil_context_error(ctx), "\"segment\" or \"pixel\""));
+    coil_context_free(ctx);
+}
+
+/* The scene's Hider "blend" is what --hider blend does; --hider hidden
+ * overrides it. */
+static void settings_override_the_scene_hider(void **state)
+{
+    (void)state;
+    const char *body = "WorldBegin\nSurface \"constant\"\nCurves \"linear\" [3] \"nonperiodic\" \"P\" "
+                       "[4 4 5 16 20 5 28 6 5] \"constantwidth\" 0.35\nWorldEnd\n";
+    char plain[1024], blend[1024];
+    snprintf(plain, sizeof plain, ORTHO "%s", body);
+    snprintf(blend, sizeof blend, ORTHO "Hider \"blend\"\n%s", body);
+    coil_image *a = render(blend, COIL_HIDER_DEFAULT, 1), *b = render(plain, COIL_HIDER_BLEND, 1);
+    assert_same_image(a, b);
+    coil_image *c = render(blend, COIL_HIDER_HIDDEN, 1), *d = render(plain, COIL_HIDER_DEFAULT, 1);
+    assert_same_image(c, d);
+    assert_true(memcmp(a->rgba, c->rgba, 32 * 32 * 4 * sizeof(float)) != 0);
+    coil_image_free(a);
+    coil_image_free(b);
+    coil_image_free(c);
+    coil_image_free(d);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -363,6 +426,8 @@ int main(void)
         cmocka_unit_test(hair_behind_an_opaque_surface_is_hidden),
         cmocka_unit_test(same_image_on_one_and_two_threads),
         cmocka_unit_test(bucket_fragments_are_bounded),
+        cmocka_unit_test(hider_request_sets_the_hider_and_order),
+        cmocka_unit_test(settings_override_the_scene_hider),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -69,6 +69,7 @@ static const standard_decl standard_decls[] = {
     {"shadowsampling", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"shadowtype", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"depthfilter", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"order", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1}, /* Hider "blend" */
     {"shadows", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"distance", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     /* the "hair" surface shader (docs/shaders.md) */

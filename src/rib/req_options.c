@@ -317,22 +317,39 @@ coil_status coil_req_option(coil_parser *p, const coil_request *req)
 
 coil_status coil_req_hider(coil_parser *p, const coil_request *req)
 {
-    coil_state *state = &p->state;
+    coil_options *o = &p->state.scene->options;
     const char *name = req->args[0].string;
-    /* "hidden" is coil's only hider; its parameters change nothing here. */
-    if (strcmp(name, "hidden") != 0)
+    /* coil's hiders by name (hide/hiders.c); RenderMan's others fall back to "hidden". */
+    coil_hider hider;
+    if (!coil_hider_from_name(name, &hider)) {
         coil_req_warn_once(p, req, "Hider", "Hider \"%s\" is not supported by coil; using \"hidden\"", name);
-    const char *filter = NULL;
+        hider = COIL_HIDER_HIDDEN;
+    }
+    o->hider = hider;
+    const char *filter = NULL, *order = NULL;
     /* The other parameters of "hidden" change nothing in coil: accepted silently. */
-    const coil_param_spec specs[] = {{"depthfilter", COIL_SPEC_STRING, .dest = &filter}};
+    const coil_param_spec specs[] = {
+        {"depthfilter", COIL_SPEC_STRING, .dest = &filter},
+        {"order", COIL_SPEC_STRING, .dest = &order},
+    };
     coil_status st = coil_read_param_values(p, req, specs, COIL_SPECS(specs));
     if (st != COIL_OK) return st;
     if (filter) {
-        if (strcmp(filter, "midpoint") == 0) state->scene->options.depth_midpoint = 1;
-        else if (strcmp(filter, "min") == 0) state->scene->options.depth_midpoint = 0;
+        if (strcmp(filter, "midpoint") == 0) o->depth_midpoint = 1;
+        else if (strcmp(filter, "min") == 0) o->depth_midpoint = 0;
         else
             coil_req_warn_once(p, req, "Hider:depthfilter",
                       "Hider: \"depthfilter\" \"%s\" is not supported by coil (min, midpoint); using \"min\"", filter);
+    }
+    /* LeBlanc pixel blending's order (docs/blending.md) */
+    if (order && hider != COIL_HIDER_BLEND) {
+        coil_req_warn_once(p, req, "Hider:order", "Hider \"%s\": \"order\" belongs to \"blend\"; ignored", name);
+    } else if (order) {
+        if (strcmp(order, "segment") == 0) o->blend_order_pixel = 0;
+        else if (strcmp(order, "pixel") == 0) o->blend_order_pixel = 1;
+        else
+            return coil_req_param_error(p, req, "order", COIL_ERROR_INPUT,
+                                        "\"order\" must be \"segment\" or \"pixel\", not \"%s\"", order);
     }
     return COIL_OK;
 }
