@@ -20,6 +20,8 @@
 #include "hide/blend.h"
 #include "hide/hider.h"
 #include "image/image.h"
+#include "raytrace/raytrace.h"
+#include "render/raytrace_hider.h"
 #include "render/render.h"
 #include "reyes/dice.h"
 #include "shade/shading.h"
@@ -127,7 +129,10 @@ typedef struct job {
     int failed;
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
-    coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h) */
+    coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h),
+                                 * COIL_HIDER_RAYTRACE traces the samples */
+    coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */
+    int raytrace_shadows;       /* settings: all shadows by rays */
     size_t blend_max_bytes;     /* each worker's bound on one bucket's blend fragments */
 } job;
 
@@ -141,6 +146,7 @@ typedef struct worker {
     coil_shading_env env;
     coil_render_stats stats;
     coil_attributes unlit;      /* depth passes shade opacity without lights */
+    coil_rt_tracer tracer;      /* the ray-traced hider's per-thread buffers */
     int ok;
 } worker;
 
@@ -283,8 +289,15 @@ static void render_bucket(worker *w, int b)
     w->dicer.region[2] = (float)(x0 + bw + rx);
     w->dicer.region[3] = (float)(y0 + bh + ry);
     uint64_t splits0 = w->dicer.splits;
-    for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
-        coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE) {
+        double t0 = coil_now_seconds();
+        if (!coil_rt_trace_bucket(&w->tracer, &w->samples, &w->env, &w->stats))
+            fail_job(j, "out of memory tracing a bucket's rays");
+        w->stats.seconds_sample += coil_now_seconds() - t0;
+    } else {
+        for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
+            coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    }
     w->stats.splits += w->dicer.splits - splits0;
     w->stats.sample_hits += w->samples.hits;
     w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
@@ -336,6 +349,7 @@ static int worker_init(worker *w, job *j)
     /* Depth is linear across a micropolygon, so shadow maps need no more
      * than one per 2x2 texels. */
     if (j->mode != JOB_IMAGE) w->dicer.rate_scale = 4.0f;
+    w->dicer.min_shading_rate = 1.0f / (float)(j->xs * j->ys);
     if (!coil_grid_init(&w->grid, j->grid_size)) return 0;
     if (!coil_samples_init(&w->samples, j->xs, j->ys, max_w, max_h, j->seed, j->camera.near_clip,
                            j->camera.far_clip))
@@ -346,6 +360,10 @@ static int worker_init(worker *w, job *j)
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
+    w->env.raytrace = j->rt;
+    w->env.raytrace_all_shadows = j->raytrace_shadows;
+    if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE && !coil_rt_tracer_init(&w->tracer, j->rt, j->grid_size))
+        return 0;
     if (j->hider == COIL_HIDER_BLEND &&
         !coil_blend_init(&w->blend, j->bucket_size, j->bucket_size,
                          j->scene->options.blend_order_pixel ? COIL_BLEND_ORDER_PIXEL : COIL_BLEND_ORDER_SEGMENT,
@@ -356,6 +374,7 @@ static int worker_init(worker *w, job *j)
 
 static void worker_free(worker *w)
 {
+    if (w->tracer.rt) coil_rt_tracer_free(&w->tracer);
     coil_dicer_free(&w->dicer);
     coil_grid_free(&w->grid);
     coil_samples_free(&w->samples);
@@ -776,18 +795,6 @@ static coil_hider frame_hider(const coil_scene *scene, const coil_render_setting
     return COIL_HIDER_HIDDEN;
 }
 
-/* Refuses a hider this build cannot run, before any shadow map is made. */
-static coil_status hider_available(coil_context *ctx, coil_hider hider)
-{
-    switch (hider) {
-    case COIL_HIDER_RAYTRACE:
-        return coil_fail(ctx, COIL_ERROR_INPUT, "Hider \"%s\" is not available in this build of coil",
-                         coil_hider_name(hider));
-    default:
-        return COIL_OK;
-    }
-}
-
 /* The hider dispatch point: after the shadow maps, "hidden" (REYES) sorts
  * every primitive into the buckets and samples them; another hider
  * (src/hide/) takes the image pass over here, writing the same strips to
@@ -798,15 +805,24 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
 {
     coil_status st = COIL_OK;
     j->hider = hider;
+    /* The Embree scene serves the ray-traced hider and ray-traced shadows
+     * under any hider (src/raytrace/). */
+    if (hider == COIL_HIDER_RAYTRACE || coil_rt_shadows_wanted(scene, j->raytrace_shadows))
+        st = coil_rt_scene_build(ctx, scene, &j->camera, scene->options.round_curves ? COIL_RT_CURVES_ROUND : COIL_RT_CURVES_FLAT,
+                                 nthreads, NULL, &j->rt);
     switch (hider) {
-    default:
-        st = setup_buckets(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
-                           !j->camera.perspective, j);
+    default: /* the ray-traced hider uses the buckets but not their patch lists */
+        if (st == COIL_OK)
+            st = setup_buckets(ctx, scene, hider == COIL_HIDER_RAYTRACE ? COIL_PRIMS_NONE : COIL_PRIMS_ALL,
+                               v3(0, 0, j->camera.perspective ? 0.0f : 1.0f), !j->camera.perspective, j);
         break;
     }
     if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, out);
     stats->seconds_setup = coil_now_seconds() - t_start - stats->seconds_shadow;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, out, settings, stats);
+    if (st == COIL_OK && j->rt) st = coil_rt_scene_check(ctx, j->rt);
+    coil_rt_scene_free(j->rt);
+    j->rt = NULL;
     return st;
 }
 
@@ -834,9 +850,10 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     memset(&out, 0, sizeof out);
     coil_hider hider = frame_hider(scene, settings);
     coil_status st = setup_image(ctx, scene, settings, j);
-    if (st == COIL_OK) st = hider_available(ctx, hider);
-    if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
-    if (st == COIL_OK) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
+    /* with --raytrace-shadows no map is read or made: rays replace them */
+    j->raytrace_shadows = settings->raytrace_shadows;
+    if (st == COIL_OK && !j->raytrace_shadows) st = coil_load_shadow_files(ctx, scene, shadows);
+    if (st == COIL_OK && !j->raytrace_shadows) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
     if (st == COIL_OK) st = image_pass(ctx, scene, hider, j, nthreads, &out, settings, t_start, &stats);
     if (st == COIL_OK) {
         double t0 = coil_now_seconds();

@@ -319,21 +319,30 @@ coil_status coil_req_hider(coil_parser *p, const coil_request *req)
 {
     coil_options *o = &p->state.scene->options;
     const char *name = req->args[0].string;
-    /* coil's hiders by name (hide/hiders.c); RenderMan's others fall back to "hidden". */
+    /* coil's hiders by name (hide/hiders.c): "hidden" (REYES), "blend" (docs/blending.md),
+     * "raytrace" (Embree, docs/raytrace.md); RenderMan's others fall back to "hidden". */
     coil_hider hider;
     if (!coil_hider_from_name(name, &hider)) {
         coil_req_warn_once(p, req, "Hider", "Hider \"%s\" is not supported by coil; using \"hidden\"", name);
         hider = COIL_HIDER_HIDDEN;
     }
     o->hider = hider;
-    const char *filter = NULL, *order = NULL;
+    int raytrace = hider == COIL_HIDER_RAYTRACE;
+    const char *filter = NULL, *order = NULL, *curves = NULL;
     /* The other parameters of "hidden" change nothing in coil: accepted silently. */
     const coil_param_spec specs[] = {
         {"depthfilter", COIL_SPEC_STRING, .dest = &filter},
         {"order", COIL_SPEC_STRING, .dest = &order},
+        {"curves", COIL_SPEC_STRING, .dest = &curves},
     };
     coil_status st = coil_read_param_values(p, req, specs, COIL_SPECS(specs));
     if (st != COIL_OK) return st;
+    if (curves && raytrace) {
+        if (strcmp(curves, "round") != 0 && strcmp(curves, "flat") != 0)
+            return coil_req_param_error(p, req, "curves", COIL_ERROR_INPUT,
+                                        "\"curves\" is \"flat\" or \"round\", not \"%s\"", curves);
+        o->round_curves = strcmp(curves, "round") == 0;
+    }
     if (filter) {
         if (strcmp(filter, "midpoint") == 0) o->depth_midpoint = 1;
         else if (strcmp(filter, "min") == 0) o->depth_midpoint = 0;
