@@ -279,7 +279,8 @@ void coil_curly_slice(const coil_curly_tile *tile, float height, float *opacity,
     }
     for (size_t i = 0; i < npix; i++) {
         opacity[i] = coil_round_to_half(1.0f - opacity[i]);
-        for (int c = 0; c < 3; c++) tangent[3 * i + c] = coil_round_to_half(tangent[3 * i + c]);
+        /* Stored as (T + 1) / 2, the tangent-map convention (coil/texture.h). */
+        for (int c = 0; c < 3; c++) tangent[3 * i + c] = coil_round_to_half(0.5f + 0.5f * tangent[3 * i + c]);
     }
     free(strand);
     free(best);

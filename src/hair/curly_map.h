@@ -12,7 +12,8 @@
  * of `strand_radius` into the opacity map (1 = hair, 0 = gap; overlapping
  * strands combine as 1 - prod(1 - a)), and its unit tangent (x, y, z in
  * the layer's frame s, t, N; z >= 0, growing away from the scalp) into the
- * tangent map where that strand covers the pixel most. Pieces are drawn
+ * tangent map, stored as (T + 1) / 2 (0.5 where no strand is), where that
+ * strand covers the pixel most. Pieces are drawn
  * with wrap-around, so a map is periodic: its left edge continues its
  * right edge and its top its bottom, and tiles repeat without seams.
  *
@@ -68,8 +69,8 @@ coil_status coil_curly_tile_build(const coil_curly_params *params, size_t memory
 void coil_curly_tile_free(coil_curly_tile *tile);
 
 /* Slices the tile at height fraction `height` (k / n for layer k of n):
- * opacity receives resolution^2 values and tangent 3 per pixel (zero where
- * no strand is), row 0 at t = 0. */
+ * opacity receives resolution^2 values and tangent 3 per pixel ((T + 1) / 2;
+ * 0.5, that is T = 0, where no strand is), row 0 at t = 0. */
 void coil_curly_slice(const coil_curly_tile *tile, float height, float *opacity, float *tangent);
 
 /* The nearest half-precision value (round to nearest even; OpenEXR HALF). */
