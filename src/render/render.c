@@ -70,6 +70,7 @@ static int count_top_patches(const coil_scene *scene, prim_filter f, size_t *out
     return 1;
 }
 
+/* Dice, shade and sample one piece. */
 static void fill_top_patches(const coil_scene *scene, prim_filter f, coil_vec3 eye, int eye_is_direction,
                              coil_patch *patches)
 {
@@ -210,6 +211,19 @@ static void spread_rows(coil_grid *g, int nv)
     }
 }
 
+/* 1 when every micropolygon's first corner faces away from the eye, the
+ * test coil_samples_add_grid culls one-sided micropolygons by. */
+static int grid_faces_away(const coil_grid *g)
+{
+    const int row = g->nu + 1;
+    for (int j = 0; j < g->nv; j++)
+        for (int i = 0; i < g->nu; i++) {
+            int a = j * row + i;
+            if (!(v3_dot(g->Ng[a], g->I[a]) > 0.0f)) return 0;
+        }
+    return 1;
+}
+
 /* Dice, shade and sample one piece. */
 static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv)
 {
@@ -237,6 +251,12 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
 
     const coil_attributes *attr = patch->prim->attr;
+    /* One-sided and facing away at every micropolygon: the hider would
+     * cull them all, so the grid is not shaded (RenderMan's backface
+     * culling; it halves the work of closed shells such as hair layers). */
+    if (j->mode == JOB_IMAGE && !attr->two_sided && !(patch->prim->kind == COIL_PRIM_CURVES && nu == 1) &&
+        grid_faces_away(g))
+        return;
     if (j->mode != JOB_IMAGE) {
         w->unlit = *attr;
         w->unlit.nlights = 0;
