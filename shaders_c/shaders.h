@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "coil/shader.h"
+#include "util/mem.h"
 #include "util/vecmath.h"
 
 extern const coil_surface_shader_desc coil_constant_shader;
@@ -14,6 +15,7 @@ extern const coil_surface_shader_desc coil_plastic_shader;
 extern const coil_surface_shader_desc coil_defaultsurface_shader;
 extern const coil_surface_shader_desc coil_null_shader;
 extern const coil_surface_shader_desc coil_hair_shader;
+extern const coil_surface_shader_desc coil_hairlayer_shader;
 
 extern const coil_light_shader_desc coil_ambientlight_shader;
 extern const coil_light_shader_desc coil_distantlight_shader;
@@ -45,6 +47,15 @@ coil_status coil_hair_model_bind(coil_hair_model *model, const coil_param_list *
  * color scratch slots 0-2 and float slot 0; T may itself be in any slot. */
 void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid *grid,
                            const coil_shading_env *env, const coil_vec3 *T);
+
+/* The "hairlayer" surface (shaders_c/hairlayer.c) for one layer of curly
+ * hair: a copy of the bound instance `base`, in arena, with its maps and
+ * tile replaced where given (NULL or tile <= 0 keeps the base's). Fails
+ * with COIL_ERROR_INPUT when base is not a "hairlayer" instance. */
+struct coil_surface_instance;
+coil_status coil_hairlayer_derive(coil_arena *arena, const struct coil_surface_instance *base,
+                                  const char *opacitymap, const char *tangentmap, const char *shapemap,
+                                  float tile, const struct coil_surface_instance **out);
 
 /* Each reader leaves *value as it is (the shader's default) when `name` is
  * absent, and otherwise fails with COIL_ERROR_INPUT and a message naming the

@@ -1,0 +1,158 @@
+#include "hair/curly_maps.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "coil/shader.h"
+#include "hair/layers.h"
+#include "image/image.h"
+#include "util/mem.h"
+
+int coil_curly_map_name(char *buf, size_t size, const char *prefix, coil_curly_map_kind kind, int k, int file)
+{
+    int n = snprintf(buf, size, "%s.%s.%02d%s", prefix, kind == COIL_CURLY_OPACITY ? "opacity" : "tangent", k,
+                     file ? ".exr" : "");
+    return n >= 0 && (size_t)n < size;
+}
+
+/* One layer's maps: called for k = 1..n with the slice's pixels. */
+typedef coil_status (*layer_fn)(void *user, int k, int res, const float *opacity, const float *tangent, char *err,
+                                size_t errlen);
+
+/* Checks, builds the tile and slices it at k / n for every layer. The
+ * maps' memory (with a third more for mip-map pyramids) must fit. */
+static coil_status each_layer(const coil_curly_params *p, int nlayers, size_t memory_limit, layer_fn fn, void *user,
+                              char *err, size_t errlen)
+{
+    if (nlayers < 1 || nlayers > COIL_HAIR_LAYERS_MAX) {
+        snprintf(err, errlen, "%d layers: the count must be from 1 to %d", nlayers, COIL_HAIR_LAYERS_MAX);
+        return nlayers > COIL_HAIR_LAYERS_MAX ? COIL_ERROR_LIMIT : COIL_ERROR_INPUT;
+    }
+    coil_status st = coil_curly_params_check(p, err, errlen);
+    if (st != COIL_OK) return st;
+    size_t bytes = coil_curly_maps_bytes(p, nlayers);
+    if (bytes == 0 || bytes > memory_limit / 4 * 3) {
+        snprintf(err, errlen, "the curly maps of %d layers at %dx%d are over the memory limit of %zu bytes", nlayers,
+                 p->resolution, p->resolution, memory_limit);
+        return COIL_ERROR_LIMIT;
+    }
+    coil_curly_tile tile;
+    st = coil_curly_tile_build(p, memory_limit, &tile, err, errlen);
+    if (st != COIL_OK) return st;
+    size_t npix = (size_t)p->resolution * (size_t)p->resolution;
+    float *opacity = coil_alloc(npix, sizeof *opacity), *tangent = coil_alloc(npix, 3 * sizeof *tangent);
+    if (!opacity || !tangent) {
+        snprintf(err, errlen, "out of memory for the curly maps");
+        st = COIL_ERROR_NOMEM;
+    }
+    for (int k = 1; k <= nlayers && st == COIL_OK; k++) {
+        coil_curly_slice(&tile, (float)k / (float)nlayers, opacity, tangent);
+        st = fn(user, k, p->resolution, opacity, tangent, err, errlen);
+    }
+    free(opacity);
+    free(tangent);
+    coil_curly_tile_free(&tile);
+    return st;
+}
+
+typedef struct register_job {
+    coil_context *ctx;
+    const char *prefix;
+} register_job;
+
+static coil_status register_layer(void *user, int k, int res, const float *opacity, const float *tangent, char *err,
+                                  size_t errlen)
+{
+    register_job *job = user;
+    char name[1024];
+    for (int kind = 0; kind < 2; kind++) {
+        if (!coil_curly_map_name(name, sizeof name, job->prefix, (coil_curly_map_kind)kind, k, 0)) {
+            snprintf(err, errlen, "curly map name \"%s\" is too long", job->prefix);
+            return COIL_ERROR_INPUT;
+        }
+        coil_status st = coil_texture_register(job->ctx, name, res, res, kind == COIL_CURLY_OPACITY ? 1 : 3,
+                                               kind == COIL_CURLY_OPACITY ? opacity : tangent, COIL_WRAP_PERIODIC,
+                                               COIL_WRAP_PERIODIC);
+        if (st != COIL_OK) {
+            snprintf(err, errlen, "curly map \"%s\": %s", name, coil_context_error(job->ctx));
+            return st;
+        }
+    }
+    return COIL_OK;
+}
+
+coil_status coil_curly_maps_register(coil_context *ctx, const char *prefix, const coil_curly_params *params,
+                                     int nlayers, char *err, size_t errlen)
+{
+    register_job job = {ctx, prefix};
+    return each_layer(params, nlayers, coil_context_memory_limit(ctx), register_layer, &job, err, errlen);
+}
+
+typedef struct write_job {
+    const char *prefix;
+    float *rgba;
+} write_job;
+
+static coil_status write_exr(const char *path, int res, const float *rgba, char *err, size_t errlen)
+{
+    coil_display d;
+    memset(&d, 0, sizeof d);
+    d.path = path;
+    d.format = COIL_DISPLAY_EXR;
+    d.channels = COIL_CHANNEL_RGB;
+    d.bits = 16;
+    coil_image_sink *sink = coil_sink_open(&d, res, res, err, errlen);
+    if (!sink) return COIL_ERROR_IO;
+    if (!coil_sink_write_rows(sink, res, rgba, NULL, err, errlen)) {
+        coil_sink_abort(sink);
+        return COIL_ERROR_IO;
+    }
+    return coil_sink_finish(sink, err, errlen) ? COIL_OK : COIL_ERROR_IO;
+}
+
+static coil_status write_layer(void *user, int k, int res, const float *opacity, const float *tangent, char *err,
+                               size_t errlen)
+{
+    write_job *job = user;
+    size_t npix = (size_t)res * (size_t)res;
+    char path[1024];
+    for (int kind = 0; kind < 2; kind++) {
+        if (!coil_curly_map_name(path, sizeof path, job->prefix, (coil_curly_map_kind)kind, k, 1)) {
+            snprintf(err, errlen, "curly map name \"%s\" is too long", job->prefix);
+            return COIL_ERROR_INPUT;
+        }
+        for (size_t i = 0; i < npix; i++) {
+            float *q = job->rgba + 4 * i;
+            for (int c = 0; c < 3; c++) q[c] = kind == COIL_CURLY_OPACITY ? opacity[i] : tangent[3 * i + c];
+            q[3] = 1.0f;
+        }
+        char why[512] = "";
+        coil_status st = write_exr(path, res, job->rgba, why, sizeof why);
+        if (st != COIL_OK) {
+            snprintf(err, errlen, "cannot write '%s': %s", path, why);
+            return st;
+        }
+    }
+    return COIL_OK;
+}
+
+coil_status coil_curly_maps_write(const char *prefix, const coil_curly_params *params, int nlayers,
+                                  size_t memory_limit, char *err, size_t errlen)
+{
+    size_t npix;
+    if (!coil_mul_size((size_t)params->resolution, (size_t)params->resolution, &npix) || params->resolution < 1) {
+        snprintf(err, errlen, "bad curly map resolution %d", params->resolution);
+        return COIL_ERROR_INPUT;
+    }
+    write_job job = {prefix, NULL};
+    coil_status st = coil_curly_params_check(params, err, errlen);
+    if (st != COIL_OK) return st;
+    job.rgba = coil_alloc(npix, 4 * sizeof *job.rgba);
+    if (!job.rgba) {
+        snprintf(err, errlen, "out of memory for the curly maps");
+        return COIL_ERROR_NOMEM;
+    }
+    st = each_layer(params, nlayers, memory_limit, write_layer, &job, err, errlen);
+    free(job.rgba);
+    return st;
+}
