@@ -5,6 +5,8 @@
 #include <string.h>
 
 #include "hair/curly_map.h"
+#include "hair/curly_maps.h"
+#include "image/image.h"
 #include "hair/layers.h"
 #include "hair_meshes.h"
 #include "test_common.h"
@@ -259,6 +261,47 @@ static void maps_depend_only_on_their_parameters(void **state)
     free_slice(&d);
 }
 
+/* Written once to EXR (coil curlymap) and read back, the maps are the
+ * pixels generated in memory, bit for bit. */
+static void map_files_hold_the_generated_pixels(void **state)
+{
+    (void)state;
+    coil_curly_params p;
+    coil_curly_params_defaults(&p);
+    p.resolution = 64;
+    p.density = 200;
+    p.seed = 9;
+    char err[512];
+    assert_int_equal(coil_curly_maps_write("test_curly_maps", &p, 3, (size_t)1 << 30, err, sizeof err), COIL_OK);
+    coil_curly_tile tile;
+    assert_int_equal(coil_curly_tile_build(&p, (size_t)1 << 30, &tile, err, sizeof err), COIL_OK);
+    float opacity[64 * 64], tangent[3 * 64 * 64];
+    for (int k = 1; k <= 3; k++) {
+        coil_curly_slice(&tile, (float)k / 3.0f, opacity, tangent);
+        for (int kind = 0; kind < 2; kind++) {
+            char path[256];
+            assert_true(coil_curly_map_name(path, sizeof path, "test_curly_maps", (coil_curly_map_kind)kind, k, 1));
+            coil_image img;
+            memset(&img, 0, sizeof img);
+            assert_int_equal(coil_image_read_exr(path, &img, err, sizeof err), COIL_OK);
+            assert_int_equal(img.width, 64);
+            assert_int_equal(img.height, 64);
+            for (int i = 0; i < 64 * 64; i++)
+                for (int c = 0; c < 3; c++) {
+                    float want = kind == COIL_CURLY_OPACITY ? opacity[i] : tangent[3 * i + c];
+                    assert_true(img.rgba[4 * i + c] == want);
+                }
+            free(img.rgba);
+            free(img.z);
+            remove(path);
+        }
+    }
+    coil_curly_tile_free(&tile);
+    /* an unwritable prefix fails and leaves nothing */
+    assert_int_equal(coil_curly_maps_write("no_such_directory/maps", &p, 1, (size_t)1 << 30, err, sizeof err),
+                     COIL_ERROR_IO);
+}
+
 static void bad_map_parameters_are_refused(void **state)
 {
     (void)state;
@@ -308,6 +351,7 @@ int main(void)
         cmocka_unit_test(coverage_grows_with_density),
         cmocka_unit_test(tangents_are_unit_length),
         cmocka_unit_test(maps_depend_only_on_their_parameters),
+        cmocka_unit_test(map_files_hold_the_generated_pixels),
         cmocka_unit_test(bad_map_parameters_are_refused),
         cmocka_unit_test(half_rounding_matches_openexr),
     };

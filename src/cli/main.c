@@ -9,10 +9,12 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli/curlymap.h"
 #include "coil/coil.h"
 
 static const char usage_text[] =
     "usage: coil render [SCENE] [options]\n"
+    "       coil curlymap PREFIX [--layers N] [--density N] [--seed S] ...\n"
     "       coil --help | --version\n"
     "\n"
     "Renders SCENE (a RIB-flavoured .coil/.rib file; none: the built-in demo).\n"
@@ -27,6 +29,11 @@ static const char usage_text[] =
     "  --max-memory SIZE        refuse requests above SIZE bytes (suffix K, M, G; default 8G)\n"
     "  --quiet                  no progress bar, no warnings\n"
     "  --stats                  print counts and the time of each stage\n"
+    "\n"
+    "curlymap writes the curly-hair layer maps PREFIX.opacity.NN.exr and\n"
+    "PREFIX.tangent.NN.exr for HairLayers \"maps\"; its options are HairLayers'\n"
+    "parameters: --layers --density --curlradius --curlfrequency --strandradius\n"
+    "--depth --slice --lengthvariation --resolution --seed (docs/hair-curly.md).\n"
     "\n"
     "exit status: 0 ok, 1 render failure, 2 bad input, 130 interrupted (nothing written)\n";
 
@@ -292,6 +299,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(argv[1], "render") == 0) return cmd_render(argc, argv);
+    if (strcmp(argv[1], "curlymap") == 0) return coil_cli_curlymap(argc, argv);
     fprintf(stderr, "coil: error: unknown command '%s' (did you mean 'coil render %s'?)\n", argv[1], argv[1]);
     return 2;
 }

@@ -15,6 +15,7 @@ void coil_hair_layers_free(coil_hair_layers *l)
     free(l->tris);
     free(l->mesh_vertex);
     free(l->P);
+    free(l->rim);
     memset(l, 0, sizeof *l);
 }
 
@@ -36,7 +37,7 @@ static int compare_weld(const void *a, const void *b)
 /* Per mesh vertex, the sum of the unit normals of the faces around every
  * vertex at the same position (thesis 4.2.1: "the average of the normals of
  * the polygons that share the vertex"; the sum has the same direction). */
-static coil_status averaged_normals(const coil_mesh_data *mesh, coil_vec3 *sum, char *err, size_t errlen)
+static coil_status averaged_normals(const coil_mesh_data *mesh, coil_vec3 *sum, int *weld, char *err, size_t errlen)
 {
     coil_vec3 *own = coil_calloc((size_t)mesh->nverts, sizeof *own);
     weld_entry *order = coil_alloc((size_t)mesh->nverts, sizeof *order);
@@ -62,11 +63,61 @@ static coil_status averaged_normals(const coil_mesh_data *mesh, coil_vec3 *sum, 
         while (j < mesh->nverts && order[j].p.x == order[i].p.x && order[j].p.y == order[i].p.y &&
                order[j].p.z == order[i].p.z)
             s = v3_add(s, own[order[j++].vertex]);
-        for (int k = i; k < j; k++) sum[order[k].vertex] = s;
+        for (int k = i; k < j; k++) {
+            sum[order[k].vertex] = s;
+            weld[order[k].vertex] = order[i].vertex;
+        }
         i = j;
     }
     free(own);
     free(order);
+    return COIL_OK;
+}
+
+/* An edge of the scalp between welded positions (lo < hi). */
+typedef struct rim_edge {
+    int lo, hi;
+} rim_edge;
+
+static int compare_edge(const void *a, const void *b)
+{
+    const rim_edge *x = a, *y = b;
+    if (x->lo != y->lo) return x->lo < y->lo ? -1 : 1;
+    return (x->hi > y->hi) - (x->hi < y->hi);
+}
+
+/* rim[i] = 1 for the layer vertices on the scalp's border: on an edge that
+ * only one selected triangle has, positions welded (a texture seam is not
+ * a border). */
+static coil_status mark_rim(const coil_mesh_data *mesh, const coil_scalp *scalp, const int *weld, const int *remap,
+                            unsigned char *rim)
+{
+    size_t n = (size_t)scalp->ntris * 3;
+    rim_edge *e = coil_alloc(n, sizeof *e);
+    if (!e) return COIL_ERROR_NOMEM;
+    for (int t = 0; t < scalp->ntris; t++) {
+        const int *v = mesh->tris + 3 * scalp->mesh_tri[t];
+        for (int j = 0; j < 3; j++) {
+            int a = weld[v[j]], b = weld[v[(j + 1) % 3]];
+            e[3 * t + j] = (rim_edge){a < b ? a : b, a < b ? b : a};
+        }
+    }
+    qsort(e, n, sizeof *e, compare_edge);
+    unsigned char *border = coil_calloc((size_t)mesh->nverts, 1);
+    if (!border) {
+        free(e);
+        return COIL_ERROR_NOMEM;
+    }
+    for (size_t i = 0; i < n;) {
+        size_t j = i;
+        while (j < n && e[j].lo == e[i].lo && e[j].hi == e[i].hi) j++;
+        if (j - i == 1) border[e[i].lo] = border[e[i].hi] = 1;
+        i = j;
+    }
+    for (int v = 0; v < mesh->nverts; v++)
+        if (remap[v] >= 0 && border[weld[v]]) rim[remap[v]] = 1;
+    free(border);
+    free(e);
     return COIL_OK;
 }
 
@@ -104,11 +155,13 @@ coil_status coil_hair_layers_build(const coil_mesh_data *mesh, const coil_scalp 
 
     coil_vec3 *sum = coil_calloc((size_t)mesh->nverts, sizeof *sum);
     int *remap = coil_alloc((size_t)mesh->nverts, sizeof *remap);
-    coil_status st = sum && remap ? averaged_normals(mesh, sum, err, errlen) : COIL_ERROR_NOMEM;
+    int *weld = coil_alloc((size_t)mesh->nverts, sizeof *weld);
+    coil_status st = sum && remap && weld ? averaged_normals(mesh, sum, weld, err, errlen) : COIL_ERROR_NOMEM;
     if (st != COIL_OK) {
         if (st == COIL_ERROR_NOMEM) snprintf(err, errlen, "out of memory for the layers");
         free(sum);
         free(remap);
+        free(weld);
         return st;
     }
     int nv = 0;
@@ -128,9 +181,12 @@ coil_status coil_hair_layers_build(const coil_mesh_data *mesh, const coil_scalp 
     out->tris = coil_alloc((size_t)scalp->ntris, 3 * sizeof *out->tris);
     out->mesh_vertex = coil_alloc((size_t)nv, sizeof *out->mesh_vertex);
     out->P = coil_alloc((size_t)nv * (size_t)nlayers, sizeof *out->P);
-    if (!out->base || !out->N || (mesh->st && !out->st) || !out->tris || !out->mesh_vertex || !out->P) {
+    out->rim = coil_calloc((size_t)nv, sizeof *out->rim);
+    if (!out->base || !out->N || (mesh->st && !out->st) || !out->tris || !out->mesh_vertex || !out->P || !out->rim ||
+        mark_rim(mesh, scalp, weld, remap, out->rim) != COIL_OK) {
         free(sum);
         free(remap);
+        free(weld);
         coil_hair_layers_free(out);
         snprintf(err, errlen, "out of memory for %d layers", nlayers);
         return COIL_ERROR_NOMEM;
@@ -158,5 +214,6 @@ coil_status coil_hair_layers_build(const coil_mesh_data *mesh, const coil_scalp 
     }
     free(sum);
     free(remap);
+    free(weld);
     return COIL_OK;
 }

@@ -32,6 +32,7 @@ typedef struct coil_hair_layers {
     int *tris;                 /* 3 per triangle, indices into one layer's vertices */
     int *mesh_vertex;          /* nverts: each vertex's index in the source mesh */
     coil_vec3 *P;              /* nlayers * nverts: layer k (1..n) from P[(k - 1) * nverts] */
+    unsigned char *rim;        /* nverts: 1 on the scalp's border (an edge of one selected triangle) */
 } coil_hair_layers;
 
 /* The offset of layer k (0..n) along the normal: k * h / n, the one

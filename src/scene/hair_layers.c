@@ -1,6 +1,7 @@
 #include "scene/hair_layers.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -19,6 +20,7 @@ void coil_hair_layers_request_defaults(coil_hair_layers_request *r)
     r->ramp[0] = 0.3f;
     r->ramp[1] = 1.0f;
     r->name = "curly";
+    r->soft_edge = 1;
 }
 
 /* The colour factor of layer k (1..n): lower layers darker, the thesis's
@@ -108,6 +110,21 @@ coil_status coil_hair_layers_add(coil_state *s, const coil_mat4 *object_to_world
 
     /* Each layer: its own surface (maps) and colour, the block's
      * transform, marked as hair; the graphics state is restored after. */
+    /* The soft edge: opacity 0 at the scalp's border, so the outline
+     * fades over the last ring of triangles instead of ending at their
+     * edges (with the maps' gaps it reads as a hairline). */
+    coil_color *Os = NULL;
+    if (st == COIL_OK && r->soft_edge) {
+        Os = coil_alloc((size_t)layers.nverts, sizeof *Os);
+        if (!Os) {
+            snprintf(err, errlen, "out of memory for the layers");
+            st = COIL_ERROR_NOMEM;
+        }
+        for (int i = 0; Os && i < layers.nverts; i++) {
+            float o = layers.rim[i] ? 0.0f : 1.0f;
+            Os[i] = (coil_color){o, o, o};
+        }
+    }
     coil_gstate saved = s->cur;
     const coil_surface_instance *base = s->cur.attr.surface;
     s->cur.ctm = *object_to_world;
@@ -142,10 +159,15 @@ coil_status coil_hair_layers_add(coil_state *s, const coil_mat4 *object_to_world
         in.N.storage = COIL_CLASS_VERTEX;
         in.st.data = layers.st;
         in.st.storage = COIL_CLASS_VERTEX;
+        if (Os) {
+            in.Os.data = (const float *)Os;
+            in.Os.storage = COIL_CLASS_VERTEX;
+        }
         st = coil_state_add_mesh(s, &in, "HairLayers");
         if (st != COIL_OK) snprintf(err, errlen, "%s", coil_context_error(s->ctx));
     }
     s->cur = saved;
+    free(Os);
     coil_hair_layers_free(&layers);
     return st;
 }

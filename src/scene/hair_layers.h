@@ -23,6 +23,7 @@ typedef struct coil_hair_layers_request {
     const char *files;         /* NULL: generate; else the maps' file prefix (resolved), see coil curlymap */
     const char *name;          /* texture-name prefix of generated maps (unique per request) */
     const char *shapemap;      /* NULL: the surface's own "shapemap" */
+    int soft_edge;             /* 1 (default): opacity fades to 0 at the scalp's border */
 } coil_hair_layers_request;
 
 void coil_hair_layers_request_defaults(coil_hair_layers_request *req);
