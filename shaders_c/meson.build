@@ -7,6 +7,7 @@ coil_sources += files(
   'defaultsurface.c',
   'null.c',
   'hair.c',
+  'hairlayer.c',
   'ambientlight.c',
   'distantlight.c',
   'pointlight.c',

@@ -4,6 +4,7 @@
 coil_sources += files(
   'control.c',
   'curly_map.c',
+  'curly_maps.c',
   'curves.c',
   'duplicate.c',
   'head_sdf.c',
