@@ -102,6 +102,15 @@ coil_status coil_hair_layers_add(coil_state *s, const coil_mat4 *object_to_world
 {
     coil_status st = check_request(s, mesh, r, err, errlen);
     if (st != COIL_OK) return st;
+    if (r->shapemap) {
+        /* Read now, so that a missing or corrupt mask is a load error. */
+        const coil_texture *tex;
+        st = coil_texture_open(s->ctx, r->shapemap, &tex);
+        if (st != COIL_OK) {
+            snprintf(err, errlen, "%s", coil_context_error(s->ctx));
+            return st;
+        }
+    }
     coil_hair_layers layers;
     st = coil_hair_layers_build(mesh, scalp, r->nlayers, r->height, coil_context_memory_limit(s->ctx), &layers, err,
                                 errlen);
