@@ -14,6 +14,9 @@
  *            segments) from scenes/straight_sample.coil, four modes, with
  *            and without the head (run from the repository root, or set
  *            COIL_SOURCE_ROOT)
+ *   curly    natural curly hair (20 layers) against the demo, and time
+ *            against layers (fig 6.3) and density (fig 6.30), from
+ *            scenes/curly_sample.coil (tools/bench_curly.c)
  */
 #include <math.h>
 #include <stdio.h>
@@ -23,6 +26,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "bench_curly.h"
 #include "coil/coil.h"
 #include "scene/scene.h"
 
@@ -479,6 +483,8 @@ static void bench_sweeps(const bench_args *a)
     free(sample);
 }
 
+static void bench_curly(const bench_args *a) { coil_bench_curly(a->quick); }
+
 typedef struct bench {
     const char *name;
     void (*run)(const bench_args *);
@@ -492,6 +498,7 @@ static const bench benches[] = {
     {"shadows", bench_shadows},
     {"aa", bench_antialiasing},
     {"sweeps", bench_sweeps},
+    {"curly", bench_curly},
 };
 
 int main(int argc, char **argv)
@@ -501,7 +508,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|sweeps]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|sweeps|curly]\n");
             return 2;
         }
     }

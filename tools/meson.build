@@ -1,4 +1,4 @@
-executable('coil-bench', 'bench.c',
+executable('coil-bench', 'bench.c', 'bench_curly.c',
   include_directories : inc,
   dependencies : coil_deps,
   link_with : libcoil.get_static_lib())
