@@ -131,6 +131,16 @@ static void hairlayer_shade(const void *instance, const coil_shading_grid *grid,
         a = a < 0.0f ? 0.0f : a > 1.0f ? 1.0f : a;
         Os[p] = (coil_color){grid->Os[p].r * a, grid->Os[p].g * a, grid->Os[p].b * a};
     }
+    if (coil_light_count(env) == 0) {
+        /* No light reaches the layer (a shadow map's depth pass, which
+         * needs only Oi): the model would give Ci = 0 everywhere. */
+        for (int p = 0; p < count; p++) {
+            grid->Oi[p] = Os[p];
+            grid->Ci[p] = (coil_color){0.0f, 0.0f, 0.0f};
+        }
+        for (int p = count; p < grid->count; p++) grid->Ci[p] = grid->Oi[p] = (coil_color){0.0f, 0.0f, 0.0f};
+        return;
+    }
     st_frame(grid, count, x_axis, y_axis, n_axis);
     if (h->tangentmap[0]) {
         coil_texture_color(coil_texture_find(env, h->tangentmap), &h->tiled, grid, s, t, encoded);
