@@ -10,9 +10,6 @@
 
 /* Spline samples per quarter turn (one Catmull-Rom span). */
 #define SAMPLES_PER_SPAN 6
-/* Pixel visits one tile may cost over all its layers (about a second):
- * bounds the work of a request by its counts. */
-#define MAX_WORK 6e8
 
 enum { STREAM_CURLY_SPLINE = 41, STREAM_CURLY_POINT };
 
@@ -44,7 +41,7 @@ static int spline_points(const coil_curly_params *p) { return spline_spans(p) * 
 /* Pixel visits: per layer every spline has about slice / (height per
  * sample) samples in the slab, each drawing a capsule of its length plus
  * the strand's width. */
-static double curly_work(const coil_curly_params *p, int nlayers)
+double coil_curly_work(const coil_curly_params *p, int nlayers)
 {
     double res = p->resolution;
     double step = 1.0 / (spline_points(p) > 1 ? spline_points(p) - 1 : 1);
@@ -109,7 +106,7 @@ coil_status coil_curly_tile_build(const coil_curly_params *p, size_t memory_limi
     memset(out, 0, sizeof *out);
     coil_status st = coil_curly_params_check(p, err, errlen);
     if (st != COIL_OK) return st;
-    if (curly_work(p, 1) * 20.0 > MAX_WORK) {
+    if (coil_curly_work(p, 1) > COIL_CURLY_MAX_WORK) {
         snprintf(err, errlen, "curly maps of %d splines at %d pixels with strand radius %g are over coil's work limit",
                  p->density, p->resolution, (double)p->strand_radius);
         return COIL_ERROR_LIMIT;

@@ -32,6 +32,10 @@
 #define COIL_CURLY_MAX_DENSITY 100000
 #define COIL_CURLY_MAX_RESOLUTION 4096
 #define COIL_CURLY_MAX_TURNS 64
+/* Pixel visits (an estimate, coil_curly_work) the maps of one request may
+ * cost: about a second of drawing at most, so that the work of a
+ * request is bounded by its counts. */
+#define COIL_CURLY_MAX_WORK 1e8
 
 typedef struct coil_curly_params {
     int density;             /* splines per tile; default 600 */
@@ -64,6 +68,12 @@ typedef struct coil_curly_tile {
  * memory limit before asking for them. 0 on overflow. */
 size_t coil_curly_maps_bytes(const coil_curly_params *params, int nlayers);
 
+/* The estimated pixel visits of slicing nlayers layers (used against
+ * COIL_CURLY_MAX_WORK before any work). */
+double coil_curly_work(const coil_curly_params *params, int nlayers);
+
+/* Builds the splines; refuses (COIL_ERROR_LIMIT) parameters whose single
+ * slice would be over COIL_CURLY_MAX_WORK. */
 coil_status coil_curly_tile_build(const coil_curly_params *params, size_t memory_limit, coil_curly_tile *out,
                                   char *err, size_t errlen);
 void coil_curly_tile_free(coil_curly_tile *tile);

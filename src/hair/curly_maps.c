@@ -36,6 +36,13 @@ static coil_status each_layer(const coil_curly_params *p, int nlayers, size_t me
                  p->resolution, p->resolution, memory_limit);
         return COIL_ERROR_LIMIT;
     }
+    if (coil_curly_work(p, nlayers) > COIL_CURLY_MAX_WORK) {
+        snprintf(err, errlen,
+                 "curly maps of %d layers, %d splines at %dx%d with strand radius %g are over coil's work limit "
+                 "(fewer layers, splines, pixels or a thinner strand)",
+                 nlayers, p->density, p->resolution, p->resolution, (double)p->strand_radius);
+        return COIL_ERROR_LIMIT;
+    }
     coil_curly_tile tile;
     st = coil_curly_tile_build(p, memory_limit, &tile, err, errlen);
     if (st != COIL_OK) return st;
