@@ -71,7 +71,6 @@ static int count_top_patches(const coil_scene *scene, prim_filter f, size_t *out
     return 1;
 }
 
-/* Dice, shade and sample one piece. */
 static void fill_top_patches(const coil_scene *scene, prim_filter f, coil_vec3 eye, int eye_is_direction,
                              coil_patch *patches)
 {
