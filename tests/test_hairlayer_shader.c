@@ -7,7 +7,7 @@
 
 #include "coil/coil.h"
 #include "coil/texture.h"
-#include "test_common.h"
+#include "render_fixture.h"
 
 /* A constant 8x8 map of `channels` values v. */
 static void constant_map(coil_context *ctx, const char *name, int channels, const float *v)
@@ -40,19 +40,9 @@ static void render_square(const char *maps, float out[4])
              "Surface \"hairlayer\" \"Kd\" 0.5 \"Ks\" 0 \"Fr\" 1 \"Ft\" 1 \"tile\" 1 %s\n"
              "Polygon \"P\" [-2 -2 5  2 -2 5  2 2 5  -2 2 5] \"st\" [0 1  1 1  1 0  0 0]\nWorldEnd\n",
              maps);
-    coil_scene *scene = NULL;
-    if (coil_scene_load_string(ctx, text, "square.rib", NULL, &scene) != COIL_OK)
-        fail_msg("load: %s", coil_context_error(ctx));
-    coil_render_settings s;
-    coil_render_settings_init(&s);
-    s.write_files = 0;
-    s.threads = 1;
-    coil_image *img = NULL;
-    s.image_out = &img;
-    if (coil_render(ctx, scene, &s, NULL) != COIL_OK) fail_msg("render: %s", coil_context_error(ctx));
+    coil_image *img = render_text_in(ctx, text, "square.rib");
     memcpy(out, img->rgba + 4 * (4 * 8 + 4), 4 * sizeof(float));
     coil_image_free(img);
-    coil_scene_free(scene);
     coil_context_free(ctx);
 }
 

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "coil/coil.h"
-#include "test_common.h"
+#include "render_fixture.h"
 
 /* n squares of colour c and opacity a at depths 2..3 (in the order given
  * by `order`), over an opaque background square of colour b at depth 10;
@@ -39,17 +39,7 @@ static coil_image *render(const char *text)
 {
     coil_context *ctx = coil_context_new();
     assert_non_null(ctx);
-    coil_scene *scene = NULL;
-    if (coil_scene_load_string(ctx, text, "layers.rib", NULL, &scene) != COIL_OK)
-        fail_msg("load: %s", coil_context_error(ctx));
-    coil_render_settings s;
-    coil_render_settings_init(&s);
-    s.write_files = 0;
-    s.threads = 1;
-    coil_image *img = NULL;
-    s.image_out = &img;
-    if (coil_render(ctx, scene, &s, NULL) != COIL_OK) fail_msg("render: %s", coil_context_error(ctx));
-    coil_scene_free(scene);
+    coil_image *img = render_text_in(ctx, text, "layers.rib");
     coil_context_free(ctx);
     return img;
 }
