@@ -24,7 +24,7 @@ coil_status coil_req_hair_layers(coil_parser *p, const coil_request *req)
     coil_hair_layers_request r;
     coil_hair_layers_request_defaults(&r);
     coil_curly_params *m = &r.maps;
-    int has_ramp = 0, has_maps = 0;
+    int has_colourramp = 0, has_maps = 0;
     const coil_param *colors = NULL;
     const char *maps = NULL, *name = NULL;
     const coil_param_spec specs[] = {
@@ -40,7 +40,7 @@ coil_status coil_req_hair_layers(coil_parser *p, const coil_request *req)
         {"lengthvariation", COIL_SPEC_FLOAT, .bound = COIL_BOUND_RANGE, .lo = 0, .hi = 1, .dest = &m->length_variation},
         {"resolution", COIL_SPEC_INT, .lo = 8, .hi = COIL_CURLY_MAX_RESOLUTION, .dest = &m->resolution},
         {"seed", COIL_SPEC_SEED, .dest = &m->seed},
-        {"ramp", COIL_SPEC_FLOATS, .count = 2, .dest = r.ramp, .given = &has_ramp},
+        {"colourramp", COIL_SPEC_FLOATS, .count = 2, .dest = r.ramp, .given = &has_colourramp},
         {"layercolors", COIL_SPEC_NUMBERS, .dest = &colors},
         {"maps", COIL_SPEC_STRING, .dest = &maps, .given = &has_maps},
         {"name", COIL_SPEC_STRING, .dest = &name},
@@ -57,8 +57,8 @@ coil_status coil_req_hair_layers(coil_parser *p, const coil_request *req)
         return coil_req_arg_error(p, req, 0, COIL_ERROR_LIMIT, "%d layers is over coil's limit of %d", r.nlayers,
                                   COIL_HAIR_LAYERS_MAX);
     if ((st = coil_read_param_values(p, req, specs, COIL_SPECS(specs))) != COIL_OK) return st;
-    if (has_ramp && !(r.ramp[0] >= 0.0f && r.ramp[1] >= 0.0f))
-        return coil_req_param_error(p, req, "ramp", COIL_ERROR_INPUT, "\"ramp\" factors must be >= 0");
+    if (has_colourramp && !(r.ramp[0] >= 0.0f && r.ramp[1] >= 0.0f))
+        return coil_req_param_error(p, req, "colourramp", COIL_ERROR_INPUT, "\"colourramp\" factors must be >= 0");
     if (colors) {
         if (colors->count != 3 * r.nlayers)
             return coil_req_param_error(p, req, "layercolors", COIL_ERROR_INPUT,
