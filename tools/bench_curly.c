@@ -4,7 +4,9 @@
  *   - 20 layers against the demo (the bald head): seconds and their ratio;
  *   - time against the number of layers (1..20): linear fit and its R^2;
  *   - time against density (splines per tile): spread (max - min) / mean.
- * Render time only: the maps are made at load (reported apart). */
+ * Render time only, as the process's CPU seconds around coil_render on one
+ * thread (wall clock on a shared machine swings by 3x from run to run);
+ * the maps are made at load (reported apart). */
 #include "bench_curly.h"
 
 #include <stdio.h>
@@ -20,10 +22,10 @@ static void quiet(void *user, const char *msg)
     (void)msg;
 }
 
-static double wall(void)
+static double seconds(clockid_t clock)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(clock, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -81,10 +83,10 @@ static timing time_scene(const char *text, int runs)
         coil_context *ctx = coil_context_new();
         coil_context_set_warning_handler(ctx, quiet, NULL);
         coil_scene *scene = NULL;
-        double t0 = wall();
+        double t0 = seconds(CLOCK_MONOTONIC);
         coil_status st = text ? coil_scene_load_string(ctx, text, "curly_sample", NULL, &scene)
                               : coil_scene_load_demo(ctx, &scene);
-        out.load = wall() - t0;
+        out.load = seconds(CLOCK_MONOTONIC) - t0;
         if (st != COIL_OK) {
             fprintf(stderr, "coil-bench: curly: %s\n", coil_context_error(ctx));
             exit(1);
@@ -93,11 +95,12 @@ static timing time_scene(const char *text, int runs)
         coil_render_settings_init(&s);
         s.threads = 1;
         s.write_files = 0;
+        double c0 = seconds(CLOCK_PROCESS_CPUTIME_ID);
         if (coil_render(ctx, scene, &s, &out.stats) != COIL_OK) {
             fprintf(stderr, "coil-bench: curly: %s\n", coil_context_error(ctx));
             exit(1);
         }
-        t[i] = out.stats.seconds_total;
+        t[i] = seconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
         coil_scene_free(scene);
         coil_context_free(ctx);
     }
@@ -108,7 +111,7 @@ static timing time_scene(const char *text, int runs)
 
 static void print_row(const char *label, const timing *t, int pixels)
 {
-    printf("  %-14s %7.3f s  %9llu micropolygons  %6.2f fragments/pixel  (load %.3f s)\n", label, t->seconds,
+    printf("  %-14s %7.3f cpu s  %9llu micropolygons  %6.2f sample hits/pixel  (load %.3f s)\n", label, t->seconds,
            (unsigned long long)t->stats.micropolygons, (double)t->stats.sample_hits / pixels, t->load);
 }
 
@@ -125,10 +128,11 @@ void coil_bench_curly(int quick)
     }
     const int pixels = 640 * 480;
     printf("curly   : scenes/curly_sample.coil, 640x480, 16 samples, three-point rig with shadows, 1 thread, "
-           "medians of %d\n", runs);
+           "medians of %d, CPU seconds of the render\n", runs);
     char *text = configure(sample, 20, 700);
-    /* Interleaved, so that both see the same machine. */
-    timing demo = time_scene(NULL, runs), curly = time_scene(text, runs);
+    /* One after the other, in the same run. */
+    timing demo = time_scene(NULL, runs);
+    timing curly = time_scene(text, runs);
     free(text);
     print_row("demo", &demo, pixels);
     print_row("20 layers", &curly, pixels);
