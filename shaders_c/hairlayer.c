@@ -22,9 +22,19 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "shade/shading.h"
 #include "shaders.h"
-#include "util/vecmath.h"
+
+static inline coil_vec3 add3(coil_vec3 a, coil_vec3 b) { return (coil_vec3){a.x + b.x, a.y + b.y, a.z + b.z}; }
+
+static inline coil_vec3 cross3(coil_vec3 a, coil_vec3 b)
+{
+    return (coil_vec3){a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+static inline coil_vec3 normalize3(coil_vec3 a)
+{
+    return coil_vec3_scale(a, coil_shader_inverse_sqrt(coil_vec3_dot(a, a)));
+}
 
 typedef struct hairlayer {
     coil_hair_model model;
@@ -80,26 +90,26 @@ static void st_frame(const coil_shading_grid *g, int count, coil_vec3 *x_axis, c
         int i = p % nu, j = p / nu;
         int u0 = i > 0 ? p - 1 : p, u1 = i + 1 < nu ? p + 1 : p;
         int v0 = j > 0 ? p - nu : p, v1 = j + 1 < nv && p + nu < count ? p + nu : p;
-        coil_vec3 dPu = v3_sub(g->P[u1], g->P[u0]), dPv = v3_sub(g->P[v1], g->P[v0]);
+        coil_vec3 dPu = coil_vec3_sub(g->P[u1], g->P[u0]), dPv = coil_vec3_sub(g->P[v1], g->P[v0]);
         float su = g->s[u1] - g->s[u0], tu = g->t[u1] - g->t[u0];
         float sv = g->s[v1] - g->s[v0], tv = g->t[v1] - g->t[v0];
         float det = su * tv - tu * sv;
-        coil_vec3 n = v3_normalize(g->N[p]);
+        coil_vec3 n = normalize3(g->N[p]);
         coil_vec3 dPds, dPdt;
         if (fabsf(det) > 1e-20f) {
             float inv = 1.0f / det;
-            dPds = v3_scale(v3_sub(v3_scale(dPu, tv), v3_scale(dPv, tu)), inv);
-            dPdt = v3_scale(v3_sub(v3_scale(dPv, su), v3_scale(dPu, sv)), inv);
+            dPds = coil_vec3_scale(coil_vec3_sub(coil_vec3_scale(dPu, tv), coil_vec3_scale(dPv, tu)), inv);
+            dPdt = coil_vec3_scale(coil_vec3_sub(coil_vec3_scale(dPv, su), coil_vec3_scale(dPu, sv)), inv);
         } else {
             /* No usable st here (a one-point grid, a degenerate mapping). */
             dPds = g->dPdu[p];
             dPdt = g->dPdv[p];
         }
-        coil_vec3 x = v3_sub(dPds, v3_scale(n, v3_dot(dPds, n)));
-        float xl = v3_length(x);
-        x = xl > 0.0f ? v3_scale(x, 1.0f / xl) : v3_normalize(v3_cross(n, v3_cross(dPdt, n)));
-        coil_vec3 y = v3_cross(n, x);
-        if (v3_dot(y, dPdt) < 0.0f) y = v3_scale(y, -1.0f);
+        coil_vec3 x = coil_vec3_sub(dPds, coil_vec3_scale(n, coil_vec3_dot(dPds, n)));
+        float xl = coil_vec3_length(x);
+        x = xl > 0.0f ? coil_vec3_scale(x, 1.0f / xl) : normalize3(cross3(n, cross3(dPdt, n)));
+        coil_vec3 y = cross3(n, x);
+        if (coil_vec3_dot(y, dPdt) < 0.0f) y = coil_vec3_scale(y, -1.0f);
         x_axis[p] = x;
         y_axis[p] = y;
         n_axis[p] = n;
@@ -111,7 +121,8 @@ static void st_frame(const coil_shading_grid *g, int count, coil_vec3 *x_axis, c
 static void hairlayer_shade(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env)
 {
     const hairlayer *h = instance;
-    int count = grid->count < env->capacity ? grid->count : env->capacity;
+    int capacity = coil_scratch_capacity(env);
+    int count = grid->count < capacity ? grid->count : capacity;
     if (count < 0) count = 0;
     float *s = coil_scratch_float(env, 1), *t = coil_scratch_float(env, 2);
     float *alpha = coil_scratch_float(env, 3), *shape = coil_scratch_float(env, 4);
@@ -150,8 +161,8 @@ static void hairlayer_shade(const void *instance, const coil_shading_grid *grid,
     }
     for (int p = 0; p < count; p++) {
         float tx = 2.0f * encoded[p].r - 1.0f, ty = 2.0f * encoded[p].g - 1.0f, tz = 2.0f * encoded[p].b - 1.0f;
-        coil_vec3 v = v3_add(v3_add(v3_scale(x_axis[p], tx), v3_scale(y_axis[p], ty)), v3_scale(n_axis[p], tz));
-        T[p] = v3_dot(v, v) > 1e-12f ? v : x_axis[p];
+        coil_vec3 v = add3(add3(coil_vec3_scale(x_axis[p], tx), coil_vec3_scale(y_axis[p], ty)), coil_vec3_scale(n_axis[p], tz));
+        T[p] = coil_vec3_dot(v, v) > 1e-12f ? v : x_axis[p];
     }
     coil_shading_grid layer = *grid;
     layer.Os = Os;
@@ -168,21 +179,12 @@ const coil_surface_shader_desc coil_hairlayer_shader = {
     .texture_params = hairlayer_textures,
 };
 
-coil_status coil_hairlayer_derive(coil_arena *arena, const coil_surface_instance *base, const char *opacitymap,
-                                  const char *tangentmap, const char *shapemap, float tile,
-                                  const coil_surface_instance **out)
+void coil_hairlayer_set_maps(void *instance, const char *opacitymap, const char *tangentmap, const char *shapemap,
+                             float tile)
 {
-    if (!base || base->desc != &coil_hairlayer_shader) return COIL_ERROR_INPUT;
-    coil_surface_instance *inst = coil_arena_alloc(arena, 1, sizeof *inst);
-    hairlayer *h = coil_arena_alloc(arena, 1, sizeof *h);
-    if (!inst || !h) return COIL_ERROR_NOMEM;
-    *h = *(const hairlayer *)base->data;
+    hairlayer *h = instance;
     if (opacitymap) h->opacitymap = opacitymap;
     if (tangentmap) h->tangentmap = tangentmap;
     if (shapemap) h->shapemap = shapemap;
     if (tile > 0.0f) h->tile = tile;
-    inst->desc = &coil_hairlayer_shader;
-    inst->data = h;
-    *out = inst;
-    return COIL_OK;
 }

@@ -9,10 +9,17 @@ test_depends = [coil_exe]
 tests = ['math', 'filter', 'image', 'obj', 'head', 'shaders', 'hair_shader', 'lexer', 'parser',
   'bad_input', 'dice', 'hider', 'shadow', 'render', 'golden', 'cli', 'regressions',
   'hair_scalp', 'hair_control', 'hair_style', 'hair_duplicate', 'hair_interpolate', 'hair_polyline',
-  'hair_requests', 'texture', 'layer_compositing', 'hair_layers', 'hairlayer_shader']
+  'hair_requests', 'texture', 'layer_compositing', 'hair_layers', 'hairlayer_shader', 'hair_layers_requests']
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,
     dependencies : [coil_dep, cmocka_dep])
   test(name, exe, env : test_env, timeout : 300, depends : test_depends)
 endforeach
+
+# Checks that are scripts rather than CMocka programs.
+python = find_program('python3')
+nm = find_program('nm')
+test('exports', python, args : [meson.project_source_root() / 'tools/check_exports.py',
+  libcoil.get_shared_lib().full_path(), nm.full_path()], depends : [libcoil.get_shared_lib()])
+test('layers', python, args : [meson.project_source_root() / 'tools/check_layers.py', meson.project_source_root()])

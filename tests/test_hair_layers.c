@@ -272,7 +272,9 @@ static void map_files_hold_the_generated_pixels(void **state)
     p.density = 200;
     p.seed = 9;
     char err[512];
-    assert_int_equal(coil_curly_maps_write("test_curly_maps", &p, 3, (size_t)1 << 30, err, sizeof err), COIL_OK);
+    coil_context *ctx = coil_context_new();
+    assert_non_null(ctx);
+    assert_int_equal(coil_curly_maps_write(ctx, "test_curly_maps", &p, 3, err, sizeof err), COIL_OK);
     coil_curly_tile tile;
     assert_int_equal(coil_curly_tile_build(&p, (size_t)1 << 30, &tile, err, sizeof err), COIL_OK);
     float opacity[64 * 64], tangent[3 * 64 * 64];
@@ -283,7 +285,7 @@ static void map_files_hold_the_generated_pixels(void **state)
             assert_true(coil_curly_map_name(path, sizeof path, "test_curly_maps", (coil_curly_map_kind)kind, k, 1));
             coil_image img;
             memset(&img, 0, sizeof img);
-            assert_int_equal(coil_image_read_exr(path, &img, err, sizeof err), COIL_OK);
+            assert_int_equal(coil_image_read_exr(ctx, path, &img), COIL_OK);
             assert_int_equal(img.width, 64);
             assert_int_equal(img.height, 64);
             for (int i = 0; i < 64 * 64; i++)
@@ -298,8 +300,8 @@ static void map_files_hold_the_generated_pixels(void **state)
     }
     coil_curly_tile_free(&tile);
     /* an unwritable prefix fails and leaves nothing */
-    assert_int_equal(coil_curly_maps_write("no_such_directory/maps", &p, 1, (size_t)1 << 30, err, sizeof err),
-                     COIL_ERROR_IO);
+    assert_int_equal(coil_curly_maps_write(ctx, "no_such_directory/maps", &p, 1, err, sizeof err), COIL_ERROR_IO);
+    coil_context_free(ctx);
 }
 
 static void bad_map_parameters_are_refused(void **state)

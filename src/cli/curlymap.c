@@ -61,7 +61,11 @@ int coil_cli_curlymap(int argc, char **argv)
     }
     if (!prefix) return fail("%s", "needs a file prefix (the maps are PREFIX.opacity.NN.exr, PREFIX.tangent.NN.exr)");
     char err[1024] = "";
-    coil_status st = coil_curly_maps_write(prefix, &p, layers, (size_t)max_memory, err, sizeof err);
+    coil_context *ctx = coil_context_new();
+    if (!ctx) return fail("%s", "out of memory");
+    coil_context_set_memory_limit(ctx, (size_t)max_memory);
+    coil_status st = coil_curly_maps_write(ctx, prefix, &p, layers, err, sizeof err);
+    coil_context_free(ctx);
     if (st != COIL_OK) {
         fprintf(stderr, "coil curlymap: error: %s\n", err);
         return st == COIL_ERROR_IO ? 1 : 2;

@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -129,7 +129,7 @@ coil_status coil_curly_tile_build(const coil_curly_params *p, size_t memory_limi
     coil_vec3 ctl[4];
     for (int i = 0; i < p->density; i++) {
         uint64_t id = (uint64_t)i;
-#define R(k) coil_hair_random(p->seed, STREAM_CURLY_SPLINE, id, 0, (k))
+#define R(k) coil_random4(p->seed, STREAM_CURLY_SPLINE, id, 0, (k))
         coil_vec3 root = v3(R(0), R(1), 0.0f);
         float lean_angle = 2.0f * COIL_PI * R(2), lean = 1.5f * p->curl_radius * R(3);
         float radius = p->curl_radius * (0.7f + 0.6f * R(4));
@@ -149,8 +149,8 @@ coil_status coil_curly_tile_build(const coil_curly_params *p, size_t memory_limi
             for (int c = 0; c < 4; c++) {
                 int j = span + c - 1;
                 float z = bottom + dz * (float)j;
-                float jitter_a = coil_hair_random(p->seed, STREAM_CURLY_POINT, id, (uint64_t)(j + 2), 0) - 0.5f;
-                float jitter_r = coil_hair_random(p->seed, STREAM_CURLY_POINT, id, (uint64_t)(j + 2), 1) - 0.5f;
+                float jitter_a = coil_random4(p->seed, STREAM_CURLY_POINT, id, (uint64_t)(j + 2), 0) - 0.5f;
+                float jitter_r = coil_random4(p->seed, STREAM_CURLY_POINT, id, (uint64_t)(j + 2), 1) - 0.5f;
                 float a = phase + hand * 2.0f * COIL_PI * turns * (z - bottom) + 0.6f * jitter_a;
                 float r = radius * (1.0f + 0.5f * jitter_r);
                 ctl[c] = v3(root.x + lean * z * cosf(lean_angle) + r * cosf(a),

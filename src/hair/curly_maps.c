@@ -96,11 +96,13 @@ coil_status coil_curly_maps_register(coil_context *ctx, const char *prefix, cons
 }
 
 typedef struct write_job {
+    coil_context *ctx;
     const char *prefix;
     float *rgba;
 } write_job;
 
-static coil_status write_exr(const char *path, int res, const float *rgba, char *err, size_t errlen)
+static coil_status write_exr(coil_context *ctx, const char *path, int res, const float *rgba, char *err,
+                             size_t errlen)
 {
     coil_display d;
     memset(&d, 0, sizeof d);
@@ -108,13 +110,15 @@ static coil_status write_exr(const char *path, int res, const float *rgba, char 
     d.format = COIL_DISPLAY_EXR;
     d.channels = COIL_CHANNEL_RGB;
     d.bits = 16;
-    coil_image_sink *sink = coil_sink_open(&d, res, res, err, errlen);
-    if (!sink) return COIL_ERROR_IO;
-    if (!coil_sink_write_rows(sink, res, rgba, NULL, err, errlen)) {
-        coil_sink_abort(sink);
-        return COIL_ERROR_IO;
+    coil_image_sink *sink = NULL;
+    coil_status st = coil_sink_open(ctx, &d, res, res, &sink);
+    if (st == COIL_OK) {
+        st = coil_sink_write_rows(ctx, sink, res, rgba, NULL);
+        if (st == COIL_OK) st = coil_sink_finish(ctx, sink);
+        else coil_sink_abort(sink);
     }
-    return coil_sink_finish(sink, err, errlen) ? COIL_OK : COIL_ERROR_IO;
+    if (st != COIL_OK) snprintf(err, errlen, "%s", coil_context_error(ctx));
+    return st;
 }
 
 static coil_status write_layer(void *user, int k, int res, const float *opacity, const float *tangent, char *err,
@@ -134,7 +138,7 @@ static coil_status write_layer(void *user, int k, int res, const float *opacity,
             q[3] = 1.0f;
         }
         char why[512] = "";
-        coil_status st = write_exr(path, res, job->rgba, why, sizeof why);
+        coil_status st = write_exr(job->ctx, path, res, job->rgba, why, sizeof why);
         if (st != COIL_OK) {
             snprintf(err, errlen, "cannot write '%s': %s", path, why);
             return st;
@@ -143,15 +147,15 @@ static coil_status write_layer(void *user, int k, int res, const float *opacity,
     return COIL_OK;
 }
 
-coil_status coil_curly_maps_write(const char *prefix, const coil_curly_params *params, int nlayers,
-                                  size_t memory_limit, char *err, size_t errlen)
+coil_status coil_curly_maps_write(coil_context *ctx, const char *prefix, const coil_curly_params *params,
+                                  int nlayers, char *err, size_t errlen)
 {
     size_t npix;
     if (!coil_mul_size((size_t)params->resolution, (size_t)params->resolution, &npix) || params->resolution < 1) {
         snprintf(err, errlen, "bad curly map resolution %d", params->resolution);
         return COIL_ERROR_INPUT;
     }
-    write_job job = {prefix, NULL};
+    write_job job = {ctx, prefix, NULL};
     coil_status st = coil_curly_params_check(params, err, errlen);
     if (st != COIL_OK) return st;
     job.rgba = coil_alloc(npix, 4 * sizeof *job.rgba);
@@ -159,7 +163,7 @@ coil_status coil_curly_maps_write(const char *prefix, const coil_curly_params *p
         snprintf(err, errlen, "out of memory for the curly maps");
         return COIL_ERROR_NOMEM;
     }
-    st = each_layer(params, nlayers, memory_limit, write_layer, &job, err, errlen);
+    st = each_layer(params, nlayers, coil_context_memory_limit(ctx), write_layer, &job, err, errlen);
     free(job.rgba);
     return st;
 }

@@ -26,8 +26,9 @@ coil_status coil_curly_maps_register(coil_context *ctx, const char *prefix, cons
 
 /* The same maps written as OpenEXR files coil_curly_map_name(prefix, kind,
  * k, 1): the opacity map grey in R, G and B; the tangent map (T + 1) / 2 in
- * R, G, B (HALF, which the maps are rounded to). */
-coil_status coil_curly_maps_write(const char *prefix, const coil_curly_params *params, int nlayers,
-                                  size_t memory_limit, char *err, size_t errlen);
+ * R, G, B (HALF, which the maps are rounded to); ctx's memory limit. A file
+ * that cannot be written is COIL_ERROR_IO. */
+coil_status coil_curly_maps_write(coil_context *ctx, const char *prefix, const coil_curly_params *params,
+                                  int nlayers, char *err, size_t errlen);
 
 #endif

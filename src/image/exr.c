@@ -23,7 +23,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/error.h"
+#include "image/exr_message.h"
 #include "image/image.h"
+#include "util/array.h"
 #include "util/mem.h"
 
 /* As in sink.c: 2^28 pixels, 2^24 on a side (row strides are int32 bytes). */
@@ -32,28 +35,22 @@
 
 #include "image/writers.h"
 
-static void describe_errno(int errnum, char *buf, size_t len)
+void coil_describe_errno(int errnum, char *buf, size_t len)
 {
     if (strerror_r(errnum, buf, len) != 0) snprintf(buf, len, "error %d", errnum);
 }
 
-/* The first thing every reader and writer struct holds, so the one error
- * callback can find the message buffer through the context's user data. */
-typedef struct exr_message {
-    char text[256];
-} exr_message;
-
-static void on_exr_error(exr_const_context_t ctxt, exr_result_t code, const char *message)
+void coil_exr_on_error(exr_const_context_t ctxt, exr_result_t code, const char *message)
 {
     void *user = NULL;
     if (exr_get_user_data(ctxt, &user) != EXR_ERR_SUCCESS || !user) return;
-    exr_message *out = user;
+    coil_exr_message *out = user;
     if (out->text[0]) return; /* keep the first message: later ones are consequences */
     snprintf(out->text, sizeof out->text, "%s",
              message ? message : exr_get_default_error_message(code));
 }
 
-static const char *result_message(const exr_message *message, exr_result_t rv)
+const char *coil_exr_result_message(const coil_exr_message *message, exr_result_t rv)
 {
     return message->text[0] ? message->text : exr_get_default_error_message(rv);
 }
@@ -61,7 +58,7 @@ static const char *result_message(const exr_message *message, exr_result_t rv)
 /* ---- writing ---------------------------------------------------------- */
 
 struct coil_exr_writer {
-    exr_message message;       /* first: the context's user data points here */
+    coil_exr_message message;       /* first: the context's user data points here */
     exr_context_t ctx;
     int fd;
     int io_errno;              /* errno of a failed pwrite(2), 0 if none */
@@ -101,10 +98,10 @@ static void report_write_failure(const coil_exr_writer *writer, exr_result_t rv,
 {
     if (writer->io_errno) {
         char reason[128];
-        describe_errno(writer->io_errno, reason, sizeof reason);
+        coil_describe_errno(writer->io_errno, reason, sizeof reason);
         snprintf(err, errlen, "cannot write image: %s", reason);
     } else {
-        snprintf(err, errlen, "OpenEXR: %s", result_message(&writer->message, rv));
+        snprintf(err, errlen, "OpenEXR: %s", coil_exr_result_message(&writer->message, rv));
     }
 }
 
@@ -160,7 +157,7 @@ coil_exr_writer *coil_exr_writer_open(int fd, const char *name, const coil_displ
     writer->display = display;
 
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = writer;
     init.write_fn = write_to_fd;
     exr_result_t rv = exr_start_write(&writer->ctx, name, EXR_WRITE_FILE_DIRECTLY, &init);
@@ -297,7 +294,7 @@ enum { SLOT_R, SLOT_G, SLOT_B, SLOT_A, SLOT_Z, SLOT_Y, SLOT_COUNT };
 static const char *const slot_names[SLOT_COUNT] = {"R", "G", "B", "A", "Z", "Y"};
 
 typedef struct exr_reader {
-    exr_message message;       /* first: the context's user data points here */
+    coil_exr_message message;       /* first: the context's user data points here */
     exr_context_t ctx;
     int64_t min_x, min_y;      /* data window origin */
     int width, height;
@@ -333,12 +330,7 @@ static int bind_decoder_channels(exr_reader *r, int first_row)
         if (channel_slot(r, ch) == SLOT_COUNT && ch->width > 0 && ch->height > 0)
             unused += (size_t)ch->width * (size_t)ch->height;
     }
-    if (unused > r->scratch_cap) {
-        float *grown = coil_realloc(r->scratch, unused, sizeof *grown);
-        if (!grown) return 0;
-        r->scratch = grown;
-        r->scratch_cap = unused;
-    }
+    if (COIL_ARRAY_RESERVE(r->scratch, &r->scratch_cap, unused, 0) != COIL_OK) return 0;
     size_t used = 0;
     for (int i = 0; i < r->decoder.channel_count; i++) {
         exr_coding_channel_info_t *ch = &r->decoder.channels[i];
@@ -412,7 +404,7 @@ static coil_status inspect_header(exr_reader *r, const char *path, char *err, si
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_channels(r->ctx, 0, &channels);
     if (rv != EXR_ERR_SUCCESS || !channels) {
         snprintf(err, errlen, "%s: corrupt OpenEXR header: %s", path,
-                 result_message(&r->message, rv));
+                 coil_exr_result_message(&r->message, rv));
         return COIL_ERROR_INPUT;
     }
     int64_t width = (int64_t)window.max.x - window.min.x + 1;
@@ -488,7 +480,7 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
     }
     if (rv != EXR_ERR_SUCCESS) {
         snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path,
-                 result_message(&r->message, rv));
+                 coil_exr_result_message(&r->message, rv));
         return COIL_ERROR_INPUT;
     }
     size_t pixels = (size_t)r->width * (size_t)r->height;
@@ -502,7 +494,7 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
         rv = read_chunk(r, (int)y);
     if (rv != EXR_ERR_SUCCESS) {
         snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path,
-                 result_message(&r->message, rv));
+                 coil_exr_result_message(&r->message, rv));
         return COIL_ERROR_INPUT;
     }
 
@@ -517,7 +509,7 @@ static coil_status read_pixels(exr_reader *r, const char *path, char *err, size_
 /* Fills the caller's *out (zeroed on failure); the caller frees out->rgba and
  * out->z with free(). Part 0 of a scanline file; HALF, FLOAT or UINT channels
  * R, G, B, A, Z, or Y as grey; missing colour reads as 0, missing A as 1. */
-coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, size_t errlen)
+static coil_status read_exr(const char *path, coil_image *out, char *err, size_t errlen)
 {
     out->width = out->height = 0;
     out->rgba = NULL;
@@ -527,7 +519,7 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
     int fd = open(path, O_RDONLY | O_CLOEXEC);
     if (fd < 0) {
         char reason[128];
-        describe_errno(errno, reason, sizeof reason);
+        coil_describe_errno(errno, reason, sizeof reason);
         snprintf(err, errlen, "%s: cannot open: %s", path, reason);
         return COIL_ERROR_INPUT;
     }
@@ -539,7 +531,7 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
         return COIL_ERROR_NOMEM;
     }
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = r;
     /* Report missing or damaged chunks instead of guessing at them. */
     init.flags = EXR_CONTEXT_FLAG_DISABLE_CHUNK_RECONSTRUCTION;
@@ -548,7 +540,7 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
     if (rv != EXR_ERR_SUCCESS) {
         r->ctx = NULL;
         snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path,
-                 result_message(&r->message, rv));
+                 coil_exr_result_message(&r->message, rv));
         status = COIL_ERROR_INPUT;
     }
     if (status == COIL_OK) status = inspect_header(r, path, err, errlen);
@@ -570,20 +562,20 @@ coil_status coil_image_read_exr(const char *path, coil_image *out, char *err, si
     return status;
 }
 
-coil_status coil_image_read_exr_floats(const char *path, const char *attribute, float *values, int max,
-                                       int *count, char *err, size_t errlen)
+static coil_status read_exr_floats(const char *path, const char *attribute, float *values, int max, int *count,
+                                   char *err, size_t errlen)
 {
     *count = 0;
-    exr_message message;
+    coil_exr_message message;
     memset(&message, 0, sizeof message);
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = &message;
     exr_context_t ctx = NULL;
     exr_result_t rv = exr_start_read(&ctx, path, &init);
     if (rv != EXR_ERR_SUCCESS) {
         snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path,
-                 result_message(&message, rv));
+                 coil_exr_result_message(&message, rv));
         return COIL_ERROR_INPUT;
     }
     int32_t n = 0;
@@ -599,4 +591,21 @@ coil_status coil_image_read_exr_floats(const char *path, const char *attribute, 
     }
     exr_finish(&ctx);
     return st;
+}
+
+/* The readers below fill a message buffer (OpenEXRCore reports into one);
+ * the interface moves it into the context. */
+coil_status coil_image_read_exr(coil_context *ctx, const char *path, coil_image *out)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = read_exr(path, out, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
+}
+
+coil_status coil_image_read_exr_floats(coil_context *ctx, const char *path, const char *attribute, float *values,
+                                       int max, int *count)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = read_exr_floats(path, attribute, values, max, count, err, sizeof err);
+    return st == COIL_OK ? st : coil_fail(ctx, st, "%s", err);
 }

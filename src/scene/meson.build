@@ -1,9 +1,3 @@
 coil_sources += files(
-  'lexer.c',
-  'parser.c',
-  'state.c',
-  'load.c',
-  'demo.c', 'rig.c',
-  'hair_requests.c',
-  'hair_layers.c',
+  'scene.c',
 )

@@ -10,6 +10,7 @@
 
 #include "core/context.h"
 #include "texture/texture.h"
+#include "util/array.h"
 #include "util/mem.h"
 
 coil_texture_cache *coil_texture_cache_new(const size_t *limit)
@@ -45,13 +46,7 @@ static coil_texture_entry *find_entry(coil_texture_cache *cache, const char *nam
 
 static coil_texture_entry *add_entry(coil_texture_cache *cache, const char *name)
 {
-    if (cache->count == cache->cap) {
-        int cap = cache->cap ? cache->cap * 2 : 8;
-        coil_texture_entry *grown = coil_realloc(cache->entries, (size_t)cap, sizeof *grown);
-        if (!grown) return NULL;
-        cache->entries = grown;
-        cache->cap = cap;
-    }
+    if (COIL_ARRAY_RESERVE(cache->entries, &cache->cap, (size_t)cache->count + 1, 0) != COIL_OK) return NULL;
     char *copy = coil_strdup(name);
     if (!copy) return NULL;
     coil_texture_entry *e = &cache->entries[cache->count++];

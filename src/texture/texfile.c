@@ -20,34 +20,12 @@
 
 #include "core/context.h"
 #include "filter/filter.h"
+#include "image/exr_message.h"
 #include "image/image.h"
 #include "texture/texture.h"
 #include "util/mem.h"
 
 #define TILE_SIZE 64
-
-static void describe_errno(int errnum, char *buf, size_t len)
-{
-    if (strerror_r(errnum, buf, len) != 0) snprintf(buf, len, "error %d", errnum);
-}
-
-typedef struct exr_note {
-    char text[256];
-} exr_note;
-
-static void on_exr_error(exr_const_context_t ctxt, exr_result_t code, const char *message)
-{
-    void *user = NULL;
-    if (exr_get_user_data(ctxt, &user) != EXR_ERR_SUCCESS || !user) return;
-    exr_note *out = user;
-    if (out->text[0]) return;
-    snprintf(out->text, sizeof out->text, "%s", message ? message : exr_get_default_error_message(code));
-}
-
-static const char *note_or(const exr_note *note, exr_result_t rv)
-{
-    return note->text[0] ? note->text : exr_get_default_error_message(rv);
-}
 
 /* Channel names by count, in texel order. */
 static const char *const channel_names[5][4] = {
@@ -102,10 +80,34 @@ static coil_status texture_from_image(const char *path, coil_image *img, double 
     return COIL_OK;
 }
 
+/* A plain image through image/'s reader, then its pyramid. The readers
+ * report into a context: this one is the caller's own (a lookup may read a
+ * file from any rendering thread), with the memory the cache has left. */
+typedef coil_status (*image_reader)(coil_context *ctx, const char *path, coil_image *out);
+
+static coil_status read_plain(image_reader read, const char *path, double limit, coil_texture **out, char *err,
+                              size_t errlen)
+{
+    coil_context *scratch = coil_context_create();
+    if (!scratch) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        return COIL_ERROR_NOMEM;
+    }
+    coil_context_set_memory_limit(scratch, limit >= (double)SIZE_MAX ? SIZE_MAX : limit > 0 ? (size_t)limit : 0);
+    coil_image img = {0};
+    coil_status st = read(scratch, path, &img);
+    if (st != COIL_OK) snprintf(err, errlen, "%s", coil_context_error(scratch));
+    else st = texture_from_image(path, &img, limit, out, err, errlen);
+    free(img.rgba);
+    free(img.z);
+    coil_context_free(scratch);
+    return st;
+}
+
 /* ---- tiled mip-mapped EXR: reading -------------------------------------- */
 
 typedef struct tiled_reader {
-    exr_note note;             /* first: the context's user data points here */
+    coil_exr_message note;             /* first: the context's user data points here */
     exr_context_t ctx;
     const char *path;
     int slot[64];              /* per file channel: texel channel, or -1 unused */
@@ -271,7 +273,7 @@ static coil_status read_tiled(tiled_reader *r, double limit, coil_texture **out,
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_data_window(r->ctx, 0, &window);
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_compression(r->ctx, 0, &compression);
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: corrupt tiled OpenEXR header: %s", path, note_or(&r->note, rv));
+        snprintf(err, errlen, "%s: corrupt tiled OpenEXR header: %s", path, coil_exr_result_message(&r->note, rv));
         return COIL_ERROR_INPUT;
     }
     if (compression == EXR_COMPRESSION_DWAA || compression == EXR_COMPRESSION_DWAB) {
@@ -315,7 +317,7 @@ static coil_status read_tiled(tiled_reader *r, double limit, coil_texture **out,
     if (st != COIL_OK) return st;
     rv = check_tiles(r, (int)file_levels, (int)tw, (int)th, ws, hs);
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path, note_or(&r->note, rv));
+        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path, coil_exr_result_message(&r->note, rv));
         return COIL_ERROR_INPUT;
     }
     coil_texture *tex = coil_texture_alloc(path, (int)width, (int)height, channels, 0);
@@ -331,7 +333,7 @@ static coil_status read_tiled(tiled_reader *r, double limit, coil_texture **out,
             for (int tx = 0; tx < cx && rv == EXR_ERR_SUCCESS; tx++) rv = read_tile(r, tex, l, tx, ty, (int)tw, (int)th);
     }
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path, note_or(&r->note, rv));
+        snprintf(err, errlen, "%s: truncated or corrupt OpenEXR file: %s", path, coil_exr_result_message(&r->note, rv));
         coil_texture_free(tex);
         return COIL_ERROR_INPUT;
     }
@@ -351,7 +353,7 @@ static coil_status read_exr(const char *path, double limit, coil_texture **out, 
     }
     r->path = path;
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = r;
     init.flags = EXR_CONTEXT_FLAG_DISABLE_CHUNK_RECONSTRUCTION;
     exr_result_t rv = exr_start_read(&r->ctx, path, &init);
@@ -361,7 +363,7 @@ static coil_status read_exr(const char *path, double limit, coil_texture **out, 
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_storage(r->ctx, 0, &storage);
     if (rv == EXR_ERR_SUCCESS) rv = exr_get_data_window(r->ctx, 0, &window);
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path, note_or(&r->note, rv));
+        snprintf(err, errlen, "%s: not an OpenEXR file, or its header is corrupt: %s", path, coil_exr_result_message(&r->note, rv));
         st = COIL_ERROR_INPUT;
     } else if (storage == EXR_STORAGE_TILED) {
         st = read_tiled(r, limit, out, err, errlen);
@@ -382,13 +384,7 @@ static coil_status read_exr(const char *path, double limit, coil_texture **out, 
     int scanline = rv == EXR_ERR_SUCCESS && storage == EXR_STORAGE_SCANLINE;
     free(r);
     if (st != COIL_OK || !scanline) return st;
-    coil_image img;
-    st = coil_image_read_exr(path, &img, err, errlen);
-    if (st != COIL_OK) return st;
-    st = texture_from_image(path, &img, limit, out, err, errlen);
-    free(img.rgba);
-    free(img.z);
-    return st;
+    return read_plain(coil_image_read_exr, path, limit, out, err, errlen);
 }
 
 coil_status coil_texture_read_file(const char *path, double limit, coil_texture **out, char *err, size_t errlen)
@@ -399,7 +395,7 @@ coil_status coil_texture_read_file(const char *path, double limit, coil_texture 
     int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) {
         char reason[128];
-        describe_errno(errno, reason, sizeof reason);
+        coil_describe_errno(errno, reason, sizeof reason);
         snprintf(err, errlen, "texture \"%s\": cannot open: %s", path, reason);
         return COIL_ERROR_INPUT;
     }
@@ -422,13 +418,7 @@ coil_status coil_texture_read_file(const char *path, double limit, coil_texture 
                                          limit, err, errlen);
             if (st != COIL_OK) return st;
         }
-        coil_image img;
-        coil_status st = coil_image_read_png(path, &img, err, errlen);
-        if (st != COIL_OK) return st;
-        st = texture_from_image(path, &img, limit, out, err, errlen);
-        free(img.rgba);
-        free(img.z);
-        return st;
+        return read_plain(coil_image_read_png, path, limit, out, err, errlen);
     }
     snprintf(err, errlen, "texture \"%s\": not a PNG or OpenEXR file", path);
     return COIL_ERROR_INPUT;
@@ -437,7 +427,7 @@ coil_status coil_texture_read_file(const char *path, double limit, coil_texture 
 /* ---- tiled mip-mapped EXR: writing -------------------------------------- */
 
 typedef struct tiled_writer {
-    exr_note note;             /* first: the context's user data points here */
+    coil_exr_message note;             /* first: the context's user data points here */
     exr_context_t ctx;
     exr_encode_pipeline_t encoder;
     int encoder_ready;
@@ -512,7 +502,7 @@ coil_status coil_texture_write_exr(const coil_texture *tex, const char *path, ch
     }
     snprintf(temp, (size_t)namelen + 1, "%s.tmp-%ld", path, (long)getpid());
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_exr_error;
+    init.error_handler_fn = coil_exr_on_error;
     init.user_data = w;
     exr_result_t rv = exr_start_write(&w->ctx, temp, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv != EXR_ERR_SUCCESS) w->ctx = NULL;
@@ -528,11 +518,11 @@ coil_status coil_texture_write_exr(const coil_texture *tex, const char *path, ch
     if (rv == EXR_ERR_SUCCESS) rv = finished;
     coil_status st = COIL_OK;
     if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: cannot write the texture: %s", path, note_or(&w->note, rv));
+        snprintf(err, errlen, "%s: cannot write the texture: %s", path, coil_exr_result_message(&w->note, rv));
         st = COIL_ERROR_IO;
     } else if (rename(temp, path) != 0) {
         char reason[128];
-        describe_errno(errno, reason, sizeof reason);
+        coil_describe_errno(errno, reason, sizeof reason);
         snprintf(err, errlen, "%s: cannot write the texture: %s", path, reason);
         st = COIL_ERROR_IO;
     }
@@ -548,25 +538,25 @@ coil_status coil_make_texture(coil_context *ctx, const char *in, const char *out
                               coil_texture_wrap twrap, const char *filter, float swidth, float twidth)
 {
     if (!ctx) return COIL_ERROR_INPUT;
-    if (!in || !in[0] || !out || !out[0]) return coil_fail(ctx, COIL_ERROR_INPUT, "MakeTexture needs two file names");
+    if (!in || !in[0] || !out || !out[0]) return coil_fail(ctx, COIL_ERROR_INPUT, "a texture needs an input and an output file name");
     coil_pyramid_filter pf;
     coil_pyramid_filter_default(&pf);
     if (filter && filter[0] && !coil_filter_from_name(filter, &pf.kind))
         return coil_fail(ctx, COIL_ERROR_INPUT,
-                         "MakeTexture: unknown filter \"%s\" (box, triangle, catmull-rom, gaussian, sinc)", filter);
+                         "unknown filter \"%s\" (box, triangle, catmull-rom, gaussian, sinc)", filter);
     if (!isfinite(swidth) || !isfinite(twidth) || swidth > 64.0f || twidth > 64.0f)
-        return coil_fail(ctx, COIL_ERROR_INPUT, "MakeTexture: filter widths must be finite and at most 64");
+        return coil_fail(ctx, COIL_ERROR_INPUT, "filter widths must be finite and at most 64");
     pf.swidth = swidth > 0.0f ? swidth : coil_filter_default_width(pf.kind);
     pf.twidth = twidth > 0.0f ? twidth : coil_filter_default_width(pf.kind);
     coil_texture *tex = NULL;
     char err[COIL_ERROR_MAX] = "";
     coil_status st = coil_texture_read_file(in, (double)coil_context_memory_limit(ctx), &tex, err, sizeof err);
-    if (st != COIL_OK) return coil_fail(ctx, st, "MakeTexture: %s", err);
+    if (st != COIL_OK) return coil_fail(ctx, st, "%s", err);
     tex->swrap = swrap == COIL_WRAP_DEFAULT ? COIL_WRAP_PERIODIC : swrap;
     tex->twrap = twrap == COIL_WRAP_DEFAULT ? COIL_WRAP_PERIODIC : twrap;
     coil_texture_build_levels(tex, &pf);
     st = coil_texture_write_exr(tex, out, err, sizeof err);
     coil_texture_free(tex);
-    if (st != COIL_OK) return coil_fail(ctx, st, "MakeTexture: %s", err);
+    if (st != COIL_OK) return coil_fail(ctx, st, "%s", err);
     return COIL_OK;
 }

@@ -91,7 +91,8 @@ typedef struct coil_texture_cache {
     pthread_mutex_t lock;
     const size_t *limit;       /* the context's memory limit */
     coil_texture_entry *entries;
-    int count, cap;
+    int count;
+    size_t cap;
     size_t bytes;              /* texels held */
     int failed;                /* a lookup during a render could not read its file */
     char error[1024];          /* the first such failure */

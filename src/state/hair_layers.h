@@ -5,13 +5,13 @@
  * its own "hairlayer" surface (its maps) and colour (the ramp), placed by
  * the hair block's transform and marked as hair, so the layers go into
  * the hair shadow maps with their opacity. */
-#ifndef COIL_SCENE_HAIR_LAYERS_H
-#define COIL_SCENE_HAIR_LAYERS_H
+#ifndef COIL_STATE_HAIR_LAYERS_H
+#define COIL_STATE_HAIR_LAYERS_H
 
 #include "geometry/mesh_data.h"
 #include "hair/curly_map.h"
 #include "hair/scalp.h"
-#include "scene/state.h"
+#include "state/state.h"
 
 typedef struct coil_hair_layers_request {
     int nlayers;               /* n; default 20 */

@@ -1,4 +1,4 @@
-#include "scene/hair_layers.h"
+#include "state/hair_layers.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -62,6 +62,22 @@ static coil_status map_names(coil_state *s, const coil_hair_layers_request *r, i
     return COIL_OK;
 }
 
+/* A copy of the bound "hairlayer" instance `base` with layer k's maps. */
+static coil_status derive_surface(coil_state *s, const coil_surface_instance *base, const char *opacity,
+                                  const char *tangent, const char *shape, float tile,
+                                  const coil_surface_instance **out)
+{
+    coil_surface_instance *inst = coil_arena_alloc(&s->scene->arena, 1, sizeof *inst);
+    void *data = coil_arena_alloc(&s->scene->arena, 1, base->desc->instance_size);
+    if (!inst || !data) return COIL_ERROR_NOMEM;
+    memcpy(data, base->data, base->desc->instance_size);
+    coil_hairlayer_set_maps(data, opacity, tangent, shape, tile);
+    inst->desc = base->desc;
+    inst->data = data;
+    *out = inst;
+    return COIL_OK;
+}
+
 static coil_status check_request(const coil_state *s, const coil_mesh_data *mesh, const coil_hair_layers_request *r,
                                  char *err, size_t errlen)
 {
@@ -87,7 +103,7 @@ static coil_status check_request(const coil_state *s, const coil_mesh_data *mesh
         return COIL_ERROR_INPUT;
     }
     const coil_surface_instance *surface = s->cur.attr.surface;
-    if (!surface || strcmp(surface->desc->name, "hairlayer") != 0) {
+    if (!surface || surface->desc != &coil_hairlayer_shader) {
         snprintf(err, errlen, "the layers shade with Surface \"hairlayer\" (the current surface is \"%s\")",
                  surface ? surface->desc->name : "defaultsurface");
         return COIL_ERROR_INPUT;
@@ -147,7 +163,7 @@ coil_status coil_hair_layers_add(coil_state *s, const coil_mat4 *object_to_world
         const coil_surface_instance *surface = NULL;
         st = map_names(s, r, k, &opacity, &tangent, err, errlen);
         if (st == COIL_OK && r->shapemap && !shape) st = COIL_ERROR_NOMEM;
-        if (st == COIL_OK) st = coil_hairlayer_derive(&s->scene->arena, base, opacity, tangent, shape, r->tile, &surface);
+        if (st == COIL_OK) st = derive_surface(s, base, opacity, tangent, shape, r->tile, &surface);
         if (st != COIL_OK) {
             if (st == COIL_ERROR_NOMEM) snprintf(err, errlen, "out of memory for layer %d", k);
             break;

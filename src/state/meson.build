@@ -1,0 +1,5 @@
+coil_sources += files(
+  'state.c',
+  'build.c',
+  'hair_layers.c',
+)
