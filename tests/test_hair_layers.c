@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "hair/curly_map.h"
-#include "hair/curly_maps.h"
+#include "state/curly_maps.h"
 #include "image/image.h"
 #include "hair/layers.h"
 #include "hair_meshes.h"

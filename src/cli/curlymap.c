@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "cli/curlymap.h"
-#include "hair/curly_maps.h"
+#include "state/curly_maps.h"
 
 static int fail(const char *fmt, const char *arg)
 {

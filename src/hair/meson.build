@@ -4,7 +4,6 @@
 coil_sources += files(
   'control.c',
   'curly_map.c',
-  'curly_maps.c',
   'curves.c',
   'duplicate.c',
   'head_sdf.c',

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "shaders.h"
-#include "hair/curly_maps.h"
+#include "state/curly_maps.h"
 #include "hair/layers.h"
 #include "util/mem.h"
 

@@ -1,7 +1,7 @@
 /* HairLayers: natural curly hair as concentric textured layers over the
  * scalp of a hair block (thesis 3.1, 4.2.1, 5.4.1; docs/hair-curly.md).
  * Builds the layers (hair/layers.h), makes or finds their curly maps
- * (hair/curly_maps.h) and adds one mesh per layer to the scene, each with
+ * (state/curly_maps.h) and adds one mesh per layer to the scene, each with
  * its own "hairlayer" surface (its maps) and colour (the ramp), placed by
  * the hair block's transform and marked as hair, so the layers go into
  * the hair shadow maps with their opacity. */

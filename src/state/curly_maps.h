@@ -2,8 +2,8 @@
  * generated in memory and registered in the context's texture cache, or
  * written once to OpenEXR files (`coil curlymap`) and read back by name.
  * Both routes hold the same pixels for the same parameters. */
-#ifndef COIL_HAIR_CURLY_MAPS_H
-#define COIL_HAIR_CURLY_MAPS_H
+#ifndef COIL_STATE_CURLY_MAPS_H
+#define COIL_STATE_CURLY_MAPS_H
 
 #include <stddef.h>
 #include "coil/coil.h"

@@ -1,4 +1,4 @@
-#include "hair/curly_maps.h"
+#include "state/curly_maps.h"
 
 #include <stdio.h>
 #include <stdlib.h>
