@@ -6,6 +6,7 @@ coil_sources += files(
   'curly_map.c',
   'curves.c',
   'duplicate.c',
+  'head_embree.c',
   'head_sdf.c',
   'interpolate.c',
   'layers.c',

@@ -20,7 +20,12 @@ typedef struct coil_camera {
     coil_mat4 view;
 } coil_camera;
 
-/* Fails with COIL_ERROR_INPUT on a degenerate screen window, fov or crop. */
+/* Narrowest pixel a perspective camera may have, in radians: 16 steps of
+ * a 32-bit float's 2^-24 relative precision. */
+#define COIL_MIN_PIXEL_ANGLE 1e-6
+
+/* Fails with COIL_ERROR_INPUT on a degenerate screen window, fov or crop,
+ * including a perspective view too narrow for 32-bit positions. */
 coil_status coil_camera_init(coil_context *ctx, coil_camera *cam, const coil_options *opt, const float crop[4]);
 
 /* Projects a camera-space point; z stays camera-space depth. Perspective

@@ -319,14 +319,23 @@ coil_status coil_req_hider(coil_parser *p, const coil_request *req)
 {
     coil_state *state = &p->state;
     const char *name = req->args[0].string;
-    /* "hidden" is coil's only hider; its parameters change nothing here. */
-    if (strcmp(name, "hidden") != 0)
+    /* "hidden" (REYES) and "raytrace" (Embree, docs/raytrace.md) */
+    int raytrace = strcmp(name, "raytrace") == 0;
+    if (raytrace) state->scene->options.hider = COIL_HIDER_RAYTRACE;
+    else if (strcmp(name, "hidden") != 0)
         coil_req_warn_once(p, req, "Hider", "Hider \"%s\" is not supported by coil; using \"hidden\"", name);
-    const char *filter = NULL;
+    const char *filter = NULL, *curves = NULL;
     /* The other parameters of "hidden" change nothing in coil: accepted silently. */
-    const coil_param_spec specs[] = {{"depthfilter", COIL_SPEC_STRING, .dest = &filter}};
+    const coil_param_spec specs[] = {{"depthfilter", COIL_SPEC_STRING, .dest = &filter},
+                                     {"curves", COIL_SPEC_STRING, .dest = &curves}};
     coil_status st = coil_read_param_values(p, req, specs, COIL_SPECS(specs));
     if (st != COIL_OK) return st;
+    if (curves && raytrace) {
+        if (strcmp(curves, "round") != 0 && strcmp(curves, "flat") != 0)
+            return coil_req_param_error(p, req, "curves", COIL_ERROR_INPUT,
+                                        "\"curves\" is \"flat\" or \"round\", not \"%s\"", curves);
+        state->scene->options.round_curves = strcmp(curves, "round") == 0;
+    }
     if (filter) {
         if (strcmp(filter, "midpoint") == 0) state->scene->options.depth_midpoint = 1;
         else if (strcmp(filter, "min") == 0) state->scene->options.depth_midpoint = 0;
