@@ -16,6 +16,7 @@ extern const coil_surface_shader_desc coil_paintedplastic_shader;
 extern const coil_surface_shader_desc coil_defaultsurface_shader;
 extern const coil_surface_shader_desc coil_null_shader;
 extern const coil_surface_shader_desc coil_hair_shader;
+extern const coil_surface_shader_desc coil_hairlayer_shader;
 
 extern const coil_light_shader_desc coil_ambientlight_shader;
 extern const coil_light_shader_desc coil_distantlight_shader;
@@ -65,6 +66,13 @@ coil_status coil_hair_model_bind(coil_hair_model *model, const coil_param_list *
  * color scratch slots 0-2 and float slot 0; T may itself be in any slot. */
 void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid *grid,
                            const coil_shading_env *env, const coil_vec3 *T);
+
+/* The "hairlayer" surface (shaders_c/hairlayer.c) for one layer of curly
+ * hair: sets the maps and tile of `instance`, the bound data of a
+ * "hairlayer" instance (a copy of it, for a layer), where given (NULL or
+ * tile <= 0 keeps what it has). The strings must outlive the instance. */
+void coil_hairlayer_set_maps(void *instance, const char *opacitymap, const char *tangentmap, const char *shapemap,
+                             float tile);
 
 /* Registers every shader above into ctx (render/ calls it for each new
  * context). */

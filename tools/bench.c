@@ -19,6 +19,9 @@
  *            segments) from scenes/straight_sample.coil, four modes, with
  *            and without the head (run from the repository root, or set
  *            COIL_SOURCE_ROOT)
+ *   curly    natural curly hair (20 layers) against the demo, and time
+ *            against layers (fig 6.3) and density (fig 6.30), from
+ *            scenes/curly_sample.coil (tools/bench_curly.c)
  *   blend    LeBlanc pixel blending against supersampling on scenes/straight.coil
  *            and a frame-filling close-up of it: RMSE and SSIM against a
  *            256-sample reference, with times. By default at 320x240 with
@@ -34,6 +37,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_curly.h"
 #include "coil/coil.h"
 #include "coil/texture.h"
 #include "geometry/mesh_data.h"
@@ -609,6 +613,7 @@ static void bench_textures(const bench_args *a)
     coil_context_free(ctx);
 }
 
+static void bench_curly(const bench_args *a) { coil_bench_curly(a->quick); }
 /* ---- pixel blending against supersampling (issue 11) -------------------- */
 
 /* sRGB-encoded value in [0, 1] of a linear premultiplied channel. */
@@ -1125,6 +1130,7 @@ static const bench benches[] = {
     {"aa", bench_antialiasing},
     {"textures", bench_textures},
     {"sweeps", bench_sweeps},
+    {"curly", bench_curly},
     {"blend", bench_blend},
     {"raytrace", bench_raytrace},
 };
@@ -1137,8 +1143,8 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--full") == 0) a.full = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|shadows|aa|textures|sweeps|blend|"
-                            "raytrace]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|shadows|aa|textures|"
+                            "sweeps|curly|blend|raytrace]\n");
             return 2;
         }
     }

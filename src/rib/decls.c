@@ -127,6 +127,25 @@ static const standard_decl standard_decls[] = {
     {"rootwidth", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"tipwidth", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"colourvariation", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    /* natural curly hair: HairLayers (docs/hair-curly.md) */
+    {"height", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"tile", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"density", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"curlradius", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"curlfrequency", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"strandradius", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"depth", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"slice", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"lengthvariation", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"resolution", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
+    {"colourramp", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 2},
+    {"layercolors", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 3},
+    {"maps", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"shapemap", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    /* the "hairlayer" surface shader's maps (docs/hair-curly.md) */
+    {"opacitymap", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"tangentmap", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"softedge", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
 };
 
 void coil_decl_table_free(coil_decl_table *t)

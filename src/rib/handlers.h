@@ -81,6 +81,8 @@ coil_status coil_req_hair_collision(coil_parser *p, const coil_request *req);
 coil_status coil_req_hair_scalp(coil_parser *p, const coil_request *req);
 coil_status coil_req_hair_control_curves(coil_parser *p, const coil_request *req);
 coil_status coil_req_hair_emit(coil_parser *p, const coil_request *req);
+/* rib/req_hair_layers.c: natural curly hair as textured layers */
+coil_status coil_req_hair_layers(coil_parser *p, const coil_request *req);
 
 /* rib/req_hair_style.c: the hair steps that reshape curves */
 coil_status coil_req_hair_style(coil_parser *p, const coil_request *req);

@@ -18,6 +18,7 @@ coil_sources += files(
   'req_geometry.c',
   'req_hair.c',
   'req_hair_style.c',
+  'req_hair_layers.c',
   'rig.c',
   'load.c',
   'demo.c',

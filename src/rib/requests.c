@@ -79,6 +79,7 @@ static const coil_request_def coil_requests[] = {
     {"HairStray", "s|FF", coil_req_hair_stray, COIL_REQ_WORLD},
     {"HairPolyline", "", coil_req_hair_polyline, COIL_REQ_WORLD},
     {"HairEmit", "", coil_req_hair_emit, COIL_REQ_WORLD},
+    {"HairLayers", "i", coil_req_hair_layers, COIL_REQ_WORLD},
     /* files and declarations */
     {"ReadArchive", "s", coil_req_read_archive, 0},
     {"Include", "s", coil_req_read_archive, 0},
