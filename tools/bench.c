@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,7 +28,7 @@
 #include "scene/scene.h"
 
 typedef struct bench_args {
-    int quick;
+    int quick, full;
     const char *only;
 } bench_args;
 
@@ -35,6 +36,13 @@ static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
+}
+
+static double bench_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
 static double median(double *v, int n)
@@ -161,38 +169,61 @@ static void bench_memory(const bench_args *a)
 
 /* ---- the straight-hair reference workload (issue "straight hair") ------ */
 
-/* RIB text: `strands` linear curves of `segments` segments over a unit
- * sphere, width 0.004, two spotlights, 640x480, 4x4 samples, gaussian 2. */
-static char *hair_workload(int strands, int segments)
+/* A hair workload: `strands` linear curves of `segments` segments drooping
+ * over a unit sphere (golden-angle roots), width 0.004, the hair shader,
+ * two spotlights, 4x4 samples, gaussian 2. The straight-hair issue's
+ * reference sits 4.5 units away; the frame-filling one (issue 13) is 3
+ * units away, so the hair covers a 640x480 frame, and adds an ambient light. */
+typedef struct hair_scene {
+    int strands, segments;
+    int xres, yres;
+    float distance;
+    int ambient;
+} hair_scene;
+
+static const hair_scene straight_reference = {7200, 20, 640, 480, 4.5f, 0};
+static const hair_scene frame_filling = {7200, 20, 640, 480, 3.0f, 1};
+
+static char *hair_workload_text(const hair_scene *h)
 {
-    size_t cap = (size_t)strands * (size_t)(segments + 1) * 3 * 16 + 4096;
+    size_t cap = (size_t)h->strands * (size_t)(h->segments + 1) * 3 * 16 + 4096;
     char *text = malloc(cap);
     if (!text) return NULL;
     size_t n = 0;
     n += (size_t)snprintf(text + n, cap - n,
-                          "Format 640 480 1\nPixelSamples 4 4\nPixelFilter \"gaussian\" 2 2\n"
-                          "Projection \"perspective\" \"fov\" 40\nTranslate 0 0 4.5\nWorldBegin\n"
+                          "Format %d %d 1\nPixelSamples 4 4\nPixelFilter \"gaussian\" 2 2\n"
+                          "Projection \"perspective\" \"fov\" 40\nTranslate 0 0 %g\nWorldBegin\n%s"
                           "LightSource \"spotlight\" 1 \"from\" [3 4 -5] \"to\" [0 0 0] \"intensity\" 50 "
                           "\"coneangle\" 0.6\n"
                           "LightSource \"spotlight\" 2 \"from\" [-4 2 -3] \"to\" [0 0 0] \"intensity\" 15 "
                           "\"coneangle\" 0.6 \"__nonspecular\" 1\n"
                           "Surface \"hair\" \"Kd\" 0.6 \"Ks\" 0.4\nColor [0.1 0.07 0.05]\n"
-                          "Curves \"linear\" [");
-    for (int i = 0; i < strands; i++) n += (size_t)snprintf(text + n, cap - n, "%d ", segments + 1);
+                          "Curves \"linear\" [",
+                          h->xres, h->yres, (double)h->distance,
+                          h->ambient ? "LightSource \"ambientlight\" 3 \"intensity\" 0.1\n" : "");
+    for (int i = 0; i < h->strands; i++) n += (size_t)snprintf(text + n, cap - n, "%d ", h->segments + 1);
     n += (size_t)snprintf(text + n, cap - n, "] \"nonperiodic\" \"P\" [");
-    for (int i = 0; i < strands; i++) {
+    for (int i = 0; i < h->strands; i++) {
         /* golden-angle spiral: uniform roots over the sphere */
-        float z = 1.0f - 2.0f * ((float)i + 0.5f) / (float)strands;
+        float z = 1.0f - 2.0f * ((float)i + 0.5f) / (float)h->strands;
         float r = sqrtf(1.0f - z * z), phi = 2.39996323f * (float)i;
         float dx = r * cosf(phi), dy = z, dz = r * sinf(phi);
-        for (int k = 0; k <= segments; k++) {
-            float t = (float)k / (float)segments, len = 0.35f * t;
+        for (int k = 0; k <= h->segments; k++) {
+            float t = (float)k / (float)h->segments, len = 0.35f * t;
             float x = dx * (1.0f + len), y = dy * (1.0f + len) - 0.3f * t * t, zz = dz * (1.0f + len);
             n += (size_t)snprintf(text + n, cap - n, "%.4f %.4f %.4f ", x, y, zz);
         }
     }
     snprintf(text + n, cap - n, "] \"constantwidth\" 0.004\nWorldEnd\n");
     return text;
+}
+
+static char *hair_workload(int strands, int segments)
+{
+    hair_scene h = straight_reference;
+    h.strands = strands;
+    h.segments = segments;
+    return hair_workload_text(&h);
 }
 
 /* Renders the hair workload with the given samples and filter (NULL: the
@@ -277,6 +308,145 @@ static void bench_hair(const bench_args *a)
         printf(" %d -> %.3f s", segs[k], median(t, runs));
     }
     printf("\n");
+}
+
+/* ---- the frame-filling hair workload (issue 13) ------------------------ */
+
+static coil_scene *load_hair_scene(coil_context *ctx, const hair_scene *h)
+{
+    char *text = hair_workload_text(h);
+    coil_scene *scene = NULL;
+    if (!text || coil_scene_load_string(ctx, text, "frame-workload", NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: frame workload: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    free(text);
+    return scene;
+}
+
+/* Wall seconds of loading and rendering h on `threads` threads. */
+static double frame_seconds(const hair_scene *h, int threads, coil_render_stats *out, double *load)
+{
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    double t0 = bench_now();
+    coil_scene *scene = load_hair_scene(ctx, h);
+    double t1 = bench_now();
+    coil_render_stats st = render_once(ctx, scene, threads);
+    if (out) *out = st;
+    if (load) *load = t1 - t0;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return st.seconds_total + (t1 - t0);
+}
+
+/* Peak resident memory of a child that loads and renders h on 2 threads. */
+static long frame_peak_kib(const hair_scene *h)
+{
+    int fds[2];
+    if (pipe(fds) != 0) return -1;
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid < 0) return -1;
+    if (pid == 0) {
+        close(fds[0]);
+        frame_seconds(h, 2, NULL, NULL);
+        struct rusage ru;
+        getrusage(RUSAGE_SELF, &ru);
+        long kib = ru.ru_maxrss;
+        ssize_t w = write(fds[1], &kib, sizeof kib);
+        _exit(w == (ssize_t)sizeof kib ? 0 : 1);
+    }
+    close(fds[1]);
+    long kib = -1;
+    if (read(fds[0], &kib, sizeof kib) != (ssize_t)sizeof kib) kib = -1;
+    close(fds[0]);
+    int status;
+    if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    return kib;
+}
+
+/* Least-squares line through (x, y): returns R^2. */
+static double linear_r2(const double *x, const double *y, int n)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    for (int i = 0; i < n; i++) {
+        sx += x[i];
+        sy += y[i];
+        sxx += x[i] * x[i];
+        sxy += x[i] * y[i];
+        syy += y[i] * y[i];
+    }
+    double cov = n * sxy - sx * sy, vx = n * sxx - sx * sx, vy = n * syy - sy * sy;
+    return vx > 0 && vy > 0 ? cov * cov / (vx * vy) : 1.0;
+}
+
+/* The scaling table: time against strands and against image size. The
+ * biggest points (to 115,200 strands and 3840x2160) run with --full or
+ * COIL_BENCH_FULL=1. */
+static void frame_scaling(const bench_args *a, int runs)
+{
+    int full = a->full || getenv("COIL_BENCH_FULL");
+    int strands[7] = {1800, 3600, 7200, 14400, 28800, 57600, 115200};
+    int nstrands = full ? 7 : 4;
+    double xs[7], ys[7], t[8];
+    printf("          scaling (1 thread, load + render, medians of %d)%s\n", runs,
+           full ? "" : "; the biggest points with --full");
+    printf("          strands:");
+    for (int k = 0; k < nstrands; k++) {
+        hair_scene h = frame_filling;
+        h.strands = strands[k];
+        for (int i = 0; i < runs; i++) t[i] = frame_seconds(&h, 1, NULL, NULL);
+        xs[k] = strands[k];
+        ys[k] = median(t, runs);
+        printf(" %d -> %.3f s", strands[k], ys[k]);
+        fflush(stdout);
+    }
+    printf("\n          linear fit in strands: R^2 = %.4f (target >= 0.98)\n", linear_r2(xs, ys, nstrands));
+    int sizes[4][2] = {{640, 480}, {1280, 960}, {1920, 1080}, {3840, 2160}};
+    int nsizes = full ? 4 : 2;
+    printf("          image size:");
+    for (int k = 0; k < nsizes; k++) {
+        hair_scene h = frame_filling;
+        h.xres = sizes[k][0];
+        h.yres = sizes[k][1];
+        for (int i = 0; i < runs; i++) t[i] = frame_seconds(&h, 1, NULL, NULL);
+        printf(" %dx%d -> %.3f s", h.xres, h.yres, median(t, runs));
+        fflush(stdout);
+    }
+    printf("\n");
+    hair_scene big = frame_filling;
+    big.xres = sizes[nsizes - 1][0];
+    big.yres = sizes[nsizes - 1][1];
+    long small_kib = frame_peak_kib(&frame_filling), big_kib = frame_peak_kib(&big);
+    printf("          peak RSS (2 threads): 640x480 %.1f MiB (target <= 64), %dx%d %.1f MiB\n",
+           (double)small_kib / 1024.0, big.xres, big.yres, (double)big_kib / 1024.0);
+}
+
+static void bench_frame(const bench_args *a)
+{
+    int runs = a->quick ? 3 : 5;
+    double t1[16], t2[16], load[16], cover[16], filter[16];
+    coil_render_stats st = {0};
+    for (int i = 0; i < runs; i++) { /* interleaved, so drift hits both alike */
+        t1[i] = frame_seconds(&frame_filling, 1, &st, &load[i]);
+        cover[i] = (st.seconds_setup + st.seconds_shadow + st.seconds_bound + st.seconds_bucket + st.seconds_dice +
+                    st.seconds_shade + st.seconds_sample + st.seconds_filter + st.seconds_wait + st.seconds_output) /
+                   st.seconds_total;
+        filter[i] = st.seconds_filter;
+        t2[i] = frame_seconds(&frame_filling, 2, NULL, NULL);
+    }
+    double m1 = median(t1, runs), m2 = median(t2, runs);
+    printf("frame   : 7,200 strands x 20 segments filling 640x480, 4x4, gaussian 2, two spotlights + ambient, hair"
+           " shader (medians of %d; load + render)\n", runs);
+    printf("          1 thread %.3f s (load %.3f s, filter %.3f s), 2 threads %.3f s: speed-up %.2fx (target >= 1.9)\n",
+           m1, median(load, runs), median(filter, runs), m2, m1 / m2);
+    printf("          %llu grids, %llu micropolygons, %llu shaded points, %llu sample hits; --stats stages cover"
+           " %.1f%% of the render's wall clock (target >= 95)\n",
+           (unsigned long long)st.grids, (unsigned long long)st.micropolygons,
+           (unsigned long long)st.shaded_points, (unsigned long long)st.sample_hits, 100.0 * median(cover, runs));
+    printf("          sampling %.2f M micropolygons/s\n", (double)st.micropolygons / st.seconds_sample / 1e6);
+    frame_scaling(a, a->quick ? 1 : 3);
 }
 
 /* ---- shadow maps: creation and lookup against resolution (thesis fig 6.27) */
@@ -489,19 +659,35 @@ static const bench benches[] = {
     {"threads", bench_threads},
     {"memory", bench_memory},
     {"hair", bench_hair},
+    {"frame", bench_frame},
     {"shadows", bench_shadows},
     {"aa", bench_antialiasing},
     {"sweeps", bench_sweeps},
 };
+
+/* Writes the frame-filling workload as a scene file, to time the CLI. */
+static int write_frame(const char *path)
+{
+    char *text = hair_workload_text(&frame_filling);
+    FILE *f = text ? fopen(path, "wb") : NULL;
+    int ok = f && fputs(text, f) >= 0;
+    if (f && fclose(f) != 0) ok = 0;
+    free(text);
+    if (!ok) fprintf(stderr, "coil-bench: cannot write %s\n", path);
+    return ok ? 0 : 1;
+}
 
 int main(int argc, char **argv)
 {
     bench_args a = {0};
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
+        else if (strcmp(argv[i], "--full") == 0) a.full = 1;
+        else if (strcmp(argv[i], "--write-frame") == 0 && i + 1 < argc) return write_frame(argv[++i]);
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|sweeps]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|frame|shadows|aa|sweeps]\n"
+                            "       coil-bench --write-frame FILE.rib\n");
             return 2;
         }
     }

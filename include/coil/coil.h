@@ -107,6 +107,9 @@ typedef struct coil_render_stats {
     double seconds_output;     /* writing files */
     double seconds_total;      /* wall clock of the whole render */
     int threads;               /* threads used */
+    double seconds_bound;      /* bounding top-level patches into buckets (part of setup) */
+    double seconds_bucket;     /* starting buckets (sample positions), summed over threads */
+    double seconds_wait;       /* workers waiting for the writer to free a strip, summed */
 } coil_render_stats;
 
 /* Called from the rendering thread with the fraction done (0..1). */

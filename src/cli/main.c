@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "coil/coil.h"
@@ -184,7 +185,14 @@ static void drop_message(void *user, const char *message)
     (void)message;
 }
 
-static void print_stats(const coil_render_stats *s)
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void print_stats(const coil_render_stats *s, double load)
 {
     fprintf(stderr,
             "coil stats:\n"
@@ -196,19 +204,31 @@ static void print_stats(const coil_render_stats *s)
             "  samples        %12llu\n"
             "  sample hits    %12llu\n"
             "  threads        %12d\n"
-            "  setup          %10.3f s\n"
+            "  load           %10.3f s (reading the scene, building hair)\n"
+            "  setup          %10.3f s (of which patch bounding %.3f s)\n"
             "  shadow maps    %10.3f s\n"
             "  dice           %10.3f s (summed over threads)\n"
             "  shade          %10.3f s (summed over threads)\n"
             "  sample         %10.3f s (summed over threads)\n"
             "  filter         %10.3f s (summed over threads)\n"
+            "  bucket starts  %10.3f s (summed over threads)\n"
+            "  waiting        %10.3f s (for the writer; summed over threads)\n"
             "  output         %10.3f s\n"
             "  total          %10.3f s (wall clock)\n",
             (unsigned long long)s->primitives, (unsigned long long)s->splits, (unsigned long long)s->grids,
             (unsigned long long)s->shaded_points, (unsigned long long)s->micropolygons,
-            (unsigned long long)s->samples, (unsigned long long)s->sample_hits, s->threads, s->seconds_setup, s->seconds_shadow,
-            s->seconds_dice, s->seconds_shade, s->seconds_sample, s->seconds_filter, s->seconds_output,
+            (unsigned long long)s->samples, (unsigned long long)s->sample_hits, s->threads, load, s->seconds_setup, s->seconds_bound,
+            s->seconds_shadow, s->seconds_dice, s->seconds_shade, s->seconds_sample, s->seconds_filter,
+            s->seconds_bucket, s->seconds_wait, s->seconds_output,
             s->seconds_total);
+    /* The workers' stages run side by side: their sums over threads count
+     * once per thread. Output overlaps the workers, so the cover can pass 100%. */
+    double workers = s->seconds_dice + s->seconds_shade + s->seconds_sample + s->seconds_filter +
+                     s->seconds_bucket + s->seconds_wait;
+    double staged = s->seconds_setup + s->seconds_shadow + workers / (s->threads > 0 ? s->threads : 1) +
+                    s->seconds_output;
+    if (s->seconds_total > 0.0)
+        fprintf(stderr, "  accounted      %10.1f %% of the wall clock\n", 100.0 * staged / s->seconds_total);
 }
 
 static int exit_code_for(coil_status st)
@@ -247,12 +267,14 @@ static int cmd_render(int argc, char **argv)
     if (o.max_memory) coil_context_set_memory_limit(ctx, o.max_memory);
 
     coil_scene *scene = NULL;
+    double load_start = seconds_now();
     coil_status st = o.scene ? coil_scene_load_file(ctx, o.scene, &scene) : coil_scene_load_demo(ctx, &scene);
     if (st != COIL_OK) {
         fprintf(stderr, "%s\n", coil_context_error(ctx));
         coil_context_free(ctx);
         return exit_code_for(st);
     }
+    double load = seconds_now() - load_start;
     char fallback[4096];
     if (!o.settings.output && coil_scene_display_count(scene) == 0) {
         default_output(o.scene, fallback, sizeof fallback);
@@ -273,7 +295,7 @@ static int cmd_render(int argc, char **argv)
     if (st != COIL_OK) {
         fprintf(stderr, "coil: error: %s\n", coil_context_error(ctx));
     } else if (o.stats) {
-        print_stats(&stats);
+        print_stats(&stats, load);
     }
     int code = st == COIL_OK ? 0 : interrupted ? 130 : exit_code_for(st);
     coil_scene_free(scene);

@@ -110,9 +110,41 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
         }
 }
 
+/* One edge of a micropolygon's triangle as a function of the sample:
+ * e(s) = dx (sy - py) - dy (sx - px), positive inside. It is evaluated from
+ * the edge's lexicographically first end point and then given its sign, so
+ * the two triangles sharing an edge compute exactly opposite values: a
+ * sample on it is in one of them, never both or neither. */
+typedef struct raster_edge {
+    float px, py, dx, dy;
+    float sign;
+    int owns_zero;          /* a sample exactly on the edge is inside */
+} raster_edge;
+
+static void edge_setup(raster_edge *e, float ax, float ay, float bx, float by)
+{
+    /* A point on an edge belongs to one side only: the rule picks the edge
+     * by its direction, and the neighbour sees it reversed. */
+    float dx = bx - ax, dy = by - ay;
+    e->owns_zero = dy > 0.0f || (dy == 0.0f && dx > 0.0f);
+    int flip = ax > bx || (ax == bx && ay > by);
+    e->px = flip ? bx : ax;
+    e->py = flip ? by : ay;
+    e->dx = flip ? -dx : dx;
+    e->dy = flip ? -dy : dy;
+    e->sign = flip ? -1.0f : 1.0f;
+}
+
+static inline int edge_inside(const raster_edge *e, float sx, float sy, float *value)
+{
+    float v = e->sign * (e->dx * (sy - e->py) - e->dy * (sx - e->px));
+    *value = v;
+    return v > 0.0f || (v == 0.0f && e->owns_zero);
+}
+
 /* A triangle in raster space, set up for point tests with edge functions. */
 typedef struct raster_triangle {
-    float ax, ay, bx, by, cx, cy;
+    raster_edge ab, bc, ca;
     float inv_area;
     int va, vb, vc;         /* grid vertex indices */
 } raster_triangle;
@@ -128,34 +160,43 @@ static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, 
         float ty = by; by = cy; cy = ty;
         area = -area;
     }
-    t->ax = ax; t->ay = ay; t->bx = bx; t->by = by; t->cx = cx; t->cy = cy;
+    edge_setup(&t->ab, ax, ay, bx, by);
+    edge_setup(&t->bc, bx, by, cx, cy);
+    edge_setup(&t->ca, cx, cy, ax, ay);
     t->inv_area = 1.0f / area;
     t->va = a; t->vb = b; t->vc = c;
     return 1;
 }
 
-/* Edge p->q at s. A point exactly on an edge belongs to one side only: the
- * rule picks the edge by its direction, and the neighbour sharing the edge
- * sees it reversed, so shared edges are never counted twice. */
-static inline int edge_inside(float px, float py, float qx, float qy, float sx, float sy, float *e)
-{
-    float dx = qx - px, dy = qy - py;
-    *e = dx * (sy - py) - dy * (sx - px);
-    if (*e > 0.0f) return 1;
-    if (*e < 0.0f) return 0;
-    return dy > 0.0f || (dy == 0.0f && dx > 0.0f);
-}
-
 static inline int triangle_weights(const raster_triangle *t, float sx, float sy, float w[3])
 {
     float eab, ebc, eca;
-    if (!edge_inside(t->ax, t->ay, t->bx, t->by, sx, sy, &eab)) return 0;
-    if (!edge_inside(t->bx, t->by, t->cx, t->cy, sx, sy, &ebc)) return 0;
-    if (!edge_inside(t->cx, t->cy, t->ax, t->ay, sx, sy, &eca)) return 0;
+    if (!edge_inside(&t->ab, sx, sy, &eab)) return 0;
+    if (!edge_inside(&t->bc, sx, sy, &ebc)) return 0;
+    if (!edge_inside(&t->ca, sx, sy, &eca)) return 0;
     w[0] = ebc * t->inv_area; /* weight of a */
     w[1] = eca * t->inv_area; /* weight of b */
     w[2] = eab * t->inv_area; /* weight of c */
     return 1;
+}
+
+/* Widens [*lo, *hi] by the x-extent of segment (x0, y0)-(x1, y1) clipped to
+ * the band y0b <= y <= y1b. */
+static inline void band_span(float x0, float y0, float x1, float y1, float y0b, float y1b, float *lo, float *hi)
+{
+    if (y0 > y1) {
+        float t = x0; x0 = x1; x1 = t;
+        t = y0; y0 = y1; y1 = t;
+    }
+    if (y1 < y0b || y0 > y1b) return;
+    float xa = x0, xb = x1;
+    if (y1 > y0) {
+        float slope = (x1 - x0) / (y1 - y0);
+        if (y0 < y0b) xa = x0 + (y0b - y0) * slope;
+        if (y1 > y1b) xb = x0 + (y1b - y0) * slope;
+    }
+    *lo = coil_minf(*lo, coil_minf(xa, xb));
+    *hi = coil_maxf(*hi, coil_maxf(xa, xb));
 }
 
 static int grow_fragments(coil_sample_buffer *b)
@@ -197,11 +238,21 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
     b->hits++;
 }
 
+/* A micropolygon's raster bound and nearest depth. */
+typedef struct quad_bound {
+    float minx, maxx, miny, maxy, zmin;
+} quad_bound;
+
 /* Samples one micropolygon: the quad a, b, c, d (grid order) as the two
- * triangles (a, b, d) and (a, d, c) sharing the diagonal. Each sample in the
- * quad's bound is tested once: first against the quad's nearest depth, then
- * the triangles. */
-static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth)
+ * triangles (a, b, d) and (a, d, c) sharing the diagonal. Sample (i, j) of
+ * pixel (x, y) lies in the stratum [x + i/xs, x + (i+1)/xs) x [y + j/ys,
+ * ...), so the quad is scanned a row of strata at a time, visiting only
+ * the strata between the leftmost and rightmost points of its triangles
+ * within the row's band: a thin diagonal hair micropolygon touches few of
+ * the strata in its bound. Each visited sample is tested against its
+ * nearest opaque depth first (the early out), then the triangles. */
+static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth,
+                        const quad_bound *q)
 {
     raster_triangle tri[2];
     int n = 0;
@@ -209,37 +260,44 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     if (setup_triangle(&tri[n], g, a, d, c)) n++;
     if (n == 0) return;
     const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
-    float minx = coil_minf(coil_minf(rx[a], rx[bb]), coil_minf(rx[c], rx[d]));
-    float maxx = coil_maxf(coil_maxf(rx[a], rx[bb]), coil_maxf(rx[c], rx[d]));
-    float miny = coil_minf(coil_minf(ry[a], ry[bb]), coil_minf(ry[c], ry[d]));
-    float maxy = coil_maxf(coil_maxf(ry[a], ry[bb]), coil_maxf(ry[c], ry[d]));
-    float zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
-    /* Sample (i, j) of pixel (x, y) lies in the stratum [x + i/xs, x +
-     * (i+1)/xs) x [y + j/ys, ...): only strata the bound touches are
-     * visited, in global stratum coordinates X = x*xs + i, Y = y*ys + j. */
+    /* global stratum coordinates X = x*xs + i, Y = y*ys + j, clamped to the
+     * buffer in floating point first: huge coordinates would overflow an int */
     const int xs = b->xs, ys = b->ys;
-    /* clamped to the buffer in floating point first: huge coordinates
-     * would overflow an int */
+    const float fxs = (float)xs, fys = (float)ys;
     float lox = (float)(b->px0 * xs), hix = (float)((b->px0 + b->pw) * xs - 1);
     float loy = (float)(b->py0 * ys), hiy = (float)((b->py0 + b->ph) * ys - 1);
-    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(minx * (float)xs)));
-    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(maxx * (float)xs)));
-    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(miny * (float)ys)));
-    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(maxy * (float)ys)));
+    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(q->minx * fxs)));
+    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(q->maxx * fxs)));
+    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(q->miny * fys)));
+    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(q->maxy * fys)));
+    if (X0 > X1) return;
+    const float zmin = q->zmin;
     const float *zlimit = b->zsecond ? b->zsecond : b->zopaque;
     const coil_color *ci = g->Ci, *oi = g->Oi;
+    /* the boundary of both triangles: the quad's four sides and the diagonal */
+    const int ends[5][2] = {{a, bb}, {bb, d}, {d, c}, {c, a}, {a, d}};
+    const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
     for (int Y = Y0; Y <= Y1; Y++) {
+        float band0 = (float)Y / fys - pad, band1 = (float)(Y + 1) / fys + pad;
+        float spanlo = INFINITY, spanhi = -INFINITY;
+        for (int e = 0; e < 5; e++) {
+            int p0 = ends[e][0], p1 = ends[e][1];
+            band_span(rx[p0], ry[p0], rx[p1], ry[p1], band0, band1, &spanlo, &spanhi);
+        }
+        if (!(spanlo <= spanhi)) continue;
+        int XL = (int)coil_maxf((float)X0, floorf((spanlo - pad) * fxs));
+        int XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
         int py = Y / ys, j = Y - py * ys;
         int row = (py - b->py0) * b->pw;
-        int px = X0 / xs, i = X0 - px * xs;
-        for (int X = X0; X <= X1; X++) {
+        int px = XL / xs, i = XL - px * xs;
+        for (int X = XL; X <= XR; X++) {
             int s = (row + px - b->px0) * b->spp + j * xs + i;
             if (++i == xs) {
                 i = 0;
                 px++;
             }
+            if (!(zmin < zlimit[s])) continue; /* hidden behind what the sample already has */
             float sx = b->sx[s], sy = b->sy[s];
-            if (sx < minx || sx > maxx || sy < miny || sy > maxy || !(zmin < zlimit[s])) continue;
             float w[3];
             const raster_triangle *t = &tri[0];
             if (!triangle_weights(t, sx, sy, w)) {
@@ -270,19 +328,22 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
     const float rx0 = (float)b->px0, ry0 = (float)b->py0;
     const float rx1 = (float)(b->px0 + b->pw), ry1 = (float)(b->py0 + b->ph);
     const int row = g->nu + 1;
+    const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
     uint64_t reached = 0;
     for (int j = 0; j < g->nv; j++)
         for (int i = 0; i < g->nu; i++) {
             int a = j * row + i, bb = a + 1, c = a + row, d = c + 1;
-            float minx = coil_minf(coil_minf(g->rx[a], g->rx[bb]), coil_minf(g->rx[c], g->rx[d]));
-            float maxx = coil_maxf(coil_maxf(g->rx[a], g->rx[bb]), coil_maxf(g->rx[c], g->rx[d]));
-            float miny = coil_minf(coil_minf(g->ry[a], g->ry[bb]), coil_minf(g->ry[c], g->ry[d]));
-            float maxy = coil_maxf(coil_maxf(g->ry[a], g->ry[bb]), coil_maxf(g->ry[c], g->ry[d]));
-            if (maxx < rx0 || minx >= rx1 || maxy < ry0 || miny >= ry1) continue;
-            if (!(minx <= maxx && miny <= maxy)) continue; /* NaN corners */
+            quad_bound q;
+            q.minx = coil_minf(coil_minf(rx[a], rx[bb]), coil_minf(rx[c], rx[d]));
+            q.maxx = coil_maxf(coil_maxf(rx[a], rx[bb]), coil_maxf(rx[c], rx[d]));
+            q.miny = coil_minf(coil_minf(ry[a], ry[bb]), coil_minf(ry[c], ry[d]));
+            q.maxy = coil_maxf(coil_maxf(ry[a], ry[bb]), coil_maxf(ry[c], ry[d]));
+            if (q.maxx < rx0 || q.minx >= rx1 || q.maxy < ry0 || q.miny >= ry1) continue;
+            if (!(q.minx <= q.maxx && q.miny <= q.maxy)) continue; /* NaN corners */
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
+            q.zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
             reached++;
-            sample_quad(b, g, a, bb, c, d, smooth);
+            sample_quad(b, g, a, bb, c, d, smooth, &q);
         }
     return reached;
 }

@@ -148,6 +148,7 @@ typedef struct job {
     pthread_mutex_t lock;
     pthread_cond_t changed;
     int rows_written;           /* strips handed to the sinks */
+    double seconds_bound;       /* setup_buckets: bounding the patches */
     int failed;
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
@@ -217,7 +218,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     job *j = w->job;
     coil_grid *g = &w->grid;
     const coil_camera *cam = &j->camera;
-    double t0 = now_seconds();
+    /* dicing is timed with splitting, around coil_dice_patch in render_bucket */
     coil_patch_dice(patch, nu, nv, g);
     float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY;
     for (int k = 0; k < g->count; k++) {
@@ -231,11 +232,10 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
         miny = fminf(miny, r.y);
         maxy = fmaxf(maxy, r.y);
     }
-    double t1 = now_seconds();
-    w->stats.seconds_dice += t1 - t0;
     const float *reg = w->dicer.region;
     if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
 
+    double t1 = now_seconds();
     const coil_attributes *attr = patch->prim->attr;
     if (j->mode != JOB_IMAGE) {
         w->unlit = *attr;
@@ -394,14 +394,20 @@ static void render_bucket(worker *w, int b)
     if (x0 + bw > j->camera.x1) bw = j->camera.x1 - x0;
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
+    double tb = now_seconds();
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
     w->dicer.region[0] = (float)(x0 - rx);
     w->dicer.region[1] = (float)(y0 - ry);
     w->dicer.region[2] = (float)(x0 + bw + rx);
     w->dicer.region[3] = (float)(y0 + bh + ry);
     uint64_t splits0 = w->dicer.splits;
+    /* Splitting, bounding and dicing are this loop's time less the shading
+     * and sampling timed inside it (two clock reads a grid, not six). */
+    double td = now_seconds(), inner0 = w->stats.seconds_shade + w->stats.seconds_sample;
+    w->stats.seconds_bucket += td - tb;
     for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
         coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    w->stats.seconds_dice += now_seconds() - td - (w->stats.seconds_shade + w->stats.seconds_sample - inner0);
     w->stats.splits += w->dicer.splits - splits0;
     w->stats.sample_hits += w->samples.hits;
     w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
@@ -436,7 +442,10 @@ static void *worker_main(void *arg)
             fail_job(j, "interrupted");
             break;
         }
-        if (!wait_for_strip(j, b / j->bx)) break;
+        double t0 = now_seconds();
+        int ok = wait_for_strip(j, b / j->bx);
+        w->stats.seconds_wait += now_seconds() - t0;
+        if (!ok) break;
         render_bucket(w, b);
     }
     return NULL;
@@ -670,6 +679,7 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, pri
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
     int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
     if (!ranges) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
+    double t_bound = now_seconds();
     for (size_t i = 0; i < n; i++) {
         coil_vec3 lo, hi;
         coil_patch_bound(&j->patches[i], &lo, &hi);
@@ -692,6 +702,7 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, pri
         for (int y = q[1]; y <= q[3]; y++)
             for (int x = q[0]; x <= q[2]; x++) j->bucket_start[y * j->bx + x + 1]++;
     }
+    j->seconds_bound = now_seconds() - t_bound;
     for (int b = 0; b < j->nbuckets; b++) j->bucket_start[b + 1] += j->bucket_start[b];
     size_t total = j->bucket_start[j->nbuckets];
     st = coil_check_memory(ctx, (double)total * 4.0, "the bucket lists");
@@ -760,6 +771,8 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
     total->seconds_shade += w->seconds_shade;
     total->seconds_sample += w->seconds_sample;
     total->seconds_filter += w->seconds_filter;
+    total->seconds_bucket += w->seconds_bucket;
+    total->seconds_wait += w->seconds_wait;
 }
 
 /* Runs a set-up job on nthreads workers. In image passes this thread hands
@@ -1052,6 +1065,7 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
                            !j->camera.perspective, j);
     if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, &out);
     stats.seconds_setup = now_seconds() - t_start - stats.seconds_shadow;
+    stats.seconds_bound = j->seconds_bound;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, &out, settings, &stats);
     if (st == COIL_OK) {
         double t0 = now_seconds();
@@ -1083,6 +1097,7 @@ static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
     add_stats(total, frame);
     total->primitives += frame->primitives;
     total->seconds_setup += frame->seconds_setup;
+    total->seconds_bound += frame->seconds_bound;
     total->seconds_shadow += frame->seconds_shadow;
     total->seconds_output += frame->seconds_output;
     if (frame->threads > total->threads) total->threads = frame->threads;
