@@ -25,6 +25,7 @@
 #include <unistd.h>
 
 #include "coil/coil.h"
+#include "image/image.h"
 #include "scene/scene.h"
 
 typedef struct bench_args {
@@ -665,6 +666,33 @@ static const bench benches[] = {
     {"sweeps", bench_sweeps},
 };
 
+/* Mean absolute difference of two PNGs' RGBA values (0..1), to check that
+ * a faster build renders the same image. */
+static int compare_images(const char *a, const char *b)
+{
+    coil_image ia = {0}, ib = {0};
+    char err[256];
+    if (coil_image_read_png(a, &ia, err, sizeof err) != COIL_OK ||
+        coil_image_read_png(b, &ib, err, sizeof err) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", err);
+        return 1;
+    }
+    if (ia.width != ib.width || ia.height != ib.height) {
+        fprintf(stderr, "coil-bench: the images differ in size\n");
+        return 1;
+    }
+    double sum = 0, worst = 0;
+    size_t n = (size_t)ia.width * (size_t)ia.height * 4;
+    for (size_t i = 0; i < n; i++) {
+        double d = fabs((double)ia.rgba[i] - (double)ib.rgba[i]);
+        sum += d;
+        worst = d > worst ? d : worst;
+    }
+    printf("mean absolute difference %.6f, largest %.4f\n", sum / (double)n, worst);
+    free(ia.rgba); free(ia.z); free(ib.rgba); free(ib.z);
+    return 0;
+}
+
 /* Writes the frame-filling workload as a scene file, to time the CLI. */
 static int write_frame(const char *path)
 {
@@ -684,10 +712,11 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--full") == 0) a.full = 1;
         else if (strcmp(argv[i], "--write-frame") == 0 && i + 1 < argc) return write_frame(argv[++i]);
+        else if (strcmp(argv[i], "--compare") == 0 && i + 2 < argc) return compare_images(argv[i + 1], argv[i + 2]);
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
             fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|frame|shadows|aa|sweeps]\n"
-                            "       coil-bench --write-frame FILE.rib\n");
+                            "       coil-bench --write-frame FILE.rib | --compare A.png B.png\n");
             return 2;
         }
     }

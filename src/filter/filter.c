@@ -102,7 +102,9 @@ int coil_filter_table_init(coil_filter_table *t, coil_filter_kind kind, float xw
     t->separable = kind != COIL_FILTER_CATMULL_ROM;
     t->wx = coil_alloc((size_t)t->nx, sizeof *t->wx);
     t->wy = coil_alloc((size_t)t->ny, sizeof *t->wy);
-    if (!t->weights || !t->wx || !t->wy) {
+    t->sub_wx = coil_alloc((size_t)(2 * t->radius_x + 1) * (size_t)t->resolution, sizeof *t->sub_wx);
+    t->sub_wy = coil_alloc((size_t)(2 * t->radius_y + 1) * (size_t)t->resolution, sizeof *t->sub_wy);
+    if (!t->weights || !t->wx || !t->wy || !t->sub_wx || !t->sub_wy) {
         coil_filter_table_free(t);
         return 0;
     }
@@ -112,6 +114,18 @@ int coil_filter_table_init(coil_filter_table *t, coil_filter_kind kind, float xw
         t->wx[ix] = coil_filter_eval(kind, xwidth, ywidth, ((float)ix + 0.5f) / (float)t->resolution - xwidth * 0.5f, 0.0f);
     for (int iy = 0; iy < t->ny; iy++)
         t->wy[iy] = coil_filter_eval(kind, xwidth, ywidth, 0.0f, ((float)iy + 0.5f) / (float)t->resolution - ywidth * 0.5f);
+    /* A sample at the centre of cell c sits (c + 0.5) / resolution - 0.5 - (d -
+     * radius) pixels from the centre of the pixel d - radius away. */
+    for (int d = 0; d <= 2 * t->radius_x; d++)
+        for (int c = 0; c < t->resolution; c++) {
+            float x = ((float)c + 0.5f) / (float)t->resolution - 0.5f - (float)(d - t->radius_x);
+            t->sub_wx[d * t->resolution + c] = coil_filter_eval(kind, xwidth, ywidth, x, 0.0f);
+        }
+    for (int d = 0; d <= 2 * t->radius_y; d++)
+        for (int c = 0; c < t->resolution; c++) {
+            float y = ((float)c + 0.5f) / (float)t->resolution - 0.5f - (float)(d - t->radius_y);
+            t->sub_wy[d * t->resolution + c] = coil_filter_eval(kind, xwidth, ywidth, 0.0f, y);
+        }
     for (int iy = 0; iy < t->ny; iy++)
         for (int ix = 0; ix < t->nx; ix++) {
             float x = ((float)ix + 0.5f) / (float)t->resolution - xwidth * 0.5f;
@@ -126,5 +140,7 @@ void coil_filter_table_free(coil_filter_table *t)
     free(t->weights);
     free(t->wx);
     free(t->wy);
-    t->weights = t->wx = t->wy = NULL;
+    free(t->sub_wx);
+    free(t->sub_wy);
+    t->weights = t->wx = t->wy = t->sub_wx = t->sub_wy = NULL;
 }

@@ -30,6 +30,12 @@ typedef struct coil_filter_table {
      * tables: weight(x, y) = wx(x) * wy(y). */
     int separable;
     float *wx, *wy;           /* nx and ny entries */
+    /* The same 1-D factors by a sample's place in its own pixel: entry
+     * [d * resolution + c] weighs a sample in cell c (of `resolution`
+     * across its pixel) towards the pixel d - radius columns (rows) away,
+     * so filtering a sample looks up 2 (2 radius + 1) weights and computes
+     * none (separable filters only). */
+    float *sub_wx, *sub_wy;
 } coil_filter_table;
 
 int coil_filter_table_init(coil_filter_table *table, coil_filter_kind kind, float xwidth, float ywidth);

@@ -41,6 +41,7 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->far_clip = far_clip;
     b->opaque_threshold = 1.0f;
     b->keep_transparent = 1;
+    b->opaque_transmittance = COIL_OPAQUE_TRANSMITTANCE;
     size_t n;
     if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
     b->capacity = (int)n;
@@ -348,12 +349,24 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
     return reached;
 }
 
+/* Depth order, ties settled by the fragments' own values, so the order in
+ * which grids arrived never shows in the composite. */
+static inline int fragment_before(const coil_fragment *x, const coil_fragment *y)
+{
+    if (x->z != y->z) return x->z < y->z;
+    const float kx[6] = {x->o.r, x->o.g, x->o.b, x->c.r, x->c.g, x->c.b};
+    const float ky[6] = {y->o.r, y->o.g, y->o.b, y->c.r, y->c.g, y->c.b};
+    for (int i = 0; i < 6; i++)
+        if (kx[i] != ky[i]) return kx[i] < ky[i];
+    return 0;
+}
+
 static void sort_by_depth(coil_fragment *f, int n)
 {
     for (int i = 1; i < n; i++) {
         coil_fragment x = f[i];
         int j = i - 1;
-        while (j >= 0 && f[j].z > x.z) {
+        while (j >= 0 && fragment_before(&x, &f[j])) {
             f[j + 1] = f[j];
             j--;
         }
@@ -363,6 +376,7 @@ static void sort_by_depth(coil_fragment *f, int n)
 
 void coil_samples_resolve(coil_sample_buffer *b)
 {
+    const float cutoff = b->opaque_transmittance;
     for (int s = 0; s < b->nsamples; s++) {
         int h = b->head[s];
         coil_color c = rgb(0, 0, 0);
@@ -381,14 +395,19 @@ void coil_samples_resolve(coil_sample_buffer *b)
             }
             sort_by_depth(b->sort_scratch, n);
             /* Front to back: C += (1 - A) Ci, A += (1 - A) Oi, per channel
-             * for colour; alpha follows the mean opacity. */
+             * for colour; alpha follows the mean opacity. Once every
+             * channel lets through less than the cutoff, the sample counts
+             * as opaque: what lies behind cannot change it visibly (twenty
+             * layers of curly hair stop after the first few). */
             coil_color trans = rgb(1, 1, 1);
-            for (int k = 0; k < n; k++) {
+            int opaque = 0;
+            for (int k = 0; k < n && !opaque; k++) {
                 const coil_fragment *f = &b->sort_scratch[k];
                 c = rgb_add(c, rgb_mul(trans, f->c));
                 trans = rgb(trans.r * (1.0f - f->o.r), trans.g * (1.0f - f->o.g), trans.b * (1.0f - f->o.b));
+                opaque = coil_maxf(trans.r, coil_maxf(trans.g, trans.b)) < cutoff;
             }
-            if (b->zopaque[s] < INFINITY) {
+            if (!opaque && b->zopaque[s] < INFINITY) {
                 c = rgb_add(c, rgb_mul(trans, b->copaque[s]));
                 trans = rgb(0, 0, 0);
             }
@@ -426,11 +445,13 @@ static float pixel_depth(const coil_sample_buffer *b, int x, int y)
 }
 
 /* Separable filters: each sample's 1-D weights towards the 2r+1 pixel
- * columns and rows around its own pixel, worked out once, so gathering is
- * multiply-adds. Returns 0 if out of memory (then the 2-D path is used). */
+ * columns and rows around its own pixel, looked up by its place in the
+ * pixel (coil_filter_table.sub_wx), so gathering is multiply-adds. Laid out
+ * per pixel: [pixel][offset][sample], the samples contiguous. Returns 0 if
+ * out of memory (then the 2-D path is used). */
 static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
 {
-    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1;
+    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
     size_t need = (size_t)b->nsamples * (size_t)(kx > ky ? kx : ky);
     if (need > b->fw_cap) {
         float *wx = coil_realloc(b->fwx, need, sizeof *wx);
@@ -441,23 +462,25 @@ static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
         b->fwy = wy;
         b->fw_cap = need;
     }
-    int s = 0;
+    const float fres = (float)res;
+    int s = 0, p = 0;
     for (int py = b->py0; py < b->py0 + b->ph; py++)
-        for (int px = b->px0; px < b->px0 + b->pw; px++)
-            for (int k = 0; k < b->spp; k++, s++) {
-                /* entry i: the target pixel x = px + i - r, seeing the sample at sx - (x + 0.5) */
-                /* planar: all samples' weights for one offset lie together */
-                for (int i = 0; i < kx; i++)
-                    b->fwx[(size_t)i * (size_t)b->nsamples + (size_t)s] =
-                        coil_filter_table_x(f, b->sx[s] - ((float)(px + i - f->radius_x) + 0.5f));
-                for (int j = 0; j < ky; j++)
-                    b->fwy[(size_t)j * (size_t)b->nsamples + (size_t)s] =
-                        coil_filter_table_y(f, b->sy[s] - ((float)(py + j - f->radius_y) + 0.5f));
+        for (int px = b->px0; px < b->px0 + b->pw; px++, p++) {
+            float *wx = b->fwx + (size_t)p * (size_t)(kx * spp), *wy = b->fwy + (size_t)p * (size_t)(ky * spp);
+            for (int k = 0; k < spp; k++, s++) {
+                /* jitter keeps a sample inside its pixel; the clamp guards rounding */
+                int cx = (int)((b->sx[s] - (float)px) * fres), cy = (int)((b->sy[s] - (float)py) * fres);
+                cx = cx < 0 ? 0 : cx >= res ? res - 1 : cx;
+                cy = cy < 0 ? 0 : cy >= res ? res - 1 : cy;
+                for (int d = 0; d < kx; d++) wx[d * spp + k] = f->sub_wx[d * res + cx];
+                for (int d = 0; d < ky; d++) wy[d * spp + k] = f->sub_wy[d * res + cy];
             }
+        }
     return 1;
 }
 
 /* Accumulated filter sums of one output pixel. */
+#define LANES 8
 typedef struct filter_sum {
     float r, g, b, a, w;
 } filter_sum;
@@ -475,7 +498,6 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                          int x0, int y0, int w, int h, float *rgba, float *z, int stride)
 {
     const int rx = filter->radius_x, ry = filter->radius_y, spp = b->spp;
-    const size_t ns = (size_t)b->nsamples;
     int separable = filter->separable && separable_weights(b, filter);
     for (int y = y0; y < y0 + h; y++)
         for (int x = x0; x < x0 + w; x++) {
@@ -490,20 +512,21 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                 if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
                 continue;
             }
+            /* lanes of partial sums, so the compiler can use vector
+             * registers without reassociating */
+            float lr[LANES] = {0}, lg[LANES] = {0}, lb[LANES] = {0}, la[LANES] = {0}, lw[LANES] = {0};
             for (int py = y - ry; py <= y + ry; py++)
                 for (int px = x - rx; px <= x + rx; px++) {
                     int s0 = ((py - b->py0) * b->pw + (px - b->px0)) * spp;
                     const float *cr = b->rr + s0, *cg = b->rg + s0, *cb = b->rb + s0, *ca = b->ra + s0;
                     if (separable) {
-                        /* this pixel's entry in the samples' weights */
-                        const float *wx = b->fwx + (size_t)(x - px + rx) * ns + (size_t)s0;
-                        const float *wy = b->fwy + (size_t)(y - py + ry) * ns + (size_t)s0;
-                        /* four lanes of partial sums, so the compiler can
-                         * use vector registers without reassociating */
-                        float lr[4] = {0}, lg[4] = {0}, lb[4] = {0}, la[4] = {0}, lw[4] = {0};
+                        /* this pixel's entry in the source pixel's weights */
+                        int p = (py - b->py0) * b->pw + (px - b->px0);
+                        const float *wx = b->fwx + ((size_t)p * (size_t)(2 * rx + 1) + (size_t)(x - px + rx)) * (size_t)spp;
+                        const float *wy = b->fwy + ((size_t)p * (size_t)(2 * ry + 1) + (size_t)(y - py + ry)) * (size_t)spp;
                         int k = 0;
-                        for (; k + 4 <= spp; k += 4)
-                            for (int l = 0; l < 4; l++) {
+                        for (; k + LANES <= spp; k += LANES)
+                            for (int l = 0; l < LANES; l++) {
                                 float wt = wx[k + l] * wy[k + l];
                                 lr[l] += wt * cr[k + l];
                                 lg[l] += wt * cg[k + l];
@@ -519,13 +542,6 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                             la[0] += wt * ca[k];
                             lw[0] += wt;
                         }
-                        for (int l = 0; l < 4; l++) {
-                            f.r += lr[l];
-                            f.g += lg[l];
-                            f.b += lb[l];
-                            f.a += la[l];
-                            f.w += lw[l];
-                        }
                     } else {
                         for (int k = 0; k < spp; k++) {
                             float wt = coil_filter_table_lookup(filter, b->sx[s0 + k] - cx, b->sy[s0 + k] - cy);
@@ -537,6 +553,13 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                         }
                     }
                 }
+            for (int l = 0; l < LANES; l++) {
+                f.r += lr[l];
+                f.g += lg[l];
+                f.b += lb[l];
+                f.a += la[l];
+                f.w += lw[l];
+            }
             store_pixel(&f, &rgba[((size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)) * 4]);
             if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
         }

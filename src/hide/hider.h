@@ -14,6 +14,11 @@
 #include "filter/filter.h"
 #include "reyes/grid.h"
 
+/* A sample whose fragments so far let through less than this in every
+ * channel is opaque: the rest change it by less than 1/4096 of their colour,
+ * under an 8-bit step and a half float's rounding. */
+#define COIL_OPAQUE_TRANSMITTANCE (1.0f / 4096.0f)
+
 typedef struct coil_fragment {
     float z;
     coil_color c, o;       /* premultiplied colour and opacity */
@@ -46,6 +51,9 @@ typedef struct coil_sample_buffer {
     float opaque_threshold;
     int keep_transparent;
     float *zsecond;
+    /* Compositing stops once a sample lets through less than this in every
+     * channel (COIL_OPAQUE_TRANSMITTANCE; 0 composites every fragment). */
+    float opaque_transmittance;
     /* separable filtering: each sample's weights towards the pixels around it */
     float *fwx, *fwy;
     size_t fw_cap;
