@@ -42,24 +42,29 @@ int coil_filter_table_init(coil_filter_table *table, coil_filter_kind kind, floa
 void coil_filter_table_free(coil_filter_table *table);
 
 /* 1-D weights of a separable filter at offset d (pixels) along x or y. */
+/* Offsets outside the support get no weight: converting to int truncates
+ * towards zero, so the sign is tested before. */
 static inline float coil_filter_table_x(const coil_filter_table *t, float dx)
 {
-    int ix = (int)((dx + t->xwidth * 0.5f) * (float)t->resolution);
-    return (ix < 0 || ix >= t->nx) ? 0.0f : t->wx[ix];
+    float fx = (dx + t->xwidth * 0.5f) * (float)t->resolution;
+    int ix = (int)fx;
+    return (!(fx >= 0.0f) || ix >= t->nx) ? 0.0f : t->wx[ix];
 }
 
 static inline float coil_filter_table_y(const coil_filter_table *t, float dy)
 {
-    int iy = (int)((dy + t->ywidth * 0.5f) * (float)t->resolution);
-    return (iy < 0 || iy >= t->ny) ? 0.0f : t->wy[iy];
+    float fy = (dy + t->ywidth * 0.5f) * (float)t->resolution;
+    int iy = (int)fy;
+    return (!(fy >= 0.0f) || iy >= t->ny) ? 0.0f : t->wy[iy];
 }
 
 static inline float coil_filter_table_lookup(const coil_filter_table *t, float dx, float dy)
 {
     /* dx, dy: sample minus pixel centre, in pixels. */
-    int ix = (int)((dx + t->xwidth * 0.5f) * (float)t->resolution);
-    int iy = (int)((dy + t->ywidth * 0.5f) * (float)t->resolution);
-    if (ix < 0 || iy < 0 || ix >= t->nx || iy >= t->ny) return 0.0f;
+    float fx = (dx + t->xwidth * 0.5f) * (float)t->resolution;
+    float fy = (dy + t->ywidth * 0.5f) * (float)t->resolution;
+    if (!(fx >= 0.0f) || !(fy >= 0.0f) || fx >= (float)t->nx || fy >= (float)t->ny) return 0.0f;
+    int ix = (int)fx, iy = (int)fy;
     return t->weights[iy * t->nx + ix];
 }
 

@@ -63,6 +63,8 @@ void coil_head_sdf_free(coil_head_sdf *sdf)
 {
     free(sdf->P);
     free(sdf->face_N);
+    free(sdf->tri_lo);
+    free(sdf->tri_hi);
     free(sdf->cell_start);
     free(sdf->cell_tris);
     free(sdf->cell_state);
@@ -146,7 +148,7 @@ coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit,
             snprintf(err, errlen, "head triangle %d uses vertex %d of %d", i / 3, mesh->tris[i], mesh->nverts);
             return COIL_ERROR_INPUT;
         }
-    size_t per_tri = 4 * sizeof(coil_vec3) + 2 * sizeof(int);
+    size_t per_tri = 6 * sizeof(coil_vec3) + 2 * sizeof(int);
     size_t bytes;
     if (!coil_mul_size((size_t)mesh->ntris, per_tri, &bytes) || bytes > memory_limit) {
         snprintf(err, errlen, "the collision grid for %d triangles is over the memory limit of %zu bytes",
@@ -155,7 +157,9 @@ coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit,
     }
     out->P = coil_alloc((size_t)mesh->ntris * 3, sizeof(coil_vec3));
     out->face_N = coil_alloc((size_t)mesh->ntris, sizeof(coil_vec3));
-    if (!out->P || !out->face_N) goto nomem;
+    out->tri_lo = coil_alloc((size_t)mesh->ntris, sizeof(coil_vec3));
+    out->tri_hi = coil_alloc((size_t)mesh->ntris, sizeof(coil_vec3));
+    if (!out->P || !out->face_N || !out->tri_lo || !out->tri_hi) goto nomem;
 
     coil_vec3 lo = v3(FLT_MAX, FLT_MAX, FLT_MAX), hi = v3(-FLT_MAX, -FLT_MAX, -FLT_MAX);
     int n = 0;
@@ -169,6 +173,8 @@ coil_status coil_head_sdf_build(const coil_mesh_data *mesh, size_t memory_limit,
         out->P[3 * n + 1] = b;
         out->P[3 * n + 2] = c;
         out->face_N[n] = v3_scale(cr, 1.0f / len);
+        out->tri_lo[n] = v3_min(a, v3_min(b, c));
+        out->tri_hi[n] = v3_max(a, v3_max(b, c));
         lo = v3_min(lo, v3_min(a, v3_min(b, c)));
         hi = v3_max(hi, v3_max(a, v3_max(b, c)));
         n++;
@@ -255,11 +261,19 @@ static void visit_cell(const coil_head_sdf *s, coil_vec3 p, int x, int y, int z,
     size_t cell = ((size_t)z * s->ny + y) * s->nx + x;
     for (int k = s->cell_start[cell]; k < s->cell_start[cell + 1]; k++) {
         int t = s->cell_tris[k];
+        /* The box is no farther than the triangle: a box beyond the best
+         * (with a margin for rounding) means the triangle would be passed
+         * over below anyway. */
+        float tie = 1e-6f * best->d2 + 1e-12f;
+        coil_vec3 lo = s->tri_lo[t], hi = s->tri_hi[t];
+        float bx = coil_maxf(0.0f, coil_maxf(lo.x - p.x, p.x - hi.x));
+        float by = coil_maxf(0.0f, coil_maxf(lo.y - p.y, p.y - hi.y));
+        float bz = coil_maxf(0.0f, coil_maxf(lo.z - p.z, p.z - hi.z));
+        if (bx * bx + by * by + bz * bz > (best->d2 + tie) * 1.0001f) continue;
         coil_vec3 bary;
         coil_vec3 q = coil_closest_point_triangle(p, s->P[3 * t], s->P[3 * t + 1], s->P[3 * t + 2], &bary);
         coil_vec3 d = v3_sub(p, q);
         float d2 = v3_dot(d, d);
-        float tie = 1e-6f * best->d2 + 1e-12f;
         if (d2 > best->d2 + tie) continue;
         float len = sqrtf(d2);
         float align = len > 0.0f ? fabsf(v3_dot(d, s->face_N[t])) / len : 1.0f;

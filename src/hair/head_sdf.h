@@ -19,6 +19,8 @@ typedef struct coil_head_sdf {
     int ntris;
     coil_vec3 *P;            /* 3 per triangle (copied from the mesh) */
     coil_vec3 *face_N;       /* per triangle, unit */
+    coil_vec3 *tri_lo, *tri_hi; /* per triangle, its bounding box: most triangles in the
+                                 * cells a query visits are rejected by it */
     coil_vec3 lo, cell;      /* grid origin and cell size */
     int nx, ny, nz;
     int *cell_start;         /* nx*ny*nz + 1 offsets into cell_tris */
