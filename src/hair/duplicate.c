@@ -4,7 +4,10 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include "hair/hair_random.h"
+#include "hair/parallel.h"
+#include "util/mem.h"
 #include "util/vecmath.h"
 
 coil_vec3 coil_triangle_uniform_bary(float r1, float r2)
@@ -18,6 +21,52 @@ void coil_duplicate_params_defaults(coil_duplicate_params *params)
     params->copies = 60;
     params->keep_controls = 1;
     params->seed = 0;
+    params->threads = 0;
+}
+
+/* Copies of a range of controls, written where the serial order puts them. */
+typedef struct duplicate_job {
+    const coil_hair_curves *controls;
+    const coil_scalp *scalp;
+    const coil_duplicate_params *params;
+    coil_hair_curves *out;
+    const int *first_out;        /* per control: its first output point */
+    int per;                     /* output curves per control */
+} duplicate_job;
+
+static int duplicate_some(void *user, int begin, int end)
+{
+    const duplicate_job *jb = user;
+    const coil_hair_curves *controls = jb->controls;
+    const coil_scalp *scalp = jb->scalp;
+    const coil_duplicate_params *params = jb->params;
+    coil_hair_curves *out = jb->out;
+    for (int c = begin; c < end; c++) {
+        int curve = c * jb->per, first = jb->first_out[c];
+        const coil_vec3 *p = controls->P + controls->first_point[c];
+        int n = controls->npoints[c], tri = controls->root_tri[c];
+        coil_vec3 anchor = coil_scalp_point(scalp, tri, controls->root_bary[c]);
+        for (int k = params->keep_controls ? -1 : 0; k < params->copies; k++) {
+            coil_vec3 bary = controls->root_bary[c], normal = controls->root_N[c], move = v3(0, 0, 0);
+            if (k >= 0) {
+                float r1 = coil_hair_random(params->seed, COIL_HAIR_STREAM_DUPLICATE, (uint64_t)c, (uint64_t)k, 0);
+                float r2 = coil_hair_random(params->seed, COIL_HAIR_STREAM_DUPLICATE, (uint64_t)c, (uint64_t)k, 1);
+                bary = coil_triangle_uniform_bary(r1, r2);
+                normal = coil_scalp_normal(scalp, tri, bary);
+                move = v3_sub(coil_scalp_point(scalp, tri, bary), anchor);
+            }
+            for (int j = 0; j < n; j++) out->P[first + j] = v3_add(p[j], move);
+            out->npoints[curve] = n;
+            out->first_point[curve] = first;
+            out->root_tri[curve] = tri;
+            out->root_bary[curve] = bary;
+            out->root_N[curve] = normal;
+            out->part[curve] = controls->part[c];
+            curve++;
+            first += n;
+        }
+    }
+    return 1;
 }
 
 coil_status coil_hair_duplicate(const coil_hair_curves *controls, const coil_scalp *scalp,
@@ -48,30 +97,18 @@ coil_status coil_hair_duplicate(const coil_hair_curves *controls, const coil_sca
     st = coil_hair_curves_alloc((int)ncurves, (size_t)npoints, memory_limit, out, err, errlen);
     if (st != COIL_OK) return st;
 
-    int curve = 0, first = 0;
-    for (int c = 0; c < controls->ncurves; c++) {
-        const coil_vec3 *p = controls->P + controls->first_point[c];
-        int n = controls->npoints[c], tri = controls->root_tri[c];
-        coil_vec3 anchor = coil_scalp_point(scalp, tri, controls->root_bary[c]);
-        for (int k = params->keep_controls ? -1 : 0; k < params->copies; k++) {
-            coil_vec3 bary = controls->root_bary[c], normal = controls->root_N[c], move = v3(0, 0, 0);
-            if (k >= 0) {
-                float r1 = coil_hair_random(params->seed, COIL_HAIR_STREAM_DUPLICATE, (uint64_t)c, (uint64_t)k, 0);
-                float r2 = coil_hair_random(params->seed, COIL_HAIR_STREAM_DUPLICATE, (uint64_t)c, (uint64_t)k, 1);
-                bary = coil_triangle_uniform_bary(r1, r2);
-                normal = coil_scalp_normal(scalp, tri, bary);
-                move = v3_sub(coil_scalp_point(scalp, tri, bary), anchor);
-            }
-            for (int j = 0; j < n; j++) out->P[first + j] = v3_add(p[j], move);
-            out->npoints[curve] = n;
-            out->first_point[curve] = first;
-            out->root_tri[curve] = tri;
-            out->root_bary[curve] = bary;
-            out->root_N[curve] = normal;
-            out->part[curve] = controls->part[c];
-            curve++;
-            first += n;
-        }
+    int *first_out = coil_alloc((size_t)(controls->ncurves ? controls->ncurves : 1), sizeof(int));
+    if (!first_out) {
+        coil_hair_curves_free(out);
+        snprintf(err, errlen, "out of memory duplicating hair");
+        return COIL_ERROR_NOMEM;
     }
+    for (int c = 0, first = 0; c < controls->ncurves; c++) {
+        first_out[c] = first;
+        first += controls->npoints[c] * (int)per;
+    }
+    duplicate_job jb = {controls, scalp, params, out, first_out, (int)per};
+    coil_hair_parallel(controls->ncurves, params->threads, 8, duplicate_some, &jb);
+    free(first_out);
     return COIL_OK;
 }

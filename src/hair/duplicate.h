@@ -23,6 +23,7 @@ typedef struct coil_duplicate_params {
     int copies;              /* N >= 0 per control curve; default 60 (fig 4.13) */
     int keep_controls;       /* 1 (default): the output holds each control before its copies */
     uint64_t seed;           /* default 0 */
+    int threads;             /* <= 0 (default): every core; the result is the same for any count */
 } coil_duplicate_params;
 
 void coil_duplicate_params_defaults(coil_duplicate_params *params);

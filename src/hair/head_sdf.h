@@ -26,6 +26,8 @@ typedef struct coil_head_sdf {
     int *cell_start;         /* nx*ny*nz + 1 offsets into cell_tris */
     int *cell_tris;
     unsigned char *cell_state; /* per cell: COIL_HEAD_CELL_* */
+    int threads;             /* for the collision passes that use it: <= 0 every core
+                              * (the result is the same for any count) */
 } coil_head_sdf;
 
 /* Cells that hold triangles, and empty cells outside or enclosed by the

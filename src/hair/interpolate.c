@@ -9,6 +9,7 @@
 #include <string.h>
 #include "hair/duplicate.h"
 #include "hair/hair_random.h"
+#include "hair/parallel.h"
 #include "hair/polyline.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -21,6 +22,7 @@ void coil_interpolate_params_defaults(coil_interpolate_params *params)
     params->points = 0;
     params->keep_controls = 1;
     params->seed = 0;
+    params->threads = 0;
 }
 
 int coil_hair_interpolate_neighbours(const coil_hair_curves *controls, coil_vec3 root, int part, int k,
@@ -115,6 +117,74 @@ static int pick_triangle(const double *cumulative, int n, double x)
     return lo;
 }
 
+/* New hairs [begin, end): each from its own random draws, written where
+ * the serial order puts it, so the result does not depend on threads. */
+typedef struct interpolate_job {
+    const coil_hair_curves *controls;
+    const coil_scalp *scalp;
+    const coil_interpolate_params *params;
+    coil_hair_curves *out;
+    const coil_vec3 *offsets;
+    const float *lengths;
+    const double *cumulative;
+    double area;
+    int m;
+    int kept;
+    size_t kept_points;
+} interpolate_job;
+
+static int interpolate_some(void *user, int begin, int end)
+{
+    const interpolate_job *jb = user;
+    const coil_hair_curves *controls = jb->controls;
+    const coil_scalp *scalp = jb->scalp;
+    const coil_interpolate_params *params = jb->params;
+    coil_hair_curves *out = jb->out;
+    const coil_vec3 *offsets = jb->offsets;
+    const float *lengths = jb->lengths;
+    const double *cumulative = jb->cumulative;
+    const double area = jb->area;
+    const int m = jb->m;
+    coil_vec3 *blend = coil_alloc((size_t)m, sizeof(coil_vec3));
+    if (!blend) return 0;
+    for (int h = begin; h < end; h++) {
+        int curve = jb->kept + h, first = (int)(jb->kept_points + (size_t)h * (size_t)m);
+        double x = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 0) * area;
+        int tri = pick_triangle(cumulative, scalp->ntris, x);
+        float r1 = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 1);
+        float r2 = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 2);
+        coil_vec3 bary = coil_triangle_uniform_bary(r1, r2);
+        coil_vec3 root = coil_scalp_point(scalp, tri, bary), normal = coil_scalp_normal(scalp, tri, bary);
+        int index[COIL_INTERPOLATE_MAX_NEIGHBOURS];
+        float weight[COIL_INTERPOLATE_MAX_NEIGHBOURS];
+        int found = coil_hair_interpolate_neighbours(controls, root, scalp->part[tri], params->neighbours,
+                                                     params->power, index, weight);
+        float seg_length = 0.0f;
+        for (int j = 0; j < m; j++) blend[j] = v3(0, 0, 0);
+        for (int i = 0; i < found; i++) {
+            const coil_vec3 *o = offsets + (size_t)index[i] * (size_t)m;
+            for (int j = 0; j < m; j++) blend[j] = v3_add(blend[j], v3_scale(o[j], weight[i]));
+            seg_length += weight[i] * lengths[index[i]] / (float)(m - 1);
+        }
+        /* Root plus blended offsets, each segment at the mean length. */
+        coil_vec3 *q = out->P + first, dir = normal;
+        q[0] = root;
+        for (int j = 1; j < m; j++) {
+            coil_vec3 d = v3_sub(blend[j], blend[j - 1]);
+            if (v3_length(d) > 0.0f) dir = v3_normalize(d);
+            q[j] = v3_add(q[j - 1], v3_scale(dir, seg_length));
+        }
+        out->npoints[curve] = m;
+        out->first_point[curve] = first;
+        out->root_tri[curve] = tri;
+        out->root_bary[curve] = bary;
+        out->root_N[curve] = normal;
+        out->part[curve] = scalp->part[tri];
+    }
+    free(blend);
+    return 1;
+}
+
 coil_status coil_hair_interpolate(const coil_hair_curves *controls, const coil_scalp *scalp,
                                   const coil_interpolate_params *params, size_t memory_limit,
                                   coil_hair_curves *out, char *err, size_t errlen)
@@ -150,8 +220,7 @@ coil_status coil_hair_interpolate(const coil_hair_curves *controls, const coil_s
     float *lengths = coil_alloc((size_t)controls->ncurves, sizeof(float));
     double *cumulative = coil_alloc((size_t)scalp->ntris, sizeof(double));
     coil_vec3 *resample = coil_alloc(coil_polyline_resample_scratch(maxn), sizeof(coil_vec3));
-    coil_vec3 *blend = coil_alloc((size_t)m, sizeof(coil_vec3));
-    if (!offsets || !lengths || !cumulative || !resample || !blend) {
+    if (!offsets || !lengths || !cumulative || !resample) {
         st = COIL_ERROR_NOMEM;
         snprintf(err, errlen, "out of memory interpolating hair");
         goto done;
@@ -182,7 +251,6 @@ coil_status coil_hair_interpolate(const coil_hair_curves *controls, const coil_s
 
     st = coil_hair_curves_alloc((int)ncurves, (size_t)npoints, memory_limit, out, err, errlen);
     if (st != COIL_OK) goto done;
-    int curve = 0, first = 0;
     if (params->keep_controls) {
         memcpy(out->npoints, controls->npoints, kept * sizeof(int));
         memcpy(out->first_point, controls->first_point, kept * sizeof(int));
@@ -191,42 +259,13 @@ coil_status coil_hair_interpolate(const coil_hair_curves *controls, const coil_s
         memcpy(out->root_N, controls->root_N, kept * sizeof(coil_vec3));
         memcpy(out->part, controls->part, kept * sizeof(int));
         memcpy(out->P, controls->P, kept_points * sizeof(coil_vec3));
-        curve = controls->ncurves;
-        first = controls->total_points;
     }
-    for (int h = 0; h < params->count; h++, curve++) {
-        double x = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 0) * area;
-        int tri = pick_triangle(cumulative, scalp->ntris, x);
-        float r1 = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 1);
-        float r2 = coil_hair_random(params->seed, COIL_HAIR_STREAM_INTERPOLATE, (uint64_t)h, 0, 2);
-        coil_vec3 bary = coil_triangle_uniform_bary(r1, r2);
-        coil_vec3 root = coil_scalp_point(scalp, tri, bary), normal = coil_scalp_normal(scalp, tri, bary);
-        int index[COIL_INTERPOLATE_MAX_NEIGHBOURS];
-        float weight[COIL_INTERPOLATE_MAX_NEIGHBOURS];
-        int found = coil_hair_interpolate_neighbours(controls, root, scalp->part[tri], params->neighbours,
-                                                     params->power, index, weight);
-        float seg_length = 0.0f;
-        for (int j = 0; j < m; j++) blend[j] = v3(0, 0, 0);
-        for (int i = 0; i < found; i++) {
-            const coil_vec3 *o = offsets + (size_t)index[i] * (size_t)m;
-            for (int j = 0; j < m; j++) blend[j] = v3_add(blend[j], v3_scale(o[j], weight[i]));
-            seg_length += weight[i] * lengths[index[i]] / (float)(m - 1);
-        }
-        /* Root plus blended offsets, each segment at the mean length. */
-        coil_vec3 *q = out->P + first, dir = normal;
-        q[0] = root;
-        for (int j = 1; j < m; j++) {
-            coil_vec3 d = v3_sub(blend[j], blend[j - 1]);
-            if (v3_length(d) > 0.0f) dir = v3_normalize(d);
-            q[j] = v3_add(q[j - 1], v3_scale(dir, seg_length));
-        }
-        out->npoints[curve] = m;
-        out->first_point[curve] = first;
-        out->root_tri[curve] = tri;
-        out->root_bary[curve] = bary;
-        out->root_N[curve] = normal;
-        out->part[curve] = scalp->part[tri];
-        first += m;
+    interpolate_job jb = {controls, scalp, params, out, offsets, lengths, cumulative, area, m,
+                          (int)kept, kept_points};
+    if (!coil_hair_parallel(params->count, params->threads, 64, interpolate_some, &jb)) {
+        coil_hair_curves_free(out);
+        st = COIL_ERROR_NOMEM;
+        snprintf(err, errlen, "out of memory interpolating hair");
     }
 
 done:
@@ -234,6 +273,5 @@ done:
     free(lengths);
     free(cumulative);
     free(resample);
-    free(blend);
     return st;
 }

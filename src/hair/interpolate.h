@@ -41,6 +41,7 @@ typedef struct coil_interpolate_params {
     int points;              /* points per new hair, 2..COIL_INTERPOLATE_MAX_POINTS; 0 (default): the controls' most */
     int keep_controls;       /* 1 (default): the output starts with the control curves */
     uint64_t seed;           /* default 0 */
+    int threads;             /* <= 0 (default): every core; the result is the same for any count */
 } coil_interpolate_params;
 
 void coil_interpolate_params_defaults(coil_interpolate_params *params);

@@ -6,6 +6,7 @@ coil_sources += files(
   'duplicate.c',
   'head_sdf.c',
   'interpolate.c',
+  'parallel.c',
   'polyline.c',
   'scalp.c',
   'strands.c',

@@ -5,6 +5,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include "hair/parallel.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -17,6 +18,7 @@ void coil_polyline_params_defaults(coil_polyline_params *params)
     params->segments = 5;
     params->max_angle = 0.0f;
     params->max_segments = 16;
+    params->threads = 0;
 }
 
 coil_vec3 coil_hermite_point(coil_vec3 p1, coil_vec3 p2, coil_vec3 r1, coil_vec3 r2, float t)
@@ -148,6 +150,66 @@ static coil_status check_params(const coil_polyline_params *params, char *err, s
     return COIL_OK;
 }
 
+/* A range of curves on one thread (parallel.h), with its own scratch: one
+ * curve's tangents, polyline and span map at the cap. */
+typedef struct polyline_job {
+    const coil_hair_curves *in;
+    const coil_polyline_params *params;
+    int adaptive, cap, maxn;
+    size_t line_cap;
+    int *m;                      /* segments per span, all curves */
+    const size_t *span0;         /* per curve: its first span in m */
+    coil_hair_curves *out;       /* pass 2 */
+} polyline_job;
+
+static int count_some(void *user, int begin, int end)
+{
+    const polyline_job *jb = user;
+    const coil_hair_curves *in = jb->in;
+    coil_vec3 *r = coil_alloc((size_t)jb->maxn, sizeof(coil_vec3));
+    coil_vec3 *line = coil_alloc(jb->line_cap, sizeof(coil_vec3));
+    int *seg_span = coil_alloc(jb->line_cap, sizeof(int));
+    unsigned char *bumped = coil_alloc((size_t)jb->maxn, 1);
+    int ok = r && line && seg_span && bumped;
+    for (int c = begin; ok && c < end; c++) {
+        const coil_vec3 *p = in->P + in->first_point[c];
+        int n = in->npoints[c];
+        int *m = jb->m + jb->span0[c];
+        if (jb->adaptive) {
+            coil_polyline_tangents(p, n, r);
+            adapt(p, r, n, jb->params->max_angle, jb->cap, m, seg_span, bumped, line);
+        } else {
+            for (int i = 0; i + 1 < n; i++) m[i] = jb->cap;
+        }
+    }
+    free(r);
+    free(line);
+    free(seg_span);
+    free(bumped);
+    return ok;
+}
+
+static int build_some(void *user, int begin, int end)
+{
+    const polyline_job *jb = user;
+    const coil_hair_curves *in = jb->in;
+    coil_hair_curves *out = jb->out;
+    coil_vec3 *r = coil_alloc((size_t)jb->maxn, sizeof(coil_vec3));
+    if (!r) return 0;
+    for (int c = begin; c < end; c++) {
+        const coil_vec3 *p = in->P + in->first_point[c];
+        int n = in->npoints[c];
+        coil_polyline_tangents(p, n, r);
+        out->npoints[c] = build(p, r, n, jb->m + jb->span0[c], out->P + out->first_point[c]);
+        out->root_tri[c] = in->root_tri[c];
+        out->root_bary[c] = in->root_bary[c];
+        out->root_N[c] = in->root_N[c];
+        out->part[c] = in->part[c];
+    }
+    free(r);
+    return 1;
+}
+
 coil_status coil_hair_polyline(const coil_hair_curves *in, const coil_polyline_params *params,
                                size_t memory_limit, coil_hair_curves *out, char *err, size_t errlen)
 {
@@ -161,7 +223,7 @@ coil_status coil_hair_polyline(const coil_hair_curves *in, const coil_polyline_p
     size_t nspans = (size_t)in->total_points - (size_t)in->ncurves;
 
     /* Scratch: per-span counts for every curve, and one curve's tangents,
-     * polyline and span map at the cap. */
+     * polyline and span map at the cap (each thread holds its own). */
     size_t line_cap = (size_t)(maxn - 1) * (size_t)cap + 1;
     size_t scratch = nspans * sizeof(int) + (size_t)maxn * sizeof(coil_vec3) + line_cap * (sizeof(coil_vec3) + sizeof(int)) +
                      (size_t)maxn;
@@ -170,31 +232,25 @@ coil_status coil_hair_polyline(const coil_hair_curves *in, const coil_polyline_p
         return COIL_ERROR_LIMIT;
     }
     int *m = coil_alloc(nspans ? nspans : 1, sizeof(int));
-    coil_vec3 *r = coil_alloc((size_t)maxn, sizeof(coil_vec3));
-    coil_vec3 *line = coil_alloc(line_cap, sizeof(coil_vec3));
-    int *seg_span = coil_alloc(line_cap, sizeof(int));
-    unsigned char *bumped = coil_alloc((size_t)maxn, 1);
-    if (!m || !r || !line || !seg_span || !bumped) {
+    size_t *span0 = coil_alloc((size_t)in->ncurves + 1, sizeof(size_t));
+    if (!m || !span0) {
         st = COIL_ERROR_NOMEM;
         snprintf(err, errlen, "out of memory making polylines");
         goto done;
     }
+    span0[0] = 0;
+    for (int c = 0; c < in->ncurves; c++) span0[c + 1] = span0[c] + (size_t)(in->npoints[c] - 1);
+    polyline_job jb = {in, params, adaptive, cap, maxn, line_cap, m, span0, NULL};
 
     /* Pass 1: segment counts and the output size, checked before allocating. */
-    size_t total = 0, span = 0;
-    for (int c = 0; c < in->ncurves; c++) {
-        const coil_vec3 *p = in->P + in->first_point[c];
-        int n = in->npoints[c];
-        if (adaptive) {
-            coil_polyline_tangents(p, n, r);
-            adapt(p, r, n, params->max_angle, cap, m + span, seg_span, bumped, line);
-        } else {
-            for (int i = 0; i + 1 < n; i++) m[span + (size_t)i] = cap;
-        }
-        for (int i = 0; i + 1 < n; i++) total += (size_t)m[span + (size_t)i];
-        total += 1;
-        span += (size_t)(n - 1);
+    if (!coil_hair_parallel(in->ncurves, params->threads, 32, count_some, &jb)) {
+        st = COIL_ERROR_NOMEM;
+        snprintf(err, errlen, "out of memory making polylines");
+        goto done;
     }
+    size_t total = 0;
+    for (size_t i = 0; i < nspans; i++) total += (size_t)m[i];
+    total += (size_t)in->ncurves;
     if (coil_hair_curves_bytes((size_t)in->ncurves, total) > memory_limit - scratch) {
         st = COIL_ERROR_LIMIT;
         snprintf(err, errlen, "polylines of %zu points are over the memory limit of %zu bytes", total, memory_limit);
@@ -203,30 +259,23 @@ coil_status coil_hair_polyline(const coil_hair_curves *in, const coil_polyline_p
     st = coil_hair_curves_alloc(in->ncurves, total, memory_limit, out, err, errlen);
     if (st != COIL_OK) goto done;
 
-    /* Pass 2: the points. */
+    /* Pass 2: the points, each curve where the serial order puts it. */
     int first = 0;
-    span = 0;
     for (int c = 0; c < in->ncurves; c++) {
-        const coil_vec3 *p = in->P + in->first_point[c];
-        int n = in->npoints[c];
-        coil_polyline_tangents(p, n, r);
-        int count = build(p, r, n, m + span, out->P + first);
-        out->npoints[c] = count;
         out->first_point[c] = first;
-        out->root_tri[c] = in->root_tri[c];
-        out->root_bary[c] = in->root_bary[c];
-        out->root_N[c] = in->root_N[c];
-        out->part[c] = in->part[c];
-        first += count;
-        span += (size_t)(n - 1);
+        for (size_t i = span0[c]; i < span0[c + 1]; i++) first += m[i];
+        first += 1;
+    }
+    jb.out = out;
+    if (!coil_hair_parallel(in->ncurves, params->threads, 32, build_some, &jb)) {
+        coil_hair_curves_free(out);
+        st = COIL_ERROR_NOMEM;
+        snprintf(err, errlen, "out of memory making polylines");
     }
 
 done:
     free(m);
-    free(r);
-    free(line);
-    free(seg_span);
-    free(bumped);
+    free(span0);
     return st;
 }
 

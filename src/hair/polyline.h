@@ -32,6 +32,7 @@ typedef struct coil_polyline_params {
     int segments;        /* m per span in the fixed mode, 1..COIL_POLYLINE_MAX_SEGMENTS; default 5 (fig 6.9) */
     float max_angle;     /* degrees, 0 < max_angle < 180 selects the adaptive mode; default 0 (fixed) */
     int max_segments;    /* adaptive mode: cap per span, 1..COIL_POLYLINE_MAX_SEGMENTS; default 16 */
+    int threads;         /* <= 0 (default): every core; the result is the same for any count */
 } coil_polyline_params;
 
 void coil_polyline_params_defaults(coil_polyline_params *params);

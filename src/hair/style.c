@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "hair/hair_random.h"
+#include "hair/parallel.h"
 #include "hair/polyline.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -145,11 +146,21 @@ static coil_vec3 turn_toward(coil_vec3 d, coil_vec3 g, float a)
     return v3_add(v3_scale(d, cosf(phi)), v3_scale(toward, sinf(phi)));
 }
 
+/* One pass over a range of curves on one thread (parallel.h): the op, and
+ * arc-length scratch for the longest curve. */
+typedef struct style_range {
+    coil_hair_curves *curves;
+    const coil_style_op *op;
+    const coil_head_sdf *head;
+    float offset;
+    int maxn;
+} style_range;
+
 /* Gravity and comb: rebuild the curve root to tip with each segment turned. */
-static void bend(coil_hair_curves *c, const coil_style_op *op, float *s)
+static void bend(coil_hair_curves *c, const coil_style_op *op, float *s, int begin, int end)
 {
     coil_vec3 g = v3_normalize(op->direction);
-    for (int i = 0; i < c->ncurves; i++) {
+    for (int i = begin; i < end; i++) {
         coil_vec3 *p = c->P + c->first_point[i];
         int n = c->npoints[i];
         float length = arc_lengths(p, n, s);
@@ -351,9 +362,9 @@ static coil_status cut(coil_hair_curves *c, const coil_style_op *op, float *s, s
     return COIL_OK;
 }
 
-static void jitter(coil_hair_curves *c, const coil_style_op *op, float *s)
+static void jitter(coil_hair_curves *c, const coil_style_op *op, float *s, int begin, int end)
 {
-    for (int i = 0; i < c->ncurves; i++) {
+    for (int i = begin; i < end; i++) {
         coil_vec3 *p = c->P + c->first_point[i];
         int n = c->npoints[i];
         float length = arc_lengths(p, n, s);
@@ -392,11 +403,9 @@ static coil_vec3 at_length(coil_vec3 from, coil_vec3 q, float length)
     return l > 1e-12f ? v3_add(from, v3_scale(d, length / l)) : q;
 }
 
-void coil_style_push_outside(coil_hair_curves *c, const coil_head_sdf *head, float offset)
+static void push_range(coil_hair_curves *c, const coil_head_sdf *head, float offset, int begin, int end)
 {
-    if (!head || head->ntris <= 0) return;
-    if (!(offset >= 0.0f)) offset = 0.0f;
-    for (int i = 0; i < c->ncurves; i++) {
+    for (int i = begin; i < end; i++) {
         coil_vec3 *p = c->P + c->first_point[i];
         coil_vec3 prev_old = p[0];
         int moved = 0; /* whether p[j-1] has moved */
@@ -418,6 +427,33 @@ void coil_style_push_outside(coil_hair_curves *c, const coil_head_sdf *head, flo
             p[j] = q;
         }
     }
+}
+
+static int push_some(void *user, int begin, int end)
+{
+    const style_range *r = user;
+    push_range(r->curves, r->head, r->offset, begin, end);
+    return 1;
+}
+
+/* Collision queries dominate hair building: curves are split over threads. */
+void coil_style_push_outside(coil_hair_curves *c, const coil_head_sdf *head, float offset)
+{
+    if (!head || head->ntris <= 0) return;
+    if (!(offset >= 0.0f)) offset = 0.0f;
+    style_range r = {c, NULL, head, offset, 0};
+    coil_hair_parallel(c->ncurves, head->threads, 16, push_some, &r);
+}
+
+static int bend_or_jitter_some(void *user, int begin, int end)
+{
+    const style_range *r = user;
+    float *s = coil_alloc((size_t)r->maxn, sizeof(float));
+    if (!s) return 0;
+    if (r->op->kind == COIL_STYLE_JITTER) jitter(r->curves, r->op, s, begin, end);
+    else bend(r->curves, r->op, s, begin, end);
+    free(s);
+    return 1;
 }
 
 coil_status coil_style_apply(coil_hair_curves *curves, const coil_style_op *ops, int nops,
@@ -450,12 +486,19 @@ coil_status coil_style_apply(coil_hair_curves *curves, const coil_style_op *ops,
         }
         switch (ops[k].kind) {
         case COIL_STYLE_GRAVITY:
-        case COIL_STYLE_COMB: bend(&work, &ops[k], s); break;
+        case COIL_STYLE_COMB:
+        case COIL_STYLE_JITTER: {
+            style_range r = {&work, &ops[k], head, offset, maxn};
+            if (!coil_hair_parallel(work.ncurves, head ? head->threads : 0, 64, bend_or_jitter_some, &r)) {
+                snprintf(err, errlen, "out of memory styling hair");
+                st = COIL_ERROR_NOMEM;
+            }
+            break;
+        }
         case COIL_STYLE_CURL:
         case COIL_STYLE_WAVE: st = wave(&work, &ops[k], memory_limit, err, errlen); break;
         case COIL_STYLE_LENGTH: scale_lengths(&work, &ops[k]); break;
         case COIL_STYLE_CUT: st = cut(&work, &ops[k], s, memory_limit, err, errlen); break;
-        case COIL_STYLE_JITTER: jitter(&work, &ops[k], s); break;
         }
         free(s);
     }
