@@ -480,10 +480,66 @@ static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
 }
 
 /* Accumulated filter sums of one output pixel. */
-#define LANES 8
 typedef struct filter_sum {
     float r, g, b, a, w;
 } filter_sum;
+
+/* Partial filter sums in lanes: sample k adds to lane k % LANES, so the
+ * gather is a run of independent multiply-adds in vector registers
+ * (without reassociating a float sum). GCC and Clang get the lanes as one
+ * vector type: left to itself the compiler vectorised across k with
+ * shuffles and ran six times slower. */
+#define LANES 4
+#if defined(__GNUC__)
+typedef float lane_vector __attribute__((vector_size(LANES * sizeof(float))));
+#else
+typedef struct lane_vector {
+    float v[LANES];
+} lane_vector;
+#endif
+typedef struct filter_lanes {
+    lane_vector r, g, b, a, w;
+} filter_lanes;
+
+static inline lane_vector load_lanes(const float *p)
+{
+    lane_vector v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline float lane_sum(lane_vector v)
+{
+    float f[LANES];
+    memcpy(f, &v, sizeof f);
+    return f[0] + f[1] + f[2] + f[3];
+}
+
+/* One source pixel's samples towards one output pixel: weights wx * wy. */
+static inline void gather_separable(const float *wx, const float *wy, const float *cr, const float *cg,
+                                    const float *cb, const float *ca, int spp, filter_lanes *acc, filter_sum *tail)
+{
+    int k = 0;
+#if defined(__GNUC__)
+    for (; k + LANES <= spp; k += LANES) {
+        lane_vector wt = load_lanes(wx + k) * load_lanes(wy + k);
+        acc->r += wt * load_lanes(cr + k);
+        acc->g += wt * load_lanes(cg + k);
+        acc->b += wt * load_lanes(cb + k);
+        acc->a += wt * load_lanes(ca + k);
+        acc->w += wt;
+    }
+#endif
+    for (; k < spp; k++) {
+        float wt = wx[k] * wy[k];
+        tail->r += wt * cr[k];
+        tail->g += wt * cg[k];
+        tail->b += wt * cb[k];
+        tail->a += wt * ca[k];
+        tail->w += wt;
+    }
+}
+
 
 static void store_pixel(const filter_sum *f, float *out)
 {
@@ -512,9 +568,8 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                 if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
                 continue;
             }
-            /* lanes of partial sums, so the compiler can use vector
-             * registers without reassociating */
-            float lr[LANES] = {0}, lg[LANES] = {0}, lb[LANES] = {0}, la[LANES] = {0}, lw[LANES] = {0};
+            filter_lanes lanes;
+            memset(&lanes, 0, sizeof lanes);
             for (int py = y - ry; py <= y + ry; py++)
                 for (int px = x - rx; px <= x + rx; px++) {
                     int s0 = ((py - b->py0) * b->pw + (px - b->px0)) * spp;
@@ -524,24 +579,7 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                         int p = (py - b->py0) * b->pw + (px - b->px0);
                         const float *wx = b->fwx + ((size_t)p * (size_t)(2 * rx + 1) + (size_t)(x - px + rx)) * (size_t)spp;
                         const float *wy = b->fwy + ((size_t)p * (size_t)(2 * ry + 1) + (size_t)(y - py + ry)) * (size_t)spp;
-                        int k = 0;
-                        for (; k + LANES <= spp; k += LANES)
-                            for (int l = 0; l < LANES; l++) {
-                                float wt = wx[k + l] * wy[k + l];
-                                lr[l] += wt * cr[k + l];
-                                lg[l] += wt * cg[k + l];
-                                lb[l] += wt * cb[k + l];
-                                la[l] += wt * ca[k + l];
-                                lw[l] += wt;
-                            }
-                        for (; k < spp; k++) {
-                            float wt = wx[k] * wy[k];
-                            lr[0] += wt * cr[k];
-                            lg[0] += wt * cg[k];
-                            lb[0] += wt * cb[k];
-                            la[0] += wt * ca[k];
-                            lw[0] += wt;
-                        }
+                        gather_separable(wx, wy, cr, cg, cb, ca, spp, &lanes, &f);
                     } else {
                         for (int k = 0; k < spp; k++) {
                             float wt = coil_filter_table_lookup(filter, b->sx[s0 + k] - cx, b->sy[s0 + k] - cy);
@@ -553,13 +591,11 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                         }
                     }
                 }
-            for (int l = 0; l < LANES; l++) {
-                f.r += lr[l];
-                f.g += lg[l];
-                f.b += lb[l];
-                f.a += la[l];
-                f.w += lw[l];
-            }
+            f.r += lane_sum(lanes.r);
+            f.g += lane_sum(lanes.g);
+            f.b += lane_sum(lanes.b);
+            f.a += lane_sum(lanes.a);
+            f.w += lane_sum(lanes.w);
             store_pixel(&f, &rgba[((size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)) * 4]);
             if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
         }
