@@ -112,33 +112,35 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
 }
 
 /* One edge of a micropolygon's triangle as a function of the sample:
- * e(s) = dx (sy - py) - dy (sx - px), positive inside. It is evaluated from
- * the edge's lexicographically first end point and then given its sign, so
- * the two triangles sharing an edge compute exactly opposite values: a
- * sample on it is in one of them, never both or neither. */
+ * e(s) = a sx' + b sy' + c, positive inside, in coordinates relative to the
+ * quad's corner (o) to keep float precision at large raster positions.
+ * The coefficients are worked out from the edge's lexicographically first
+ * end point and then given the edge's sign, so the two triangles sharing an
+ * edge compute exactly opposite values: a sample on it is in one of them,
+ * never both or neither. */
 typedef struct raster_edge {
-    float px, py, dx, dy;
-    float sign;
+    float a, b, c;
     int owns_zero;          /* a sample exactly on the edge is inside */
 } raster_edge;
 
-static void edge_setup(raster_edge *e, float ax, float ay, float bx, float by)
+static void edge_setup(raster_edge *e, float ax, float ay, float bx, float by, float ox, float oy)
 {
     /* A point on an edge belongs to one side only: the rule picks the edge
      * by its direction, and the neighbour sees it reversed. */
     float dx = bx - ax, dy = by - ay;
     e->owns_zero = dy > 0.0f || (dy == 0.0f && dx > 0.0f);
     int flip = ax > bx || (ax == bx && ay > by);
-    e->px = flip ? bx : ax;
-    e->py = flip ? by : ay;
-    e->dx = flip ? -dx : dx;
-    e->dy = flip ? -dy : dy;
-    e->sign = flip ? -1.0f : 1.0f;
+    float px = (flip ? bx : ax) - ox, py = (flip ? by : ay) - oy;
+    float cdx = flip ? -dx : dx, cdy = flip ? -dy : dy, sign = flip ? -1.0f : 1.0f;
+    /* cdx (y - py) - cdy (x - px) */
+    e->a = sign * -cdy;
+    e->b = sign * cdx;
+    e->c = sign * (cdy * px - cdx * py);
 }
 
-static inline int edge_inside(const raster_edge *e, float sx, float sy, float *value)
+static inline int edge_inside(const raster_edge *e, float x, float y, float *value)
 {
-    float v = e->sign * (e->dx * (sy - e->py) - e->dy * (sx - e->px));
+    float v = e->a * x + e->b * y + e->c;
     *value = v;
     return v > 0.0f || (v == 0.0f && e->owns_zero);
 }
@@ -150,7 +152,7 @@ typedef struct raster_triangle {
     int va, vb, vc;         /* grid vertex indices */
 } raster_triangle;
 
-static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, int c)
+static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, int c, float ox, float oy)
 {
     float ax = g->rx[a], ay = g->ry[a], bx = g->rx[b], by = g->ry[b], cx = g->rx[c], cy = g->ry[c];
     float area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
@@ -161,9 +163,9 @@ static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, 
         float ty = by; by = cy; cy = ty;
         area = -area;
     }
-    edge_setup(&t->ab, ax, ay, bx, by);
-    edge_setup(&t->bc, bx, by, cx, cy);
-    edge_setup(&t->ca, cx, cy, ax, ay);
+    edge_setup(&t->ab, ax, ay, bx, by, ox, oy);
+    edge_setup(&t->bc, bx, by, cx, cy, ox, oy);
+    edge_setup(&t->ca, cx, cy, ax, ay, ox, oy);
     t->inv_area = 1.0f / area;
     t->va = a; t->vb = b; t->vc = c;
     return 1;
@@ -257,8 +259,9 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
 {
     raster_triangle tri[2];
     int n = 0;
-    if (setup_triangle(&tri[n], g, a, bb, d)) n++;
-    if (setup_triangle(&tri[n], g, a, d, c)) n++;
+    const float ox = g->rx[a], oy = g->ry[a];
+    if (setup_triangle(&tri[n], g, a, bb, d, ox, oy)) n++;
+    if (setup_triangle(&tri[n], g, a, d, c, ox, oy)) n++;
     if (n == 0) return;
     const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
     /* global stratum coordinates X = x*xs + i, Y = y*ys + j, clamped to the
@@ -278,16 +281,21 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     /* the boundary of both triangles: the quad's four sides and the diagonal */
     const int ends[5][2] = {{a, bb}, {bb, d}, {d, c}, {c, a}, {a, d}};
     const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
+    /* A narrow bound is cheaper to scan whole than to clip row by row. */
+    const int clip_rows = X1 - X0 >= 2 * xs;
     for (int Y = Y0; Y <= Y1; Y++) {
-        float band0 = (float)Y / fys - pad, band1 = (float)(Y + 1) / fys + pad;
-        float spanlo = INFINITY, spanhi = -INFINITY;
-        for (int e = 0; e < 5; e++) {
-            int p0 = ends[e][0], p1 = ends[e][1];
-            band_span(rx[p0], ry[p0], rx[p1], ry[p1], band0, band1, &spanlo, &spanhi);
+        int XL = X0, XR = X1;
+        if (clip_rows) {
+            float band0 = (float)Y / fys - pad, band1 = (float)(Y + 1) / fys + pad;
+            float spanlo = INFINITY, spanhi = -INFINITY;
+            for (int e = 0; e < 5; e++) {
+                int p0 = ends[e][0], p1 = ends[e][1];
+                band_span(rx[p0], ry[p0], rx[p1], ry[p1], band0, band1, &spanlo, &spanhi);
+            }
+            if (!(spanlo <= spanhi)) continue;
+            XL = (int)coil_maxf((float)X0, floorf((spanlo - pad) * fxs));
+            XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
         }
-        if (!(spanlo <= spanhi)) continue;
-        int XL = (int)coil_maxf((float)X0, floorf((spanlo - pad) * fxs));
-        int XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
         int py = Y / ys, j = Y - py * ys;
         int row = (py - b->py0) * b->pw;
         int px = XL / xs, i = XL - px * xs;
@@ -298,7 +306,7 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
                 px++;
             }
             if (!(zmin < zlimit[s])) continue; /* hidden behind what the sample already has */
-            float sx = b->sx[s], sy = b->sy[s];
+            float sx = b->sx[s] - ox, sy = b->sy[s] - oy;
             float w[3];
             const raster_triangle *t = &tri[0];
             if (!triangle_weights(t, sx, sy, w)) {

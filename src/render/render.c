@@ -683,6 +683,9 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, pri
     for (size_t i = 0; i < n; i++) {
         coil_vec3 lo, hi;
         coil_patch_bound(&j->patches[i], &lo, &hi);
+        j->patches[i].has_bound = 1; /* reused when each bucket dices it */
+        j->patches[i].bound_lo = lo;
+        j->patches[i].bound_hi = hi;
         float r[4];
         int straddles;
         int *q = &ranges[4 * i];

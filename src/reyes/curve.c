@@ -87,17 +87,41 @@ static coil_vec3 segment_direction(const coil_curves *c, int curve, int k)
     return v3_normalize(v3_sub(P[(k + 1) % n], P[k % n]));
 }
 
-static void joint_tangents(const coil_curves *c, int curve, int k, segment *sg)
+/* The unit directions of segment k and of its neighbours (its own where a
+ * non-periodic curve ends). */
+typedef struct joint_directions {
+    coil_vec3 prev, d, next;
+} joint_directions;
+
+static joint_directions directions_at(const coil_curves *c, int curve, int k)
 {
     int segs = coil_curve_segment_count(c, curve);
-    coil_vec3 d = segment_direction(c, curve, k);
+    joint_directions j;
+    j.d = segment_direction(c, curve, k);
     int has_prev = k > 0 || c->periodic, has_next = k + 1 < segs || c->periodic;
-    coil_vec3 prev = has_prev ? segment_direction(c, curve, (k + segs - 1) % segs) : d;
-    coil_vec3 next = has_next ? segment_direction(c, curve, (k + 1) % segs) : d;
+    j.prev = has_prev ? segment_direction(c, curve, (k + segs - 1) % segs) : j.d;
+    j.next = has_next ? segment_direction(c, curve, (k + 1) % segs) : j.d;
+    return j;
+}
+
+/* Moving on to segment k + 1: two of the three directions are known. */
+static joint_directions directions_after(const coil_curves *c, int curve, int k, joint_directions j)
+{
+    int segs = coil_curve_segment_count(c, curve);
+    int has_next = k + 2 < segs || c->periodic;
+    joint_directions n;
+    n.prev = j.d;
+    n.d = j.next;
+    n.next = has_next ? segment_direction(c, curve, (k + 2) % segs) : n.d;
+    return n;
+}
+
+static void joint_tangents(const joint_directions *j, segment *sg)
+{
     float len = v3_length(sg->coef[2]);
     /* scaled to the segment's length, as dP/dt of the polyline is */
-    sg->t0 = v3_scale(v3_normalize(v3_add(prev, d)), len);
-    sg->t1 = v3_scale(v3_normalize(v3_add(d, next)), len);
+    sg->t0 = v3_scale(v3_normalize(v3_add(j->prev, j->d)), len);
+    sg->t1 = v3_scale(v3_normalize(v3_add(j->d, j->next)), len);
 }
 
 /* dP/dt for shading and ribbon orientation: the polynomial's derivative,
@@ -108,8 +132,9 @@ static coil_vec3 shading_tangent(const coil_curves *c, const segment *sg, float 
     return v3_lerp(sg->t0, sg->t1, t);
 }
 
-/* Shape, widths and the varying colours and normals, for dicing. */
-static void load_segment(const coil_patch *p, int k, segment *sg)
+/* Shape, widths and the varying colours and normals, for dicing; dirs:
+ * linear curves' joint directions at k. */
+static void load_segment(const coil_patch *p, int k, const joint_directions *dirs, segment *sg)
 {
     const coil_curves *c = p->prim->u.curves;
     const coil_attributes *a = p->prim->attr;
@@ -117,7 +142,7 @@ static void load_segment(const coil_patch *p, int k, segment *sg)
     load_geometry(p, k, sg);
     int nvar = varying_count(c, curve);
     int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
-    if (!c->cubic) joint_tangents(c, curve, k, sg);
+    if (!c->cubic) joint_tangents(dirs, sg);
     sg->cs0 = c->Cs ? c->Cs[i0] : a->color;
     sg->cs1 = c->Cs ? c->Cs[i1] : a->color;
     sg->os0 = c->Os ? c->Os[i0] : a->opacity;
@@ -171,6 +196,7 @@ typedef struct curve_cursor {
     int segments;
     int loaded;                  /* segment in sg, or -1 */
     segment sg;
+    joint_directions dirs;       /* linear curves: at the loaded segment */
 } curve_cursor;
 
 static void cursor_init(curve_cursor *cu, const coil_patch *p)
@@ -188,7 +214,14 @@ static const segment *cursor_at(curve_cursor *cu, float v, float *local)
     if (k < 0) k = 0;
     if (k > cu->segments - 1) k = cu->segments - 1;
     if (k != cu->loaded) {
-        load_segment(cu->patch, k, &cu->sg);
+        const coil_curves *c = cu->patch->prim->u.curves;
+        if (!c->cubic) {
+            /* rows walk the curve in order: the next segment reuses two directions */
+            cu->dirs = k == cu->loaded + 1 && cu->loaded >= 0
+                           ? directions_after(c, cu->patch->element, cu->loaded, cu->dirs)
+                           : directions_at(c, cu->patch->element, k);
+        }
+        load_segment(cu->patch, k, &cu->dirs, &cu->sg);
         cu->loaded = k;
     }
     *local = t - (float)k;
@@ -224,6 +257,25 @@ void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
     if (k1 < k0) k1 = k0;
     *lo = v3(INFINITY, INFINITY, INFINITY);
     *hi = v3(-INFINITY, -INFINITY, -INFINITY);
+    const coil_curves *c = p->prim->u.curves;
+    if (!c->cubic) {
+        /* A polyline's piece lies within its vertices (the ends cut where the
+         * piece starts and stops), grown by half the widest width. */
+        int n = c->nverts[p->element], nvar = varying_count(c, p->element);
+        const coil_vec3 *P = c->P + c->first_vertex[p->element];
+        const float *width = c->width ? c->width + c->first_varying[p->element] : NULL;
+        for (int k = k0; k <= k1; k++) {
+            float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
+            coil_vec3 p0 = P[k], p1 = P[(k + 1) % n];
+            coil_vec3 a = v3_lerp(p0, p1, a0), d = v3_lerp(p0, p1, a1);
+            float w0 = width ? width[k] : c->constant_width, w1 = width ? width[(k + 1) % nvar] : c->constant_width;
+            float r = 0.5f * coil_maxf(fabsf(w0 + (w1 - w0) * a0), fabsf(w0 + (w1 - w0) * a1));
+            coil_vec3 pad = v3(r, r, r);
+            *lo = v3_min(*lo, v3_sub(v3_min(a, d), pad));
+            *hi = v3_max(*hi, v3_add(v3_max(a, d), pad));
+        }
+        return;
+    }
     for (int k = k0; k <= k1; k++) {
         segment sg;
         load_geometry(p, k, &sg);

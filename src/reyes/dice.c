@@ -150,6 +150,7 @@ static void split(const coil_patch *p, int along_u, coil_patch *a, coil_patch *b
     *a = *p;
     *b = *p;
     a->depth = b->depth = p->depth + 1;
+    a->has_bound = b->has_bound = 0;
     float m = coil_patch_split_point(p, along_u);
     if (along_u) {
         a->u1 = m;
@@ -167,8 +168,8 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
     d->stack[top++] = *patch;
     while (top > 0) {
         coil_patch p = d->stack[--top];
-        coil_vec3 lo, hi;
-        coil_patch_bound(&p, &lo, &hi);
+        coil_vec3 lo = p.bound_lo, hi = p.bound_hi;
+        if (!p.has_bound) coil_patch_bound(&p, &lo, &hi);
         float r[4];
         int straddles;
         if (!coil_raster_bound(cam, lo, hi, r, &straddles) || !overlaps(r, d->region)) {

@@ -19,6 +19,11 @@ typedef struct coil_patch {
      * (orthographic views). Shadow cameras set their own. */
     coil_vec3 eye;
     int eye_is_direction;
+    /* The bound that render set-up computed to sort the patch into buckets,
+     * kept so that dicing it in each bucket does not compute it again
+     * (has_bound 0: not known; splitting clears it). */
+    int has_bound;
+    coil_vec3 bound_lo, bound_hi;
 } coil_patch;
 
 /* Splittable directions: curves are diced one micropolygon across (u). */
