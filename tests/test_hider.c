@@ -213,6 +213,59 @@ static void positions_depend_only_on_pixel(void **state)
     assert_true(a != c || b != d);
 }
 
+/* Twenty-four semi-transparent layers (curly hair's textured layers), added
+ * in the order `order` gives, composited into out (rgba per sample). */
+static void composite_layers(fixture *f, const int *order, float cutoff, float *out)
+{
+    assert_true(f->buf.xs * f->buf.ys == 16);
+    f->buf.opaque_transmittance = cutoff;
+    coil_samples_begin(&f->buf, 0, 0, 4, 4);
+    for (int k = 0; k < 24; k++) {
+        int l = order[k];
+        /* two layers share each depth, so ties must not show the order */
+        float z = 1.0f + (float)(l / 2);
+        coil_color c = rgb(0.02f * (float)l, 0.3f - 0.01f * (float)l, 0.25f);
+        rect_grid(&f->grid, -1, -1, 5, 5, z, c, rgb(0.45f, 0.5f, 0.55f));
+        coil_samples_add_grid(&f->buf, &f->grid, 0, 0);
+    }
+    rect_grid(&f->grid, -1, -1, 5, 5, 50.0f, rgb(1, 1, 1), rgb(1, 1, 1)); /* an opaque backdrop */
+    coil_samples_add_grid(&f->buf, &f->grid, 0, 0);
+    coil_samples_resolve(&f->buf);
+    for (int s = 0; s < f->buf.nsamples; s++) {
+        out[4 * s] = f->buf.rr[s];
+        out[4 * s + 1] = f->buf.rg[s];
+        out[4 * s + 2] = f->buf.rb[s];
+        out[4 * s + 3] = f->buf.ra[s];
+    }
+}
+
+/* Compositing stops once a sample is opaque: the result is what compositing
+ * every layer gives, within the cutoff, and does not depend on the order
+ * the layers arrived in. */
+static void opaque_samples_stop_compositing(void **state)
+{
+    fixture *f = *state;
+    int forward[24], backward[24], shuffled[24];
+    for (int k = 0; k < 24; k++) {
+        forward[k] = k;
+        backward[k] = 23 - k;
+        shuffled[k] = (k * 7) % 24;
+    }
+    float a[4 * 4 * 16 * 4], b[4 * 4 * 16 * 4], c[4 * 4 * 16 * 4], all[4 * 4 * 16 * 4];
+    composite_layers(f, forward, COIL_OPAQUE_TRANSMITTANCE, a);
+    composite_layers(f, backward, COIL_OPAQUE_TRANSMITTANCE, b);
+    composite_layers(f, shuffled, COIL_OPAQUE_TRANSMITTANCE, c);
+    composite_layers(f, forward, 0.0f, all);
+    assert_memory_equal(a, b, sizeof a);
+    assert_memory_equal(a, c, sizeof a);
+    int stopped = 0;
+    for (int i = 0; i < 4 * 4 * 16 * 4; i++) {
+        assert_near(a[i], all[i], COIL_OPAQUE_TRANSMITTANCE);
+        stopped |= a[i] != all[i];
+    }
+    assert_true(stopped); /* the backdrop, at least, was never reached */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -224,6 +277,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(back_faces_culled_when_one_sided, setup, teardown),
         cmocka_unit_test_setup_teardown(separable_filter_matches_kernel, setup, teardown),
         cmocka_unit_test(positions_depend_only_on_pixel),
+        cmocka_unit_test_setup_teardown(opaque_samples_stop_compositing, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
