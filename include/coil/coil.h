@@ -55,6 +55,12 @@ void coil_context_set_warning_handler(coil_context *ctx, coil_message_fn fn, voi
 void coil_context_set_memory_limit(coil_context *ctx, size_t bytes);
 size_t coil_context_memory_limit(const coil_context *ctx);
 
+/* Threads for building hair while a scene loads (styling, collision,
+ * duplicates, interpolation, polylines): 0 (the default) every core. The
+ * hair is the same for any count; the CLI passes --threads. */
+void coil_context_set_threads(coil_context *ctx, int threads);
+int coil_context_threads(const coil_context *ctx);
+
 /* ---- scenes ----------------------------------------------------------- */
 
 coil_status coil_scene_load_file(coil_context *ctx, const char *path, coil_scene **out);

@@ -265,6 +265,7 @@ static int cmd_render(int argc, char **argv)
     }
     if (o.quiet) coil_context_set_warning_handler(ctx, drop_message, NULL);
     if (o.max_memory) coil_context_set_memory_limit(ctx, o.max_memory);
+    coil_context_set_threads(ctx, o.settings.threads); /* hair is built while loading */
 
     coil_scene *scene = NULL;
     double load_start = seconds_now();

@@ -45,6 +45,8 @@ void coil_context_set_warning_handler(coil_context *ctx, coil_message_fn fn, voi
 
 void coil_context_set_memory_limit(coil_context *ctx, size_t bytes) { ctx->memory_limit = bytes; }
 size_t coil_context_memory_limit(const coil_context *ctx) { return ctx->memory_limit; }
+void coil_context_set_threads(coil_context *ctx, int threads) { ctx->threads = threads > 0 ? threads : 0; }
+int coil_context_threads(const coil_context *ctx) { return ctx->threads; }
 
 coil_status coil_failv(coil_context *ctx, coil_status status, const char *fmt, va_list ap)
 {

@@ -13,6 +13,7 @@ struct coil_context {
     coil_message_fn warn;
     void *warn_user;
     size_t memory_limit;
+    int threads;                /* hair generation: 0 every core */
     /* registered shaders: coil_surface_shader_desc / coil_light_shader_desc */
     const void **surfaces;
     int nsurfaces, surfaces_cap;
