@@ -529,14 +529,17 @@ static inline void gather_separable(const float *wx, const float *wy, const floa
 {
     int k = 0;
 #if defined(__GNUC__)
+    /* a local copy stays in registers: acc might alias the inputs */
+    filter_lanes l = *acc;
     for (; k + LANES <= spp; k += LANES) {
         lane_vector wt = load_lanes(wx + k) * load_lanes(wy + k);
-        acc->r += wt * load_lanes(cr + k);
-        acc->g += wt * load_lanes(cg + k);
-        acc->b += wt * load_lanes(cb + k);
-        acc->a += wt * load_lanes(ca + k);
-        acc->w += wt;
+        l.r += wt * load_lanes(cr + k);
+        l.g += wt * load_lanes(cg + k);
+        l.b += wt * load_lanes(cb + k);
+        l.a += wt * load_lanes(ca + k);
+        l.w += wt;
     }
+    *acc = l;
 #endif
     for (; k < spp; k++) {
         float wt = wx[k] * wy[k];
