@@ -130,9 +130,9 @@ static void bench_threads(const bench_args *a)
     coil_context_free(ctx);
 }
 
-/* Peak resident memory of a child that renders the demo at res x res; the
- * child reports its own getrusage through a pipe. */
-static long child_peak_kib(int res)
+/* Peak resident memory of a child process that runs work(arg); the child
+ * reports its own getrusage through a pipe. */
+static long child_peak_kib(void (*work)(const void *), const void *arg)
 {
     int fds[2];
     if (pipe(fds) != 0) return -1;
@@ -141,10 +141,7 @@ static long child_peak_kib(int res)
     if (pid < 0) return -1;
     if (pid == 0) {
         close(fds[0]);
-        coil_context *ctx = coil_context_new();
-        coil_context_set_warning_handler(ctx, silent, NULL);
-        coil_scene *scene = load_demo(ctx, res, res);
-        render_once(ctx, scene, 2);
+        work(arg);
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
         long kib = ru.ru_maxrss;
@@ -160,10 +157,21 @@ static long child_peak_kib(int res)
     return kib;
 }
 
+/* The demo at res x res on 2 threads. */
+static void demo_at(const void *arg)
+{
+    int res = *(const int *)arg;
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = load_demo(ctx, res, res);
+    render_once(ctx, scene, 2);
+}
+
 static void bench_memory(const bench_args *a)
 {
     (void)a;
-    long small = child_peak_kib(1024), large = child_peak_kib(4096);
+    int sizes[2] = {1024, 4096};
+    long small = child_peak_kib(demo_at, &sizes[0]), large = child_peak_kib(demo_at, &sizes[1]);
     printf("memory  : demo peak RSS 1024x1024 %.1f MiB, 4096x4096 %.1f MiB: ratio %.2f (target < 2)\n",
            (double)small / 1024.0, (double)large / 1024.0, (double)large / (double)small);
 }
@@ -341,30 +349,10 @@ static double frame_seconds(const hair_scene *h, int threads, coil_render_stats 
     return st.seconds_total + (t1 - t0);
 }
 
-/* Peak resident memory of a child that loads and renders h on 2 threads. */
-static long frame_peak_kib(const hair_scene *h)
+/* Loads and renders the hair scene *arg on 2 threads. */
+static void frame_on_two_threads(const void *arg)
 {
-    int fds[2];
-    if (pipe(fds) != 0) return -1;
-    fflush(stdout);
-    pid_t pid = fork();
-    if (pid < 0) return -1;
-    if (pid == 0) {
-        close(fds[0]);
-        frame_seconds(h, 2, NULL, NULL);
-        struct rusage ru;
-        getrusage(RUSAGE_SELF, &ru);
-        long kib = ru.ru_maxrss;
-        ssize_t w = write(fds[1], &kib, sizeof kib);
-        _exit(w == (ssize_t)sizeof kib ? 0 : 1);
-    }
-    close(fds[1]);
-    long kib = -1;
-    if (read(fds[0], &kib, sizeof kib) != (ssize_t)sizeof kib) kib = -1;
-    close(fds[0]);
-    int status;
-    if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-    return kib;
+    frame_seconds(arg, 2, NULL, NULL);
 }
 
 /* Least-squares line through (x, y): returns R^2. */
@@ -419,7 +407,8 @@ static void frame_scaling(const bench_args *a, int runs)
     hair_scene big = frame_filling;
     big.xres = sizes[nsizes - 1][0];
     big.yres = sizes[nsizes - 1][1];
-    long small_kib = frame_peak_kib(&frame_filling), big_kib = frame_peak_kib(&big);
+    long small_kib = child_peak_kib(frame_on_two_threads, &frame_filling);
+    long big_kib = child_peak_kib(frame_on_two_threads, &big);
     printf("          peak RSS (2 threads): 640x480 %.1f MiB (target <= 64), %dx%d %.1f MiB\n",
            (double)small_kib / 1024.0, big.xres, big.yres, (double)big_kib / 1024.0);
 }

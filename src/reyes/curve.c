@@ -245,6 +245,23 @@ void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
     }
 }
 
+void coil_curve_centre_positions(const coil_patch *p, int nv, coil_vec3 *P)
+{
+    int segs = coil_curve_segment_count(p->prim->u.curves, p->element), loaded = -1;
+    segment sg;
+    for (int j = 0; j <= nv; j++) {
+        float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv;
+        float t = v * (float)segs;
+        int k = (int)floorf(t);
+        k = k < 0 ? 0 : k > segs - 1 ? segs - 1 : k;
+        if (k != loaded) {
+            load_geometry(p, k, &sg);
+            loaded = k;
+        }
+        P[j] = seg_point(&sg, t - (float)k);
+    }
+}
+
 /* Each overlapped segment's piece is bounded by its Bezier control points
  * (convex hull), grown by half the widest width. */
 void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)

@@ -91,6 +91,20 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
 {
     enum { N = ESTIMATE_N, W = N + 1 };
     coil_vec3 P[W * W];
+    if (p->prim->kind == COIL_PRIM_CURVES) {
+        /* A ribbon is diced one micropolygon across: only its length counts. */
+        coil_curve_centre_positions(p, N, P);
+        float len = 0.0f;
+        coil_vec3 a = coil_camera_project(cam, P[0]);
+        for (int j = 1; j <= N; j++) {
+            coil_vec3 b = coil_camera_project(cam, P[j]);
+            len += sqrtf((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
+            a = b;
+        }
+        *lu = 0.0f;
+        *lv = len;
+        return;
+    }
     int nu = coil_patch_splits_u(p) ? N : 1;
     coil_patch_positions(p, nu, N, P);
     coil_vec3 R[W * W];

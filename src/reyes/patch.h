@@ -46,6 +46,9 @@ void coil_triangle_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
 void coil_triangle_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
 void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
 void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
+/* The centre line alone at nv+1 points: the size estimate of a ribbon one
+ * micropolygon across needs no more (its shape without tangents or sides). */
+void coil_curve_centre_positions(const coil_patch *p, int nv, coil_vec3 *P);
 void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
 
 /* Grid resolution and split place, where a kind needs its own: curves are
