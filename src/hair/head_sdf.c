@@ -259,6 +259,15 @@ typedef struct nearest {
 static void visit_cell(const coil_head_sdf *s, coil_vec3 p, int x, int y, int z, nearest *best)
 {
     size_t cell = ((size_t)z * s->ny + y) * s->nx + x;
+    if (s->cell_start[cell] == s->cell_start[cell + 1]) return;
+    /* A triangle's nearest point to p lies in a cell the triangle is listed
+     * in, and that cell is no farther than the point: a cell beyond the
+     * best distance (with the tie margin) cannot improve it. */
+    float gx = s->lo.x + s->cell.x * (float)x, gy = s->lo.y + s->cell.y * (float)y, gz = s->lo.z + s->cell.z * (float)z;
+    float cx = coil_maxf(0.0f, coil_maxf(gx - p.x, p.x - (gx + s->cell.x)));
+    float cy = coil_maxf(0.0f, coil_maxf(gy - p.y, p.y - (gy + s->cell.y)));
+    float cz = coil_maxf(0.0f, coil_maxf(gz - p.z, p.z - (gz + s->cell.z)));
+    if (cx * cx + cy * cy + cz * cz > (best->d2 + 1e-6f * best->d2 + 1e-12f) * 1.0001f) return;
     for (int k = s->cell_start[cell]; k < s->cell_start[cell + 1]; k++) {
         int t = s->cell_tris[k];
         /* The box is no farther than the triangle: a box beyond the best
