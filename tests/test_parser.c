@@ -186,7 +186,7 @@ static void test_option_defaults(void **state)
     assert_true(o->fov == 90.0f);
     assert_int_equal(o->has_screen_window, 0);
     assert_true(o->crop[0] == 0.0f && o->crop[1] == 1.0f && o->crop[2] == 0.0f && o->crop[3] == 1.0f);
-    assert_int_equal(o->bucket_size, 32);
+    assert_int_equal(o->bucket_size, 64);
     assert_int_equal(o->grid_size, 256);
     assert_int_equal(o->ndisplays, 0);
     assert_int_equal(o->seed, 0);

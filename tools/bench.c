@@ -1,7 +1,8 @@
 /* coil-bench: the performance figures the issues ask for, measured side by
  * side in one run and reported as medians (the machines are noisy).
  *
- *   coil-bench [--quick] [--only NAME]
+ *   coil-bench [--quick] [--full] [--only NAME]
+ *   coil-bench --write-frame FILE.rib | --compare A.png B.png
  *
  * Benchmarks:
  *   shade    plastic + three spotlights on real grids: shaded vertices/s (1 thread)
@@ -9,6 +10,10 @@
  *   threads  the demo at 1 and 2 threads: wall time and speed-up
  *   memory   peak RSS of the demo at 1024x1024 and 4096x4096 (child processes)
  *   hair     a straight-hair reference workload and its linearity
+ *   frame    the frame-filling hair workload (issue 13): 1 and 2 threads,
+ *            --stats cover, filter, scaling in strands and image size
+ *            (biggest points with --full or COIL_BENCH_FULL=1), peak memory
+ *   hairload scenes/straight.coil's load (hair building) on 1 and 2 threads
  *   shadows  shadow map creation and lookup against resolution (fig 6.27)
  *   sweeps   the thesis's figs 6.9 (time against curves) and 6.11 (against
  *            segments) from scenes/straight_sample.coil, four modes, with
@@ -333,20 +338,41 @@ static coil_scene *load_hair_scene(coil_context *ctx, const hair_scene *h)
     return scene;
 }
 
-/* Wall seconds of loading and rendering h on `threads` threads. */
-static double frame_seconds(const hair_scene *h, int threads, coil_render_stats *out, double *load)
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Seconds of loading and rendering h on `threads` threads: wall clock, or
+ * with cpu set the process's CPU time (all its threads), which a busy
+ * machine disturbs far less: for one thread it is the work itself. */
+static double frame_time(const hair_scene *h, int threads, int cpu, coil_render_stats *out, double *load)
 {
     coil_context *ctx = coil_context_new();
     coil_context_set_warning_handler(ctx, silent, NULL);
-    double t0 = bench_now();
+    coil_context_set_threads(ctx, threads);
+    double t0 = bench_now(), c0 = cpu_now();
     coil_scene *scene = load_hair_scene(ctx, h);
-    double t1 = bench_now();
+    double t1 = bench_now(), c1 = cpu_now();
     coil_render_stats st = render_once(ctx, scene, threads);
+    double c2 = cpu_now();
     if (out) *out = st;
-    if (load) *load = t1 - t0;
+    if (load) *load = cpu ? c1 - c0 : t1 - t0;
     coil_scene_free(scene);
     coil_context_free(ctx);
-    return st.seconds_total + (t1 - t0);
+    return cpu ? c2 - c0 : st.seconds_total + (t1 - t0);
+}
+
+static double frame_seconds(const hair_scene *h, int threads, coil_render_stats *out, double *load)
+{
+    return frame_time(h, threads, 0, out, load);
+}
+
+static double frame_cpu_seconds(const hair_scene *h, coil_render_stats *out, double *load)
+{
+    return frame_time(h, 1, 1, out, load);
 }
 
 /* Loads and renders the hair scene *arg on 2 threads. */
@@ -379,13 +405,13 @@ static void frame_scaling(const bench_args *a, int runs)
     int strands[7] = {1800, 3600, 7200, 14400, 28800, 57600, 115200};
     int nstrands = full ? 7 : 4;
     double xs[7], ys[7], t[8];
-    printf("          scaling (1 thread, load + render, medians of %d)%s\n", runs,
+    printf("          scaling (1 thread, CPU seconds of load + render, medians of %d)%s\n", runs,
            full ? "" : "; the biggest points with --full");
     printf("          strands:");
     for (int k = 0; k < nstrands; k++) {
         hair_scene h = frame_filling;
         h.strands = strands[k];
-        for (int i = 0; i < runs; i++) t[i] = frame_seconds(&h, 1, NULL, NULL);
+        for (int i = 0; i < runs; i++) t[i] = frame_cpu_seconds(&h, NULL, NULL);
         xs[k] = strands[k];
         ys[k] = median(t, runs);
         printf(" %d -> %.3f s", strands[k], ys[k]);
@@ -399,7 +425,7 @@ static void frame_scaling(const bench_args *a, int runs)
         hair_scene h = frame_filling;
         h.xres = sizes[k][0];
         h.yres = sizes[k][1];
-        for (int i = 0; i < runs; i++) t[i] = frame_seconds(&h, 1, NULL, NULL);
+        for (int i = 0; i < runs; i++) t[i] = frame_cpu_seconds(&h, NULL, NULL);
         printf(" %dx%d -> %.3f s", h.xres, h.yres, median(t, runs));
         fflush(stdout);
     }
@@ -416,10 +442,11 @@ static void frame_scaling(const bench_args *a, int runs)
 static void bench_frame(const bench_args *a)
 {
     int runs = a->quick ? 3 : 5;
-    double t1[16], t2[16], load[16], cover[16], filter[16];
+    double t1[16], t2[16], cpu[16], load[16], cover[16], filter[16];
     coil_render_stats st = {0};
     for (int i = 0; i < runs; i++) { /* interleaved, so drift hits both alike */
-        t1[i] = frame_seconds(&frame_filling, 1, &st, &load[i]);
+        cpu[i] = frame_cpu_seconds(&frame_filling, NULL, &load[i]);
+        t1[i] = frame_seconds(&frame_filling, 1, &st, NULL);
         cover[i] = (st.seconds_setup + st.seconds_shadow + st.seconds_bound + st.seconds_bucket + st.seconds_dice +
                     st.seconds_shade + st.seconds_sample + st.seconds_filter + st.seconds_wait + st.seconds_output) /
                    st.seconds_total;
@@ -429,14 +456,51 @@ static void bench_frame(const bench_args *a)
     double m1 = median(t1, runs), m2 = median(t2, runs);
     printf("frame   : 7,200 strands x 20 segments filling 640x480, 4x4, gaussian 2, two spotlights + ambient, hair"
            " shader (medians of %d; load + render)\n", runs);
-    printf("          1 thread %.3f s (load %.3f s, filter %.3f s), 2 threads %.3f s: speed-up %.2fx (target >= 1.9)\n",
-           m1, median(load, runs), median(filter, runs), m2, m1 / m2);
+    printf("          1 thread %.3f s CPU (load %.3f s CPU, filter stage %.3f s); wall clock 1 thread %.3f s,"
+           " 2 threads %.3f s: speed-up %.2fx (target >= 1.9)\n",
+           median(cpu, runs), median(load, runs), median(filter, runs), m1, m2, m1 / m2);
     printf("          %llu grids, %llu micropolygons, %llu shaded points, %llu sample hits; --stats stages cover"
            " %.1f%% of the render's wall clock (target >= 95)\n",
            (unsigned long long)st.grids, (unsigned long long)st.micropolygons,
            (unsigned long long)st.shaded_points, (unsigned long long)st.sample_hits, 100.0 * median(cover, runs));
     printf("          sampling %.2f M micropolygons/s\n", (double)st.micropolygons / st.seconds_sample / 1e6);
     frame_scaling(a, a->quick ? 1 : 3);
+}
+
+/* ---- building hair: scenes/straight.coil's load on 1 and 2 threads ------ */
+
+static char *read_source_file(const char *name);
+
+static double load_seconds(const char *text, int threads)
+{
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_context_set_threads(ctx, threads);
+    coil_scene *scene = NULL;
+    double t0 = bench_now();
+    if (coil_scene_load_string(ctx, text, "straight", NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: straight.coil: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    double t = bench_now() - t0;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return t;
+}
+
+static void bench_hairload(const bench_args *a)
+{
+    int runs = a->quick ? 3 : 5;
+    char *text = read_source_file("scenes/straight.coil");
+    double t1[16], t2[16];
+    for (int i = 0; i < runs; i++) {
+        t1[i] = load_seconds(text, 1);
+        t2[i] = load_seconds(text, 2);
+    }
+    double m1 = median(t1, runs), m2 = median(t2, runs);
+    printf("hairload: scenes/straight.coil loaded (hair styled, collided, duplicated, made polylines): 1 thread"
+           " %.3f s, 2 threads %.3f s: speed-up %.2fx (medians of %d)\n", m1, m2, m1 / m2, runs);
+    free(text);
 }
 
 /* ---- shadow maps: creation and lookup against resolution (thesis fig 6.27) */
@@ -523,9 +587,15 @@ static void bench_shadows(const bench_args *a)
  * its marked lines replaced. */
 static char *read_sample(void)
 {
+    return read_source_file("scenes/straight_sample.coil");
+}
+
+/* A file of the source tree, read whole. */
+static char *read_source_file(const char *name)
+{
     const char *root = getenv("COIL_SOURCE_ROOT");
     char path[4096];
-    snprintf(path, sizeof path, "%s%sscenes/straight_sample.coil", root ? root : "", root ? "/" : "");
+    snprintf(path, sizeof path, "%s%s%s", root ? root : "", root ? "/" : "", name);
     FILE *f = fopen(path, "rb");
     if (!f) {
         fprintf(stderr, "coil-bench: cannot open %s (run from the repository root or set COIL_SOURCE_ROOT)\n", path);
@@ -650,6 +720,7 @@ static const bench benches[] = {
     {"memory", bench_memory},
     {"hair", bench_hair},
     {"frame", bench_frame},
+    {"hairload", bench_hairload},
     {"shadows", bench_shadows},
     {"aa", bench_antialiasing},
     {"sweeps", bench_sweeps},
@@ -704,7 +775,7 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--compare") == 0 && i + 2 < argc) return compare_images(argv[i + 1], argv[i + 2]);
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|frame|shadows|aa|sweeps]\n"
+            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|frame|hairload|shadows|aa|sweeps]\n"
                             "       coil-bench --write-frame FILE.rib | --compare A.png B.png\n");
             return 2;
         }

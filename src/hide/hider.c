@@ -98,16 +98,17 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
     b->nsamples = pw * ph * b->spp;
     b->nfrags = 0;
     b->hits = 0;
+    for (int s = 0; s < b->nsamples; s++) {
+        b->zopaque[s] = INFINITY;
+        b->head[s] = -1;
+    }
+    if (b->zsecond)
+        for (int s = 0; s < b->nsamples; s++) b->zsecond[s] = INFINITY;
     int s = 0;
     for (int y = py0; y < py0 + ph; y++)
         for (int x = px0; x < px0 + pw; x++) {
             uint64_t key = pixel_key(b->seed, x, y);
-            for (int k = 0; k < b->spp; k++, s++) {
-                jittered(key, x, y, b->xs, b->ys, k, &b->sx[s], &b->sy[s]);
-                b->zopaque[s] = INFINITY;
-                b->head[s] = -1;
-                if (b->zsecond) b->zsecond[s] = INFINITY;
-            }
+            for (int k = 0; k < b->spp; k++, s++) jittered(key, x, y, b->xs, b->ys, k, &b->sx[s], &b->sy[s]);
         }
 }
 

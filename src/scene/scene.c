@@ -24,7 +24,7 @@ void coil_options_defaults(coil_options *opt)
     opt->near_clip = 1e-10f;
     opt->far_clip = 1e30f;
     opt->world_to_camera = mat4_identity();
-    opt->bucket_size = 32;
+    opt->bucket_size = 64; /* fewer strands diced again in each bucket they cross (docs/performance.md) */
     opt->grid_size = 256;
     opt->shadow_bias = 0.01f;
     opt->shadow_slope_bias = 1.0f;
