@@ -227,10 +227,11 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
         g->rx[k] = r.x;
         g->ry[k] = r.y;
         g->rz[k] = r.z;
-        minx = fminf(minx, r.x);
-        maxx = fmaxf(maxx, r.x);
-        miny = fminf(miny, r.y);
-        maxy = fmaxf(maxy, r.y);
+        /* not libm's fminf (a call per vertex); r first, so a NaN is skipped as fminf does */
+        minx = coil_minf(r.x, minx);
+        maxx = coil_maxf(r.x, maxx);
+        miny = coil_minf(r.y, miny);
+        maxy = coil_maxf(r.y, maxy);
     }
     const float *reg = w->dicer.region;
     if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
