@@ -1,10 +1,14 @@
 #include "hair/parallel.h"
 
 #include <pthread.h>
+#include <stdatomic.h>
 #include <unistd.h>
 
 /* More would only queue on the cores. */
 #define MAX_HAIR_THREADS 64
+/* Ranges per thread: curves differ in cost (those near the head collide
+ * more), so threads take small ranges in turn rather than one half each. */
+#define RANGES_PER_THREAD 16
 
 int coil_hair_thread_count(int threads)
 {
@@ -13,17 +17,23 @@ int coil_hair_thread_count(int threads)
     return n < 1 ? 1 : n > MAX_HAIR_THREADS ? MAX_HAIR_THREADS : (int)n;
 }
 
-typedef struct range_job {
+typedef struct range_queue {
     coil_hair_range_fn fn;
     void *user;
-    int begin, end;
-    int ok;
-} range_job;
+    int n, step;
+    atomic_int next;            /* first item not yet taken */
+    atomic_int failed;
+} range_queue;
 
-static void *run_range(void *arg)
+static void *take_ranges(void *arg)
 {
-    range_job *r = arg;
-    r->ok = r->fn(r->user, r->begin, r->end);
+    range_queue *q = arg;
+    for (;;) {
+        int begin = atomic_fetch_add(&q->next, q->step);
+        if (begin >= q->n) break;
+        int end = begin + q->step < q->n ? begin + q->step : q->n;
+        if (!q->fn(q->user, begin, end)) atomic_store(&q->failed, 1);
+    }
     return NULL;
 }
 
@@ -34,19 +44,18 @@ int coil_hair_parallel(int n, int threads, int min_items, coil_hair_range_fn fn,
     if (min_items < 1) min_items = 1;
     if (t > n / min_items) t = n / min_items;
     if (t <= 1) return fn(user, 0, n);
-    range_job jobs[MAX_HAIR_THREADS];
+    range_queue q;
+    q.fn = fn;
+    q.user = user;
+    q.n = n;
+    q.step = n / (t * RANGES_PER_THREAD);
+    if (q.step < min_items) q.step = min_items;
+    atomic_init(&q.next, 0);
+    atomic_init(&q.failed, 0);
     pthread_t ids[MAX_HAIR_THREADS];
-    int started[MAX_HAIR_THREADS];
-    for (int i = 0; i < t; i++) {
-        jobs[i] = (range_job){fn, user, (int)((long long)n * i / t), (int)((long long)n * (i + 1) / t), 0};
-        started[i] = i > 0 && pthread_create(&ids[i], NULL, run_range, &jobs[i]) == 0;
-    }
-    run_range(&jobs[0]);
-    int ok = jobs[0].ok;
-    for (int i = 1; i < t; i++) {
-        if (started[i]) pthread_join(ids[i], NULL);
-        else run_range(&jobs[i]);
-        ok &= jobs[i].ok;
-    }
-    return ok;
+    int started = 0;
+    while (started < t - 1 && pthread_create(&ids[started], NULL, take_ranges, &q) == 0) started++;
+    take_ranges(&q); /* the calling thread works too, and alone if no thread started */
+    for (int i = 0; i < started; i++) pthread_join(ids[i], NULL);
+    return !atomic_load(&q.failed);
 }

@@ -1,8 +1,9 @@
 /* Hair generation on several threads. Every hair operation works curve by
  * curve, each curve's result depending only on its own inputs and on
- * random numbers hashed from its index (hair_random.h), so splitting the
- * curves into contiguous ranges, one range per thread, gives the same
- * curves bit for bit for any thread count. */
+ * random numbers hashed from its index (hair_random.h), and writes where
+ * the serial order puts it, so splitting the curves into contiguous ranges
+ * that threads take in turn gives the same curves bit for bit for any
+ * thread count. */
 #ifndef COIL_HAIR_PARALLEL_H
 #define COIL_HAIR_PARALLEL_H
 
@@ -10,10 +11,10 @@
 typedef int (*coil_hair_range_fn)(void *user, int begin, int end);
 
 /* Runs fn over [0, n) in contiguous ranges on up to `threads` threads
- * (<= 0: every core), the calling thread taking one range. Ranges are
- * at least min_items long, so small inputs stay on one thread. Returns 0
- * if any range failed. A thread that cannot be started leaves its range
- * to the calling thread. */
+ * (<= 0: every core), the calling thread among them; a thread that cannot
+ * be started leaves its share to the others. Ranges are at least
+ * min_items long, so small inputs stay on one thread. Returns 0 if any
+ * range failed. */
 int coil_hair_parallel(int n, int threads, int min_items, coil_hair_range_fn fn, void *user);
 
 /* The thread count `threads` (<= 0: every core) resolves to. */
