@@ -258,12 +258,11 @@ typedef struct quad_bound {
 static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth,
                         const quad_bound *q)
 {
+    /* The triangles are set up when a sample first passes the depth test:
+     * a micropolygon hidden everywhere costs no more than its bound. */
     raster_triangle tri[2];
-    int n = 0;
+    int n = -1;
     const float ox = g->rx[a], oy = g->ry[a];
-    if (setup_triangle(&tri[n], g, a, bb, d, ox, oy)) n++;
-    if (setup_triangle(&tri[n], g, a, d, c, ox, oy)) n++;
-    if (n == 0) return;
     const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
     /* global stratum coordinates X = x*xs + i, Y = y*ys + j, clamped to the
      * buffer in floating point first: huge coordinates would overflow an int */
@@ -307,6 +306,12 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
                 px++;
             }
             if (!(zmin < zlimit[s])) continue; /* hidden behind what the sample already has */
+            if (n < 0) {
+                n = 0;
+                if (setup_triangle(&tri[n], g, a, bb, d, ox, oy)) n++;
+                if (setup_triangle(&tri[n], g, a, d, c, ox, oy)) n++;
+            }
+            if (n == 0) return; /* degenerate */
             float sx = b->sx[s] - ox, sy = b->sy[s] - oy;
             float w[3];
             const raster_triangle *t = &tri[0];
