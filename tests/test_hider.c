@@ -266,6 +266,19 @@ static void opaque_samples_stop_compositing(void **state)
     assert_true(stopped); /* the backdrop, at least, was never reached */
 }
 
+/* The filter margin left of and above the image has negative pixel
+ * coordinates: its samples are covered like any others (they used to be
+ * skipped, darkening the image's first row and column). */
+static void margin_left_and_above_is_sampled(void **state)
+{
+    fixture *f = *state;
+    coil_samples_begin(&f->buf, -1, -1, 4, 4);
+    rect_grid(&f->grid, -3, -3, 5, 5, 1.0f, rgb(1, 1, 1), rgb(1, 1, 1));
+    coil_samples_add_grid(&f->buf, &f->grid, 0, 0);
+    coil_samples_resolve(&f->buf);
+    for (int s = 0; s < f->buf.nsamples; s++) assert_true(f->buf.ra[s] == 1.0f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -278,6 +291,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(separable_filter_matches_kernel, setup, teardown),
         cmocka_unit_test(positions_depend_only_on_pixel),
         cmocka_unit_test_setup_teardown(opaque_samples_stop_compositing, setup, teardown),
+        cmocka_unit_test_setup_teardown(margin_left_and_above_is_sampled, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

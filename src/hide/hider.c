@@ -242,6 +242,15 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
     b->hits++;
 }
 
+/* The pixel of stratum X: the filter margin left of and above the image
+ * has negative strata, which C's division put in pixel 0's samples, so
+ * the margin was never sampled and the image's first row and column came
+ * out darker. */
+static inline int floor_div(int X, int n)
+{
+    return X >= 0 ? X / n : -((-X + n - 1) / n);
+}
+
 /* A micropolygon's raster bound and nearest depth. */
 typedef struct quad_bound {
     float minx, maxx, miny, maxy, zmin;
@@ -296,9 +305,9 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
             XL = (int)coil_maxf((float)X0, floorf((spanlo - pad) * fxs));
             XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
         }
-        int py = Y / ys, j = Y - py * ys;
+        int py = floor_div(Y, ys), j = Y - py * ys;
         int row = (py - b->py0) * b->pw;
-        int px = XL / xs, i = XL - px * xs;
+        int px = floor_div(XL, xs), i = XL - px * xs;
         for (int X = XL; X <= XR; X++) {
             int s = (row + px - b->px0) * b->spp + j * xs + i;
             if (++i == xs) {
