@@ -292,6 +292,9 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
     /* A narrow bound is cheaper to scan whole than to clip row by row. */
     const int clip_rows = X1 - X0 >= 2 * xs;
+    /* in locals: stores to the samples could alias the buffer's fields */
+    const int spp = b->spp, px0 = b->px0, py0 = b->py0, pw = b->pw;
+    const float *sxs = b->sx, *sys = b->sy, near_clip = b->near_clip, far_clip = b->far_clip;
     for (int Y = Y0; Y <= Y1; Y++) {
         int XL = X0, XR = X1;
         if (clip_rows) {
@@ -306,13 +309,13 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
             XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
         }
         int py = floor_div(Y, ys), j = Y - py * ys;
-        int row = (py - b->py0) * b->pw;
         int px = floor_div(XL, xs), i = XL - px * xs;
-        for (int X = XL; X <= XR; X++) {
-            int s = (row + px - b->px0) * b->spp + j * xs + i;
-            if (++i == xs) {
-                i = 0;
-                px++;
+        /* sample index, stepped along the row: next stratum, or the next pixel's first */
+        int s = ((py - py0) * pw + px - px0) * spp + j * xs + i;
+        for (int X = XL; X <= XR; X++, s++) {
+            if (i++ == xs) {
+                i = 1;
+                s += spp - xs;
             }
             if (!(zmin < zlimit[s])) continue; /* hidden behind what the sample already has */
             if (n < 0) {
@@ -321,7 +324,7 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
                 if (setup_triangle(&tri[n], g, a, d, c, ox, oy)) n++;
             }
             if (n == 0) return; /* degenerate */
-            float sx = b->sx[s] - ox, sy = b->sy[s] - oy;
+            float sx = sxs[s] - ox, sy = sys[s] - oy;
             float w[3];
             const raster_triangle *t = &tri[0];
             if (!triangle_weights(t, sx, sy, w)) {
@@ -329,7 +332,7 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
                 t = &tri[1];
             }
             float z = w[0] * rz[t->va] + w[1] * rz[t->vb] + w[2] * rz[t->vc];
-            if (z < b->near_clip || z > b->far_clip || !(z < zlimit[s])) continue;
+            if (z < near_clip || z > far_clip || !(z < zlimit[s])) continue;
             coil_color col, op;
             if (smooth) {
                 col = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
