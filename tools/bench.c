@@ -108,7 +108,7 @@ static void bench_rates(const bench_args *a)
     }
     printf("shade   : %.2f M vertices/s per thread (plastic, 3 spotlights; median of %d; target >= 5)\n",
            median(shade, runs) / 1e6, runs);
-    printf("sample  : %.2f M micropolygons/s per thread (%dx%d samples; median of %d; target >= 3)\n",
+    printf("sample  : %.2f M micropolygons/s per thread (%dx%d samples; median of %d; target >= 8)\n",
            median(sample, runs) / 1e6, scene->options.xsamples, scene->options.ysamples, runs);
     printf("          demo: %llu grids, %llu vertices, %llu micropolygons, %llu samples\n",
            (unsigned long long)st.grids, (unsigned long long)st.shaded_points,
