@@ -22,7 +22,7 @@ static const char usage_text[] =
     "  -o, --output FILE        write FILE instead of the scene's Display (.png or .exr)\n"
     "  --samples XxY            pixel samples, e.g. 4x4 (default: the scene's PixelSamples)\n"
     "  --filter NAME[:WIDTH]    box, triangle, catmull-rom, gaussian or sinc, optional width\n"
-    "  --threads N              render threads (default: all cores)\n"
+    "  --threads N              render and hair-building threads (default: all cores)\n"
     "  --seed S                 added to the sample seeds (default 0)\n"
     "  --crop X0 X1 Y0 Y1       crop window in NDC (0..1), as CropWindow\n"
     "  --max-memory SIZE        refuse requests above SIZE bytes (suffix K, M, G; default 8G)\n"
