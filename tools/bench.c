@@ -731,12 +731,13 @@ static const bench benches[] = {
 static int compare_images(const char *a, const char *b)
 {
     coil_image ia = {0}, ib = {0};
-    char err[256];
-    if (coil_image_read_png(a, &ia, err, sizeof err) != COIL_OK ||
-        coil_image_read_png(b, &ib, err, sizeof err) != COIL_OK) {
-        fprintf(stderr, "coil-bench: %s\n", err);
+    coil_context *ctx = coil_context_new();
+    if (coil_image_read_png(ctx, a, &ia) != COIL_OK || coil_image_read_png(ctx, b, &ib) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        coil_context_free(ctx);
         return 1;
     }
+    coil_context_free(ctx);
     if (ia.width != ib.width || ia.height != ib.height) {
         fprintf(stderr, "coil-bench: the images differ in size\n");
         return 1;

@@ -115,16 +115,17 @@ int coil_filter_table_init(coil_filter_table *t, coil_filter_kind kind, float xw
     for (int iy = 0; iy < t->ny; iy++)
         t->wy[iy] = coil_filter_eval(kind, xwidth, ywidth, 0.0f, ((float)iy + 0.5f) / (float)t->resolution - ywidth * 0.5f);
     /* A sample at the centre of cell c sits (c + 0.5) / resolution - 0.5 - (d -
-     * radius) pixels from the centre of the pixel d - radius away. */
+     * radius) pixels from the centre of the pixel d - radius away; its weight
+     * is the 1-D table's there, as a per-sample lookup gives. */
     for (int d = 0; d <= 2 * t->radius_x; d++)
         for (int c = 0; c < t->resolution; c++) {
             float x = ((float)c + 0.5f) / (float)t->resolution - 0.5f - (float)(d - t->radius_x);
-            t->sub_wx[d * t->resolution + c] = coil_filter_eval(kind, xwidth, ywidth, x, 0.0f);
+            t->sub_wx[d * t->resolution + c] = coil_filter_table_x(t, x);
         }
     for (int d = 0; d <= 2 * t->radius_y; d++)
         for (int c = 0; c < t->resolution; c++) {
             float y = ((float)c + 0.5f) / (float)t->resolution - 0.5f - (float)(d - t->radius_y);
-            t->sub_wy[d * t->resolution + c] = coil_filter_eval(kind, xwidth, ywidth, 0.0f, y);
+            t->sub_wy[d * t->resolution + c] = coil_filter_table_y(t, y);
         }
     for (int iy = 0; iy < t->ny; iy++)
         for (int ix = 0; ix < t->nx; ix++) {

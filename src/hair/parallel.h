@@ -1,6 +1,6 @@
 /* Hair generation on several threads. Every hair operation works curve by
  * curve, each curve's result depending only on its own inputs and on
- * random numbers hashed from its index (hair_random.h), and writes where
+ * random numbers hashed from its index (util/random.h), and writes where
  * the serial order puts it, so splitting the curves into contiguous ranges
  * that threads take in turn gives the same curves bit for bit for any
  * thread count. */

@@ -7,7 +7,7 @@
 
 #include "shade/shading.h"
 #include "shadow/shadow.h"
-#include "render/random.h"
+#include "util/random.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -142,6 +142,8 @@ unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_
     }
     return light->flags;
 }
+
+int coil_scratch_capacity(const coil_shading_env *env) { return env->capacity; }
 
 coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot)
 {
