@@ -1,0 +1,1 @@
+coil_sources += files('raytrace.c', 'rt_shadow.c')
