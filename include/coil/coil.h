@@ -136,9 +136,9 @@ typedef enum coil_hider {
 
 /* The hider called `name` ("hidden", "blend", "raytrace") into *out;
  * returns 0 if there is none of that name. */
-int coil_hider_from_name(const char *name, coil_hider *out);
+COIL_API int coil_hider_from_name(const char *name, coil_hider *out);
 /* The name of a hider ("hidden" for COIL_HIDER_DEFAULT). */
-const char *coil_hider_name(coil_hider hider);
+COIL_API const char *coil_hider_name(coil_hider hider);
 
 /* Called from the rendering thread with the fraction done (0..1). */
 typedef void (*coil_progress_fn)(void *user, double fraction);
