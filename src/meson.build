@@ -6,6 +6,6 @@ coil_sources += files(
   'util/mem.c',
   'util/vecmath.c',
 )
-foreach stage : ['scene', 'state', 'rib', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'raytrace', 'filter', 'image', 'render']
+foreach stage : ['scene', 'state', 'rib', 'geometry', 'hair', 'reyes', 'texture', 'shade', 'shadow', 'hide', 'raytrace', 'filter', 'image', 'render']
   subdir(stage)
 endforeach

@@ -217,7 +217,7 @@ static void probe_shade(const void *instance, const coil_shading_grid *grid, con
     }
 }
 
-static const coil_surface_shader_desc probe_shader = {"probe", sizeof(probe), probe_bind, probe_shade};
+static const coil_surface_shader_desc probe_shader = {"probe", sizeof(probe), probe_bind, probe_shade, NULL};
 
 /* Thesis ch. 5.1.1: key 100%, fill 40%, back 80% of the key's light at the
  * subject. A card at the subject's centre, under the image's centre pixel,

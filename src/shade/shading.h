@@ -19,6 +19,7 @@ struct coil_shading_env {
      * after the light's illuminate(). */
     const struct coil_light_shadows *shadows;
     const coil_attributes *attr;   /* attributes of the grid being shaded: its lights */
+    struct coil_texture_cache *textures; /* the context's, for coil_texture_find */
     /* The Embree scene for lights with "shadowname" "raytrace", or NULL. */
     const struct coil_rt_scene *raytrace;
     int raytrace_all_shadows;      /* every shadow-casting light by rays (--raytrace-shadows) */
