@@ -1,7 +1,8 @@
 /* coil-bench: the performance figures the issues ask for, measured side by
  * side in one run and reported as medians (the machines are noisy).
  *
- *   coil-bench [--quick] [--only NAME]
+ *   coil-bench [--quick] [--full] [--only NAME]
+ *   coil-bench --write-frame FILE.rib | --compare A.png B.png
  *
  * Benchmarks:
  *   shade    plastic + three spotlights on real grids: shaded vertices/s (1 thread)
@@ -9,6 +10,10 @@
  *   threads  the demo at 1 and 2 threads: wall time and speed-up
  *   memory   peak RSS of the demo at 1024x1024 and 4096x4096 (child processes)
  *   hair     a straight-hair reference workload and its linearity
+ *   frame    the frame-filling hair workload (issue 13): 1 and 2 threads,
+ *            --stats cover, filter, scaling in strands and image size
+ *            (biggest points with --full or COIL_BENCH_FULL=1), peak memory
+ *   hairload scenes/straight.coil's load (hair building) on 1 and 2 threads
  *   shadows  shadow map creation and lookup against resolution (fig 6.27)
  *   textures trilinear and anisotropic texture lookups per second (1 thread;
  *            issue 9 asks >= 20 M trilinear lookups/s)
@@ -33,6 +38,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <time.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -56,6 +62,13 @@ static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
+}
+
+static double bench_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
 static double median(double *v, int n)
@@ -115,7 +128,7 @@ static void bench_rates(const bench_args *a)
     }
     printf("shade   : %.2f M vertices/s per thread (plastic, 3 spotlights; median of %d; target >= 5)\n",
            median(shade, runs) / 1e6, runs);
-    printf("sample  : %.2f M micropolygons/s per thread (%dx%d samples; median of %d; target >= 3)\n",
+    printf("sample  : %.2f M micropolygons/s per thread (%dx%d samples; median of %d; target >= 8)\n",
            median(sample, runs) / 1e6, scene->options.xsamples, scene->options.ysamples, runs);
     printf("          demo: %llu grids, %llu vertices, %llu micropolygons, %llu samples\n",
            (unsigned long long)st.grids, (unsigned long long)st.shaded_points,
@@ -142,9 +155,9 @@ static void bench_threads(const bench_args *a)
     coil_context_free(ctx);
 }
 
-/* Peak resident memory of a child that renders the demo at res x res; the
- * child reports its own getrusage through a pipe. */
-static long child_peak_kib(int res)
+/* Peak resident memory of a child process that runs work(arg); the child
+ * reports its own getrusage through a pipe. */
+static long child_peak_kib(void (*work)(const void *), const void *arg)
 {
     int fds[2];
     if (pipe(fds) != 0) return -1;
@@ -153,10 +166,7 @@ static long child_peak_kib(int res)
     if (pid < 0) return -1;
     if (pid == 0) {
         close(fds[0]);
-        coil_context *ctx = coil_context_new();
-        coil_context_set_warning_handler(ctx, silent, NULL);
-        coil_scene *scene = load_demo(ctx, res, res);
-        render_once(ctx, scene, 2);
+        work(arg);
         struct rusage ru;
         getrusage(RUSAGE_SELF, &ru);
         long kib = ru.ru_maxrss;
@@ -172,48 +182,82 @@ static long child_peak_kib(int res)
     return kib;
 }
 
+/* The demo at res x res on 2 threads. */
+static void demo_at(const void *arg)
+{
+    int res = *(const int *)arg;
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = load_demo(ctx, res, res);
+    render_once(ctx, scene, 2);
+}
+
 static void bench_memory(const bench_args *a)
 {
     (void)a;
-    long small = child_peak_kib(1024), large = child_peak_kib(4096);
+    int sizes[2] = {1024, 4096};
+    long small = child_peak_kib(demo_at, &sizes[0]), large = child_peak_kib(demo_at, &sizes[1]);
     printf("memory  : demo peak RSS 1024x1024 %.1f MiB, 4096x4096 %.1f MiB: ratio %.2f (target < 2)\n",
            (double)small / 1024.0, (double)large / 1024.0, (double)large / (double)small);
 }
 
 /* ---- the straight-hair reference workload (issue "straight hair") ------ */
 
-/* RIB text: `strands` linear curves of `segments` segments over a unit
- * sphere, width 0.004, two spotlights, 640x480, 4x4 samples, gaussian 2. */
-static char *hair_workload(int strands, int segments)
+/* A hair workload: `strands` linear curves of `segments` segments drooping
+ * over a unit sphere (golden-angle roots), width 0.004, the hair shader,
+ * two spotlights, 4x4 samples, gaussian 2. The straight-hair issue's
+ * reference sits 4.5 units away; the frame-filling one (issue 13) is 3
+ * units away, so the hair covers a 640x480 frame, and adds an ambient light. */
+typedef struct hair_scene {
+    int strands, segments;
+    int xres, yres;
+    float distance;
+    int ambient;
+} hair_scene;
+
+static const hair_scene straight_reference = {7200, 20, 640, 480, 4.5f, 0};
+static const hair_scene frame_filling = {7200, 20, 640, 480, 3.0f, 1};
+
+static char *hair_workload_text(const hair_scene *h)
 {
-    size_t cap = (size_t)strands * (size_t)(segments + 1) * 3 * 16 + 4096;
+    size_t cap = (size_t)h->strands * (size_t)(h->segments + 1) * 3 * 16 + 4096;
     char *text = malloc(cap);
     if (!text) return NULL;
     size_t n = 0;
     n += (size_t)snprintf(text + n, cap - n,
-                          "Format 640 480 1\nPixelSamples 4 4\nPixelFilter \"gaussian\" 2 2\n"
-                          "Projection \"perspective\" \"fov\" 40\nTranslate 0 0 4.5\nWorldBegin\n"
+                          "Format %d %d 1\nPixelSamples 4 4\nPixelFilter \"gaussian\" 2 2\n"
+                          "Projection \"perspective\" \"fov\" 40\nTranslate 0 0 %g\nWorldBegin\n%s"
                           "LightSource \"spotlight\" 1 \"from\" [3 4 -5] \"to\" [0 0 0] \"intensity\" 50 "
                           "\"coneangle\" 0.6\n"
                           "LightSource \"spotlight\" 2 \"from\" [-4 2 -3] \"to\" [0 0 0] \"intensity\" 15 "
                           "\"coneangle\" 0.6 \"__nonspecular\" 1\n"
                           "Surface \"hair\" \"Kd\" 0.6 \"Ks\" 0.4\nColor [0.1 0.07 0.05]\n"
-                          "Curves \"linear\" [");
-    for (int i = 0; i < strands; i++) n += (size_t)snprintf(text + n, cap - n, "%d ", segments + 1);
+                          "Curves \"linear\" [",
+                          h->xres, h->yres, (double)h->distance,
+                          h->ambient ? "LightSource \"ambientlight\" 3 \"intensity\" 0.1\n" : "");
+    for (int i = 0; i < h->strands; i++) n += (size_t)snprintf(text + n, cap - n, "%d ", h->segments + 1);
     n += (size_t)snprintf(text + n, cap - n, "] \"nonperiodic\" \"P\" [");
-    for (int i = 0; i < strands; i++) {
+    for (int i = 0; i < h->strands; i++) {
         /* golden-angle spiral: uniform roots over the sphere */
-        float z = 1.0f - 2.0f * ((float)i + 0.5f) / (float)strands;
+        float z = 1.0f - 2.0f * ((float)i + 0.5f) / (float)h->strands;
         float r = sqrtf(1.0f - z * z), phi = 2.39996323f * (float)i;
         float dx = r * cosf(phi), dy = z, dz = r * sinf(phi);
-        for (int k = 0; k <= segments; k++) {
-            float t = (float)k / (float)segments, len = 0.35f * t;
+        for (int k = 0; k <= h->segments; k++) {
+            float t = (float)k / (float)h->segments, len = 0.35f * t;
             float x = dx * (1.0f + len), y = dy * (1.0f + len) - 0.3f * t * t, zz = dz * (1.0f + len);
             n += (size_t)snprintf(text + n, cap - n, "%.4f %.4f %.4f ", x, y, zz);
         }
     }
     snprintf(text + n, cap - n, "] \"constantwidth\" 0.004\nWorldEnd\n");
     return text;
+}
+
+static char *hair_workload(int strands, int segments)
+{
+    hair_scene h = straight_reference;
+    h.strands = strands;
+    h.segments = segments;
+    return hair_workload_text(&h);
 }
 
 /* Renders the hair workload with the given samples and filter (NULL: the
@@ -300,6 +344,185 @@ static void bench_hair(const bench_args *a)
     printf("\n");
 }
 
+/* ---- the frame-filling hair workload (issue 13) ------------------------ */
+
+static coil_scene *load_hair_scene(coil_context *ctx, const hair_scene *h)
+{
+    char *text = hair_workload_text(h);
+    coil_scene *scene = NULL;
+    if (!text || coil_scene_load_string(ctx, text, "frame-workload", NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: frame workload: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    free(text);
+    return scene;
+}
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Seconds of loading and rendering h on `threads` threads: wall clock, or
+ * with cpu set the process's CPU time (all its threads), which a busy
+ * machine disturbs far less: for one thread it is the work itself. */
+static double frame_time(const hair_scene *h, int threads, int cpu, coil_render_stats *out, double *load)
+{
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_context_set_threads(ctx, threads);
+    double t0 = bench_now(), c0 = cpu_now();
+    coil_scene *scene = load_hair_scene(ctx, h);
+    double t1 = bench_now(), c1 = cpu_now();
+    coil_render_stats st = render_once(ctx, scene, threads);
+    double c2 = cpu_now();
+    if (out) *out = st;
+    if (load) *load = cpu ? c1 - c0 : t1 - t0;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return cpu ? c2 - c0 : st.seconds_total + (t1 - t0);
+}
+
+static double frame_seconds(const hair_scene *h, int threads, coil_render_stats *out, double *load)
+{
+    return frame_time(h, threads, 0, out, load);
+}
+
+static double frame_cpu_seconds(const hair_scene *h, coil_render_stats *out, double *load)
+{
+    return frame_time(h, 1, 1, out, load);
+}
+
+/* Loads and renders the hair scene *arg on 2 threads. */
+static void frame_on_two_threads(const void *arg)
+{
+    frame_seconds(arg, 2, NULL, NULL);
+}
+
+/* Least-squares line through (x, y): returns R^2. */
+static double linear_r2(const double *x, const double *y, int n)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    for (int i = 0; i < n; i++) {
+        sx += x[i];
+        sy += y[i];
+        sxx += x[i] * x[i];
+        sxy += x[i] * y[i];
+        syy += y[i] * y[i];
+    }
+    double cov = n * sxy - sx * sy, vx = n * sxx - sx * sx, vy = n * syy - sy * sy;
+    return vx > 0 && vy > 0 ? cov * cov / (vx * vy) : 1.0;
+}
+
+/* The scaling table: time against strands and against image size. The
+ * biggest points (to 115,200 strands and 3840x2160) run with --full or
+ * COIL_BENCH_FULL=1. */
+static void frame_scaling(const bench_args *a, int runs)
+{
+    int full = a->full || getenv("COIL_BENCH_FULL");
+    int strands[7] = {1800, 3600, 7200, 14400, 28800, 57600, 115200};
+    int nstrands = full ? 7 : 4;
+    double xs[7], ys[7], t[8];
+    printf("          scaling (1 thread, CPU seconds of load + render, medians of %d)%s\n", runs,
+           full ? "" : "; the biggest points with --full");
+    printf("          strands:");
+    for (int k = 0; k < nstrands; k++) {
+        hair_scene h = frame_filling;
+        h.strands = strands[k];
+        for (int i = 0; i < runs; i++) t[i] = frame_cpu_seconds(&h, NULL, NULL);
+        xs[k] = strands[k];
+        ys[k] = median(t, runs);
+        printf(" %d -> %.3f s", strands[k], ys[k]);
+        fflush(stdout);
+    }
+    printf("\n          linear fit in strands: R^2 = %.4f (target >= 0.98)\n", linear_r2(xs, ys, nstrands));
+    int sizes[4][2] = {{640, 480}, {1280, 960}, {1920, 1080}, {3840, 2160}};
+    int nsizes = full ? 4 : 2;
+    printf("          image size:");
+    for (int k = 0; k < nsizes; k++) {
+        hair_scene h = frame_filling;
+        h.xres = sizes[k][0];
+        h.yres = sizes[k][1];
+        for (int i = 0; i < runs; i++) t[i] = frame_cpu_seconds(&h, NULL, NULL);
+        printf(" %dx%d -> %.3f s", h.xres, h.yres, median(t, runs));
+        fflush(stdout);
+    }
+    printf("\n");
+    hair_scene big = frame_filling;
+    big.xres = sizes[nsizes - 1][0];
+    big.yres = sizes[nsizes - 1][1];
+    long small_kib = child_peak_kib(frame_on_two_threads, &frame_filling);
+    long big_kib = child_peak_kib(frame_on_two_threads, &big);
+    printf("          peak RSS (2 threads): 640x480 %.1f MiB (target <= 64), %dx%d %.1f MiB\n",
+           (double)small_kib / 1024.0, big.xres, big.yres, (double)big_kib / 1024.0);
+}
+
+static void bench_frame(const bench_args *a)
+{
+    int runs = a->quick ? 3 : 5;
+    double t1[16], t2[16], cpu[16], load[16], cover[16], filter[16];
+    coil_render_stats st = {0};
+    for (int i = 0; i < runs; i++) { /* interleaved, so drift hits both alike */
+        cpu[i] = frame_cpu_seconds(&frame_filling, NULL, &load[i]);
+        t1[i] = frame_seconds(&frame_filling, 1, &st, NULL);
+        cover[i] = (st.seconds_setup + st.seconds_shadow + st.seconds_bound + st.seconds_bucket + st.seconds_dice +
+                    st.seconds_shade + st.seconds_sample + st.seconds_filter + st.seconds_wait + st.seconds_output) /
+                   st.seconds_total;
+        filter[i] = st.seconds_filter;
+        t2[i] = frame_seconds(&frame_filling, 2, NULL, NULL);
+    }
+    double m1 = median(t1, runs), m2 = median(t2, runs);
+    printf("frame   : 7,200 strands x 20 segments filling 640x480, 4x4, gaussian 2, two spotlights + ambient, hair"
+           " shader (medians of %d; load + render)\n", runs);
+    printf("          1 thread %.3f s CPU (load %.3f s CPU, filter stage %.3f s); wall clock 1 thread %.3f s,"
+           " 2 threads %.3f s: speed-up %.2fx (target >= 1.9)\n",
+           median(cpu, runs), median(load, runs), median(filter, runs), m1, m2, m1 / m2);
+    printf("          %llu grids, %llu micropolygons, %llu shaded points, %llu sample hits; --stats stages cover"
+           " %.1f%% of the render's wall clock (target >= 95)\n",
+           (unsigned long long)st.grids, (unsigned long long)st.micropolygons,
+           (unsigned long long)st.shaded_points, (unsigned long long)st.sample_hits, 100.0 * median(cover, runs));
+    printf("          sampling %.2f M micropolygons/s\n", (double)st.micropolygons / st.seconds_sample / 1e6);
+    frame_scaling(a, a->quick ? 1 : 3);
+}
+
+/* ---- building hair: scenes/straight.coil's load on 1 and 2 threads ------ */
+
+static char *read_source_file(const char *name);
+
+static double load_seconds(const char *text, int threads)
+{
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_context_set_threads(ctx, threads);
+    coil_scene *scene = NULL;
+    double t0 = bench_now();
+    if (coil_scene_load_string(ctx, text, "straight", NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: straight.coil: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    double t = bench_now() - t0;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return t;
+}
+
+static void bench_hairload(const bench_args *a)
+{
+    int runs = a->quick ? 3 : 5;
+    char *text = read_source_file("scenes/straight.coil");
+    double t1[16], t2[16];
+    for (int i = 0; i < runs; i++) {
+        t1[i] = load_seconds(text, 1);
+        t2[i] = load_seconds(text, 2);
+    }
+    double m1 = median(t1, runs), m2 = median(t2, runs);
+    printf("hairload: scenes/straight.coil loaded (hair styled, collided, duplicated, made polylines): 1 thread"
+           " %.3f s, 2 threads %.3f s: speed-up %.2fx (medians of %d)\n", m1, m2, m1 / m2, runs);
+    free(text);
+}
+
 /* ---- shadow maps: creation and lookup against resolution (thesis fig 6.27) */
 
 static const char *shadow_scene_fmt =
@@ -380,13 +603,21 @@ static void bench_shadows(const bench_args *a)
 
 /* ---- straight-hair sweeps: thesis figs 6.9 and 6.11 ----------------------- */
 
-/* scenes/straight_sample.coil, read once; each configuration is a copy with
- * its marked lines replaced. */
+/* scenes/NAME, read whole (straight_sample.coil is read once; each sweep
+ * configuration is a copy with its marked lines replaced). */
 static char *read_scene(const char *name)
+{
+    char rel[512];
+    snprintf(rel, sizeof rel, "scenes/%s", name);
+    return read_source_file(rel);
+}
+
+/* A file of the source tree, read whole. */
+static char *read_source_file(const char *name)
 {
     const char *root = getenv("COIL_SOURCE_ROOT");
     char path[4096];
-    snprintf(path, sizeof path, "%s%sscenes/%s", root ? root : "", root ? "/" : "", name);
+    snprintf(path, sizeof path, "%s%s%s", root ? root : "", root ? "/" : "", name);
     FILE *f = fopen(path, "rb");
     if (!f) {
         fprintf(stderr, "coil-bench: cannot open %s (run from the repository root or set COIL_SOURCE_ROOT)\n", path);
@@ -1126,6 +1357,8 @@ static const bench benches[] = {
     {"threads", bench_threads},
     {"memory", bench_memory},
     {"hair", bench_hair},
+    {"frame", bench_frame},
+    {"hairload", bench_hairload},
     {"shadows", bench_shadows},
     {"aa", bench_antialiasing},
     {"textures", bench_textures},
@@ -1135,16 +1368,59 @@ static const bench benches[] = {
     {"raytrace", bench_raytrace},
 };
 
+/* Mean absolute difference of two PNGs' RGBA values (0..1), to check that
+ * a faster build renders the same image. */
+static int compare_images(const char *a, const char *b)
+{
+    coil_image ia = {0}, ib = {0};
+    coil_context *ctx = coil_context_new();
+    if (coil_image_read_png(ctx, a, &ia) != COIL_OK || coil_image_read_png(ctx, b, &ib) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        coil_context_free(ctx);
+        return 1;
+    }
+    coil_context_free(ctx);
+    if (ia.width != ib.width || ia.height != ib.height) {
+        fprintf(stderr, "coil-bench: the images differ in size\n");
+        return 1;
+    }
+    double sum = 0, worst = 0;
+    size_t n = (size_t)ia.width * (size_t)ia.height * 4;
+    for (size_t i = 0; i < n; i++) {
+        double d = fabs((double)ia.rgba[i] - (double)ib.rgba[i]);
+        sum += d;
+        worst = d > worst ? d : worst;
+    }
+    printf("mean absolute difference %.6f, largest %.4f\n", sum / (double)n, worst);
+    free(ia.rgba); free(ia.z); free(ib.rgba); free(ib.z);
+    return 0;
+}
+
+/* Writes the frame-filling workload as a scene file, to time the CLI. */
+static int write_frame(const char *path)
+{
+    char *text = hair_workload_text(&frame_filling);
+    FILE *f = text ? fopen(path, "wb") : NULL;
+    int ok = f && fputs(text, f) >= 0;
+    if (f && fclose(f) != 0) ok = 0;
+    free(text);
+    if (!ok) fprintf(stderr, "coil-bench: cannot write %s\n", path);
+    return ok ? 0 : 1;
+}
+
 int main(int argc, char **argv)
 {
     bench_args a = {0};
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--full") == 0) a.full = 1;
+        else if (strcmp(argv[i], "--write-frame") == 0 && i + 1 < argc) return write_frame(argv[++i]);
+        else if (strcmp(argv[i], "--compare") == 0 && i + 2 < argc) return compare_images(argv[i + 1], argv[i + 2]);
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|shadows|aa|textures|"
-                            "sweeps|curly|blend|raytrace]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|frame|hairload|shadows|aa|"
+                            "textures|sweeps|curly|blend|raytrace]\n"
+                            "       coil-bench --write-frame FILE.rib | --compare A.png B.png\n");
             return 2;
         }
     }

@@ -63,6 +63,12 @@ COIL_API void coil_context_set_warning_handler(coil_context *ctx, coil_message_f
 COIL_API void coil_context_set_memory_limit(coil_context *ctx, size_t bytes);
 COIL_API size_t coil_context_memory_limit(const coil_context *ctx);
 
+/* Threads for building hair while a scene loads (styling, collision,
+ * duplicates, interpolation, polylines): 0 (the default) every core. The
+ * hair is the same for any count; the CLI passes --threads. */
+COIL_API void coil_context_set_threads(coil_context *ctx, int threads);
+COIL_API int coil_context_threads(const coil_context *ctx);
+
 /* ---- scenes ----------------------------------------------------------- */
 
 COIL_API coil_status coil_scene_load_file(coil_context *ctx, const char *path, coil_scene **out);
@@ -115,6 +121,9 @@ typedef struct coil_render_stats {
     double seconds_output;     /* writing files */
     double seconds_total;      /* wall clock of the whole render */
     int threads;               /* threads used */
+    double seconds_bound;      /* bounding top-level patches into buckets (part of setup) */
+    double seconds_bucket;     /* starting buckets (sample positions), summed over threads */
+    double seconds_wait;       /* workers waiting for the writer to free a strip, summed */
 } coil_render_stats;
 
 /* The hider: how the visible surfaces of a scene become pixels. */

@@ -10,6 +10,7 @@ coil_sources += files(
   'head_sdf.c',
   'interpolate.c',
   'layers.c',
+  'parallel.c',
   'polyline.c',
   'scalp.c',
   'strands.c',

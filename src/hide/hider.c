@@ -43,6 +43,7 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->far_clip = far_clip;
     b->opaque_threshold = 1.0f;
     b->keep_transparent = 1;
+    b->opaque_transmittance = COIL_OPAQUE_TRANSMITTANCE;
     size_t n;
     if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
     b->capacity = (int)n;
@@ -99,27 +100,62 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
     b->nsamples = pw * ph * b->spp;
     b->nfrags = 0;
     b->hits = 0;
+    for (int s = 0; s < b->nsamples; s++) {
+        b->zopaque[s] = INFINITY;
+        b->head[s] = -1;
+    }
+    if (b->zsecond)
+        for (int s = 0; s < b->nsamples; s++) b->zsecond[s] = INFINITY;
     int s = 0;
     for (int y = py0; y < py0 + ph; y++)
         for (int x = px0; x < px0 + pw; x++) {
             uint64_t key = pixel_key(b->seed, x, y);
-            for (int k = 0; k < b->spp; k++, s++) {
-                jittered(key, x, y, b->xs, b->ys, k, &b->sx[s], &b->sy[s]);
-                b->zopaque[s] = INFINITY;
-                b->head[s] = -1;
-                if (b->zsecond) b->zsecond[s] = INFINITY;
-            }
+            for (int k = 0; k < b->spp; k++, s++) jittered(key, x, y, b->xs, b->ys, k, &b->sx[s], &b->sy[s]);
         }
+}
+
+/* One edge of a micropolygon's triangle as a function of the sample:
+ * e(s) = a sx' + b sy' + c, positive inside, in coordinates relative to the
+ * quad's corner (o) to keep float precision at large raster positions.
+ * The coefficients are worked out from the edge's lexicographically first
+ * end point and then given the edge's sign, so the two triangles sharing an
+ * edge compute exactly opposite values: a sample on it is in one of them,
+ * never both or neither. */
+typedef struct raster_edge {
+    float a, b, c;
+    int owns_zero;          /* a sample exactly on the edge is inside */
+} raster_edge;
+
+static void edge_setup(raster_edge *e, float ax, float ay, float bx, float by, float ox, float oy)
+{
+    /* A point on an edge belongs to one side only: the rule picks the edge
+     * by its direction, and the neighbour sees it reversed. */
+    float dx = bx - ax, dy = by - ay;
+    e->owns_zero = dy > 0.0f || (dy == 0.0f && dx > 0.0f);
+    int flip = ax > bx || (ax == bx && ay > by);
+    float px = (flip ? bx : ax) - ox, py = (flip ? by : ay) - oy;
+    float cdx = flip ? -dx : dx, cdy = flip ? -dy : dy, sign = flip ? -1.0f : 1.0f;
+    /* cdx (y - py) - cdy (x - px) */
+    e->a = sign * -cdy;
+    e->b = sign * cdx;
+    e->c = sign * (cdy * px - cdx * py);
+}
+
+static inline int edge_inside(const raster_edge *e, float x, float y, float *value)
+{
+    float v = e->a * x + e->b * y + e->c;
+    *value = v;
+    return v > 0.0f || (v == 0.0f && e->owns_zero);
 }
 
 /* A triangle in raster space, set up for point tests with edge functions. */
 typedef struct raster_triangle {
-    float ax, ay, bx, by, cx, cy;
+    raster_edge ab, bc, ca;
     float inv_area;
     int va, vb, vc;         /* grid vertex indices */
 } raster_triangle;
 
-static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, int c)
+static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, int c, float ox, float oy)
 {
     float ax = g->rx[a], ay = g->ry[a], bx = g->rx[b], by = g->ry[b], cx = g->rx[c], cy = g->ry[c];
     float area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
@@ -130,34 +166,43 @@ static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, 
         float ty = by; by = cy; cy = ty;
         area = -area;
     }
-    t->ax = ax; t->ay = ay; t->bx = bx; t->by = by; t->cx = cx; t->cy = cy;
+    edge_setup(&t->ab, ax, ay, bx, by, ox, oy);
+    edge_setup(&t->bc, bx, by, cx, cy, ox, oy);
+    edge_setup(&t->ca, cx, cy, ax, ay, ox, oy);
     t->inv_area = 1.0f / area;
     t->va = a; t->vb = b; t->vc = c;
     return 1;
 }
 
-/* Edge p->q at s. A point exactly on an edge belongs to one side only: the
- * rule picks the edge by its direction, and the neighbour sharing the edge
- * sees it reversed, so shared edges are never counted twice. */
-static inline int edge_inside(float px, float py, float qx, float qy, float sx, float sy, float *e)
-{
-    float dx = qx - px, dy = qy - py;
-    *e = dx * (sy - py) - dy * (sx - px);
-    if (*e > 0.0f) return 1;
-    if (*e < 0.0f) return 0;
-    return dy > 0.0f || (dy == 0.0f && dx > 0.0f);
-}
-
 static inline int triangle_weights(const raster_triangle *t, float sx, float sy, float w[3])
 {
     float eab, ebc, eca;
-    if (!edge_inside(t->ax, t->ay, t->bx, t->by, sx, sy, &eab)) return 0;
-    if (!edge_inside(t->bx, t->by, t->cx, t->cy, sx, sy, &ebc)) return 0;
-    if (!edge_inside(t->cx, t->cy, t->ax, t->ay, sx, sy, &eca)) return 0;
+    if (!edge_inside(&t->ab, sx, sy, &eab)) return 0;
+    if (!edge_inside(&t->bc, sx, sy, &ebc)) return 0;
+    if (!edge_inside(&t->ca, sx, sy, &eca)) return 0;
     w[0] = ebc * t->inv_area; /* weight of a */
     w[1] = eca * t->inv_area; /* weight of b */
     w[2] = eab * t->inv_area; /* weight of c */
     return 1;
+}
+
+/* Widens [*lo, *hi] by the x-extent of segment (x0, y0)-(x1, y1) clipped to
+ * the band y0b <= y <= y1b. */
+static inline void band_span(float x0, float y0, float x1, float y1, float y0b, float y1b, float *lo, float *hi)
+{
+    if (y0 > y1) {
+        float t = x0; x0 = x1; x1 = t;
+        t = y0; y0 = y1; y1 = t;
+    }
+    if (y1 < y0b || y0 > y1b) return;
+    float xa = x0, xb = x1;
+    if (y1 > y0) {
+        float slope = (x1 - x0) / (y1 - y0);
+        if (y0 < y0b) xa = x0 + (y0b - y0) * slope;
+        if (y1 > y1b) xb = x0 + (y1b - y0) * slope;
+    }
+    *lo = coil_minf(*lo, coil_minf(xa, xb));
+    *hi = coil_maxf(*hi, coil_maxf(xa, xb));
 }
 
 static int grow_fragments(coil_sample_buffer *b)
@@ -207,49 +252,89 @@ void coil_samples_store(coil_sample_buffer *b, int s, float z, coil_color c, coi
     store_sample(b, s, z, c, o);
 }
 
-/* Samples one micropolygon: the quad a, b, c, d (grid order) as the two
- * triangles (a, b, d) and (a, d, c) sharing the diagonal. Each sample in the
- * quad's bound is tested once: first against the quad's nearest depth, then
- * the triangles. */
-static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth)
+/* The pixel of stratum X: the filter margin left of and above the image
+ * has negative strata, which C's division put in pixel 0's samples, so
+ * the margin was never sampled and the image's first row and column came
+ * out darker. */
+static inline int floor_div(int X, int n)
 {
+    return X >= 0 ? X / n : -((-X + n - 1) / n);
+}
+
+/* A micropolygon's raster bound and nearest depth. */
+typedef struct quad_bound {
+    float minx, maxx, miny, maxy, zmin;
+} quad_bound;
+
+/* Samples one micropolygon: the quad a, b, c, d (grid order) as the two
+ * triangles (a, b, d) and (a, d, c) sharing the diagonal. Sample (i, j) of
+ * pixel (x, y) lies in the stratum [x + i/xs, x + (i+1)/xs) x [y + j/ys,
+ * ...), so the quad is scanned a row of strata at a time, visiting only
+ * the strata between the leftmost and rightmost points of its triangles
+ * within the row's band: a thin diagonal hair micropolygon touches few of
+ * the strata in its bound. Each visited sample is tested against its
+ * nearest opaque depth first (the early out), then the triangles. */
+static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth,
+                        const quad_bound *q)
+{
+    /* The triangles are set up when a sample first passes the depth test:
+     * a micropolygon hidden everywhere costs no more than its bound. */
     raster_triangle tri[2];
-    int n = 0;
-    if (setup_triangle(&tri[n], g, a, bb, d)) n++;
-    if (setup_triangle(&tri[n], g, a, d, c)) n++;
-    if (n == 0) return;
+    int n = -1;
+    const float ox = g->rx[a], oy = g->ry[a];
     const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
-    float minx = coil_minf(coil_minf(rx[a], rx[bb]), coil_minf(rx[c], rx[d]));
-    float maxx = coil_maxf(coil_maxf(rx[a], rx[bb]), coil_maxf(rx[c], rx[d]));
-    float miny = coil_minf(coil_minf(ry[a], ry[bb]), coil_minf(ry[c], ry[d]));
-    float maxy = coil_maxf(coil_maxf(ry[a], ry[bb]), coil_maxf(ry[c], ry[d]));
-    float zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
-    /* Sample (i, j) of pixel (x, y) lies in the stratum [x + i/xs, x +
-     * (i+1)/xs) x [y + j/ys, ...): only strata the bound touches are
-     * visited, in global stratum coordinates X = x*xs + i, Y = y*ys + j. */
+    /* global stratum coordinates X = x*xs + i, Y = y*ys + j, clamped to the
+     * buffer in floating point first: huge coordinates would overflow an int */
     const int xs = b->xs, ys = b->ys;
-    /* clamped to the buffer in floating point first: huge coordinates
-     * would overflow an int */
+    const float fxs = (float)xs, fys = (float)ys;
     float lox = (float)(b->px0 * xs), hix = (float)((b->px0 + b->pw) * xs - 1);
     float loy = (float)(b->py0 * ys), hiy = (float)((b->py0 + b->ph) * ys - 1);
-    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(minx * (float)xs)));
-    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(maxx * (float)xs)));
-    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(miny * (float)ys)));
-    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(maxy * (float)ys)));
+    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(q->minx * fxs)));
+    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(q->maxx * fxs)));
+    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(q->miny * fys)));
+    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(q->maxy * fys)));
+    if (X0 > X1) return;
+    const float zmin = q->zmin;
     const float *zlimit = b->zsecond ? b->zsecond : b->zopaque;
     const coil_color *ci = g->Ci, *oi = g->Oi;
+    /* the boundary of both triangles: the quad's four sides and the diagonal */
+    const int ends[5][2] = {{a, bb}, {bb, d}, {d, c}, {c, a}, {a, d}};
+    const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
+    /* A narrow bound is cheaper to scan whole than to clip row by row. */
+    const int clip_rows = X1 - X0 >= 2 * xs;
+    /* in locals: stores to the samples could alias the buffer's fields */
+    const int spp = b->spp, px0 = b->px0, py0 = b->py0, pw = b->pw;
+    const float *sxs = b->sx, *sys = b->sy, near_clip = b->near_clip, far_clip = b->far_clip;
     for (int Y = Y0; Y <= Y1; Y++) {
-        int py = Y / ys, j = Y - py * ys;
-        int row = (py - b->py0) * b->pw;
-        int px = X0 / xs, i = X0 - px * xs;
-        for (int X = X0; X <= X1; X++) {
-            int s = (row + px - b->px0) * b->spp + j * xs + i;
-            if (++i == xs) {
-                i = 0;
-                px++;
+        int XL = X0, XR = X1;
+        if (clip_rows) {
+            float band0 = (float)Y / fys - pad, band1 = (float)(Y + 1) / fys + pad;
+            float spanlo = INFINITY, spanhi = -INFINITY;
+            for (int e = 0; e < 5; e++) {
+                int p0 = ends[e][0], p1 = ends[e][1];
+                band_span(rx[p0], ry[p0], rx[p1], ry[p1], band0, band1, &spanlo, &spanhi);
             }
-            float sx = b->sx[s], sy = b->sy[s];
-            if (sx < minx || sx > maxx || sy < miny || sy > maxy || !(zmin < zlimit[s])) continue;
+            if (!(spanlo <= spanhi)) continue;
+            XL = (int)coil_maxf((float)X0, floorf((spanlo - pad) * fxs));
+            XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
+        }
+        int py = floor_div(Y, ys), j = Y - py * ys;
+        int px = floor_div(XL, xs), i = XL - px * xs;
+        /* sample index, stepped along the row: next stratum, or the next pixel's first */
+        int s = ((py - py0) * pw + px - px0) * spp + j * xs + i;
+        for (int X = XL; X <= XR; X++, s++) {
+            if (i++ == xs) {
+                i = 1;
+                s += spp - xs;
+            }
+            if (!(zmin < zlimit[s])) continue; /* hidden behind what the sample already has */
+            if (n < 0) {
+                n = 0;
+                if (setup_triangle(&tri[n], g, a, bb, d, ox, oy)) n++;
+                if (setup_triangle(&tri[n], g, a, d, c, ox, oy)) n++;
+            }
+            if (n == 0) return; /* degenerate */
+            float sx = sxs[s] - ox, sy = sys[s] - oy;
             float w[3];
             const raster_triangle *t = &tri[0];
             if (!triangle_weights(t, sx, sy, w)) {
@@ -257,7 +342,7 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
                 t = &tri[1];
             }
             float z = w[0] * rz[t->va] + w[1] * rz[t->vb] + w[2] * rz[t->vc];
-            if (z < b->near_clip || z > b->far_clip || !(z < zlimit[s])) continue;
+            if (z < near_clip || z > far_clip || !(z < zlimit[s])) continue;
             coil_color col, op;
             if (smooth) {
                 col = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
@@ -283,21 +368,36 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
     const float rx0 = (float)b->px0, ry0 = (float)b->py0;
     const float rx1 = (float)(b->px0 + b->pw), ry1 = (float)(b->py0 + b->ph);
     const int row = g->nu + 1;
+    const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
     uint64_t reached = 0;
     for (int j = 0; j < g->nv; j++)
         for (int i = 0; i < g->nu; i++) {
             int a = j * row + i, bb = a + 1, c = a + row, d = c + 1;
-            float minx = coil_minf(coil_minf(g->rx[a], g->rx[bb]), coil_minf(g->rx[c], g->rx[d]));
-            float maxx = coil_maxf(coil_maxf(g->rx[a], g->rx[bb]), coil_maxf(g->rx[c], g->rx[d]));
-            float miny = coil_minf(coil_minf(g->ry[a], g->ry[bb]), coil_minf(g->ry[c], g->ry[d]));
-            float maxy = coil_maxf(coil_maxf(g->ry[a], g->ry[bb]), coil_maxf(g->ry[c], g->ry[d]));
-            if (maxx < rx0 || minx >= rx1 || maxy < ry0 || miny >= ry1) continue;
-            if (!(minx <= maxx && miny <= maxy)) continue; /* NaN corners */
+            quad_bound q;
+            q.minx = coil_minf(coil_minf(rx[a], rx[bb]), coil_minf(rx[c], rx[d]));
+            q.maxx = coil_maxf(coil_maxf(rx[a], rx[bb]), coil_maxf(rx[c], rx[d]));
+            q.miny = coil_minf(coil_minf(ry[a], ry[bb]), coil_minf(ry[c], ry[d]));
+            q.maxy = coil_maxf(coil_maxf(ry[a], ry[bb]), coil_maxf(ry[c], ry[d]));
+            if (q.maxx < rx0 || q.minx >= rx1 || q.maxy < ry0 || q.miny >= ry1) continue;
+            if (!(q.minx <= q.maxx && q.miny <= q.maxy)) continue; /* NaN corners */
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
+            q.zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
             reached++;
-            sample_quad(b, g, a, bb, c, d, smooth);
+            sample_quad(b, g, a, bb, c, d, smooth, &q);
         }
     return reached;
+}
+
+/* Depth order, ties settled by the fragments' own values, so the order in
+ * which grids arrived never shows in the composite. */
+static inline int fragment_before(const coil_fragment *x, const coil_fragment *y)
+{
+    if (x->z != y->z) return x->z < y->z;
+    const float kx[6] = {x->o.r, x->o.g, x->o.b, x->c.r, x->c.g, x->c.b};
+    const float ky[6] = {y->o.r, y->o.g, y->o.b, y->c.r, y->c.g, y->c.b};
+    for (int i = 0; i < 6; i++)
+        if (kx[i] != ky[i]) return kx[i] < ky[i];
+    return 0;
 }
 
 static void sort_by_depth(coil_fragment *f, int n)
@@ -305,7 +405,7 @@ static void sort_by_depth(coil_fragment *f, int n)
     for (int i = 1; i < n; i++) {
         coil_fragment x = f[i];
         int j = i - 1;
-        while (j >= 0 && f[j].z > x.z) {
+        while (j >= 0 && fragment_before(&x, &f[j])) {
             f[j + 1] = f[j];
             j--;
         }
@@ -315,6 +415,7 @@ static void sort_by_depth(coil_fragment *f, int n)
 
 void coil_samples_resolve(coil_sample_buffer *b)
 {
+    const float cutoff = b->opaque_transmittance;
     for (int s = 0; s < b->nsamples; s++) {
         int h = b->head[s];
         coil_color c = rgb(0, 0, 0);
@@ -328,14 +429,19 @@ void coil_samples_resolve(coil_sample_buffer *b)
             }
             sort_by_depth(b->sort_scratch, n);
             /* Front to back: C += (1 - A) Ci, A += (1 - A) Oi, per channel
-             * for colour; alpha follows the mean opacity. */
+             * for colour; alpha follows the mean opacity. Once every
+             * channel lets through less than the cutoff, the sample counts
+             * as opaque: what lies behind cannot change it visibly (twenty
+             * layers of curly hair stop after the first few). */
             coil_color trans = rgb(1, 1, 1);
-            for (int k = 0; k < n; k++) {
+            int opaque = 0;
+            for (int k = 0; k < n && !opaque; k++) {
                 const coil_fragment *f = &b->sort_scratch[k];
                 c = rgb_add(c, rgb_mul(trans, f->c));
                 trans = rgb(trans.r * (1.0f - f->o.r), trans.g * (1.0f - f->o.g), trans.b * (1.0f - f->o.b));
+                opaque = coil_maxf(trans.r, coil_maxf(trans.g, trans.b)) < cutoff;
             }
-            if (b->zopaque[s] < INFINITY) {
+            if (!opaque && b->zopaque[s] < INFINITY) {
                 c = rgb_add(c, rgb_mul(trans, b->copaque[s]));
                 trans = rgb(0, 0, 0);
             }
@@ -373,28 +479,31 @@ static float pixel_depth(const coil_sample_buffer *b, int x, int y)
 }
 
 /* Separable filters: each sample's 1-D weights towards the 2r+1 pixel
- * columns and rows around its own pixel, worked out once, so gathering is
- * multiply-adds. Returns 0 if out of memory (then the 2-D path is used). */
+ * columns and rows around its own pixel, looked up by its place in the
+ * pixel (coil_filter_table.sub_wx), so gathering is multiply-adds. Laid out
+ * per pixel: [pixel][offset][sample], the samples contiguous. Returns 0 if
+ * out of memory (then the 2-D path is used). */
 static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
 {
-    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1;
+    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
     size_t need = (size_t)b->nsamples * (size_t)(kx > ky ? kx : ky);
     if (COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, need, 0) != COIL_OK ||
         COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, need, 0) != COIL_OK)
         return 0;
-    int s = 0;
+    const float fres = (float)res;
+    int s = 0, p = 0;
     for (int py = b->py0; py < b->py0 + b->ph; py++)
-        for (int px = b->px0; px < b->px0 + b->pw; px++)
-            for (int k = 0; k < b->spp; k++, s++) {
-                /* entry i: the target pixel x = px + i - r, seeing the sample at sx - (x + 0.5) */
-                /* planar: all samples' weights for one offset lie together */
-                for (int i = 0; i < kx; i++)
-                    b->fwx[(size_t)i * (size_t)b->nsamples + (size_t)s] =
-                        coil_filter_table_x(f, b->sx[s] - ((float)(px + i - f->radius_x) + 0.5f));
-                for (int j = 0; j < ky; j++)
-                    b->fwy[(size_t)j * (size_t)b->nsamples + (size_t)s] =
-                        coil_filter_table_y(f, b->sy[s] - ((float)(py + j - f->radius_y) + 0.5f));
+        for (int px = b->px0; px < b->px0 + b->pw; px++, p++) {
+            float *wx = b->fwx + (size_t)p * (size_t)(kx * spp), *wy = b->fwy + (size_t)p * (size_t)(ky * spp);
+            for (int k = 0; k < spp; k++, s++) {
+                /* jitter keeps a sample inside its pixel; the clamp guards rounding */
+                int cx = (int)((b->sx[s] - (float)px) * fres), cy = (int)((b->sy[s] - (float)py) * fres);
+                cx = cx < 0 ? 0 : cx >= res ? res - 1 : cx;
+                cy = cy < 0 ? 0 : cy >= res ? res - 1 : cy;
+                for (int d = 0; d < kx; d++) wx[d * spp + k] = f->sub_wx[d * res + cx];
+                for (int d = 0; d < ky; d++) wy[d * spp + k] = f->sub_wy[d * res + cy];
             }
+        }
     return 1;
 }
 
@@ -402,6 +511,66 @@ static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
 typedef struct filter_sum {
     float r, g, b, a, w;
 } filter_sum;
+
+/* Partial filter sums in lanes: sample k adds to lane k % LANES, so the
+ * gather is a run of independent multiply-adds in vector registers
+ * (without reassociating a float sum). GCC and Clang get the lanes as one
+ * vector type: left to itself the compiler vectorised across k with
+ * shuffles and ran six times slower. */
+#define LANES 4
+#if defined(__GNUC__)
+typedef float lane_vector __attribute__((vector_size(LANES * sizeof(float))));
+#else
+typedef struct lane_vector {
+    float v[LANES];
+} lane_vector;
+#endif
+typedef struct filter_lanes {
+    lane_vector r, g, b, a, w;
+} filter_lanes;
+
+static inline lane_vector load_lanes(const float *p)
+{
+    lane_vector v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline float lane_sum(lane_vector v)
+{
+    float f[LANES];
+    memcpy(f, &v, sizeof f);
+    return f[0] + f[1] + f[2] + f[3];
+}
+
+/* One source pixel's samples towards one output pixel: weights wx * wy. */
+static inline void gather_separable(const float *wx, const float *wy, const float *cr, const float *cg,
+                                    const float *cb, const float *ca, int spp, filter_lanes *acc, filter_sum *tail)
+{
+    int k = 0;
+#if defined(__GNUC__)
+    /* a local copy stays in registers: acc might alias the inputs */
+    filter_lanes l = *acc;
+    for (; k + LANES <= spp; k += LANES) {
+        lane_vector wt = load_lanes(wx + k) * load_lanes(wy + k);
+        l.r += wt * load_lanes(cr + k);
+        l.g += wt * load_lanes(cg + k);
+        l.b += wt * load_lanes(cb + k);
+        l.a += wt * load_lanes(ca + k);
+        l.w += wt;
+    }
+    *acc = l;
+#endif
+    for (; k < spp; k++) {
+        float wt = wx[k] * wy[k];
+        tail->r += wt * cr[k];
+        tail->g += wt * cg[k];
+        tail->b += wt * cb[k];
+        tail->a += wt * ca[k];
+        tail->w += wt;
+    }
+}
+
 
 static void store_pixel(const filter_sum *f, float *out)
 {
@@ -416,7 +585,6 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                          int x0, int y0, int w, int h, float *rgba, float *z, int stride)
 {
     const int rx = filter->radius_x, ry = filter->radius_y, spp = b->spp;
-    const size_t ns = (size_t)b->nsamples;
     int separable = filter->separable && separable_weights(b, filter);
     for (int y = y0; y < y0 + h; y++)
         for (int x = x0; x < x0 + w; x++) {
@@ -431,42 +599,18 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                 if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
                 continue;
             }
+            filter_lanes lanes;
+            memset(&lanes, 0, sizeof lanes);
             for (int py = y - ry; py <= y + ry; py++)
                 for (int px = x - rx; px <= x + rx; px++) {
                     int s0 = ((py - b->py0) * b->pw + (px - b->px0)) * spp;
                     const float *cr = b->rr + s0, *cg = b->rg + s0, *cb = b->rb + s0, *ca = b->ra + s0;
                     if (separable) {
-                        /* this pixel's entry in the samples' weights */
-                        const float *wx = b->fwx + (size_t)(x - px + rx) * ns + (size_t)s0;
-                        const float *wy = b->fwy + (size_t)(y - py + ry) * ns + (size_t)s0;
-                        /* four lanes of partial sums, so the compiler can
-                         * use vector registers without reassociating */
-                        float lr[4] = {0}, lg[4] = {0}, lb[4] = {0}, la[4] = {0}, lw[4] = {0};
-                        int k = 0;
-                        for (; k + 4 <= spp; k += 4)
-                            for (int l = 0; l < 4; l++) {
-                                float wt = wx[k + l] * wy[k + l];
-                                lr[l] += wt * cr[k + l];
-                                lg[l] += wt * cg[k + l];
-                                lb[l] += wt * cb[k + l];
-                                la[l] += wt * ca[k + l];
-                                lw[l] += wt;
-                            }
-                        for (; k < spp; k++) {
-                            float wt = wx[k] * wy[k];
-                            lr[0] += wt * cr[k];
-                            lg[0] += wt * cg[k];
-                            lb[0] += wt * cb[k];
-                            la[0] += wt * ca[k];
-                            lw[0] += wt;
-                        }
-                        for (int l = 0; l < 4; l++) {
-                            f.r += lr[l];
-                            f.g += lg[l];
-                            f.b += lb[l];
-                            f.a += la[l];
-                            f.w += lw[l];
-                        }
+                        /* this pixel's entry in the source pixel's weights */
+                        int p = (py - b->py0) * b->pw + (px - b->px0);
+                        const float *wx = b->fwx + ((size_t)p * (size_t)(2 * rx + 1) + (size_t)(x - px + rx)) * (size_t)spp;
+                        const float *wy = b->fwy + ((size_t)p * (size_t)(2 * ry + 1) + (size_t)(y - py + ry)) * (size_t)spp;
+                        gather_separable(wx, wy, cr, cg, cb, ca, spp, &lanes, &f);
                     } else {
                         for (int k = 0; k < spp; k++) {
                             float wt = coil_filter_table_lookup(filter, b->sx[s0 + k] - cx, b->sy[s0 + k] - cy);
@@ -478,6 +622,11 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                         }
                     }
                 }
+            f.r += lane_sum(lanes.r);
+            f.g += lane_sum(lanes.g);
+            f.b += lane_sum(lanes.b);
+            f.a += lane_sum(lanes.a);
+            f.w += lane_sum(lanes.w);
             store_pixel(&f, &rgba[((size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)) * 4]);
             if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, x, y);
         }

@@ -127,6 +127,7 @@ typedef struct job {
     pthread_mutex_t lock;
     pthread_cond_t changed;
     int rows_written;           /* strips handed to the sinks */
+    double seconds_bound;       /* setup_buckets: bounding the patches */
     int failed;
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
@@ -216,7 +217,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     job *j = w->job;
     coil_grid *g = &w->grid;
     const coil_camera *cam = &j->camera;
-    double t0 = coil_now_seconds();
+    /* dicing is timed with splitting, around coil_dice_patch in render_bucket */
     coil_patch_dice(patch, nu, nv, g);
     float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY;
     for (int k = 0; k < g->count; k++) {
@@ -225,16 +226,16 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
         g->rx[k] = r.x;
         g->ry[k] = r.y;
         g->rz[k] = r.z;
-        minx = fminf(minx, r.x);
-        maxx = fmaxf(maxx, r.x);
-        miny = fminf(miny, r.y);
-        maxy = fmaxf(maxy, r.y);
+        /* not libm's fminf (a call per vertex); r first, so a NaN is skipped as fminf does */
+        minx = coil_minf(r.x, minx);
+        maxx = coil_maxf(r.x, maxx);
+        miny = coil_minf(r.y, miny);
+        maxy = coil_maxf(r.y, maxy);
     }
-    double t1 = coil_now_seconds();
-    w->stats.seconds_dice += t1 - t0;
     const float *reg = w->dicer.region;
     if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
 
+    double t1 = coil_now_seconds();
     const coil_attributes *attr = patch->prim->attr;
     /* One-sided and facing away at every micropolygon: the hider would
      * cull them all, so the grid is not shaded (RenderMan's backface
@@ -302,6 +303,7 @@ static void render_bucket(worker *w, int b)
     if (x0 + bw > j->camera.x1) bw = j->camera.x1 - x0;
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
+    double tb = coil_now_seconds();
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
     if (j->hider == COIL_HIDER_BLEND) coil_blend_begin(&w->blend, x0, y0, bw, bh);
     w->dicer.region[0] = (float)(x0 - rx);
@@ -309,14 +311,18 @@ static void render_bucket(worker *w, int b)
     w->dicer.region[2] = (float)(x0 + bw + rx);
     w->dicer.region[3] = (float)(y0 + bh + ry);
     uint64_t splits0 = w->dicer.splits;
+    /* Splitting, bounding and dicing are this loop's time less the shading
+     * and sampling timed inside it (two clock reads a grid, not six). */
+    double td = coil_now_seconds(), inner0 = w->stats.seconds_shade + w->stats.seconds_sample;
+    w->stats.seconds_bucket += td - tb;
     if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE) {
-        double t0 = coil_now_seconds();
         if (!coil_rt_trace_bucket(&w->tracer, &w->samples, &w->env, &w->stats))
             fail_job(j, "out of memory tracing a bucket's rays");
-        w->stats.seconds_sample += coil_now_seconds() - t0;
+        w->stats.seconds_sample += coil_now_seconds() - td;
     } else {
         for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
             coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+        w->stats.seconds_dice += coil_now_seconds() - td - (w->stats.seconds_shade + w->stats.seconds_sample - inner0);
     }
     w->stats.splits += w->dicer.splits - splits0;
     w->stats.sample_hits += w->samples.hits;
@@ -354,7 +360,10 @@ static void *worker_main(void *arg)
             fail_job(j, "interrupted");
             break;
         }
-        if (!wait_for_strip(j, b / j->bx)) break;
+        double t0 = coil_now_seconds();
+        int ok = wait_for_strip(j, b / j->bx);
+        w->stats.seconds_wait += coil_now_seconds() - t0;
+        if (!ok) break;
         render_bucket(w, b);
     }
     return NULL;
@@ -595,9 +604,13 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
     int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
     if (!ranges) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
+    double t_bound = coil_now_seconds();
     for (size_t i = 0; i < n; i++) {
         coil_vec3 lo, hi;
         coil_patch_bound(&j->patches[i], &lo, &hi);
+        j->patches[i].has_bound = 1; /* reused when each bucket dices it */
+        j->patches[i].bound_lo = lo;
+        j->patches[i].bound_hi = hi;
         float r[4];
         int straddles;
         int *q = &ranges[4 * i];
@@ -617,6 +630,7 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
         for (int y = q[1]; y <= q[3]; y++)
             for (int x = q[0]; x <= q[2]; x++) j->bucket_start[y * j->bx + x + 1]++;
     }
+    j->seconds_bound = coil_now_seconds() - t_bound;
     for (int b = 0; b < j->nbuckets; b++) j->bucket_start[b + 1] += j->bucket_start[b];
     size_t total = j->bucket_start[j->nbuckets];
     st = coil_check_memory(ctx, (double)total * 4.0, "the bucket lists");
@@ -674,6 +688,8 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
     total->seconds_shade += w->seconds_shade;
     total->seconds_sample += w->seconds_sample;
     total->seconds_filter += w->seconds_filter;
+    total->seconds_bucket += w->seconds_bucket;
+    total->seconds_wait += w->seconds_wait;
 }
 
 /* Runs a set-up job on nthreads workers. In image passes this thread hands
@@ -840,6 +856,7 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
     }
     if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, out);
     stats->seconds_setup = coil_now_seconds() - t_start - stats->seconds_shadow;
+    stats->seconds_bound = j->seconds_bound;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, out, settings, stats);
     if (st == COIL_OK && j->rt) st = coil_rt_scene_check(ctx, j->rt);
     coil_rt_scene_free(j->rt);
@@ -910,6 +927,7 @@ static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
     add_stats(total, frame);
     total->primitives += frame->primitives;
     total->seconds_setup += frame->seconds_setup;
+    total->seconds_bound += frame->seconds_bound;
     total->seconds_shadow += frame->seconds_shadow;
     total->seconds_output += frame->seconds_output;
     if (frame->threads > total->threads) total->threads = frame->threads;

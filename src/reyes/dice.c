@@ -101,6 +101,20 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
 {
     enum { N = ESTIMATE_N, W = N + 1 };
     coil_vec3 P[W * W];
+    if (p->prim->kind == COIL_PRIM_CURVES) {
+        /* A ribbon is diced one micropolygon across: only its length counts. */
+        coil_curve_centre_positions(p, N, P);
+        float len = 0.0f;
+        coil_vec3 a = coil_camera_project(cam, P[0]);
+        for (int j = 1; j <= N; j++) {
+            coil_vec3 b = coil_camera_project(cam, P[j]);
+            len += sqrtf((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
+            a = b;
+        }
+        *lu = 0.0f;
+        *lv = len;
+        return;
+    }
     int nu = coil_patch_splits_u(p) ? N : 1;
     coil_patch_positions(p, nu, N, P);
     coil_vec3 R[W * W];
@@ -169,6 +183,7 @@ static void split(const coil_patch *p, int along_u, float size, coil_patch *a, c
     *a = *p;
     *b = *p;
     a->depth = b->depth = p->depth + 1;
+    a->has_bound = b->has_bound = 0;
     a->grandparent_size = b->grandparent_size = p->parent_size;
     a->parent_size = b->parent_size = size;
     float m = coil_patch_split_point(p, along_u);
@@ -193,8 +208,8 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
     d->stack[top++] = *patch;
     while (top > 0) {
         coil_patch p = d->stack[--top];
-        coil_vec3 lo, hi;
-        coil_patch_bound(&p, &lo, &hi);
+        coil_vec3 lo = p.bound_lo, hi = p.bound_hi;
+        if (!p.has_bound) coil_patch_bound(&p, &lo, &hi);
         float r[4];
         int straddles;
         if (!coil_raster_bound(cam, lo, hi, r, &straddles) || !overlaps(r, d->region)) {

@@ -139,6 +139,7 @@ static coil_status read_head(coil_parser *p, const coil_request *req, coil_hair_
         return coil_req_error(p, req, COIL_ERROR_NOMEM, "out of memory for the head's normals");
     st = coil_head_sdf_build(&b->mesh, coil_context_memory_limit(p->ctx), &b->sdf, err, sizeof err);
     if (st != COIL_OK) return coil_hair_step_error(p, req, st, err);
+    b->sdf.threads = coil_context_threads(p->ctx); /* collision on the render's threads */
     return COIL_OK;
 }
 

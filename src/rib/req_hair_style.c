@@ -116,6 +116,7 @@ coil_status coil_req_hair_duplicate(coil_parser *p, const coil_request *req)
     if (st != COIL_OK) return st;
     coil_duplicate_params dp;
     coil_duplicate_params_defaults(&dp);
+    dp.threads = coil_context_threads(p->ctx);
     const coil_param_spec specs[] = {
         {"seed", COIL_SPEC_SEED, .dest = &dp.seed},
         {"keepcontrols", COIL_SPEC_FLAG, .dest = &dp.keep_controls},
@@ -147,6 +148,7 @@ coil_status coil_req_hair_interpolate(coil_parser *p, const coil_request *req)
     if (st != COIL_OK) return st;
     coil_interpolate_params ip;
     coil_interpolate_params_defaults(&ip);
+    ip.threads = coil_context_threads(p->ctx);
     const coil_param_spec specs[] = {
         {"neighbours", COIL_SPEC_INT, .lo = 1, .hi = COIL_INTERPOLATE_MAX_NEIGHBOURS, .dest = &ip.neighbours},
         {"power", COIL_SPEC_FLOAT, .bound = COIL_BOUND_ABOVE_ZERO, .dest = &ip.power},
@@ -256,6 +258,7 @@ coil_status coil_req_hair_polyline(coil_parser *p, const coil_request *req)
     if (st != COIL_OK) return st;
     coil_polyline_params pp;
     coil_polyline_params_defaults(&pp);
+    pp.threads = coil_context_threads(p->ctx);
     int has_angle = 0;
     const coil_param_spec specs[] = {
         {"segments", COIL_SPEC_INT, .lo = 1, .hi = COIL_POLYLINE_MAX_SEGMENTS, .dest = &pp.segments},
