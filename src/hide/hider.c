@@ -441,7 +441,9 @@ void coil_samples_resolve(coil_sample_buffer *b)
                 trans = rgb(trans.r * (1.0f - f->o.r), trans.g * (1.0f - f->o.g), trans.b * (1.0f - f->o.b));
                 opaque = coil_maxf(trans.r, coil_maxf(trans.g, trans.b)) < cutoff;
             }
-            if (!opaque && b->zopaque[s] < INFINITY) {
+            if (opaque) {
+                trans = rgb(0, 0, 0); /* counted as opaque: alpha 1, as an opaque surface behind gives */
+            } else if (b->zopaque[s] < INFINITY) {
                 c = rgb_add(c, rgb_mul(trans, b->copaque[s]));
                 trans = rgb(0, 0, 0);
             }
