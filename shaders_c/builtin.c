@@ -9,7 +9,7 @@
 
 static const coil_surface_shader_desc *const builtin_surfaces[] = {
     &coil_constant_shader, &coil_matte_shader, &coil_plastic_shader,
-    &coil_defaultsurface_shader, &coil_null_shader, &coil_hair_shader,
+    &coil_defaultsurface_shader, &coil_null_shader, &coil_hair_shader, &coil_cluster_shader,
 };
 
 static const coil_light_shader_desc *const builtin_lights[] = {

@@ -6,6 +6,8 @@ coil_sources += files(
   'defaultsurface.c',
   'null.c',
   'hair.c',
+  'cluster.c',
+
   'ambientlight.c',
   'distantlight.c',
   'pointlight.c',

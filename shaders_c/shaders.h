@@ -14,6 +14,7 @@ extern const coil_surface_shader_desc coil_plastic_shader;
 extern const coil_surface_shader_desc coil_defaultsurface_shader;
 extern const coil_surface_shader_desc coil_null_shader;
 extern const coil_surface_shader_desc coil_hair_shader;
+extern const coil_surface_shader_desc coil_cluster_shader;
 
 extern const coil_light_shader_desc coil_ambientlight_shader;
 extern const coil_light_shader_desc coil_distantlight_shader;

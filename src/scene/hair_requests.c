@@ -275,6 +275,23 @@ static void replace_curves(coil_hair_block *b, coil_hair_curves *curves)
     memset(curves, 0, sizeof *curves);
 }
 
+coil_status coil_hair_block_view(coil_parser *p, const coil_request *req, coil_hair_view *view)
+{
+    coil_hair_block *b = NULL;
+    coil_status st = open_block(p, req, &b);
+    if (st != COIL_OK) return st;
+    view->mesh = &b->mesh;
+    view->sdf = &b->sdf;
+    view->scalp = b->has_scalp ? &b->scalp : NULL;
+    view->curves = b->has_curves ? &b->curves : NULL;
+    view->ctm = b->ctm;
+    view->collide = b->collide;
+    view->offset = b->offset;
+    return COIL_OK;
+}
+
+void coil_hair_block_set_curves(coil_parser *p, coil_hair_curves *curves) { replace_curves(p->state.hair, curves); }
+
 /* Keeps every point outside the head after a step that moved points. */
 static void collide(coil_hair_block *b)
 {

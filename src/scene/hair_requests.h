@@ -21,6 +21,24 @@ coil_status coil_hair_check_closed(struct coil_parser *p);
 /* Attribute "coil" "hair" [0|1]: marks later primitives as hair (or not). */
 COIL_HANDLER(coil_req_attribute_coil);
 
+/* The open block as the cluster requests (scene/braid_requests.c) see it:
+ * the head, its collision grid, the scalp and curves (NULL when there are
+ * none yet), the transform at HairBegin and the collision settings. */
+typedef struct coil_hair_view {
+    const struct coil_mesh_data *mesh;
+    const struct coil_head_sdf *sdf;
+    const struct coil_scalp *scalp;
+    const struct coil_hair_curves *curves;
+    coil_mat4 ctm;
+    int collide;
+    float offset;
+} coil_hair_view;
+
+/* Fails (at req) outside a hair block, as every hair request does. */
+coil_status coil_hair_block_view(struct coil_parser *p, const struct coil_request *req, coil_hair_view *view);
+/* Gives the block new curves (taken over; *curves is zeroed). */
+void coil_hair_block_set_curves(struct coil_parser *p, struct coil_hair_curves *curves);
+
 COIL_HANDLER(coil_req_hair_begin);
 COIL_HANDLER(coil_req_hair_end);
 COIL_HANDLER(coil_req_hair_collision);
@@ -32,5 +50,11 @@ COIL_HANDLER(coil_req_hair_interpolate);
 COIL_HANDLER(coil_req_hair_stray);
 COIL_HANDLER(coil_req_hair_polyline);
 COIL_HANDLER(coil_req_hair_emit);
+/* Braids, twists, cornrows and partings (scene/braid_requests.c). */
+COIL_HANDLER(coil_req_hair_texture);
+COIL_HANDLER(coil_req_hair_cornrow);
+COIL_HANDLER(coil_req_hair_parting);
+COIL_HANDLER(coil_req_hair_twist);
+COIL_HANDLER(coil_req_hair_braid);
 
 #endif

@@ -5,4 +5,5 @@ coil_sources += files(
   'load.c',
   'demo.c', 'rig.c',
   'hair_requests.c',
+  'braid_requests.c',
 )

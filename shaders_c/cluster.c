@@ -1,0 +1,208 @@
+/* surface cluster(string model = "hair";
+ *                 float Ka, Kd, Ks, Kn, Kb, Fr, Ft; color specularcolor;   [model "hair", hair.c's defaults]
+ *                 float roughness = .1;                                    [model "plastic": Ka 1 Kd .5 Ks .5]
+ *                 string colormap = "", opacitymap = "", bumpmap = "";
+ *                 float opacitychannel = 3, bumpchannel = 4, Km = .002;
+ *                 float srepeat = 1, trepeat = 1)
+ *
+ * The surface of a hair cluster: a generalized cylinder of a braid or twist
+ * textured with a strand texture (thesis 6.3.3, figs 6.33-6.36). The
+ * colour map multiplies Cs, the opacity map multiplies Os (so the gaps
+ * between strands are transparent, in the image and in shadow maps: the
+ * depth passes run this shader too), the bump map (Blinn 1978, through
+ * coil_texture_bump) displaces the surface along N by Km * height.
+ *
+ * model "hair": the thesis's hair model (hair.c) with T the direction in
+ * which t grows on the surface, i.e. along the cylinder (its dP/dt, from
+ * the grid's differences of P, s and t). The bumped normal tilts T
+ * (T - (T.N')N'), which shows the strands' waves along the cluster.
+ * model "plastic": RenderMan's plastic with the bumped normal.
+ * Smooth against constant shading is the attribute ShadingInterpolation. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "shade/shading.h"
+#include "shaders.h"
+#include "util/vecmath.h"
+
+#define COIL_CLUSTER_NAME_MAX 256
+
+typedef struct cluster_params {
+    int plastic;
+    coil_hair_model hair;
+    float Ka, Kd, Ks, roughness;    /* plastic */
+    coil_color specularcolor;
+    /* Copied: the parameter list does not outlive bind(). */
+    char colormap[COIL_CLUSTER_NAME_MAX], opacitymap[COIL_CLUSTER_NAME_MAX], bumpmap[COIL_CLUSTER_NAME_MAX];
+    int opacity_channel, bump_channel;
+    float Km, srepeat, trepeat;
+} cluster_params;
+
+static coil_status read_channel(const coil_param_list *params, const char *name, int *channel, char *err,
+                                size_t errlen)
+{
+    float v = (float)*channel;
+    coil_status st = coil_shader_read_float(params, name, &v, err, errlen);
+    if (st != COIL_OK) return st;
+    if (!(v >= 0.0f && v <= 15.0f) || v != floorf(v)) {
+        snprintf(err, errlen, "%s must be a channel number 0..15, got %g", name, (double)v);
+        return COIL_ERROR_INPUT;
+    }
+    *channel = (int)v;
+    return COIL_OK;
+}
+
+static coil_status copy_name(const coil_param_list *params, const char *name, char *out, char *err, size_t errlen)
+{
+    const coil_param *prm = coil_param_find(params, name);
+    out[0] = '\0';
+    if (!prm) return COIL_OK;
+    if (prm->type != COIL_PARAM_STRING || prm->count != 1) {
+        snprintf(err, errlen, "%s must be one string", name);
+        return COIL_ERROR_INPUT;
+    }
+    size_t len = strlen(prm->strings[0]);
+    if (len >= COIL_CLUSTER_NAME_MAX) {
+        snprintf(err, errlen, "%s is longer than %d characters", name, COIL_CLUSTER_NAME_MAX - 1);
+        return COIL_ERROR_INPUT;
+    }
+    memcpy(out, prm->strings[0], len + 1);
+    return COIL_OK;
+}
+
+static coil_status cluster_bind(void *instance, const coil_param_list *params, char *err, size_t errlen)
+{
+    cluster_params *m = instance;
+    const char *model = coil_param_string(params, "model", "hair");
+    if (strcmp(model, "plastic") == 0) m->plastic = 1;
+    else if (strcmp(model, "hair") != 0) {
+        snprintf(err, errlen, "model must be \"hair\" or \"plastic\", got \"%s\"", model);
+        return COIL_ERROR_INPUT;
+    }
+    coil_status st = COIL_OK;
+    if (m->plastic) {
+        m->Ka = 1.0f, m->Kd = 0.5f, m->Ks = 0.5f, m->roughness = 0.1f;
+        m->specularcolor = (coil_color){1.0f, 1.0f, 1.0f};
+        st = coil_shader_read_float(params, "Ka", &m->Ka, err, errlen);
+        if (st == COIL_OK) st = coil_shader_read_float(params, "Kd", &m->Kd, err, errlen);
+        if (st == COIL_OK) st = coil_shader_read_float(params, "Ks", &m->Ks, err, errlen);
+        if (st == COIL_OK) st = coil_shader_read_positive(params, "roughness", &m->roughness, err, errlen);
+        if (st == COIL_OK) st = coil_shader_read_color(params, "specularcolor", &m->specularcolor, err, errlen);
+    } else {
+        st = coil_hair_model_bind(&m->hair, params, err, errlen);
+    }
+    if (st == COIL_OK) st = copy_name(params, "colormap", m->colormap, err, errlen);
+    if (st == COIL_OK) st = copy_name(params, "opacitymap", m->opacitymap, err, errlen);
+    if (st == COIL_OK) st = copy_name(params, "bumpmap", m->bumpmap, err, errlen);
+    m->opacity_channel = 3;
+    m->bump_channel = 4;
+    m->Km = 0.002f;
+    m->srepeat = m->trepeat = 1.0f;
+    if (st == COIL_OK) st = read_channel(params, "opacitychannel", &m->opacity_channel, err, errlen);
+    if (st == COIL_OK) st = read_channel(params, "bumpchannel", &m->bump_channel, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_float(params, "Km", &m->Km, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_positive(params, "srepeat", &m->srepeat, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_positive(params, "trepeat", &m->trepeat, err, errlen);
+    return st;
+}
+
+/* dP/dt at every grid point from the differences to the next point along
+ * u and v (the previous one at the last column or row): with
+ * dP_u = P_s ds_u + P_t dt_u and dP_v likewise, eliminating P_s gives
+ * P_t ~ ds_v dP_u - ds_u dP_v (up to sign, which the hair model ignores). */
+static void t_direction(const coil_shading_grid *g, const float *s, coil_vec3 *T)
+{
+    const int nu = g->nu, nv = g->nv;
+    for (int j = 0; j < nv; j++)
+        for (int i = 0; i < nu; i++) {
+            int k = j * nu + i;
+            int ku = nu > 1 ? (i + 1 < nu ? k + 1 : k - 1) : k, kv = nv > 1 ? (j + 1 < nv ? k + nu : k - nu) : k;
+            float su = s[ku] - s[k], sv = s[kv] - s[k];
+            coil_vec3 pu = v3_sub(g->P[ku], g->P[k]), pv = v3_sub(g->P[kv], g->P[k]);
+            coil_vec3 t = v3_sub(v3_scale(pu, sv), v3_scale(pv, su));
+            /* s does not change across this grid (a degenerate piece):
+             * fall back on the parametric direction. */
+            T[k] = v3_dot(t, t) > 0.0f ? t : g->dPdv[k];
+        }
+}
+
+static void cluster_shade(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env)
+{
+    const cluster_params *m = instance;
+    const int n = grid->count < env->capacity ? grid->count : env->capacity;
+    coil_shading_grid g = *grid;
+    g.count = n;
+    float *s = coil_scratch_float(env, 1), *t = coil_scratch_float(env, 2), *alpha = coil_scratch_float(env, 3);
+    for (int k = 0; k < n; k++) {
+        s[k] = grid->s[k] * m->srepeat;
+        t[k] = grid->t[k] * m->trepeat;
+    }
+    if (m->colormap[0]) {
+        coil_color *Cs = coil_scratch_color(env, 3);
+        coil_texture_options opt;
+        coil_texture_options_init(&opt);
+        coil_texture_color(coil_texture_find(env, m->colormap), &opt, grid, s, t, Cs);
+        for (int k = 0; k < n; k++) Cs[k] = rgb_mul(Cs[k], grid->Cs[k]);
+        g.Cs = Cs;
+    }
+    if (m->opacitymap[0]) {
+        coil_color *Os = coil_scratch_color(env, 4);
+        coil_texture_options opt;
+        coil_texture_options_init(&opt);
+        opt.first_channel = m->opacity_channel;
+        opt.fill = 1.0f;
+        coil_texture_float(coil_texture_find(env, m->opacitymap), &opt, grid, s, t, alpha);
+        for (int k = 0; k < n; k++) Os[k] = rgb_scale(grid->Os[k], alpha[k]);
+        g.Os = Os;
+    }
+    coil_vec3 *Nb = NULL;
+    if (m->bumpmap[0] && m->Km != 0.0f) {
+        Nb = coil_scratch_vec3(env, 4);
+        coil_texture_options opt;
+        coil_texture_options_init(&opt);
+        opt.first_channel = m->bump_channel;
+        coil_texture_bump(coil_texture_find(env, m->bumpmap), &opt, grid, s, t, m->Km, Nb);
+        g.N = Nb;
+    }
+    if (m->plastic) {
+        coil_vec3 *Nf = coil_scratch_vec3(env, 0), *V = coil_scratch_vec3(env, 1);
+        coil_color *amb = coil_scratch_color(env, 0), *dif = coil_scratch_color(env, 1), *spe = coil_scratch_color(env, 2);
+        coil_shading_normals(&g, Nf, V);
+        coil_ambient(env, &g, amb);
+        coil_diffuse(env, &g, Nf, dif);
+        coil_specular(env, &g, Nf, V, m->roughness, spe);
+        const coil_color Ks = rgb_scale(m->specularcolor, m->Ks);
+        for (int k = 0; k < n; k++) {
+            coil_color c = rgb_add(rgb_mul(g.Cs[k], rgb_add(rgb_scale(amb[k], m->Ka), rgb_scale(dif[k], m->Kd))),
+                                   rgb_mul(Ks, spe[k]));
+            grid->Oi[k] = g.Os[k];
+            grid->Ci[k] = rgb_mul(g.Os[k], c);
+        }
+    } else {
+        coil_vec3 *T = coil_scratch_vec3(env, 3);
+        t_direction(grid, s, T);
+        if (Nb)
+            for (int k = 0; k < n; k++) {
+                coil_vec3 nb = Nb[k];
+                T[k] = v3_sub(T[k], v3_scale(nb, v3_dot(T[k], nb) / fmaxf(v3_dot(nb, nb), 1e-30f)));
+            }
+        g.Ci = grid->Ci;
+        g.Oi = grid->Oi;
+        coil_hair_model_shade(&m->hair, &g, env, T);
+    }
+    for (int k = n; k < grid->count; k++) {
+        grid->Ci[k] = (coil_color){0.0f, 0.0f, 0.0f};
+        grid->Oi[k] = (coil_color){0.0f, 0.0f, 0.0f};
+    }
+}
+
+static const char *const cluster_textures[] = {"colormap", "opacitymap", "bumpmap", NULL};
+
+const coil_surface_shader_desc coil_cluster_shader = {
+    .name = "cluster",
+    .instance_size = sizeof(cluster_params),
+    .bind = cluster_bind,
+    .shade = cluster_shade,
+    .texture_params = cluster_textures,
+};

@@ -1,0 +1,493 @@
+/* The cluster requests of the scene format (docs/hair-braids.md; reference
+ * in docs/scene-format.md "Braids, twists and cornrows"): HairTexture
+ * registers generated textures, and inside a HairBegin block HairCornrow
+ * lays guides across the scalp, HairParting draws a parted scalp layer and
+ * puts guides at its cells' centres, and HairTwist / HairBraid turn the
+ * block's curves into wisps and emit their clusters as one triangle mesh
+ * (thesis ch. 3.3, 4.2.4-4.2.7, 5.4.3). The mesh is placed by the HairBegin
+ * transform, takes the current attributes and is marked as hair, like
+ * HairEmit's strands.
+ *
+ * Parameters are read through one table per request (name, kind, bounds,
+ * destination); unknown parameters are errors, and every count is bounded
+ * and every size checked against the memory limit before allocating. */
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hair/control.h"
+#include "hair/cornrow.h"
+#include "hair/cylinder.h"
+#include "hair/parting.h"
+#include "hair/wisp.h"
+#include "scene/hair_requests.h"
+#include "scene/parser.h"
+#include "util/mem.h"
+#include "util/vecmath.h"
+
+/* ---- the parameter table ---------------------------------------------------- */
+
+typedef enum spec_kind { SPEC_INT, SPEC_FLOAT, SPEC_FLAG, SPEC_VEC3, SPEC_COLOR, SPEC_STRING, SPEC_FLOATS } spec_kind;
+
+typedef struct spec {
+    const char *name;
+    spec_kind kind;
+    double lo, hi;          /* SPEC_INT, SPEC_FLOAT: inclusive bounds; SPEC_FLOATS: count bounds */
+    void *out;              /* int, float, int, coil_vec3, coil_color, const char *, const coil_param * */
+    int *given;             /* optional: set to 1 when present */
+} spec;
+
+static coil_status fail(coil_parser *p, const coil_request *req, const char *param, coil_status st, const char *fmt,
+                        ...) __attribute__((format(printf, 5, 6)));
+
+static coil_status fail(coil_parser *p, const coil_request *req, const char *param, coil_status st, const char *fmt,
+                        ...)
+{
+    char msg[COIL_ERROR_MAX];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    coil_source_pos at = {req->line, req->col};
+    if (param) at = coil_param_pos(req, param);
+    return coil_parse_error(p, at.line, at.col, st, "%s: %s", req->name, msg);
+}
+
+/* Reads every parameter of req through specs (n of them); any other
+ * parameter is an error. Absent parameters keep their defaults. */
+static coil_status read_specs(coil_parser *p, const coil_request *req, const spec *specs, int n)
+{
+    for (int i = 0; i < req->params.count; i++) {
+        const coil_param *prm = &req->params.items[i];
+        const spec *s = NULL;
+        for (int k = 0; k < n && !s; k++)
+            if (strcmp(specs[k].name, prm->name) == 0) s = &specs[k];
+        if (!s) {
+            char list[600] = "";
+            size_t len = 0;
+            for (int k = 0; k < n && len < sizeof list; k++)
+                len += (size_t)snprintf(list + len, sizeof list - len, "%s\"%s\"", k ? ", " : "", specs[k].name);
+            return fail(p, req, prm->name, COIL_ERROR_INPUT, "unknown parameter \"%s\" (it takes %s)", prm->name, list);
+        }
+        const char *name = s->name;
+        int want = s->kind == SPEC_VEC3 || s->kind == SPEC_COLOR ? 3 : 1;
+        if (s->kind == SPEC_STRING) {
+            if (prm->type != COIL_PARAM_STRING || prm->count != 1)
+                return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" needs one string", name);
+            *(const char **)s->out = prm->strings[0];
+        } else {
+            if (prm->type == COIL_PARAM_STRING || !prm->floats)
+                return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" should be numbers, not strings", name);
+            for (int k = 0; k < prm->count; k++)
+                if (!isfinite(prm->floats[k]))
+                    return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" must be finite", name);
+            if (s->kind == SPEC_FLOATS) {
+                if (prm->count < s->lo || prm->count > s->hi)
+                    return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" needs %g to %g numbers, got %d", name, s->lo,
+                                s->hi, prm->count);
+                *(const coil_param **)s->out = prm;
+            } else if (prm->count != want) {
+                return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" needs %d number%s, got %d", name, want,
+                            want == 1 ? "" : "s", prm->count);
+            } else {
+                double x = prm->floats[0];
+                switch (s->kind) {
+                case SPEC_INT:
+                    if (!(x >= s->lo && x <= s->hi) || x != floor(x))
+                        return fail(p, req, name, x > s->hi ? COIL_ERROR_LIMIT : COIL_ERROR_INPUT,
+                                    "\"%s\" must be an integer from %g to %g, got %g", name, s->lo, s->hi, x);
+                    *(int *)s->out = (int)x;
+                    break;
+                case SPEC_FLAG:
+                    if (x != 0.0 && x != 1.0)
+                        return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" must be 0 or 1, got %g", name, x);
+                    *(int *)s->out = x != 0.0;
+                    break;
+                case SPEC_FLOAT:
+                    if (!(x >= s->lo && x <= s->hi))
+                        return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" must be in %g..%g, got %g", name, s->lo,
+                                    s->hi, x);
+                    *(float *)s->out = (float)x;
+                    break;
+                case SPEC_VEC3:
+                    *(coil_vec3 *)s->out = v3(prm->floats[0], prm->floats[1], prm->floats[2]);
+                    break;
+                case SPEC_COLOR:
+                    if (prm->floats[0] < 0 || prm->floats[1] < 0 || prm->floats[2] < 0)
+                        return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" must not be negative", name);
+                    *(coil_color *)s->out = rgb(prm->floats[0], prm->floats[1], prm->floats[2]);
+                    break;
+                default:
+                    break;
+                }
+            }
+        }
+        if (s->given) *s->given = 1;
+    }
+    return COIL_OK;
+}
+
+#define NSPECS(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+/* ---- the head map ------------------------------------------------------------ */
+
+/* "centre", "axis", "front": the head map (cornrow.h), the built-in head's by default. */
+#define MAP_SPECS(c, a, f)                                                                                             \
+    {"centre", SPEC_VEC3, 0, 0, &(c), NULL}, {"axis", SPEC_VEC3, 0, 0, &(a), NULL}, {"front", SPEC_VEC3, 0, 0, &(f), NULL}
+
+static coil_status make_map(coil_parser *p, const coil_request *req, coil_vec3 c, coil_vec3 a, coil_vec3 f,
+                            coil_head_map *map)
+{
+    char err[COIL_ERROR_MAX] = "";
+    coil_status st = coil_head_map_set(map, c, a, f, err, sizeof err);
+    return st == COIL_OK ? st : fail(p, req, "axis", st, "%s", err);
+}
+
+/* ---- emitting a mesh ----------------------------------------------------------- */
+
+/* Adds the mesh as PointsPolygons would, placed by the HairBegin transform
+ * and marked as hair (it goes into the hair shadow maps); the graphics
+ * state is as before afterwards. */
+static coil_status add_mesh(coil_parser *p, const coil_request *req, const coil_hair_view *v, const coil_hair_mesh *m,
+                            int vertex_colour)
+{
+    if (m->ntris == 0) return COIL_OK;
+    coil_mesh_input in;
+    memset(&in, 0, sizeof in);
+    in.npoints = m->nverts;
+    in.P = (const float *)m->P;
+    in.nfaces = m->ntris;
+    in.verts = m->tris;
+    in.ncorners = 3 * m->ntris;
+    in.N.data = (const float *)m->N;
+    in.N.storage = COIL_CLASS_VERTEX;
+    in.st.data = m->st;
+    in.st.storage = COIL_CLASS_VERTEX;
+    if (vertex_colour) {
+        in.Cs.data = (const float *)m->Cs;
+        in.Cs.storage = COIL_CLASS_VERTEX;
+    }
+    coil_state *s = &p->state;
+    coil_mat4 ctm = s->cur.ctm;
+    int hair = s->cur.attr.hair;
+    const coil_attributes *snapshot = s->cur.snapshot;
+    s->cur.ctm = v->ctm;
+    if (!hair) {
+        s->cur.attr.hair = 1;
+        coil_state_touch(s);
+    }
+    coil_status st = coil_state_add_mesh(s, &in, req->name);
+    s->cur.ctm = ctm;
+    if (!hair) {
+        s->cur.attr.hair = 0;
+        s->cur.snapshot = snapshot;
+    }
+    return st == COIL_OK ? st : coil_parse_error_ctx(p, req->line, req->col, st, req->name);
+}
+
+/* ---- HairTexture ------------------------------------------------------------------ */
+
+COIL_HANDLER(coil_req_hair_texture)
+{
+    const char *kind = req->args[0].string, *name = req->args[1].string;
+    if (!name[0]) return fail(p, req, NULL, COIL_ERROR_INPUT, "the texture needs a name");
+    char err[COIL_ERROR_MAX] = "";
+    int width, height, channels;
+    float *pixels = NULL;
+    coil_status st;
+    if (strcmp(kind, "strands") == 0) {
+        coil_strand_texture_params tp;
+        coil_strand_texture_defaults(&tp);
+        int seed = 0;
+        const coil_param *res = NULL;
+        spec specs[] = {
+            {"resolution", SPEC_FLOATS, 2, 2, &res, NULL},
+            {"strands", SPEC_INT, 1, 100000, &tp.strands, NULL},
+            {"minwidth", SPEC_FLOAT, 0.25, 64, &tp.min_width, NULL},
+            {"maxwidth", SPEC_FLOAT, 0.25, 64, &tp.max_width, NULL},
+            {"brightness", SPEC_FLOAT, 0, 1, &tp.brightness, NULL},
+            {"Cs", SPEC_COLOR, 0, 0, &tp.colour, NULL},
+            {"colourvariation", SPEC_FLOAT, 0, 1, &tp.colour_variation, NULL},
+            {"wave", SPEC_FLOAT, 0, 64, &tp.wave, NULL},
+            {"seed", SPEC_INT, 0, INT_MAX, &seed, NULL},
+        };
+        if ((st = read_specs(p, req, specs, NSPECS(specs))) != COIL_OK) return st;
+        if (res) tp.width = (int)fminf(res->floats[0], 1e6f), tp.height = (int)fminf(res->floats[1], 1e6f);
+        tp.seed = (unsigned long long)seed;
+        if ((st = coil_strand_texture_check(&tp, err, sizeof err)) != COIL_OK) return fail(p, req, NULL, st, "%s", err);
+        width = tp.width, height = tp.height, channels = COIL_STRAND_TEXTURE_CHANNELS;
+        if ((st = coil_check_memory(p->ctx, (double)width * height * channels * 4.0 * 2.0, req->name)) != COIL_OK)
+            return coil_parse_error_ctx(p, req->line, req->col, st, NULL);
+        pixels = coil_alloc((size_t)width * height * channels, sizeof *pixels);
+        if (!pixels) return fail(p, req, NULL, COIL_ERROR_NOMEM, "out of memory");
+        coil_strand_texture(&tp, pixels);
+    } else if (strcmp(kind, "parting") == 0) {
+        coil_parting pt;
+        coil_parting_defaults(&pt);
+        const char *pattern = "squares";
+        const coil_param *cells = NULL, *res = NULL;
+        coil_color hair = rgb(0.05f, 0.035f, 0.025f);
+        float softness = 0.02f;
+        spec specs[] = {
+            {"pattern", SPEC_STRING, 0, 0, &pattern, NULL},
+            {"cells", SPEC_FLOATS, 2, 2, &cells, NULL},
+            {"width", SPEC_FLOAT, 0, 1, &pt.width, NULL},
+            {"softness", SPEC_FLOAT, 0, 0.5, &softness, NULL},
+            {"Cs", SPEC_COLOR, 0, 0, &hair, NULL},
+            {"resolution", SPEC_FLOATS, 2, 2, &res, NULL},
+        };
+        if ((st = read_specs(p, req, specs, NSPECS(specs))) != COIL_OK) return st;
+        if (!coil_parting_kind_from_name(pattern, &pt.kind))
+            return fail(p, req, "pattern", COIL_ERROR_INPUT,
+                        "unknown pattern \"%s\" (use \"squares\", \"diamonds\", \"hexagons\" or \"strips\")", pattern);
+        if (cells) pt.cells_u = (int)fminf(fmaxf(cells->floats[0], 0), 1e6f), pt.cells_v = (int)fminf(fmaxf(cells->floats[1], 0), 1e6f);
+        width = 1024, height = 512;
+        if (res) width = (int)fminf(fmaxf(res->floats[0], 0), 1e6f), height = (int)fminf(fmaxf(res->floats[1], 0), 1e6f);
+        if ((st = coil_parting_check(&pt, err, sizeof err)) != COIL_OK) return fail(p, req, NULL, st, "%s", err);
+        if (width < 4 || height < 4 || width > COIL_TEXTURE_MAX_SIZE || height > COIL_TEXTURE_MAX_SIZE)
+            return fail(p, req, "resolution", COIL_ERROR_INPUT, "\"resolution\" must be 4..%d pixels each way",
+                        COIL_TEXTURE_MAX_SIZE);
+        channels = 4;
+        if ((st = coil_check_memory(p->ctx, (double)width * height * channels * 4.0 * 2.0, req->name)) != COIL_OK)
+            return coil_parse_error_ctx(p, req->line, req->col, st, NULL);
+        pixels = coil_alloc((size_t)width * height * channels, sizeof *pixels);
+        if (!pixels) return fail(p, req, NULL, COIL_ERROR_NOMEM, "out of memory");
+        coil_parting_texture(&pt, hair, softness, width, height, pixels);
+    } else {
+        return fail(p, req, NULL, COIL_ERROR_INPUT, "unknown texture \"%s\" (use \"strands\" or \"parting\")", kind);
+    }
+    st = coil_texture_register(p->ctx, name, width, height, channels, pixels, COIL_WRAP_PERIODIC, COIL_WRAP_PERIODIC);
+    free(pixels);
+    return st == COIL_OK ? st : coil_parse_error_ctx(p, req->line, req->col, st, req->name);
+}
+
+/* ---- HairCornrow ------------------------------------------------------------------- */
+
+COIL_HANDLER(coil_req_hair_cornrow)
+{
+    coil_hair_view v;
+    coil_status st = coil_hair_block_view(p, req, &v);
+    if (st != COIL_OK) return st;
+    coil_cornrow_params cp;
+    coil_cornrow_params_defaults(&cp);
+    coil_head_map map;
+    coil_head_map_defaults(&map);
+    coil_vec3 c = map.centre, a = map.axis, f = map.front;
+    const coil_param *start = NULL, *end = NULL;
+    int rows = 0;
+    spec specs[] = {
+        {"start", SPEC_FLOATS, 3, 3.0 * COIL_CORNROW_MAX_ROWS, &start, NULL},
+        {"end", SPEC_FLOATS, 3, 3.0 * COIL_CORNROW_MAX_ROWS, &end, NULL},
+        {"rows", SPEC_INT, 1, COIL_CORNROW_MAX_ROWS, &rows, NULL},
+        {"points", SPEC_INT, 2, COIL_CORNROW_MAX_POINTS, &cp.points, NULL},
+        {"height", SPEC_FLOAT, 0, 10, &cp.height, NULL},
+        MAP_SPECS(c, a, f),
+    };
+    if ((st = read_specs(p, req, specs, NSPECS(specs))) != COIL_OK) return st;
+    if ((st = make_map(p, req, c, a, f, &map)) != COIL_OK) return st;
+    if (!start || !end) return fail(p, req, NULL, COIL_ERROR_INPUT, "needs \"start\" and \"end\" points");
+    if (start->count % 3 || end->count % 3 || start->count != end->count)
+        return fail(p, req, "end", COIL_ERROR_INPUT, "\"start\" and \"end\" need the same number of points (3 numbers each)");
+    int given = start->count / 3;
+    if (rows && given != 2)
+        return fail(p, req, "rows", COIL_ERROR_INPUT,
+                    "with \"rows\", \"start\" and \"end\" are two points each (the ends of the first and last rows)");
+    if (!rows) rows = given;
+    coil_vec3 *s0 = coil_alloc((size_t)rows * 2, sizeof *s0);
+    if (!s0) return fail(p, req, NULL, COIL_ERROR_NOMEM, "out of memory");
+    coil_vec3 *e0 = s0 + rows;
+    const coil_vec3 *S = (const coil_vec3 *)start->floats, *E = (const coil_vec3 *)end->floats;
+    for (int r = 0; r < rows; r++) {
+        if (given == rows) {
+            s0[r] = S[r], e0[r] = E[r];
+        } else {
+            /* Parallel rows: evenly between the first and the last. */
+            float t = rows > 1 ? (float)r / (float)(rows - 1) : 0.5f;
+            s0[r] = v3_lerp(S[0], S[1], t);
+            e0[r] = v3_lerp(E[0], E[1], t);
+        }
+    }
+    char err[COIL_ERROR_MAX] = "";
+    coil_hair_curves guides;
+    st = coil_cornrow_guides(v.sdf, &map, s0, e0, rows, &cp, coil_context_memory_limit(p->ctx), &guides, err, sizeof err);
+    free(s0);
+    if (st != COIL_OK) return fail(p, req, NULL, st, "%s", err);
+    coil_hair_block_set_curves(p, &guides);
+    return COIL_OK;
+}
+
+/* ---- HairParting ------------------------------------------------------------------------ */
+
+/* Straight guides along the head's normal at the cell centres that fall on
+ * the scalp, attached to it as HairControlCurves attaches given points. */
+static coil_status cell_guides(coil_parser *p, const coil_request *req, const coil_hair_view *v,
+                               const coil_parting *pt, const coil_head_map *map, float length, int segments,
+                               float jitter)
+{
+    int n = coil_parting_cell_count(pt);
+    size_t limit = coil_context_memory_limit(p->ctx);
+    double bytes = (double)n * (2 * sizeof(float) + sizeof(int) + (segments + 1.0) * sizeof(coil_vec3));
+    if (bytes > (double)limit) return fail(p, req, "cells", COIL_ERROR_LIMIT, "%d cells are over the memory limit", n);
+    float *uv = coil_alloc((size_t)n * 2, sizeof *uv);
+    int *counts = coil_alloc((size_t)n, sizeof *counts);
+    coil_vec3 *P = coil_alloc((size_t)n * (size_t)(segments + 1), sizeof *P);
+    if (!uv || !counts || !P) {
+        free(uv), free(counts), free(P);
+        return fail(p, req, NULL, COIL_ERROR_NOMEM, "out of memory");
+    }
+    coil_parting_cell_centres(pt, uv);
+    int kept = 0;
+    /* A centre is on the scalp when the nearest scalp point is on the head
+     * surface where the ray meets it (within a small fraction of a cell). */
+    float tolerance = 0.25f * COIL_PI / (float)(pt->cells_v > pt->cells_u / 2 ? pt->cells_v : pt->cells_u / 2);
+    for (int c = 0; c < n; c++) {
+        float cu = uv[2 * c] + jitter * 0.0f, cv = uv[2 * c + 1];
+        coil_vec3 q, nrm, bary;
+        if (!coil_head_surface_point(v->sdf, map, coil_head_map_direction(map, cu, cv), &q, &nrm)) continue;
+        int tri = coil_scalp_closest(v->scalp, q, &bary);
+        if (tri < 0) continue;
+        coil_vec3 on = coil_scalp_point(v->scalp, tri, bary);
+        if (v3_length(v3_sub(on, q)) > tolerance * v3_length(v3_sub(q, map->centre))) continue;
+        coil_vec3 root = on, dir = coil_scalp_normal(v->scalp, tri, bary);
+        for (int j = 0; j <= segments; j++)
+            P[kept * (segments + 1) + j] = v3_add(root, v3_scale(dir, length * (float)j / (float)segments));
+        counts[kept++] = segments + 1;
+    }
+    free(uv);
+    coil_status st = COIL_OK;
+    if (kept == 0) st = fail(p, req, NULL, COIL_ERROR_INPUT, "no cell centre falls on the scalp");
+    char err[COIL_ERROR_MAX] = "";
+    coil_hair_curves guides;
+    if (st == COIL_OK) {
+        st = coil_control_from_points(v->scalp, kept, counts, P, limit, &guides, err, sizeof err);
+        if (st != COIL_OK) st = fail(p, req, NULL, st, "%s", err);
+        else coil_hair_block_set_curves(p, &guides);
+    }
+    free(counts), free(P);
+    return st;
+}
+
+COIL_HANDLER(coil_req_hair_parting)
+{
+    coil_hair_view v;
+    coil_status st = coil_hair_block_view(p, req, &v);
+    if (st != COIL_OK) return st;
+    coil_parting pt;
+    coil_parting_defaults(&pt);
+    if (!coil_parting_kind_from_name(req->args[0].string, &pt.kind))
+        return coil_parse_error(p, req->args[0].line, req->args[0].col, COIL_ERROR_INPUT,
+                                "%s: unknown pattern \"%s\" (use \"squares\", \"diamonds\", \"hexagons\" or \"strips\")",
+                                req->name, req->args[0].string);
+    coil_head_map map;
+    coil_head_map_defaults(&map);
+    coil_vec3 c = map.centre, a = map.axis, f = map.front;
+    const coil_param *cells = NULL;
+    int layer = 1, guides = 0, segments = 4;
+    float lift = 0.002f, length = 0.3f;
+    spec specs[] = {
+        {"cells", SPEC_FLOATS, 2, 2, &cells, NULL},
+        {"layer", SPEC_FLAG, 0, 0, &layer, NULL},
+        {"lift", SPEC_FLOAT, 0, 1, &lift, NULL},
+        {"guides", SPEC_FLAG, 0, 0, &guides, NULL},
+        {"length", SPEC_FLOAT, 1e-6, 100, &length, NULL},
+        {"segments", SPEC_INT, 1, COIL_CONTROL_MAX_SEGMENTS, &segments, NULL},
+        MAP_SPECS(c, a, f),
+    };
+    if ((st = read_specs(p, req, specs, NSPECS(specs))) != COIL_OK) return st;
+    if ((st = make_map(p, req, c, a, f, &map)) != COIL_OK) return st;
+    if (cells) pt.cells_u = (int)fminf(fmaxf(cells->floats[0], 0), 1e6f), pt.cells_v = (int)fminf(fmaxf(cells->floats[1], 0), 1e6f);
+    char err[COIL_ERROR_MAX] = "";
+    if ((st = coil_parting_check(&pt, err, sizeof err)) != COIL_OK) return fail(p, req, "cells", st, "%s", err);
+    if (!v.scalp) return fail(p, req, NULL, COIL_ERROR_INPUT, "no scalp yet (HairScalp selects it)");
+    if (layer) {
+        coil_hair_mesh m;
+        memset(&m, 0, sizeof m);
+        st = coil_parting_layer(v.scalp, &map, lift, coil_context_memory_limit(p->ctx), &m, err, sizeof err);
+        if (st == COIL_OK) st = add_mesh(p, req, &v, &m, 0);
+        else st = fail(p, req, NULL, st, "%s", err);
+        coil_hair_mesh_free(&m);
+        if (st != COIL_OK) return st;
+    }
+    if (guides) return cell_guides(p, req, &v, &pt, &map, length, segments, 0.0f);
+    return COIL_OK;
+}
+
+/* ---- HairTwist, HairBraid ------------------------------------------------------------------ */
+
+static coil_status clusters(coil_parser *p, const coil_request *req, coil_wisp_kind kind)
+{
+    coil_hair_view v;
+    coil_status st = coil_hair_block_view(p, req, &v);
+    if (st != COIL_OK) return st;
+    coil_wisp_params wp;
+    coil_wisp_params_defaults(&wp, kind);
+    coil_gc_params gc;
+    coil_gc_params_defaults(&gc);
+    coil_cluster_layers layers;
+    coil_cluster_layers_defaults(&layers);
+    const coil_param *radii = NULL;
+    int seed = 0, angle_given = 0, has_cs = 0;
+    float taper = 0.0f, taper_start = 0.0f;
+    coil_color colour = p->state.cur.attr.color;
+    spec specs[] = {
+        {"curves", SPEC_INT, 1, COIL_WISP_MAX_CURVES, &wp.curves, NULL},
+        {"radius", SPEC_FLOAT, 0, 10, &wp.radius, NULL},
+        {"twist", SPEC_FLOAT, -360, 360, &wp.twist, NULL},
+        {"angle", SPEC_FLOAT, -360, 360, &wp.angle, &angle_given},
+        {"samples", SPEC_INT, 1, COIL_WISP_MAX_SAMPLES, &wp.samples, NULL},
+        {"flatness", SPEC_FLOAT, 1, 3, &wp.flatness, NULL},
+        {"invert", SPEC_FLAG, 0, 0, &wp.invert, NULL},
+        {"phase", SPEC_FLOAT, -360, 360, &wp.phase, NULL},
+        {"randomphase", SPEC_FLAG, 0, 0, &wp.random_phase, NULL},
+        {"seed", SPEC_INT, 0, INT_MAX, &seed, NULL},
+        {"taper", SPEC_FLOAT, 0, 1, &taper, NULL},
+        {"taperstart", SPEC_FLOAT, 0, 0.999, &taper_start, NULL},
+        {"sides", SPEC_INT, 2, COIL_GC_MAX_SIDES, &gc.sides, NULL},
+        {"segments", SPEC_INT, 1, COIL_GC_MAX_SEGMENTS, &gc.segments, NULL},
+        {"clusterradius", SPEC_FLOAT, 1e-6, 10, &gc.radius, NULL},
+        {"layers", SPEC_INT, 1, COIL_CLUSTER_MAX_LAYERS, &layers.count, NULL},
+        {"layerradii", SPEC_FLOATS, 1, COIL_CLUSTER_MAX_LAYERS, &radii, NULL},
+        {"darkening", SPEC_FLOAT, 0, 1, &layers.darkening, NULL},
+        {"Cs", SPEC_COLOR, 0, 0, &colour, &has_cs},
+    };
+    /* Braids only: flatness and invert. */
+    int nspecs = NSPECS(specs);
+    if (kind == COIL_WISP_TWIST)
+        for (int i = 0; i < req->params.count; i++)
+            if (strcmp(req->params.items[i].name, "flatness") == 0 || strcmp(req->params.items[i].name, "invert") == 0)
+                return fail(p, req, req->params.items[i].name, COIL_ERROR_INPUT,
+                            "\"%s\" is for HairBraid (a twist's wisps are round)", req->params.items[i].name);
+    if ((st = read_specs(p, req, specs, nspecs)) != COIL_OK) return st;
+    (void)has_cs;
+    if (!angle_given) wp.angle = 360.0f / (float)wp.curves;
+    wp.seed = (uint64_t)seed;
+    wp.taper = gc.taper = taper;
+    wp.taper_start = gc.taper_start = taper_start;
+    if (radii) {
+        if (radii->count != layers.count)
+            return fail(p, req, "layerradii", COIL_ERROR_INPUT, "\"layerradii\" needs one radius per layer (%d), got %d",
+                        layers.count, radii->count);
+        for (int k = 0; k < radii->count; k++) layers.radii[k] = radii->floats[k];
+    }
+    char err[COIL_ERROR_MAX] = "";
+    if ((st = coil_cluster_layers_check(&layers, err, sizeof err)) != COIL_OK) return fail(p, req, "layerradii", st, "%s", err);
+    if (!v.curves) return fail(p, req, NULL, COIL_ERROR_INPUT, "no guide curves yet (HairControlCurves, HairCornrow or HairParting make them)");
+    size_t limit = coil_context_memory_limit(p->ctx);
+    coil_hair_curves wisps;
+    st = coil_wisp_curves(v.curves, &wp, limit, &wisps, err, sizeof err);
+    if (st != COIL_OK) return fail(p, req, NULL, st, "%s", err);
+    coil_hair_mesh m;
+    memset(&m, 0, sizeof m);
+    st = coil_cluster_build(&wisps, &gc, &layers, colour, v.collide ? v.sdf : NULL, v.offset, limit, &m, err, sizeof err);
+    coil_hair_curves_free(&wisps);
+    if (st == COIL_OK) st = add_mesh(p, req, &v, &m, 1);
+    else st = fail(p, req, NULL, st, "%s", err);
+    coil_hair_mesh_free(&m);
+    return st;
+}
+
+COIL_HANDLER(coil_req_hair_twist) { return clusters(p, req, COIL_WISP_TWIST); }
+COIL_HANDLER(coil_req_hair_braid) { return clusters(p, req, COIL_WISP_BRAID); }
