@@ -115,9 +115,31 @@ static coil_vec3 slerp(coil_vec3 a, coil_vec3 b, float t)
     return v3_normalize(v3_add(v3_scale(a, sinf((1.0f - t) * w) / s), v3_scale(b, sinf(t * w) / s)));
 }
 
-coil_status coil_cornrow_guides(const coil_head_sdf *head, const coil_head_map *map, const coil_vec3 *start,
-                                const coil_vec3 *end, int rows, const coil_cornrow_params *p, size_t memory_limit,
-                                coil_hair_curves *out, char *err, size_t errlen)
+/* Where guide point j of row r heads from the centre: along the great
+ * circle between the row's ends, or straight across the map. */
+typedef struct row_path {
+    int uv;                  /* 0: points (great circle), 1: map coordinates */
+    const coil_vec3 *start, *end;
+    const float *uv_start, *uv_end;
+} row_path;
+
+static int row_direction(const coil_head_map *map, const row_path *rp, int r, float t, coil_vec3 *d)
+{
+    if (rp->uv) {
+        const float *a = rp->uv_start + 2 * r, *b = rp->uv_end + 2 * r;
+        *d = coil_head_map_direction(map, a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t);
+        return 1;
+    }
+    coil_vec3 a = v3_sub(rp->start[r], map->centre), b = v3_sub(rp->end[r], map->centre);
+    float la = v3_length(a), lb = v3_length(b);
+    if (!(la > 0.0f) || !(lb > 0.0f) || !isfinite(la + lb) || v3_dot(a, b) / (la * lb) < -0.999f) return 0;
+    *d = slerp(v3_scale(a, 1.0f / la), v3_scale(b, 1.0f / lb), t);
+    return 1;
+}
+
+static coil_status guides(const coil_head_sdf *head, const coil_head_map *map, const row_path *rp, int rows,
+                          const coil_cornrow_params *p, size_t memory_limit, coil_hair_curves *out, char *err,
+                          size_t errlen)
 {
     memset(out, 0, sizeof *out);
     if (rows < 1 || rows > COIL_CORNROW_MAX_ROWS) {
@@ -136,21 +158,17 @@ coil_status coil_cornrow_guides(const coil_head_sdf *head, const coil_head_map *
     coil_status st = coil_hair_curves_alloc(rows, (size_t)rows * (size_t)p->points, memory_limit, out, err, errlen);
     if (st != COIL_OK) return st;
     for (int r = 0; r < rows; r++) {
-        coil_vec3 a = v3_sub(start[r], map->centre), b = v3_sub(end[r], map->centre);
-        float la = v3_length(a), lb = v3_length(b);
-        if (!(la > 0.0f) || !(lb > 0.0f) || !isfinite(la + lb) || v3_dot(a, b) / (la * lb) < -0.999f) {
-            coil_hair_curves_free(out);
-            snprintf(err, errlen, "row %d: its start and end must be away from the map's centre and not opposite it", r);
-            return COIL_ERROR_INPUT;
-        }
-        a = v3_scale(a, 1.0f / la);
-        b = v3_scale(b, 1.0f / lb);
         out->npoints[r] = p->points;
         out->first_point[r] = r * p->points;
         out->root_tri[r] = -1;
         out->part[r] = r;
         for (int j = 0; j < p->points; j++) {
-            coil_vec3 d = slerp(a, b, (float)j / (float)(p->points - 1)), q, n;
+            coil_vec3 d, q, n;
+            if (!row_direction(map, rp, r, (float)j / (float)(p->points - 1), &d)) {
+                coil_hair_curves_free(out);
+                snprintf(err, errlen, "row %d: its start and end must be away from the map's centre and not opposite it", r);
+                return COIL_ERROR_INPUT;
+            }
             if (!coil_head_surface_point(head, map, d, &q, &n)) {
                 coil_hair_curves_free(out);
                 snprintf(err, errlen, "row %d: the ray from the map's centre does not meet the head "
@@ -163,4 +181,25 @@ coil_status coil_cornrow_guides(const coil_head_sdf *head, const coil_head_map *
         }
     }
     return COIL_OK;
+}
+
+coil_status coil_cornrow_guides(const coil_head_sdf *head, const coil_head_map *map, const coil_vec3 *start,
+                                const coil_vec3 *end, int rows, const coil_cornrow_params *p, size_t memory_limit,
+                                coil_hair_curves *out, char *err, size_t errlen)
+{
+    row_path rp = {0, start, end, NULL, NULL};
+    return guides(head, map, &rp, rows, p, memory_limit, out, err, errlen);
+}
+
+coil_status coil_cornrow_guides_uv(const coil_head_sdf *head, const coil_head_map *map, const float *uv_start,
+                                   const float *uv_end, int rows, const coil_cornrow_params *p, size_t memory_limit,
+                                   coil_hair_curves *out, char *err, size_t errlen)
+{
+    for (int k = 0; k < 2 * rows; k++)
+        if (!isfinite(uv_start[k]) || !isfinite(uv_end[k])) {
+            snprintf(err, errlen, "map coordinates must be finite");
+            return COIL_ERROR_INPUT;
+        }
+    row_path rp = {1, NULL, NULL, uv_start, uv_end};
+    return guides(head, map, &rp, rows, p, memory_limit, out, err, errlen);
 }

@@ -69,4 +69,11 @@ coil_status coil_cornrow_guides(const coil_head_sdf *head, const coil_head_map *
                                 const coil_vec3 *end, int rows, const coil_cornrow_params *params,
                                 size_t memory_limit, coil_hair_curves *out, char *err, size_t errlen);
 
+/* The same with each row's ends given as head-map coordinates (u, v), 2
+ * floats per row, the path going straight across the map: rows of one v
+ * follow the strips of a "strips" parting exactly. */
+coil_status coil_cornrow_guides_uv(const coil_head_sdf *head, const coil_head_map *map, const float *uv_start,
+                                   const float *uv_end, int rows, const coil_cornrow_params *params,
+                                   size_t memory_limit, coil_hair_curves *out, char *err, size_t errlen);
+
 #endif

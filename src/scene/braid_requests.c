@@ -276,11 +276,13 @@ COIL_HANDLER(coil_req_hair_cornrow)
     coil_head_map map;
     coil_head_map_defaults(&map);
     coil_vec3 c = map.centre, a = map.axis, f = map.front;
-    const coil_param *start = NULL, *end = NULL;
+    const coil_param *start = NULL, *end = NULL, *us = NULL, *vs = NULL;
     int rows = 0;
     spec specs[] = {
         {"start", SPEC_FLOATS, 3, 3.0 * COIL_CORNROW_MAX_ROWS, &start, NULL},
         {"end", SPEC_FLOATS, 3, 3.0 * COIL_CORNROW_MAX_ROWS, &end, NULL},
+        {"u", SPEC_FLOATS, 2, 2, &us, NULL},
+        {"v", SPEC_FLOATS, 2, 2, &vs, NULL},
         {"rows", SPEC_INT, 1, COIL_CORNROW_MAX_ROWS, &rows, NULL},
         {"points", SPEC_INT, 2, COIL_CORNROW_MAX_POINTS, &cp.points, NULL},
         {"height", SPEC_FLOAT, 0, 10, &cp.height, NULL},
@@ -288,32 +290,48 @@ COIL_HANDLER(coil_req_hair_cornrow)
     };
     if ((st = read_specs(p, req, specs, NSPECS(specs))) != COIL_OK) return st;
     if ((st = make_map(p, req, c, a, f, &map)) != COIL_OK) return st;
-    if (!start || !end) return fail(p, req, NULL, COIL_ERROR_INPUT, "needs \"start\" and \"end\" points");
-    if (start->count % 3 || end->count % 3 || start->count != end->count)
-        return fail(p, req, "end", COIL_ERROR_INPUT, "\"start\" and \"end\" need the same number of points (3 numbers each)");
-    int given = start->count / 3;
-    if (rows && given != 2)
-        return fail(p, req, "rows", COIL_ERROR_INPUT,
-                    "with \"rows\", \"start\" and \"end\" are two points each (the ends of the first and last rows)");
-    if (!rows) rows = given;
-    coil_vec3 *s0 = coil_alloc((size_t)rows * 2, sizeof *s0);
-    if (!s0) return fail(p, req, NULL, COIL_ERROR_NOMEM, "out of memory");
-    coil_vec3 *e0 = s0 + rows;
-    const coil_vec3 *S = (const coil_vec3 *)start->floats, *E = (const coil_vec3 *)end->floats;
+    int by_map = us || vs;
+    if (by_map && (start || end))
+        return fail(p, req, us ? "u" : "v", COIL_ERROR_INPUT, "give rows by \"start\"/\"end\" points or by \"u\"/\"v\", not both");
+    if (by_map && (!us || !vs || !rows))
+        return fail(p, req, NULL, COIL_ERROR_INPUT, "rows on the map need \"u\" [from to], \"v\" [first last] and \"rows\"");
+    if (!by_map && (!start || !end))
+        return fail(p, req, NULL, COIL_ERROR_INPUT, "needs \"start\" and \"end\" points (or \"u\", \"v\" and \"rows\")");
+    int given = 0;
+    if (!by_map) {
+        if (start->count % 3 || end->count % 3 || start->count != end->count)
+            return fail(p, req, "end", COIL_ERROR_INPUT,
+                        "\"start\" and \"end\" need the same number of points (3 numbers each)");
+        given = start->count / 3;
+        if (rows && given != 2)
+            return fail(p, req, "rows", COIL_ERROR_INPUT,
+                        "with \"rows\", \"start\" and \"end\" are two points each (the ends of the first and last rows)");
+        if (!rows) rows = given;
+    }
+    float *buf = coil_alloc((size_t)rows * 12, sizeof *buf);
+    if (!buf) return fail(p, req, NULL, COIL_ERROR_NOMEM, "out of memory");
+    coil_vec3 *s0 = (coil_vec3 *)buf, *e0 = s0 + rows;
+    float *uv0 = buf + 6 * rows, *uv1 = uv0 + 2 * rows;
     for (int r = 0; r < rows; r++) {
-        if (given == rows) {
-            s0[r] = S[r], e0[r] = E[r];
+        /* Parallel rows: evenly between the first and the last. */
+        float t = rows > 1 ? (float)r / (float)(rows - 1) : 0.5f;
+        if (by_map) {
+            uv0[2 * r] = us->floats[0], uv1[2 * r] = us->floats[1];
+            uv0[2 * r + 1] = uv1[2 * r + 1] = vs->floats[0] + (vs->floats[1] - vs->floats[0]) * t;
+        } else if (given == rows) {
+            s0[r] = ((const coil_vec3 *)start->floats)[r], e0[r] = ((const coil_vec3 *)end->floats)[r];
         } else {
-            /* Parallel rows: evenly between the first and the last. */
-            float t = rows > 1 ? (float)r / (float)(rows - 1) : 0.5f;
+            const coil_vec3 *S = (const coil_vec3 *)start->floats, *E = (const coil_vec3 *)end->floats;
             s0[r] = v3_lerp(S[0], S[1], t);
             e0[r] = v3_lerp(E[0], E[1], t);
         }
     }
     char err[COIL_ERROR_MAX] = "";
     coil_hair_curves guides;
-    st = coil_cornrow_guides(v.sdf, &map, s0, e0, rows, &cp, coil_context_memory_limit(p->ctx), &guides, err, sizeof err);
-    free(s0);
+    size_t limit = coil_context_memory_limit(p->ctx);
+    st = by_map ? coil_cornrow_guides_uv(v.sdf, &map, uv0, uv1, rows, &cp, limit, &guides, err, sizeof err)
+                : coil_cornrow_guides(v.sdf, &map, s0, e0, rows, &cp, limit, &guides, err, sizeof err);
+    free(buf);
     if (st != COIL_OK) return fail(p, req, NULL, st, "%s", err);
     coil_hair_block_set_curves(p, &guides);
     return COIL_OK;

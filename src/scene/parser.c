@@ -318,6 +318,8 @@ static const standard_decl standard_decls[] = {
     {"darkening", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"start", COIL_CLASS_UNIFORM, COIL_PARAM_POINT, 3},
     {"end", COIL_CLASS_UNIFORM, COIL_PARAM_POINT, 3},
+    {"u", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 2},
+    {"v", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 2},
     {"rows", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
     {"height", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"centre", COIL_CLASS_UNIFORM, COIL_PARAM_POINT, 3},
