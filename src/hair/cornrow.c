@@ -151,6 +151,11 @@ static coil_status guides(const coil_head_sdf *head, const coil_head_map *map, c
                  p->points);
         return COIL_ERROR_INPUT;
     }
+    if ((double)rows * p->points > COIL_CORNROW_MAX_TOTAL) {
+        snprintf(err, errlen, "%d rows of %d points are over coil's limit of %d guide points", rows, p->points,
+                 COIL_CORNROW_MAX_TOTAL);
+        return COIL_ERROR_LIMIT;
+    }
     if (!(p->height >= 0.0f) || !isfinite(p->height)) {
         snprintf(err, errlen, "height must be >= 0, got %g", (double)p->height);
         return COIL_ERROR_INPUT;

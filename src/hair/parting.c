@@ -222,6 +222,14 @@ coil_status coil_strand_texture_check(const coil_strand_texture_params *p, char 
                  (double)p->min_width, (double)p->max_width);
         return COIL_ERROR_INPUT;
     }
+    /* The work is strands x height x strand width: bounded so that a small
+     * scene file cannot ask for minutes of texture making. */
+    double work = (double)p->strands * (double)p->height * (2.0 * p->max_width + 2.0);
+    if (work > COIL_STRAND_TEXTURE_MAX_WORK) {
+        snprintf(err, errlen, "%d strands of up to %g pixels over %d rows are over coil's limit of %g texel writes",
+                 p->strands, 2.0 * (double)p->max_width, p->height, (double)COIL_STRAND_TEXTURE_MAX_WORK);
+        return COIL_ERROR_LIMIT;
+    }
     if (!(p->brightness >= 0.0f && p->brightness <= 1.0f) ||
         !(p->colour_variation >= 0.0f && p->colour_variation <= 1.0f) || !(p->wave >= 0.0f && p->wave <= 64.0f)) {
         snprintf(err, errlen, "brightness and colour variation must be in 0..1, wave in 0..64 pixels");

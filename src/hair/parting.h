@@ -81,6 +81,8 @@ typedef struct coil_strand_texture_params {
 } coil_strand_texture_params;
 
 #define COIL_STRAND_TEXTURE_CHANNELS 5
+/* Most texel writes one strand texture may take (about a second). */
+#define COIL_STRAND_TEXTURE_MAX_WORK 3e8
 
 void coil_strand_texture_defaults(coil_strand_texture_params *params);
 coil_status coil_strand_texture_check(const coil_strand_texture_params *params, char *err, size_t errlen);

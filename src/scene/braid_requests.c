@@ -130,6 +130,9 @@ static coil_status read_specs(coil_parser *p, const coil_request *req, const spe
     return COIL_OK;
 }
 
+/* Most cell-by-triangle tests HairParting "guides" may make (well under a second). */
+#define MAX_CELL_WORK 5e7
+
 #define NSPECS(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
 /* ---- the head map ------------------------------------------------------------ */
@@ -342,11 +345,14 @@ COIL_HANDLER(coil_req_hair_cornrow)
 /* Straight guides along the head's normal at the cell centres that fall on
  * the scalp, attached to it as HairControlCurves attaches given points. */
 static coil_status cell_guides(coil_parser *p, const coil_request *req, const coil_hair_view *v,
-                               const coil_parting *pt, const coil_head_map *map, float length, int segments,
-                               float jitter)
+                               const coil_parting *pt, const coil_head_map *map, float length, int segments)
 {
     int n = coil_parting_cell_count(pt);
     size_t limit = coil_context_memory_limit(p->ctx);
+    /* Each centre is looked up on the head and against every scalp triangle. */
+    if ((double)n * (v->scalp->ntris + 64.0) > MAX_CELL_WORK)
+        return fail(p, req, "cells", COIL_ERROR_LIMIT, "%d cells on a scalp of %d triangles are over coil's limit of %g tests",
+                    n, v->scalp->ntris, MAX_CELL_WORK);
     double bytes = (double)n * (2 * sizeof(float) + sizeof(int) + (segments + 1.0) * sizeof(coil_vec3));
     if (bytes > (double)limit) return fail(p, req, "cells", COIL_ERROR_LIMIT, "%d cells are over the memory limit", n);
     float *uv = coil_alloc((size_t)n * 2, sizeof *uv);
@@ -362,7 +368,7 @@ static coil_status cell_guides(coil_parser *p, const coil_request *req, const co
      * surface where the ray meets it (within a small fraction of a cell). */
     float tolerance = 0.25f * COIL_PI / (float)(pt->cells_v > pt->cells_u / 2 ? pt->cells_v : pt->cells_u / 2);
     for (int c = 0; c < n; c++) {
-        float cu = uv[2 * c] + jitter * 0.0f, cv = uv[2 * c + 1];
+        float cu = uv[2 * c], cv = uv[2 * c + 1];
         coil_vec3 q, nrm, bary;
         if (!coil_head_surface_point(v->sdf, map, coil_head_map_direction(map, cu, cv), &q, &nrm)) continue;
         int tri = coil_scalp_closest(v->scalp, q, &bary);
@@ -429,7 +435,7 @@ COIL_HANDLER(coil_req_hair_parting)
         coil_hair_mesh_free(&m);
         if (st != COIL_OK) return st;
     }
-    if (guides) return cell_guides(p, req, &v, &pt, &map, length, segments, 0.0f);
+    if (guides) return cell_guides(p, req, &v, &pt, &map, length, segments);
     return COIL_OK;
 }
 
