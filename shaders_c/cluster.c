@@ -138,7 +138,10 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         s[k] = grid->s[k] * m->srepeat;
         t[k] = grid->t[k] * m->trepeat;
     }
-    if (m->colormap[0]) {
+    /* Without lights (the depth passes of shadow maps) only the opacity
+     * matters: colour and bump are skipped. */
+    const int lit = coil_light_count(env) > 0;
+    if (m->colormap[0] && lit) {
         coil_color *Cs = coil_scratch_color(env, 3);
         coil_texture_options opt;
         coil_texture_options_init(&opt);
@@ -157,7 +160,7 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         g.Os = Os;
     }
     coil_vec3 *Nb = NULL;
-    if (m->bumpmap[0] && m->Km != 0.0f) {
+    if (m->bumpmap[0] && m->Km != 0.0f && lit) {
         Nb = coil_scratch_vec3(env, 4);
         coil_texture_options opt;
         coil_texture_options_init(&opt);
@@ -165,7 +168,12 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         coil_texture_bump(coil_texture_find(env, m->bumpmap), &opt, grid, s, t, m->Km, Nb);
         g.N = Nb;
     }
-    if (m->plastic) {
+    if (!lit) {
+        for (int k = 0; k < n; k++) {
+            grid->Oi[k] = g.Os[k];
+            grid->Ci[k] = (coil_color){0.0f, 0.0f, 0.0f};
+        }
+    } else if (m->plastic) {
         coil_vec3 *Nf = coil_scratch_vec3(env, 0), *V = coil_scratch_vec3(env, 1);
         coil_color *amb = coil_scratch_color(env, 0), *dif = coil_scratch_color(env, 1), *spe = coil_scratch_color(env, 2);
         coil_shading_normals(&g, Nf, V);
