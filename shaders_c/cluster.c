@@ -2,7 +2,7 @@
  *                 float Ka, Kd, Ks, Kn, Kb, Fr, Ft; color specularcolor;   [model "hair", hair.c's defaults]
  *                 float roughness = .1;                                    [model "plastic": Ka 1 Kd .5 Ks .5]
  *                 string colormap = "", opacitymap = "", bumpmap = "";
- *                 float opacitychannel = 3, bumpchannel = 4, Km = .002;
+ *                 float opacitychannel = 3, bumpchannel = 4, Km = .002, groove = .6;
  *                 float srepeat = 1, trepeat = 1)
  *
  * The surface of a hair cluster: a generalized cylinder of a braid or twist
@@ -13,10 +13,13 @@
  * coil_texture_bump) displaces the surface along N by Km * height.
  *
  * model "hair": the thesis's hair model (hair.c) with T the direction in
- * which t grows on the surface, i.e. along the cylinder (its dP/dt, from
- * the grid's differences of P, s and t). The bumped normal tilts T
- * (T - (T.N')N'), which shows the strands' waves along the cluster.
- * model "plastic": RenderMan's plastic with the bumped normal.
+ * which t grows on the surface, i.e. along the cylinder (dP/dt, from the
+ * grid's corners, made perpendicular to the smooth normal). The colour map
+ * tints all the reflected light (black hair shows its strands in its
+ * highlights), and the bump map's height darkens the grooves between
+ * strands by up to `groove` (the model has no normal to bump).
+ * model "plastic": RenderMan's plastic with the colour map on Cs and the
+ * bumped normal (Km).
  * Smooth against constant shading is the attribute ShadingInterpolation. */
 #include <math.h>
 #include <stdio.h>
@@ -36,7 +39,7 @@ typedef struct cluster_params {
     /* Copied: the parameter list does not outlive bind(). */
     char colormap[COIL_CLUSTER_NAME_MAX], opacitymap[COIL_CLUSTER_NAME_MAX], bumpmap[COIL_CLUSTER_NAME_MAX];
     int opacity_channel, bump_channel;
-    float Km, srepeat, trepeat;
+    float Km, groove, srepeat, trepeat;
 } cluster_params;
 
 static coil_status read_channel(const coil_param_list *params, const char *name, int *channel, char *err,
@@ -98,33 +101,41 @@ static coil_status cluster_bind(void *instance, const coil_param_list *params, c
     m->opacity_channel = 3;
     m->bump_channel = 4;
     m->Km = 0.002f;
+    m->groove = 0.6f;
     m->srepeat = m->trepeat = 1.0f;
     if (st == COIL_OK) st = read_channel(params, "opacitychannel", &m->opacity_channel, err, errlen);
     if (st == COIL_OK) st = read_channel(params, "bumpchannel", &m->bump_channel, err, errlen);
     if (st == COIL_OK) st = coil_shader_read_float(params, "Km", &m->Km, err, errlen);
+    if (st == COIL_OK) st = coil_shader_read_float(params, "groove", &m->groove, err, errlen);
+    if (st == COIL_OK && !(m->groove >= 0.0f && m->groove <= 1.0f)) {
+        snprintf(err, errlen, "groove must be in 0..1, got %g", (double)m->groove);
+        st = COIL_ERROR_INPUT;
+    }
     if (st == COIL_OK) st = coil_shader_read_positive(params, "srepeat", &m->srepeat, err, errlen);
     if (st == COIL_OK) st = coil_shader_read_positive(params, "trepeat", &m->trepeat, err, errlen);
     return st;
 }
 
-/* dP/dt at every grid point from the differences to the next point along
- * u and v (the previous one at the last column or row): with
- * dP_u = P_s ds_u + P_t dt_u and dP_v likewise, eliminating P_s gives
- * P_t ~ ds_v dP_u - ds_u dP_v (up to sign, which the hair model ignores). */
-static void t_direction(const coil_shading_grid *g, const float *s, coil_vec3 *T)
+/* dP/dt over a grid from three of its corners: with dP_u = P_s ds_u +
+ * P_t dt_u and dP_v likewise, eliminating P_s gives
+ * P_t ~ ds_v dP_u - ds_u dP_v (up to sign, which the hair model ignores).
+ * On a triangle P and (s, t) are both linear, so this is exact and the same
+ * everywhere; the corner triple with the larger result is used, because a
+ * piece of a triangle collapses to a point along its far edge. */
+static coil_vec3 grid_t_direction(const coil_shading_grid *g, const float *s)
 {
     const int nu = g->nu, nv = g->nv;
-    for (int j = 0; j < nv; j++)
-        for (int i = 0; i < nu; i++) {
-            int k = j * nu + i;
-            int ku = nu > 1 ? (i + 1 < nu ? k + 1 : k - 1) : k, kv = nv > 1 ? (j + 1 < nv ? k + nu : k - nu) : k;
-            float su = s[ku] - s[k], sv = s[kv] - s[k];
-            coil_vec3 pu = v3_sub(g->P[ku], g->P[k]), pv = v3_sub(g->P[kv], g->P[k]);
-            coil_vec3 t = v3_sub(v3_scale(pu, sv), v3_scale(pv, su));
-            /* s does not change across this grid (a degenerate piece):
-             * fall back on the parametric direction. */
-            T[k] = v3_dot(t, t) > 0.0f ? t : g->dPdv[k];
-        }
+    const int c00 = 0, c10 = nu - 1, c01 = (nv - 1) * nu, c11 = nv * nu - 1;
+    const int triples[2][3] = {{c00, c10, c01}, {c11, c01, c10}};
+    coil_vec3 best = {0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < 2; k++) {
+        int o = triples[k][0], a = triples[k][1], b = triples[k][2];
+        float su = s[a] - s[o], sv = s[b] - s[o];
+        coil_vec3 pu = v3_sub(g->P[a], g->P[o]), pv = v3_sub(g->P[b], g->P[o]);
+        coil_vec3 t = v3_sub(v3_scale(pu, sv), v3_scale(pv, su));
+        if (v3_dot(t, t) > v3_dot(best, best)) best = t;
+    }
+    return best;
 }
 
 static void cluster_shade(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env)
@@ -141,13 +152,18 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
     /* Without lights (the depth passes of shadow maps) only the opacity
      * matters: colour and bump are skipped. */
     const int lit = coil_light_count(env) > 0;
+    coil_color *Cmap = NULL;
     if (m->colormap[0] && lit) {
-        coil_color *Cs = coil_scratch_color(env, 3);
+        Cmap = coil_scratch_color(env, 3);
         coil_texture_options opt;
         coil_texture_options_init(&opt);
-        coil_texture_color(coil_texture_find(env, m->colormap), &opt, grid, s, t, Cs);
-        for (int k = 0; k < n; k++) Cs[k] = rgb_mul(Cs[k], grid->Cs[k]);
-        g.Cs = Cs;
+        opt.fill = 1.0f;
+        coil_texture_color(coil_texture_find(env, m->colormap), &opt, grid, s, t, Cmap);
+        if (m->plastic) {
+            coil_color *Cs = coil_scratch_color(env, 5);
+            for (int k = 0; k < n; k++) Cs[k] = rgb_mul(Cmap[k], grid->Cs[k]);
+            g.Cs = Cs;
+        }
     }
     if (m->opacitymap[0]) {
         coil_color *Os = coil_scratch_color(env, 4);
@@ -160,7 +176,16 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         g.Os = Os;
     }
     coil_vec3 *Nb = NULL;
-    if (m->bumpmap[0] && m->Km != 0.0f && lit) {
+    float *height = NULL;
+    if (m->bumpmap[0] && !m->plastic && m->groove > 0.0f && lit) {
+        height = coil_scratch_float(env, 4);
+        coil_texture_options opt;
+        coil_texture_options_init(&opt);
+        opt.first_channel = m->bump_channel;
+        opt.fill = 1.0f;
+        coil_texture_float(coil_texture_find(env, m->bumpmap), &opt, grid, s, t, height);
+    }
+    if (m->bumpmap[0] && m->plastic && m->Km != 0.0f && lit) {
         Nb = coil_scratch_vec3(env, 4);
         coil_texture_options opt;
         coil_texture_options_init(&opt);
@@ -188,16 +213,32 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
             grid->Ci[k] = rgb_mul(g.Os[k], c);
         }
     } else {
+        /* T is dP/dt made perpendicular to the (smooth, maybe bumped)
+         * normal: it then turns smoothly along a bending tube instead of
+         * jumping at every ring, and the bump map tilts it. No s change
+         * across the grid (a degenerate piece) falls back on dPdv. */
         coil_vec3 *T = coil_scratch_vec3(env, 3);
-        t_direction(grid, s, T);
-        if (Nb)
-            for (int k = 0; k < n; k++) {
-                coil_vec3 nb = Nb[k];
-                T[k] = v3_sub(T[k], v3_scale(nb, v3_dot(T[k], nb) / fmaxf(v3_dot(nb, nb), 1e-30f)));
-            }
+        coil_vec3 t0 = grid_t_direction(grid, s);
+        const coil_vec3 *Nn = grid->N;
+        for (int k = 0; k < n; k++) {
+            coil_vec3 t = v3_dot(t0, t0) > 0.0f ? t0 : grid->dPdv[k], nb = Nn[k];
+            T[k] = v3_sub(t, v3_scale(nb, v3_dot(t, nb) / fmaxf(v3_dot(nb, nb), 1e-30f)));
+        }
         g.Ci = grid->Ci;
         g.Oi = grid->Oi;
         coil_hair_model_shade(&m->hair, &g, env, T);
+        /* Black hair shows its strands in the highlights, which the model
+         * keeps free of Cs: the colour map tints all reflected light. */
+        if (Cmap)
+            for (int k = 0; k < n; k++) grid->Ci[k] = rgb_mul(grid->Ci[k], Cmap[k]);
+        /* The strands' round cross-sections as light lost in the grooves
+         * between them: Kajiya-Kay has no normal for a bump to tilt, and
+         * tilting T by the bumped normal bands the tube at its rings. */
+        if (height)
+            for (int k = 0; k < n; k++) {
+                float h = height[k] < 0.0f ? 0.0f : height[k] > 1.0f ? 1.0f : height[k];
+                grid->Ci[k] = rgb_scale(grid->Ci[k], 1.0f - m->groove * (1.0f - h));
+            }
     }
     for (int k = n; k < grid->count; k++) {
         grid->Ci[k] = (coil_color){0.0f, 0.0f, 0.0f};

@@ -344,6 +344,7 @@ static const standard_decl standard_decls[] = {
     {"opacitychannel", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
     {"bumpchannel", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
     {"Km", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"groove", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"srepeat", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"trepeat", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
 };
