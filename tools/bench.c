@@ -14,6 +14,9 @@
  *            segments) from scenes/straight_sample.coil, four modes, with
  *            and without the head (run from the repository root, or set
  *            COIL_SOURCE_ROOT)
+ *   braids   scenes/twists.coil against the demo (time and ratio), and the
+ *            thesis's figs 6.15, 6.17 (smooth and constant) and 6.19 from
+ *            scenes/braid_sample.coil: triangles, times, R^2 of a line
  */
 #include <math.h>
 #include <stdio.h>
@@ -361,11 +364,11 @@ static void bench_shadows(const bench_args *a)
 
 /* scenes/straight_sample.coil, read once; each configuration is a copy with
  * its marked lines replaced. */
-static char *read_sample(void)
+static char *read_sample_file(const char *file)
 {
     const char *root = getenv("COIL_SOURCE_ROOT");
     char path[4096];
-    snprintf(path, sizeof path, "%s%sscenes/straight_sample.coil", root ? root : "", root ? "/" : "");
+    snprintf(path, sizeof path, "%s%s%s", root ? root : "", root ? "/" : "", file);
     FILE *f = fopen(path, "rb");
     if (!f) {
         fprintf(stderr, "coil-bench: cannot open %s (run from the repository root or set COIL_SOURCE_ROOT)\n", path);
@@ -384,6 +387,8 @@ static char *read_sample(void)
     return text;
 }
 
+static char *read_sample(void) { return read_sample_file("scenes/straight_sample.coil"); }
+
 /* Replaces the first `from` in text (which must be there) by `to`, in place
  * (text has room: replacements here are never longer by more than 16 bytes
  * than the caller allowed for). */
@@ -391,7 +396,7 @@ static void replace_once(char *text, size_t cap, const char *from, const char *t
 {
     char *at = strstr(text, from);
     if (!at) {
-        fprintf(stderr, "coil-bench: scenes/straight_sample.coil has no '%s'\n", from);
+        fprintf(stderr, "coil-bench: the sample scene has no '%s'\n", from);
         exit(1);
     }
     size_t lf = strlen(from), lt = strlen(to), rest = strlen(at + lf);
@@ -479,6 +484,137 @@ static void bench_sweeps(const bench_args *a)
     free(sample);
 }
 
+
+/* ---- braids and twists: thesis figs 6.15, 6.17, 6.19 and the twists scene -- */
+
+/* Loads scene text (its textures registered in ctx) or exits. */
+static coil_scene *load_text(coil_context *ctx, const char *text, const char *name)
+{
+    coil_scene *scene = NULL;
+    if (coil_scene_load_string(ctx, text, name, NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s: %s\n", name, coil_context_error(ctx));
+        exit(1);
+    }
+    return scene;
+}
+
+/* The triangles of the scene's meshes after the first `skip` primitives. */
+static long long scene_triangles(const coil_scene *scene)
+{
+    long long n = 0;
+    for (int i = 0; i < scene->nprims; i++)
+        if (scene->prims[i].kind == COIL_PRIM_MESH && scene->prims[i].attr->hair) n += scene->prims[i].u.mesh->ntris;
+    return n;
+}
+
+/* Least squares line through (x, y): R^2 of the fit. */
+static double r_squared(const double *x, const double *y, int n)
+{
+    double mx = 0, my = 0, sxx = 0, sxy = 0, syy = 0;
+    for (int i = 0; i < n; i++) mx += x[i] / n, my += y[i] / n;
+    for (int i = 0; i < n; i++) {
+        sxx += (x[i] - mx) * (x[i] - mx);
+        sxy += (x[i] - mx) * (y[i] - my);
+        syy += (y[i] - my) * (y[i] - my);
+    }
+    return sxx > 0 && syy > 0 ? sxy * sxy / (sxx * syy) : 1.0;
+}
+
+/* One sample-scene configuration: its median time and triangle count. */
+static double braid_seconds(const char *sample, const char *from[], const char *to[], int nrep, int runs,
+                            long long *triangles)
+{
+    size_t cap = strlen(sample) + 1024;
+    char *text = malloc(cap);
+    if (!text) exit(1);
+    memcpy(text, sample, strlen(sample) + 1);
+    for (int k = 0; k < nrep; k++) replace_once(text, cap, from[k], to[k]);
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = load_text(ctx, text, "braid_sample");
+    free(text);
+    *triangles = scene_triangles(scene);
+    double t[8];
+    for (int i = 0; i < runs; i++) t[i] = render_once(ctx, scene, 1).seconds_total;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return median(t, runs);
+}
+
+static void braid_sweep(const char *sample, const char *title, const char *what, const int *values, int nvalues,
+                        const char *from, const char *fmt, int constant_too, int twist, int runs)
+{
+    printf("          %s\n  %-7s triangles  smooth (s)%s\n", title, what, constant_too ? "  constant (s)" : "");
+    double x[16], ys[16], yc[16];
+    for (int k = 0; k < nvalues; k++) {
+        char to[128];
+        snprintf(to, sizeof to, fmt, values[k]);
+        const char *f[3] = {from, "HairBraid \"curves\"", "ShadingInterpolation \"smooth\""};
+        const char *t[3] = {to, twist ? "HairTwist \"curves\"" : "HairBraid \"curves\"", "ShadingInterpolation \"constant\""};
+        long long tris = 0;
+        if (twist) {
+            /* a twist's wisps are round: no flatness */
+            f[1] = "\"flatness\" 2 ";
+            t[1] = "";
+        }
+        ys[k] = braid_seconds(sample, f, t, 2, runs, &tris);
+        x[k] = (double)tris;
+        printf("  %6d  %9lld  %9.3f", values[k], tris, ys[k]);
+        if (constant_too) {
+            yc[k] = braid_seconds(sample, f, t, 3, runs, &tris);
+            printf("  %9.3f (%+.1f%%)", yc[k], 100.0 * (ys[k] / yc[k] - 1.0));
+        }
+        printf("\n");
+        fflush(stdout);
+    }
+    printf("          linear in %s: R^2 %.3f smooth", what, r_squared(x, ys, nvalues));
+    if (constant_too) printf(", %.3f constant", r_squared(x, yc, nvalues));
+    printf(" (target >= 0.98)\n");
+}
+
+static void bench_braids(const bench_args *a)
+{
+    int runs = a->quick ? 1 : 3;
+    /* The twists scene against the demo, turn about, medians and ratio. */
+    char *twists = read_sample_file("scenes/twists.coil");
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = load_text(ctx, twists, "twists");
+    free(twists);
+    coil_context *dctx = coil_context_new();
+    coil_scene *demo = load_demo(dctx, 0, 0);
+    double tt[8], td[8], ratio[8];
+    coil_render_stats st = {0};
+    for (int i = 0; i < runs; i++) {
+        st = render_once(ctx, scene, 1);
+        tt[i] = st.seconds_total;
+        td[i] = render_once(dctx, demo, 1).seconds_total;
+        ratio[i] = tt[i] / td[i];
+    }
+    long long tris = scene_triangles(scene);
+    printf("braids  : scenes/twists.coil %dx%d, %dx%d samples, shadows, 1 thread: %.3f s, demo %.3f s, ratio %.2f "
+           "(medians of %d; targets <= 1.5 s, about 2.6x)\n",
+           scene->options.xres, scene->options.yres, scene->options.xsamples, scene->options.ysamples, median(tt, runs),
+           median(td, runs), median(ratio, runs), runs);
+    printf("          %lld cluster triangles, %llu grids, %llu micropolygons, %llu shaded points\n", tris,
+           (unsigned long long)st.grids, (unsigned long long)st.micropolygons, (unsigned long long)st.shaded_points);
+    coil_scene_free(demo);
+    coil_context_free(dctx);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+
+    char *sample = read_sample_file("scenes/braid_sample.coil");
+    int clusters[6] = {1, 2, 3, 4, 5, 6}, segments[6] = {1, 2, 3, 4, 5, 6}, sides[7] = {2, 3, 4, 5, 6, 7, 8};
+    int nq = a->quick ? 3 : 0;
+    braid_sweep(sample, "fig 6.15: 4 braids of c clusters (8 sides, 4 segments: 1,024 triangles per cluster)", "clusters",
+                clusters, nq ? nq : 6, "HairBraid \"curves\" 3", "HairBraid \"curves\" %d", 0, 0, runs);
+    braid_sweep(sample, "fig 6.17: 4 3-cluster braids, n segments between control points (n x 768 triangles each)", "segs",
+                segments, nq ? nq : 6, "\"segments\" 4\n", "\"segments\" %d\n", 1, 0, runs);
+    braid_sweep(sample, "fig 6.19: 4 3-cluster twists of s sides, 4 segments (s x 576 triangles each)", "sides", sides,
+                nq ? nq : 7, "\"sides\" 8 ", "\"sides\" %d ", 0, 1, runs);
+    free(sample);
+}
+
 typedef struct bench {
     const char *name;
     void (*run)(const bench_args *);
@@ -492,6 +628,7 @@ static const bench benches[] = {
     {"shadows", bench_shadows},
     {"aa", bench_antialiasing},
     {"sweeps", bench_sweeps},
+    {"braids", bench_braids},
 };
 
 int main(int argc, char **argv)
@@ -501,7 +638,7 @@ int main(int argc, char **argv)
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|sweeps]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|sweeps|braids]\n");
             return 2;
         }
     }
