@@ -151,9 +151,8 @@ static coil_status make_map(coil_parser *p, const coil_request *req, coil_vec3 c
 
 /* ---- emitting a mesh ----------------------------------------------------------- */
 
-/* Adds the mesh as PointsPolygons would, placed by the HairBegin transform
- * and marked as hair (it goes into the hair shadow maps); the graphics
- * state is as before afterwards. */
+/* Adds the mesh as PointsPolygons would, placed and marked as hair as
+ * HairEmit's strands are. */
 static coil_status add_mesh(coil_parser *p, const coil_request *req, const coil_hair_view *v, const coil_hair_mesh *m,
                             int vertex_colour)
 {
@@ -173,21 +172,10 @@ static coil_status add_mesh(coil_parser *p, const coil_request *req, const coil_
         in.Cs.data = (const float *)m->Cs;
         in.Cs.storage = COIL_CLASS_VERTEX;
     }
-    coil_state *s = &p->state;
-    coil_mat4 ctm = s->cur.ctm;
-    int hair = s->cur.attr.hair;
-    const coil_attributes *snapshot = s->cur.snapshot;
-    s->cur.ctm = v->ctm;
-    if (!hair) {
-        s->cur.attr.hair = 1;
-        coil_state_touch(s);
-    }
-    coil_status st = coil_state_add_mesh(s, &in, req->name);
-    s->cur.ctm = ctm;
-    if (!hair) {
-        s->cur.attr.hair = 0;
-        s->cur.snapshot = snapshot;
-    }
+    coil_hair_placement saved;
+    coil_hair_place_begin(&p->state, v->ctm, &saved);
+    coil_status st = coil_state_add_mesh(&p->state, &in, req->name);
+    coil_hair_place_end(&p->state, &saved);
     return st == COIL_OK ? st : coil_parse_error_ctx(p, req->line, req->col, st, req->name);
 }
 

@@ -292,6 +292,27 @@ coil_status coil_hair_block_view(coil_parser *p, const coil_request *req, coil_h
 
 void coil_hair_block_set_curves(coil_parser *p, coil_hair_curves *curves) { replace_curves(p->state.hair, curves); }
 
+void coil_hair_place_begin(coil_state *s, coil_mat4 ctm, coil_hair_placement *saved)
+{
+    saved->ctm = s->cur.ctm;
+    saved->hair = s->cur.attr.hair;
+    saved->snapshot = s->cur.snapshot;
+    s->cur.ctm = ctm;
+    if (!saved->hair) {
+        s->cur.attr.hair = 1;
+        coil_state_touch(s);
+    }
+}
+
+void coil_hair_place_end(coil_state *s, const coil_hair_placement *saved)
+{
+    s->cur.ctm = saved->ctm;
+    if (!saved->hair) {
+        s->cur.attr.hair = 0;
+        s->cur.snapshot = saved->snapshot; /* still the snapshot of the unchanged attributes */
+    }
+}
+
 /* Keeps every point outside the head after a step that moved points. */
 static void collide(coil_hair_block *b)
 {
@@ -885,21 +906,10 @@ static coil_status add_strands(coil_parser *p, const coil_request *req, const co
         in.Cs.data = (const float *)strands->Cs;
         in.Cs.storage = COIL_CLASS_UNIFORM;
     }
-    coil_state *s = &p->state;
-    coil_mat4 ctm = s->cur.ctm;
-    int hair = s->cur.attr.hair;
-    const coil_attributes *snapshot = s->cur.snapshot;
-    s->cur.ctm = b->ctm;
-    if (!hair) {
-        s->cur.attr.hair = 1;
-        coil_state_touch(s);
-    }
-    coil_status st = coil_state_add_curves(s, &in, req->name);
-    s->cur.ctm = ctm;
-    if (!hair) {
-        s->cur.attr.hair = 0;
-        s->cur.snapshot = snapshot; /* still the snapshot of the unchanged attributes */
-    }
+    coil_hair_placement saved;
+    coil_hair_place_begin(&p->state, b->ctm, &saved);
+    coil_status st = coil_state_add_curves(&p->state, &in, req->name);
+    coil_hair_place_end(&p->state, &saved);
     return st == COIL_OK ? st : coil_parse_error_ctx(p, req->line, req->col, st, req->name);
 }
 

@@ -34,6 +34,17 @@ typedef struct coil_hair_view {
     float offset;
 } coil_hair_view;
 
+/* Hair a block emits is placed by the HairBegin transform and marked as
+ * hair (it goes into the hair shadow maps): begin sets that up in the
+ * graphics state, end puts the state back as it was. */
+typedef struct coil_hair_placement {
+    coil_mat4 ctm;
+    int hair;
+    const coil_attributes *snapshot;
+} coil_hair_placement;
+void coil_hair_place_begin(coil_state *state, coil_mat4 ctm, coil_hair_placement *saved);
+void coil_hair_place_end(coil_state *state, const coil_hair_placement *saved);
+
 /* Fails (at req) outside a hair block, as every hair request does. */
 coil_status coil_hair_block_view(struct coil_parser *p, const struct coil_request *req, coil_hair_view *view);
 /* Gives the block new curves (taken over; *curves is zeroed). */
