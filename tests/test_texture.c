@@ -16,58 +16,9 @@
 #include "image/image.h"
 #include "scene/scene.h"
 #include "texture/texture.h"
+#include "test_dir.h"
 
 /* ---- helpers ---------------------------------------------------------- */
-
-typedef struct test_dir {
-    char path[256];
-} test_dir;
-
-static int make_dir(void **state)
-{
-    test_dir *dir = calloc(1, sizeof *dir);
-    assert_non_null(dir);
-    const char *tmp = getenv("TMPDIR");
-    snprintf(dir->path, sizeof dir->path, "%s/coil-texture-XXXXXX", tmp && tmp[0] ? tmp : "/tmp");
-    assert_non_null(mkdtemp(dir->path));
-    *state = dir;
-    return 0;
-}
-
-static int remove_dir(void **state)
-{
-    test_dir *dir = *state;
-    DIR *d = opendir(dir->path);
-    if (d) {
-        struct dirent *e;
-        char file[600];
-        while ((e = readdir(d)) != NULL) {
-            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0) continue;
-            snprintf(file, sizeof file, "%s/%s", dir->path, e->d_name);
-            unlink(file);
-        }
-        closedir(d);
-    }
-    rmdir(dir->path);
-    free(dir);
-    return 0;
-}
-
-static void dir_file(const test_dir *dir, const char *name, char *out, size_t len)
-{
-    snprintf(out, len, "%s/%s", dir->path, name);
-}
-
-static int files_in(const test_dir *dir)
-{
-    int n = 0;
-    DIR *d = opendir(dir->path);
-    struct dirent *e;
-    while (d && (e = readdir(d)) != NULL)
-        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) n++;
-    if (d) closedir(d);
-    return n;
-}
 
 /* A one-channel texture whose every level holds its level number. */
 static coil_texture *level_texture(int size)
@@ -419,6 +370,36 @@ static void bump_tilts_the_normal_down_the_slope(void **state)
     coil_texture_free(tex);
 }
 
+static void grid_lookups_take_the_footprint_from_neighbours(void **state)
+{
+    (void)state;
+    /* Points 0.25 apart in s and t on a 256-texel texture: 64 texels, level
+     * 6; coordinates scaled by 1/16 (a texture tiled the other way) are 4
+     * texels apart: level 2. The last row and column use the previous
+     * neighbour, so every point agrees. */
+    coil_texture *tex = level_texture(256);
+    plane_grid p;
+    plane_init(&p, 1.0f);
+    coil_texture_options opt;
+    coil_texture_options_init(&opt);
+    float out[9], s[9], t[9];
+    coil_texture_float(tex, &opt, &p.g, NULL, NULL, out);
+    for (int k = 0; k < 9; k++) assert_near(out[k], 6.0, 1e-4);
+    for (int k = 0; k < 9; k++) {
+        s[k] = p.s[k] / 16.0f;
+        t[k] = p.t[k] / 16.0f;
+    }
+    coil_texture_float(tex, &opt, &p.g, s, t, out);
+    for (int k = 0; k < 9; k++) assert_near(out[k], 2.0, 1e-4);
+    /* The colour lookup writes fill beyond the texture's one channel. */
+    coil_color c[9];
+    opt.fill = 0.5f;
+    coil_texture_color(tex, &opt, &p.g, s, t, c);
+    assert_near(c[4].r, 2.0, 1e-4);
+    assert_near(c[4].g, 0.5, 0);
+    coil_texture_free(tex);
+}
+
 static void tangent_map_gives_unit_vectors_in_the_surface_frame(void **state)
 {
     (void)state;
@@ -468,7 +449,7 @@ static void tiled_mip_exr_round_trip(void **state)
     coil_texture_build_levels(tex, NULL);
     char err[512] = "";
     assert_int_equal(coil_texture_write_exr(tex, path, err, sizeof err), COIL_OK);
-    assert_int_equal(files_in(dir), 1); /* no temporary left behind */
+    assert_int_equal(count_entries(dir, NULL, 0), 1); /* no temporary left behind */
 
     /* OpenEXR itself sees a tiled file in its mip-map level mode. */
     exr_context_t ctx;
@@ -597,8 +578,14 @@ static void bad_texture_files_give_clear_errors(void **state)
     assert_int_equal(coil_texture_open(ctx, cut, NULL), COIL_ERROR_INPUT);
     assert_non_null(strstr(coil_context_error(ctx), "corrupt"));
 
-    /* Not an image at all. */
+    /* Not an image at all, and not a file. */
+    f = fopen(junk, "wb");
+    fputs("plain text, not an image\n", f);
+    fclose(f);
+    assert_int_equal(coil_texture_open(ctx, junk, NULL), COIL_ERROR_INPUT);
+    assert_non_null(strstr(coil_context_error(ctx), "not a PNG or OpenEXR file"));
     assert_int_equal(coil_texture_open(ctx, dir->path, NULL), COIL_ERROR_INPUT);
+    assert_non_null(strstr(coil_context_error(ctx), "not a regular file"));
     coil_context_free(ctx);
 }
 
@@ -775,6 +762,7 @@ int main(void)
         cmocka_unit_test(options_from_parameters),
         cmocka_unit_test(grazing_checkerboard_does_not_alias),
         cmocka_unit_test(bump_tilts_the_normal_down_the_slope),
+        cmocka_unit_test(grid_lookups_take_the_footprint_from_neighbours),
         cmocka_unit_test(tangent_map_gives_unit_vectors_in_the_surface_frame),
         cmocka_unit_test_setup_teardown(tiled_mip_exr_round_trip, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(make_texture_from_png, make_dir, remove_dir),
