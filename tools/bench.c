@@ -524,6 +524,19 @@ static double r_squared(const double *x, const double *y, int n)
     return sxx > 0 && syy > 0 ? sxy * sxy / (sxx * syy) : 1.0;
 }
 
+/* CPU seconds (user + system) of this process over one render at 1 thread:
+ * on a shared, oversubscribed machine wall-clock time measures the other
+ * jobs, while the renderer's own work is what the sweeps compare. */
+static double render_cpu_seconds(coil_context *ctx, const coil_scene *scene)
+{
+    struct rusage r0, r1;
+    getrusage(RUSAGE_SELF, &r0);
+    render_once(ctx, scene, 1);
+    getrusage(RUSAGE_SELF, &r1);
+    return (double)(r1.ru_utime.tv_sec - r0.ru_utime.tv_sec) + 1e-6 * (double)(r1.ru_utime.tv_usec - r0.ru_utime.tv_usec) +
+           (double)(r1.ru_stime.tv_sec - r0.ru_stime.tv_sec) + 1e-6 * (double)(r1.ru_stime.tv_usec - r0.ru_stime.tv_usec);
+}
+
 /* One sample-scene configuration: its median time and triangle count. */
 static double braid_seconds(const char *sample, const char *from[], const char *to[], int nrep, int runs,
                             long long *triangles)
@@ -539,7 +552,7 @@ static double braid_seconds(const char *sample, const char *from[], const char *
     free(text);
     *triangles = scene_triangles(scene);
     double t[8];
-    for (int i = 0; i < runs; i++) t[i] = render_once(ctx, scene, 1).seconds_total;
+    for (int i = 0; i < runs; i++) t[i] = render_cpu_seconds(ctx, scene);
     coil_scene_free(scene);
     coil_context_free(ctx);
     return median(t, runs);
@@ -548,7 +561,8 @@ static double braid_seconds(const char *sample, const char *from[], const char *
 static void braid_sweep(const char *sample, const char *title, const char *what, const int *values, int nvalues,
                         const char *from, const char *fmt, int constant_too, int twist, int runs)
 {
-    printf("          %s\n  %-7s triangles  smooth (s)%s\n", title, what, constant_too ? "  constant (s)" : "");
+    printf("          %s; CPU seconds, medians of %d\n  %-7s triangles  smooth (s)%s\n", title, runs, what,
+           constant_too ? "  constant (s)" : "");
     double x[16], ys[16], yc[16];
     for (int k = 0; k < nvalues; k++) {
         char to[128];
@@ -590,17 +604,17 @@ static void bench_braids(const bench_args *a)
     double tt[8], td[8], ratio[8];
     coil_render_stats st = {0};
     for (int i = 0; i < runs; i++) {
-        st = render_once(ctx, scene, 1);
-        tt[i] = st.seconds_total;
-        td[i] = render_once(dctx, demo, 1).seconds_total;
+        tt[i] = render_cpu_seconds(ctx, scene);
+        td[i] = render_cpu_seconds(dctx, demo);
         ratio[i] = tt[i] / td[i];
     }
+    st = render_once(ctx, scene, 1);
     long long tris = scene_triangles(scene);
     printf("braids  : scenes/twists.coil %dx%d, %dx%d samples, shadows, 1 thread: %.3f s, demo %.3f s, ratio %.2f "
-           "(medians of %d; targets <= 1.5 s, about 2.6x)\n",
+           "(CPU seconds, medians of %d; targets <= 1.5 s, about 2.6x)\n",
            scene->options.xres, scene->options.yres, scene->options.xsamples, scene->options.ysamples, median(tt, runs),
            median(td, runs), median(ratio, runs), runs);
-    printf("          %lld cluster triangles, %llu grids, %llu micropolygons, %llu shaded points\n", tris,
+    printf("          %lld hair triangles (clusters and parting layer), %llu grids, %llu micropolygons, %llu shaded points\n", tris,
            (unsigned long long)st.grids, (unsigned long long)st.micropolygons, (unsigned long long)st.shaded_points);
     coil_scene_free(demo);
     coil_context_free(dctx);
