@@ -24,7 +24,7 @@
 #define COIL_CORNROW_MAX_POINTS 1000
 #define COIL_CORNROW_MAX_ROWS 10000
 /* Most guide points one request may lay (each is a bisection on the head). */
-#define COIL_CORNROW_MAX_TOTAL 200000
+#define COIL_CORNROW_MAX_TOTAL 50000
 
 typedef struct coil_head_map {
     coil_vec3 centre;
