@@ -14,6 +14,8 @@
 #ifndef COIL_SHADER_H
 #define COIL_SHADER_H
 
+#include <math.h>
+
 #include "coil.h"
 
 #ifdef __cplusplus
@@ -22,6 +24,38 @@ extern "C" {
 
 typedef struct { float x, y, z; } coil_vec3;
 typedef struct { float r, g, b; } coil_color;
+
+#define COIL_PI 3.14159265358979323846f
+
+/* ---- small maths for shaders (inline: nothing to link) ----------------- */
+
+static inline coil_vec3 coil_vec3_sub(coil_vec3 a, coil_vec3 b)
+{
+    coil_vec3 r = {a.x - b.x, a.y - b.y, a.z - b.z};
+    return r;
+}
+static inline coil_vec3 coil_vec3_scale(coil_vec3 a, float s)
+{
+    coil_vec3 r = {a.x * s, a.y * s, a.z * s};
+    return r;
+}
+static inline float coil_vec3_dot(coil_vec3 a, coil_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline float coil_vec3_length(coil_vec3 a) { return sqrtf(coil_vec3_dot(a, a)); }
+
+/* x^e for x >= 0: whole exponents up to 16 by multiplication (shaders'
+ * usual 2, 5, 10), others by powf. */
+static inline float coil_pow(float x, float e)
+{
+    int n = (int)e;
+    if ((float)n != e || n < 0 || n > 16) return powf(x, e);
+    float r = 1.0f, b = x;
+    while (n) {
+        if (n & 1) r *= b;
+        b *= b;
+        n >>= 1;
+    }
+    return r;
+}
 
 /* ---- parameters ------------------------------------------------------- */
 
@@ -50,12 +84,36 @@ typedef struct coil_param_list {
     int count;
 } coil_param_list;
 
-const coil_param *coil_param_find(const coil_param_list *list, const char *name);
-float coil_param_float(const coil_param_list *list, const char *name, float fallback);
-coil_color coil_param_color(const coil_param_list *list, const char *name, coil_color fallback);
+COIL_API const coil_param *coil_param_find(const coil_param_list *list, const char *name);
+COIL_API float coil_param_float(const coil_param_list *list, const char *name, float fallback);
+COIL_API coil_color coil_param_color(const coil_param_list *list, const char *name, coil_color fallback);
 /* Points, vectors and normals: the raw values as written, in shader space. */
-coil_vec3 coil_param_vec3(const coil_param_list *list, const char *name, coil_vec3 fallback);
-const char *coil_param_string(const coil_param_list *list, const char *name, const char *fallback);
+COIL_API coil_vec3 coil_param_vec3(const coil_param_list *list, const char *name, coil_vec3 fallback);
+COIL_API const char *coil_param_string(const coil_param_list *list, const char *name, const char *fallback);
+
+/* Checked readers for bind(). Each leaves *value as it is (the shader's
+ * default) when `name` is absent, and otherwise fails with COIL_ERROR_INPUT
+ * and a message naming the parameter in err when the value has the wrong
+ * type or count or is not a finite number. Integers count as floats; a
+ * single float is a grey colour. */
+COIL_API coil_status coil_shader_read_float(const coil_param_list *params, const char *name, float *value,
+                                            char *err, size_t errlen);
+/* As coil_shader_read_float, and the value must be > 0: NaN, zero and
+ * negative values fail with "NAME must be positive". */
+COIL_API coil_status coil_shader_read_positive(const coil_param_list *params, const char *name, float *value,
+                                               char *err, size_t errlen);
+COIL_API coil_status coil_shader_read_color(const coil_param_list *params, const char *name, coil_color *value,
+                                            char *err, size_t errlen);
+/* Points as written, in shader space (three floats). */
+COIL_API coil_status coil_shader_read_point(const coil_param_list *params, const char *name, coil_vec3 *value,
+                                            char *err, size_t errlen);
+/* intensity * lightcolor, the colour every standard light starts from. */
+COIL_API coil_status coil_shader_read_light_color(const coil_param_list *params, coil_color *value, char *err,
+                                                  size_t errlen);
+
+/* A point from shader space to camera space with the transform a light's
+ * bind() receives (row vectors, homogeneous divide; NULL is the identity). */
+COIL_API coil_vec3 coil_shader_point(const float shader_to_camera[4][4], coil_vec3 p);
 
 /* ---- grids ------------------------------------------------------------ */
 
@@ -87,31 +145,34 @@ enum {
 };
 
 /* Lights that shine on this grid. */
-int coil_light_count(const coil_shading_env *env);
+COIL_API int coil_light_count(const coil_shading_env *env);
 /* Flags (COIL_LIGHT_*) of light i. */
-unsigned coil_light_flags(const coil_shading_env *env, int i);
+COIL_API unsigned coil_light_flags(const coil_shading_env *env, int i);
 /* Evaluates light i over the grid. *L receives unit directions from each point
  * towards the light (zero for ambient lights), *Cl the light's colour there.
  * The arrays are scratch owned by env, valid until the next call. */
-unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_grid *grid,
+COIL_API unsigned coil_light_eval(const coil_shading_env *env, int i, const coil_shading_grid *grid,
                          const coil_vec3 **L, const coil_color **Cl);
 
 /* Scratch memory for a shader's own temporaries: count values, valid for the
  * current shade() call. slot 0..7 name distinct buffers. */
-coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot);
-coil_color *coil_scratch_color(const coil_shading_env *env, int slot);
-float *coil_scratch_float(const coil_shading_env *env, int slot);
+/* Points each scratch buffer (and each light's L and Cl) holds: a shader
+ * must not touch more than min(grid->count, coil_scratch_capacity(env)). */
+COIL_API int coil_scratch_capacity(const coil_shading_env *env);
+COIL_API coil_vec3 *coil_scratch_vec3(const coil_shading_env *env, int slot);
+COIL_API coil_color *coil_scratch_color(const coil_shading_env *env, int slot);
+COIL_API float *coil_scratch_float(const coil_shading_env *env, int slot);
 
 /* The RenderMan Shading Language built-ins, over a whole grid.
  * Nf: unit normals facing the viewer; V: unit vectors towards the viewer.
  * Results are written to out[count]. */
-void coil_ambient(const coil_shading_env *env, const coil_shading_grid *grid, coil_color *out);
-void coil_diffuse(const coil_shading_env *env, const coil_shading_grid *grid,
+COIL_API void coil_ambient(const coil_shading_env *env, const coil_shading_grid *grid, coil_color *out);
+COIL_API void coil_diffuse(const coil_shading_env *env, const coil_shading_grid *grid,
                   const coil_vec3 *Nf, coil_color *out);
-void coil_specular(const coil_shading_env *env, const coil_shading_grid *grid,
+COIL_API void coil_specular(const coil_shading_env *env, const coil_shading_grid *grid,
                    const coil_vec3 *Nf, const coil_vec3 *V, float roughness, coil_color *out);
 /* faceforward(normalize(N), I) and -normalize(I) for every point. */
-void coil_shading_normals(const coil_shading_grid *grid, coil_vec3 *Nf, coil_vec3 *V);
+COIL_API void coil_shading_normals(const coil_shading_grid *grid, coil_vec3 *Nf, coil_vec3 *V);
 
 /* ---- shader descriptors ----------------------------------------------- */
 
@@ -148,8 +209,8 @@ typedef struct coil_light_shader_desc {
 
 /* Register a shader under desc->name (a later one replaces an earlier one of
  * the same name). desc must outlive the context. */
-coil_status coil_register_surface_shader(coil_context *ctx, const coil_surface_shader_desc *desc);
-coil_status coil_register_light_shader(coil_context *ctx, const coil_light_shader_desc *desc);
+COIL_API coil_status coil_register_surface_shader(coil_context *ctx, const coil_surface_shader_desc *desc);
+COIL_API coil_status coil_register_light_shader(coil_context *ctx, const coil_light_shader_desc *desc);
 
 #ifdef __cplusplus
 }

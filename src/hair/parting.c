@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "util/vecmath.h"
 
 enum { STREAM_STRANDS = 101 };
@@ -250,12 +250,12 @@ void coil_strand_texture(const coil_strand_texture_params *p, float *out)
      * as height, and the highest strand at a pixel gives its colour. */
     for (size_t i = 0; i < n * (size_t)C; i++) out[i] = 0.0f;
     for (int k = 0; k < p->strands; k++) {
-        float rx = coil_hair_random(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 0);
-        float rw = coil_hair_random(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 1);
-        float rb = coil_hair_random(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 2);
-        float rc = coil_hair_random(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 3);
-        float rp = coil_hair_random(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 4);
-        float rq = coil_hair_random(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 5);
+        float rx = coil_random4(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 0);
+        float rw = coil_random4(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 1);
+        float rb = coil_random4(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 2);
+        float rc = coil_random4(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 3);
+        float rp = coil_random4(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 4);
+        float rq = coil_random4(p->seed, STREAM_STRANDS, (uint64_t)k, 0, 5);
         float centre = rx * (float)W;
         float hw = p->min_width + (p->max_width - p->min_width) * rw;
         float bright = 1.0f - p->brightness * rb;

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "hair/frames.h"
-#include "hair/hair_random.h"
+#include "util/random.h"
 #include "hair/polyline.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -118,7 +118,7 @@ coil_status coil_wisp_curves(const coil_hair_curves *guides, const coil_wisp_par
         float length = 0.0f;
         for (int i = 1; i < m; i++) length += v3_length(v3_sub(line[i], line[i - 1]));
         float phase = p->phase;
-        if (p->random_phase) phase += 360.0f * coil_hair_random(p->seed, COIL_HAIR_STREAM_PHASE, (uint64_t)g, 1, 0);
+        if (p->random_phase) phase += 360.0f * coil_random4(p->seed, COIL_HAIR_STREAM_PHASE, (uint64_t)g, 1, 0);
         for (int k = 0; k < p->curves; k++) {
             int c = g * p->curves + k;
             out->npoints[c] = m;

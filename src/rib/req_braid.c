@@ -9,8 +9,9 @@
  * HairEmit's strands.
  *
  * Parameters are read through one table per request (name, kind, bounds,
- * destination); unknown parameters are errors, and every count is bounded
- * and every size checked against the memory limit before allocating. */
+ * destination) by the checked reader (rib/params.h); unknown parameters are
+ * errors, and every count is bounded and every size checked against the
+ * memory limit before allocating. */
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -18,13 +19,17 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/error.h"
 #include "hair/control.h"
 #include "hair/cornrow.h"
 #include "hair/cylinder.h"
 #include "hair/parting.h"
 #include "hair/wisp.h"
-#include "scene/hair_requests.h"
-#include "scene/parser.h"
+#include "rib/diag.h"
+#include "rib/handlers.h"
+#include "rib/params.h"
+#include "rib/req_hair.h"
+#include "state/state.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -40,92 +45,53 @@ typedef struct spec {
     int *given;             /* optional: set to 1 when present */
 } spec;
 
-static coil_status fail(coil_parser *p, const coil_request *req, const char *param, coil_status st, const char *fmt,
-                        ...) __attribute__((format(printf, 5, 6)));
+#define fail(p, req, param, st, ...) coil_req_param_error(p, req, param, st, __VA_ARGS__)
 
-static coil_status fail(coil_parser *p, const coil_request *req, const char *param, coil_status st, const char *fmt,
-                        ...)
-{
-    char msg[COIL_ERROR_MAX];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    coil_source_pos at = {req->line, req->col};
-    if (param) at = coil_param_pos(req, param);
-    return coil_parse_error(p, at.line, at.col, st, "%s: %s", req->name, msg);
-}
-
-/* Reads every parameter of req through specs (n of them); any other
- * parameter is an error. Absent parameters keep their defaults. */
+/* Reads every parameter of req through specs (n of them) with the checked
+ * reader (rib/params.h); any other parameter is an error. Absent
+ * parameters keep their defaults. Integers above their bound are limits
+ * (COIL_ERROR_LIMIT: 10^8 segments), colours must not be negative, and
+ * number lists must have lo..hi values. */
 static coil_status read_specs(coil_parser *p, const coil_request *req, const spec *specs, int n)
 {
-    for (int i = 0; i < req->params.count; i++) {
-        const coil_param *prm = &req->params.items[i];
-        const spec *s = NULL;
-        for (int k = 0; k < n && !s; k++)
-            if (strcmp(specs[k].name, prm->name) == 0) s = &specs[k];
-        if (!s) {
-            char list[600] = "";
-            size_t len = 0;
-            for (int k = 0; k < n && len < sizeof list; k++)
-                len += (size_t)snprintf(list + len, sizeof list - len, "%s\"%s\"", k ? ", " : "", specs[k].name);
-            return fail(p, req, prm->name, COIL_ERROR_INPUT, "unknown parameter \"%s\" (it takes %s)", prm->name, list);
+    coil_param_spec rows[32];
+    const coil_param *lists[32];
+    if (n > 32) return coil_req_error(p, req, COIL_ERROR_INPUT, "too many parameters in a table");
+    for (int k = 0; k < n; k++) {
+        const spec *s = &specs[k];
+        coil_param_spec r = {.name = s->name, .dest = s->out, .given = s->given};
+        switch (s->kind) {
+        case SPEC_INT: {
+            const coil_param *prm = coil_request_param(req, s->name, NULL);
+            if (prm && prm->floats && prm->count == 1 && prm->floats[0] > s->hi)
+                return fail(p, req, s->name, COIL_ERROR_LIMIT, "\"%s\" must be an integer from %g to %g, got %g",
+                            s->name, s->lo, s->hi, (double)prm->floats[0]);
+            r.kind = COIL_SPEC_INT, r.lo = s->lo, r.hi = s->hi;
+            break;
         }
-        const char *name = s->name;
-        int want = s->kind == SPEC_VEC3 || s->kind == SPEC_COLOR ? 3 : 1;
-        if (s->kind == SPEC_STRING) {
-            if (prm->type != COIL_PARAM_STRING || prm->count != 1)
-                return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" needs one string", name);
-            *(const char **)s->out = prm->strings[0];
-        } else {
-            if (prm->type == COIL_PARAM_STRING || !prm->floats)
-                return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" should be numbers, not strings", name);
-            for (int k = 0; k < prm->count; k++)
-                if (!isfinite(prm->floats[k]))
-                    return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" must be finite", name);
-            if (s->kind == SPEC_FLOATS) {
-                if (prm->count < s->lo || prm->count > s->hi)
-                    return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" needs %g to %g numbers, got %d", name, s->lo,
-                                s->hi, prm->count);
-                *(const coil_param **)s->out = prm;
-            } else if (prm->count != want) {
-                return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" needs %d number%s, got %d", name, want,
-                            want == 1 ? "" : "s", prm->count);
-            } else {
-                double x = prm->floats[0];
-                switch (s->kind) {
-                case SPEC_INT:
-                    if (!(x >= s->lo && x <= s->hi) || x != floor(x))
-                        return fail(p, req, name, x > s->hi ? COIL_ERROR_LIMIT : COIL_ERROR_INPUT,
-                                    "\"%s\" must be an integer from %g to %g, got %g", name, s->lo, s->hi, x);
-                    *(int *)s->out = (int)x;
-                    break;
-                case SPEC_FLAG:
-                    if (x != 0.0 && x != 1.0)
-                        return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" must be 0 or 1, got %g", name, x);
-                    *(int *)s->out = x != 0.0;
-                    break;
-                case SPEC_FLOAT:
-                    if (!(x >= s->lo && x <= s->hi))
-                        return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" must be in %g..%g, got %g", name, s->lo,
-                                    s->hi, x);
-                    *(float *)s->out = (float)x;
-                    break;
-                case SPEC_VEC3:
-                    *(coil_vec3 *)s->out = v3(prm->floats[0], prm->floats[1], prm->floats[2]);
-                    break;
-                case SPEC_COLOR:
-                    if (prm->floats[0] < 0 || prm->floats[1] < 0 || prm->floats[2] < 0)
-                        return fail(p, req, name, COIL_ERROR_INPUT, "\"%s\" must not be negative", name);
-                    *(coil_color *)s->out = rgb(prm->floats[0], prm->floats[1], prm->floats[2]);
-                    break;
-                default:
-                    break;
-                }
-            }
+        case SPEC_FLOAT: r.kind = COIL_SPEC_FLOAT, r.bound = COIL_BOUND_RANGE, r.lo = s->lo, r.hi = s->hi; break;
+        case SPEC_FLAG: r.kind = COIL_SPEC_FLAG; break;
+        case SPEC_VEC3: r.kind = COIL_SPEC_VEC3; break;
+        case SPEC_COLOR: r.kind = COIL_SPEC_FLOATS, r.count = 3; break; /* coil_color is three floats */
+        case SPEC_STRING: r.kind = COIL_SPEC_STRING; break;
+        case SPEC_FLOATS: r.kind = COIL_SPEC_NUMBERS, r.dest = &lists[k], lists[k] = NULL; break;
         }
-        if (s->given) *s->given = 1;
+        rows[k] = r;
+    }
+    coil_status st = coil_read_params(p, req, NULL, rows, n, COIL_PARAMS_REFUSE);
+    if (st != COIL_OK) return st;
+    for (int k = 0; k < n; k++) {
+        const spec *s = &specs[k];
+        if (s->kind == SPEC_COLOR) {
+            const coil_color *c = s->out;
+            if (c->r < 0 || c->g < 0 || c->b < 0)
+                return fail(p, req, s->name, COIL_ERROR_INPUT, "\"%s\" must not be negative", s->name);
+        } else if (s->kind == SPEC_FLOATS && lists[k]) {
+            if (lists[k]->count < s->lo || lists[k]->count > s->hi)
+                return fail(p, req, s->name, COIL_ERROR_INPUT, "\"%s\" needs %g to %g numbers, got %d", s->name, s->lo,
+                            s->hi, lists[k]->count);
+            *(const coil_param **)s->out = lists[k];
+        }
     }
     return COIL_OK;
 }
@@ -153,7 +119,7 @@ static coil_status make_map(coil_parser *p, const coil_request *req, coil_vec3 c
 
 /* Adds the mesh as PointsPolygons would, placed and marked as hair as
  * HairEmit's strands are. */
-static coil_status add_mesh(coil_parser *p, const coil_request *req, const coil_hair_view *v, const coil_hair_mesh *m,
+static coil_status add_mesh(coil_parser *p, const coil_request *req, const coil_hair_block *b, const coil_hair_mesh *m,
                             int vertex_colour)
 {
     if (m->ntris == 0) return COIL_OK;
@@ -173,15 +139,15 @@ static coil_status add_mesh(coil_parser *p, const coil_request *req, const coil_
         in.Cs.storage = COIL_CLASS_VERTEX;
     }
     coil_hair_placement saved;
-    coil_hair_place_begin(&p->state, v->ctm, &saved);
+    coil_hair_place_begin(&p->state, b->ctm, &saved);
     coil_status st = coil_state_add_mesh(&p->state, &in, req->name);
     coil_hair_place_end(&p->state, &saved);
-    return st == COIL_OK ? st : coil_parse_error_ctx(p, req->line, req->col, st, req->name);
+    return coil_req_check(p, req, st);
 }
 
 /* ---- HairTexture ------------------------------------------------------------------ */
 
-COIL_HANDLER(coil_req_hair_texture)
+coil_status coil_req_hair_texture(coil_parser *p, const coil_request *req)
 {
     const char *kind = req->args[0].string, *name = req->args[1].string;
     if (!name[0]) return fail(p, req, NULL, COIL_ERROR_INPUT, "the texture needs a name");
@@ -211,7 +177,7 @@ COIL_HANDLER(coil_req_hair_texture)
         if ((st = coil_strand_texture_check(&tp, err, sizeof err)) != COIL_OK) return fail(p, req, NULL, st, "%s", err);
         width = tp.width, height = tp.height, channels = COIL_STRAND_TEXTURE_CHANNELS;
         if ((st = coil_check_memory(p->ctx, (double)width * height * channels * 4.0 * 2.0, req->name)) != COIL_OK)
-            return coil_parse_error_ctx(p, req->line, req->col, st, NULL);
+            return coil_req_check(p, req, st);
         pixels = coil_alloc((size_t)width * height * channels, sizeof *pixels);
         if (!pixels) return fail(p, req, NULL, COIL_ERROR_NOMEM, "out of memory");
         coil_strand_texture(&tp, pixels);
@@ -243,7 +209,7 @@ COIL_HANDLER(coil_req_hair_texture)
                         COIL_TEXTURE_MAX_SIZE);
         channels = 4;
         if ((st = coil_check_memory(p->ctx, (double)width * height * channels * 4.0 * 2.0, req->name)) != COIL_OK)
-            return coil_parse_error_ctx(p, req->line, req->col, st, NULL);
+            return coil_req_check(p, req, st);
         pixels = coil_alloc((size_t)width * height * channels, sizeof *pixels);
         if (!pixels) return fail(p, req, NULL, COIL_ERROR_NOMEM, "out of memory");
         coil_parting_texture(&pt, hair, softness, width, height, pixels);
@@ -252,15 +218,15 @@ COIL_HANDLER(coil_req_hair_texture)
     }
     st = coil_texture_register(p->ctx, name, width, height, channels, pixels, COIL_WRAP_PERIODIC, COIL_WRAP_PERIODIC);
     free(pixels);
-    return st == COIL_OK ? st : coil_parse_error_ctx(p, req->line, req->col, st, req->name);
+    return coil_req_check(p, req, st);
 }
 
 /* ---- HairCornrow ------------------------------------------------------------------- */
 
-COIL_HANDLER(coil_req_hair_cornrow)
+coil_status coil_req_hair_cornrow(coil_parser *p, const coil_request *req)
 {
-    coil_hair_view v;
-    coil_status st = coil_hair_block_view(p, req, &v);
+    coil_hair_block *b = NULL;
+    coil_status st = coil_hair_open_block(p, req, &b);
     if (st != COIL_OK) return st;
     coil_cornrow_params cp;
     coil_cornrow_params_defaults(&cp);
@@ -320,11 +286,11 @@ COIL_HANDLER(coil_req_hair_cornrow)
     char err[COIL_ERROR_MAX] = "";
     coil_hair_curves guides;
     size_t limit = coil_context_memory_limit(p->ctx);
-    st = by_map ? coil_cornrow_guides_uv(v.sdf, &map, uv0, uv1, rows, &cp, limit, &guides, err, sizeof err)
-                : coil_cornrow_guides(v.sdf, &map, s0, e0, rows, &cp, limit, &guides, err, sizeof err);
+    st = by_map ? coil_cornrow_guides_uv(&b->sdf, &map, uv0, uv1, rows, &cp, limit, &guides, err, sizeof err)
+                : coil_cornrow_guides(&b->sdf, &map, s0, e0, rows, &cp, limit, &guides, err, sizeof err);
     free(buf);
     if (st != COIL_OK) return fail(p, req, NULL, st, "%s", err);
-    coil_hair_block_set_curves(p, &guides);
+    coil_hair_replace_curves(b, &guides);
     return COIL_OK;
 }
 
@@ -332,15 +298,15 @@ COIL_HANDLER(coil_req_hair_cornrow)
 
 /* Straight guides along the head's normal at the cell centres that fall on
  * the scalp, attached to it as HairControlCurves attaches given points. */
-static coil_status cell_guides(coil_parser *p, const coil_request *req, const coil_hair_view *v,
+static coil_status cell_guides(coil_parser *p, const coil_request *req, coil_hair_block *b,
                                const coil_parting *pt, const coil_head_map *map, float length, int segments)
 {
     int n = coil_parting_cell_count(pt);
     size_t limit = coil_context_memory_limit(p->ctx);
     /* Each centre is looked up on the head and against every scalp triangle. */
-    if ((double)n * (v->scalp->ntris + 64.0) > MAX_CELL_WORK)
+    if ((double)n * (b->scalp.ntris + 64.0) > MAX_CELL_WORK)
         return fail(p, req, "cells", COIL_ERROR_LIMIT, "%d cells on a scalp of %d triangles are over coil's limit of %g tests",
-                    n, v->scalp->ntris, MAX_CELL_WORK);
+                    n, b->scalp.ntris, MAX_CELL_WORK);
     double bytes = (double)n * (2 * sizeof(float) + sizeof(int) + (segments + 1.0) * sizeof(coil_vec3));
     if (bytes > (double)limit) return fail(p, req, "cells", COIL_ERROR_LIMIT, "%d cells are over the memory limit", n);
     float *uv = coil_alloc((size_t)n * 2, sizeof *uv);
@@ -358,12 +324,12 @@ static coil_status cell_guides(coil_parser *p, const coil_request *req, const co
     for (int c = 0; c < n; c++) {
         float cu = uv[2 * c], cv = uv[2 * c + 1];
         coil_vec3 q, nrm, bary;
-        if (!coil_head_surface_point(v->sdf, map, coil_head_map_direction(map, cu, cv), &q, &nrm)) continue;
-        int tri = coil_scalp_closest(v->scalp, q, &bary);
+        if (!coil_head_surface_point(&b->sdf, map, coil_head_map_direction(map, cu, cv), &q, &nrm)) continue;
+        int tri = coil_scalp_closest(&b->scalp, q, &bary);
         if (tri < 0) continue;
-        coil_vec3 on = coil_scalp_point(v->scalp, tri, bary);
+        coil_vec3 on = coil_scalp_point(&b->scalp, tri, bary);
         if (v3_length(v3_sub(on, q)) > tolerance * v3_length(v3_sub(q, map->centre))) continue;
-        coil_vec3 root = on, dir = coil_scalp_normal(v->scalp, tri, bary);
+        coil_vec3 root = on, dir = coil_scalp_normal(&b->scalp, tri, bary);
         for (int j = 0; j <= segments; j++)
             P[kept * (segments + 1) + j] = v3_add(root, v3_scale(dir, length * (float)j / (float)segments));
         counts[kept++] = segments + 1;
@@ -374,25 +340,25 @@ static coil_status cell_guides(coil_parser *p, const coil_request *req, const co
     char err[COIL_ERROR_MAX] = "";
     coil_hair_curves guides;
     if (st == COIL_OK) {
-        st = coil_control_from_points(v->scalp, kept, counts, P, limit, &guides, err, sizeof err);
+        st = coil_control_from_points(&b->scalp, kept, counts, P, limit, &guides, err, sizeof err);
         if (st != COIL_OK) st = fail(p, req, NULL, st, "%s", err);
-        else coil_hair_block_set_curves(p, &guides);
+        else coil_hair_replace_curves(b, &guides);
     }
     free(counts), free(P);
     return st;
 }
 
-COIL_HANDLER(coil_req_hair_parting)
+coil_status coil_req_hair_parting(coil_parser *p, const coil_request *req)
 {
-    coil_hair_view v;
-    coil_status st = coil_hair_block_view(p, req, &v);
+    coil_hair_block *b = NULL;
+    coil_status st = coil_hair_open_block(p, req, &b);
     if (st != COIL_OK) return st;
     coil_parting pt;
     coil_parting_defaults(&pt);
     if (!coil_parting_kind_from_name(req->args[0].string, &pt.kind))
-        return coil_parse_error(p, req->args[0].line, req->args[0].col, COIL_ERROR_INPUT,
-                                "%s: unknown pattern \"%s\" (use \"squares\", \"diamonds\", \"hexagons\" or \"strips\")",
-                                req->name, req->args[0].string);
+        return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
+                                  "unknown pattern \"%s\" (use \"squares\", \"diamonds\", \"hexagons\" or \"strips\")",
+                                  req->args[0].string);
     coil_head_map map;
     coil_head_map_defaults(&map);
     coil_vec3 c = map.centre, a = map.axis, f = map.front;
@@ -413,17 +379,17 @@ COIL_HANDLER(coil_req_hair_parting)
     if (cells) pt.cells_u = (int)fminf(fmaxf(cells->floats[0], 0), 1e6f), pt.cells_v = (int)fminf(fmaxf(cells->floats[1], 0), 1e6f);
     char err[COIL_ERROR_MAX] = "";
     if ((st = coil_parting_check(&pt, err, sizeof err)) != COIL_OK) return fail(p, req, "cells", st, "%s", err);
-    if (!v.scalp) return fail(p, req, NULL, COIL_ERROR_INPUT, "no scalp yet (HairScalp selects it)");
+    if (!b->has_scalp) return fail(p, req, NULL, COIL_ERROR_INPUT, "no scalp yet (HairScalp selects it)");
     if (layer) {
         coil_hair_mesh m;
         memset(&m, 0, sizeof m);
-        st = coil_parting_layer(v.scalp, &map, lift, coil_context_memory_limit(p->ctx), &m, err, sizeof err);
-        if (st == COIL_OK) st = add_mesh(p, req, &v, &m, 0);
+        st = coil_parting_layer((b->has_scalp ? &b->scalp : NULL), &map, lift, coil_context_memory_limit(p->ctx), &m, err, sizeof err);
+        if (st == COIL_OK) st = add_mesh(p, req, b, &m, 0);
         else st = fail(p, req, NULL, st, "%s", err);
         coil_hair_mesh_free(&m);
         if (st != COIL_OK) return st;
     }
-    if (guides) return cell_guides(p, req, &v, &pt, &map, length, segments);
+    if (guides) return cell_guides(p, req, b, &pt, &map, length, segments);
     return COIL_OK;
 }
 
@@ -431,8 +397,8 @@ COIL_HANDLER(coil_req_hair_parting)
 
 static coil_status clusters(coil_parser *p, const coil_request *req, coil_wisp_kind kind)
 {
-    coil_hair_view v;
-    coil_status st = coil_hair_block_view(p, req, &v);
+    coil_hair_block *b = NULL;
+    coil_status st = coil_hair_open_block(p, req, &b);
     if (st != COIL_OK) return st;
     coil_wisp_params wp;
     coil_wisp_params_defaults(&wp, kind);
@@ -486,20 +452,20 @@ static coil_status clusters(coil_parser *p, const coil_request *req, coil_wisp_k
     }
     char err[COIL_ERROR_MAX] = "";
     if ((st = coil_cluster_layers_check(&layers, err, sizeof err)) != COIL_OK) return fail(p, req, "layerradii", st, "%s", err);
-    if (!v.curves) return fail(p, req, NULL, COIL_ERROR_INPUT, "no guide curves yet (HairControlCurves, HairCornrow or HairParting make them)");
+    if (!b->has_curves) return fail(p, req, NULL, COIL_ERROR_INPUT, "no guide curves yet (HairControlCurves, HairCornrow or HairParting make them)");
     size_t limit = coil_context_memory_limit(p->ctx);
     coil_hair_curves wisps;
-    st = coil_wisp_curves(v.curves, &wp, limit, &wisps, err, sizeof err);
+    st = coil_wisp_curves((b->has_curves ? &b->curves : NULL), &wp, limit, &wisps, err, sizeof err);
     if (st != COIL_OK) return fail(p, req, NULL, st, "%s", err);
     coil_hair_mesh m;
     memset(&m, 0, sizeof m);
-    st = coil_cluster_build(&wisps, &gc, &layers, colour, v.collide ? v.sdf : NULL, v.offset, limit, &m, err, sizeof err);
+    st = coil_cluster_build(&wisps, &gc, &layers, colour, b->collide ? &b->sdf : NULL, b->offset, limit, &m, err, sizeof err);
     coil_hair_curves_free(&wisps);
-    if (st == COIL_OK) st = add_mesh(p, req, &v, &m, 1);
+    if (st == COIL_OK) st = add_mesh(p, req, b, &m, 1);
     else st = fail(p, req, NULL, st, "%s", err);
     coil_hair_mesh_free(&m);
     return st;
 }
 
-COIL_HANDLER(coil_req_hair_twist) { return clusters(p, req, COIL_WISP_TWIST); }
-COIL_HANDLER(coil_req_hair_braid) { return clusters(p, req, COIL_WISP_BRAID); }
+coil_status coil_req_hair_twist(coil_parser *p, const coil_request *req) { return clusters(p, req, COIL_WISP_TWIST); }
+coil_status coil_req_hair_braid(coil_parser *p, const coil_request *req) { return clusters(p, req, COIL_WISP_BRAID); }
