@@ -53,6 +53,14 @@ static float lookup1(const coil_texture *tex, const coil_texture_options *opt, f
     return out[0];
 }
 
+static void write_png(coil_context *ctx, const coil_display *display, int width, int height, const float *rgba)
+{
+    coil_image_sink *sink = NULL;
+    if (coil_sink_open(ctx, display, width, height, &sink) != COIL_OK ||
+        coil_sink_write_rows(ctx, sink, height, rgba, NULL) != COIL_OK || coil_sink_finish(ctx, sink) != COIL_OK)
+        fail_msg("%s", coil_context_error(ctx));
+}
+
 /* ---- mip levels --------------------------------------------------------- */
 
 static void level_sizes_round_down(void **state)
@@ -504,13 +512,8 @@ static void make_texture_from_png(void **state)
         rgba[4 * i + 3] = 1.0f;
     }
     coil_display display = {.path = png, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
-    char err[512] = "";
-    coil_image_sink *sink = coil_sink_open(&display, 32, 16, err, sizeof err);
-    assert_non_null(sink);
-    assert_true(coil_sink_write_rows(sink, 16, rgba, NULL, err, sizeof err));
-    assert_true(coil_sink_finish(sink, err, sizeof err));
-
     coil_context *ctx = coil_context_new();
+    write_png(ctx, &display, 32, 16, rgba);
     assert_int_equal(coil_make_texture(ctx, png, out, COIL_WRAP_CLAMP, COIL_WRAP_PERIODIC, "gaussian", 2, 2), COIL_OK);
     const coil_texture *tex = NULL;
     assert_int_equal(coil_texture_open(ctx, out, &tex), COIL_OK);
@@ -603,6 +606,54 @@ static void missing_texture_in_a_scene_names_the_request(void **state)
     assert_non_null(strstr(msg, "scene.rib:2:"));
     assert_non_null(strstr(msg, "cannot open"));
     assert_non_null(strstr(msg, "texturename"));
+    coil_context_free(ctx);
+}
+
+static void make_texture_request(void **state)
+{
+    test_dir *dir = *state;
+    char png[600], tex[600], scene[4096];
+    dir_file(dir, "in.png", png, sizeof png);
+    dir_file(dir, "out.tex", tex, sizeof tex);
+    float rgba[8 * 8 * 4];
+    for (int i = 0; i < 64; i++) {
+        rgba[4 * i] = rgba[4 * i + 1] = rgba[4 * i + 2] = 0.5f;
+        rgba[4 * i + 3] = 1.0f;
+    }
+    coil_display display = {.path = png, .format = COIL_DISPLAY_PNG, .channels = COIL_CHANNEL_RGB, .bits = 8};
+    coil_context *ctx = coil_context_new();
+    write_png(ctx, &display, 8, 8, rgba);
+
+    /* MakeTexture runs while the scene loads; the Surface after it opens the result. */
+    snprintf(scene, sizeof scene,
+             "MakeTexture \"%s\" \"%s\" \"clamp\" \"black\" \"triangle\" 0 0\n"
+             "WorldBegin\nSurface \"paintedplastic\" \"texturename\" \"%s\"\nWorldEnd\n",
+             png, tex, tex);
+    coil_scene *s = NULL;
+    assert_int_equal(coil_scene_load_string(ctx, scene, "make.rib", NULL, &s), COIL_OK);
+    coil_scene_free(s);
+    const coil_texture *t = NULL;
+    assert_int_equal(coil_texture_open(ctx, tex, &t), COIL_OK);
+    int levels = 0;
+    coil_texture_info(t, NULL, NULL, NULL, &levels);
+    assert_int_equal(levels, 4);
+    assert_int_equal(t->swrap, COIL_WRAP_CLAMP);
+    assert_int_equal(t->twrap, COIL_WRAP_BLACK);
+
+    /* Bad arguments are errors at the argument, a missing input at the request. */
+    static const struct { const char *text, *expect; } bad[] = {
+        {"MakeTexture \"a.png\" \"b.tex\" \"mirror\" \"clamp\" \"box\" 1 1\n", "bad.rib:1:29: error"},
+        {"MakeTexture \"a.png\" \"b.tex\" \"clamp\" \"clamp\" \"bicubic\" 1 1\n", "unknown filter"},
+        {"MakeTexture \"a.png\" \"b.tex\" \"clamp\" \"clamp\" \"box\" -1 1\n", "swidth must be 0..64"},
+        {"\nMakeTexture \"no-such-picture.png\" \"b.tex\" \"clamp\" \"clamp\" \"box\" 1 1\n", "bad.rib:2:1: error"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        s = NULL;
+        assert_int_equal(coil_scene_load_string(ctx, bad[i].text, "bad.rib", NULL, &s), COIL_ERROR_INPUT);
+        if (!strstr(coil_context_error(ctx), bad[i].expect)) fail_msg("%s", coil_context_error(ctx));
+    }
+    assert_non_null(strstr(coil_context_error(ctx), "cannot open"));
+    assert_int_equal(access("b.tex", F_OK), -1);
     coil_context_free(ctx);
 }
 
@@ -768,6 +819,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(make_texture_from_png, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(bad_texture_files_give_clear_errors, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(missing_texture_in_a_scene_names_the_request, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(make_texture_request, make_dir, remove_dir),
         cmocka_unit_test(texture_memory_respects_the_limit),
         cmocka_unit_test_setup_teardown(file_textures_count_against_the_limit, make_dir, remove_dir),
         cmocka_unit_test(paintedplastic_shows_its_texture),

@@ -14,6 +14,7 @@ coil_sources += files(
   'req_options.c',
   'req_attributes.c',
   'req_shading.c',
+  'req_texture.c',
   'req_geometry.c',
   'req_hair.c',
   'req_hair_style.c',

@@ -80,6 +80,30 @@ static coil_status texture_from_image(const char *path, coil_image *img, double 
     return COIL_OK;
 }
 
+/* A plain image through image/'s reader, then its pyramid. The readers
+ * report into a context: this one is the caller's own (a lookup may read a
+ * file from any rendering thread), with the memory the cache has left. */
+typedef coil_status (*image_reader)(coil_context *ctx, const char *path, coil_image *out);
+
+static coil_status read_plain(image_reader read, const char *path, double limit, coil_texture **out, char *err,
+                              size_t errlen)
+{
+    coil_context *scratch = coil_context_create();
+    if (!scratch) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        return COIL_ERROR_NOMEM;
+    }
+    coil_context_set_memory_limit(scratch, limit >= (double)SIZE_MAX ? SIZE_MAX : limit > 0 ? (size_t)limit : 0);
+    coil_image img = {0};
+    coil_status st = read(scratch, path, &img);
+    if (st != COIL_OK) snprintf(err, errlen, "%s", coil_context_error(scratch));
+    else st = texture_from_image(path, &img, limit, out, err, errlen);
+    free(img.rgba);
+    free(img.z);
+    coil_context_free(scratch);
+    return st;
+}
+
 /* ---- tiled mip-mapped EXR: reading -------------------------------------- */
 
 typedef struct tiled_reader {
@@ -360,13 +384,7 @@ static coil_status read_exr(const char *path, double limit, coil_texture **out, 
     int scanline = rv == EXR_ERR_SUCCESS && storage == EXR_STORAGE_SCANLINE;
     free(r);
     if (st != COIL_OK || !scanline) return st;
-    coil_image img;
-    st = coil_image_read_exr(path, &img, err, errlen);
-    if (st != COIL_OK) return st;
-    st = texture_from_image(path, &img, limit, out, err, errlen);
-    free(img.rgba);
-    free(img.z);
-    return st;
+    return read_plain(coil_image_read_exr, path, limit, out, err, errlen);
 }
 
 coil_status coil_texture_read_file(const char *path, double limit, coil_texture **out, char *err, size_t errlen)
@@ -400,13 +418,7 @@ coil_status coil_texture_read_file(const char *path, double limit, coil_texture 
                                          limit, err, errlen);
             if (st != COIL_OK) return st;
         }
-        coil_image img;
-        coil_status st = coil_image_read_png(path, &img, err, errlen);
-        if (st != COIL_OK) return st;
-        st = texture_from_image(path, &img, limit, out, err, errlen);
-        free(img.rgba);
-        free(img.z);
-        return st;
+        return read_plain(coil_image_read_png, path, limit, out, err, errlen);
     }
     snprintf(err, errlen, "texture \"%s\": not a PNG or OpenEXR file", path);
     return COIL_ERROR_INPUT;
