@@ -25,9 +25,15 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "shade/shading.h"
 #include "shaders.h"
-#include "util/vecmath.h"
+
+/* The few vector operations this shader needs (shaders see only coil/). */
+static inline coil_vec3 vsub(coil_vec3 a, coil_vec3 b) { return (coil_vec3){a.x - b.x, a.y - b.y, a.z - b.z}; }
+static inline coil_vec3 vscale(coil_vec3 a, float k) { return (coil_vec3){a.x * k, a.y * k, a.z * k}; }
+static inline float vdot(coil_vec3 a, coil_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline coil_color cmul(coil_color a, coil_color b) { return (coil_color){a.r * b.r, a.g * b.g, a.b * b.b}; }
+static inline coil_color cscale(coil_color a, float k) { return (coil_color){a.r * k, a.g * k, a.b * k}; }
+static inline coil_color cadd(coil_color a, coil_color b) { return (coil_color){a.r + b.r, a.g + b.g, a.b + b.b}; }
 
 #define COIL_CLUSTER_NAME_MAX 256
 
@@ -131,9 +137,9 @@ static coil_vec3 grid_t_direction(const coil_shading_grid *g, const float *s)
     for (int k = 0; k < 2; k++) {
         int o = triples[k][0], a = triples[k][1], b = triples[k][2];
         float su = s[a] - s[o], sv = s[b] - s[o];
-        coil_vec3 pu = v3_sub(g->P[a], g->P[o]), pv = v3_sub(g->P[b], g->P[o]);
-        coil_vec3 t = v3_sub(v3_scale(pu, sv), v3_scale(pv, su));
-        if (v3_dot(t, t) > v3_dot(best, best)) best = t;
+        coil_vec3 pu = vsub(g->P[a], g->P[o]), pv = vsub(g->P[b], g->P[o]);
+        coil_vec3 t = vsub(vscale(pu, sv), vscale(pv, su));
+        if (vdot(t, t) > vdot(best, best)) best = t;
     }
     return best;
 }
@@ -141,7 +147,8 @@ static coil_vec3 grid_t_direction(const coil_shading_grid *g, const float *s)
 static void cluster_shade(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env)
 {
     const cluster_params *m = instance;
-    const int n = grid->count < env->capacity ? grid->count : env->capacity;
+    const int capacity = coil_scratch_capacity(env);
+    const int n = grid->count < capacity ? grid->count : capacity;
     coil_shading_grid g = *grid;
     g.count = n;
     float *s = coil_scratch_float(env, 1), *t = coil_scratch_float(env, 2), *alpha = coil_scratch_float(env, 3);
@@ -161,7 +168,7 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         coil_texture_color(coil_texture_find(env, m->colormap), &opt, grid, s, t, Cmap);
         if (m->plastic) {
             coil_color *Cs = coil_scratch_color(env, 5);
-            for (int k = 0; k < n; k++) Cs[k] = rgb_mul(Cmap[k], grid->Cs[k]);
+            for (int k = 0; k < n; k++) Cs[k] = cmul(Cmap[k], grid->Cs[k]);
             g.Cs = Cs;
         }
     }
@@ -172,7 +179,7 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         opt.first_channel = m->opacity_channel;
         opt.fill = 1.0f;
         coil_texture_float(coil_texture_find(env, m->opacitymap), &opt, grid, s, t, alpha);
-        for (int k = 0; k < n; k++) Os[k] = rgb_scale(grid->Os[k], alpha[k]);
+        for (int k = 0; k < n; k++) Os[k] = cscale(grid->Os[k], alpha[k]);
         g.Os = Os;
     }
     coil_vec3 *Nb = NULL;
@@ -205,12 +212,12 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         coil_ambient(env, &g, amb);
         coil_diffuse(env, &g, Nf, dif);
         coil_specular(env, &g, Nf, V, m->roughness, spe);
-        const coil_color Ks = rgb_scale(m->specularcolor, m->Ks);
+        const coil_color Ks = cscale(m->specularcolor, m->Ks);
         for (int k = 0; k < n; k++) {
-            coil_color c = rgb_add(rgb_mul(g.Cs[k], rgb_add(rgb_scale(amb[k], m->Ka), rgb_scale(dif[k], m->Kd))),
-                                   rgb_mul(Ks, spe[k]));
+            coil_color c = cadd(cmul(g.Cs[k], cadd(cscale(amb[k], m->Ka), cscale(dif[k], m->Kd))),
+                                   cmul(Ks, spe[k]));
             grid->Oi[k] = g.Os[k];
-            grid->Ci[k] = rgb_mul(g.Os[k], c);
+            grid->Ci[k] = cmul(g.Os[k], c);
         }
     } else {
         /* T is dP/dt made perpendicular to the (smooth, maybe bumped)
@@ -221,8 +228,8 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         coil_vec3 t0 = grid_t_direction(grid, s);
         const coil_vec3 *Nn = grid->N;
         for (int k = 0; k < n; k++) {
-            coil_vec3 t = v3_dot(t0, t0) > 0.0f ? t0 : grid->dPdv[k], nb = Nn[k];
-            T[k] = v3_sub(t, v3_scale(nb, v3_dot(t, nb) / fmaxf(v3_dot(nb, nb), 1e-30f)));
+            coil_vec3 t = vdot(t0, t0) > 0.0f ? t0 : grid->dPdv[k], nb = Nn[k];
+            T[k] = vsub(t, vscale(nb, vdot(t, nb) / fmaxf(vdot(nb, nb), 1e-30f)));
         }
         g.Ci = grid->Ci;
         g.Oi = grid->Oi;
@@ -230,14 +237,14 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
         /* Black hair shows its strands in the highlights, which the model
          * keeps free of Cs: the colour map tints all reflected light. */
         if (Cmap)
-            for (int k = 0; k < n; k++) grid->Ci[k] = rgb_mul(grid->Ci[k], Cmap[k]);
+            for (int k = 0; k < n; k++) grid->Ci[k] = cmul(grid->Ci[k], Cmap[k]);
         /* The strands' round cross-sections as light lost in the grooves
          * between them: Kajiya-Kay has no normal for a bump to tilt, and
          * tilting T by the bumped normal bands the tube at its rings. */
         if (height)
             for (int k = 0; k < n; k++) {
                 float h = height[k] < 0.0f ? 0.0f : height[k] > 1.0f ? 1.0f : height[k];
-                grid->Ci[k] = rgb_scale(grid->Ci[k], 1.0f - m->groove * (1.0f - h));
+                grid->Ci[k] = cscale(grid->Ci[k], 1.0f - m->groove * (1.0f - h));
             }
     }
     for (int k = n; k < grid->count; k++) {

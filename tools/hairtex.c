@@ -15,7 +15,7 @@
 #include "image/image.h"
 #include "scene/scene.h"
 
-static int write_image(const char *path, int width, int height, const float *rgba)
+static int write_image(coil_context *ctx, const char *path, int width, int height, const float *rgba)
 {
     size_t n = strlen(path);
     coil_display d;
@@ -24,14 +24,15 @@ static int write_image(const char *path, int width, int height, const float *rgb
     d.format = n > 4 && strcmp(path + n - 4, ".exr") == 0 ? COIL_DISPLAY_EXR : COIL_DISPLAY_PNG;
     d.channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A;
     d.bits = 8;
-    char err[512] = "";
-    coil_image_sink *sink = coil_sink_open(&d, width, height, err, sizeof err);
-    if (!sink || !coil_sink_write_rows(sink, height, rgba, NULL, err, sizeof err) || !coil_sink_finish(sink, err, sizeof err)) {
-        if (sink && err[0] == '\0') coil_sink_abort(sink);
-        fprintf(stderr, "coil-hairtex: %s: %s\n", path, err);
-        return 0;
+    coil_image_sink *sink = NULL;
+    coil_status st = coil_sink_open(ctx, &d, width, height, &sink);
+    if (st == COIL_OK) {
+        st = coil_sink_write_rows(ctx, sink, height, rgba, NULL);
+        if (st == COIL_OK) st = coil_sink_finish(ctx, sink);
+        else coil_sink_abort(sink);
     }
-    return 1;
+    if (st != COIL_OK) fprintf(stderr, "coil-hairtex: %s: %s\n", path, coil_context_error(ctx));
+    return st == COIL_OK;
 }
 
 int main(int argc, char **argv)
@@ -80,7 +81,7 @@ int main(int argc, char **argv)
         for (int c = 0; c < 3; c++) rgba[i * 4 + c] = px[i * channels + c] * a; /* the sinks take premultiplied */
         rgba[i * 4 + 3] = a;
     }
-    int ok = write_image(argv[1], w, h, rgba);
+    int ok = write_image(ctx, argv[1], w, h, rgba);
     if (ok && channels > 4) {
         const char *dot = strrchr(argv[1], '.');
         size_t stem = dot ? (size_t)(dot - argv[1]) : strlen(argv[1]);
@@ -91,7 +92,7 @@ int main(int argc, char **argv)
             rgba[i * 4] = rgba[i * 4 + 1] = rgba[i * 4 + 2] = v;
             rgba[i * 4 + 3] = 1.0f;
         }
-        ok = write_image(path, w, h, rgba);
+        ok = write_image(ctx, path, w, h, rgba);
     }
     free(s), free(t), free(px), free(rgba);
     coil_scene_free(scene);
