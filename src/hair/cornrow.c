@@ -10,7 +10,8 @@
 /* Bisection steps along a ray: the head is about 1 unit, so 30 halvings of
  * the grid's diagonal place the surface well below float precision. */
 #define SURFACE_STEPS 30
-/* Rounds of lifting a guide point clear of the head (as cylinder.c). */
+/* Rounds of pushing a point clear of the head: one settles a convex head;
+ * a few more settle concave spots where the push lands near another face. */
 #define LIFT_ROUNDS 4
 
 void coil_head_map_defaults(coil_head_map *m)
@@ -92,8 +93,7 @@ void coil_cornrow_params_defaults(coil_cornrow_params *p)
     p->height = 0.03f;
 }
 
-/* Moves p until it is at least h outside the head. */
-static coil_vec3 lift_clear(const coil_head_sdf *head, coil_vec3 p, float h)
+coil_vec3 coil_head_keep_clear(const coil_head_sdf *head, coil_vec3 p, float h)
 {
     for (int round = 0; round < LIFT_ROUNDS; round++) {
         coil_head_hit hit;
@@ -180,7 +180,7 @@ static coil_status guides(const coil_head_sdf *head, const coil_head_map *map, c
                                       "(is the centre inside it?)", r);
                 return COIL_ERROR_INPUT;
             }
-            q = lift_clear(head, v3_add(q, v3_scale(n, p->height)), p->height);
+            q = coil_head_keep_clear(head, v3_add(q, v3_scale(n, p->height)), p->height);
             out->P[r * p->points + j] = q;
             if (j == 0) out->root_N[r] = n;
         }

@@ -52,6 +52,10 @@ void coil_head_map_uv(const coil_head_map *map, coil_vec3 p, float *u, float *v)
 int coil_head_surface_point(const coil_head_sdf *head, const coil_head_map *map, coil_vec3 d, coil_vec3 *point,
                             coil_vec3 *normal);
 
+/* p moved (to the nearest head point plus h along its normal, a few
+ * rounds) until it is at least h outside the head; unchanged if it is. */
+coil_vec3 coil_head_keep_clear(const coil_head_sdf *head, coil_vec3 p, float h);
+
 typedef struct coil_cornrow_params {
     int points;              /* control points per guide, 2..COIL_CORNROW_MAX_POINTS; default 11 (thesis: 10 segments) */
     float height;            /* >= 0: how far above the head the guide runs (the braid's radius); default 0.03 */

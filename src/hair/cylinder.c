@@ -8,15 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hair/cornrow.h"
 #include "hair/frames.h"
 #include "hair/polyline.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
-
-/* Rounds of pushing a ring centre out of the head: one settles a convex
- * head; a few more settle concave spots where the push lands near another
- * face. */
-#define CLEARANCE_ROUNDS 4
 
 size_t coil_hair_mesh_bytes(size_t verts, size_t tris)
 {
@@ -128,17 +124,6 @@ static float taper_ramp(const coil_gc_params *p, float a)
     return x < 1.0f ? x : 1.0f;
 }
 
-/* Moves c out of the head until it is at least d from it. */
-static coil_vec3 keep_clear(const coil_head_sdf *head, coil_vec3 c, float d)
-{
-    for (int round = 0; round < CLEARANCE_ROUNDS; round++) {
-        coil_head_hit hit;
-        if (!coil_head_sdf_within(head, c, d, &hit)) break;
-        c = v3_add(hit.closest, v3_scale(hit.normal, d * 1.0001f));
-    }
-    return c;
-}
-
 void coil_gc_append(coil_hair_mesh *m, const coil_vec3 *p, int n, const coil_gc_params *gp, float scale,
                     coil_color colour, const coil_head_sdf *head, float clearance, void *scratch)
 {
@@ -162,7 +147,7 @@ void coil_gc_append(coil_hair_mesh *m, const coil_vec3 *p, int n, const coil_gc_
         rad[i] = gp->radius * scale * (1.0f - gp->taper * taper_ramp(gp, len[i]));
     }
     if (head)
-        for (int i = 0; i < rings; i++) c[i] = keep_clear(head, c[i], rad[i] + clearance);
+        for (int i = 0; i < rings; i++) c[i] = coil_head_keep_clear(head, c[i], rad[i] + clearance);
     coil_rmf_frames(c, rings, f);
 
     int base = m->nverts;
