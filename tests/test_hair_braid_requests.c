@@ -116,7 +116,7 @@ static void parting_guides(void **state)
                                 "HairBegin \"builtin\" \"detail\" 1\n"
                                 "HairScalp \"group\" [\"scalp\"]\n"
                                 "HairParting \"hexagons\" \"cells\" [12 6] \"layer\" 0 \"guides\" 1 \"length\" 0.2 \"segments\" 2\n"
-                                "HairTwist \"samples\" 1 \"sides\" 3 \"segments\" 1 \"layers\" 1 \"curves\" 2\n"
+                                "HairTwist \"samples\" 1 \"sides\" 3 \"segments\" 1 \"layers\" 1 \"clusters\" 2\n"
                                 "HairEnd\nWorldEnd\n");
     const coil_mesh *m = last_mesh(scene);
     assert_non_null(m);
@@ -173,7 +173,7 @@ static void bad_requests(void **state)
     coil_scene *scene = NULL;
     assert_int_equal(coil_scene_load_string(ctx, HEAD_PRELUDE "HairBegin \"builtin\" \"detail\" 1\n"
                                                  "HairControlCurves \"nvertices\" [2] \"P\" [0 1 0  0 1.3 0]\n"
-                                                 "HairBraid \"samples\" 1024 \"sides\" 256 \"segments\" 1024 \"curves\" 16\n"
+                                                 "HairBraid \"samples\" 1024 \"sides\" 256 \"segments\" 1024 \"clusters\" 16\n"
                                                  "HairEnd\nWorldEnd\n",
                                             "braid.rib", NULL, &scene),
                      COIL_ERROR_LIMIT);

@@ -9,6 +9,7 @@ coil_sources += files(
   'curves.c',
   'duplicate.c',
   'frames.c',
+  'head_embree.c',
   'head_sdf.c',
   'parting.c',
   'interpolate.c',

@@ -17,8 +17,11 @@
 
 #include "core/context.h"
 #include "filter/filter.h"
+#include "hide/blend.h"
 #include "hide/hider.h"
 #include "image/image.h"
+#include "raytrace/raytrace.h"
+#include "render/raytrace_hider.h"
 #include "render/render.h"
 #include "reyes/dice.h"
 #include "shade/shading.h"
@@ -127,6 +130,11 @@ typedef struct job {
     int failed;
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
+    coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h),
+                                 * COIL_HIDER_RAYTRACE traces the samples */
+    coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */
+    int raytrace_shadows;       /* settings: all shadows by rays */
+    size_t blend_max_bytes;     /* each worker's bound on one bucket's blend fragments */
 } job;
 
 typedef struct worker {
@@ -135,9 +143,11 @@ typedef struct worker {
     coil_dicer dicer;
     coil_grid grid;
     coil_sample_buffer samples;
+    coil_blend_buffer blend;    /* Hider "blend" only */
     coil_shading_env env;
     coil_render_stats stats;
     coil_attributes unlit;      /* depth passes shade opacity without lights */
+    coil_rt_tracer tracer;      /* the ray-traced hider's per-thread buffers */
     int ok;
 } worker;
 
@@ -237,6 +247,17 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     w->stats.seconds_shade += t2 - t1;
     w->stats.grids++;
     w->stats.shaded_points += (uint64_t)shaded;
+    if (ribbon && j->hider == COIL_HIDER_BLEND) {
+        /* LeBlanc: curves are drawn over the background once it is done */
+        uint64_t q0 = w->blend.quads;
+        if (!coil_blend_add_grid(&w->blend, g, coil_curve_segment_count(patch->prim->u.curves, patch->element),
+                                 attr->smooth, cam->near_clip, cam->far_clip))
+            fail_job(j, "the hair in one bucket needs more blend fragments than the memory limit allows "
+                        "(use a smaller Option \"limits\" \"bucketsize\" or a larger --max-memory)");
+        w->stats.micropolygons += w->blend.quads - q0;
+        w->stats.seconds_sample += coil_now_seconds() - t2;
+        return;
+    }
     /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
     int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
@@ -263,13 +284,21 @@ static void render_bucket(worker *w, int b)
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
+    if (j->hider == COIL_HIDER_BLEND) coil_blend_begin(&w->blend, x0, y0, bw, bh);
     w->dicer.region[0] = (float)(x0 - rx);
     w->dicer.region[1] = (float)(y0 - ry);
     w->dicer.region[2] = (float)(x0 + bw + rx);
     w->dicer.region[3] = (float)(y0 + bh + ry);
     uint64_t splits0 = w->dicer.splits;
-    for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
-        coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE) {
+        double t0 = coil_now_seconds();
+        if (!coil_rt_trace_bucket(&w->tracer, &w->samples, &w->env, &w->stats))
+            fail_job(j, "out of memory tracing a bucket's rays");
+        w->stats.seconds_sample += coil_now_seconds() - t0;
+    } else {
+        for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
+            coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    }
     w->stats.splits += w->dicer.splits - splits0;
     w->stats.sample_hits += w->samples.hits;
     w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
@@ -283,6 +312,10 @@ static void render_bucket(worker *w, int b)
         int ox = x0 - j->camera.x0;
         coil_samples_filter(&w->samples, &j->filter, x0, y0, bw, bh, st->rgba + (size_t)ox * 4,
                             st->z + ox, j->width);
+        if (j->hider == COIL_HIDER_BLEND) {
+            w->stats.sample_hits += w->blend.nfrags;
+            coil_blend_resolve(&w->blend, &w->samples, st->rgba + (size_t)ox * 4, st->z + ox, j->width);
+        }
         pthread_mutex_lock(&j->lock);
         st->done++;
         if (st->done == j->bx) pthread_cond_broadcast(&j->changed);
@@ -317,6 +350,7 @@ static int worker_init(worker *w, job *j)
     /* Depth is linear across a micropolygon, so shadow maps need no more
      * than one per 2x2 texels. */
     if (j->mode != JOB_IMAGE) w->dicer.rate_scale = 4.0f;
+    w->dicer.min_shading_rate = 1.0f / (float)(j->xs * j->ys);
     if (!coil_grid_init(&w->grid, j->grid_size)) return 0;
     if (!coil_samples_init(&w->samples, j->xs, j->ys, max_w, max_h, j->seed, j->camera.near_clip,
                            j->camera.far_clip))
@@ -328,14 +362,25 @@ static int worker_init(worker *w, job *j)
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
     w->env.textures = j->ctx->textures;
+    w->env.raytrace = j->rt;
+    w->env.raytrace_all_shadows = j->raytrace_shadows;
+    if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE && !coil_rt_tracer_init(&w->tracer, j->rt, j->grid_size))
+        return 0;
+    if (j->hider == COIL_HIDER_BLEND &&
+        !coil_blend_init(&w->blend, j->bucket_size, j->bucket_size,
+                         j->scene->options.blend_order_pixel ? COIL_BLEND_ORDER_PIXEL : COIL_BLEND_ORDER_SEGMENT,
+                         j->blend_max_bytes))
+        return 0;
     return 1;
 }
 
 static void worker_free(worker *w)
 {
+    if (w->tracer.rt) coil_rt_tracer_free(&w->tracer);
     coil_dicer_free(&w->dicer);
     coil_grid_free(&w->grid);
     coil_samples_free(&w->samples);
+    coil_blend_free(&w->blend);
     coil_shading_env_free(&w->env);
 }
 
@@ -633,6 +678,8 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
                   nthreads, (int)fit);
         nthreads = (int)fit;
     }
+    /* Blend fragments (hide/blend.h) may take half of each worker's share. */
+    j->blend_max_bytes = ctx->memory_limit / (size_t)nthreads / 2;
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
     coil_status st = COIL_OK;
@@ -741,6 +788,46 @@ coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, 
 
 /* ---- the entry point --------------------------------------------------- */
 
+/* The hider of a frame: the settings' (--hider), else the scene's Hider,
+ * else REYES's "hidden". */
+static coil_hider frame_hider(const coil_scene *scene, const coil_render_settings *settings)
+{
+    if (settings->hider != COIL_HIDER_DEFAULT) return settings->hider;
+    if (scene->options.hider != COIL_HIDER_DEFAULT) return scene->options.hider;
+    return COIL_HIDER_HIDDEN;
+}
+
+/* The hider dispatch point: after the shadow maps, "hidden" (REYES) sorts
+ * every primitive into the buckets and samples them; another hider
+ * (src/hide/) takes the image pass over here, writing the same strips to
+ * the same outputs. */
+static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_hider hider, job *j, int nthreads,
+                              outputs *out, const coil_render_settings *settings, double t_start,
+                              coil_render_stats *stats)
+{
+    coil_status st = COIL_OK;
+    j->hider = hider;
+    /* The Embree scene serves the ray-traced hider and ray-traced shadows
+     * under any hider (src/raytrace/). */
+    if (hider == COIL_HIDER_RAYTRACE || coil_rt_shadows_wanted(scene, j->raytrace_shadows))
+        st = coil_rt_scene_build(ctx, scene, &j->camera, scene->options.round_curves ? COIL_RT_CURVES_ROUND : COIL_RT_CURVES_FLAT,
+                                 nthreads, NULL, &j->rt);
+    switch (hider) {
+    default: /* the ray-traced hider uses the buckets but not their patch lists */
+        if (st == COIL_OK)
+            st = setup_buckets(ctx, scene, hider == COIL_HIDER_RAYTRACE ? COIL_PRIMS_NONE : COIL_PRIMS_ALL,
+                               v3(0, 0, j->camera.perspective ? 0.0f : 1.0f), !j->camera.perspective, j);
+        break;
+    }
+    if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, out);
+    stats->seconds_setup = coil_now_seconds() - t_start - stats->seconds_shadow;
+    if (st == COIL_OK) st = run_job(ctx, j, nthreads, out, settings, stats);
+    if (st == COIL_OK && j->rt) st = coil_rt_scene_check(ctx, j->rt);
+    coil_rt_scene_free(j->rt);
+    j->rt = NULL;
+    return st;
+}
+
 static coil_status render_frame(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
                                 coil_render_stats *stats_out)
 {
@@ -763,15 +850,13 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     j->cancel = settings->cancel;
     outputs out;
     memset(&out, 0, sizeof out);
+    coil_hider hider = frame_hider(scene, settings);
     coil_status st = setup_image(ctx, scene, settings, j);
-    if (st == COIL_OK) st = coil_load_shadow_files(ctx, scene, shadows);
-    if (st == COIL_OK) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
-    if (st == COIL_OK)
-        st = setup_buckets(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, j->camera.perspective ? 0.0f : 1.0f),
-                           !j->camera.perspective, j);
-    if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, &out);
-    stats.seconds_setup = coil_now_seconds() - t_start - stats.seconds_shadow;
-    if (st == COIL_OK) st = run_job(ctx, j, nthreads, &out, settings, &stats);
+    /* with --raytrace-shadows no map is read or made: rays replace them */
+    j->raytrace_shadows = settings->raytrace_shadows;
+    if (st == COIL_OK && !j->raytrace_shadows) st = coil_load_shadow_files(ctx, scene, shadows);
+    if (st == COIL_OK && !j->raytrace_shadows) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
+    if (st == COIL_OK) st = image_pass(ctx, scene, hider, j, nthreads, &out, settings, t_start, &stats);
     /* A texture a shader named could not be read: no image is written. */
     char texture_error[COIL_ERROR_MAX];
     if (coil_texture_cache_take_failure(ctx->textures, texture_error, sizeof texture_error) && st == COIL_OK)

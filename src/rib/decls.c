@@ -69,6 +69,8 @@ static const standard_decl standard_decls[] = {
     {"shadowsampling", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"shadowtype", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"depthfilter", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
+    {"order", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1}, /* Hider "blend" */
+    {"curves", COIL_CLASS_UNIFORM, COIL_PARAM_STRING, 1},
     {"shadows", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"distance", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     /* texture() options as shader parameters (docs/textures.md); "blur" and
@@ -126,7 +128,7 @@ static const standard_decl standard_decls[] = {
     {"tipwidth", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"colourvariation", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     /* braids, twists, cornrows and the "cluster" shader (docs/hair-braids.md) */
-    {"curves", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
+    {"clusters", COIL_CLASS_UNIFORM, COIL_PARAM_INTEGER, 1},
     {"radius", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"twist", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},
     {"angle", COIL_CLASS_UNIFORM, COIL_PARAM_FLOAT, 1},

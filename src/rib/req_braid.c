@@ -411,7 +411,7 @@ static coil_status clusters(coil_parser *p, const coil_request *req, coil_wisp_k
     float taper = 0.0f, taper_start = 0.0f;
     coil_color colour = p->state.cur.attr.color;
     spec specs[] = {
-        {"curves", SPEC_INT, 1, COIL_WISP_MAX_CURVES, &wp.curves, NULL},
+        {"clusters", SPEC_INT, 1, COIL_WISP_MAX_CURVES, &wp.curves, NULL},
         {"radius", SPEC_FLOAT, 0, 10, &wp.radius, NULL},
         {"twist", SPEC_FLOAT, -360, 360, &wp.twist, NULL},
         {"angle", SPEC_FLOAT, -360, 360, &wp.angle, &angle_given},

@@ -22,10 +22,12 @@
 
 /* Which primitives a pass draws: all, only those not marked hair, or only
  * hair (LeBlanc's separate scene and hair shadow maps). */
-typedef enum coil_prim_filter { COIL_PRIMS_ALL, COIL_PRIMS_SCENE, COIL_PRIMS_HAIR } coil_prim_filter;
+/* COIL_PRIMS_NONE: buckets without patch lists (the ray-traced hider). */
+typedef enum coil_prim_filter { COIL_PRIMS_ALL, COIL_PRIMS_SCENE, COIL_PRIMS_HAIR, COIL_PRIMS_NONE } coil_prim_filter;
 
 static inline int coil_prim_wanted(const coil_primitive *p, coil_prim_filter f)
 {
+    if (f == COIL_PRIMS_NONE) return 0;
     return f == COIL_PRIMS_ALL || (f == COIL_PRIMS_HAIR) == (p->attr->hair != 0);
 }
 
