@@ -8,6 +8,8 @@ coil_sources += files(
   'null.c',
   'hair.c',
   'hairlayer.c',
+  'cluster.c',
+
   'ambientlight.c',
   'distantlight.c',
   'pointlight.c',

@@ -19,6 +19,7 @@ coil_sources += files(
   'req_hair.c',
   'req_hair_style.c',
   'req_hair_layers.c',
+  'req_braid.c',
   'rig.c',
   'load.c',
   'demo.c',

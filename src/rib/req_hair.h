@@ -12,6 +12,7 @@
 #include "hair/head_sdf.h"
 #include "hair/scalp.h"
 #include "rib/parser.h"
+#include "state/state.h"
 
 /* The open hair block: the head, its collision grid, scalp and curves. */
 typedef struct coil_hair_block {
@@ -45,6 +46,18 @@ coil_status coil_hair_need_scalp(coil_parser *p, const coil_request *req, const 
 void coil_hair_replace_curves(coil_hair_block *b, coil_hair_curves *curves);
 /* Keeps every point outside the head after a step that moved points. */
 void coil_hair_collide(coil_hair_block *b);
+/* Hair a block emits (HairEmit's strands, the clusters of rib/req_braid.c)
+ * is placed by the HairBegin transform and marked as hair (it goes into the
+ * hair shadow maps): begin sets that up in the graphics state, end puts it
+ * back as it was. */
+typedef struct coil_hair_placement {
+    coil_mat4 ctm;
+    int hair;
+    const coil_attributes *snapshot;
+} coil_hair_placement;
+void coil_hair_place_begin(coil_state *state, coil_mat4 ctm, coil_hair_placement *saved);
+void coil_hair_place_end(coil_state *state, const coil_hair_placement *saved);
+
 /* A library step failed with message `err`: the error at the request. */
 coil_status coil_hair_step_error(coil_parser *p, const coil_request *req, coil_status status, const char *err);
 

@@ -80,6 +80,11 @@ static const coil_request_def coil_requests[] = {
     {"HairPolyline", "", coil_req_hair_polyline, COIL_REQ_WORLD},
     {"HairEmit", "", coil_req_hair_emit, COIL_REQ_WORLD},
     {"HairLayers", "i", coil_req_hair_layers, COIL_REQ_WORLD},
+    {"HairTexture", "ss", coil_req_hair_texture, COIL_REQ_WORLD},
+    {"HairCornrow", "", coil_req_hair_cornrow, COIL_REQ_WORLD},
+    {"HairParting", "s", coil_req_hair_parting, COIL_REQ_WORLD},
+    {"HairTwist", "", coil_req_hair_twist, COIL_REQ_WORLD},
+    {"HairBraid", "", coil_req_hair_braid, COIL_REQ_WORLD},
     /* files and declarations */
     {"ReadArchive", "s", coil_req_read_archive, 0},
     {"Include", "s", coil_req_read_archive, 0},
