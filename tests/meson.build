@@ -9,7 +9,7 @@ test_depends = [coil_exe]
 tests = ['math', 'filter', 'image', 'obj', 'head', 'shaders', 'hair_shader', 'lexer', 'parser',
   'bad_input', 'dice', 'hider', 'shadow', 'render', 'golden', 'cli', 'regressions',
   'hair_scalp', 'hair_control', 'hair_style', 'hair_duplicate', 'hair_interpolate', 'hair_polyline',
-  'hair_requests', 'coverage']
+  'hair_requests', 'coverage', 'limits']
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,

@@ -488,8 +488,10 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
     }
     if (s->filter_xwidth > 0.0f) fxw = s->filter_xwidth;
     if (s->filter_ywidth > 0.0f) fyw = s->filter_ywidth;
-    if (!(fxw >= 0.1f && fxw <= 16.0f && fyw >= 0.1f && fyw <= 16.0f))
-        return coil_fail(ctx, COIL_ERROR_INPUT, "filter width %g x %g: each must be 0.1..16", fxw, fyw);
+    if (!(fxw >= COIL_FILTER_WIDTH_MIN && fxw <= COIL_FILTER_WIDTH_MAX && fyw >= COIL_FILTER_WIDTH_MIN &&
+          fyw <= COIL_FILTER_WIDTH_MAX))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "filter width %g x %g: each must be %g..%g", fxw, fyw,
+                         (double)COIL_FILTER_WIDTH_MIN, (double)COIL_FILTER_WIDTH_MAX);
     if (!coil_filter_table_init(&j->filter, kind, fxw, fyw))
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the filter table");
     j->seed = coil_mix64(opt->seed) ^ s->seed;
@@ -791,6 +793,8 @@ static coil_status run_make_shadow(coil_context *ctx, const coil_make_shadow_ste
 {
     for (int i = 0; i < n; i++) {
         coil_status st = coil_make_shadow(ctx, steps[i].zfile, steps[i].map);
+        if (st != COIL_OK && steps[i].path)
+            return coil_fail_locate(ctx, st, steps[i].path, steps[i].line, steps[i].col, "MakeShadow");
         if (st != COIL_OK) return st;
     }
     return COIL_OK;

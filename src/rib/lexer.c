@@ -22,6 +22,11 @@ void coil_lexer_init(coil_lexer *lx, const char *text, size_t length)
     lx->line_start = text;
     lx->line = 1;
     lx->error_status = COIL_OK;
+    /* A UTF-8 byte-order mark (editors on Windows write one) is not text. */
+    if (length >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) {
+        lx->pos += 3;
+        lx->line_start += 3;
+    }
 }
 
 void coil_lexer_free(coil_lexer *lx)
@@ -264,7 +269,10 @@ static coil_token_kind lex_string(coil_lexer *lx, coil_token *tok)
                         v = v * 8 + (*p++ - '0');
                         k++;
                     }
-                    c = (char)(v & 0xff);
+                    if (v > 0377)
+                        return fail(lx, tok, COIL_ERROR_INPUT,
+                                    "octal escape '\\%o' in string is above \\377 (one byte)", v);
+                    c = (char)v;
                 } else {
                     if ((unsigned char)e < 0x20 || (unsigned char)e >= 0x7f)
                         return fail(lx, tok, COIL_ERROR_INPUT, "bad escape (byte 0x%02x) in string",
@@ -273,6 +281,8 @@ static coil_token_kind lex_string(coil_lexer *lx, coil_token *tok)
                 }
             }
         }
+        /* A NUL would cut the string short (a file name "a\0b" opening "a"). */
+        if (c == '\0') return fail(lx, tok, COIL_ERROR_INPUT, "NUL byte in string (strings cannot hold one)");
         if (!buf_put(lx, &n, c)) return fail(lx, tok, COIL_ERROR_NOMEM, "out of memory reading a string");
     }
     if (!buf_put(lx, &n, '\0')) return fail(lx, tok, COIL_ERROR_NOMEM, "out of memory reading a string");

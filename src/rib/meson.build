@@ -7,6 +7,7 @@ coil_sources += files(
   'source.c',
   'diag.c',
   'names.c',
+  'budget.c',
   'params.c',
   'request.c',
   'requests.c',

@@ -523,7 +523,8 @@ static coil_status parse_request(coil_parser *p)
     if ((def->flags & COIL_REQ_WORLD) && !p->state.in_world)
         return coil_rib_error(p, req.line, req.col, COIL_ERROR_INPUT,
                                 "%s: must be inside WorldBegin/WorldEnd", def->name);
-    return def->handler(p, &req);
+    st = def->handler(p, &req);
+    return st == COIL_OK ? coil_rib_check_scene_memory(p, &req) : st;
 }
 
 /* ---- files ------------------------------------------------------------- */

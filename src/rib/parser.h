@@ -79,7 +79,15 @@ struct coil_parser {
 
     coil_light_rig rig;        /* LightRig (rib/rig.c) */
     struct coil_hair_block *hair; /* the open HairBegin block (rib/req_hair.c), or NULL */
+
+    coil_scene *counted;       /* frames before this one are in counted_bytes (rib/budget.c) */
+    size_t counted_bytes;
 };
+
+/* Bytes the load holds so far, and the check after every request that the
+ * total stays under the context's memory limit (rib/budget.c). */
+size_t coil_rib_memory_used(coil_parser *p);
+coil_status coil_rib_check_scene_memory(coil_parser *p, const coil_request *req);
 
 coil_status coil_parser_init(coil_parser *p, coil_context *ctx, coil_scene *scene);
 void coil_parser_free(coil_parser *p);

@@ -45,7 +45,7 @@ coil_status coil_req_make_shadow(coil_parser *p, const coil_request *req)
         return coil_req_error(p, req, COIL_ERROR_INPUT, "not allowed inside a world block");
     const char *in = req->args[0].string, *out = req->args[1].string;
     if (!in[0] || !out[0]) return coil_req_arg_error(p, req, in[0] ? 1 : 0, COIL_ERROR_INPUT, "empty file name");
-    coil_status st = coil_state_add_make_shadow(state, in, out);
+    coil_status st = coil_state_add_make_shadow(state, in, out, p->path, req->line, req->col);
     if (st != COIL_OK) return coil_req_check(p, req, st);
     /* Before any frame has begun, it runs before the first one. */
     if (!state->frame_seen && !state->world_seen) return coil_req_check(p, req, coil_state_take_make_shadows(state, 0));

@@ -154,9 +154,11 @@ coil_status coil_req_pixel_filter(coil_parser *p, const coil_request *req)
         return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT,
                                   "unknown filter \"%s\" (coil has box, triangle, catmull-rom, gaussian, sinc)", name);
     float xw = req->args[1].number, yw = req->args[2].number;
-    if (!(xw > 0.0f && xw <= 64.0f) || !(yw > 0.0f && yw <= 64.0f))
-        return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT,
-                                  "filter widths %g %g out of range (0 to 64 pixels)", (double)xw, (double)yw);
+    if (!(xw >= COIL_FILTER_WIDTH_MIN && xw <= COIL_FILTER_WIDTH_MAX) ||
+        !(yw >= COIL_FILTER_WIDTH_MIN && yw <= COIL_FILTER_WIDTH_MAX))
+        return coil_req_arg_error(p, req, 1, COIL_ERROR_INPUT, "filter widths %g %g out of range (%g to %g pixels)",
+                                  (double)xw, (double)yw, (double)COIL_FILTER_WIDTH_MIN,
+                                  (double)COIL_FILTER_WIDTH_MAX);
     state->scene->options.filter = filters[found].kind;
     state->scene->options.filter_xwidth = xw;
     state->scene->options.filter_ywidth = yw;

@@ -153,7 +153,14 @@ typedef struct coil_primitive {
 /* MakeShadow "zfile" "map": run when the render reaches it. */
 typedef struct coil_make_shadow_step {
     const char *zfile, *map;
+    const char *path; /* the request's file, line and column, for errors when it runs */
+    int line, col;
 } coil_make_shadow_step;
+
+/* PixelFilter widths in pixels: one rule, checked at the request and again
+ * by the renderer for scenes built through the API. */
+#define COIL_FILTER_WIDTH_MIN 0.1f
+#define COIL_FILTER_WIDTH_MAX 16.0f
 
 /* A scene file holds one or more frames (FrameBegin/FrameEnd); each is a
  * coil_scene, chained in order, rendered one after another. */

@@ -144,14 +144,18 @@ const char *coil_block_end_name(coil_block_kind kind)
 
 /* ---- frames and MakeShadow ------------------------------------------------ */
 
-coil_status coil_state_add_make_shadow(coil_state *s, const char *zfile, const char *map)
+coil_status coil_state_add_make_shadow(coil_state *s, const char *zfile, const char *map, const char *path, int line,
+                                       int col)
 {
     if (COIL_ARRAY_RESERVE(s->pending, &s->pending_cap, (size_t)s->npending + 1, 0) != COIL_OK)
         return coil_fail_nomem(s->ctx, NULL);
     coil_make_shadow_step *step = &s->pending[s->npending];
     step->zfile = coil_arena_strdup(s->work, zfile);
     step->map = coil_arena_strdup(s->work, map);
-    if (!step->zfile || !step->map) return coil_fail_nomem(s->ctx, NULL);
+    step->path = coil_arena_strdup(s->work, path);
+    step->line = line;
+    step->col = col;
+    if (!step->zfile || !step->map || !step->path) return coil_fail_nomem(s->ctx, NULL);
     s->npending++;
     return COIL_OK;
 }
@@ -165,7 +169,10 @@ coil_status coil_state_take_make_shadows(coil_state *s, int after)
     for (int i = 0; i < s->npending; i++) {
         list[i].zfile = coil_arena_strdup(&frame->arena, s->pending[i].zfile);
         list[i].map = coil_arena_strdup(&frame->arena, s->pending[i].map);
-        if (!list[i].zfile || !list[i].map) return coil_fail_nomem(s->ctx, NULL);
+        list[i].path = coil_arena_strdup(&frame->arena, s->pending[i].path);
+        list[i].line = s->pending[i].line;
+        list[i].col = s->pending[i].col;
+        if (!list[i].zfile || !list[i].map || !list[i].path) return coil_fail_nomem(s->ctx, NULL);
     }
     if (after) {
         frame->after = list;
@@ -191,27 +198,43 @@ coil_status coil_state_next_frame(coil_state *s)
     s->nhandles = 0;
     s->cur.attr.nlights = 0;
     s->cur.attr.lights = NULL;
+    s->light_block = NULL;
+    s->light_block_used = s->light_block_cap = 0;
     coil_state_touch(s);
     return coil_state_take_make_shadows(s, 0);
 }
 
 /* ---- lights ---------------------------------------------------------------- */
 
-/* The light list is copied, never changed in place: snapshots share it. */
+/* Light lists are never changed below their length, so snapshots share
+ * them: turning a light on appends in place when the list is the newest
+ * block's whole prefix, else the list is copied into a block twice its size
+ * (memory and time linear in the number of lights). Turning one off copies. */
 coil_status coil_state_set_light(coil_state *s, int index, int on)
 {
     const coil_attributes *at = &s->cur.attr;
     int pos = -1;
-    for (int i = 0; i < at->nlights; i++)
+    for (int i = 0; i < at->nlights && pos < 0; i++)
         if (at->lights[i] == index) pos = i;
     if ((pos >= 0) == (on != 0)) return COIL_OK;
+    if (on && at->lights == s->light_block && at->nlights == s->light_block_used &&
+        s->light_block_used < s->light_block_cap) {
+        s->light_block[s->light_block_used++] = index;
+        s->cur.attr.nlights++;
+        coil_state_touch(s);
+        return COIL_OK;
+    }
     int n = at->nlights + (on ? 1 : -1);
-    int *list = coil_arena_alloc(&s->scene->arena, (size_t)(n > 0 ? n : 1), sizeof *list);
+    int cap = n < 8 ? 8 : (n > INT_MAX / 2 ? n : 2 * n);
+    int *list = coil_arena_alloc(&s->scene->arena, (size_t)cap, sizeof *list);
     if (!list) return coil_fail_nomem(s->ctx, NULL);
     int k = 0;
     for (int i = 0; i < at->nlights; i++)
         if (i != pos) list[k++] = at->lights[i];
     if (on) list[k++] = index;
+    s->light_block = list;
+    s->light_block_used = n;
+    s->light_block_cap = cap;
     s->cur.attr.lights = list;
     s->cur.attr.nlights = n;
     coil_state_touch(s);

@@ -73,6 +73,11 @@ typedef struct coil_state {
     int nspaces;
     size_t spaces_cap;
     const coil_surface_instance *default_surface;
+    /* The newest light list's arena block: lists that end where it ends grow
+     * in place, so attribute states share one list instead of each copying it
+     * (a light turned on costs one entry, not a copy of all that are on). */
+    int *light_block;
+    int light_block_used, light_block_cap;
 } coil_state;
 
 void coil_state_init(coil_state *state, coil_context *ctx, coil_scene *scene, coil_arena *work);
@@ -81,7 +86,8 @@ void coil_state_free(coil_state *state);
 /* ---- frames and MakeShadow -------------------------------------------- */
 
 /* Queues MakeShadow zfile -> map for the next frame (copies the names). */
-coil_status coil_state_add_make_shadow(coil_state *state, const char *zfile, const char *map);
+coil_status coil_state_add_make_shadow(coil_state *state, const char *zfile, const char *map, const char *path,
+                                       int line, int col);
 /* Hands the queued MakeShadow steps to the current frame: to run before it
  * (after 0) or after it (after 1). */
 coil_status coil_state_take_make_shadows(coil_state *state, int after);
