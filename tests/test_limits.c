@@ -149,6 +149,58 @@ static void trailing_make_shadow_has_a_position(void **state)
     coil_context_free(ctx);
 }
 
+/* A block left open inside an archive is named with the archive's file and
+ * the line that opened it (before: "at 1:1" without the archive's name). */
+static void blocks_left_open_in_archives_name_the_archive(void **state)
+{
+    (void)state;
+    const char *root = getenv("COIL_SOURCE_ROOT");
+    assert_non_null(root);
+    char dir[2048], want[4096];
+    snprintf(dir, sizeof dir, "%s/tests/bad", root);
+    coil_context *ctx = quiet_context();
+    coil_scene *scene = NULL;
+    assert_int_equal(coil_scene_load_string(ctx, "WorldBegin\nReadArchive \"open_attribute.archive\"\nWorldEnd\n",
+                                            "t.rib", dir, &scene),
+                     COIL_ERROR_INPUT);
+    snprintf(want, sizeof want, "t.rib:3:1: error: WorldEnd: AttributeBegin at %s/open_attribute.archive:2:1 is still open",
+             dir);
+    assert_string_equal(coil_context_error(ctx), want);
+    assert_int_equal(coil_scene_load_string(ctx, "WorldBegin\nReadArchive \"open_object.archive\"\nWorldEnd\n",
+                                            "t.rib", dir, &scene),
+                     COIL_ERROR_INPUT);
+    snprintf(want, sizeof want,
+             "%s/open_object.archive:4:1: error: ObjectBegin at 2:1 is never closed (no ObjectEnd before the end of "
+             "the file)",
+             dir);
+    assert_string_equal(coil_context_error(ctx), want);
+    assert_null(scene);
+    coil_context_free(ctx);
+}
+
+/* Devices are no meshes: /dev/zero as an OBJ is refused at once (before: read
+ * until the memory limit, doubling past it). Binary data read as an archive
+ * is told from its first KiB (before: read to the limit, then its size). */
+static void devices_and_binary_archives_are_refused_early(void **state)
+{
+    (void)state;
+    coil_context *ctx = quiet_context();
+    coil_context_set_memory_limit(ctx, 1u << 20);
+    coil_scene *scene = NULL;
+    assert_int_equal(coil_scene_load_string(ctx, "WorldBegin\nGeometry \"obj\" \"filename\" \"/dev/zero\"\nWorldEnd\n",
+                                            "t.rib", NULL, &scene),
+                     COIL_ERROR_INPUT);
+    assert_string_equal(coil_context_error(ctx),
+                        "t.rib:2:1: error: Geometry \"obj\": /dev/zero: not a regular file (a device)");
+    assert_int_equal(coil_scene_load_string(ctx, "WorldBegin\nReadArchive \"/dev/urandom\"\nWorldEnd\n", "t.rib",
+                                            NULL, &scene),
+                     COIL_ERROR_INPUT);
+    const char *err = coil_context_error(ctx);
+    assert_true(strncmp(err, "t.rib:2:1: error: '/dev/urandom' is binary data, not a scene file (byte 0x", 74) == 0);
+    assert_null(scene);
+    coil_context_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -156,6 +208,8 @@ int main(void)
         cmocka_unit_test(light_lists_are_shared),
         cmocka_unit_test(byte_order_mark_is_skipped),
         cmocka_unit_test(trailing_make_shadow_has_a_position),
+        cmocka_unit_test(blocks_left_open_in_archives_name_the_archive),
+        cmocka_unit_test(devices_and_binary_archives_are_refused_early),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -21,6 +21,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "core/error.h"
 #include "util/array.h"
@@ -770,12 +771,23 @@ static coil_status read_obj(const char *path, size_t memory_limit, coil_mesh_dat
         message(err, errlen, "%s: error: cannot open: %s", path, reason);
         return COIL_ERROR_INPUT;
     }
+    /* A device (/dev/zero, /dev/urandom) is no mesh and never ends. */
+    struct stat sb;
+    if (fstat(fileno(f), &sb) == 0 && (S_ISCHR(sb.st_mode) || S_ISBLK(sb.st_mode))) {
+        fclose(f);
+        message(err, errlen, "%s: error: not a regular file (a device)", path);
+        return COIL_ERROR_INPUT;
+    }
     size_t cap = 0, len = 0;
     char *text = NULL;
     coil_status status = COIL_OK;
+    /* Growth stops at the limit (one byte past it, to see that the file is
+     * longer): doubling first and checking after peaked at twice the limit. */
+    size_t max_bytes = memory_limit < SIZE_MAX ? memory_limit + 1 : memory_limit;
     for (;;) {
         /* 64 KiB first, then doubling: a pipe has no size to ask for. */
-        if (len == cap && COIL_ARRAY_RESERVE(text, &cap, len < 65536 ? 65536 : len + 1, 0) != COIL_OK) {
+        size_t need = len < 65536 && max_bytes >= 65536 ? 65536 : len + 1;
+        if (len == cap && COIL_ARRAY_RESERVE(text, &cap, need, max_bytes) != COIL_OK) {
             message(err, errlen, "%s: error: out of memory reading the file", path);
             status = COIL_ERROR_NOMEM;
             break;

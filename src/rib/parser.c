@@ -479,9 +479,17 @@ static coil_status parse_request(coil_parser *p)
                 p->skip_begin = u->name;
                 p->skip_end = u->end;
                 p->skip_depth = 1;
+                p->skip_path = p->path;
+                p->skip_line = nt.line;
+                p->skip_col = nt.col;
             }
             /* Motion blocks: keep the first time sample of the request inside. */
-            if (strcmp(u->name, "MotionBegin") == 0) p->motion = 1;
+            if (strcmp(u->name, "MotionBegin") == 0) {
+                p->motion = 1;
+                p->motion_path = p->path;
+                p->motion_line = nt.line;
+                p->motion_col = nt.col;
+            }
             if (motion_end) p->motion = 0;
             return skip_request(p);
         }
@@ -576,13 +584,16 @@ coil_status coil_parse_text(coil_parser *p, const char *text, size_t length, con
         if (st == COIL_OK && p->include.path) st = read_include(p);
     }
     /* An ObjectBegin (or ArchiveBegin) left open swallows the rest of the
-     * file, WorldEnd included: name it rather than the world. */
-    if (st == COIL_OK && p->depth == 0 && p->skip_end)
+     * file, WorldEnd included: name it rather than the world, at the end of
+     * the file (an archive too) that opened it. */
+    if (st == COIL_OK && p->skip_end && (p->depth == 0 || p->skip_path == path))
         st = coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
-                              "%s is never closed (no %s before the end of the file)", p->skip_begin, p->skip_end);
-    if (st == COIL_OK && p->depth == 0 && p->motion)
+                            "%s at %d:%d is never closed (no %s before the end of the file)", p->skip_begin,
+                            p->skip_line, p->skip_col, p->skip_end);
+    if (st == COIL_OK && p->motion && (p->depth == 0 || p->motion_path == path))
         st = coil_rib_error(p, p->tok.line, p->tok.col, COIL_ERROR_INPUT,
-                              "MotionBegin is never closed (no MotionEnd before the end of the file)");
+                            "MotionBegin at %d:%d is never closed (no MotionEnd before the end of the file)",
+                            p->motion_line, p->motion_col);
     coil_lexer_free(&lexer);
     p->lexer = outer_lexer;
     p->tok = outer_tok;

@@ -76,6 +76,8 @@ struct coil_parser {
     const char *skip_begin;
     int skip_depth;
     int motion;                /* 0 no motion block, 1 take the next request, 2 skip to MotionEnd */
+    const char *skip_path, *motion_path; /* where the skipped block and the motion block opened */
+    int skip_line, skip_col, motion_line, motion_col;
 
     coil_light_rig rig;        /* LightRig (rib/rig.c) */
     struct coil_hair_block *hair; /* the open HairBegin block (rib/req_hair.c), or NULL */

@@ -32,7 +32,7 @@ coil_status coil_req_frame_begin(coil_parser *p, const coil_request *req)
 coil_status coil_req_frame_end(coil_parser *p, const coil_request *req)
 {
     coil_state *state = &p->state;
-    coil_status st = coil_state_pop(state, COIL_BLOCK_FRAME);
+    coil_status st = coil_state_pop(state, COIL_BLOCK_FRAME, p->path);
     if (st != COIL_OK) return coil_req_check(p, req, st);
     state->in_frame = 0;
     return COIL_OK;
@@ -81,7 +81,7 @@ coil_status coil_req_world_end(coil_parser *p, const coil_request *req)
     if (st != COIL_OK) return st;
     st = coil_rig_resolve(p);
     if (st != COIL_OK) return st;
-    st = coil_state_pop(&p->state, COIL_BLOCK_WORLD);
+    st = coil_state_pop(&p->state, COIL_BLOCK_WORLD, p->path);
     return coil_req_check(p, req, st);
 }
 
@@ -92,7 +92,7 @@ coil_status coil_req_attribute_begin(coil_parser *p, const coil_request *req)
 
 coil_status coil_req_attribute_end(coil_parser *p, const coil_request *req)
 {
-    return coil_req_check(p, req, coil_state_pop(&p->state, COIL_BLOCK_ATTRIBUTE));
+    return coil_req_check(p, req, coil_state_pop(&p->state, COIL_BLOCK_ATTRIBUTE, p->path));
 }
 
 coil_status coil_req_transform_begin(coil_parser *p, const coil_request *req)
@@ -102,7 +102,7 @@ coil_status coil_req_transform_begin(coil_parser *p, const coil_request *req)
 
 coil_status coil_req_transform_end(coil_parser *p, const coil_request *req)
 {
-    return coil_req_check(p, req, coil_state_pop(&p->state, COIL_BLOCK_TRANSFORM));
+    return coil_req_check(p, req, coil_state_pop(&p->state, COIL_BLOCK_TRANSFORM, p->path));
 }
 
 coil_status coil_req_read_archive(coil_parser *p, const coil_request *req)

@@ -31,6 +31,28 @@ static const char *directory_of(coil_parser *p, const char *path)
     return d;
 }
 
+/* The offset of the first byte in text[0..n) that no scene file holds (a
+ * NUL, or bytes that are not UTF-8), or n if there is none. A sequence cut
+ * off at n is not judged. */
+static size_t first_binary_byte(const unsigned char *t, size_t n)
+{
+    size_t i = 0;
+    while (i < n) {
+        unsigned char c = t[i];
+        if (c == 0) return i;
+        if (c < 0x80) {
+            i++;
+            continue;
+        }
+        size_t k = c >= 0xC2 && c <= 0xDF ? 1 : c >= 0xE0 && c <= 0xEF ? 2 : c >= 0xF0 && c <= 0xF4 ? 3 : 0;
+        if (k == 0) return i;
+        for (size_t j = 1; j <= k; j++)
+            if (i + j < n && (t[i + j] & 0xC0) != 0x80) return i;
+        i += k + 1;
+    }
+    return n;
+}
+
 /* Fails at the request (line > 0) or, for the top file, without position. */
 static coil_status file_error(coil_parser *p, int line, int col, coil_status status, const char *fmt,
                               const char *a, const char *b)
@@ -67,6 +89,10 @@ coil_status coil_source_read(coil_parser *p, const char *path, const char *shown
         close(fd);
         return line > 0 ? coil_rib_context_error(p, line, col, st, NULL) : st;
     }
+    /* A pipe or a device has no size: binary data (/dev/urandom) is told
+     * from its first KiB rather than read to the memory limit. Regular
+     * files are bounded by their size; the lexer names the first bad byte. */
+    int sniff = !S_ISREG(sb.st_mode);
     size_t cap = (size_t)sb.st_size + 1, len = 0;
     char *text = coil_alloc(cap, 1);
     if (!text) {
@@ -96,8 +122,21 @@ coil_status coil_source_read(coil_parser *p, const char *path, const char *shown
             close(fd);
             return file_error(p, line, col, COIL_ERROR_INPUT, "cannot read '%s': %s", shown, reason);
         }
+        if (n > 0) len += (size_t)n;
+        if (sniff && (len >= 1024 || n == 0)) {
+            sniff = 0;
+            size_t head = len < 1024 ? len : 1024, at = first_binary_byte((const unsigned char *)text, head);
+            if (at < head) {
+                char what[96];
+                snprintf(what, sizeof what, "byte 0x%02x at offset %zu", (unsigned char)text[at], at);
+                free(text);
+                close(fd);
+                return file_error(p, line, col, COIL_ERROR_INPUT,
+                                  "'%s' is binary data, not a scene file (%s; binary RIB is not supported)", shown,
+                                  what);
+            }
+        }
         if (n == 0) break;
-        len += (size_t)n;
     }
     close(fd);
     text[len] = '\0';

@@ -76,11 +76,15 @@ coil_status coil_state_push(coil_state *s, coil_block_kind kind, const char *pat
     return COIL_OK;
 }
 
-coil_status coil_state_pop(coil_state *s, coil_block_kind kind)
+coil_status coil_state_pop(coil_state *s, coil_block_kind kind, const char *path)
 {
     if (s->nblocks == 0)
         return coil_fail(s->ctx, COIL_ERROR_INPUT, "no %s is open", coil_block_begin_name(kind));
     const coil_block *b = &s->blocks[s->nblocks - 1];
+    /* A block opened in another file (an archive) is named with its file. */
+    if (b->kind != kind && b->path && path && strcmp(b->path, path) != 0)
+        return coil_fail(s->ctx, COIL_ERROR_INPUT, "%s at %s:%d:%d is still open", coil_block_begin_name(b->kind),
+                         b->path, b->line, b->col);
     if (b->kind != kind)
         return coil_fail(s->ctx, COIL_ERROR_INPUT, "%s at %d:%d is still open", coil_block_begin_name(b->kind),
                          b->line, b->col);

@@ -114,8 +114,9 @@ coil_named_space *coil_state_add_space(coil_state *state, const char *name);
 
 coil_status coil_state_push(coil_state *state, coil_block_kind kind, const char *path, int line, int col);
 /* Pops a block of `kind`; fails (message in ctx) when the innermost open
- * block is another kind or none is open. */
-coil_status coil_state_pop(coil_state *state, coil_block_kind kind);
+ * block is another kind or none is open; `path` is the file of the request,
+ * so that a block opened in another file (an archive) is named with it. */
+coil_status coil_state_pop(coil_state *state, coil_block_kind kind, const char *path);
 /* "FrameBegin", ... and "FrameEnd", ...: for messages. */
 const char *coil_block_begin_name(coil_block_kind kind);
 const char *coil_block_end_name(coil_block_kind kind);
