@@ -4,6 +4,7 @@ coil_sources += files(
   'core/error.c',
   'util/array.c',
   'util/mem.c',
+  'util/name_map.c',
   'util/vecmath.c',
 )
 foreach stage : ['scene', 'state', 'rib', 'geometry', 'hair', 'reyes', 'shade', 'shadow', 'hide', 'filter', 'image', 'render']

@@ -201,6 +201,45 @@ static void devices_and_binary_archives_are_refused_early(void **state)
     coil_context_free(ctx);
 }
 
+static void count_warnings(void *user, const char *message)
+{
+    (void)message;
+    (*(int *)user)++;
+}
+
+/* 20,000 distinct unknown attribute names, coordinate systems and numeric
+ * light handles turned on again by Illuminate: every name table is hashed,
+ * so each distinct name warns once and the load stays linear (before: a
+ * linear scan per request, minutes at 100k names). */
+static void many_distinct_names_load(void **state)
+{
+    (void)state;
+    enum { N = 20000 };
+    text t = {0};
+    append(&t, "WorldBegin\n");
+    char line[160];
+    for (int i = 0; i < N; i++) {
+        snprintf(line, sizeof line,
+                 "Attribute \"user%d\" \"float x\" 1\nCoordinateSystem \"space%d\"\n"
+                 "LightSource \"pointlight\" %d\nIlluminate %d 1\n",
+                 i, i, i + 1, i + 1);
+        append(&t, line);
+    }
+    append(&t, "CoordSysTransform \"space7\"\nSphere 1 -1 1 360\nWorldEnd\n");
+    coil_context *ctx = coil_context_new();
+    int warnings = 0;
+    coil_context_set_warning_handler(ctx, count_warnings, &warnings);
+    coil_scene *scene = NULL;
+    assert_int_equal(coil_scene_load_string(ctx, t.s, "t.rib", NULL, &scene), COIL_OK);
+    assert_int_equal(scene->nlights, N);
+    assert_int_equal(scene->prims[0].attr->nlights, N);
+    assert_int_equal(warnings, coil_scene_warning_count(scene));
+    assert_true(warnings >= N); /* one per distinct unknown attribute */
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    free(t.s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -210,6 +249,7 @@ int main(void)
         cmocka_unit_test(trailing_make_shadow_has_a_position),
         cmocka_unit_test(blocks_left_open_in_archives_name_the_archive),
         cmocka_unit_test(devices_and_binary_archives_are_refused_early),
+        cmocka_unit_test(many_distinct_names_load),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

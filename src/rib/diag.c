@@ -96,12 +96,9 @@ void coil_req_warn_once(coil_parser *p, const coil_request *req, const char *key
 
 int coil_rib_first_time(coil_parser *p, const char *key)
 {
-    for (size_t i = 0; i < p->nwarned; i++)
-        if (strcmp(p->warned[i], key) == 0) return 0;
+    if (coil_name_map_find(&p->warned, key) >= 0) return 0;
     /* Out of memory: warn again rather than fail. */
-    if (COIL_ARRAY_RESERVE(p->warned, &p->warned_cap, p->nwarned + 1, 0) != COIL_OK) return 1;
     const char *copy = coil_arena_strdup(&p->work, key);
-    if (!copy) return 1;
-    p->warned[p->nwarned++] = copy;
+    if (copy) (void)coil_name_map_put(&p->warned, copy, 1);
     return 1;
 }

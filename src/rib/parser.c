@@ -562,7 +562,7 @@ void coil_parser_free(coil_parser *p)
     coil_decl_table_free(&p->decls);
     coil_hair_block_free(p->hair);
     p->hair = NULL;
-    free(p->warned);
+    coil_name_map_free(&p->warned);
     coil_arena_free(&p->work);
 }
 

@@ -21,6 +21,7 @@
 #include "rib/rig.h"
 #include "scene/scene.h"
 #include "state/state.h"
+#include "util/name_map.h"
 
 #define COIL_MAX_ARCHIVE_DEPTH 32
 
@@ -70,7 +71,7 @@ struct coil_parser {
     coil_source_pos *item_pos; size_t item_pos_cap;
 
     coil_decl_table decls;     /* Declare */
-    const char **warned; size_t nwarned, warned_cap; /* keys already warned about */
+    coil_name_map warned;      /* keys already warned about */
 
     const char *skip_end;      /* skipping requests up to this name (ObjectEnd, ...) */
     const char *skip_begin;

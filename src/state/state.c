@@ -43,6 +43,8 @@ void coil_state_free(coil_state *s)
     free(s->blocks);
     free(s->handles);
     free(s->spaces);
+    coil_name_map_free(&s->handle_index);
+    coil_name_map_free(&s->space_index);
     free(s->pending);
     s->blocks = NULL;
     s->handles = NULL;
@@ -200,6 +202,7 @@ coil_status coil_state_next_frame(coil_state *s)
     s->scene = next;
     s->in_world = s->world_seen = 0;
     s->nhandles = 0;
+    coil_name_map_clear(&s->handle_index);
     s->cur.attr.nlights = 0;
     s->cur.attr.lights = NULL;
     s->light_block = NULL;
@@ -245,13 +248,16 @@ coil_status coil_state_set_light(coil_state *s, int index, int on)
     return COIL_OK;
 }
 
+/* Handles are keyed by their name, numeric ones by "\001" and the number
+ * (no scene-file string holds that byte, so the two kinds never meet). */
+static void number_key(char *buf, size_t len, int number) { snprintf(buf, len, "\001%d", number); }
+
 coil_light_handle *coil_state_find_handle(coil_state *s, const char *name, int number)
 {
-    for (int i = 0; i < s->nhandles; i++) {
-        coil_light_handle *h = &s->handles[i];
-        if (name ? (h->name && strcmp(h->name, name) == 0) : (!h->name && h->number == number)) return h;
-    }
-    return NULL;
+    char key[16];
+    if (!name) number_key(key, sizeof key, number);
+    int i = coil_name_map_find(&s->handle_index, name ? name : key);
+    return i >= 0 ? &s->handles[i] : NULL;
 }
 
 coil_light_handle *coil_state_add_handle(coil_state *s, const char *name, int number)
@@ -263,12 +269,16 @@ coil_light_handle *coil_state_add_handle(coil_state *s, const char *name, int nu
     h->name = NULL;
     h->number = 0;
     h->light = -1;
+    const char *key;
     if (name) {
-        h->name = coil_arena_strdup(s->work, name);
-        if (!h->name) return NULL;
+        key = h->name = coil_arena_strdup(s->work, name);
     } else {
+        char buf[16];
+        number_key(buf, sizeof buf, number);
         h->number = number;
+        key = coil_arena_strdup(s->work, buf);
     }
+    if (!key || coil_name_map_put(&s->handle_index, key, s->nhandles) != COIL_OK) return NULL;
     s->nhandles++;
     return h;
 }
@@ -277,9 +287,8 @@ coil_light_handle *coil_state_add_handle(coil_state *s, const char *name, int nu
 
 coil_named_space *coil_state_find_space(coil_state *s, const char *name)
 {
-    for (int i = 0; i < s->nspaces; i++)
-        if (strcmp(s->spaces[i].name, name) == 0) return &s->spaces[i];
-    return NULL;
+    int i = coil_name_map_find(&s->space_index, name);
+    return i >= 0 ? &s->spaces[i] : NULL;
 }
 
 coil_named_space *coil_state_add_space(coil_state *s, const char *name)
@@ -289,7 +298,7 @@ coil_named_space *coil_state_add_space(coil_state *s, const char *name)
     if (COIL_ARRAY_RESERVE(s->spaces, &s->spaces_cap, (size_t)s->nspaces + 1, 0) != COIL_OK) return NULL;
     sp = &s->spaces[s->nspaces];
     sp->name = coil_arena_strdup(s->work, name);
-    if (!sp->name) return NULL;
+    if (!sp->name || coil_name_map_put(&s->space_index, sp->name, s->nspaces) != COIL_OK) return NULL;
     sp->to_camera = mat4_identity();
     s->nspaces++;
     return sp;

@@ -18,6 +18,7 @@
 
 #include "core/context.h"
 #include "scene/scene.h"
+#include "util/name_map.h"
 
 typedef enum coil_block_kind {
     COIL_BLOCK_FRAME, COIL_BLOCK_WORLD, COIL_BLOCK_ATTRIBUTE, COIL_BLOCK_TRANSFORM
@@ -69,9 +70,11 @@ typedef struct coil_state {
     coil_light_handle *handles;
     int nhandles;
     size_t handles_cap;
+    coil_name_map handle_index;        /* handle key (name, or "#number") -> index into handles */
     coil_named_space *spaces;
     int nspaces;
     size_t spaces_cap;
+    coil_name_map space_index;         /* name -> index into spaces */
     const coil_surface_instance *default_surface;
     /* The newest light list's arena block: lists that end where it ends grow
      * in place, so attribute states share one list instead of each copying it
