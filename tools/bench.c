@@ -10,10 +10,18 @@
  *   memory   peak RSS of the demo at 1024x1024 and 4096x4096 (child processes)
  *   hair     a straight-hair reference workload and its linearity
  *   shadows  shadow map creation and lookup against resolution (fig 6.27)
+ *   raytrace the same scenes through the REYES and the ray-traced hider:
+ *            time and image difference; shadow maps against ray-traced
+ *            shadows (run from the repository root, or set COIL_SOURCE_ROOT)
  *   sweeps   the thesis's figs 6.9 (time against curves) and 6.11 (against
  *            segments) from scenes/straight_sample.coil, four modes, with
  *            and without the head (run from the repository root, or set
  *            COIL_SOURCE_ROOT)
+ *   blend    LeBlanc pixel blending against supersampling on scenes/straight.coil
+ *            and a frame-filling close-up of it: RMSE and SSIM against a
+ *            256-sample reference, with times. By default at 320x240 with
+ *            1, 4 and 16 samples; COIL_BENCH_FULL=1 (or --full) renders
+ *            640x480 with 64 samples too.
  */
 #include <math.h>
 #include <stdio.h>
@@ -21,13 +29,19 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "coil/coil.h"
+#include "geometry/mesh_data.h"
+#include "hair/head_embree.h"
+#include "hair/head_sdf.h"
+#include "image/image.h"
 #include "scene/scene.h"
 
 typedef struct bench_args {
     int quick;
+    int full;
     const char *only;
 } bench_args;
 
@@ -361,11 +375,11 @@ static void bench_shadows(const bench_args *a)
 
 /* scenes/straight_sample.coil, read once; each configuration is a copy with
  * its marked lines replaced. */
-static char *read_sample(void)
+static char *read_scene(const char *name)
 {
     const char *root = getenv("COIL_SOURCE_ROOT");
     char path[4096];
-    snprintf(path, sizeof path, "%s%sscenes/straight_sample.coil", root ? root : "", root ? "/" : "");
+    snprintf(path, sizeof path, "%s%sscenes/%s", root ? root : "", root ? "/" : "", name);
     FILE *f = fopen(path, "rb");
     if (!f) {
         fprintf(stderr, "coil-bench: cannot open %s (run from the repository root or set COIL_SOURCE_ROOT)\n", path);
@@ -391,7 +405,7 @@ static void replace_once(char *text, size_t cap, const char *from, const char *t
 {
     char *at = strstr(text, from);
     if (!at) {
-        fprintf(stderr, "coil-bench: scenes/straight_sample.coil has no '%s'\n", from);
+        fprintf(stderr, "coil-bench: the scene has no '%s'\n", from);
         exit(1);
     }
     size_t lf = strlen(from), lt = strlen(to), rest = strlen(at + lf);
@@ -458,7 +472,7 @@ static void sweep_row(const char *sample, sweep_config c, int runs)
 static void bench_sweeps(const bench_args *a)
 {
     int runs = a->quick ? 1 : 3;
-    char *sample = read_sample();
+    char *sample = read_scene("straight_sample.coil");
     const char *header = "            NN      NS      AN      AS |    NN      NS      AN      AS   (s)\n";
     printf("sweeps  : scenes/straight_sample.coil, 640x480, 1 thread, medians of %d; N/A: 1 or 16 samples per pixel,"
            " N/S: no shadows or the rig's two 1024^2 maps; with the head (600 triangles) | hair alone\n", runs);
@@ -479,6 +493,508 @@ static void bench_sweeps(const bench_args *a)
     free(sample);
 }
 
+/* ---- pixel blending against supersampling (issue 11) -------------------- */
+
+/* sRGB-encoded value in [0, 1] of a linear premultiplied channel. */
+static double display_value(float v)
+{
+    return (double)coil_linear_to_srgb(v < 0.0f ? 0.0f : v > 1.0f ? 1.0f : v);
+}
+
+/* RMSE of the sRGB-encoded RGB on the 0..255 scale. */
+static double rmse_255(const coil_image *a, const coil_image *ref)
+{
+    double sum = 0;
+    size_t n = (size_t)a->width * (size_t)a->height;
+    for (size_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            double d = 255.0 * (display_value(a->rgba[4 * i + c]) - display_value(ref->rgba[4 * i + c]));
+            sum += d * d;
+        }
+    return sqrt(sum / (double)(3 * n));
+}
+
+/* Mean SSIM (Wang et al. 2004) of the sRGB luma over 7x7 windows. */
+static double ssim(const coil_image *a, const coil_image *ref)
+{
+    int w = a->width, h = a->height, r = 3;
+    double *ya = malloc((size_t)w * (size_t)h * sizeof *ya), *yb = malloc((size_t)w * (size_t)h * sizeof *yb);
+    if (!ya || !yb) exit(1);
+    for (size_t i = 0; i < (size_t)w * (size_t)h; i++) {
+        const float *p = a->rgba + 4 * i, *q = ref->rgba + 4 * i;
+        ya[i] = 0.2126 * display_value(p[0]) + 0.7152 * display_value(p[1]) + 0.0722 * display_value(p[2]);
+        yb[i] = 0.2126 * display_value(q[0]) + 0.7152 * display_value(q[1]) + 0.0722 * display_value(q[2]);
+    }
+    const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+    double total = 0;
+    int count = 0;
+    for (int y = r; y < h - r; y++)
+        for (int x = r; x < w - r; x++) {
+            double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+            for (int dy = -r; dy <= r; dy++)
+                for (int dx = -r; dx <= r; dx++) {
+                    double u = ya[(y + dy) * w + x + dx], v = yb[(y + dy) * w + x + dx];
+                    sa += u;
+                    sb += v;
+                    saa += u * u;
+                    sbb += v * v;
+                    sab += u * v;
+                }
+            double n = (2 * r + 1) * (2 * r + 1);
+            double ma = sa / n, mb = sb / n;
+            double va = saa / n - ma * ma, vb = sbb / n - mb * mb, cov = sab / n - ma * mb;
+            total += (2 * ma * mb + c1) * (2 * cov + c2) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+            count++;
+        }
+    free(ya);
+    free(yb);
+    return count ? total / count : 1.0;
+}
+
+typedef struct blend_case {
+    coil_hider hider;
+    int xs;                      /* background (blend) or image samples per side */
+    int pixel_order;
+} blend_case;
+
+static double cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Renders the loaded scene as `c` on `threads` threads; returns the image,
+ * the render's stats and the process's CPU seconds for it (on one thread,
+ * a figure the other jobs on a shared machine disturb less than wall time). */
+static coil_image *blend_render(coil_context *ctx, coil_scene *scene, const blend_case *c, int threads,
+                                coil_render_stats *st, double *cpu)
+{
+    double cpu0 = cpu_seconds();
+    scene->options.blend_order_pixel = c->pixel_order;
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.threads = threads;
+    s.write_files = 0;
+    s.xsamples = s.ysamples = c->xs;
+    s.hider = c->hider;
+    s.filter = "box";
+    s.filter_xwidth = s.filter_ywidth = 1.0f;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    if (coil_render(ctx, scene, &s, st) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    if (cpu) *cpu = cpu_seconds() - cpu0;
+    return img;
+}
+
+/* One scene: the reference, then each case `runs` times (median time);
+ * 64 samples only in full runs. */
+static void blend_scene(const char *label, char *text, int runs, int full)
+{
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = NULL;
+    if (coil_scene_load_string(ctx, text, label, NULL, &scene) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s: %s\n", label, coil_context_error(ctx));
+        exit(1);
+    }
+    coil_render_stats st;
+    blend_case refc = {COIL_HIDER_HIDDEN, 16, 0};
+    coil_image *ref = blend_render(ctx, scene, &refc, 0, &st, NULL);
+    printf("          %s, %dx%d (reference: 256 samples, %.1f s on all cores)\n", label, ref->width, ref->height,
+           st.seconds_total);
+    const blend_case cases[] = {
+        {COIL_HIDER_HIDDEN, 1, 0}, {COIL_HIDER_HIDDEN, 2, 0}, {COIL_HIDER_HIDDEN, 4, 0}, {COIL_HIDER_HIDDEN, 8, 0},
+        {COIL_HIDER_BLEND, 1, 0}, {COIL_HIDER_BLEND, 2, 0}, {COIL_HIDER_BLEND, 2, 1}, {COIL_HIDER_BLEND, 4, 1},
+    };
+    double base = 0;
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        const blend_case *c = &cases[k];
+        if (c->hider == COIL_HIDER_HIDDEN && c->xs == 8 && !full) continue; /* 64 samples: full runs only */
+        double total[8], cpu[8];
+        coil_image *img = NULL;
+        for (int i = 0; i < runs; i++) {
+            if (img) coil_image_free(img);
+            img = blend_render(ctx, scene, c, 1, &st, &cpu[i]);
+            total[i] = st.seconds_total;
+        }
+        char name[64];
+        if (c->hider == COIL_HIDER_BLEND)
+            snprintf(name, sizeof name, "blend, %s order, %d-sample background", c->pixel_order ? "pixel" : "segment",
+                     c->xs * c->xs);
+        else
+            snprintf(name, sizeof name, "%d samples", c->xs * c->xs);
+        double t = median(cpu, runs);
+        if (k == 0) base = t;
+        printf("            %-42s RMSE %6.3f  SSIM %.4f  wall %7.3f s  cpu %7.3f s (%+.3f s over 1 sample)\n", name,
+               rmse_255(img, ref), ssim(img, ref), median(total, runs), t, t - base);
+        coil_image_free(img);
+    }
+    coil_image_free(ref);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+}
+
+/* The largest difference of a channel on the 0..255 sRGB scale. */
+static double worst_255(const coil_image *a, const coil_image *ref)
+{
+    double worst = 0;
+    for (size_t i = 0; i < (size_t)a->width * (size_t)a->height; i++)
+        for (int c = 0; c < 3; c++) {
+            double d = fabs(255.0 * (display_value(a->rgba[4 * i + c]) - display_value(ref->rgba[4 * i + c])));
+            if (d > worst) worst = d;
+        }
+    return worst;
+}
+
+/* The two artefacts of blending, each in a 96x64 scene of its own against
+ * 256 samples: "crossing": pairs of hairs 0.4 pixels wide crossing at a
+ * shallow angle, each running from far to near so their depth order flips
+ * where they cross (equal mean depths: segment order gets one side wrong);
+ * "parallel": pairs lying 0.15 pixels apart along the same line, where the
+ * blend formula's independent coverage overstates their union (both orders
+ * alike). */
+static void blend_artefacts(void)
+{
+    for (int kind = 0; kind < 2; kind++) {
+        char text[16384];
+        int n = snprintf(text, sizeof text,
+                         "Format 96 64 1\nProjection \"orthographic\"\nScreenWindow 0 96 0 64\nPixelFilter \"box\" 1 1\n"
+                         "WorldBegin\nSurface \"constant\"\nColor [0.8 0.8 0.8]\n"
+                         "Polygon \"P\" [0 0 50 96 0 50 96 64 50 0 64 50]\n");
+        for (int k = 0; k < 12; k++) {
+            float y = 4.3f + 5.0f * (float)k, x = 8.0f + 0.37f * (float)k;
+            if (kind == 0)
+                n += snprintf(text + n, sizeof text - (size_t)n,
+                              "Color [0.9 0.1 0.05]\nCurves \"linear\" [2] \"nonperiodic\" \"P\" [%g %g 10 %g %g 20] "
+                              "\"constantwidth\" 0.4\nColor [0.05 0.2 0.9]\nCurves \"linear\" [2] \"nonperiodic\" "
+                              "\"P\" [%g %g 20 %g %g 10] \"constantwidth\" 0.4\n",
+                              x, y, x + 80.0f, y + 3.0f, x, y + 3.0f, x + 80.0f, y);
+            else
+                n += snprintf(text + n, sizeof text - (size_t)n,
+                              "Color [0.9 0.1 0.05]\nCurves \"linear\" [2] \"nonperiodic\" \"P\" [%g %g 10 %g %g 10] "
+                              "\"constantwidth\" 0.4\nColor [0.05 0.2 0.9]\nCurves \"linear\" [2] \"nonperiodic\" "
+                              "\"P\" [%g %g 12 %g %g 12] \"constantwidth\" 0.4\n",
+                              x, y, x + 80.0f, y + 1.0f, x, y + 0.15f, x + 80.0f, y + 1.15f);
+        }
+        snprintf(text + n, sizeof text - (size_t)n, "WorldEnd\n");
+        coil_context *ctx = coil_context_new();
+        coil_scene *scene = NULL;
+        if (coil_scene_load_string(ctx, text, "artefacts", NULL, &scene) != COIL_OK) {
+            fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+            exit(1);
+        }
+        coil_render_stats st;
+        const blend_case ref_case = {COIL_HIDER_HIDDEN, 16, 0};
+        coil_image *ref = blend_render(ctx, scene, &ref_case, 1, &st, NULL);
+        const blend_case cases[3] = {{COIL_HIDER_HIDDEN, 4, 0}, {COIL_HIDER_BLEND, 1, 0}, {COIL_HIDER_BLEND, 1, 1}};
+        const char *names[3] = {"16 samples", "blend, segment order", "blend, pixel order"};
+        printf("          %s hairs:", kind == 0 ? "crossing" : "parallel");
+        for (int c = 0; c < 3; c++) {
+            coil_image *img = blend_render(ctx, scene, &cases[c], 1, &st, NULL);
+            printf(" %s RMSE %.3f worst %.1f;", names[c], rmse_255(img, ref), worst_255(img, ref));
+            coil_image_free(img);
+        }
+        printf("\n");
+        coil_image_free(ref);
+        coil_scene_free(scene);
+        coil_context_free(ctx);
+    }
+}
+
+/* LeBlanc pixel blending against supersampling (docs/blending.md): the
+ * straight-hair scene and a frame-filling close-up of it (twice the zoom,
+ * half the hair width: the same hair widths in pixels), box filter 1x1
+ * throughout, since blending's coverage is the box-filtered pixel. */
+static void bench_blend(const bench_args *a)
+{
+    int runs = a->quick ? 1 : 3;
+    int full = a->full || getenv("COIL_BENCH_FULL");
+    printf("blend   : pixel blending against supersampling, box filter 1x1, 1 thread; RMSE of sRGB 0..255, "
+           "SSIM of sRGB luma%s\n", full ? "" : " (COIL_BENCH_FULL=1: 640x480 and 64 samples)");
+    const char *format = full ? "Format 640 480 1" : "Format 320 240 1";
+    for (int fill = 0; fill < 2; fill++) {
+        char *scene = read_scene("straight.coil");
+        size_t cap = strlen(scene) + 256;
+        char *text = malloc(cap);
+        if (!text) exit(1);
+        memcpy(text, scene, strlen(scene) + 1);
+        free(scene);
+        replace_once(text, cap, "Format 640 480 1", format);
+        if (fill) {
+            replace_once(text, cap, "Projection \"perspective\" \"fov\" 30",
+                         "Projection \"perspective\" \"fov\" 30\nScreenWindow -0.209 1.125 -0.333 0.667");
+            replace_once(text, cap, "\"rootwidth\" 0.005 \"tipwidth\" 0.001", "\"rootwidth\" 0.0025 \"tipwidth\" 0.0005");
+        }
+        blend_scene(fill ? "close-up (frame-filling)" : "scenes/straight.coil", text, runs, full);
+        free(text);
+    }
+    blend_artefacts();
+}
+
+/* ---- the ray-traced hider against REYES (issue "Embree at work") ------ */
+
+/* A scene to compare: a file under scenes/, the demo (NULL path), or RIB text. */
+typedef struct rt_case {
+    const char *label;
+    const char *path;
+    char *text;
+} rt_case;
+
+static coil_scene *rt_case_load(coil_context *ctx, const rt_case *c)
+{
+    coil_scene *scene = NULL;
+    coil_status st;
+    if (c->text) {
+        st = coil_scene_load_string(ctx, c->text, c->label, NULL, &scene);
+    } else if (!c->path) {
+        st = coil_scene_load_demo(ctx, &scene);
+    } else {
+        const char *root = getenv("COIL_SOURCE_ROOT");
+        char path[4096];
+        snprintf(path, sizeof path, "%s%s%s", root ? root : "", root ? "/" : "", c->path);
+        st = coil_scene_load_file(ctx, path, &scene);
+    }
+    return st == COIL_OK ? scene : NULL;
+}
+
+/* One render of a loaded scene by `hider` on one thread; the image and the stats. */
+static coil_image *render_shadowed(coil_context *ctx, const coil_scene *scene, coil_hider hider, int rays,
+                                   coil_render_stats *st)
+{
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.raytrace_shadows = rays;
+    s.threads = 1;
+    s.write_files = 0;
+    s.hider = hider;
+    coil_image *img = NULL;
+    s.image_out = &img;
+    if (coil_render(ctx, scene, &s, st) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", coil_context_error(ctx));
+        exit(1);
+    }
+    return img;
+}
+
+static coil_image *render_hider(coil_context *ctx, const coil_scene *scene, coil_hider hider, coil_render_stats *st)
+{
+    return render_shadowed(ctx, scene, hider, 0, st);
+}
+
+/* Mean absolute difference of the colour channels, and the fraction of
+ * pixels whose largest channel difference is over `tolerance`. */
+static double mean_difference(const coil_image *a, const coil_image *b, double tolerance, double *over)
+{
+    double sum = 0;
+    size_t n = (size_t)a->width * (size_t)a->height, off = 0;
+    for (size_t p = 0; p < n; p++) {
+        double worst = 0;
+        for (int c = 0; c < 3; c++) {
+            double d = fabs((double)a->rgba[4 * p + (size_t)c] - (double)b->rgba[4 * p + (size_t)c]);
+            sum += d;
+            if (d > worst) worst = d;
+        }
+        off += worst > tolerance;
+    }
+    if (over) *over = (double)off / (double)n;
+    return sum / (3.0 * (double)n);
+}
+
+/* The hair workload moved close, so the hair fills the frame. */
+static char *frame_filling_hair(void)
+{
+    char *text = hair_workload(7200, 20);
+    if (text) replace_once(text, strlen(text) + 1, "Translate 0 0 4.5", "Translate 0 0 2.5");
+    return text;
+}
+
+static double seconds_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* The exact signed distance by visiting every triangle (sign from the
+ * nearest face, as both structures decide it). */
+static float exact_distance(const coil_mesh_data *m, coil_vec3 p)
+{
+    float best = INFINITY, sign = 1.0f;
+    for (int t = 0; t < m->ntris; t++) {
+        coil_vec3 a = m->P[m->tris[3 * t]], b = m->P[m->tris[3 * t + 1]], c = m->P[m->tris[3 * t + 2]], bary;
+        coil_vec3 q = coil_closest_point_triangle(p, a, b, c, &bary);
+        float dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z, d = sqrtf(dx * dx + dy * dy + dz * dz);
+        if (d < best) {
+            best = d;
+            float nx = (b.y - a.y) * (c.z - a.z) - (b.z - a.z) * (c.y - a.y);
+            float ny = (b.z - a.z) * (c.x - a.x) - (b.x - a.x) * (c.z - a.z);
+            float nz = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+            sign = dx * nx + dy * ny + dz * nz < 0.0f ? -1.0f : 1.0f;
+        }
+    }
+    return sign * best;
+}
+
+/* Hair-like query points: every head vertex moved along its normal by
+ * -0.02 .. 0.2 (a strand's first segments), several per vertex. */
+static coil_vec3 *head_points(const coil_mesh_data *m, int per_vertex, int *count)
+{
+    *count = m->nverts * per_vertex;
+    coil_vec3 *p = malloc((size_t)*count * sizeof *p);
+    if (!p) exit(1);
+    unsigned seed = 12345u;
+    for (int v = 0, k = 0; v < m->nverts; v++)
+        for (int i = 0; i < per_vertex; i++, k++) {
+            seed = seed * 1664525u + 1013904223u;
+            float off = -0.02f + 0.22f * (float)(seed >> 8) / 16777216.0f;
+            coil_vec3 n = m->N ? m->N[v] : (coil_vec3){0, 1, 0};
+            p[k] = (coil_vec3){m->P[v].x + n.x * off, m->P[v].y + n.y * off, m->P[v].z + n.z * off};
+        }
+    return p;
+}
+
+/* The collision grid (hair/head_sdf.c) against the head as an Embree scene
+ * (raytrace/rt_head.c): accuracy against exact distances, and the time of a
+ * collision pass (coil_head_sdf_within at the hair's offset). */
+static void bench_head_queries(int runs)
+{
+    coil_mesh_data m;
+    char err[256];
+    coil_context *ctx = coil_context_new();
+    if (coil_head_build(ctx, 2, &m) != COIL_OK || !coil_mesh_compute_normals(&m)) exit(1);
+    coil_context_free(ctx);
+    coil_head_sdf sdf;
+    coil_head_embree *rt = NULL;
+    double t0 = seconds_now();
+    if (coil_head_sdf_build_grid(&m, (size_t)1 << 32, &sdf, err, sizeof err) != COIL_OK) exit(1);
+    double build_sdf = seconds_now() - t0;
+    t0 = seconds_now();
+    if (coil_head_embree_build(&m, (size_t)1 << 32, &rt, err, sizeof err) != COIL_OK) {
+        fprintf(stderr, "coil-bench: %s\n", err);
+        exit(1);
+    }
+    double build_rt = seconds_now() - t0;
+    int n;
+    coil_vec3 *p = head_points(&m, 20, &n);
+    /* accuracy on every 20th point */
+    double worst_sdf = 0, worst_rt = 0;
+    int sign_sdf = 0, sign_rt = 0, checked = 0;
+    for (int k = 0; k < n; k += 20, checked++) {
+        float exact = exact_distance(&m, p[k]);
+        float a = coil_head_sdf_query(&sdf, p[k]).distance, b = coil_head_embree_query(rt, p[k]).distance;
+        if (fabs(fabs(a) - fabs(exact)) > worst_sdf) worst_sdf = fabs(fabs(a) - fabs(exact));
+        if (fabs(fabs(b) - fabs(exact)) > worst_rt) worst_rt = fabs(fabs(b) - fabs(exact));
+        sign_sdf += (a < 0) != (exact < 0);
+        sign_rt += (b < 0) != (exact < 0);
+    }
+    double ts[8], tr[8];
+    long found_sdf = 0, found_rt = 0;
+    for (int i = 0; i < runs; i++) {
+        coil_head_hit hit;
+        found_sdf = found_rt = 0;
+        t0 = seconds_now();
+        for (int k = 0; k < n; k++) found_sdf += coil_head_sdf_within(&sdf, p[k], 0.01f, &hit);
+        ts[i] = seconds_now() - t0;
+        t0 = seconds_now();
+        for (int k = 0; k < n; k++) found_rt += coil_head_embree_within(rt, p[k], 0.01f, &hit);
+        tr[i] = seconds_now() - t0;
+    }
+    printf("          head queries, built-in head detail 2 (%d triangles), %d hair-like points:\n"
+           "            grid   : build %.4f s, collision pass %.4f s (%ld hits), worst |distance error| %.2g,"
+           " wrong signs %d of %d\n"
+           "            Embree : build %.4f s, collision pass %.4f s (%ld hits), worst |distance error| %.2g,"
+           " wrong signs %d of %d\n",
+           m.ntris, n, build_sdf, median(ts, runs), found_sdf, worst_sdf, sign_sdf, checked, build_rt,
+           median(tr, runs), found_rt, worst_rt, sign_rt, checked);
+    free(p);
+    coil_head_embree_free(rt);
+    coil_head_sdf_free(&sdf);
+    coil_mesh_data_free(&m);
+}
+
+static void bench_raytrace(const bench_args *a)
+{
+    int runs = a->quick ? 1 : 3;
+    rt_case cases[] = {
+        {"demo", NULL, NULL},
+        {"scenes/straight.coil", "scenes/straight.coil", NULL},
+        {"scenes/straight_interpolated.coil", "scenes/straight_interpolated.coil", NULL},
+        {"scenes/straight_sample.coil", "scenes/straight_sample.coil", NULL},
+        {"scenes/straight_lps.coil", "scenes/straight_lps.coil", NULL},
+        {"scenes/spheres.rib", "scenes/spheres.rib", NULL},
+        {"7,200 strands, frame-filling", NULL, frame_filling_hair()},
+    };
+    printf("raytrace: REYES (hidden) against ray-traced hider, each scene's own settings, 1 thread, medians of %d\n"
+           "          scene: hidden s, raytrace s, ratio; mean |difference| (0..1), pixels off by > 0.02\n", runs);
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        coil_context *ctx = coil_context_new();
+        coil_context_set_warning_handler(ctx, silent, NULL);
+        coil_scene *scene = rt_case_load(ctx, &cases[k]);
+        if (!scene) {
+            printf("          %s: skipped (%s)\n", cases[k].label, coil_context_error(ctx));
+            coil_context_free(ctx);
+            continue;
+        }
+        double th[8], tr[8];
+        coil_image *reyes = NULL, *ray = NULL;
+        for (int i = 0; i < runs; i++) {
+            coil_render_stats st;
+            if (reyes) coil_image_free(reyes);
+            if (ray) coil_image_free(ray);
+            reyes = render_hider(ctx, scene, COIL_HIDER_HIDDEN, &st);
+            th[i] = st.seconds_total;
+            ray = render_hider(ctx, scene, COIL_HIDER_RAYTRACE, &st);
+            tr[i] = st.seconds_total;
+        }
+        double over, diff = mean_difference(reyes, ray, 0.02, &over);
+        double mh = median(th, runs), mr = median(tr, runs);
+        printf("          %s (%dx%d): %.3f s, %.3f s, x%.2f; %.4f, %.2f%%\n", cases[k].label, reyes->width,
+               reyes->height, mh, mr, mr / mh, diff, 100.0 * over);
+        coil_image_free(reyes);
+        coil_image_free(ray);
+        coil_scene_free(scene);
+        coil_context_free(ctx);
+        free(cases[k].text);
+    }
+    /* Shadow maps against ray-traced shadows (the reference), REYES hider. */
+    coil_render_stats st;
+    coil_image *ref = shadow_render("raytrace", 1024, 1, &st);
+    printf("          shadow maps against ray-traced shadows (the spheres of --only shadows; %.3f s):\n",
+           st.seconds_total);
+    int sizes[4] = {512, 1024, 2048, 4096};
+    for (int k = 0; k < 4; k++) {
+        coil_image *img = shadow_render("auto", sizes[k], 16, &st);
+        double over, diff = mean_difference(img, ref, 0.01, &over);
+        printf("          %4d^2 x 16 samples: mean |difference| %.5f, RMS %.5f, pixels off by > 0.01: %.2f%% (%.3f s)\n",
+               sizes[k], diff, rms_difference(img, ref), 100.0 * over, st.seconds_total);
+        coil_image_free(img);
+    }
+    coil_image_free(ref);
+    /* The hair scene's own maps (the rig's 1024^2 key and back maps) against rays. */
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    rt_case straight = {"scenes/straight.coil", "scenes/straight.coil", NULL};
+    coil_scene *scene = rt_case_load(ctx, &straight);
+    if (scene) {
+        coil_render_stats sm, sr;
+        coil_image *maps = render_shadowed(ctx, scene, COIL_HIDER_HIDDEN, 0, &sm);
+        coil_image *rays = render_shadowed(ctx, scene, COIL_HIDER_HIDDEN, 1, &sr);
+        double over, diff = mean_difference(maps, rays, 0.01, &over);
+        printf("          scenes/straight.coil, its 1024^2 maps against --raytrace-shadows: mean |difference| %.5f, "
+               "RMS %.5f, pixels off by > 0.01: %.2f%% (%.3f s, %.3f s)\n", diff, rms_difference(maps, rays),
+               100.0 * over, sm.seconds_total, sr.seconds_total);
+        coil_image_free(maps);
+        coil_image_free(rays);
+        coil_scene_free(scene);
+    }
+    coil_context_free(ctx);
+    bench_head_queries(runs);
+}
+
 typedef struct bench {
     const char *name;
     void (*run)(const bench_args *);
@@ -492,6 +1008,8 @@ static const bench benches[] = {
     {"shadows", bench_shadows},
     {"aa", bench_antialiasing},
     {"sweeps", bench_sweeps},
+    {"blend", bench_blend},
+    {"raytrace", bench_raytrace},
 };
 
 int main(int argc, char **argv)
@@ -499,9 +1017,11 @@ int main(int argc, char **argv)
     bench_args a = {0};
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--quick") == 0) a.quick = 1;
+        else if (strcmp(argv[i], "--full") == 0) a.full = 1;
         else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc) a.only = argv[++i];
         else {
-            fprintf(stderr, "usage: coil-bench [--quick] [--only rates|threads|memory|hair|shadows|aa|sweeps]\n");
+            fprintf(stderr, "usage: coil-bench [--quick] [--full] [--only rates|threads|memory|hair|shadows|aa|sweeps|blend|"
+                            "raytrace]\n");
             return 2;
         }
     }
