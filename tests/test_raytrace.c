@@ -31,7 +31,7 @@ static void halfopaque_shade(const void *instance, const coil_shading_grid *grid
     }
 }
 
-static const coil_surface_shader_desc halfopaque = {"halfopaque", 0, NULL, halfopaque_shade};
+static const coil_surface_shader_desc halfopaque = {"halfopaque", 0, NULL, halfopaque_shade, NULL};
 
 static coil_image *render_text(const char *text, coil_hider hider, int threads)
 {

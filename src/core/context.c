@@ -28,6 +28,7 @@ void coil_context_free(coil_context *ctx)
     if (!ctx) return;
     free(ctx->surfaces);
     free(ctx->lights);
+    if (ctx->textures_free) ctx->textures_free(ctx->textures);
     free(ctx);
 }
 

@@ -18,6 +18,11 @@ struct coil_context {
     const void **lights;
     int nlights;
     size_t lights_cap;
+    /* textures by name, shared by the rendering threads (texture/texture.h),
+     * and how to free them: set by coil_context_new, so that core/ does not
+     * depend on texture/ */
+    struct coil_texture_cache *textures;
+    void (*textures_free)(struct coil_texture_cache *);
 };
 
 const coil_surface_shader_desc *coil_find_surface_shader(const coil_context *ctx, const char *name);
