@@ -21,6 +21,7 @@
 #include "rib/rig.h"
 #include "scene/scene.h"
 #include "state/state.h"
+#include "util/name_map.h"
 
 #define COIL_MAX_ARCHIVE_DEPTH 32
 
@@ -70,16 +71,26 @@ struct coil_parser {
     coil_source_pos *item_pos; size_t item_pos_cap;
 
     coil_decl_table decls;     /* Declare */
-    const char **warned; size_t nwarned, warned_cap; /* keys already warned about */
+    coil_name_map warned;      /* keys already warned about */
 
     const char *skip_end;      /* skipping requests up to this name (ObjectEnd, ...) */
     const char *skip_begin;
     int skip_depth;
     int motion;                /* 0 no motion block, 1 take the next request, 2 skip to MotionEnd */
+    const char *skip_path, *motion_path; /* where the skipped block and the motion block opened */
+    int skip_line, skip_col, motion_line, motion_col;
 
     coil_light_rig rig;        /* LightRig (rib/rig.c) */
     struct coil_hair_block *hair; /* the open HairBegin block (rib/req_hair.c), or NULL */
+
+    coil_scene *counted;       /* frames before this one are in counted_bytes (rib/budget.c) */
+    size_t counted_bytes;
 };
+
+/* Bytes the load holds so far, and the check after every request that the
+ * total stays under the context's memory limit (rib/budget.c). */
+size_t coil_rib_memory_used(coil_parser *p);
+coil_status coil_rib_check_scene_memory(coil_parser *p, const coil_request *req);
 
 coil_status coil_parser_init(coil_parser *p, coil_context *ctx, coil_scene *scene);
 void coil_parser_free(coil_parser *p);

@@ -43,6 +43,8 @@ void coil_state_free(coil_state *s)
     free(s->blocks);
     free(s->handles);
     free(s->spaces);
+    coil_name_map_free(&s->handle_index);
+    coil_name_map_free(&s->space_index);
     free(s->pending);
     s->blocks = NULL;
     s->handles = NULL;
@@ -76,11 +78,15 @@ coil_status coil_state_push(coil_state *s, coil_block_kind kind, const char *pat
     return COIL_OK;
 }
 
-coil_status coil_state_pop(coil_state *s, coil_block_kind kind)
+coil_status coil_state_pop(coil_state *s, coil_block_kind kind, const char *path)
 {
     if (s->nblocks == 0)
         return coil_fail(s->ctx, COIL_ERROR_INPUT, "no %s is open", coil_block_begin_name(kind));
     const coil_block *b = &s->blocks[s->nblocks - 1];
+    /* A block opened in another file (an archive) is named with its file. */
+    if (b->kind != kind && b->path && path && strcmp(b->path, path) != 0)
+        return coil_fail(s->ctx, COIL_ERROR_INPUT, "%s at %s:%d:%d is still open", coil_block_begin_name(b->kind),
+                         b->path, b->line, b->col);
     if (b->kind != kind)
         return coil_fail(s->ctx, COIL_ERROR_INPUT, "%s at %d:%d is still open", coil_block_begin_name(b->kind),
                          b->line, b->col);
@@ -144,14 +150,18 @@ const char *coil_block_end_name(coil_block_kind kind)
 
 /* ---- frames and MakeShadow ------------------------------------------------ */
 
-coil_status coil_state_add_make_shadow(coil_state *s, const char *zfile, const char *map)
+coil_status coil_state_add_make_shadow(coil_state *s, const char *zfile, const char *map, const char *path, int line,
+                                       int col)
 {
     if (COIL_ARRAY_RESERVE(s->pending, &s->pending_cap, (size_t)s->npending + 1, 0) != COIL_OK)
         return coil_fail_nomem(s->ctx, NULL);
     coil_make_shadow_step *step = &s->pending[s->npending];
     step->zfile = coil_arena_strdup(s->work, zfile);
     step->map = coil_arena_strdup(s->work, map);
-    if (!step->zfile || !step->map) return coil_fail_nomem(s->ctx, NULL);
+    step->path = coil_arena_strdup(s->work, path);
+    step->line = line;
+    step->col = col;
+    if (!step->zfile || !step->map || !step->path) return coil_fail_nomem(s->ctx, NULL);
     s->npending++;
     return COIL_OK;
 }
@@ -165,7 +175,10 @@ coil_status coil_state_take_make_shadows(coil_state *s, int after)
     for (int i = 0; i < s->npending; i++) {
         list[i].zfile = coil_arena_strdup(&frame->arena, s->pending[i].zfile);
         list[i].map = coil_arena_strdup(&frame->arena, s->pending[i].map);
-        if (!list[i].zfile || !list[i].map) return coil_fail_nomem(s->ctx, NULL);
+        list[i].path = coil_arena_strdup(&frame->arena, s->pending[i].path);
+        list[i].line = s->pending[i].line;
+        list[i].col = s->pending[i].col;
+        if (!list[i].zfile || !list[i].map || !list[i].path) return coil_fail_nomem(s->ctx, NULL);
     }
     if (after) {
         frame->after = list;
@@ -189,42 +202,62 @@ coil_status coil_state_next_frame(coil_state *s)
     s->scene = next;
     s->in_world = s->world_seen = 0;
     s->nhandles = 0;
+    coil_name_map_clear(&s->handle_index);
     s->cur.attr.nlights = 0;
     s->cur.attr.lights = NULL;
+    s->light_block = NULL;
+    s->light_block_used = s->light_block_cap = 0;
     coil_state_touch(s);
     return coil_state_take_make_shadows(s, 0);
 }
 
 /* ---- lights ---------------------------------------------------------------- */
 
-/* The light list is copied, never changed in place: snapshots share it. */
+/* Light lists are never changed below their length, so snapshots share
+ * them: turning a light on appends in place when the list is the newest
+ * block's whole prefix, else the list is copied into a block twice its size
+ * (memory and time linear in the number of lights). Turning one off copies. */
 coil_status coil_state_set_light(coil_state *s, int index, int on)
 {
     const coil_attributes *at = &s->cur.attr;
     int pos = -1;
-    for (int i = 0; i < at->nlights; i++)
+    for (int i = 0; i < at->nlights && pos < 0; i++)
         if (at->lights[i] == index) pos = i;
     if ((pos >= 0) == (on != 0)) return COIL_OK;
+    if (on && at->lights == s->light_block && at->nlights == s->light_block_used &&
+        s->light_block_used < s->light_block_cap) {
+        s->light_block[s->light_block_used++] = index;
+        s->cur.attr.nlights++;
+        coil_state_touch(s);
+        return COIL_OK;
+    }
     int n = at->nlights + (on ? 1 : -1);
-    int *list = coil_arena_alloc(&s->scene->arena, (size_t)(n > 0 ? n : 1), sizeof *list);
+    int cap = n < 8 ? 8 : (n > INT_MAX / 2 ? n : 2 * n);
+    int *list = coil_arena_alloc(&s->scene->arena, (size_t)cap, sizeof *list);
     if (!list) return coil_fail_nomem(s->ctx, NULL);
     int k = 0;
     for (int i = 0; i < at->nlights; i++)
         if (i != pos) list[k++] = at->lights[i];
     if (on) list[k++] = index;
+    s->light_block = list;
+    s->light_block_used = n;
+    s->light_block_cap = cap;
     s->cur.attr.lights = list;
     s->cur.attr.nlights = n;
     coil_state_touch(s);
     return COIL_OK;
 }
 
+/* Handles are keyed by their name, numeric ones by "\001" and the number
+ * (no scene-file string holds that byte, so the two kinds never meet). */
+static void number_key(char *buf, size_t len, int number) { snprintf(buf, len, "\001%d", number); }
+
 coil_light_handle *coil_state_find_handle(coil_state *s, const char *name, int number)
 {
-    for (int i = 0; i < s->nhandles; i++) {
-        coil_light_handle *h = &s->handles[i];
-        if (name ? (h->name && strcmp(h->name, name) == 0) : (!h->name && h->number == number)) return h;
-    }
-    return NULL;
+    char key[16];
+    if (!name) number_key(key, sizeof key, number);
+    int i = coil_name_map_find(&s->handle_index, name ? name : key);
+    return i >= 0 ? &s->handles[i] : NULL;
 }
 
 coil_light_handle *coil_state_add_handle(coil_state *s, const char *name, int number)
@@ -236,12 +269,16 @@ coil_light_handle *coil_state_add_handle(coil_state *s, const char *name, int nu
     h->name = NULL;
     h->number = 0;
     h->light = -1;
+    const char *key;
     if (name) {
-        h->name = coil_arena_strdup(s->work, name);
-        if (!h->name) return NULL;
+        key = h->name = coil_arena_strdup(s->work, name);
     } else {
+        char buf[16];
+        number_key(buf, sizeof buf, number);
         h->number = number;
+        key = coil_arena_strdup(s->work, buf);
     }
+    if (!key || coil_name_map_put(&s->handle_index, key, s->nhandles) != COIL_OK) return NULL;
     s->nhandles++;
     return h;
 }
@@ -250,9 +287,8 @@ coil_light_handle *coil_state_add_handle(coil_state *s, const char *name, int nu
 
 coil_named_space *coil_state_find_space(coil_state *s, const char *name)
 {
-    for (int i = 0; i < s->nspaces; i++)
-        if (strcmp(s->spaces[i].name, name) == 0) return &s->spaces[i];
-    return NULL;
+    int i = coil_name_map_find(&s->space_index, name);
+    return i >= 0 ? &s->spaces[i] : NULL;
 }
 
 coil_named_space *coil_state_add_space(coil_state *s, const char *name)
@@ -262,7 +298,7 @@ coil_named_space *coil_state_add_space(coil_state *s, const char *name)
     if (COIL_ARRAY_RESERVE(s->spaces, &s->spaces_cap, (size_t)s->nspaces + 1, 0) != COIL_OK) return NULL;
     sp = &s->spaces[s->nspaces];
     sp->name = coil_arena_strdup(s->work, name);
-    if (!sp->name) return NULL;
+    if (!sp->name || coil_name_map_put(&s->space_index, sp->name, s->nspaces) != COIL_OK) return NULL;
     sp->to_camera = mat4_identity();
     s->nspaces++;
     return sp;

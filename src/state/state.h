@@ -18,6 +18,7 @@
 
 #include "core/context.h"
 #include "scene/scene.h"
+#include "util/name_map.h"
 
 typedef enum coil_block_kind {
     COIL_BLOCK_FRAME, COIL_BLOCK_WORLD, COIL_BLOCK_ATTRIBUTE, COIL_BLOCK_TRANSFORM
@@ -69,10 +70,17 @@ typedef struct coil_state {
     coil_light_handle *handles;
     int nhandles;
     size_t handles_cap;
+    coil_name_map handle_index;        /* handle key (name, or "#number") -> index into handles */
     coil_named_space *spaces;
     int nspaces;
     size_t spaces_cap;
+    coil_name_map space_index;         /* name -> index into spaces */
     const coil_surface_instance *default_surface;
+    /* The newest light list's arena block: lists that end where it ends grow
+     * in place, so attribute states share one list instead of each copying it
+     * (a light turned on costs one entry, not a copy of all that are on). */
+    int *light_block;
+    int light_block_used, light_block_cap;
 } coil_state;
 
 void coil_state_init(coil_state *state, coil_context *ctx, coil_scene *scene, coil_arena *work);
@@ -81,7 +89,8 @@ void coil_state_free(coil_state *state);
 /* ---- frames and MakeShadow -------------------------------------------- */
 
 /* Queues MakeShadow zfile -> map for the next frame (copies the names). */
-coil_status coil_state_add_make_shadow(coil_state *state, const char *zfile, const char *map);
+coil_status coil_state_add_make_shadow(coil_state *state, const char *zfile, const char *map, const char *path,
+                                       int line, int col);
 /* Hands the queued MakeShadow steps to the current frame: to run before it
  * (after 0) or after it (after 1). */
 coil_status coil_state_take_make_shadows(coil_state *state, int after);
@@ -108,8 +117,9 @@ coil_named_space *coil_state_add_space(coil_state *state, const char *name);
 
 coil_status coil_state_push(coil_state *state, coil_block_kind kind, const char *path, int line, int col);
 /* Pops a block of `kind`; fails (message in ctx) when the innermost open
- * block is another kind or none is open. */
-coil_status coil_state_pop(coil_state *state, coil_block_kind kind);
+ * block is another kind or none is open; `path` is the file of the request,
+ * so that a block opened in another file (an archive) is named with it. */
+coil_status coil_state_pop(coil_state *state, coil_block_kind kind, const char *path);
 /* "FrameBegin", ... and "FrameEnd", ...: for messages. */
 const char *coil_block_begin_name(coil_block_kind kind);
 const char *coil_block_end_name(coil_block_kind kind);
