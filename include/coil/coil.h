@@ -50,7 +50,16 @@ typedef struct coil_scene coil_scene;
 COIL_API coil_context *coil_context_new(void);
 COIL_API void coil_context_free(coil_context *ctx);
 
-/* The message of the last failure ("" if none). Valid until the next call. */
+/* Asks the render running on ctx to stop, as the settings' cancel flag does
+ * (COIL_ERROR_RENDER, "interrupted", no file written). The one call that is
+ * safe from another thread (a UI's) while ctx renders: it sets an atomic
+ * flag, checked between buckets and between grids in a bucket. A request
+ * made while nothing renders stops the next render at once; coil_render
+ * clears it when it returns. */
+COIL_API void coil_context_cancel(coil_context *ctx);
+
+/* The message of the last failure ("" if none; coil_render and the scene
+ * loaders clear it when they start). Valid until the next call. */
 COIL_API const char *coil_context_error(const coil_context *ctx);
 
 /* Warnings (unknown requests, substituted formats, ...) go to this callback;
@@ -128,14 +137,20 @@ typedef struct coil_render_settings {
     uint64_t seed;             /* added to every sample seed */
     int has_crop;              /* crop window in NDC, overrides CropWindow */
     float crop[4];             /* xmin xmax ymin ymax */
-    const char *output;        /* overrides the scene's Display files (NULL: keep) */
+    const char *output;        /* overrides the last frame's Display files (NULL: keep) */
+    /* Written by each frame that has no Display (and, for the last frame, no
+     * `output`); "####" in it becomes the frame's number, 1-based and four
+     * digits ("s.####.png": s.0001.png, s.0002.png). NULL: such frames
+     * write no file. Same extension rule as `output`. */
+    const char *default_output;
     int write_files;           /* 1: write the scene's Display files */
     coil_image **image_out;    /* if not NULL: receives the rendered image */
     coil_progress_fn progress;
     void *progress_user;
-    /* If not NULL, checked between buckets: once it is non-zero the render
-     * stops with COIL_ERROR_RENDER ("interrupted") and writes no file (a
-     * signal handler may set it). */
+    /* If not NULL, checked between buckets and between grids in a bucket:
+     * once it is non-zero the render stops with COIL_ERROR_RENDER
+     * ("interrupted") and writes no file. For a signal handler; from another
+     * thread use coil_context_cancel. */
     const volatile sig_atomic_t *cancel;
 } coil_render_settings;
 

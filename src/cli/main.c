@@ -18,12 +18,15 @@ static const char usage_text[] =
     "Renders SCENE (a RIB-flavoured .coil/.rib file; none: the built-in demo).\n"
     "\n"
     "options:\n"
-    "  -o, --output FILE        write FILE instead of the scene's Display (.png or .exr)\n"
+    "  -o, --output FILE        write FILE instead of the scene's Display: .png or .exr\n"
+    "                           (any case; other extensions are refused). A symbolic\n"
+    "                           link is written through; a device is written into;\n"
+    "                           a scene input, directory or FIFO is refused\n"
     "  --samples XxY            pixel samples, e.g. 4x4 (default: the scene's PixelSamples)\n"
     "  --filter NAME[:WIDTH]    box, triangle, catmull-rom, gaussian or sinc, optional width\n"
     "  --threads N              render threads (default: all cores)\n"
     "  --seed S                 added to the sample seeds (default 0)\n"
-    "  --crop X0 X1 Y0 Y1       crop window in NDC (0..1), as CropWindow\n"
+    "  --crop X0 X1 Y0 Y1       crop window in NDC (0..1, X0 < X1, Y0 < Y1), as CropWindow\n"
     "  --max-memory SIZE        refuse requests above SIZE bytes (suffix K, M, G; default 8G)\n"
     "  --quiet                  no progress bar, no warnings\n"
     "  --stats                  print counts and the time of each stage\n"
@@ -90,7 +93,7 @@ static int parse_args(int argc, char **argv, cli_options *o, char *filter_name, 
         const char *a = argv[i];
         const char *next = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0) {
-            if (!next) return bad_usage("%s needs a file name", a);
+            if (!next || !next[0]) return bad_usage("%s needs a file name", a);
             o->settings.output = next;
             i++;
         } else if (strcmp(a, "--samples") == 0) {
@@ -158,7 +161,8 @@ static int parse_args(int argc, char **argv, cli_options *o, char *filter_name, 
     return -1;
 }
 
-/* Set by SIGINT/SIGTERM; the render stops between buckets and writes nothing. */
+/* Set by SIGINT, SIGTERM and SIGHUP (the terminal closed); the render stops
+ * between buckets or grids and writes nothing. */
 static volatile sig_atomic_t interrupted;
 
 static void on_interrupt(int sig)
@@ -217,8 +221,9 @@ static int exit_code_for(coil_status st)
 }
 
 /* The default output name when neither -o nor a Display gives one:
- * the scene's base name with .png, in the working directory. */
-static void default_output(const char *scene, char *out, size_t len)
+ * the scene's base name with .png, in the working directory; with several
+ * frames, numbered ("s.####.png": the library writes s.0001.png, ...). */
+static void default_output(const char *scene, int frames, char *out, size_t len)
 {
     const char *base = scene ? strrchr(scene, '/') : NULL;
     base = base ? base + 1 : scene ? scene : "demo";
@@ -226,7 +231,7 @@ static void default_output(const char *scene, char *out, size_t len)
     char *dot = strrchr(out, '.');
     if (dot && dot != out) *dot = 0;
     size_t n = strlen(out);
-    snprintf(out + n, len - n, ".png");
+    snprintf(out + n, len - n, frames > 1 ? ".####.png" : ".png");
 }
 
 static int cmd_render(int argc, char **argv)
@@ -254,10 +259,13 @@ static int cmd_render(int argc, char **argv)
         return exit_code_for(st);
     }
     char fallback[4096];
-    if (!o.settings.output && coil_scene_display_count(scene) == 0) {
-        default_output(o.scene, fallback, sizeof fallback);
-        if (!o.quiet) fprintf(stderr, "coil: note: the scene has no Display; writing %s\n", fallback);
-        o.settings.output = fallback;
+    if (!o.settings.output) {
+        int frames = coil_scene_frame_count(scene);
+        default_output(o.scene, frames, fallback, sizeof fallback);
+        if (!o.quiet && coil_scene_display_count(scene) == 0)
+            fprintf(stderr, "coil: note: the scene has no Display; writing %s%s\n", fallback,
+                    frames > 1 ? " (#### is the frame number)" : "");
+        o.settings.default_output = fallback;
     }
     if (!o.quiet && isatty(STDERR_FILENO)) o.settings.progress = progress_bar;
     o.settings.cancel = &interrupted;
@@ -267,6 +275,7 @@ static int cmd_render(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
 
     coil_render_stats stats;
     st = coil_render(ctx, scene, &o.settings, &stats);

@@ -20,6 +20,7 @@ coil_context *coil_context_create(void)
     if (!ctx) return NULL;
     ctx->warn = warn_to_stderr;
     ctx->memory_limit = DEFAULT_MEMORY_LIMIT;
+    atomic_init(&ctx->cancel_requested, 0);
     return ctx;
 }
 
@@ -29,6 +30,16 @@ void coil_context_free(coil_context *ctx)
     free(ctx->surfaces);
     free(ctx->lights);
     free(ctx);
+}
+
+void coil_context_cancel(coil_context *ctx)
+{
+    if (ctx) atomic_store(&ctx->cancel_requested, 1);
+}
+
+int coil_context_cancelled(coil_context *ctx, const volatile sig_atomic_t *flag)
+{
+    return atomic_load_explicit(&ctx->cancel_requested, memory_order_relaxed) || (flag && *flag);
 }
 
 const char *coil_context_error(const coil_context *ctx) { return ctx ? ctx->error : "no context"; }

@@ -2,6 +2,8 @@
 #ifndef COIL_CORE_CONTEXT_H
 #define COIL_CORE_CONTEXT_H
 
+#include <stdatomic.h>
+
 #include "coil/coil.h"
 #include "coil/shader.h"
 #include "core/error.h"
@@ -11,6 +13,9 @@ struct coil_context {
     coil_message_fn warn;
     void *warn_user;
     size_t memory_limit;
+    /* coil_context_cancel: set from any thread, read by the render threads;
+     * cleared when coil_render returns. */
+    atomic_int cancel_requested;
     /* registered shaders: coil_surface_shader_desc / coil_light_shader_desc */
     const void **surfaces;
     int nsurfaces;
@@ -26,5 +31,9 @@ const coil_light_shader_desc *coil_find_light_shader(const coil_context *ctx, co
 /* A context with no shaders registered (coil_context_new, in render/, adds
  * the built-in ones); NULL if out of memory. */
 coil_context *coil_context_create(void);
+
+/* Whether the render should stop: coil_context_cancel was called, or the
+ * settings' flag (a signal handler's) is set. */
+int coil_context_cancelled(coil_context *ctx, const volatile sig_atomic_t *flag);
 
 #endif

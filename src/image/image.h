@@ -10,10 +10,28 @@
 #define COIL_IMAGE_IMAGE_H
 
 #include <stddef.h>
+#include <stdint.h>
 #include "coil/coil.h"
 #include "image/display.h"
 
 typedef struct coil_image_sink coil_image_sink;
+
+/* Output file names (image/target.c). The format an extension names, in any
+ * case (".png", ".exr"): 1 and *format set, or 0 for an unknown extension. */
+int coil_display_format_for_path(const char *path, coil_display_format *format);
+
+/* Where an output file name leads: symbolic links followed to the file they
+ * name (path, malloc'ed); direct for a character device (written into, never
+ * renamed onto); dev/ino of what is there now, if exists. Fails (COIL_ERROR_IO)
+ * for a directory, FIFO, socket or block device, and when the directory the
+ * temporary file goes in is missing or not writable. */
+typedef struct coil_output_target {
+    char *path;
+    int direct, exists;
+    uint64_t dev, ino;
+} coil_output_target;
+coil_status coil_output_resolve(coil_context *ctx, const char *path, coil_output_target *out);
+void coil_output_target_free(coil_output_target *target);
 
 /* Every function that can fail returns a coil_status with the message in
  * the context (core/error.h); sinks fail with COIL_ERROR_IO. */

@@ -4,7 +4,9 @@
  * The file is written as "<target>.tmp-<pid>-<sink address>" in the target's
  * directory, so rename(2) onto the target is atomic and two sinks (in one
  * process or several) never share a temporary name. Every failure, and
- * abort(), unlinks it. */
+ * abort(), unlinks it. The name is resolved first (image/target.c): the
+ * temporary file goes beside the file a symbolic link names, and a character
+ * device is written into directly. */
 #include <errno.h>
 #include <fcntl.h>
 #include <inttypes.h>
@@ -33,8 +35,10 @@ struct coil_image_sink {
     int width, height;
     int rows_written;
     int failed;               /* a write failed: only abort (or finish, which aborts) remains */
-    int fd;                   /* the temporary file */
-    char *target_path;
+    int fd;                   /* the temporary file, or the device written directly */
+    int direct;               /* a character device: no temporary file, no rename */
+    char *target_path;        /* as given, for messages */
+    char *real_path;          /* symbolic links followed: what is renamed onto */
     char *temp_path;
     coil_png_writer *png;
     coil_exr_writer *exr;
@@ -96,6 +100,7 @@ static void discard(coil_image_sink *sink)
     if (sink->temp_path) unlink(sink->temp_path);
     free(sink->temp_path);
     free(sink->target_path);
+    free(sink->real_path);
     free(sink);
 }
 
@@ -117,21 +122,37 @@ coil_status coil_sink_open(coil_context *ctx, const coil_display *display, int w
     sink->height = height;
     sink->fd = -1;
     sink->target_path = coil_strdup(display->path);
-    /* pid and the sink's address make the name unique without any counter. */
-    int namelen = snprintf(NULL, 0, "%s.tmp-%ld-%" PRIxPTR, display->path, (long)getpid(),
-                           (uintptr_t)sink);
-    sink->temp_path = namelen > 0 ? coil_alloc((size_t)namelen + 1, 1) : NULL;
-    if (!sink->target_path || !sink->temp_path) {
-        coil_fail(ctx, COIL_ERROR_IO, "%s: out of memory", display->path);
-        free(sink->temp_path);
-        sink->temp_path = NULL; /* nothing on disk to remove yet */
+    if (!sink->target_path) {
         discard(sink);
-        return COIL_ERROR_IO;
+        return coil_fail(ctx, COIL_ERROR_IO, "%s: out of memory", display->path);
     }
-    snprintf(sink->temp_path, (size_t)namelen + 1, "%s.tmp-%ld-%" PRIxPTR, display->path,
-             (long)getpid(), (uintptr_t)sink);
-
-    sink->fd = open(sink->temp_path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    coil_output_target target;
+    st = coil_output_resolve(ctx, display->path, &target);
+    if (st != COIL_OK) {
+        discard(sink);
+        return st;
+    }
+    sink->real_path = target.path;
+    sink->direct = target.direct;
+    if (sink->direct) {
+        /* A device (/dev/null): written into; renaming would replace the node. */
+        sink->fd = open(sink->real_path, O_WRONLY | O_CLOEXEC);
+    } else {
+        /* pid and the sink's address make the name unique without any counter. */
+        int namelen = snprintf(NULL, 0, "%s.tmp-%ld-%" PRIxPTR, sink->real_path, (long)getpid(),
+                               (uintptr_t)sink);
+        sink->temp_path = namelen > 0 ? coil_alloc((size_t)namelen + 1, 1) : NULL;
+        if (!sink->temp_path) {
+            coil_fail(ctx, COIL_ERROR_IO, "%s: out of memory", display->path);
+            free(sink->temp_path);
+            sink->temp_path = NULL; /* nothing on disk to remove yet */
+            discard(sink);
+            return COIL_ERROR_IO;
+        }
+        snprintf(sink->temp_path, (size_t)namelen + 1, "%s.tmp-%ld-%" PRIxPTR, sink->real_path, (long)getpid(),
+                 (uintptr_t)sink);
+        sink->fd = open(sink->temp_path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    }
     if (sink->fd < 0) {
         char reason[128];
         describe_errno(errno, reason, sizeof reason);
@@ -237,7 +258,7 @@ coil_status coil_sink_finish(coil_context *ctx, coil_image_sink *sink)
         discard(sink);
         return COIL_ERROR_IO;
     }
-    if (rename(sink->temp_path, sink->target_path) != 0) {
+    if (!sink->direct && rename(sink->temp_path, sink->real_path) != 0) {
         char reason[128];
         describe_errno(errno, reason, sizeof reason);
         coil_fail(ctx, COIL_ERROR_IO, "%s: cannot move %s into place: %s", path, sink->temp_path,

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/context.h"
@@ -190,6 +191,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
 {
     worker *w = user;
     job *j = w->job;
+    if (coil_context_cancelled(j->ctx, j->cancel)) return; /* render_bucket reports it */
     coil_grid *g = &w->grid;
     const coil_camera *cam = &j->camera;
     double t0 = coil_now_seconds();
@@ -267,8 +269,16 @@ static void render_bucket(worker *w, int b)
     w->dicer.region[2] = (float)(x0 + bw + rx);
     w->dicer.region[3] = (float)(y0 + bh + ry);
     uint64_t splits0 = w->dicer.splits;
-    for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++)
+    /* A bucket can take long (a close-up of dense hair): interrupts are
+     * looked at between its patches and, in shade_and_sample, its grids. */
+    for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++) {
+        if (coil_context_cancelled(j->ctx, j->cancel)) break;
         coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+    }
+    if (coil_context_cancelled(j->ctx, j->cancel)) {
+        fail_job(j, "interrupted");
+        return;
+    }
     w->stats.splits += w->dicer.splits - splits0;
     w->stats.sample_hits += w->samples.hits;
     w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
@@ -297,7 +307,7 @@ static void *worker_main(void *arg)
     for (;;) {
         int b = atomic_fetch_add(&j->next_bucket, 1);
         if (b >= j->nbuckets) break;
-        if (j->cancel && *j->cancel) {
+        if (coil_context_cancelled(j->ctx, j->cancel)) {
             fail_job(j, "interrupted");
             break;
         }
@@ -347,11 +357,13 @@ typedef struct outputs {
     coil_image *image;          /* in-memory copy, or NULL */
 } outputs;
 
+/* The format of an output given by name (-o): its extension in any case.
+ * check_outputs has refused unknown extensions before rendering. */
 static coil_display_format format_for_path(const char *path)
 {
-    size_t n = strlen(path);
-    if (n >= 4 && strcmp(path + n - 4, ".exr") == 0) return COIL_DISPLAY_EXR;
-    return COIL_DISPLAY_PNG;
+    coil_display_format f = COIL_DISPLAY_PNG;
+    (void)coil_display_format_for_path(path, &f);
+    return f;
 }
 
 static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s,
@@ -465,6 +477,10 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
 {
     const coil_options *opt = &scene->options;
     const float *crop = s->has_crop ? s->crop : opt->crop;
+    /* One rule with CropWindow (rib/req_options.c): min < max on each axis. */
+    if (s->has_crop && !(s->crop[0] < s->crop[1] && s->crop[2] < s->crop[3]))
+        return coil_fail(ctx, COIL_ERROR_INPUT, "crop window %g %g %g %g: empty or inverted (want x0 < x1, y0 < y1)",
+                         (double)s->crop[0], (double)s->crop[1], (double)s->crop[2], (double)s->crop[3]);
     coil_status st = coil_camera_init(ctx, &j->camera, opt, crop);
     if (st != COIL_OK) return st;
     /* The image sinks' limit (image/sink.c), checked before any shadow map
@@ -806,9 +822,89 @@ static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
     if (frame->threads > total->threads) total->threads = frame->threads;
 }
 
+/* ---- outputs checked before anything is rendered ---------------------- */
+
+/* 1 if the file at dev/ino is one the scene reads: a scene file, archive,
+ * OBJ or mask (recorded while loading), a "shadowname" map or a MakeShadow
+ * input (looked up now). */
+static int is_input(const coil_scene *scene, uint64_t dev, uint64_t ino)
+{
+    for (const coil_scene *f = scene; f; f = f->next_frame) {
+        for (const coil_input_file *in = f->inputs; in; in = in->next)
+            if (in->dev == dev && in->ino == ino) return 1;
+        struct stat sb;
+        for (int i = 0; i < f->nlights; i++)
+            if (f->lights[i].shadow.source == COIL_SHADOW_FILE && stat(f->lights[i].shadow.file, &sb) == 0 &&
+                (uint64_t)sb.st_dev == dev && (uint64_t)sb.st_ino == ino)
+                return 1;
+        const coil_make_shadow_step *steps[2] = {f->before, f->after};
+        int counts[2] = {f->nbefore, f->nafter};
+        for (int k = 0; k < 2; k++)
+            for (int i = 0; i < counts[k]; i++)
+                if (stat(steps[k][i].zfile, &sb) == 0 && (uint64_t)sb.st_dev == dev && (uint64_t)sb.st_ino == ino)
+                    return 1;
+    }
+    return 0;
+}
+
+/* The file a frame writes when it has no Display and -o does not apply:
+ * settings->default_output with "####" replaced by the frame's number
+ * (1-based, 4 digits), or NULL. */
+static const char *frame_default_output(const coil_render_settings *s, const coil_scene *frame, int number,
+                                        char *buf, size_t len)
+{
+    if (!s->default_output || frame->options.ndisplays > 0 || (!frame->next_frame && s->output)) return NULL;
+    const char *hash = strstr(s->default_output, "####");
+    if (!hash) return s->default_output;
+    snprintf(buf, len, "%.*s%04d%s", (int)(hash - s->default_output), s->default_output, number % 10000, hash + 4);
+    return buf;
+}
+
+static coil_status check_output(coil_context *ctx, const coil_scene *scene, const char *path)
+{
+    coil_output_target t;
+    coil_status st = coil_output_resolve(ctx, path, &t);
+    if (st != COIL_OK) return st;
+    int input = t.exists && !t.direct && is_input(scene, t.dev, t.ino);
+    coil_output_target_free(&t);
+    if (input)
+        return coil_fail(ctx, COIL_ERROR_INPUT, "%s: is one of the scene's input files; refusing to write over it",
+                         path);
+    return COIL_OK;
+}
+
+/* Every output of every frame, before the first is rendered: a name that
+ * leads to a directory or a special file, a directory that is missing or
+ * not writable, an input file, or (-o) an unknown extension. */
+static coil_status check_outputs(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s)
+{
+    if (!s->write_files) return COIL_OK;
+    int number = 0;
+    for (const coil_scene *f = scene; f; f = f->next_frame) {
+        coil_status st = COIL_OK;
+        char buf[4096];
+        const char *fallback = frame_default_output(s, f, ++number, buf, sizeof buf);
+        if (fallback) {
+            st = check_output(ctx, scene, fallback);
+        } else if (!f->next_frame && s->output) {
+            coil_display_format format;
+            if (!s->output[0]) return coil_fail(ctx, COIL_ERROR_INPUT, "image output: no file name given");
+            if (!coil_display_format_for_path(s->output, &format))
+                return coil_fail(ctx, COIL_ERROR_INPUT, "%s: unknown image format (coil writes .png and .exr)",
+                                 s->output);
+            st = check_output(ctx, scene, s->output);
+        } else {
+            for (int i = 0; st == COIL_OK && i < f->options.ndisplays; i++)
+                st = check_output(ctx, scene, f->options.displays[i].path);
+        }
+        if (st != COIL_OK) return st;
+    }
+    return COIL_OK;
+}
+
 /* Renders every frame in order, running MakeShadow requests where they
  * stand between frames; the output override and the in-memory image
- * concern the last frame. */
+ * concern the last frame, the default output every frame without a Display. */
 coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_render_settings *settings,
                         coil_render_stats *stats_out)
 {
@@ -821,7 +917,9 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
     if (settings->image_out) *settings->image_out = NULL;
     coil_render_stats total;
     memset(&total, 0, sizeof total);
-    coil_status st = COIL_OK;
+    ctx->error[0] = '\0'; /* a success leaves no earlier failure's message */
+    coil_status st = check_outputs(ctx, scene, settings);
+    int number = 0;
     for (const coil_scene *frame = scene; frame && st == COIL_OK; frame = frame->next_frame) {
         coil_render_settings s = *settings;
         if (frame->next_frame) {
@@ -829,8 +927,11 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
             s.image_out = NULL;
             s.progress = NULL;
         }
+        char buf[4096];
+        const char *fallback = frame_default_output(settings, frame, ++number, buf, sizeof buf);
+        if (fallback) s.output = fallback;
         /* Frames already finished stay written; the rest are not started. */
-        if (settings->cancel && *settings->cancel) {
+        if (coil_context_cancelled(ctx, settings->cancel)) {
             st = coil_fail(ctx, COIL_ERROR_RENDER, "interrupted");
             break;
         }
@@ -841,6 +942,7 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
         sum_stats(&total, &stats);
         if (st == COIL_OK) st = run_make_shadow(ctx, frame->after, frame->nafter);
     }
+    atomic_store(&ctx->cancel_requested, 0);
     total.seconds_total = coil_now_seconds() - t_start;
     if (stats_out) *stats_out = total;
     return st;

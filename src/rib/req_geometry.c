@@ -293,6 +293,7 @@ coil_status coil_req_geometry(coil_parser *p, const coil_request *req)
         const char *path = coil_rib_resolve_path(p, file);
         if (!path) return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
         st = coil_obj_read(p->ctx, path, &md);
+        if (st == COIL_OK && !coil_scene_note_input(p->state.scene, path)) st = coil_fail_nomem(p->ctx, "Geometry");
         if (st != COIL_OK) {
             snprintf(err, sizeof err, "%s", coil_context_error(p->ctx));
             coil_mesh_data_free(&md);

@@ -130,6 +130,7 @@ static coil_status read_head(coil_parser *p, const coil_request *req, coil_hair_
         }
         fclose(f);
         st = coil_obj_read(p->ctx, path, &b->mesh);
+        if (st == COIL_OK && !coil_scene_note_input(p->state.scene, path)) st = coil_fail_nomem(p->ctx, "HairBegin");
         if (st != COIL_OK) return coil_req_check(p, req, st);
     } else {
         return coil_req_arg_error(p, req, 0, COIL_ERROR_INPUT, "unknown head \"%s\" (coil has \"builtin\" and \"obj\")",
@@ -223,12 +224,14 @@ static coil_status read_mask(coil_parser *p, const coil_request *req, const char
     *out = NULL;
     const char *path = coil_rib_resolve_path(p, file);
     if (!path) return coil_req_error(p, req, COIL_ERROR_NOMEM, "out of memory");
-    size_t n = strlen(path);
-    int exr = n > 4 && (strcmp(path + n - 4, ".exr") == 0 || strcmp(path + n - 4, ".EXR") == 0);
+    coil_display_format format = COIL_DISPLAY_PNG;
+    (void)coil_display_format_for_path(path, &format); /* anything else is read as PNG */
     coil_image img;
     memset(&img, 0, sizeof img);
     char err[COIL_ERROR_MAX] = "";
-    coil_status st = exr ? coil_image_read_exr(p->ctx, path, &img) : coil_image_read_png(p->ctx, path, &img);
+    coil_status st = format == COIL_DISPLAY_EXR ? coil_image_read_exr(p->ctx, path, &img)
+                                                : coil_image_read_png(p->ctx, path, &img);
+    if (st == COIL_OK && !coil_scene_note_input(p->state.scene, path)) st = coil_fail_nomem(p->ctx, "mask");
     if (st != COIL_OK) {
         snprintf(err, sizeof err, "%s", coil_context_error(p->ctx));
         free_pixels(&img);
@@ -248,7 +251,7 @@ static coil_status read_mask(coil_parser *p, const coil_request *req, const char
         const float *px = img.rgba + i * 4;
         float a = px[3] > 0.0f ? px[3] : 1.0f;
         float lum = (0.2126f * px[0] + 0.7152f * px[1] + 0.0722f * px[2]) / a;
-        mask[i] = exr ? lum : coil_linear_to_srgb(lum);
+        mask[i] = format == COIL_DISPLAY_EXR ? lum : coil_linear_to_srgb(lum);
     }
     *width = img.width;
     *height = img.height;

@@ -2,12 +2,12 @@
  * (RenderMan Interface 3.2, section 4.1). Options come before WorldBegin
  * (COIL_REQ_OPTION in the request table) and go to the frame's
  * coil_options. */
-#include <ctype.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "image/image.h"
 #include "rib/diag.h"
 #include "rib/handlers.h"
 #include "rib/params.h"
@@ -163,19 +163,6 @@ coil_status coil_req_pixel_filter(coil_parser *p, const coil_request *req)
     return COIL_OK;
 }
 
-static int str_ieq(const char *a, const char *b)
-{
-    for (; *a && *b; a++, b++)
-        if (tolower((unsigned char)*a) != tolower((unsigned char)*b)) return 0;
-    return *a == *b;
-}
-
-static int has_extension(const char *path, const char *ext)
-{
-    size_t n = strlen(path), e = strlen(ext);
-    return n >= e && str_ieq(path + n - e, ext);
-}
-
 /* The file name with its extension (if any) replaced by ".png". */
 static const char *png_name(coil_arena *a, const char *path)
 {
@@ -200,7 +187,12 @@ coil_status coil_req_display(coil_parser *p, const coil_request *req)
     coil_display d;
     memset(&d, 0, sizeof d);
     if (strcmp(type, "file") == 0) {
-        d.format = has_extension(path, ".exr") ? COIL_DISPLAY_EXR : COIL_DISPLAY_PNG;
+        /* The format from the extension, in any case; RIB from elsewhere may
+         * name others (.tif), so those get a PNG and a warning saying so. */
+        d.format = COIL_DISPLAY_PNG;
+        if (!coil_display_format_for_path(path, &d.format))
+            coil_rib_warn(p, req->args[0].line, req->args[0].col,
+                          "Display: '%s' has no .png or .exr extension; writing a PNG file under that name", path);
         d.path = coil_arena_strdup(arena, path);
     } else if (strcmp(type, "png") == 0) {
         d.format = COIL_DISPLAY_PNG;

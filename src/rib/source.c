@@ -107,6 +107,11 @@ coil_status coil_source_read(coil_parser *p, const char *path, const char *shown
         free(text);
         return file_error(p, line, col, COIL_ERROR_NOMEM, "out of memory reading '%s'%s", shown, "");
     }
+    /* Remembered so that no output may be written over it (render/render.c). */
+    if (!coil_scene_note_input(p->state.scene, path)) {
+        free(text);
+        return file_error(p, line, col, COIL_ERROR_NOMEM, "out of memory reading '%s'%s", shown, "");
+    }
     out->text = text;
     out->length = len;
     out->dir = dir;

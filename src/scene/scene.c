@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 void coil_options_defaults(coil_options *opt)
 {
@@ -30,6 +31,19 @@ void coil_options_defaults(coil_options *opt)
     opt->grid_size = 256;
     opt->shadow_bias = 0.01f;
     opt->shadow_slope_bias = 1.0f;
+}
+
+int coil_scene_note_input(coil_scene *scene, const char *path)
+{
+    struct stat sb;
+    if (!scene || !path || stat(path, &sb) != 0) return 1;
+    coil_input_file *f = coil_arena_alloc(&scene->arena, 1, sizeof *f);
+    if (!f) return 0;
+    f->dev = (uint64_t)sb.st_dev;
+    f->ino = (uint64_t)sb.st_ino;
+    f->next = scene->inputs;
+    scene->inputs = f;
+    return 1;
 }
 
 coil_scene *coil_scene_alloc(void)

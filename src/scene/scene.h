@@ -155,10 +155,18 @@ typedef struct coil_make_shadow_step {
     const char *zfile, *map;
 } coil_make_shadow_step;
 
+/* A file the scene was read from (scene file, archive, OBJ, mask), by
+ * device and inode, so that a render can refuse to write over one. */
+typedef struct coil_input_file {
+    uint64_t dev, ino;
+    struct coil_input_file *next;
+} coil_input_file;
+
 /* A scene file holds one or more frames (FrameBegin/FrameEnd); each is a
  * coil_scene, chained in order, rendered one after another. */
 struct coil_scene {
     coil_arena arena;          /* owns everything below */
+    coil_input_file *inputs;   /* files read while building this frame (arena) */
     coil_scene *next_frame;    /* the next frame, or NULL */
     int nbefore, nafter;       /* MakeShadow requests to run before and after this frame */
     coil_make_shadow_step *before, *after;
@@ -179,5 +187,7 @@ void coil_options_defaults(coil_options *opt);
 coil_scene *coil_scene_alloc(void);
 coil_primitive *coil_scene_add_primitive(coil_scene *scene);
 coil_light *coil_scene_add_light(coil_scene *scene);
+/* Notes that the scene read `path` (nothing if it cannot be found); 0 if out of memory. */
+int coil_scene_note_input(coil_scene *scene, const char *path);
 
 #endif
