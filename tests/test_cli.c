@@ -357,6 +357,218 @@ static void sigint_cancels_and_writes_nothing(void **state)
     assert_int_equal(count_files(), 1); /* only the scene: no image, no temporary file */
 }
 
+
+/* ---- outputs (issue 17): what is at the output's name is never replaced
+ * by the write, and every refusal comes before anything is rendered. ---- */
+
+static const char tiny_scene[] = "Format 8 8 1\nWorldBegin\nTranslate 0 0 4\nSphere 1 -1 1 360\nWorldEnd\n";
+
+static void path_in_tmp(char *buf, size_t len, const char *name)
+{
+    snprintf(buf, len, "%s/%s", tmpdir, name);
+}
+
+/* The first bytes of a file, or "" if it cannot be read. */
+static void file_head(const char *name, unsigned char *out, size_t n)
+{
+    char path[512];
+    path_in_tmp(path, sizeof path, name);
+    memset(out, 0, n);
+    FILE *f = fopen(path, "rb");
+    if (!f) return;
+    if (fread(out, 1, n, f) != n) memset(out, 0, n);
+    fclose(f);
+}
+
+static const unsigned char png_magic[4] = {0x89, 'P', 'N', 'G'};
+static const unsigned char exr_magic[4] = {0x76, 0x2f, 0x31, 0x01};
+
+/* -o through a symbolic link writes the file it names; the link stays. */
+static void symlink_output_is_written_through(void **state)
+{
+    (void)state;
+    write_file("s.rib", tiny_scene);
+    char link[512], args[1200];
+    path_in_tmp(link, sizeof link, "link.png");
+    assert_int_equal(symlink("real.png", link), 0);
+    snprintf(args, sizeof args, "render %s/s.rib -o %s --quiet", tmpdir, link);
+    assert_int_equal(run(args).code, 0);
+    struct stat sb;
+    assert_int_equal(lstat(link, &sb), 0);
+    assert_true(S_ISLNK(sb.st_mode));
+    unsigned char head[4];
+    file_head("real.png", head, 4);
+    assert_memory_equal(head, png_magic, 4);
+    assert_int_equal(count_files(), 3); /* scene, link, target: no temporary file */
+    /* A dangling link is written through too, creating its target. */
+    path_in_tmp(link, sizeof link, "dangling.exr");
+    assert_int_equal(symlink("made.exr", link), 0);
+    snprintf(args, sizeof args, "render %s/s.rib -o %s --quiet", tmpdir, link);
+    assert_int_equal(run(args).code, 0);
+    assert_int_equal(lstat(link, &sb), 0);
+    assert_true(S_ISLNK(sb.st_mode));
+    file_head("made.exr", head, 4);
+    assert_memory_equal(head, exr_magic, 4);
+}
+
+/* A FIFO (or any special file but a character device) is refused and stays. */
+static void fifo_output_is_refused_and_kept(void **state)
+{
+    (void)state;
+    write_file("s.rib", tiny_scene);
+    char fifo[512], args[1200];
+    path_in_tmp(fifo, sizeof fifo, "pipe.png");
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    snprintf(args, sizeof args, "render %s/s.rib -o %s --quiet", tmpdir, fifo);
+    run_result r = run(args);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "it is a FIFO"));
+    struct stat sb;
+    assert_int_equal(lstat(fifo, &sb), 0);
+    assert_true(S_ISFIFO(sb.st_mode));
+    assert_int_equal(count_files(), 2);
+}
+
+/* An output that is one of the inputs: the scene itself, an archive it
+ * reads. Refused (exit 2) and the input left as it was. */
+static void output_that_is_an_input_is_refused(void **state)
+{
+    (void)state;
+    char scene[1024], args[1200], path[512];
+    snprintf(scene, sizeof scene, "Format 8 8 1\nDisplay \"%s/self.rib\" \"file\" \"rgba\"\nWorldBegin\n"
+             "Sphere 1 -1 1 360\nWorldEnd\n", tmpdir);
+    write_file("self.rib", scene);
+    snprintf(args, sizeof args, "render %s/self.rib --quiet", tmpdir);
+    run_result r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "self.rib: is one of the scene's input files"));
+    path_in_tmp(path, sizeof path, "self.rib");
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char first[64] = "";
+    assert_non_null(fgets(first, sizeof first, f));
+    fclose(f);
+    assert_string_equal(first, "Format 8 8 1\n");
+
+    /* -o naming an archive the scene reads, by another name (a hard link):
+     * compared by device and inode. */
+    write_file("part.png", "Sphere 1 -1 1 360\n");
+    write_file("main.rib", "Format 8 8 1\nWorldBegin\nReadArchive \"part.png\"\nWorldEnd\n");
+    char alias[512];
+    path_in_tmp(path, sizeof path, "part.png");
+    path_in_tmp(alias, sizeof alias, "alias.png");
+    assert_int_equal(link(path, alias), 0);
+    snprintf(args, sizeof args, "render %s/main.rib -o %s --quiet", tmpdir, alias);
+    r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "alias.png: is one of the scene's input files"));
+    unsigned char head[4];
+    file_head("part.png", head, 4);
+    assert_memory_equal(head, "Sphe", 4);
+}
+
+/* A Display that names a directory fails before anything renders: the
+ * first frame, whose Display is fine, writes nothing either. */
+static void directory_display_fails_before_rendering(void **state)
+{
+    (void)state;
+    char scene[1024], args[1200], dir[512];
+    path_in_tmp(dir, sizeof dir, "taken.png");
+    assert_int_equal(mkdir(dir, 0700), 0);
+    snprintf(scene, sizeof scene,
+             "FrameBegin 1\nFormat 8 8 1\nDisplay \"%s/first.png\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\nFrameEnd\n"
+             "FrameBegin 2\nFormat 8 8 1\nDisplay \"%s\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\nFrameEnd\n",
+             tmpdir, dir);
+    write_file("dir.rib", scene);
+    snprintf(args, sizeof args, "render %s/dir.rib --quiet", tmpdir);
+    run_result r = run(args);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "taken.png: cannot write image: it is a directory"));
+    assert_int_equal(count_files(), 2); /* the scene and the directory: no first.png */
+    /* A file in a directory that does not exist: the same, before rendering. */
+    snprintf(scene, sizeof scene,
+             "FrameBegin 1\nFormat 8 8 1\nDisplay \"%s/first.png\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\nFrameEnd\n"
+             "FrameBegin 2\nFormat 8 8 1\nDisplay \"%s/none/x.png\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\nFrameEnd\n",
+             tmpdir, tmpdir);
+    write_file("dir.rib", scene);
+    r = run(args);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "x.png: cannot write image: No such file or directory"));
+    assert_int_equal(count_files(), 2);
+}
+
+/* Extensions in any case; an unknown one on the command line is refused. */
+static void extensions_match_in_any_case(void **state)
+{
+    (void)state;
+    write_file("s.rib", tiny_scene);
+    char args[1200];
+    snprintf(args, sizeof args, "render %s/s.rib -o %s/out.EXR --quiet", tmpdir, tmpdir);
+    assert_int_equal(run(args).code, 0);
+    unsigned char head[4];
+    file_head("out.EXR", head, 4);
+    assert_memory_equal(head, exr_magic, 4);
+    snprintf(args, sizeof args, "render %s/s.rib -o %s/out.Png --quiet", tmpdir, tmpdir);
+    assert_int_equal(run(args).code, 0);
+    file_head("out.Png", head, 4);
+    assert_memory_equal(head, png_magic, 4);
+    snprintf(args, sizeof args, "render %s/s.rib -o %s/out.tiff --quiet", tmpdir, tmpdir);
+    run_result r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "out.tiff: unknown image format (coil writes .png and .exr)"));
+    assert_int_equal(count_files(), 3);
+    /* A Display "file" with another extension writes a PNG and says so. */
+    char scene[1024];
+    snprintf(scene, sizeof scene, "Format 8 8 1\nDisplay \"%s/d.tif\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\n",
+             tmpdir);
+    write_file("d.rib", scene);
+    snprintf(args, sizeof args, "render %s/d.rib", tmpdir);
+    r = run(args);
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(r.err, "has no .png or .exr extension; writing a PNG file under that name"));
+    file_head("d.tif", head, 4);
+    assert_memory_equal(head, png_magic, 4);
+}
+
+/* Frames without a Display are numbered instead of overwriting each other. */
+static void frames_without_display_are_numbered(void **state)
+{
+    (void)state;
+    write_file("anim.rib", "FrameBegin 1\nFormat 8 8 1\nWorldBegin\nWorldEnd\nFrameEnd\n"
+                           "FrameBegin 2\nFormat 8 8 1\nWorldBegin\nWorldEnd\nFrameEnd\n"
+                           "FrameBegin 3\nFormat 8 8 1\nWorldBegin\nWorldEnd\nFrameEnd\n");
+    char args[1200];
+    snprintf(args, sizeof args, "cd %s && %s render anim.rib", tmpdir, getenv("COIL_BIN"));
+    char cmd[1400];
+    snprintf(cmd, sizeof cmd, "%s >/dev/null 2>&1", args);
+    assert_int_equal(system(cmd), 0);
+    const char *names[] = {"anim.0001.png", "anim.0002.png", "anim.0003.png"};
+    for (int i = 0; i < 3; i++) {
+        unsigned char head[4];
+        file_head(names[i], head, 4);
+        assert_memory_equal(head, png_magic, 4);
+    }
+    assert_int_equal(count_files(), 4);
+}
+
+/* One rule for crop windows: inverted is an error from --crop as from
+ * CropWindow; an empty -o is a usage error (2). */
+static void inverted_crop_and_empty_output_exit_2(void **state)
+{
+    (void)state;
+    write_file("s.rib", tiny_scene);
+    char args[1200];
+    snprintf(args, sizeof args, "render %s/s.rib -o %s/c.png --crop 0.75 0.25 0 1 --quiet", tmpdir, tmpdir);
+    run_result r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "crop window 0.75 0.25 0 1: empty or inverted"));
+    snprintf(args, sizeof args, "render %s/s.rib -o ''", tmpdir);
+    r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "-o needs a file name"));
+    assert_int_equal(count_files(), 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -370,6 +582,13 @@ int main(void)
         cmocka_unit_test_setup_teardown(max_memory_limits_requests, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(unreadable_scene_exits_2, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(sigint_cancels_and_writes_nothing, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(symlink_output_is_written_through, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(fifo_output_is_refused_and_kept, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(output_that_is_an_input_is_refused, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(directory_display_fails_before_rendering, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(extensions_match_in_any_case, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(frames_without_display_are_numbered, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(inverted_crop_and_empty_output_exit_2, make_dir, remove_dir),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
