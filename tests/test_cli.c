@@ -312,11 +312,10 @@ static void unreadable_scene_exits_2(void **state)
     assert_int_equal(count_files(), 1);
 }
 
-/* SIGINT during a long render: coil stops between buckets, writes no image
- * and no temporary file, and exits with 130. */
-static void sigint_cancels_and_writes_nothing(void **state)
+/* A signal during a long render: coil stops between buckets, writes no
+ * image and no temporary file, and exits with 130. */
+static void signal_cancels_and_writes_nothing(int sig)
 {
-    (void)state;
     const char *bin = getenv("COIL_BIN");
     const char *root = getenv("COIL_SOURCE_ROOT");
     assert_non_null(bin);
@@ -348,13 +347,26 @@ static void sigint_cancels_and_writes_nothing(void **state)
     }
     struct timespec pause = {0, 300 * 1000 * 1000};
     nanosleep(&pause, NULL);
-    assert_int_equal(kill(pid, SIGINT), 0);
+    assert_int_equal(kill(pid, sig), 0);
     int status = 0;
     assert_int_equal(waitpid(pid, &status, 0), pid);
     if (!WIFEXITED(status)) fail_msg("coil did not exit (signal %d)", WIFSIGNALED(status) ? WTERMSIG(status) : -1);
     /* 130, not 0: it stopped between buckets instead of finishing the image. */
     assert_int_equal(WEXITSTATUS(status), 130);
     assert_int_equal(count_files(), 1); /* only the scene: no image, no temporary file */
+}
+
+static void sigint_cancels_and_writes_nothing(void **state)
+{
+    (void)state;
+    signal_cancels_and_writes_nothing(SIGINT);
+}
+
+/* Closing the terminal (SIGHUP) is handled as SIGTERM and SIGINT are. */
+static void sighup_cancels_and_writes_nothing(void **state)
+{
+    (void)state;
+    signal_cancels_and_writes_nothing(SIGHUP);
 }
 
 
@@ -582,6 +594,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(max_memory_limits_requests, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(unreadable_scene_exits_2, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(sigint_cancels_and_writes_nothing, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(sighup_cancels_and_writes_nothing, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(symlink_output_is_written_through, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(fifo_output_is_refused_and_kept, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(output_that_is_an_input_is_refused, make_dir, remove_dir),

@@ -1,6 +1,7 @@
 /* Whole renders through the public API, checked against analytic values. */
 #include "test_common.h"
 
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -257,6 +258,108 @@ static void three_point_rig_levels_in_pixels(void **state)
     assert_near(level[2] / level[0], 0.8, 0.01);
 }
 
+/* ---- cancelling (issue 17) ----------------------------------------------
+ * A shader that asks for the render to stop while the only bucket is being
+ * shaded: through the settings' signal flag, or coil_context_cancel (called
+ * here from a render thread, as a UI thread would from outside). */
+static volatile sig_atomic_t cancel_flag;
+static coil_context *cancel_ctx;
+static int cancel_mode; /* 0: set cancel_flag, 1: coil_context_cancel, 2: nothing */
+static atomic_int cancel_calls;
+
+static coil_status canceller_bind(void *instance, const coil_param_list *params, char *err, size_t errlen)
+{
+    (void)instance, (void)params, (void)err, (void)errlen;
+    return COIL_OK;
+}
+
+static void canceller_shade(const void *instance, const coil_shading_grid *grid, const coil_shading_env *env)
+{
+    (void)instance, (void)env;
+    atomic_fetch_add(&cancel_calls, 1);
+    if (cancel_mode == 0) cancel_flag = 1;
+    if (cancel_mode == 1) coil_context_cancel(cancel_ctx);
+    for (int i = 0; i < grid->count; i++) {
+        grid->Ci[i] = (coil_color){1, 1, 1};
+        grid->Oi[i] = (coil_color){1, 1, 1};
+    }
+}
+
+static const coil_surface_shader_desc canceller_shader = {"canceller", 0, canceller_bind, canceller_shade};
+
+/* One 64-pixel bucket holding 16 spheres: 16 grids at least. */
+static coil_scene *one_bucket_scene(coil_context *ctx)
+{
+    char text[4096];
+    int n = snprintf(text, sizeof text, "Format 64 64 1\nOption \"limits\" \"bucketsize\" [64 64]\n"
+                     "Projection \"perspective\" \"fov\" 40\nWorldBegin\nSurface \"canceller\"\n");
+    for (int i = 0; i < 16; i++)
+        n += snprintf(text + n, sizeof text - (size_t)n, "AttributeBegin\nTranslate %g %g 8\nSphere 0.3 -0.3 0.3 360\n"
+                      "AttributeEnd\n", (i % 4) - 1.5, (i / 4) - 1.5);
+    snprintf(text + n, sizeof text - (size_t)n, "WorldEnd\n");
+    coil_scene *scene = NULL;
+    if (coil_scene_load_string(ctx, text, "cancel.rib", NULL, &scene) != COIL_OK) fail_msg("%s", coil_context_error(ctx));
+    return scene;
+}
+
+static void cancel_inside_a_bucket_stops_the_render(void **state)
+{
+    (void)state;
+    coil_context *ctx = coil_context_new();
+    assert_int_equal(coil_register_surface_shader(ctx, &canceller_shader), COIL_OK);
+    cancel_ctx = ctx;
+    coil_scene *scene = one_bucket_scene(ctx);
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    s.write_files = 0;
+    s.threads = 1;
+    s.cancel = &cancel_flag;
+    coil_image *img = NULL;
+    s.image_out = &img;
+
+    /* The signal flag, set during the first grid: the bucket stops there. */
+    cancel_flag = 0, cancel_mode = 0, cancel_calls = 0;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_ERROR_RENDER);
+    assert_string_equal(coil_context_error(ctx), "interrupted");
+    assert_int_equal(cancel_calls, 1);
+    assert_null(img);
+
+    /* coil_context_cancel from a render thread, with two threads. */
+    cancel_flag = 0, cancel_mode = 1, cancel_calls = 0;
+    s.threads = 2;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_ERROR_RENDER);
+    assert_string_equal(coil_context_error(ctx), "interrupted");
+    assert_true(cancel_calls <= 2);
+
+    /* The request is cleared when coil_render returns, and a successful
+     * render leaves no earlier message behind. */
+    cancel_mode = 2;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+    assert_string_equal(coil_context_error(ctx), "");
+    assert_non_null(img);
+    coil_image_free(img);
+    img = NULL;
+
+    /* A request made before the render stops it at once. */
+    coil_context_cancel(ctx);
+    cancel_calls = 0;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_ERROR_RENDER);
+    assert_int_equal(cancel_calls, 0);
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_OK);
+    coil_image_free(img);
+
+    /* An inverted crop window is refused, as CropWindow refuses one. */
+    s.has_crop = 1;
+    s.crop[0] = 0.75f, s.crop[1] = 0.25f, s.crop[2] = 0.0f, s.crop[3] = 1.0f;
+    img = NULL;
+    assert_int_equal(coil_render(ctx, scene, &s, NULL), COIL_ERROR_INPUT);
+    assert_string_equal(coil_context_error(ctx),
+                        "crop window 0.75 0.25 0 1: empty or inverted (want x0 < x1, y0 < y1)");
+    assert_null(img);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -267,6 +370,7 @@ int main(void)
         cmocka_unit_test(plain_rib_renders_unchanged),
         cmocka_unit_test(three_point_rig_follows_the_thesis),
         cmocka_unit_test(three_point_rig_levels_in_pixels),
+        cmocka_unit_test(cancel_inside_a_bucket_stops_the_render),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
