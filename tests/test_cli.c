@@ -581,6 +581,36 @@ static void inverted_crop_and_empty_output_exit_2(void **state)
     assert_int_equal(count_files(), 1);
 }
 
+/* A scene that makes the shadow map it reads (zfile Display, MakeShadow,
+ * "shadowname") runs again over its own maps; a colour Display naming the
+ * map it reads is refused. */
+static void shadow_maps_made_again_but_not_overwritten_by_images(void **state)
+{
+    (void)state;
+    char scene[2048], args[1200];
+    const char *pass2 = "FrameBegin 2\nFormat 8 8 1\nDisplay \"%s/%s\" \"file\" \"rgba\"\nWorldBegin\n"
+                        "LightSource \"spotlight\" 1 \"from\" [0 0 0] \"to\" [0 0 1] \"shadowname\" \"%s/m.shad\"\n"
+                        "Translate 0 0 4\nSphere 1 -1 1 360\nWorldEnd\nFrameEnd\n";
+    char frame2[1024];
+    snprintf(frame2, sizeof frame2, pass2, tmpdir, "img.png", tmpdir);
+    snprintf(scene, sizeof scene,
+             "FrameBegin 1\nFormat 16 16 1\nDisplay \"%s/z.zfile\" \"zfile\" \"z\"\n"
+             "Projection \"perspective\" \"fov\" 60\nWorldBegin\nTranslate 0 0 4\nSphere 1 -1 1 360\nWorldEnd\nFrameEnd\n"
+             "MakeShadow \"%s/z.zfile\" \"%s/m.shad\"\n%s", tmpdir, tmpdir, tmpdir, frame2);
+    write_file("two.rib", scene);
+    snprintf(args, sizeof args, "render %s/two.rib --quiet", tmpdir);
+    assert_int_equal(run(args).code, 0);
+    run_result r = run(args);
+    if (r.code != 0) fail_msg("second run: %s", r.err);
+    assert_int_equal(count_files(), 4);
+    snprintf(frame2, sizeof frame2, pass2, tmpdir, "m.shad", tmpdir);
+    write_file("bad.rib", frame2);
+    snprintf(args, sizeof args, "render %s/bad.rib --quiet", tmpdir);
+    r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "m.shad: is one of the scene's input files"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -602,6 +632,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(extensions_match_in_any_case, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(frames_without_display_are_numbered, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(inverted_crop_and_empty_output_exit_2, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(shadow_maps_made_again_but_not_overwritten_by_images, make_dir, remove_dir),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -825,13 +825,15 @@ static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
 /* ---- outputs checked before anything is rendered ---------------------- */
 
 /* 1 if the file at dev/ino is one the scene reads: a scene file, archive,
- * OBJ or mask (recorded while loading), a "shadowname" map or a MakeShadow
- * input (looked up now). */
-static int is_input(const coil_scene *scene, uint64_t dev, uint64_t ino)
+ * OBJ or mask (recorded while loading), or, unless the output is itself a
+ * depth map (a zfile Display or a MakeShadow map: a scene that makes the
+ * map it reads, run again), a "shadowname" map or a MakeShadow input. */
+static int is_input(const coil_scene *scene, uint64_t dev, uint64_t ino, int depth_output)
 {
     for (const coil_scene *f = scene; f; f = f->next_frame) {
         for (const coil_input_file *in = f->inputs; in; in = in->next)
             if (in->dev == dev && in->ino == ino) return 1;
+        if (depth_output) continue;
         struct stat sb;
         for (int i = 0; i < f->nlights; i++)
             if (f->lights[i].shadow.source == COIL_SHADOW_FILE && stat(f->lights[i].shadow.file, &sb) == 0 &&
@@ -860,12 +862,12 @@ static const char *frame_default_output(const coil_render_settings *s, const coi
     return buf;
 }
 
-static coil_status check_output(coil_context *ctx, const coil_scene *scene, const char *path)
+static coil_status check_output(coil_context *ctx, const coil_scene *scene, const char *path, int depth_output)
 {
     coil_output_target t;
     coil_status st = coil_output_resolve(ctx, path, &t);
     if (st != COIL_OK) return st;
-    int input = t.exists && !t.direct && is_input(scene, t.dev, t.ino);
+    int input = t.exists && !t.direct && is_input(scene, t.dev, t.ino, depth_output);
     coil_output_target_free(&t);
     if (input)
         return coil_fail(ctx, COIL_ERROR_INPUT, "%s: is one of the scene's input files; refusing to write over it",
@@ -885,18 +887,22 @@ static coil_status check_outputs(coil_context *ctx, const coil_scene *scene, con
         char buf[4096];
         const char *fallback = frame_default_output(s, f, ++number, buf, sizeof buf);
         if (fallback) {
-            st = check_output(ctx, scene, fallback);
+            st = check_output(ctx, scene, fallback, 0);
         } else if (!f->next_frame && s->output) {
             coil_display_format format;
             if (!s->output[0]) return coil_fail(ctx, COIL_ERROR_INPUT, "image output: no file name given");
             if (!coil_display_format_for_path(s->output, &format))
                 return coil_fail(ctx, COIL_ERROR_INPUT, "%s: unknown image format (coil writes .png and .exr)",
                                  s->output);
-            st = check_output(ctx, scene, s->output);
+            st = check_output(ctx, scene, s->output, 0);
         } else {
             for (int i = 0; st == COIL_OK && i < f->options.ndisplays; i++)
-                st = check_output(ctx, scene, f->options.displays[i].path);
+                st = check_output(ctx, scene, f->options.displays[i].path, f->options.displays[i].zfile);
         }
+        const coil_make_shadow_step *steps[2] = {f->before, f->after};
+        int counts[2] = {f->nbefore, f->nafter};
+        for (int k = 0; k < 2; k++)
+            for (int i = 0; st == COIL_OK && i < counts[k]; i++) st = check_output(ctx, scene, steps[k][i].map, 1);
         if (st != COIL_OK) return st;
     }
     return COIL_OK;
