@@ -1,4 +1,6 @@
 /* The command-line tool as a user meets it: exit codes, messages, files. */
+/* mknod (XSI): a device node of the test's own (device_output_is_written_into). */
+#define _XOPEN_SOURCE 700
 #include "test_common.h"
 
 #include <dirent.h>
@@ -7,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -621,6 +624,28 @@ static void shadow_maps_made_again_but_not_overwritten_by_images(void **state)
     assert_non_null(strstr(r.err, "m.shad: is one of the scene's input files"));
 }
 
+/* A character device is written into, never replaced by a rename. A null
+ * device node of our own in the temporary directory (mknod needs root:
+ * skipped otherwise), never the system's /dev/null. */
+static void device_output_is_written_into(void **state)
+{
+    (void)state;
+    char dev[512], args[1200];
+    path_in_tmp(dev, sizeof dev, "null.png");
+    if (mknod(dev, S_IFCHR | 0666, makedev(1, 3)) != 0) {
+        print_message("cannot make a device node here (not root): skipped\n");
+        skip();
+    }
+    write_file("s.rib", tiny_scene);
+    snprintf(args, sizeof args, "render %s/s.rib -o %s --quiet", tmpdir, dev);
+    run_result r = run(args);
+    if (r.code != 0) fail_msg("%s", r.err);
+    struct stat sb;
+    assert_int_equal(lstat(dev, &sb), 0);
+    assert_true(S_ISCHR(sb.st_mode));
+    assert_int_equal(count_files(), 2); /* no temporary file */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -637,6 +662,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(sighup_cancels_and_writes_nothing, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(symlink_output_is_written_through, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(fifo_output_is_refused_and_kept, make_dir, remove_dir),
+        cmocka_unit_test_setup_teardown(device_output_is_written_into, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(output_that_is_an_input_is_refused, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(directory_display_fails_before_rendering, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(extensions_match_in_any_case, make_dir, remove_dir),
