@@ -29,6 +29,7 @@
 #include "shadow/make.h"
 #include "shadow/shadow.h"
 #include "shadow/shadow_file.h"
+#include "texture/texture.h"
 #include "util/clock.h"
 #include "util/mem.h"
 
@@ -370,6 +371,7 @@ static int worker_init(worker *w, job *j)
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
+    w->env.textures = j->ctx->textures;
     w->env.raytrace = j->rt;
     w->env.raytrace_all_shadows = j->raytrace_shadows;
     if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE && !coil_rt_tracer_init(&w->tracer, j->rt, j->grid_size))
@@ -871,6 +873,10 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     if (st == COIL_OK && !j->raytrace_shadows) st = coil_load_shadow_files(ctx, scene, shadows);
     if (st == COIL_OK && !j->raytrace_shadows) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
     if (st == COIL_OK) st = image_pass(ctx, scene, hider, j, nthreads, &out, settings, t_start, &stats);
+    /* A texture a shader named could not be read: no image is written. */
+    char texture_error[COIL_ERROR_MAX];
+    if (coil_texture_cache_take_failure(ctx->textures, texture_error, sizeof texture_error) && st == COIL_OK)
+        st = coil_fail(ctx, COIL_ERROR_INPUT, "%s", texture_error);
     if (st == COIL_OK) {
         double t0 = coil_now_seconds();
         st = finish_outputs(ctx, &out, settings);

@@ -22,6 +22,9 @@ coil_status coil_req_read_archive(coil_parser *p, const coil_request *req);
 coil_status coil_req_declare(coil_parser *p, const coil_request *req);
 coil_status coil_req_version(coil_parser *p, const coil_request *req);
 
+/* rib/req_texture.c: MakeTexture */
+coil_status coil_req_make_texture(coil_parser *p, const coil_request *req);
+
 /* rib/req_options.c: options (camera, image, displays, Option, Hider) */
 coil_status coil_req_format(coil_parser *p, const coil_request *req);
 coil_status coil_req_frame_aspect_ratio(coil_parser *p, const coil_request *req);

@@ -8,6 +8,7 @@
 #include "shade/shading.h"
 #include "shadow/shadow.h"
 #include "raytrace/raytrace.h"
+#include "texture/texture.h"
 #include "util/random.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
@@ -167,4 +168,9 @@ float *coil_scratch_float(const coil_shading_env *env, int slot)
 {
     if (!env || slot < 0 || slot >= COIL_SCRATCH_SLOTS) return NULL;
     return env->float_scratch[slot];
+}
+
+const coil_texture *coil_texture_find(const coil_shading_env *env, const char *name)
+{
+    return env ? coil_texture_cache_render_get(env->textures, name) : NULL;
 }
