@@ -487,6 +487,18 @@ static void output_that_is_an_input_is_refused(void **state)
     r = run(args);
     assert_int_equal(r.code, 2);
     assert_non_null(strstr(r.err, "alias.png: is one of the scene's input files"));
+
+    /* -o naming a texture a surface shader reads. */
+    write_file("t.rib", tiny_scene);
+    snprintf(args, sizeof args, "render %s/t.rib -o %s/tex.png --quiet", tmpdir, tmpdir);
+    assert_int_equal(run(args).code, 0);
+    snprintf(scene, sizeof scene, "Format 8 8 1\nWorldBegin\nSurface \"paintedplastic\" \"texturename\" "
+             "\"%s/tex.png\"\nSphere 1 -1 1 360\nWorldEnd\n", tmpdir);
+    write_file("textured.rib", scene);
+    snprintf(args, sizeof args, "render %s/textured.rib -o %s/tex.png --quiet", tmpdir, tmpdir);
+    r = run(args);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "tex.png: is one of the scene's input files"));
     unsigned char head[4];
     file_head("part.png", head, 4);
     assert_memory_equal(head, "Sphe", 4);

@@ -67,6 +67,10 @@ coil_status coil_req_surface(coil_parser *p, const coil_request *req)
     const coil_surface_instance *inst;
     coil_status st = coil_surface_instantiate(p->ctx, &state->scene->arena, req->args[0].string, &params, &inst);
     if (st != COIL_OK) return coil_rib_context_error(p, req->args[0].line, req->args[0].col, st, req->name);
+    /* The textures it reads are inputs no output may be written over. */
+    for (const char *const *tp = inst->desc->texture_params; tp && *tp; tp++)
+        if (!coil_scene_note_input(state->scene, coil_param_string(&params, *tp, "")))
+            return coil_rib_error(p, req->line, req->col, COIL_ERROR_NOMEM, "out of memory");
     state->cur.attr.surface = inst;
     coil_state_touch(state);
     return COIL_OK;
