@@ -159,7 +159,7 @@ typedef struct coil_make_shadow_step {
     const char *zfile, *map;
 } coil_make_shadow_step;
 
-/* A file the scene was read from (scene file, archive, OBJ, mask), by
+/* A file the scene was read from (scene file, archive, OBJ, mask, texture), by
  * device and inode, so that a render can refuse to write over one. */
 typedef struct coil_input_file {
     uint64_t dev, ino;
