@@ -285,7 +285,7 @@ static void canceller_shade(const void *instance, const coil_shading_grid *grid,
     }
 }
 
-static const coil_surface_shader_desc canceller_shader = {"canceller", 0, canceller_bind, canceller_shade};
+static const coil_surface_shader_desc canceller_shader = {"canceller", 0, canceller_bind, canceller_shade, NULL};
 
 /* One 64-pixel bucket holding 16 spheres: 16 grids at least. */
 static coil_scene *one_bucket_scene(coil_context *ctx)
