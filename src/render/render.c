@@ -23,6 +23,7 @@
 #include "image/image.h"
 #include "raytrace/raytrace.h"
 #include "render/raytrace_hider.h"
+#include "render/outputs.h"
 #include "render/render.h"
 #include "reyes/dice.h"
 #include "shade/shading.h"
@@ -422,82 +423,7 @@ static void worker_free(worker *w)
     coil_shading_env_free(&w->env);
 }
 
-/* ---- outputs ---------------------------------------------------------- */
-
-typedef struct outputs {
-    int n;
-    coil_image_sink **sinks;
-    coil_display *displays;
-    coil_image *image;          /* in-memory copy, or NULL */
-} outputs;
-
-/* The format of an output given by name (-o): its extension in any case.
- * check_outputs has refused unknown extensions before rendering. */
-static coil_display_format format_for_path(const char *path)
-{
-    coil_display_format f = COIL_DISPLAY_PNG;
-    (void)coil_display_format_for_path(path, &f);
-    return f;
-}
-
-static coil_status open_outputs(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s,
-                                const coil_camera *camera, int width, int height, outputs *out)
-{
-    memset(out, 0, sizeof *out);
-    coil_display override;
-    const coil_display *list = scene->options.displays;
-    int n = scene->options.ndisplays;
-    if (s->output) {
-        memset(&override, 0, sizeof override);
-        override.path = s->output;
-        override.format = format_for_path(s->output);
-        override.channels = COIL_CHANNEL_RGB | COIL_CHANNEL_A;
-        if (override.format == COIL_DISPLAY_EXR) override.channels |= COIL_CHANNEL_Z;
-        override.bits = 8;
-        if (n > 0 && scene->options.displays[0].format == override.format)
-            override.bits = scene->options.displays[0].bits;
-        list = &override;
-        n = 1;
-    }
-    if (!s->write_files) n = 0;
-    out->sinks = coil_calloc((size_t)(n ? n : 1), sizeof *out->sinks);
-    out->displays = coil_calloc((size_t)(n ? n : 1), sizeof *out->displays);
-    if (!out->sinks || !out->displays) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory opening outputs");
-    for (int i = 0; i < n; i++) {
-        out->displays[i] = list[i];
-        if (list[i].zfile) coil_shadow_camera_store(camera, &scene->options.world_to_camera, &out->displays[i]);
-        if (list[i].format == COIL_DISPLAY_PNG && (list[i].channels & COIL_CHANNEL_Z) &&
-            (list[i].channels & (COIL_CHANNEL_RGB | COIL_CHANNEL_A)))
-            coil_warn(ctx, "warning: %s: PNG cannot store depth; writing colour only", list[i].path);
-        coil_status st = coil_sink_open(ctx, &out->displays[i], width, height, &out->sinks[i]);
-        if (st != COIL_OK) return st;
-        out->n = i + 1;
-    }
-    if (s->image_out) {
-        coil_status st = coil_check_memory(ctx, (double)width * (double)height * 5.0 * sizeof(float),
-                                           "the rendered image in memory");
-        if (st != COIL_OK) return st;
-        coil_image *img = coil_calloc(1, sizeof *img);
-        if (!img) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the image");
-        out->image = img;
-        img->width = width;
-        img->height = height;
-        img->rgba = coil_alloc((size_t)width * (size_t)height, 4 * sizeof(float));
-        img->z = coil_alloc((size_t)width * (size_t)height, sizeof(float));
-        if (!img->rgba || !img->z) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the image");
-    }
-    return COIL_OK;
-}
-
-static void abort_outputs(outputs *o)
-{
-    for (int i = 0; i < o->n; i++)
-        if (o->sinks[i]) coil_sink_abort(o->sinks[i]);
-    if (o->image) coil_image_free(o->image);
-    free(o->sinks);
-    free(o->displays);
-    memset(o, 0, sizeof *o);
-}
+/* ---- outputs (render/outputs.c) ------------------------------------ */
 
 static int write_strip(job *j, outputs *o, const strip *st, int y, int rows)
 {
@@ -513,26 +439,6 @@ static int write_strip(job *j, outputs *o, const strip *st, int y, int rows)
         memcpy(o->image->z + (size_t)y * (size_t)j->width, st->z, px * sizeof(float));
     }
     return 1;
-}
-
-static coil_status finish_outputs(coil_context *ctx, outputs *o, const coil_render_settings *s)
-{
-    coil_status st = COIL_OK;
-    for (int i = 0; i < o->n; i++) {
-        coil_image_sink *sink = o->sinks[i];
-        o->sinks[i] = NULL;
-        if (st == COIL_OK) {
-            st = coil_sink_finish(ctx, sink);
-        } else {
-            coil_sink_abort(sink);
-        }
-    }
-    if (st == COIL_OK && o->image && s->image_out) {
-        *s->image_out = o->image;
-        o->image = NULL;
-    }
-    abort_outputs(o);
-    return st;
 }
 
 /* ---- the entry point --------------------------------------------------- */
@@ -872,7 +778,7 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
                                v3(0, 0, j->camera.perspective ? 0.0f : 1.0f), !j->camera.perspective, j);
         break;
     }
-    if (st == COIL_OK) st = open_outputs(ctx, scene, settings, &j->camera, j->width, j->height, out);
+    if (st == COIL_OK) st = coil_outputs_open(ctx, scene, settings, &j->camera, j->width, j->height, out);
     stats->seconds_setup = coil_now_seconds() - t_start - stats->seconds_shadow;
     stats->seconds_bound = j->seconds_bound;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, out, settings, stats);
@@ -917,10 +823,10 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
         st = coil_fail(ctx, COIL_ERROR_INPUT, "%s", texture_error);
     if (st == COIL_OK) {
         double t0 = coil_now_seconds();
-        st = finish_outputs(ctx, &out, settings);
+        st = coil_outputs_finish(ctx, &out, settings);
         stats.seconds_output += coil_now_seconds() - t0;
     } else {
-        abort_outputs(&out);
+        coil_outputs_abort(&out);
     }
     free_job(j);
     free(j);
@@ -953,92 +859,6 @@ static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
     if (frame->threads > total->threads) total->threads = frame->threads;
 }
 
-/* ---- outputs checked before anything is rendered ---------------------- */
-
-/* 1 if the file at dev/ino is one the scene reads: a scene file, archive,
- * OBJ or mask (recorded while loading), or, unless the output is itself a
- * depth map (a zfile Display or a MakeShadow map: a scene that makes the
- * map it reads, run again), a "shadowname" map or a MakeShadow input. */
-static int is_input(const coil_scene *scene, uint64_t dev, uint64_t ino, int depth_output)
-{
-    for (const coil_scene *f = scene; f; f = f->next_frame) {
-        for (const coil_input_file *in = f->inputs; in; in = in->next)
-            if (in->dev == dev && in->ino == ino) return 1;
-        if (depth_output) continue;
-        struct stat sb;
-        for (int i = 0; i < f->nlights; i++)
-            if (f->lights[i].shadow.source == COIL_SHADOW_FILE && stat(f->lights[i].shadow.file, &sb) == 0 &&
-                (uint64_t)sb.st_dev == dev && (uint64_t)sb.st_ino == ino)
-                return 1;
-        const coil_make_shadow_step *steps[2] = {f->before, f->after};
-        int counts[2] = {f->nbefore, f->nafter};
-        for (int k = 0; k < 2; k++)
-            for (int i = 0; i < counts[k]; i++)
-                if (stat(steps[k][i].zfile, &sb) == 0 && (uint64_t)sb.st_dev == dev && (uint64_t)sb.st_ino == ino)
-                    return 1;
-    }
-    return 0;
-}
-
-/* The file a frame writes when it has no Display and -o does not apply:
- * settings->default_output with "####" replaced by the frame's number
- * (1-based, 4 digits), or NULL. */
-static const char *frame_default_output(const coil_render_settings *s, const coil_scene *frame, int number,
-                                        char *buf, size_t len)
-{
-    if (!s->default_output || frame->options.ndisplays > 0 || (!frame->next_frame && s->output)) return NULL;
-    const char *hash = strstr(s->default_output, "####");
-    if (!hash) return s->default_output;
-    snprintf(buf, len, "%.*s%04d%s", (int)(hash - s->default_output), s->default_output, number % 10000, hash + 4);
-    return buf;
-}
-
-static coil_status check_output(coil_context *ctx, const coil_scene *scene, const char *path, int depth_output)
-{
-    coil_output_target t;
-    coil_status st = coil_output_resolve(ctx, path, &t);
-    if (st != COIL_OK) return st;
-    int input = t.exists && !t.direct && is_input(scene, t.dev, t.ino, depth_output);
-    coil_output_target_free(&t);
-    if (input)
-        return coil_fail(ctx, COIL_ERROR_INPUT, "%s: is one of the scene's input files; refusing to write over it",
-                         path);
-    return COIL_OK;
-}
-
-/* Every output of every frame, before the first is rendered: a name that
- * leads to a directory or a special file, a directory that is missing or
- * not writable, an input file, or (-o) an unknown extension. */
-static coil_status check_outputs(coil_context *ctx, const coil_scene *scene, const coil_render_settings *s)
-{
-    if (!s->write_files) return COIL_OK;
-    int number = 0;
-    for (const coil_scene *f = scene; f; f = f->next_frame) {
-        coil_status st = COIL_OK;
-        char buf[4096];
-        const char *fallback = frame_default_output(s, f, ++number, buf, sizeof buf);
-        if (fallback) {
-            st = check_output(ctx, scene, fallback, 0);
-        } else if (!f->next_frame && s->output) {
-            coil_display_format format;
-            if (!s->output[0]) return coil_fail(ctx, COIL_ERROR_INPUT, "image output: no file name given");
-            if (!coil_display_format_for_path(s->output, &format))
-                return coil_fail(ctx, COIL_ERROR_INPUT, "%s: unknown image format (coil writes .png and .exr)",
-                                 s->output);
-            st = check_output(ctx, scene, s->output, 0);
-        } else {
-            for (int i = 0; st == COIL_OK && i < f->options.ndisplays; i++)
-                st = check_output(ctx, scene, f->options.displays[i].path, f->options.displays[i].zfile);
-        }
-        const coil_make_shadow_step *steps[2] = {f->before, f->after};
-        int counts[2] = {f->nbefore, f->nafter};
-        for (int k = 0; k < 2; k++)
-            for (int i = 0; st == COIL_OK && i < counts[k]; i++) st = check_output(ctx, scene, steps[k][i].map, 1);
-        if (st != COIL_OK) return st;
-    }
-    return COIL_OK;
-}
-
 /* Renders every frame in order, running MakeShadow requests where they
  * stand between frames; the output override and the in-memory image
  * concern the last frame, the default output every frame without a Display. */
@@ -1055,7 +875,7 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
     coil_render_stats total;
     memset(&total, 0, sizeof total);
     ctx->error[0] = '\0'; /* a success leaves no earlier failure's message */
-    coil_status st = check_outputs(ctx, scene, settings);
+    coil_status st = coil_outputs_check(ctx, scene, settings);
     int number = 0;
     for (const coil_scene *frame = scene; frame && st == COIL_OK; frame = frame->next_frame) {
         coil_render_settings s = *settings;
@@ -1065,7 +885,7 @@ coil_status coil_render(coil_context *ctx, const coil_scene *scene, const coil_r
             s.progress = NULL;
         }
         char buf[4096];
-        const char *fallback = frame_default_output(settings, frame, ++number, buf, sizeof buf);
+        const char *fallback = coil_frame_default_output(settings, frame, ++number, buf, sizeof buf);
         if (fallback) s.output = fallback;
         /* Frames already finished stay written; the rest are not started. */
         if (coil_context_cancelled(ctx, settings->cancel)) {
