@@ -56,6 +56,18 @@ static double alpha_sum(const coil_image *img)
     return a;
 }
 
+/* Renders `text` and checks the drawn coverage (alpha summed) against
+ * `expected` pixels within 2%; `what` names the case in the failure. */
+static void expect_coverage(const char *text, double expected, const char *what)
+{
+    render_result r = render_text(text);
+    if (r.status != COIL_OK) fail_msg("%s: %s", what, r.error);
+    double drawn = alpha_sum(r.image);
+    coil_image_free(r.image);
+    if (fabs(drawn - expected) > 0.02 * expected)
+        fail_msg("%s: %.3f pixels drawn, %.3f expected", what, drawn, expected);
+}
+
 /* Screen position of raster point (x, y) at z = 1 for a perspective camera
  * whose shorter side spans tan(fov/2) (RI spec's default screen window). */
 typedef struct view {
@@ -103,13 +115,9 @@ static void floor_behind_the_camera_is_drawn(void **state)
                  "Projection \"perspective\" \"fov\" 40\nWorldBegin\nSurface \"constant\"\n"
                  "Polygon \"P\" [%g -1 %g  %g -1 %g  %g -1 %g  %g -1 %g]\nWorldEnd\n",
                  -w, -w, w, -w, w, w, -w, w);
-        render_result r = render_text(text);
-        if (r.status != COIL_OK) fail_msg("%s", r.error);
-        double expected = floor_coverage(&v, w, 4);
-        double drawn = alpha_sum(r.image);
-        if (fabs(drawn - expected) > 0.02 * expected)
-            fail_msg("floor %g wide: %.1f pixels drawn, %.1f expected", w, drawn, expected);
-        coil_image_free(r.image);
+        char what[64];
+        snprintf(what, sizeof what, "floor %g wide", w);
+        expect_coverage(text, floor_coverage(&v, w, 4), what);
     }
 }
 
@@ -151,12 +159,9 @@ static void wide_curves_are_drawn(void **state)
                  "Translate 0 0 5\nCurves \"linear\" [2] \"nonperiodic\" \"P\" [-1 0 0  1 0 0] "
                  "\"constantwidth\" [%g]\nWorldEnd\n",
                  widths[k]);
-        render_result r = render_text(text);
-        if (r.status != COIL_OK) fail_msg("%s", r.error);
-        double drawn = alpha_sum(r.image);
-        if (fabs(drawn - expected) > 0.02 * expected)
-            fail_msg("width %g: %.1f pixels drawn, %.1f expected", widths[k], drawn, expected);
-        coil_image_free(r.image);
+        char what[64];
+        snprintf(what, sizeof what, "curve %g wide", widths[k]);
+        expect_coverage(text, expected, what);
     }
 }
 
@@ -195,14 +200,10 @@ static void small_spheres_keep_their_area(void **state)
                 count++;
             }
         snprintf(text + n, sizeof text - (size_t)n, "WorldEnd\n");
-        render_result res = render_text(text);
-        if (res.status != COIL_OK) fail_msg("%s", res.error);
         /* each off-axis disc is stretched by 1/cos^3 of its angle: at most 0.2% here */
-        double expected = count * sphere_disc(&v, r, 5.0);
-        double drawn = alpha_sum(res.image);
-        if (fabs(drawn - expected) > 0.02 * expected)
-            fail_msg("radius %g: %.3f pixels drawn, %.3f expected", r, drawn, expected);
-        coil_image_free(res.image);
+        char what[64];
+        snprintf(what, sizeof what, "%d spheres of radius %g", count, r);
+        expect_coverage(text, count * sphere_disc(&v, r, 5.0), what);
     }
 }
 
