@@ -50,6 +50,15 @@ void coil_exr_on_error(exr_const_context_t ctxt, exr_result_t code, const char *
              message ? message : exr_get_default_error_message(code));
 }
 
+exr_result_t coil_exr_decoder_for_chunk(exr_const_context_t ctxt, const exr_chunk_info_t *chunk,
+                                        exr_decode_pipeline_t *decoder, int *ready)
+{
+    if (*ready) return exr_decoding_update(ctxt, 0, chunk, decoder);
+    exr_result_t rv = exr_decoding_initialize(ctxt, 0, chunk, decoder);
+    if (rv == EXR_ERR_SUCCESS) *ready = 1;
+    return rv;
+}
+
 const char *coil_exr_result_message(const coil_exr_message *message, exr_result_t rv)
 {
     return message->text[0] ? message->text : exr_get_default_error_message(rv);
@@ -375,12 +384,7 @@ static exr_result_t read_chunk(exr_reader *r, int y)
                      "the chunk for row %d lies outside the data window", y);
         return EXR_ERR_CORRUPT_CHUNK;
     }
-    if (r->decoder_ready) {
-        rv = exr_decoding_update(r->ctx, 0, &chunk, &r->decoder);
-    } else {
-        rv = exr_decoding_initialize(r->ctx, 0, &chunk, &r->decoder);
-        if (rv == EXR_ERR_SUCCESS) r->decoder_ready = 1;
-    }
+    rv = coil_exr_decoder_for_chunk(r->ctx, &chunk, &r->decoder, &r->decoder_ready);
     if (rv != EXR_ERR_SUCCESS) return rv;
     if (!bind_decoder_channels(r, (int)first_row)) return EXR_ERR_OUT_OF_MEMORY;
     rv = exr_decoding_choose_default_routines(r->ctx, 0, &r->decoder);

@@ -1,6 +1,6 @@
-/* Error messages from OpenEXRCore, shared by every reader and writer that
- * uses it (image/exr.c, texture/texfile.c): the library's messages go to a
- * buffer in the caller's struct, never to stderr. */
+/* OpenEXRCore helpers shared by every reader and writer that uses it
+ * (image/exr.c, texture/texfile.c): error messages go to a buffer in the
+ * caller's struct, never to stderr; one decoder serves a file's chunks. */
 #ifndef COIL_IMAGE_EXR_MESSAGE_H
 #define COIL_IMAGE_EXR_MESSAGE_H
 
@@ -19,6 +19,11 @@ typedef struct coil_exr_message {
 void coil_exr_on_error(exr_const_context_t ctxt, exr_result_t code, const char *message);
 /* The kept message, or OpenEXRCore's default one for rv. */
 const char *coil_exr_result_message(const coil_exr_message *message, exr_result_t rv);
+/* Points `decoder` at `chunk` of part 0: initialises it the first time
+ * (*ready 0, then set to 1) and only updates it after, so one decoder
+ * serves every chunk of a file. */
+exr_result_t coil_exr_decoder_for_chunk(exr_const_context_t ctxt, const exr_chunk_info_t *chunk,
+                                        exr_decode_pipeline_t *decoder, int *ready);
 /* strerror_r into buf, or "error N". */
 void coil_describe_errno(int errnum, char *buf, size_t len);
 

@@ -226,12 +226,7 @@ static exr_result_t read_tile(tiled_reader *r, coil_texture *tex, int l, int tx,
         snprintf(r->note.text, sizeof r->note.text, "tile %d,%d of level %d lies outside the level", tx, ty, l);
         return EXR_ERR_CORRUPT_CHUNK;
     }
-    if (r->decoder_ready) {
-        rv = exr_decoding_update(r->ctx, 0, &chunk, &r->decoder);
-    } else {
-        rv = exr_decoding_initialize(r->ctx, 0, &chunk, &r->decoder);
-        if (rv == EXR_ERR_SUCCESS) r->decoder_ready = 1;
-    }
+    rv = coil_exr_decoder_for_chunk(r->ctx, &chunk, &r->decoder, &r->decoder_ready);
     if (rv != EXR_ERR_SUCCESS) return rv;
     if (!bind_tile(r, tex, l, x0, y0)) return EXR_ERR_OUT_OF_MEMORY;
     rv = exr_decoding_choose_default_routines(r->ctx, 0, &r->decoder);
