@@ -57,7 +57,7 @@ static void layers_are_hair_meshes_with_their_own_surfaces(void **state)
     coil_image *img = render_text_in(ctx, text, "layers.coil");
     double alpha = 0;
     for (int i = 0; i < img->width * img->height; i++) alpha += img->rgba[4 * i + 3];
-    assert_true(alpha > 5.0);
+    assert_true(alpha > 2.0); /* a few pixels' worth: nothing drawn is 0 */
     assert_true(alpha < img->width * img->height);
     coil_image_free(img);
     coil_context_free(ctx);

@@ -237,6 +237,9 @@ static void three_point_rig_levels_in_pixels(void **state)
         snprintf(text, sizeof text,
                  "Format 64 48 1\nDeclare \"light\" \"uniform float\"\nProjection \"perspective\" \"fov\" 40\nWorldBegin\n"
                  "LightRig \"threepoint\" \"intensity\" 0.5 \"shadowmapsize\" 64\n"
+                 /* smooth: the centre pixel's samples see the light there, not at
+                  * the nearest micropolygon corner */
+                 "ShadingInterpolation \"smooth\"\n"
                  "Surface \"probe\" \"light\" %d\nTranslate 0 0 5\n"
                  "Polygon \"P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]\nWorldEnd\n", k);
         coil_context *ctx = coil_context_new();

@@ -1,1 +1,1 @@
-coil_sources += files('hider.c', 'hiders.c', 'blend.c')
+coil_sources += files('hider.c', 'hiders.c', 'blend.c', 'occlusion.c')

@@ -20,6 +20,7 @@
 #include "filter/filter.h"
 #include "hide/blend.h"
 #include "hide/hider.h"
+#include "hide/occlusion.h"
 #include "image/image.h"
 #include "raytrace/raytrace.h"
 #include "render/raytrace_hider.h"
@@ -43,13 +44,21 @@ void coil_render_settings_init(coil_render_settings *s)
 
 /* ---- set-up: top-level patches and bucket lists ------------------------ */
 
+/* A primitive's top-level patches: its elements, or a mesh's faces (a quad
+ * of two triangles is diced as one patch). */
+static int64_t top_patch_count(const coil_primitive *p)
+{
+    if (p->kind == COIL_PRIM_MESH && p->u.mesh->faces) return p->u.mesh->nfaces;
+    return coil_primitive_elements(p);
+}
+
 static int count_top_patches(const coil_scene *scene, coil_prim_filter f, size_t *out)
 {
     size_t n = 0;
     for (int i = 0; i < scene->nprims; i++) {
         const coil_primitive *p = &scene->prims[i];
         if (!coil_prim_wanted(p, f)) continue;
-        n += (size_t)coil_primitive_elements(p);
+        n += (size_t)top_patch_count(p);
     }
     *out = n;
     return 1;
@@ -75,10 +84,11 @@ static void fill_top_patches(const coil_scene *scene, coil_prim_filter f, coil_v
                 }
             continue;
         }
-        /* every other kind: elements 0 .. count-1 */
-        int64_t count = coil_primitive_elements(p);
+        /* every other kind: elements 0 .. count-1 (meshes: their faces) */
+        int64_t count = top_patch_count(p);
         for (int64_t e = 0; e < count; e++) {
             patches[n] = base;
+            patches[n].mesh_face = p->kind == COIL_PRIM_MESH && p->u.mesh->faces;
             patches[n++].element = (int)e;
         }
     }
@@ -215,7 +225,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     const coil_camera *cam = &j->camera;
     /* dicing is timed with splitting, around coil_dice_patch in render_bucket */
     coil_patch_dice(patch, nu, nv, g);
-    float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY;
+    float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY, zmin = INFINITY;
     for (int k = 0; k < g->count; k++) {
         g->I[k] = cam->perspective ? g->P[k] : v3(0.0f, 0.0f, g->P[k].z);
         coil_vec3 r = coil_camera_project(cam, g->P[k]);
@@ -227,9 +237,18 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
         maxx = coil_maxf(r.x, maxx);
         miny = coil_minf(r.y, miny);
         maxy = coil_maxf(r.y, maxy);
+        zmin = coil_minf(r.z, zmin);
     }
     const float *reg = w->dicer.region;
     if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
+    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
+    /* Hidden everywhere behind what the bucket already holds: shading it
+     * would change no sample (blended curves keep their own buffer). */
+    if (!(ribbon && j->hider == COIL_HIDER_BLEND) &&
+        coil_samples_occluded(&w->samples, minx, miny, maxx, maxy, zmin)) {
+        w->stats.grids_occluded++;
+        return;
+    }
 
     double t1 = coil_now_seconds();
     const coil_attributes *attr = patch->prim->attr;
@@ -242,7 +261,6 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     /* A hair ribbon is far thinner than a micropolygon is long: its two
      * edges would shade alike, so its centre line is shaded once a row and
      * the result given to both edges. */
-    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
     if (ribbon) centre_line(g);
     int shaded = ribbon ? nv + 1 : g->count;
     coil_shading_grid sg = {
@@ -506,6 +524,57 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
     return COIL_OK;
 }
 
+/* The nearest depth of a camera-space box, in the camera's own view. */
+static float near_depth(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi)
+{
+    if (!cam->has_view) return lo.z;
+    float z = INFINITY;
+    for (int c = 0; c < 8; c++) {
+        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+        z = coil_minf(mat4_point(&cam->view, q).z, z);
+    }
+    return z;
+}
+
+typedef struct near_item {
+    float z;
+    uint32_t patch;
+} near_item;
+
+/* Nearest first, then scene order: the same order whatever the threads. */
+static int cmp_near(const void *a, const void *b)
+{
+    const near_item *x = a, *y = b;
+    if (x->z != y->z) return x->z < y->z ? -1 : 1;
+    return x->patch < y->patch ? -1 : x->patch > y->patch;
+}
+
+/* Each bucket's patches nearest first, so that near surfaces are sampled
+ * before what they hide and the hidden grids are not shaded
+ * (hide/occlusion.h). Returns 0 if out of memory. */
+static int sort_nearest_first(job *j, const float *near)
+{
+    size_t longest = 0;
+    for (int b = 0; b < j->nbuckets; b++) {
+        size_t len = j->bucket_start[b + 1] - j->bucket_start[b];
+        if (len > longest) longest = len;
+    }
+    near_item *items = coil_alloc(longest ? longest : 1, sizeof *items);
+    if (!items) return 0;
+    for (int b = 0; b < j->nbuckets; b++) {
+        uint32_t *list = j->bucket_items + j->bucket_start[b];
+        size_t len = j->bucket_start[b + 1] - j->bucket_start[b];
+        for (size_t k = 0; k < len; k++) {
+            float z = near[list[k]];
+            items[k] = (near_item){z == z ? z : INFINITY, list[k]}; /* NaN last */
+        }
+        qsort(items, len, sizeof *items, cmp_near);
+        for (size_t k = 0; k < len; k++) list[k] = items[k].patch;
+    }
+    free(items);
+    return 1;
+}
+
 /* Shared by every pass: patches of the wanted primitives, sorted into the
  * buckets their raster bounds touch (grown by the filter radius), in two
  * passes (count, then fill). */
@@ -536,7 +605,12 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
 
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
     int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
-    if (!ranges) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
+    float *near = coil_alloc(n ? n : 1, sizeof(float));
+    if (!ranges || !near) {
+        free(ranges);
+        free(near);
+        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
+    }
     double t_bound = coil_now_seconds();
     for (size_t i = 0; i < n; i++) {
         coil_vec3 lo, hi;
@@ -544,6 +618,7 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
         j->patches[i].has_bound = 1; /* reused when each bucket dices it */
         j->patches[i].bound_lo = lo;
         j->patches[i].bound_hi = hi;
+        near[i] = near_depth(&j->camera, lo, hi);
         float r[4];
         int straddles;
         int *q = &ranges[4 * i];
@@ -569,12 +644,14 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     st = coil_check_memory(ctx, (double)total * 4.0, "the bucket lists");
     if (st != COIL_OK) {
         free(ranges);
+        free(near);
         return st;
     }
     j->bucket_items = coil_alloc(total ? total : 1, sizeof *j->bucket_items);
     size_t *fill = coil_alloc((size_t)j->nbuckets, sizeof *fill);
     if (!j->bucket_items || !fill) {
         free(ranges);
+        free(near);
         free(fill);
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for bucket lists");
     }
@@ -586,6 +663,13 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     }
     free(ranges);
     free(fill);
+    /* Blended curves are drawn in the order they come; every other hider's
+     * result does not depend on it. */
+    if (j->hider != COIL_HIDER_BLEND && !sort_nearest_first(j, near)) {
+        free(near);
+        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
+    }
+    free(near);
 
     if (j->mode == JOB_IMAGE)
         for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
@@ -623,6 +707,7 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
     total->seconds_filter += w->seconds_filter;
     total->seconds_bucket += w->seconds_bucket;
     total->seconds_wait += w->seconds_wait;
+    total->grids_occluded += w->grids_occluded;
 }
 
 /* Runs a set-up job on nthreads workers. In image passes this thread hands

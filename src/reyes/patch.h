@@ -14,6 +14,7 @@
 typedef struct coil_patch {
     const coil_primitive *prim;
     int element;                 /* triangle index, or curve index */
+    int mesh_face;               /* meshes: element is a face (coil_mesh.faces), not a triangle */
     float u0, u1, v0, v1;
     int depth;                   /* times split */
     /* Raster size (width + height) of the parent and grandparent when they

@@ -1,3 +1,4 @@
 coil_sources += files(
+  'mesh_faces.c',
   'scene.c',
 )

@@ -136,7 +136,20 @@ typedef struct coil_mesh {
     const coil_color *Cs;      /* per vertex, or NULL: the attribute colour */
     const coil_color *Os;      /* per vertex, or NULL: the attribute opacity */
     const int *tris;           /* 3 vertex indices per triangle */
+    /* The faces REYES dices (coil_mesh_faces): 4 vertex indices each, a
+     * convex planar quad in winding order made of two neighbouring
+     * triangles, or one triangle (its 3 vertices and -1). NULL: each
+     * triangle is a face. */
+    int nfaces;
+    const int *faces;
 } coil_mesh;
+
+/* Pairs neighbouring triangles (t, t+1) that make a convex, planar quad
+ * into one face, as RenderMan renderers dice a four-sided polygon as one
+ * bilinear patch rather than two degenerate ones (half the micropolygons
+ * of a triangle diced as a collapsed quad cover nothing new). Allocates
+ * mesh->faces in the arena; returns 0 if out of memory. */
+int coil_mesh_faces(coil_arena *a, coil_mesh *mesh);
 
 typedef enum coil_curve_basis {
     COIL_BASIS_BEZIER, COIL_BASIS_BSPLINE, COIL_BASIS_CATMULL_ROM, COIL_BASIS_HERMITE,

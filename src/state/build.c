@@ -103,7 +103,7 @@ coil_status coil_state_add_mesh(coil_state *s, const coil_mesh_input *in, const 
     int has_st = in->st.data || in->s.data || in->t.data;
     double per_vertex = 12.0 + (in->N.data ? 12.0 : 0.0) + (has_st ? 8.0 : 0.0) + (in->Cs.data ? 12.0 : 0.0) +
                         (in->Os.data ? 12.0 : 0.0);
-    coil_status st = coil_check_memory(s->ctx, (double)nv * per_vertex + (double)ntris * 12.0, request);
+    coil_status st = coil_check_memory(s->ctx, (double)nv * per_vertex + (double)ntris * 28.0, request);
     if (st != COIL_OK) return st;
 
     mesh_fill mf;
@@ -154,6 +154,7 @@ coil_status coil_state_add_mesh(coil_state *s, const coil_mesh_input *in, const 
     mesh->Cs = mf.Cs;
     mesh->Os = mf.Os;
     mesh->tris = tris;
+    if (!coil_mesh_faces(a, mesh)) return coil_fail_nomem(s->ctx, NULL);
     return add_prim(s, COIL_PRIM_MESH, mesh);
 }
 
