@@ -215,6 +215,16 @@ static int grid_faces_away(const coil_grid *g)
     return 1;
 }
 
+/* The dicer's question before it dices a piece: is all of its bound
+ * already covered, nearer, in this bucket's samples? (Blended curves keep
+ * their own buffer.) */
+static int piece_hidden(void *user, const coil_patch *piece, const float r[4], float znear)
+{
+    worker *w = user;
+    if (w->job->hider == COIL_HIDER_BLEND && piece->prim->kind == COIL_PRIM_CURVES) return 0;
+    return coil_samples_occluded(&w->samples, r[0], r[1], r[2], r[3], znear);
+}
+
 /* Dice, shade and sample one piece. */
 static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv)
 {
@@ -321,7 +331,7 @@ static void render_bucket(worker *w, int b)
     w->dicer.region[1] = (float)(y0 - ry);
     w->dicer.region[2] = (float)(x0 + bw + rx);
     w->dicer.region[3] = (float)(y0 + bh + ry);
-    uint64_t splits0 = w->dicer.splits;
+    uint64_t splits0 = w->dicer.splits, hidden0 = w->dicer.hidden_pieces;
     /* Splitting, bounding and dicing are this loop's time less the shading
      * and sampling timed inside it (two clock reads a grid, not six). */
     double td = coil_now_seconds(), inner0 = w->stats.seconds_shade + w->stats.seconds_sample;
@@ -344,6 +354,7 @@ static void render_bucket(worker *w, int b)
         return;
     }
     w->stats.splits += w->dicer.splits - splits0;
+    w->stats.grids_occluded += w->dicer.hidden_pieces - hidden0;
     w->stats.sample_hits += w->samples.hits;
     w->stats.samples += (uint64_t)(bw * bh) * (uint64_t)w->samples.spp;
 
@@ -394,6 +405,10 @@ static int worker_init(worker *w, job *j)
     w->job = j;
     int max_w = j->bucket_size + 2 * j->filter.radius_x, max_h = j->bucket_size + 2 * j->filter.radius_y;
     if (!coil_dicer_init(&w->dicer, &j->camera, j->grid_size)) return 0;
+    if (j->hider != COIL_HIDER_RAYTRACE || j->mode != JOB_IMAGE) {
+        w->dicer.hidden = piece_hidden;
+        w->dicer.hidden_user = w;
+    }
     /* Depth is linear across a micropolygon, so shadow maps need no more
      * than one per 2x2 texels. */
     if (j->mode != JOB_IMAGE) w->dicer.rate_scale = 4.0f;
@@ -524,18 +539,6 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
     return COIL_OK;
 }
 
-/* The nearest depth of a camera-space box, in the camera's own view. */
-static float near_depth(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi)
-{
-    if (!cam->has_view) return lo.z;
-    float z = INFINITY;
-    for (int c = 0; c < 8; c++) {
-        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
-        z = coil_minf(mat4_point(&cam->view, q).z, z);
-    }
-    return z;
-}
-
 typedef struct near_item {
     float z;
     uint32_t patch;
@@ -618,7 +621,7 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
         j->patches[i].has_bound = 1; /* reused when each bucket dices it */
         j->patches[i].bound_lo = lo;
         j->patches[i].bound_hi = hi;
-        near[i] = near_depth(&j->camera, lo, hi);
+        near[i] = coil_box_near_depth(&j->camera, lo, hi);
         float r[4];
         int straddles;
         int *q = &ranges[4 * i];

@@ -34,6 +34,9 @@ int coil_dicer_init(coil_dicer *d, const coil_camera *camera, int grid_size)
     d->stack_cap = 2 * MAX_SPLIT_DEPTH + 8;
     d->stack = coil_alloc((size_t)d->stack_cap, sizeof *d->stack);
     d->splits = d->culled = 0;
+    d->hidden = NULL;
+    d->hidden_user = NULL;
+    d->hidden_pieces = 0;
     return d->stack != NULL;
 }
 
@@ -85,6 +88,17 @@ int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float 
         r[3] = coil_maxf(r[3], s.y);
     }
     return 1;
+}
+
+float coil_box_near_depth(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi)
+{
+    if (!cam->has_view) return lo.z;
+    float z = INFINITY;
+    for (int c = 0; c < 8; c++) {
+        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
+        z = coil_minf(mat4_point(&cam->view, q).z, z);
+    }
+    return z;
 }
 
 void coil_dice_rates(float lu, float lv, float shading_rate, int *nu, int *nv)
@@ -252,6 +266,10 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         float size = (r[2] - r[0]) + (r[3] - r[1]);
         if (p.grandparent_size > 0.0f && size >= 0.9f * p.grandparent_size) can_split = 0;
         if (fits || !can_split) {
+            if (d->hidden && d->hidden(d->hidden_user, &p, r, coil_box_near_depth(cam, lo, hi))) {
+                d->hidden_pieces++;
+                continue;
+            }
             /* Too deep to split further: dice at the largest grid that fits. */
             while ((double)(nu + 1) * (double)(nv + 1) > (double)d->grid_size) {
                 if (nu >= nv && nu > 1) nu = (nu + 1) / 2;

@@ -20,6 +20,12 @@ typedef struct coil_dicer {
     coil_patch *stack;
     int stack_cap;
     uint64_t splits, culled;
+    /* When set, asked before a piece is diced: 1 if nothing of a piece
+     * inside raster bound r and no nearer than znear can be seen, so it is
+     * culled undiced (the renderer asks its sample buffer). */
+    int (*hidden)(void *user, const coil_patch *piece, const float r[4], float znear);
+    void *hidden_user;
+    uint64_t hidden_pieces;
 } coil_dicer;
 
 int coil_dicer_init(coil_dicer *d, const coil_camera *camera, int grid_size);
@@ -29,6 +35,8 @@ void coil_dicer_free(coil_dicer *d);
  * the clipping range; sets *straddles if (perspective) it reaches the eye
  * plane, in which case *r is the whole screen and the box must be split. */
 int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles);
+/* The nearest depth of a camera-space box in the camera's own view. */
+float coil_box_near_depth(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi);
 
 /* Splits and dices `patch`, calling emit for every piece overlapping the
  * region. Returns 0 if out of memory. */
