@@ -215,6 +215,18 @@ static int grid_faces_away(const coil_grid *g)
     return 1;
 }
 
+/* A depth map keeps only samples whose opacity reaches its threshold, and
+ * a sample's opacity lies within its micropolygon's corners' (smooth) or
+ * is its first corner's (constant): a grid with no vertex at the
+ * threshold stores nothing. Curly layers' gaps make a quarter of their
+ * grids in a light's view such. */
+static int reaches_threshold(const coil_grid *g, float threshold)
+{
+    for (int k = 0; k < g->count; k++)
+        if (coil_minf(g->Oi[k].r, coil_minf(g->Oi[k].g, g->Oi[k].b)) >= threshold) return 1;
+    return 0;
+}
+
 /* The dicer's question before it dices a piece: is all of its bound
  * already covered, nearer, in this bucket's samples? (Blended curves keep
  * their own buffer.) */
@@ -301,6 +313,10 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     }
     /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
     int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
+    if (j->mode == JOB_MAP && !w->samples.keep_transparent && !reaches_threshold(g, w->samples.opaque_threshold)) {
+        w->stats.seconds_sample += coil_now_seconds() - t2;
+        return;
+    }
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
     w->stats.seconds_sample += coil_now_seconds() - t2;
 }
