@@ -111,6 +111,36 @@ static void fixed_segments(void **state)
     coil_hair_curves_free(&c);
 }
 
+/* Each thread holds its own scratch, so the memory check counts it once per
+ * thread: the smallest limit one thread fits in is too small for four. */
+static void scratch_is_counted_per_thread(void **state)
+{
+    (void)state;
+    coil_hair_curves c, out;
+    make_curves(&c);
+    coil_polyline_params params;
+    coil_polyline_params_defaults(&params);
+    params.threads = 1;
+    char err[256];
+    size_t lo = 64, hi = 1 << 20; /* fails at lo, fits at hi */
+    assert_int_equal(coil_hair_polyline(&c, &params, hi, &out, err, sizeof err), COIL_OK);
+    coil_hair_curves_free(&out);
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        coil_status st = coil_hair_polyline(&c, &params, mid, &out, err, sizeof err);
+        if (st == COIL_OK) {
+            coil_hair_curves_free(&out);
+            hi = mid;
+        } else {
+            assert_int_equal(st, COIL_ERROR_LIMIT);
+            lo = mid;
+        }
+    }
+    params.threads = 4;
+    assert_int_equal(coil_hair_polyline(&c, &params, hi, &out, err, sizeof err), COIL_ERROR_LIMIT);
+    coil_hair_curves_free(&c);
+}
+
 static void adaptive_angle_bound(void **state)
 {
     (void)state;
@@ -167,7 +197,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(hermite_ends_and_tangents), cmocka_unit_test(tangent_choice),
         cmocka_unit_test(fixed_segments),            cmocka_unit_test(adaptive_angle_bound),
-        cmocka_unit_test(arc_length_resample),
+        cmocka_unit_test(arc_length_resample),       cmocka_unit_test(scratch_is_counted_per_thread),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -222,11 +222,13 @@ coil_status coil_hair_polyline(const coil_hair_curves *in, const coil_polyline_p
     for (int i = 0; i < in->ncurves; i++) maxn = in->npoints[i] > maxn ? in->npoints[i] : maxn;
     size_t nspans = (size_t)in->total_points - (size_t)in->ncurves;
 
-    /* Scratch: per-span counts for every curve, and one curve's tangents,
-     * polyline and span map at the cap (each thread holds its own). */
+    /* Scratch: per-span counts for every curve, and per thread one curve's
+     * tangents, polyline and span map at the cap. */
     size_t line_cap = (size_t)(maxn - 1) * (size_t)cap + 1;
-    size_t scratch = nspans * sizeof(int) + (size_t)maxn * sizeof(coil_vec3) + line_cap * (sizeof(coil_vec3) + sizeof(int)) +
-                     (size_t)maxn;
+    double per_thread = (double)maxn * (double)sizeof(coil_vec3) +
+                        (double)line_cap * (double)(sizeof(coil_vec3) + sizeof(int)) + (double)maxn;
+    double scratch_d = (double)nspans * (double)sizeof(int) + per_thread * coil_hair_thread_count(params->threads);
+    size_t scratch = scratch_d < (double)SIZE_MAX / 2 ? (size_t)scratch_d : SIZE_MAX / 2;
     if (scratch > memory_limit) {
         snprintf(err, errlen, "polylines need %zu bytes of scratch, over the memory limit of %zu", scratch, memory_limit);
         return COIL_ERROR_LIMIT;
