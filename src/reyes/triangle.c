@@ -38,30 +38,29 @@ static int corner_weights(const int idx[4], float u, float v, float w[4])
     return 4;
 }
 
-static coil_vec3 mix3(const coil_vec3 *x, const int *idx, int n, const float *w)
-{
-    coil_vec3 r = v3(x[idx[0]].x * w[0] + x[idx[1]].x * w[1] + x[idx[2]].x * w[2],
-                     x[idx[0]].y * w[0] + x[idx[1]].y * w[1] + x[idx[2]].y * w[2],
-                     x[idx[0]].z * w[0] + x[idx[1]].z * w[1] + x[idx[2]].z * w[2]);
-    if (n == 4) r = v3(r.x + x[idx[3]].x * w[3], r.y + x[idx[3]].y * w[3], r.z + x[idx[3]].z * w[3]);
-    return r;
-}
-
-static coil_color mixc(const coil_color *x, const int *idx, int n, const float *w)
-{
-    coil_color r = rgb(x[idx[0]].r * w[0] + x[idx[1]].r * w[1] + x[idx[2]].r * w[2],
-                       x[idx[0]].g * w[0] + x[idx[1]].g * w[1] + x[idx[2]].g * w[2],
-                       x[idx[0]].b * w[0] + x[idx[1]].b * w[1] + x[idx[2]].b * w[2]);
-    if (n == 4) r = rgb(r.r + x[idx[3]].r * w[3], r.g + x[idx[3]].g * w[3], r.b + x[idx[3]].b * w[3]);
-    return r;
-}
-
+/* The corners' values of one float of stride-wide vertex data, mixed. */
 static float mixf(const float *x, int stride, int offset, const int *idx, int n, const float *w)
 {
     float r = x[stride * idx[0] + offset] * w[0] + x[stride * idx[1] + offset] * w[1] +
               x[stride * idx[2] + offset] * w[2];
     if (n == 4) r += x[stride * idx[3] + offset] * w[3];
     return r;
+}
+
+/* Points, normals and colours are three floats a vertex. */
+_Static_assert(sizeof(coil_vec3) == 3 * sizeof(float) && sizeof(coil_color) == 3 * sizeof(float),
+               "vertex data is packed floats");
+
+static coil_vec3 mix3(const coil_vec3 *x, const int *idx, int n, const float *w)
+{
+    const float *f = &x[0].x;
+    return v3(mixf(f, 3, 0, idx, n, w), mixf(f, 3, 1, idx, n, w), mixf(f, 3, 2, idx, n, w));
+}
+
+static coil_color mixc(const coil_color *x, const int *idx, int n, const float *w)
+{
+    const float *f = &x[0].r;
+    return rgb(mixf(f, 3, 0, idx, n, w), mixf(f, 3, 1, idx, n, w), mixf(f, 3, 2, idx, n, w));
 }
 
 void coil_triangle_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
