@@ -71,12 +71,7 @@ static void shade_batch(coil_rt_tracer *t, const coil_sample_buffer *b, coil_sha
     const coil_camera *cam = coil_rt_scene_camera(rt);
     coil_grid *g = &t->batch;
     const coil_primitive *prim = coil_rt_scene_primitive(rt, t->hits[t->order[first]].geom);
-    coil_shading_grid sg = {
-        .count = n, .nu = n, .nv = 1,
-        .P = g->P, .N = g->N, .Ng = g->Ng, .I = g->I, .dPdu = g->dPdu, .dPdv = g->dPdv,
-        .u = g->u, .v = g->v, .s = g->s, .t = g->t, .du = g->du, .dv = g->dv,
-        .Cs = g->Cs, .Os = g->Os, .Ci = g->Ci, .Oi = g->Oi,
-    };
+    coil_shading_grid sg = coil_grid_for_shading(g, n, n, 1);
     env->attr = prim->attr;
     const coil_surface_instance *surf = prim->attr->surface;
     if (quads) {

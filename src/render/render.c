@@ -285,12 +285,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
      * the result given to both edges. */
     if (ribbon) centre_line(g);
     int shaded = ribbon ? nv + 1 : g->count;
-    coil_shading_grid sg = {
-        .count = shaded, .nu = ribbon ? 1 : nu + 1, .nv = nv + 1,
-        .P = g->P, .N = g->N, .Ng = g->Ng, .I = g->I, .dPdu = g->dPdu, .dPdv = g->dPdv,
-        .u = g->u, .v = g->v, .s = g->s, .t = g->t, .du = g->du, .dv = g->dv,
-        .Cs = g->Cs, .Os = g->Os, .Ci = g->Ci, .Oi = g->Oi,
-    };
+    coil_shading_grid sg = coil_grid_for_shading(g, shaded, ribbon ? 1 : nu + 1, nv + 1);
     w->env.attr = attr;
     if (w->env.aov) coil_aov_begin(&w->env, shaded);
     attr->surface->desc->shade(attr->surface->data, &sg, &w->env);

@@ -30,4 +30,16 @@ static inline void coil_grid_set_uv(coil_grid *g, int k, float u, float v, float
 }
 void coil_grid_free(coil_grid *g);
 
+/* The grid as a shader sees it: its first `count` vertices, nu x nv of them. */
+static inline coil_shading_grid coil_grid_for_shading(const coil_grid *g, int count, int nu, int nv)
+{
+    coil_shading_grid sg = {
+        .count = count, .nu = nu, .nv = nv,
+        .P = g->P, .N = g->N, .Ng = g->Ng, .I = g->I, .dPdu = g->dPdu, .dPdv = g->dPdv,
+        .u = g->u, .v = g->v, .s = g->s, .t = g->t, .du = g->du, .dv = g->dv,
+        .Cs = g->Cs, .Os = g->Os, .Ci = g->Ci, .Oi = g->Oi,
+    };
+    return sg;
+}
+
 #endif

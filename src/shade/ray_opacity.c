@@ -11,12 +11,7 @@ static void shade_opacity(void *user, const coil_primitive *prim, coil_grid *g, 
 {
     coil_ray_opacity *ro = user;
     ro->env.attr = prim->attr;
-    coil_shading_grid sg = {
-        .count = g->count, .nu = nu, .nv = nv,
-        .P = g->P, .N = g->N, .Ng = g->Ng, .I = g->I, .dPdu = g->dPdu, .dPdv = g->dPdv,
-        .u = g->u, .v = g->v, .s = g->s, .t = g->t, .du = g->du, .dv = g->dv,
-        .Cs = g->Cs, .Os = g->Os, .Ci = g->Ci, .Oi = g->Oi,
-    };
+    coil_shading_grid sg = coil_grid_for_shading(g, g->count, nu, nv);
     const coil_surface_instance *surf = prim->attr->surface;
     surf->desc->shade(surf->data, &sg, &ro->env);
 }
