@@ -255,6 +255,28 @@ static void deterministic(void **state)
     coil_mesh_data_free(&b);
 }
 
+/* A copy is the whole mesh, names and groups included, and owns its arrays. */
+static void copies_are_whole(void **state)
+{
+    (void)state;
+    coil_mesh_data a, b;
+    build(1, &a);
+    assert_true(coil_mesh_data_copy(&a, &b));
+    assert_int_equal(b.nverts, a.nverts);
+    assert_int_equal(b.ntris, a.ntris);
+    assert_true(b.P != a.P && b.tris != a.tris);
+    assert_memory_equal(a.P, b.P, (size_t)a.nverts * sizeof *a.P);
+    assert_memory_equal(a.N, b.N, (size_t)a.nverts * sizeof *a.N);
+    assert_memory_equal(a.st, b.st, (size_t)a.nverts * 2 * sizeof *a.st);
+    assert_memory_equal(a.tris, b.tris, (size_t)a.ntris * 3 * sizeof *a.tris);
+    assert_memory_equal(a.tri_group, b.tri_group, (size_t)a.ntris * sizeof *a.tri_group);
+    assert_int_equal(b.ngroups, a.ngroups);
+    for (int g = 0; g < a.ngroups; g++) assert_string_equal(b.group_names[g], a.group_names[g]);
+    coil_mesh_data_free(&a); /* b stands alone */
+    assert_string_equal(b.group_names[1], "scalp");
+    coil_mesh_data_free(&b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -266,6 +288,7 @@ int main(void)
         cmocka_unit_test(normals_unit_and_outward),
         cmocka_unit_test(scalp_group_covers_the_hair_region),
         cmocka_unit_test(deterministic),
+        cmocka_unit_test(copies_are_whole),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -26,6 +26,52 @@ void coil_mesh_data_free(coil_mesh_data *mesh)
     memset(mesh, 0, sizeof *mesh);
 }
 
+static void *copy_of(const void *src, size_t n, size_t size, int *ok)
+{
+    if (!src || !*ok) return NULL;
+    void *dst = coil_alloc(n ? n : 1, size);
+    if (!dst) {
+        *ok = 0;
+        return NULL;
+    }
+    memcpy(dst, src, n * size);
+    return dst;
+}
+
+static char **copy_names(char *const *src, int n, int *ok)
+{
+    if (!src || !*ok) return NULL;
+    char **dst = coil_calloc((size_t)(n > 0 ? n : 1), sizeof *dst);
+    if (!dst) {
+        *ok = 0;
+        return NULL;
+    }
+    for (int i = 0; i < n; i++)
+        if (src[i] && !(dst[i] = coil_strdup(src[i]))) *ok = 0;
+    return dst;
+}
+
+int coil_mesh_data_copy(const coil_mesh_data *src, coil_mesh_data *dst)
+{
+    int ok = 1;
+    size_t nv = (size_t)(src->nverts > 0 ? src->nverts : 0), nt = (size_t)(src->ntris > 0 ? src->ntris : 0);
+    memset(dst, 0, sizeof *dst);
+    dst->nverts = src->nverts;
+    dst->ntris = src->ntris;
+    dst->ngroups = src->ngroups;
+    dst->nmaterials = src->nmaterials;
+    dst->P = copy_of(src->P, nv, sizeof *src->P, &ok);
+    dst->N = copy_of(src->N, nv, sizeof *src->N, &ok);
+    dst->st = copy_of(src->st, 2 * nv, sizeof *src->st, &ok);
+    dst->tris = copy_of(src->tris, 3 * nt, sizeof *src->tris, &ok);
+    dst->tri_group = copy_of(src->tri_group, nt, sizeof *src->tri_group, &ok);
+    dst->tri_material = copy_of(src->tri_material, nt, sizeof *src->tri_material, &ok);
+    dst->group_names = copy_names(src->group_names, src->ngroups, &ok);
+    dst->material_names = copy_names(src->material_names, src->nmaterials, &ok);
+    if (!ok) coil_mesh_data_free(dst);
+    return ok;
+}
+
 /* The first vertex with the same position as each vertex: meshes split
  * where texture coordinates differ (an OBJ's v/vt), and those copies must
  * share one normal or every seam shows. Open addressing on the position's

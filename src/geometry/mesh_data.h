@@ -22,6 +22,9 @@ typedef struct coil_mesh_data {
 } coil_mesh_data;
 
 void coil_mesh_data_free(coil_mesh_data *mesh);
+/* A deep copy of src into dst (which it overwrites). Returns 0 if out of
+ * memory, with dst empty. */
+int coil_mesh_data_copy(const coil_mesh_data *src, coil_mesh_data *dst);
 
 /* Area-weighted vertex normals (replaces N). Returns 0 if out of memory. */
 int coil_mesh_compute_normals(coil_mesh_data *mesh);

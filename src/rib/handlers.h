@@ -6,6 +6,7 @@
 #ifndef COIL_RIB_HANDLERS_H
 #define COIL_RIB_HANDLERS_H
 
+#include "geometry/mesh_data.h"
 #include "rib/request.h"
 
 /* rib/req_frames.c: frames, world and attribute blocks, MakeShadow, archives, Declare */
@@ -105,6 +106,9 @@ coil_status coil_req_general_polygon(coil_parser *p, const coil_request *req);
 coil_status coil_req_points_general_polygons(coil_parser *p, const coil_request *req);
 coil_status coil_req_curves(coil_parser *p, const coil_request *req);
 coil_status coil_req_geometry(coil_parser *p, const coil_request *req);
+/* The built-in head at `detail` into out (a copy: the load builds each
+ * detail once). */
+coil_status coil_rib_builtin_head(coil_parser *p, int detail, coil_mesh_data *out);
 
 /* rib/req_subdiv.c: SubdivisionMesh through OpenSubdiv */
 coil_status coil_req_subdivision_mesh(coil_parser *p, const coil_request *req);

@@ -645,6 +645,7 @@ void coil_parser_free(coil_parser *p)
     coil_name_map_free(&p->warned);
     coil_cond_free(&p->cond);
     coil_user_vars_free(&p->uservars);
+    for (int d = 0; d < 9; d++) coil_mesh_data_free(&p->heads[d]);
     coil_arena_free(&p->work);
 }
 

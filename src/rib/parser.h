@@ -15,6 +15,7 @@
 
 #include "coil/shader.h"
 #include "core/context.h"
+#include "geometry/mesh_data.h"
 #include "rib/decls.h"
 #include "rib/lexer.h"
 #include "rib/req_cond.h"
@@ -97,6 +98,11 @@ struct coil_parser {
 
     coil_light_rig rig;        /* LightRig (rib/rig.c) */
     struct coil_hair_block *hair; /* the open HairBegin block (rib/req_hair.c), or NULL */
+
+    /* The built-in head by detail (1..8), built at the first request that
+     * asks for it and copied for the others (coil_rib_builtin_head). */
+    coil_mesh_data heads[9];
+    unsigned char head_built[9];
 
     coil_scene *counted;       /* frames before this one are in counted_bytes (rib/budget.c) */
     size_t counted_bytes;

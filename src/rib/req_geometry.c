@@ -445,6 +445,18 @@ static coil_status filter_groups(coil_parser *p, const coil_request *req, coil_m
     return COIL_OK;
 }
 
+coil_status coil_rib_builtin_head(coil_parser *p, int detail, coil_mesh_data *out)
+{
+    if (detail < 1 || detail > 8) return coil_head_build(p->ctx, detail, out); /* its own message */
+    if (!p->head_built[detail]) {
+        coil_status st = coil_head_build(p->ctx, detail, &p->heads[detail]);
+        if (st != COIL_OK) return st;
+        p->head_built[detail] = 1;
+    }
+    if (!coil_mesh_data_copy(&p->heads[detail], out)) return coil_fail_nomem(p->ctx, "copying the built-in head");
+    return COIL_OK;
+}
+
 coil_status coil_req_geometry(coil_parser *p, const coil_request *req)
 {
     const char *kind = req->args[0].string;
@@ -459,7 +471,7 @@ coil_status coil_req_geometry(coil_parser *p, const coil_request *req)
         const coil_param_spec specs[] = {{"detail", COIL_SPEC_INT, .lo = 1, .hi = 8, .dest = &detail}};
         st = coil_read_params(p, req, kind, specs, COIL_SPECS(specs), COIL_PARAMS_REFUSE);
         if (st != COIL_OK) return st;
-        st = coil_head_build(p->ctx, detail, &md);
+        st = coil_rib_builtin_head(p, detail, &md);
         if (st != COIL_OK) {
             snprintf(err, sizeof err, "%s", coil_context_error(p->ctx));
             coil_mesh_data_free(&md);

@@ -108,7 +108,7 @@ static coil_status read_head(coil_parser *p, const coil_request *req, coil_hair_
         int detail = 4;
         const coil_param_spec specs[] = {{"detail", COIL_SPEC_INT, .lo = 1, .hi = 8, .dest = &detail}};
         if ((st = coil_read_params(p, req, kind, specs, COIL_SPECS(specs), COIL_PARAMS_REFUSE)) != COIL_OK) return st;
-        st = coil_head_build(p->ctx, detail, &b->mesh);
+        st = coil_rib_builtin_head(p, detail, &b->mesh);
         if (st != COIL_OK) return coil_req_check(p, req, st);
     } else if (strcmp(kind, "obj") == 0) {
         /* "filename" as Geometry "obj" spells it, "file" as the hair docs do. */
