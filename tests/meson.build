@@ -19,6 +19,7 @@ tests += ['farm'] # render farms: tiles, merge, frames, turntable (docs/farm.md)
 tests += ['subdiv']
 tests += ['raytrace_opacity']
 tests += ['rib_objects'] # polygons with holes, retained geometry (docs/scene-format.md)
+tests += ['shadow_bounds'] # shadow-map bounds: fast lookups equal the full filter (docs/shadows.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,

@@ -102,24 +102,36 @@ static void normalize_directions(coil_vec3 *L, int count)
 
 /* Scales Cl by the fraction of the light that reaches each point. The PCF
  * key comes from the point's position, so a point's shadow does not depend
- * on which grid or bucket it was shaded in. */
+ * on which grid or bucket it was shaded in. Points the light reaches at all
+ * are gathered in runs and looked up together. */
+#define SHADOW_RUN 64
+
 static void apply_shadows(const coil_light_shadows *sh, const coil_shading_grid *grid, int count,
                           const coil_vec3 *L, coil_color *Cl)
 {
     if (!sh->active) return;
     const coil_vec3 *P = grid->P, *Ng = grid->Ng ? grid->Ng : grid->N;
-    for (int k = 0; k < count; k++) {
-        if (Cl[k].r == 0.0f && Cl[k].g == 0.0f && Cl[k].b == 0.0f) continue;
-        uint32_t bits[3];
-        memcpy(bits, &P[k], sizeof bits);
-        uint64_t key = coil_mix64(((uint64_t)bits[0] << 32) ^ bits[1] ^ ((uint64_t)bits[2] << 16));
-        float cos_theta = 1.0f;
-        if (Ng) {
-            float len = v3_length(Ng[k]);
-            if (len > 0.0f) cos_theta = v3_dot(Ng[k], L[k]) / len;
+    for (int k0 = 0; k0 < count; k0 += SHADOW_RUN) {
+        int end = count - k0 < SHADOW_RUN ? count : k0 + SHADOW_RUN, n = 0;
+        int index[SHADOW_RUN];
+        coil_vec3 p[SHADOW_RUN];
+        float cos_theta[SHADOW_RUN], vis[SHADOW_RUN];
+        uint64_t key[SHADOW_RUN];
+        for (int k = k0; k < end; k++) {
+            if (Cl[k].r == 0.0f && Cl[k].g == 0.0f && Cl[k].b == 0.0f) continue;
+            uint32_t bits[3];
+            memcpy(bits, &P[k], sizeof bits);
+            key[n] = coil_mix64(((uint64_t)bits[0] << 32) ^ bits[1] ^ ((uint64_t)bits[2] << 16));
+            cos_theta[n] = 1.0f;
+            if (Ng) {
+                float len = v3_length(Ng[k]);
+                if (len > 0.0f) cos_theta[n] = v3_dot(Ng[k], L[k]) / len;
+            }
+            p[n] = P[k];
+            index[n++] = k;
         }
-        float vis = coil_shadow_visibility(sh, P[k], cos_theta, key);
-        Cl[k] = rgb_scale(Cl[k], vis);
+        coil_shadow_visibility_n(sh, n, p, cos_theta, key, vis);
+        for (int j = 0; j < n; j++) Cl[index[j]] = rgb_scale(Cl[index[j]], vis[j]);
     }
 }
 

@@ -209,7 +209,7 @@ static void deep_pass_free(deep_pass *pass)
  * `map`, or deep into out->deep. */
 static coil_status make_map(coil_context *ctx, const coil_scene *scene, const coil_light *l, coil_prim_filter prims,
                             int deep, coil_map_pass_fn draw, void *renderer, coil_light_shadows *out,
-                            coil_depth_map *map, coil_render_stats *stats)
+                            coil_depth_map *map, coil_depth_bounds *map_bounds, coil_render_stats *stats)
 {
     int res = l->shadow.resolution;
     coil_map_pass pass;
@@ -223,7 +223,9 @@ static coil_status make_map(coil_context *ctx, const coil_scene *scene, const co
     pass.keep_transparent = deep;
     pass.midpoint = l->shadow.midpoint < 0 ? scene->options.depth_midpoint : l->shadow.midpoint;
     pass.bucket_size = MAP_BUCKET_SIZE;
-    coil_status st = coil_check_memory(ctx, (double)res * res * (deep ? 64.0 : 4.0), "a shadow map");
+    /* a depth map: its texels, then its bounds and the cells they are built from */
+    double bounds = 16.0 / (COIL_BOUND_STEP * COIL_BOUND_STEP);
+    coil_status st = coil_check_memory(ctx, (double)res * res * (deep ? 64.0 : 4.0 + bounds), "a shadow map");
     if (st != COIL_OK) return st;
     if (!deep) {
         map->width = map->height = res;
@@ -232,7 +234,9 @@ static coil_status make_map(coil_context *ctx, const coil_scene *scene, const co
         pass.store = store_depth;
         pass.user = map;
         pass.store_failure = "out of memory for a shadow map";
-        return draw(renderer, &pass, stats);
+        st = draw(renderer, &pass, stats);
+        if (st == COIL_OK && !coil_depth_bounds_make(map, map_bounds)) return coil_fail_nomem(ctx, "for a shadow map");
+        return st;
     }
     deep_pass dp;
     dp.bx = (res + MAP_BUCKET_SIZE - 1) / MAP_BUCKET_SIZE;
@@ -268,12 +272,15 @@ coil_status coil_shadow_make_maps(coil_context *ctx, const coil_scene *scene, co
         memset(&pass, 0, sizeof pass);
         if (l->shadow.deep) {
             s->is_deep = 1;
-            st = make_map(ctx, scene, l, COIL_PRIMS_ALL, 1, draw, renderer, s, NULL, &pass);
+            st = make_map(ctx, scene, l, COIL_PRIMS_ALL, 1, draw, renderer, s, NULL, NULL, &pass);
         } else if (l->shadow.composite && any_hair) {
-            st = make_map(ctx, scene, l, COIL_PRIMS_SCENE, 0, draw, renderer, s, &s->scene_map, &pass);
-            if (st == COIL_OK) st = make_map(ctx, scene, l, COIL_PRIMS_HAIR, 0, draw, renderer, s, &s->hair_map, &pass);
+            st = make_map(ctx, scene, l, COIL_PRIMS_SCENE, 0, draw, renderer, s, &s->scene_map, &s->scene_bounds,
+                          &pass);
+            if (st == COIL_OK)
+                st = make_map(ctx, scene, l, COIL_PRIMS_HAIR, 0, draw, renderer, s, &s->hair_map, &s->hair_bounds,
+                              &pass);
         } else {
-            st = make_map(ctx, scene, l, COIL_PRIMS_ALL, 0, draw, renderer, s, &s->scene_map, &pass);
+            st = make_map(ctx, scene, l, COIL_PRIMS_ALL, 0, draw, renderer, s, &s->scene_map, &s->scene_bounds, &pass);
         }
         if (st != COIL_OK) return st;
         s->active = 1;

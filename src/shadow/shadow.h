@@ -21,6 +21,20 @@ typedef struct coil_depth_map {
     float *depth;
 } coil_depth_map;
 
+/* What a lookup can know of a depth map without reading its texels: the
+ * nearest and farthest depth in windows of COIL_BOUND_WINDOW^2 texels that
+ * start every COIL_BOUND_STEP texels along x and y, so they overlap by half
+ * and any square of up to STEP + 1 texels lies inside one. A PCF region
+ * wholly in front of its window's depths is lit, wholly behind them in
+ * shadow: one read gives the result of the full filter. */
+#define COIL_BOUND_STEP 2
+#define COIL_BOUND_WINDOW (2 * COIL_BOUND_STEP)
+
+typedef struct coil_depth_bounds {
+    int nx, ny;          /* windows along x and y */
+    float *minmax;       /* nearest then farthest depth per window, row by row */
+} coil_depth_bounds;
+
 /* A deep shadow map: per texel a visibility function V(z), stored as the
  * depths where it steps down and the visibility after each step. */
 typedef struct coil_deep_map {
@@ -36,6 +50,7 @@ typedef struct coil_light_shadows {
     int active;
     coil_camera camera;
     coil_depth_map scene_map, hair_map;   /* depth maps (either may be empty) */
+    coil_depth_bounds scene_bounds, hair_bounds; /* their bounds (may be empty: lookups read every texel) */
     coil_deep_map deep;                   /* when the light asks for a deep map */
     int is_deep;
     int samples, regular;
@@ -44,6 +59,10 @@ typedef struct coil_light_shadows {
 } coil_light_shadows;
 
 void coil_depth_map_free(coil_depth_map *m);
+void coil_depth_bounds_free(coil_depth_bounds *b);
+
+/* Fills b with the bounds of map m; 0 when out of memory. */
+int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b);
 void coil_deep_map_free(coil_deep_map *m);
 void coil_light_shadows_free(coil_light_shadows *s);
 
@@ -54,11 +73,20 @@ void coil_light_shadows_free(coil_light_shadows *s);
  * result). */
 float coil_shadow_visibility(const coil_light_shadows *s, coil_vec3 P, float cos_theta, uint64_t key);
 
+/* The same for n points at once: vis[k] for P[k], cos_theta[k], key[k]. */
+void coil_shadow_visibility_n(const coil_light_shadows *s, int n, const coil_vec3 *P, const float *cos_theta,
+                              const uint64_t *key, float *vis);
+
 /* Percentage-closer filtering on one depth map around raster (x, y) for a
  * receiver at depth z: the fraction of the region's samples whose stored
  * depth is nearer than z - bias (in shadow). Exposed for tests. */
 float coil_pcf_shadowed(const coil_depth_map *m, float x, float y, float z, float radius, int samples,
                         int regular, float bias, uint64_t key);
+
+/* The same result, taken from the bounds b of m (NULL: none) where they
+ * decide it. */
+float coil_pcf_shadowed_bounded(const coil_depth_map *m, const coil_depth_bounds *b, float x, float y, float z,
+                                float radius, int samples, int regular, float bias, uint64_t key);
 
 /* Deep map visibility at raster (x, y), depth z, filtered over radius texels. */
 float coil_deep_visibility(const coil_deep_map *m, float x, float y, float z, float radius, int samples,
