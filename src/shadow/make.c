@@ -53,7 +53,7 @@ static int store_depth(void *user, const coil_sample_buffer *sb, int x0, int y0,
             for (int s = s0; s < s0 + sb->spp; s++) {
                 float z = sb->zopaque[s];
                 if (sb->zsecond && z < INFINITY && sb->zsecond[s] < INFINITY) z = 0.5f * (z + sb->zsecond[s]);
-                d = fminf(d, z);
+                d = z < d ? z : d; /* fminf's result (a NaN z is passed over), without its call */
             }
             m->depth[(size_t)y * (size_t)m->width + (size_t)x] = d;
         }

@@ -47,8 +47,8 @@ int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b)
                      * nearest depth, and as the farthest it rules out
                      * "all in shadow". */
                     if (d != d) d = INFINITY;
-                    lo = fminf(lo, d);
-                    hi = fmaxf(hi, d);
+                    lo = d < lo ? d : lo; /* not fminf: a call, and no NaN is left */
+                    hi = d > hi ? d : hi;
                 }
             cells[2 * ((size_t)cy * (size_t)nx + (size_t)cx)] = lo;
             cells[2 * ((size_t)cy * (size_t)nx + (size_t)cx) + 1] = hi;
@@ -58,8 +58,9 @@ int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b)
             float lo = INFINITY, hi = -INFINITY;
             for (int cy = wy; cy < imin(wy + 2, ny); cy++)
                 for (int cx = wx; cx < imin(wx + 2, nx); cx++) {
-                    lo = fminf(lo, cells[2 * ((size_t)cy * (size_t)nx + (size_t)cx)]);
-                    hi = fmaxf(hi, cells[2 * ((size_t)cy * (size_t)nx + (size_t)cx) + 1]);
+                    const float *c = cells + 2 * ((size_t)cy * (size_t)nx + (size_t)cx);
+                    lo = c[0] < lo ? c[0] : lo;
+                    hi = c[1] > hi ? c[1] : hi;
                 }
             win[2 * ((size_t)wy * (size_t)nx + (size_t)wx)] = lo;
             win[2 * ((size_t)wy * (size_t)nx + (size_t)wx) + 1] = hi;
