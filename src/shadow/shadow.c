@@ -188,11 +188,16 @@ static float texel_weight(const texel_region *g, int tx, int ty, float inv_area)
  * shadow". A NaN zb is lit, as in the full test. Windows are taken every
  * other one (WINDOW texels apart) from the one the run starts in, until
  * one reaches its end. */
-static int by_bounds(const coil_depth_map *m, const coil_depth_bounds *b, int tx0, int tx1, int ty0, int ty1,
+static inline int by_bounds(const coil_depth_map *m, const coil_depth_bounds *b, int tx0, int tx1, int ty0, int ty1,
                      float zb)
 {
     if (!b || !b->minmax) return 0;
     int inside = tx0 >= 0 && ty0 >= 0 && tx1 < m->width && ty1 < m->height;
+    if (inside && tx1 - tx0 / COIL_BOUND_STEP * COIL_BOUND_STEP < COIL_BOUND_WINDOW &&
+        ty1 - ty0 / COIL_BOUND_STEP * COIL_BOUND_STEP < COIL_BOUND_WINDOW) { /* most lookups: one window */
+        const float *w = b->minmax + 2 * ((size_t)(ty0 / COIL_BOUND_STEP) * (size_t)b->nx + (size_t)(tx0 / COIL_BOUND_STEP));
+        return !(zb > w[0]) ? -1 : zb > w[1] ? 1 : 0;
+    }
     tx0 = imax(tx0, 0);
     ty0 = imax(ty0, 0);
     tx1 = imin(tx1, m->width - 1);
