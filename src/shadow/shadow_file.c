@@ -118,6 +118,10 @@ coil_status coil_load_shadow_files(coil_context *ctx, const coil_scene *scene, c
         s->scene_map.height = img.height;
         s->scene_map.depth = img.z;
         free(img.rgba);
+        st = coil_check_memory(ctx, (double)img.width * (double)img.height * 4.0, "a shadow map's depth bounds");
+        if (st != COIL_OK) return st;
+        if (!coil_depth_bounds_make(&s->scene_map, &s->scene_bounds))
+            return coil_fail_nomem(ctx, "for a shadow map's depth bounds");
         s->samples = l->shadow.samples;
         s->regular = l->shadow.regular;
         s->blur = l->shadow.blur;
