@@ -155,10 +155,16 @@ static void shared_edges_counted_once(void **state)
             g->Ng[k] = v3(0, 0, -1);
             g->I[k] = v3(0, 0, 1);
         }
-    coil_samples_begin(&f->buf, 0, 0, 4, 4);
-    coil_samples_add_grid(&f->buf, g, 1, 0);
-    coil_samples_resolve(&f->buf);
-    for (int s = 0; s < f->buf.nsamples; s++) assert_near(f->buf.ra[s], 0.5, 1e-6);
+    const int rates[][2] = {{4, 4}, {1, 1}, {2, 1}, {5, 3}};
+    for (size_t r = 0; r < sizeof rates / sizeof rates[0]; r++) {
+        coil_sample_buffer buf;
+        assert_int_equal(coil_samples_init(&buf, rates[r][0], rates[r][1], 4, 4, 7, 1e-3f, 1e6f), 1);
+        coil_samples_begin(&buf, 0, 0, 4, 4);
+        coil_samples_add_grid(&buf, g, 1, 0);
+        coil_samples_resolve(&buf);
+        for (int s = 0; s < buf.nsamples; s++) assert_near(buf.ra[s], 0.5, 1e-6);
+        coil_samples_free(&buf);
+    }
 }
 
 static void back_faces_culled_when_one_sided(void **state)
@@ -314,7 +320,9 @@ static void coverage_matches_point_tests(void **state)
         {1.1f, 0.7f, 4.9f, 1.3f, 1.1f, 0.7f, 3.9f, 2.95f},  /* c on a: one triangle */
         {0.5f, 0.5f, 1.5f, 1.5f, 2.5f, 2.5f, 3.5f, 3.5f},   /* a line: nothing */
     };
-    const int rates[][2] = {{4, 4}, {3, 2}, {5, 3}};
+    /* one chunk of samples a pixel row (4 x 4, 3 x 2), several (5 x 3), and
+     * rows that run across pixels (shadow maps' 1 x 1, 2 x 1) */
+    const int rates[][2] = {{4, 4}, {3, 2}, {5, 3}, {1, 1}, {2, 1}};
     for (size_t r = 0; r < sizeof rates / sizeof rates[0]; r++) {
         coil_sample_buffer buf;
         assert_int_equal(coil_samples_init(&buf, rates[r][0], rates[r][1], 5, 3, 11, 1e-3f, 1e6f), 1);

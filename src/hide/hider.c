@@ -4,10 +4,19 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "util/random.h"
 #include "util/array.h"
 #include "util/mem.h"
+
+/* Samples are tested CHUNK at a time: CHUNK consecutive sample indices,
+ * which are one row of a pixel's strata (4 x 4 samples) or, with one row of
+ * samples per pixel (shadow maps: 1 x 1), neighbouring pixels. The sample
+ * arrays are padded by CHUNK - 1 so a chunk never reads past them. */
+#define CHUNK 4
 
 /* The hash of a pixel, shared by its samples. */
 static inline uint64_t pixel_key(uint64_t seed, int x, int y)
@@ -47,9 +56,10 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     size_t n;
     if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
     b->capacity = (int)n;
-    b->sx = coil_alloc(n, sizeof(float));
-    b->sy = coil_alloc(n, sizeof(float));
-    b->zopaque = coil_alloc(n, sizeof(float));
+    /* zeroed and padded: the sampler reads whole chunks (CHUNK, below) */
+    b->sx = coil_calloc(n + CHUNK - 1, sizeof(float));
+    b->sy = coil_calloc(n + CHUNK - 1, sizeof(float));
+    b->zopaque = coil_calloc(n + CHUNK - 1, sizeof(float));
     b->copaque = coil_alloc(n, sizeof(coil_color));
     b->head = coil_alloc(n, sizeof(int));
     b->rr = coil_alloc(n, sizeof(float));
@@ -74,7 +84,7 @@ int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int k
     b->opaque_threshold = opaque_threshold;
     b->keep_transparent = keep_transparent;
     if (midpoint && !b->zsecond) {
-        b->zsecond = coil_alloc((size_t)b->capacity, sizeof(float));
+        b->zsecond = coil_calloc((size_t)b->capacity + CHUNK - 1, sizeof(float));
         if (!b->zsecond) return 0;
     }
     return 1;
@@ -123,7 +133,10 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
  * never both or neither. */
 typedef struct raster_edge {
     float a, b, c;
-    int owns_zero;          /* a sample exactly on the edge is inside */
+    /* Inside is e(s) > above: 0, or for an edge whose points are inside
+     * the smallest negative float, so e(s) = 0 (+0 or -0) is inside too
+     * with one compare (and NaN is not). */
+    float above;
 } raster_edge;
 
 static void edge_setup(raster_edge *e, float ax, float ay, float bx, float by, float ox, float oy)
@@ -131,7 +144,8 @@ static void edge_setup(raster_edge *e, float ax, float ay, float bx, float by, f
     /* A point on an edge belongs to one side only: the rule picks the edge
      * by its direction, and the neighbour sees it reversed. */
     float dx = bx - ax, dy = by - ay;
-    e->owns_zero = dy > 0.0f || (dy == 0.0f && dx > 0.0f);
+    int owns_zero = dy > 0.0f || (dy == 0.0f && dx > 0.0f);
+    e->above = owns_zero ? -0x1p-149f : 0.0f;
     int flip = ax > bx || (ax == bx && ay > by);
     float px = (flip ? bx : ax) - ox, py = (flip ? by : ay) - oy;
     float cdx = flip ? -dx : dx, cdy = flip ? -dy : dy, sign = flip ? -1.0f : 1.0f;
@@ -145,7 +159,7 @@ static inline int edge_inside(const raster_edge *e, float x, float y, float *val
 {
     float v = e->a * x + e->b * y + e->c;
     *value = v;
-    return v > 0.0f || (v == 0.0f && e->owns_zero);
+    return v > e->above;
 }
 
 /* A triangle in raster space, set up for point tests with edge functions. */
@@ -172,37 +186,6 @@ static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, 
     t->inv_area = 1.0f / area;
     t->va = a; t->vb = b; t->vc = c;
     return 1;
-}
-
-static inline int triangle_weights(const raster_triangle *t, float sx, float sy, float w[3])
-{
-    float eab, ebc, eca;
-    if (!edge_inside(&t->ab, sx, sy, &eab)) return 0;
-    if (!edge_inside(&t->bc, sx, sy, &ebc)) return 0;
-    if (!edge_inside(&t->ca, sx, sy, &eca)) return 0;
-    w[0] = ebc * t->inv_area; /* weight of a */
-    w[1] = eca * t->inv_area; /* weight of b */
-    w[2] = eab * t->inv_area; /* weight of c */
-    return 1;
-}
-
-/* Widens [*lo, *hi] by the x-extent of segment (x0, y0)-(x1, y1) clipped to
- * the band y0b <= y <= y1b. */
-static inline void band_span(float x0, float y0, float x1, float y1, float y0b, float y1b, float *lo, float *hi)
-{
-    if (y0 > y1) {
-        float t = x0; x0 = x1; x1 = t;
-        t = y0; y0 = y1; y1 = t;
-    }
-    if (y1 < y0b || y0 > y1b) return;
-    float xa = x0, xb = x1;
-    if (y1 > y0) {
-        float slope = (x1 - x0) / (y1 - y0);
-        if (y0 < y0b) xa = x0 + (y0b - y0) * slope;
-        if (y1 > y1b) xb = x0 + (y1b - y0) * slope;
-    }
-    *lo = coil_minf(*lo, coil_minf(xa, xb));
-    *hi = coil_maxf(*hi, coil_maxf(xa, xb));
 }
 
 static int grow_fragments(coil_sample_buffer *b)
@@ -266,101 +249,369 @@ typedef struct quad_bound {
     float minx, maxx, miny, maxy, zmin;
 } quad_bound;
 
+/* A micropolygon set up for sample tests: its two triangles (n of them not
+ * degenerate) and the origin of their edge functions; with SSE2 also the
+ * edge coefficients in every lane, broadcast once rather than per chunk. */
+#if defined(__SSE2__)
+typedef struct edge_lanes {
+    __m128 a, b, c, above;
+} edge_lanes;
+#endif
+
+typedef struct quad_cover {
+    raster_triangle tri[2];
+    int n;
+    float ox, oy, zmin;
+#if defined(__SSE2__)
+    edge_lanes edge[2][3];
+    __m128 ox4, oy4, zmin4;
+#endif
+} quad_cover;
+
+/* The edge values of a chunk's samples, [triangle][edge][lane]. */
+typedef struct chunk_edges {
+    float e[2][3][CHUNK];
+} chunk_edges;
+
+/* The lanes (bit l: sample s + l) among `live` whose sample is nearer than
+ * zmin allows and lies in triangle 0 (*in0) or else triangle 1, with the
+ * edge values for their weights. The same arithmetic per lane as a scalar
+ * test, so the choice of path never shows in the image. */
+#if defined(__SSE2__)
+static inline void cover_begin(quad_cover *q)
+{
+    q->ox4 = _mm_set1_ps(q->ox);
+    q->oy4 = _mm_set1_ps(q->oy);
+    q->zmin4 = _mm_set1_ps(q->zmin);
+}
+
+static void cover_lanes_setup(quad_cover *q)
+{
+    for (int t = 0; t < q->n; t++) {
+        const raster_edge *e[3] = {&q->tri[t].ab, &q->tri[t].bc, &q->tri[t].ca};
+        for (int k = 0; k < 3; k++) {
+            q->edge[t][k].a = _mm_set1_ps(e[k]->a);
+            q->edge[t][k].b = _mm_set1_ps(e[k]->b);
+            q->edge[t][k].c = _mm_set1_ps(e[k]->c);
+            q->edge[t][k].above = _mm_set1_ps(e[k]->above);
+        }
+    }
+}
+
+/* edge_inside for a chunk */
+static inline __m128 edge_inside4(const edge_lanes *e, __m128 x, __m128 y, float *values)
+{
+    __m128 v = _mm_add_ps(_mm_add_ps(_mm_mul_ps(e->a, x), _mm_mul_ps(e->b, y)), e->c);
+    _mm_storeu_ps(values, v);
+    return _mm_cmpgt_ps(v, e->above);
+}
+
+static inline unsigned triangle_lanes(const edge_lanes e[3], __m128 x, __m128 y, float values[3][CHUNK])
+{
+    __m128 in = _mm_and_ps(_mm_and_ps(edge_inside4(&e[0], x, y, values[0]), edge_inside4(&e[1], x, y, values[1])),
+                           edge_inside4(&e[2], x, y, values[2]));
+    return (unsigned)_mm_movemask_ps(in);
+}
+
+static inline unsigned nearer_lanes(const quad_cover *q, const float *zlimit, int s)
+{
+    return (unsigned)_mm_movemask_ps(_mm_cmplt_ps(q->zmin4, _mm_loadu_ps(zlimit + s)));
+}
+
+static inline unsigned cover_chunk(const quad_cover *q, const float *sx, const float *sy, int s, unsigned live,
+                                   unsigned *in0, chunk_edges *ev)
+{
+    __m128 x = _mm_sub_ps(_mm_loadu_ps(sx + s), q->ox4);
+    __m128 y = _mm_sub_ps(_mm_loadu_ps(sy + s), q->oy4);
+    unsigned m0 = triangle_lanes(q->edge[0], x, y, ev->e[0]) & live;
+    unsigned m1 = q->n > 1 ? triangle_lanes(q->edge[1], x, y, ev->e[1]) & live & ~m0 : 0;
+    *in0 = m0;
+    return m0 | m1;
+}
+#else
+static inline void cover_begin(quad_cover *q)
+{
+    (void)q;
+}
+
+static void cover_lanes_setup(quad_cover *q)
+{
+    (void)q;
+}
+
+static inline unsigned triangle_lane(const raster_triangle *t, float x, float y, float e[3][CHUNK], int l)
+{
+    return (unsigned)(edge_inside(&t->ab, x, y, &e[0][l]) & edge_inside(&t->bc, x, y, &e[1][l]) &
+                      edge_inside(&t->ca, x, y, &e[2][l]));
+}
+
+static inline unsigned nearer_lanes(const quad_cover *q, const float *zlimit, int s)
+{
+    unsigned m = 0;
+    for (int l = 0; l < CHUNK; l++) m |= (unsigned)(q->zmin < zlimit[s + l]) << l;
+    return m;
+}
+
+static inline unsigned cover_chunk(const quad_cover *q, const float *sx, const float *sy, int s, unsigned live,
+                                   unsigned *in0, chunk_edges *ev)
+{
+    unsigned m0 = 0, m1 = 0;
+    for (int l = 0; l < CHUNK; l++) {
+        float x = sx[s + l] - q->ox, y = sy[s + l] - q->oy;
+        m0 |= triangle_lane(&q->tri[0], x, y, ev->e[0], l) << l;
+        if (q->n > 1) m1 |= triangle_lane(&q->tri[1], x, y, ev->e[1], l) << l;
+    }
+    m0 &= live;
+    *in0 = m0;
+    return m0 | (m1 & live & ~m0);
+}
+#endif
+
+/* Stores sample s inside triangle t (edge values e[edge][l]) if it is in
+ * front and between the clipping planes. */
+static inline void shade_sample(coil_sample_buffer *b, const coil_grid *g, const raster_triangle *t,
+                                const float e[3][CHUNK], int l, int s, const float *zlimit, int smooth, int a)
+{
+    const float *rz = g->rz;
+    float w[3];
+    w[0] = e[1][l] * t->inv_area; /* weight of a: the edge opposite it */
+    w[1] = e[2][l] * t->inv_area;
+    w[2] = e[0][l] * t->inv_area;
+    float z = w[0] * rz[t->va] + w[1] * rz[t->vb] + w[2] * rz[t->vc];
+    if (z < b->near_clip || z > b->far_clip || !(z < zlimit[s])) return;
+    const coil_color *ci = g->Ci, *oi = g->Oi;
+    coil_color col, op;
+    if (smooth) {
+        col = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
+                  w[0] * ci[t->va].g + w[1] * ci[t->vb].g + w[2] * ci[t->vc].g,
+                  w[0] * ci[t->va].b + w[1] * ci[t->vb].b + w[2] * ci[t->vc].b);
+        /* Kept within the corners' range: rounding must not make
+         * three opaque corners a 0.99999994 fragment that hides
+         * nothing behind it (zopaque). */
+        op = rgb(interpolate_in_range(w, oi[t->va].r, oi[t->vb].r, oi[t->vc].r),
+                 interpolate_in_range(w, oi[t->va].g, oi[t->vb].g, oi[t->vc].g),
+                 interpolate_in_range(w, oi[t->va].b, oi[t->vb].b, oi[t->vc].b));
+    } else {
+        col = ci[a];
+        op = oi[a];
+    }
+    store_sample(b, s, z, col, op);
+}
+
+/* The samples a micropolygon covers, stored once its scan is done (or the
+ * queue is full), in scan order: deciding per sample whether to store it
+ * while scanning costs a mispredicted branch in most chunks. */
+#define QUEUE_CHUNKS 16
+
+typedef struct hit_queue {
+    chunk_edges edges[QUEUE_CHUNKS];
+    int first[QUEUE_CHUNKS];              /* the chunk's first sample */
+    unsigned in0[QUEUE_CHUNKS];           /* its lanes inside triangle 0 */
+    int hit[QUEUE_CHUNKS * CHUNK + CHUNK]; /* chunk * CHUNK + lane, and slack */
+    int chunks, hits;
+} hit_queue;
+
+static void store_hits(coil_sample_buffer *b, const coil_grid *g, const quad_cover *q, hit_queue *hq,
+                       const float *zlimit, int smooth, int a)
+{
+    for (int k = 0; k < hq->hits; k++) {
+        int chunk = hq->hit[k] / CHUNK, l = hq->hit[k] % CHUNK, t = !(hq->in0[chunk] >> l & 1u);
+        shade_sample(b, g, &q->tri[t], (const float(*)[CHUNK])hq->edges[chunk].e[t], l, hq->first[chunk] + l,
+                     zlimit, smooth, a);
+    }
+    hq->chunks = hq->hits = 0;
+}
+
+/* A micropolygon being scanned. */
+typedef struct quad_scan {
+    coil_sample_buffer *b;
+    const coil_grid *g;
+    int a, bb, c, d, smooth;
+    const float *zlimit;
+    quad_cover q;
+    hit_queue hq;
+} quad_scan;
+
+/* Sets the triangles up when a first sample passes the depth test: a
+ * micropolygon hidden everywhere costs no more than its bound. Returns 0
+ * if both are degenerate (found once, not per sample). */
+static int quad_setup(quad_scan *qs)
+{
+    quad_cover *q = &qs->q;
+    q->n = 0;
+    if (setup_triangle(&q->tri[q->n], qs->g, qs->a, qs->bb, qs->d, q->ox, q->oy)) q->n++;
+    if (setup_triangle(&q->tri[q->n], qs->g, qs->a, qs->d, qs->c, q->ox, q->oy)) q->n++;
+    cover_lanes_setup(q);
+    return q->n > 0;
+}
+
+/* Tests the `live` lanes of the chunk at sample s and queues those inside.
+ * Returns 0 if the micropolygon turns out degenerate. */
+static inline int scan_chunk(quad_scan *qs, int s, unsigned live)
+{
+    /* set bits below each lane: where the lane's entry goes in the queue */
+    static const unsigned char ones[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    live &= nearer_lanes(&qs->q, qs->zlimit, s);
+    if (!live) return 1; /* hidden behind what the samples already have */
+    if (qs->q.n < 0 && !quad_setup(qs)) return 0;
+    /* queued without a branch per sample: every lane writes its entry at
+     * the count of covered lanes below it, in lane order: a covered lane
+     * overwrites the uncovered ones below it, the last ones land after */
+    hit_queue *hq = &qs->hq;
+    int chunk = hq->chunks, *hit = hq->hit + hq->hits;
+    unsigned m = cover_chunk(&qs->q, qs->b->sx, qs->b->sy, s, live, &hq->in0[chunk], &hq->edges[chunk]);
+    hq->first[chunk] = s;
+    for (int l = 0; l < CHUNK; l++) hit[ones[m & ((1u << l) - 1)]] = chunk * CHUNK + l;
+    hq->hits += ones[m];
+    hq->chunks = chunk + (m != 0);
+    if (hq->chunks == QUEUE_CHUNKS) store_hits(qs->b, qs->g, &qs->q, hq, qs->zlimit, qs->smooth, qs->a);
+    return 1;
+}
+
+/* Scans the samples base + lo .. base + hi, a chunk at a time from base.
+ * Returns 0 if the micropolygon turns out degenerate. */
+static inline int scan_run(quad_scan *qs, int base, int lo, int hi)
+{
+    for (int c = lo & ~(CHUNK - 1); c <= hi; c += CHUNK) {
+        /* lanes lo - c .. hi - c of the chunk */
+        unsigned live = hi - c >= CHUNK - 1 ? (1u << CHUNK) - 1 : (2u << (hi - c)) - 1;
+        if (lo > c) live &= ~((1u << (lo - c)) - 1);
+        if (!scan_chunk(qs, base + c, live)) return 0;
+    }
+    return 1;
+}
+
+/* One boundary segment of a micropolygon, lower end first, for clipping a
+ * row of strata to the quad's x-extent in that row. */
+typedef struct span_segment {
+    float x0, y0, x1, y1, slope;
+} span_segment;
+
+static void span_segment_setup(span_segment *e, float x0, float y0, float x1, float y1)
+{
+    if (y0 > y1) {
+        float t = x0; x0 = x1; x1 = t;
+        t = y0; y0 = y1; y1 = t;
+    }
+    e->x0 = x0; e->y0 = y0; e->x1 = x1; e->y1 = y1;
+    e->slope = y1 > y0 ? (x1 - x0) / (y1 - y0) : 0.0f;
+}
+
+/* Widens [*lo, *hi] by the x-extent of the segment clipped to the band
+ * y0b <= y <= y1b. */
+static inline void band_span(const span_segment *e, float y0b, float y1b, float *lo, float *hi)
+{
+    if (e->y1 < y0b || e->y0 > y1b) return;
+    float xa = e->x0, xb = e->x1;
+    if (e->y1 > e->y0) {
+        if (e->y0 < y0b) xa = e->x0 + (y0b - e->y0) * e->slope;
+        if (e->y1 > y1b) xb = e->x0 + (y1b - e->y0) * e->slope;
+    }
+    *lo = coil_minf(*lo, coil_minf(xa, xb));
+    *hi = coil_maxf(*hi, coil_maxf(xa, xb));
+}
+
 /* Samples one micropolygon: the quad a, b, c, d (grid order) as the two
  * triangles (a, b, d) and (a, d, c) sharing the diagonal. Sample (i, j) of
  * pixel (x, y) lies in the stratum [x + i/xs, x + (i+1)/xs) x [y + j/ys,
- * ...), so the quad is scanned a row of strata at a time, visiting only
- * the strata between the leftmost and rightmost points of its triangles
- * within the row's band: a thin diagonal hair micropolygon touches few of
- * the strata in its bound. Each visited sample is tested against its
- * nearest opaque depth first (the early out), then the triangles. */
+ * ...), so the quad is scanned a row of strata at a time; a bound at least
+ * two pixels wide has each row clipped to the quad's extent in it, so a
+ * thin diagonal hair micropolygon touches few of the strata in its bound.
+ * The samples of a row are tested a chunk at a time, against their nearest
+ * opaque depth first (the early out), then the triangles; only the samples
+ * inside are interpolated and stored. */
 static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth,
-                        const quad_bound *q)
+                        const quad_bound *qb)
 {
     /* The triangles are set up when a sample first passes the depth test:
      * a micropolygon hidden everywhere costs no more than its bound. */
-    raster_triangle tri[2];
-    int n = -1;
-    const float ox = g->rx[a], oy = g->ry[a];
-    const float *rx = g->rx, *ry = g->ry, *rz = g->rz;
+    quad_scan qs;
+    qs.b = b;
+    qs.g = g;
+    qs.a = a;
+    qs.bb = bb;
+    qs.c = c;
+    qs.d = d;
+    qs.smooth = smooth;
+    qs.hq.chunks = qs.hq.hits = 0;
+    qs.q.n = -1;
+    qs.q.ox = g->rx[a];
+    qs.q.oy = g->ry[a];
+    qs.q.zmin = qb->zmin;
+    cover_begin(&qs.q);
+    const float *rx = g->rx, *ry = g->ry;
     /* global stratum coordinates X = x*xs + i, Y = y*ys + j, clamped to the
      * buffer in floating point first: huge coordinates would overflow an int */
     const int xs = b->xs, ys = b->ys;
     const float fxs = (float)xs, fys = (float)ys;
     float lox = (float)(b->px0 * xs), hix = (float)((b->px0 + b->pw) * xs - 1);
     float loy = (float)(b->py0 * ys), hiy = (float)((b->py0 + b->ph) * ys - 1);
-    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(q->minx * fxs)));
-    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(q->maxx * fxs)));
-    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(q->miny * fys)));
-    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(q->maxy * fys)));
+    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(qb->minx * fxs)));
+    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(qb->maxx * fxs)));
+    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(qb->miny * fys)));
+    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(qb->maxy * fys)));
     if (X0 > X1) return;
-    const float zmin = q->zmin;
-    const float *zlimit = b->zsecond ? b->zsecond : b->zopaque;
-    const coil_color *ci = g->Ci, *oi = g->Oi;
-    /* the boundary of both triangles: the quad's four sides and the diagonal */
-    const int ends[5][2] = {{a, bb}, {bb, d}, {d, c}, {c, a}, {a, d}};
+    qs.zlimit = b->zsecond ? b->zsecond : b->zopaque;
     const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
     /* A narrow bound is cheaper to scan whole than to clip row by row. */
     const int clip_rows = X1 - X0 >= 2 * xs;
+    span_segment sides[5];
+    if (clip_rows) { /* the boundary of both triangles: the quad's four sides and the diagonal */
+        const int ends[5][2] = {{a, bb}, {bb, d}, {d, c}, {c, a}, {a, d}};
+        for (int e = 0; e < 5; e++)
+            span_segment_setup(&sides[e], rx[ends[e][0]], ry[ends[e][0]], rx[ends[e][1]], ry[ends[e][1]]);
+    }
     /* in locals: stores to the samples could alias the buffer's fields */
     const int spp = b->spp, px0 = b->px0, py0 = b->py0, pw = b->pw;
-    const float *sxs = b->sx, *sys = b->sy, near_clip = b->near_clip, far_clip = b->far_clip;
-    for (int Y = Y0; Y <= Y1; Y++) {
+    /* stratum X0 is sample i0 of pixel column p0, row Y0 sample j of pixel row py */
+    const int p0 = floor_div(X0, xs), i0 = X0 - p0 * xs;
+    int py = floor_div(Y0, ys), j = Y0 - py * ys;
+    for (int Y = Y0; Y <= Y1; Y++, j++) {
+        if (j == ys) {
+            j = 0;
+            py++;
+        }
         int XL = X0, XR = X1;
         if (clip_rows) {
             float band0 = (float)Y / fys - pad, band1 = (float)(Y + 1) / fys + pad;
             float spanlo = INFINITY, spanhi = -INFINITY;
-            for (int e = 0; e < 5; e++) {
-                int p0 = ends[e][0], p1 = ends[e][1];
-                band_span(rx[p0], ry[p0], rx[p1], ry[p1], band0, band1, &spanlo, &spanhi);
-            }
+            for (int e = 0; e < 5; e++) band_span(&sides[e], band0, band1, &spanlo, &spanhi);
             if (!(spanlo <= spanhi)) continue;
             XL = (int)coil_maxf((float)X0, floorf((spanlo - pad) * fxs));
             XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
+            if (XL > XR) continue;
         }
-        int py = floor_div(Y, ys), j = Y - py * ys;
-        int px = floor_div(XL, xs), i = XL - px * xs;
-        /* sample index, stepped along the row: next stratum, or the next pixel's first */
-        int s = ((py - py0) * pw + px - px0) * spp + j * xs + i;
-        for (int X = XL; X <= XR; X++, s++) {
-            if (i++ == xs) {
-                i = 1;
-                s += spp - xs;
-            }
-            if (!(zmin < zlimit[s])) continue; /* hidden behind what the sample already has */
-            if (n < 0) {
-                n = 0;
-                if (setup_triangle(&tri[n], g, a, bb, d, ox, oy)) n++;
-                if (setup_triangle(&tri[n], g, a, d, c, ox, oy)) n++;
-                if (n == 0) return; /* degenerate: tested once, not per sample */
-            }
-            float sx = sxs[s] - ox, sy = sys[s] - oy;
-            float w[3];
-            const raster_triangle *t = &tri[0];
-            if (!triangle_weights(t, sx, sy, w)) {
-                if (n < 2 || !triangle_weights(&tri[1], sx, sy, w)) continue;
-                t = &tri[1];
-            }
-            float z = w[0] * rz[t->va] + w[1] * rz[t->vb] + w[2] * rz[t->vc];
-            if (z < near_clip || z > far_clip || !(z < zlimit[s])) continue;
-            coil_color col, op;
-            if (smooth) {
-                col = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
-                          w[0] * ci[t->va].g + w[1] * ci[t->vb].g + w[2] * ci[t->vc].g,
-                          w[0] * ci[t->va].b + w[1] * ci[t->vb].b + w[2] * ci[t->vc].b);
-                /* Kept within the corners' range: rounding must not make
-                 * three opaque corners a 0.99999994 fragment that hides
-                 * nothing behind it (zopaque). */
-                op = rgb(interpolate_in_range(w, oi[t->va].r, oi[t->vb].r, oi[t->vc].r),
-                         interpolate_in_range(w, oi[t->va].g, oi[t->vb].g, oi[t->vc].g),
-                         interpolate_in_range(w, oi[t->va].b, oi[t->vb].b, oi[t->vc].b));
-            } else {
-                col = ci[a];
-                op = oi[a];
-            }
-            store_sample(b, s, z, col, op);
+        /* the pixel columns and samples of XL and XR, stepped from X0's:
+         * a few steps, no division */
+        int pxl = p0, il = i0 + XL - X0;
+        while (il >= xs) {
+            il -= xs;
+            pxl++;
+        }
+        int pxr = pxl, ir = il + XR - XL;
+        while (ir >= xs) {
+            ir -= xs;
+            pxr++;
+        }
+        /* sample (px, i) of this row is row0 + px * spp + i */
+        int row0 = ((py - py0) * pw - px0) * spp + j * xs;
+        /* The row's part of each pixel, or the whole row at once when a
+         * pixel has one row of samples (its samples are consecutive). */
+        int base = row0 + pxl * spp;
+        if (ys == 1) {
+            if (!scan_run(&qs, base, il, (pxr - pxl) * spp + ir)) return;
+            continue;
+        }
+        if (xs <= CHUNK) { /* a chunk a pixel: lanes il .. in the first, .. ir in the last */
+            const unsigned first = ~((1u << il) - 1), last = (2u << ir) - 1, all = (1u << xs) - 1;
+            for (int px = pxl; px <= pxr; px++, base += spp)
+                if (!scan_chunk(&qs, base, all & (px == pxl ? first : all) & (px == pxr ? last : all))) return;
+        } else {
+            for (int px = pxl; px <= pxr; px++, base += spp)
+                if (!scan_run(&qs, base, px == pxl ? il : 0, px == pxr ? ir : xs - 1)) return;
         }
     }
+    store_hits(b, g, &qs.q, &qs.hq, qs.zlimit, smooth, a);
 }
 
 uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back)
