@@ -693,6 +693,7 @@ static size_t touch_fragment_lists(const coil_sample_buffer *b, int s0, int coun
 void coil_samples_resolve(coil_sample_buffer *b)
 {
     const float cutoff = b->opaque_transmittance;
+    int used = 0, place = 0; /* any sample of this pixel so far with colour or alpha; the sample's place in it */
     for (int s = 0; s < b->nsamples; s++) {
         if (s % RESOLVE_AHEAD == 0 && b->nfrags > 0) {
             size_t longest = touch_fragment_lists(b, s, b->nsamples - s < RESOLVE_AHEAD ? b->nsamples - s : RESOLVE_AHEAD);
@@ -740,13 +741,13 @@ void coil_samples_resolve(coil_sample_buffer *b)
         b->rg[s] = c.g;
         b->rb[s] = c.b;
         b->ra[s] = alpha;
-    }
-    /* Pixels whose samples are all empty: filtering skips neighbourhoods of them. */
-    for (int p = 0; p < b->pw * b->ph; p++) {
-        int any = 0;
-        for (int s = p * b->spp; s < (p + 1) * b->spp; s++)
-            any |= (b->ra[s] != 0.0f) | (b->rr[s] != 0.0f) | (b->rg[s] != 0.0f) | (b->rb[s] != 0.0f);
-        b->pixel_used[p] = (unsigned char)any;
+        /* Pixels whose samples are all empty: filtering skips neighbourhoods of them. */
+        used |= (alpha != 0.0f) | (c.r != 0.0f) | (c.g != 0.0f) | (c.b != 0.0f);
+        if (++place == b->spp) {
+            b->pixel_used[s / b->spp] = (unsigned char)used;
+            used = 0;
+            place = 0;
+        }
     }
 }
 
@@ -756,6 +757,10 @@ static float pixel_depth(const coil_sample_buffer *b, int x, int y)
 {
     float zmin = INFINITY;
     int s0 = ((y - b->py0) * b->pw + (x - b->px0)) * b->spp;
+    if (!b->zsecond) {
+        for (int s = s0; s < s0 + b->spp; s++) zmin = coil_minf(zmin, b->zopaque[s]);
+        return zmin;
+    }
     for (int s = s0; s < s0 + b->spp; s++) {
         float zs = b->zopaque[s];
         if (b->zsecond && zs < INFINITY && b->zsecond[s] < INFINITY) zs = 0.5f * (zs + b->zsecond[s]);
@@ -768,7 +773,9 @@ static float pixel_depth(const coil_sample_buffer *b, int x, int y)
  * columns and rows around its own pixel, looked up by its place in the
  * pixel (coil_filter_table.sub_wx), so gathering is multiply-adds. Laid out
  * per pixel: [pixel][offset][sample], the samples contiguous. Returns 0 if
- * out of memory (then the 2-D path is used). */
+ * out of memory (then the 2-D path is used). A pixel's samples are done
+ * WEIGHT_BLOCK at a time. */
+#define WEIGHT_BLOCK 64
 static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
 {
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
@@ -777,17 +784,31 @@ static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
         COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, need, 0) != COIL_OK)
         return 0;
     const float fres = (float)res;
-    int s = 0, p = 0;
+    int p = 0;
     for (int py = b->py0; py < b->py0 + b->ph; py++)
         for (int px = b->px0; px < b->px0 + b->pw; px++, p++) {
             float *wx = b->fwx + (size_t)p * (size_t)(kx * spp), *wy = b->fwy + (size_t)p * (size_t)(ky * spp);
-            for (int k = 0; k < spp; k++, s++) {
-                /* jitter keeps a sample inside its pixel; the clamp guards rounding */
-                int cx = (int)((b->sx[s] - (float)px) * fres), cy = (int)((b->sy[s] - (float)py) * fres);
-                cx = cx < 0 ? 0 : cx >= res ? res - 1 : cx;
-                cy = cy < 0 ? 0 : cy >= res ? res - 1 : cy;
-                for (int d = 0; d < kx; d++) wx[d * spp + k] = f->sub_wx[d * res + cx];
-                for (int d = 0; d < ky; d++) wy[d * spp + k] = f->sub_wy[d * res + cy];
+            /* the samples' cells first, WEIGHT_BLOCK at a time, then each
+             * row of weights is a run of table look-ups */
+            for (int k0 = 0; k0 < spp; k0 += WEIGHT_BLOCK) {
+                int n = spp - k0 < WEIGHT_BLOCK ? spp - k0 : WEIGHT_BLOCK, s = p * spp + k0;
+                int cx[WEIGHT_BLOCK], cy[WEIGHT_BLOCK];
+                for (int k = 0; k < n; k++) {
+                    /* jitter keeps a sample inside its pixel; the clamp guards rounding */
+                    int ix = (int)((b->sx[s + k] - (float)px) * fres), iy = (int)((b->sy[s + k] - (float)py) * fres);
+                    cx[k] = ix < 0 ? 0 : ix >= res ? res - 1 : ix;
+                    cy[k] = iy < 0 ? 0 : iy >= res ? res - 1 : iy;
+                }
+                for (int d = 0; d < kx; d++) {
+                    const float *tab = f->sub_wx + d * res;
+                    float *out = wx + d * spp + k0;
+                    for (int k = 0; k < n; k++) out[k] = tab[cx[k]];
+                }
+                for (int d = 0; d < ky; d++) {
+                    const float *tab = f->sub_wy + d * res;
+                    float *out = wy + d * spp + k0;
+                    for (int k = 0; k < n; k++) out[k] = tab[cy[k]];
+                }
             }
         }
     return 1;
