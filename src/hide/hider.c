@@ -402,12 +402,13 @@ static inline void shade_sample(coil_sample_buffer *b, const coil_grid *g, const
  * queue is full), in scan order: deciding per sample whether to store it
  * while scanning costs a mispredicted branch in most chunks. */
 #define QUEUE_CHUNKS 16
+_Static_assert(CHUNK == 4 && QUEUE_CHUNKS * CHUNK <= 256, "a chunk's queue entries are four bytes");
 
 typedef struct hit_queue {
     chunk_edges edges[QUEUE_CHUNKS];
     int first[QUEUE_CHUNKS];              /* the chunk's first sample */
     unsigned in0[QUEUE_CHUNKS];           /* its lanes inside triangle 0 */
-    int hit[QUEUE_CHUNKS * CHUNK + CHUNK]; /* chunk * CHUNK + lane, and slack */
+    unsigned char hit[QUEUE_CHUNKS * CHUNK + CHUNK]; /* chunk * CHUNK + lane, and slack */
     int chunks, hits;
 } hit_queue;
 
@@ -415,7 +416,8 @@ static void store_hits(coil_sample_buffer *b, const coil_grid *g, const quad_cov
                        const float *zlimit, int smooth, int a)
 {
     for (int k = 0; k < hq->hits; k++) {
-        int chunk = hq->hit[k] / CHUNK, l = hq->hit[k] % CHUNK, t = !(hq->in0[chunk] >> l & 1u);
+        unsigned chunk = hq->hit[k] / CHUNK, l = hq->hit[k] % CHUNK;
+        int t = !(hq->in0[chunk] >> l & 1u);
         shade_sample(b, g, &q->tri[t], (const float(*)[CHUNK])hq->edges[chunk].e[t], l, hq->first[chunk] + l,
                      zlimit, smooth, a);
     }
@@ -445,24 +447,38 @@ static int quad_setup(quad_scan *qs)
     return q->n > 0;
 }
 
+/* The scan's innermost step, called from several loops: inlined into each
+ * (a call per chunk costs as much as its tests). */
+#if defined(__GNUC__)
+#define SCAN_INLINE inline __attribute__((always_inline))
+#else
+#define SCAN_INLINE inline
+#endif
+
 /* Tests the `live` lanes of the chunk at sample s and queues those inside.
  * Returns 0 if the micropolygon turns out degenerate. */
-static inline int scan_chunk(quad_scan *qs, int s, unsigned live)
+static SCAN_INLINE int scan_chunk(quad_scan *qs, int s, unsigned live)
 {
-    /* set bits below each lane: where the lane's entry goes in the queue */
-    static const unsigned char ones[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    /* the covered lanes of each mask, in order, and how many */
+    static const unsigned char lanes_of[16][CHUNK] = {
+        {0}, {0}, {1}, {0, 1}, {2}, {0, 2}, {1, 2}, {0, 1, 2},
+        {3}, {0, 3}, {1, 3}, {0, 1, 3}, {2, 3}, {0, 2, 3}, {1, 2, 3}, {0, 1, 2, 3},
+    };
+    static const unsigned char count[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
     live &= nearer_lanes(&qs->q, qs->zlimit, s);
     if (!live) return 1; /* hidden behind what the samples already have */
     if (qs->q.n < 0 && !quad_setup(qs)) return 0;
-    /* queued without a branch per sample: every lane writes its entry at
-     * the count of covered lanes below it, in lane order: a covered lane
-     * overwrites the uncovered ones below it, the last ones land after */
+    /* queued without a branch per sample: the chunk's entries (chunk *
+     * CHUNK + lane, one byte each) written at once, the covered ones kept */
     hit_queue *hq = &qs->hq;
-    int chunk = hq->chunks, *hit = hq->hit + hq->hits;
+    int chunk = hq->chunks;
     unsigned m = cover_chunk(&qs->q, qs->b->sx, qs->b->sy, s, live, &hq->in0[chunk], &hq->edges[chunk]);
     hq->first[chunk] = s;
-    for (int l = 0; l < CHUNK; l++) hit[ones[m & ((1u << l) - 1)]] = chunk * CHUNK + l;
-    hq->hits += ones[m];
+    uint32_t entries;
+    memcpy(&entries, lanes_of[m], sizeof entries);
+    entries += (uint32_t)(chunk * CHUNK) * 0x01010101u; /* to each byte: no carries, entries < 256 */
+    memcpy(hq->hit + hq->hits, &entries, sizeof entries);
+    hq->hits += count[m];
     hq->chunks = chunk + (m != 0);
     if (hq->chunks == QUEUE_CHUNKS) store_hits(qs->b, qs->g, &qs->q, hq, qs->zlimit, qs->smooth, qs->a);
     return 1;
