@@ -792,6 +792,20 @@ static float pixel_depth(const coil_sample_buffer *b, int x, int y)
  * out of memory (then the 2-D path is used). A pixel's samples are done
  * WEIGHT_BLOCK at a time. */
 #define WEIGHT_BLOCK 64
+
+/* out[k] = table[cell[k]], four at a time: the loop's own steps cost as
+ * much as the look-ups. */
+static inline void look_up(float *out, const float *table, const int *cell, int n)
+{
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+        out[k] = table[cell[k]];
+        out[k + 1] = table[cell[k + 1]];
+        out[k + 2] = table[cell[k + 2]];
+        out[k + 3] = table[cell[k + 3]];
+    }
+    for (; k < n; k++) out[k] = table[cell[k]];
+}
 static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
 {
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
@@ -815,16 +829,8 @@ static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f)
                     cx[k] = ix < 0 ? 0 : ix >= res ? res - 1 : ix;
                     cy[k] = iy < 0 ? 0 : iy >= res ? res - 1 : iy;
                 }
-                for (int d = 0; d < kx; d++) {
-                    const float *tab = f->sub_wx + d * res;
-                    float *out = wx + d * spp + k0;
-                    for (int k = 0; k < n; k++) out[k] = tab[cx[k]];
-                }
-                for (int d = 0; d < ky; d++) {
-                    const float *tab = f->sub_wy + d * res;
-                    float *out = wy + d * spp + k0;
-                    for (int k = 0; k < n; k++) out[k] = tab[cy[k]];
-                }
+                for (int d = 0; d < kx; d++) look_up(wx + d * spp + k0, f->sub_wx + d * res, cx, n);
+                for (int d = 0; d < ky; d++) look_up(wy + d * spp + k0, f->sub_wy + d * res, cy, n);
             }
         }
     return 1;
