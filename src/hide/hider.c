@@ -609,11 +609,11 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
             ir -= xs;
             pxr++;
         }
-        /* sample (px, i) of this row is row0 + px * spp + i */
-        int row0 = ((py - py0) * pw - px0) * spp + j * xs;
         /* The row's part of each pixel, or the whole row at once when a
-         * pixel has one row of samples (its samples are consecutive). */
-        int base = row0 + pxl * spp;
+         * pixel has one row of samples (its samples are consecutive);
+         * base: the row's first sample in pixel pxl, the next pixel's is
+         * spp on. */
+        int base = ((py - py0) * pw + pxl - px0) * spp + j * xs;
         if (ys == 1) {
             if (!scan_run(&qs, base, il, (pxr - pxl) * spp + ir)) return;
             continue;
