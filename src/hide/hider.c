@@ -539,9 +539,7 @@ static inline void band_span(const span_segment *e, float y0b, float y1b, float 
 static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth,
                         const quad_bound *qb)
 {
-    /* The triangles are set up when a sample first passes the depth test:
-     * a micropolygon hidden everywhere costs no more than its bound. */
-    quad_scan qs;
+    quad_scan qs; /* triangles not set up yet (quad_setup) */
     qs.b = b;
     qs.g = g;
     qs.a = a;
