@@ -704,8 +704,31 @@ static size_t touch_fragment_lists(const coil_sample_buffer *b, int s0, int coun
     return longest;
 }
 
+/* coil_samples_resolve when no sample has a transparent fragment (opaque
+ * scenes): each sample is its opaque surface or empty. */
+static void resolve_opaque(coil_sample_buffer *b)
+{
+    for (int p = 0, s = 0; p < b->pw * b->ph; p++) {
+        int used = 0;
+        for (int k = 0; k < b->spp; k++, s++) {
+            int seen = b->zopaque[s] < INFINITY;
+            coil_color c = seen ? b->copaque[s] : rgb(0, 0, 0);
+            b->rr[s] = c.r;
+            b->rg[s] = c.g;
+            b->rb[s] = c.b;
+            b->ra[s] = seen ? 1.0f : 0.0f;
+            used |= seen | (c.r != 0.0f) | (c.g != 0.0f) | (c.b != 0.0f);
+        }
+        b->pixel_used[p] = (unsigned char)used;
+    }
+}
+
 void coil_samples_resolve(coil_sample_buffer *b)
 {
+    if (b->nfrags == 0) {
+        resolve_opaque(b);
+        return;
+    }
     const float cutoff = b->opaque_transmittance;
     int used = 0, place = 0; /* any sample of this pixel so far with colour or alpha; the sample's place in it */
     for (int s = 0; s < b->nsamples; s++) {
