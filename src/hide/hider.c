@@ -749,6 +749,14 @@ void coil_samples_resolve(coil_sample_buffer *b)
                     break;
                 b->sort_scratch[n++] = b->frags[k];
             }
+            /* Lists hold the newest fragment first, and patches reach a
+             * bucket nearest first: reversed, a list is nearly in depth
+             * order, which is the insertion sort's best case. */
+            for (int lo = 0, hi = n - 1; lo < hi; lo++, hi--) {
+                coil_fragment t = b->sort_scratch[lo];
+                b->sort_scratch[lo] = b->sort_scratch[hi];
+                b->sort_scratch[hi] = t;
+            }
             sort_by_depth(b->sort_scratch, n);
             /* Front to back: C += (1 - A) Ci, A += (1 - A) Oi, per channel
              * for colour; alpha follows the mean opacity. Once every
