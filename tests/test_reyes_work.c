@@ -172,6 +172,41 @@ static void hidden_grids_are_not_shaded(void **state)
     coil_context_free(ctx);
 }
 
+/* A depth map keeps a sample whose least opacity channel reaches the
+ * threshold (0.5). A card whose corners are each at most 0.2 in one
+ * channel, (1, 0.2, 1) on the left and (0.2, 1, 1) on the right, is above
+ * it in every channel across its middle quarter, so the middle casts a
+ * shadow though no corner alone would. */
+static void depth_maps_keep_what_interpolated_opacity_reaches(void **state)
+{
+    (void)state;
+    const char *fmt =
+        "Format 64 64 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 30\nWorldBegin\n"
+        "LightSource \"shadowspot\" 1 \"from\" [0 4 6] \"to\" [0 -1 6] \"coneangle\" 0.8 \"intensity\" 30 "
+        "\"shadowmapsize\" 256 \"shadowname\" \"%s\"\n"
+        "Surface \"matte\"\nPolygon \"P\" [-3 -1 3  3 -1 3  3 -1 9  -3 -1 9]\n"
+        /* one micropolygon: none of its vertices is inside the band */
+        "ShadingInterpolation \"smooth\"\nSurface \"constant\"\nShadingRate 100000\n"
+        "Polygon \"P\" [-1 2.5 5  1 2.5 5  1 2.5 7  -1 2.5 7] \"Os\" [1 0.2 1  0.2 1 1  0.2 1 1  1 0.2 1]\n"
+        "WorldEnd\n";
+    char text[2048];
+    double level[2];
+    for (int k = 0; k < 2; k++) {
+        coil_context *ctx = coil_context_new();
+        snprintf(text, sizeof text, fmt, k == 0 ? "auto" : "");
+        coil_scene *scene = load(ctx, text);
+        coil_render_stats st;
+        coil_image *img = render(ctx, scene, &st);
+        /* the floor under the card's middle: (0, -1, 6) is pixel (32, 52) */
+        level[k] = img->rgba[4 * (52 * 64 + 32)];
+        coil_image_free(img);
+        coil_scene_free(scene);
+        coil_context_free(ctx);
+    }
+    assert_true(level[1] > 0.05);
+    assert_true(level[0] < 0.5 * level[1]);
+}
+
 /* The test itself: every sample of the pixels a box touches must be nearer. */
 static void occlusion_asks_every_sample_the_box_touches(void **state)
 {
@@ -203,6 +238,7 @@ int main(void)
         cmocka_unit_test(a_quad_face_dices_as_its_bilinear_patch),
         cmocka_unit_test(a_quad_face_covers_its_area),
         cmocka_unit_test(hidden_grids_are_not_shaded),
+        cmocka_unit_test(depth_maps_keep_what_interpolated_opacity_reaches),
         cmocka_unit_test(occlusion_asks_every_sample_the_box_touches),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

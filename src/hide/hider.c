@@ -628,6 +628,17 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     store_hits(b, g, &qs.q, &qs.hq, qs.zlimit, smooth, a);
 }
 
+/* Whether a sample of the micropolygon can be opaque enough to be kept:
+ * each channel is at most its largest corner's, so the least channel is at
+ * most the least of those. */
+static inline int corner_reaches(const coil_color *o, int a, int b, int c, int d, float threshold)
+{
+    float r = coil_maxf(coil_maxf(o[a].r, o[b].r), coil_maxf(o[c].r, o[d].r));
+    float g = coil_maxf(coil_maxf(o[a].g, o[b].g), coil_maxf(o[c].g, o[d].g));
+    float bl = coil_maxf(coil_maxf(o[a].b, o[b].b), coil_maxf(o[c].b, o[d].b));
+    return !(coil_minf(r, coil_minf(g, bl)) < threshold);
+}
+
 uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back)
 {
     const float rx0 = (float)b->px0, ry0 = (float)b->py0;
@@ -646,6 +657,10 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
             if (q.maxx < rx0 || q.minx >= rx1 || q.maxy < ry0 || q.miny >= ry1) continue;
             if (!(q.minx <= q.maxx && q.miny <= q.maxy)) continue; /* NaN corners */
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
+            /* A depth map keeps no sample below its threshold, and a
+             * sample's opacity lies within its corners' (curly layers' gaps:
+             * over half their micropolygons in a light's view). */
+            if (!b->keep_transparent && !corner_reaches(g->Oi, a, bb, c, d, b->opaque_threshold)) continue;
             q.zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
             reached++;
             sample_quad(b, g, a, bb, c, d, smooth, &q);

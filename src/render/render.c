@@ -215,16 +215,21 @@ static int grid_faces_away(const coil_grid *g)
     return 1;
 }
 
-/* A depth map keeps only samples whose opacity reaches its threshold, and
- * a sample's opacity lies within its micropolygon's corners' (smooth) or
- * is its first corner's (constant): a grid with no vertex at the
- * threshold stores nothing. Curly layers' gaps make a quarter of their
- * grids in a light's view such. */
+/* A depth map keeps only samples whose least opacity channel reaches its
+ * threshold, and each channel of a sample lies within its micropolygon's
+ * corners' (smooth) or is its first corner's (constant): a grid whose
+ * channels' largest values do not all reach it stores nothing. Curly
+ * layers' gaps make a quarter of their grids in a light's view such. */
 static int reaches_threshold(const coil_grid *g, float threshold)
 {
-    for (int k = 0; k < g->count; k++)
-        if (coil_minf(g->Oi[k].r, coil_minf(g->Oi[k].g, g->Oi[k].b)) >= threshold) return 1;
-    return 0;
+    /* per channel the largest opacity: a sample's channel is at most that */
+    float r = -INFINITY, gr = -INFINITY, b = -INFINITY;
+    for (int k = 0; k < g->count; k++) {
+        r = coil_maxf(g->Oi[k].r, r);
+        gr = coil_maxf(g->Oi[k].g, gr);
+        b = coil_maxf(g->Oi[k].b, b);
+    }
+    return !(coil_minf(r, coil_minf(gr, b)) < threshold);
 }
 
 /* The dicer's question before it dices a piece: is all of its bound
