@@ -188,8 +188,8 @@ static void anisotropic_add(const lookup_plan *p, int n, float s, float t, float
     }
 }
 
-/* n: the channels read, p->nread, passed as a constant where it is 1 or 3
- * so the channel loops unroll. */
+/* The anisotropic filter at one point. n: the channels read, p->nread,
+ * passed as a constant where it is 1 or 3 so the channel loops unroll. */
 static inline void lookup_one(const lookup_plan *p, int n, float s, float t, float dsu, float dtu, float dsv,
                               float dtv, float *out)
 {
@@ -204,21 +204,148 @@ static inline void lookup_one(const lookup_plan *p, int n, float s, float t, flo
     /* The footprint's axes in texels of the finest level. */
     float au = dsu * p->swidth, bu = dtu * p->twidth;
     float av = dsv * p->swidth, bv = dtv * p->twidth;
-    if (p->anisotropic) {
-        anisotropic_add(p, n, s, t, au, bu, av, bv, dsu, dtu, dsv, dtv, acc);
-    } else {
-        float lu2 = au * au + bu * bu, lv2 = av * av + bv * bv;
-        float w2 = lu2 > lv2 ? lu2 : lv2;
-        if (p->blur > 0.0f) {
-            trilinear_add(p, n, s, t, sqrtf(w2) + p->blur, 1.0f, acc);
-        } else {
-            /* log2 of the width is half log2 of its square: no sqrt. */
-            float lod = w2 > 1.0f && w2 < 1e30f ? 0.5f * log2_from_one(w2) : w2 > 1.0f ? 100.0f : 0.0f;
-            trilinear_add_lod(p, n, s, t, lod, 1.0f, acc);
-        }
-    }
+    anisotropic_add(p, n, s, t, au, bu, av, bv, dsu, dtu, dsv, dtv, acc);
     for (int k = 0; k < n; k++) out[k] = acc[k];
     for (int k = n; k < p->nout; k++) out[k] = p->fill;
+}
+
+/* ---- trilinear lookups a chunk at a time ------------------------------- */
+
+#define CHUNK 64
+
+/* lod[i]: the mip level lookup_one's trilinear filter picks for point i,
+ * log2 of the footprint's longer axis (plus blur) in texels of the finest
+ * level. Branch-free without blur, so the loop vectorises. */
+static void chunk_lods(const lookup_plan *p, int n, const float *dsu, const float *dtu, const float *dsv,
+                       const float *dtv, float *lod)
+{
+    const float sw = p->swidth, tw = p->twidth, blur = p->blur;
+    for (int i = 0; i < n; i++) {
+        float au = finite_or(dsu[i], 0.0f) * sw, bu = finite_or(dtu[i], 0.0f) * tw;
+        float av = finite_or(dsv[i], 0.0f) * sw, bv = finite_or(dtv[i], 0.0f) * tw;
+        float lu2 = au * au + bu * bu, lv2 = av * av + bv * bv;
+        lod[i] = lu2 > lv2 ? lu2 : lv2;
+    }
+    if (blur > 0.0f) {
+        for (int i = 0; i < n; i++) {
+            float width = sqrtf(lod[i]) + blur;
+            lod[i] = width > 1.0f && width < 1e30f ? log2_from_one(width) : width > 1.0f ? 100.0f : 0.0f;
+        }
+        return;
+    }
+    /* log2 of the width is half log2 of its square: no sqrt. */
+    for (int i = 0; i < n; i++) {
+        float w2 = lod[i], l = 0.5f * log2_from_one(w2);
+        lod[i] = w2 > 1.0f && w2 < 1e30f ? l : w2 > 1.0f ? 100.0f : 0.0f;
+    }
+}
+
+/* One chunk's bilinear taps, shared by every map of the same size looked up
+ * at the same points: per point the level, whether the next one is blended
+ * in, and four texels (index in the level, weight with the level's share)
+ * for each of the two. */
+typedef struct chunk_taps {
+    int level[CHUNK];
+    unsigned char two[CHUNK];
+    size_t idx[CHUNK][8];
+    float w[CHUNK][8];
+} chunk_taps;
+
+static inline void level_taps(const lookup_plan *p, int l, float s, float t, float weight, size_t *idx, float *w)
+{
+    const coil_texture_level *L = &p->tex->levels[l];
+    int x0, x1, y0, y1;
+    float wx0, wx1, wy0, wy1;
+    axis_taps(s, L->width, p->swrap, &x0, &x1, &wx0, &wx1);
+    axis_taps(t, L->height, p->twrap, &y0, &y1, &wy0, &wy1);
+    size_t r0 = (size_t)y0 * (size_t)L->width, r1 = (size_t)y1 * (size_t)L->width;
+    idx[0] = r0 + (size_t)x0;
+    idx[1] = r0 + (size_t)x1;
+    idx[2] = r1 + (size_t)x0;
+    idx[3] = r1 + (size_t)x1;
+    float a = weight * wy0, b = weight * wy1;
+    w[0] = a * wx0;
+    w[1] = a * wx1;
+    w[2] = b * wx0;
+    w[3] = b * wx1;
+}
+
+/* The taps of points 0..n-1 for lods from chunk_lods (the same as
+ * trilinear_add_lod's). */
+static inline void chunk_taps_wrap(const lookup_plan *p, int n, const float *s, const float *t, const float *lod,
+                                   coil_texture_wrap swrap, coil_texture_wrap twrap, chunk_taps *tp)
+{
+    const int last = p->tex->nlevels - 1;
+    lookup_plan q = *p;
+    q.swrap = swrap;
+    q.twrap = twrap;
+    for (int i = 0; i < n; i++) {
+        float si = reduce(finite_or(s[i], 0.0f), swrap), ti = reduce(finite_or(t[i], 0.0f), twrap);
+        if (!(lod[i] < (float)last)) {
+            tp->level[i] = last;
+            tp->two[i] = 0;
+            level_taps(&q, last, si, ti, 1.0f, tp->idx[i], tp->w[i]);
+            continue;
+        }
+        int l0 = (int)lod[i];
+        float f = lod[i] - (float)l0;
+        tp->level[i] = l0;
+        tp->two[i] = f > 0.0f;
+        level_taps(&q, l0, si, ti, 1.0f * (1.0f - f), tp->idx[i], tp->w[i]);
+        if (f > 0.0f) level_taps(&q, l0 + 1, si, ti, 1.0f * f, tp->idx[i] + 4, tp->w[i] + 4);
+    }
+}
+
+static const float no_derivatives[CHUNK];
+
+static void chunk_taps_make(const lookup_plan *p, int n, const float *s, const float *t, const float *dsu,
+                            const float *dtu, const float *dsv, const float *dtv, chunk_taps *tp)
+{
+    float lod[CHUNK];
+    chunk_lods(p, n, dsu ? dsu : no_derivatives, dtu ? dtu : no_derivatives, dsv ? dsv : no_derivatives,
+               dtv ? dtv : no_derivatives, lod);
+    /* Tiled maps wrap periodically both ways: that case gets its own loop
+     * with the wrap modes constant. */
+    if (p->swrap == COIL_WRAP_PERIODIC && p->twrap == COIL_WRAP_PERIODIC)
+        chunk_taps_wrap(p, n, s, t, lod, COIL_WRAP_PERIODIC, COIL_WRAP_PERIODIC, tp);
+    else
+        chunk_taps_wrap(p, n, s, t, lod, p->swrap, p->twrap, tp);
+}
+
+/* The plan's channels at the taps into out (nout per point). n: the
+ * channels read, a constant where it is 1 or 3 so the loops unroll. */
+static inline void chunk_gather_n(const lookup_plan *p, int nch, const chunk_taps *tp, int count, float *out)
+{
+    const size_t c = (size_t)p->tex->channels, nout = (size_t)p->nout;
+    const coil_texture_level *levels = p->tex->levels;
+    for (int i = 0; i < count; i++) {
+        const size_t *idx = tp->idx[i];
+        const float *w = tp->w[i];
+        float *o = out + (size_t)i * nout;
+        const float *T = levels[tp->level[i]].texels + p->first;
+        const float *p00 = T + idx[0] * c, *p01 = T + idx[1] * c, *p10 = T + idx[2] * c, *p11 = T + idx[3] * c;
+        float acc[COIL_TEXTURE_MAX_CHANNELS];
+        for (int k = 0; k < nch; k++) acc[k] = 0.0f + (w[0] * p00[k] + w[1] * p01[k] + w[2] * p10[k] + w[3] * p11[k]);
+        if (tp->two[i]) {
+            const float *U = levels[tp->level[i] + 1].texels + p->first;
+            const float *q00 = U + idx[4] * c, *q01 = U + idx[5] * c, *q10 = U + idx[6] * c, *q11 = U + idx[7] * c;
+            for (int k = 0; k < nch; k++) acc[k] += w[4] * q00[k] + w[5] * q01[k] + w[6] * q10[k] + w[7] * q11[k];
+        }
+        for (int k = 0; k < nch; k++) o[k] = acc[k];
+        for (int k = nch; k < p->nout; k++) o[k] = p->fill;
+    }
+}
+
+static void chunk_gather(const lookup_plan *p, const chunk_taps *tp, int count, float *out)
+{
+    if (p->nread == 1) chunk_gather_n(p, 1, tp, count, out);
+    else if (p->nread == 3) chunk_gather_n(p, 3, tp, count, out);
+    else chunk_gather_n(p, p->nread, tp, count, out);
+}
+
+static void fill_out(const lookup_plan *p, int count, float *out)
+{
+    for (size_t i = 0; i < (size_t)(count > 0 ? count : 0) * (size_t)p->nout; i++) out[i] = p->fill;
 }
 
 static void lookup_plan_run(const lookup_plan *plan, int count, const float *s, const float *t, const float *dsu,
@@ -229,10 +356,20 @@ static void lookup_plan_run(const lookup_plan *plan, int count, const float *s, 
     const lookup_plan local = *plan, *p = &local;
     size_t nout = (size_t)p->nout;
     if (!p->tex || !s || !t) {
-        for (size_t i = 0; i < (size_t)(count > 0 ? count : 0) * nout; i++) out[i] = p->fill;
+        fill_out(p, count, out);
         return;
     }
     int has_u = dsu && dtu, has_v = dsv && dtv;
+    if (!p->anisotropic) {
+        chunk_taps tp;
+        for (int first = 0; first < count; first += CHUNK) {
+            int n = count - first < CHUNK ? count - first : CHUNK;
+            chunk_taps_make(p, n, s + first, t + first, has_u ? dsu + first : NULL, has_u ? dtu + first : NULL,
+                            has_v ? dsv + first : NULL, has_v ? dtv + first : NULL, &tp);
+            chunk_gather(p, &tp, n, out + (size_t)first * nout);
+        }
+        return;
+    }
 #define LOOKUP_LOOP(N)                                                                                      \
     for (int i = 0; i < count; i++)                                                                         \
         lookup_one(p, N, s[i], t[i], has_u ? dsu[i] : 0.0f, has_u ? dtu[i] : 0.0f, has_v ? dsv[i] : 0.0f, \
@@ -280,18 +417,22 @@ void coil_texture_grid_footprint(const coil_shading_grid *grid, const float *s, 
                                  int n, float *dsu, float *dtu, float *dsv, float *dtv)
 {
     int nu = grid->nu, nv = grid->nv;
-    int topology = nu > 0 && nv > 0 && (long long)nu * nv >= grid->count;
+    if (!(nu > 0 && nv > 0 && (long long)nu * nv >= grid->count)) {
+        for (int k = 0; k < n; k++) dsu[k] = dtu[k] = dsv[k] = dtv[k] = 0.0f;
+        return;
+    }
+    /* The column and row are stepped, not divided out per point. */
+    int col = first % nu, row = first / nu;
     for (int k = 0; k < n; k++) {
         int i = first + k;
-        if (!topology) {
-            dsu[k] = dtu[k] = dsv[k] = dtv[k] = 0.0f;
-            continue;
-        }
-        int col = i % nu, row = i / nu;
         dsu[k] = grid_du(s, i, col, nu);
         dtu[k] = grid_du(t, i, col, nu);
         dsv[k] = grid_dv(s, i, row, nu, nv);
         dtv[k] = grid_dv(t, i, row, nu, nv);
+        if (++col == nu) {
+            col = 0;
+            row++;
+        }
     }
 }
 
