@@ -156,39 +156,45 @@ static void cluster_shade(const void *instance, const coil_shading_grid *grid, c
     /* Without lights (the depth passes of shadow maps) only the opacity
      * matters: colour and bump are skipped. */
     const int lit = coil_light_count(env) > 0;
-    coil_color *Cmap = NULL;
+    /* The colour, opacity and height maps are looked up together: one
+     * footprint, and one set of texel weights for maps of the same size
+     * (they are usually channels of one strand texture). */
+    coil_texture_options copt, oopt, hopt;
+    coil_texture_options_init(&copt);
+    copt.channels = 3;
+    copt.fill = 1.0f;
+    coil_texture_options_init(&oopt);
+    oopt.first_channel = m->opacity_channel;
+    oopt.fill = 1.0f;
+    hopt = oopt;
+    hopt.first_channel = m->bump_channel;
+    coil_texture_map maps[3];
+    int nmaps = 0;
+    coil_color *Cmap = NULL, *Os = NULL;
+    float *height = NULL;
     if (m->colormap[0] && lit) {
         Cmap = coil_scratch_color(env, 3);
-        coil_texture_options opt;
-        coil_texture_options_init(&opt);
-        opt.fill = 1.0f;
-        coil_texture_color(coil_texture_find(env, m->colormap), &opt, grid, s, t, Cmap);
-        if (m->plastic) {
-            coil_color *Cs = coil_scratch_color(env, 5);
-            for (int k = 0; k < n; k++) Cs[k] = cmul(Cmap[k], grid->Cs[k]);
-            g.Cs = Cs;
-        }
+        maps[nmaps++] = (coil_texture_map){coil_texture_find(env, m->colormap), &copt, (float *)Cmap};
     }
     if (m->opacitymap[0]) {
-        coil_color *Os = coil_scratch_color(env, 4);
-        coil_texture_options opt;
-        coil_texture_options_init(&opt);
-        opt.first_channel = m->opacity_channel;
-        opt.fill = 1.0f;
-        coil_texture_float(coil_texture_find(env, m->opacitymap), &opt, grid, s, t, alpha);
+        Os = coil_scratch_color(env, 4);
+        maps[nmaps++] = (coil_texture_map){coil_texture_find(env, m->opacitymap), &oopt, alpha};
+    }
+    if (m->bumpmap[0] && !m->plastic && m->groove > 0.0f && lit) {
+        height = coil_scratch_float(env, 4);
+        maps[nmaps++] = (coil_texture_map){coil_texture_find(env, m->bumpmap), &hopt, height};
+    }
+    coil_texture_grid_maps(grid, s, t, nmaps, maps);
+    if (Cmap && m->plastic) {
+        coil_color *Cs = coil_scratch_color(env, 5);
+        for (int k = 0; k < n; k++) Cs[k] = cmul(Cmap[k], grid->Cs[k]);
+        g.Cs = Cs;
+    }
+    if (Os) {
         for (int k = 0; k < n; k++) Os[k] = cscale(grid->Os[k], alpha[k]);
         g.Os = Os;
     }
     coil_vec3 *Nb = NULL;
-    float *height = NULL;
-    if (m->bumpmap[0] && !m->plastic && m->groove > 0.0f && lit) {
-        height = coil_scratch_float(env, 4);
-        coil_texture_options opt;
-        coil_texture_options_init(&opt);
-        opt.first_channel = m->bump_channel;
-        opt.fill = 1.0f;
-        coil_texture_float(coil_texture_find(env, m->bumpmap), &opt, grid, s, t, height);
-    }
     if (m->bumpmap[0] && m->plastic && m->Km != 0.0f && lit) {
         Nb = coil_scratch_vec3(env, 4);
         coil_texture_options opt;

@@ -135,14 +135,25 @@ static void hairlayer_shade(const void *instance, const coil_shading_grid *grid,
         alpha[p] = 1.0f;
         shape[p] = 1.0f;
     }
-    if (h->opacitymap[0]) coil_texture_float(coil_texture_find(env, h->opacitymap), &h->tiled, grid, s, t, alpha);
+    const int lit = coil_light_count(env) > 0;
+    /* Lit, the opacity and tangent maps are looked up together (one
+     * footprint and one set of texel weights for both). */
+    coil_texture_options tiled1 = h->tiled, tiled3 = h->tiled;
+    tiled1.channels = 1;
+    tiled3.channels = 3;
+    coil_texture_map maps[2];
+    int nmaps = 0;
+    if (h->opacitymap[0]) maps[nmaps++] = (coil_texture_map){coil_texture_find(env, h->opacitymap), &tiled1, alpha};
+    if (lit && h->tangentmap[0])
+        maps[nmaps++] = (coil_texture_map){coil_texture_find(env, h->tangentmap), &tiled3, (float *)encoded};
+    coil_texture_grid_maps(grid, s, t, nmaps, maps);
     if (h->shapemap[0]) coil_texture_float(coil_texture_find(env, h->shapemap), &h->shape, grid, NULL, NULL, shape);
     for (int p = 0; p < count; p++) {
         float a = alpha[p] * shape[p];
         a = a < 0.0f ? 0.0f : a > 1.0f ? 1.0f : a;
         Os[p] = (coil_color){grid->Os[p].r * a, grid->Os[p].g * a, grid->Os[p].b * a};
     }
-    if (coil_light_count(env) == 0) {
+    if (!lit) {
         /* No light reaches the layer (a shadow map's depth pass, which
          * needs only Oi): the model would give Ci = 0 everywhere. */
         for (int p = 0; p < count; p++) {
@@ -153,9 +164,7 @@ static void hairlayer_shade(const void *instance, const coil_shading_grid *grid,
         return;
     }
     st_frame(grid, count, x_axis, y_axis, n_axis);
-    if (h->tangentmap[0]) {
-        coil_texture_color(coil_texture_find(env, h->tangentmap), &h->tiled, grid, s, t, encoded);
-    } else {
+    if (!h->tangentmap[0]) {
         /* No map: the hair lies along s. */
         for (int p = 0; p < count; p++) encoded[p] = (coil_color){1.0f, 0.5f, 0.5f};
     }

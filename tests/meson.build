@@ -19,6 +19,7 @@ tests += ['farm'] # render farms: tiles, merge, frames, turntable (docs/farm.md)
 tests += ['subdiv']
 tests += ['raytrace_opacity']
 tests += ['rib_objects'] # polygons with holes, retained geometry (docs/scene-format.md)
+tests += ['texture_maps'] # fast lookup paths equal the plain ones (docs/textures.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,

@@ -142,6 +142,24 @@ COIL_API void coil_texture_float(const coil_texture *tex, const coil_texture_opt
                                  const coil_shading_grid *grid, const float *s, const float *t,
                                  float *out);
 
+/* Several maps at the same points of a grid, e.g. a layer's opacity and
+ * tangent maps or a strand texture's colour, opacity and height: the same
+ * values as one coil_texture_grid(tex, opt, grid, s, t, out) per map, but
+ * the footprint is taken once, and the mip levels and texel weights once for
+ * all maps of the same size, wrap modes and filter widths (the channels and
+ * fill may differ). */
+typedef struct coil_texture_map {
+    const coil_texture *tex;          /* NULL: out gets opt->fill */
+    const coil_texture_options *opt;  /* NULL: the defaults */
+    float *out;                       /* grid->count * opt->channels floats; NULL: skipped */
+} coil_texture_map;
+
+/* Maps are looked up this many at a time (any number may be passed). */
+#define COIL_TEXTURE_GRID_MAPS 8
+
+COIL_API void coil_texture_grid_maps(const coil_shading_grid *grid, const float *s, const float *t, int nmaps,
+                                     const coil_texture_map *maps);
+
 /* ---- maps -------------------------------------------------------------- */
 
 /* Bump map (Blinn 1978): the normal of the surface displaced along N by

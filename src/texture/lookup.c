@@ -343,6 +343,19 @@ static void chunk_gather(const lookup_plan *p, const chunk_taps *tp, int count, 
     else chunk_gather_n(p, p->nread, tp, count, out);
 }
 
+/* Whether two plans' taps are the same: the same level sizes, wrap modes and
+ * filter widths (channels, fill and texels may differ). */
+static int same_taps(const lookup_plan *a, const lookup_plan *b)
+{
+    if (a->swrap != b->swrap || a->twrap != b->twrap || a->swidth != b->swidth || a->twidth != b->twidth ||
+        a->blur != b->blur || a->tex->nlevels != b->tex->nlevels)
+        return 0;
+    for (int l = 0; l < a->tex->nlevels; l++)
+        if (a->tex->levels[l].width != b->tex->levels[l].width || a->tex->levels[l].height != b->tex->levels[l].height)
+            return 0;
+    return 1;
+}
+
 static void fill_out(const lookup_plan *p, int count, float *out)
 {
     for (size_t i = 0; i < (size_t)(count > 0 ? count : 0) * (size_t)p->nout; i++) out[i] = p->fill;
@@ -436,21 +449,65 @@ void coil_texture_grid_footprint(const coil_shading_grid *grid, const float *s, 
     }
 }
 
-static void grid_run(const lookup_plan *p, const coil_shading_grid *grid, const float *s, const float *t,
-                     float *out)
+/* Looks up every plan over the grid into outs[j]. Per chunk of points the
+ * footprint is taken once, and the taps once for all plans that share them
+ * (same level sizes, wrap modes and widths). */
+static void grid_run_plans(const lookup_plan *plans, float *const *outs, int nplans, const coil_shading_grid *grid,
+                           const float *s, const float *t)
 {
     if (!grid || grid->count <= 0) return;
     if (!s) s = grid->s;
     if (!t) t = grid->t;
     if (!s || !t) {
-        lookup_plan_run(p, grid->count, NULL, NULL, NULL, NULL, NULL, NULL, out); /* the fill */
+        for (int j = 0; j < nplans; j++) fill_out(&plans[j], grid->count, outs[j]);
         return;
     }
-    float dsu[GRID_CHUNK], dtu[GRID_CHUNK], dsv[GRID_CHUNK], dtv[GRID_CHUNK];
-    for (int first = 0; first < grid->count; first += GRID_CHUNK) {
-        int n = grid->count - first < GRID_CHUNK ? grid->count - first : GRID_CHUNK;
+    float dsu[CHUNK], dtu[CHUNK], dsv[CHUNK], dtv[CHUNK];
+    chunk_taps tp;
+    for (int first = 0; first < grid->count; first += CHUNK) {
+        int n = grid->count - first < CHUNK ? grid->count - first : CHUNK;
         coil_texture_grid_footprint(grid, s, t, first, n, dsu, dtu, dsv, dtv);
-        lookup_plan_run(p, n, s + first, t + first, dsu, dtu, dsv, dtv, out + (size_t)first * (size_t)p->nout);
+        unsigned char done[COIL_TEXTURE_GRID_MAPS] = {0};
+        for (int j = 0; j < nplans; j++) {
+            const lookup_plan *p = &plans[j];
+            if (done[j]) continue;
+            if (!p->tex || p->anisotropic) {
+                lookup_plan_run(p, n, s + first, t + first, dsu, dtu, dsv, dtv,
+                                outs[j] + (size_t)first * (size_t)p->nout);
+                continue;
+            }
+            chunk_taps_make(p, n, s + first, t + first, dsu, dtu, dsv, dtv, &tp);
+            for (int k = j; k < nplans; k++) {
+                const lookup_plan *q = &plans[k];
+                if (done[k] || !q->tex || q->anisotropic || !same_taps(p, q)) continue;
+                chunk_gather(q, &tp, n, outs[k] + (size_t)first * (size_t)q->nout);
+                done[k] = 1;
+            }
+        }
+    }
+}
+
+static void grid_run(const lookup_plan *p, const coil_shading_grid *grid, const float *s, const float *t,
+                     float *out)
+{
+    grid_run_plans(p, &out, 1, grid, s, t);
+}
+
+void coil_texture_grid_maps(const coil_shading_grid *grid, const float *s, const float *t, int nmaps,
+                            const coil_texture_map *maps)
+{
+    if (!maps) return;
+    for (int first = 0; first < nmaps; first += COIL_TEXTURE_GRID_MAPS) {
+        int n = nmaps - first < COIL_TEXTURE_GRID_MAPS ? nmaps - first : COIL_TEXTURE_GRID_MAPS, used = 0;
+        lookup_plan plans[COIL_TEXTURE_GRID_MAPS];
+        float *outs[COIL_TEXTURE_GRID_MAPS];
+        for (int j = 0; j < n; j++) {
+            const coil_texture_map *m = &maps[first + j];
+            if (!m->out) continue;
+            plan_lookup(&plans[used], m->tex, m->opt, clamp_channels(m->opt ? m->opt->channels : 1));
+            outs[used++] = m->out;
+        }
+        grid_run_plans(plans, outs, used, grid, s, t);
     }
 }
 
