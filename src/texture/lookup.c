@@ -271,9 +271,12 @@ static inline void level_taps(const lookup_plan *p, int l, float s, float t, flo
 }
 
 /* The taps of points 0..n-1 for lods from chunk_lods (the same as
- * trilinear_add_lod's). */
-static inline void chunk_taps_wrap(const lookup_plan *p, int n, const float *s, const float *t, const float *lod,
-                                   coil_texture_wrap swrap, coil_texture_wrap twrap, chunk_taps *tp)
+ * trilinear_add_lod's). Inlined into both calls, so that the periodic one
+ * has its wrap modes constant. */
+__attribute__((always_inline)) static inline void chunk_taps_wrap(const lookup_plan *p, int n, const float *s,
+                                                                  const float *t, const float *lod,
+                                                                  coil_texture_wrap swrap, coil_texture_wrap twrap,
+                                                                  chunk_taps *tp)
 {
     const int last = p->tex->nlevels - 1;
     lookup_plan q = *p;
