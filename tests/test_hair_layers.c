@@ -341,6 +341,12 @@ static void half_rounding_matches_openexr(void **state)
     assert_true(coil_round_to_half(ldexpf(1.0f, -24)) == ldexpf(1.0f, -24));
     assert_true(coil_round_to_half(ldexpf(1.0f, -26)) == 0.0f);
     assert_true(coil_round_to_half(70000.0f) == INFINITY);
+    /* rounding up carries into the exponent; the largest half is 65504 */
+    assert_true(coil_round_to_half(2.0f - 1.0f / 4096.0f) == 2.0f);
+    assert_true(coil_round_to_half(65519.0f) == 65504.0f);
+    /* at the smallest normal half, 2^-14, and the subnormal step below it */
+    assert_true(coil_round_to_half(ldexpf(1.0f, -14) * (1.0f + 1.0f / 4096.0f)) == ldexpf(1.0f, -14));
+    assert_true(coil_round_to_half(ldexpf(3.0f, -25)) == ldexpf(1.0f, -23));
 }
 
 int main(void)

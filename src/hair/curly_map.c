@@ -173,10 +173,12 @@ static void draw_piece(int res, float ax, float ay, float bx, float by, float r,
     float inv_len2 = len2 > 0.0f ? 1.0f / len2 : 0.0f;
     /* A strand thinner than a pixel covers at most its width (a box filter). */
     float peak = 2.0f * r < 1.0f ? 2.0f * r : 1.0f;
+    int px0 = (int)floorf(x0), px1 = (int)ceilf(x1);
+    int wx0 = ((px0 % res) + res) % res;
     for (int py = (int)floorf(y0); py <= (int)ceilf(y1); py++) {
         int wy = ((py % res) + res) % res;
         float cy = (float)py + 0.5f;
-        for (int px = (int)floorf(x0); px <= (int)ceilf(x1); px++) {
+        for (int px = px0, wx = wx0; px <= px1; px++, wx = wx + 1 < res ? wx + 1 : 0) {
             float cx = (float)px + 0.5f;
             float u = ((cx - ax) * dx + (cy - ay) * dy) * inv_len2;
             u = u < 0.0f ? 0.0f : u > 1.0f ? 1.0f : u;
@@ -185,7 +187,6 @@ static void draw_piece(int res, float ax, float ay, float bx, float by, float r,
             float a = r + 0.5f - d;
             if (!(a > 0.0f)) continue;
             if (a > peak) a = peak;
-            int wx = ((px % res) + res) % res;
             size_t i = (size_t)wy * (size_t)res + (size_t)wx;
             /* Pieces of one strand meet at joints: each pixel takes a
              * strand's best coverage, not the sum of its pieces. */
@@ -258,8 +259,7 @@ void coil_curly_slice(const coil_curly_tile *tile, float height, float *opacity,
         if (py1 - py0 >= res) py0 = 0, py1 = res - 1;
         for (int py = py0; py <= py1; py++) {
             int wy = ((py % res) + res) % res;
-            for (int px = px0; px <= px1; px++) {
-                int wx = ((px % res) + res) % res;
+            for (int px = px0, wx = ((px0 % res) + res) % res; px <= px1; px++, wx = wx + 1 < res ? wx + 1 : 0) {
                 size_t k = (size_t)wy * (size_t)res + (size_t)wx;
                 float a = strand[k];
                 if (!(a > 0.0f)) continue;
@@ -289,12 +289,20 @@ float coil_round_to_half(float v)
     if (!isfinite(v) || v == 0.0f) return v;
     float a = fabsf(v);
     if (a >= 65520.0f) return v > 0 ? INFINITY : -INFINITY;
-    int e;
-    frexpf(a, &e); /* a = m * 2^e, m in [0.5, 1) */
-    /* Half has 11 significant bits for normal values (exponent >= -14, so
-     * e >= -13), and a fixed step of 2^-24 below. */
-    int bits = e >= -13 ? 11 : 11 - (-13 - e);
-    float scale = ldexpf(1.0f, bits - e);
-    float q = nearbyintf(a * scale) / scale; /* ties to even in the default rounding mode */
+    float q;
+    if (a >= 0x1p-14f) {
+        /* A normal half has 11 significant bits: round the float's 24 to
+         * 11 with ties to even on its bits (a carry into the exponent is
+         * the right result too). */
+        uint32_t bits;
+        memcpy(&bits, &a, sizeof bits);
+        bits += 0x0fffu + ((bits >> 13) & 1u);
+        bits &= ~0x1fffu;
+        memcpy(&q, &bits, sizeof q);
+    } else {
+        /* Below, a fixed step of 2^-24 (ties to even in the default
+         * rounding mode). */
+        q = nearbyintf(a * 0x1p24f) * 0x1p-24f;
+    }
     return v < 0 ? -q : q;
 }
