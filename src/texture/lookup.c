@@ -243,31 +243,44 @@ static void chunk_lods(const lookup_plan *p, int n, const float *dsu, const floa
 /* One chunk's bilinear taps, shared by every map of the same size looked up
  * at the same points: per point the level, whether the next one is blended
  * in, and four texels (index in the level, weight with the level's share)
- * for each of the two. */
+ * in each of the two: taps 0-3 in the level, 4-7 in the next, each over
+ * the chunk's points (structure of arrays, so the loops making them
+ * vectorise). */
 typedef struct chunk_taps {
     int level[CHUNK];
     unsigned char two[CHUNK];
-    size_t idx[CHUNK][8];
-    float w[CHUNK][8];
+    size_t idx[8][CHUNK];
+    float w[8][CHUNK];
 } chunk_taps;
 
-static inline void level_taps(const lookup_plan *p, int l, float s, float t, float weight, size_t *idx, float *w)
+/* axis_taps over points 0..n-1, each at its level's size. */
+__attribute__((always_inline)) static inline void axis_taps_chunk(int n, const float *x, const int *size,
+                                                                  coil_texture_wrap wrap, int *i0, int *i1,
+                                                                  float *w0, float *w1)
 {
-    const coil_texture_level *L = &p->tex->levels[l];
-    int x0, x1, y0, y1;
-    float wx0, wx1, wy0, wy1;
-    axis_taps(s, L->width, p->swrap, &x0, &x1, &wx0, &wx1);
-    axis_taps(t, L->height, p->twrap, &y0, &y1, &wy0, &wy1);
-    size_t r0 = (size_t)y0 * (size_t)L->width, r1 = (size_t)y1 * (size_t)L->width;
-    idx[0] = r0 + (size_t)x0;
-    idx[1] = r0 + (size_t)x1;
-    idx[2] = r1 + (size_t)x0;
-    idx[3] = r1 + (size_t)x1;
-    float a = weight * wy0, b = weight * wy1;
-    w[0] = a * wx0;
-    w[1] = a * wx1;
-    w[2] = b * wx0;
-    w[3] = b * wx1;
+    for (int k = 0; k < n; k++) {
+        int sz = size[k];
+        float fx = x[k] * (float)sz - 0.5f;
+        int i = (int)fx;
+        i -= fx < (float)i;      /* ifloor */
+        float a = fx - (float)i;
+        int j = i + 1;
+        float v0 = 1.0f - a, v1 = a;
+        if (wrap == COIL_WRAP_PERIODIC) {
+            /* i in [-1, size - 1] */
+            i0[k] = i < 0 ? sz - 1 : i;
+            i1[k] = j >= sz ? 0 : j;
+        } else {
+            if (wrap == COIL_WRAP_BLACK) {
+                v0 = (unsigned)i >= (unsigned)sz ? 0.0f : v0;
+                v1 = (unsigned)j >= (unsigned)sz ? 0.0f : v1;
+            }
+            i0[k] = i < 0 ? 0 : i >= sz ? sz - 1 : i;
+            i1[k] = j < 0 ? 0 : j >= sz ? sz - 1 : j;
+        }
+        w0[k] = v0;
+        w1[k] = v1;
+    }
 }
 
 /* The taps of points 0..n-1 for lods from chunk_lods (the same as
@@ -279,23 +292,51 @@ __attribute__((always_inline)) static inline void chunk_taps_wrap(const lookup_p
                                                                   chunk_taps *tp)
 {
     const int last = p->tex->nlevels - 1;
-    lookup_plan q = *p;
-    q.swrap = swrap;
-    q.twrap = twrap;
+    const coil_texture_level *levels = p->tex->levels;
+    float si[CHUNK], ti[CHUNK], wl[2][CHUNK];
+    int width[2][CHUNK], height[2][CHUNK];
     for (int i = 0; i < n; i++) {
-        float si = reduce(finite_or(s[i], 0.0f), swrap), ti = reduce(finite_or(t[i], 0.0f), twrap);
-        if (!(lod[i] < (float)last)) {
-            tp->level[i] = last;
-            tp->two[i] = 0;
-            level_taps(&q, last, si, ti, 1.0f, tp->idx[i], tp->w[i]);
-            continue;
-        }
-        int l0 = (int)lod[i];
-        float f = lod[i] - (float)l0;
+        si[i] = reduce(finite_or(s[i], 0.0f), swrap);
+        ti[i] = reduce(finite_or(t[i], 0.0f), twrap);
+    }
+    /* The level and its share: beyond the coarsest level all of it. */
+    for (int i = 0; i < n; i++) {
+        float l = lod[i];
+        int below = l < (float)last, l0 = below ? (int)l : last;
+        float f = below ? l - (float)l0 : 0.0f;
         tp->level[i] = l0;
         tp->two[i] = f > 0.0f;
-        level_taps(&q, l0, si, ti, 1.0f * (1.0f - f), tp->idx[i], tp->w[i]);
-        if (f > 0.0f) level_taps(&q, l0 + 1, si, ti, 1.0f * f, tp->idx[i] + 4, tp->w[i] + 4);
+        wl[0][i] = 1.0f * (1.0f - f);
+        wl[1][i] = 1.0f * f;
+    }
+    for (int i = 0; i < n; i++) {
+        int l0 = tp->level[i], l1 = l0 < last ? l0 + 1 : last;
+        width[0][i] = levels[l0].width;
+        height[0][i] = levels[l0].height;
+        width[1][i] = levels[l1].width;
+        height[1][i] = levels[l1].height;
+    }
+    for (int l = 0; l < 2; l++) {
+        int x0[CHUNK], x1[CHUNK], y0[CHUNK], y1[CHUNK];
+        float wx0[CHUNK], wx1[CHUNK], wy0[CHUNK], wy1[CHUNK];
+        axis_taps_chunk(n, si, width[l], swrap, x0, x1, wx0, wx1);
+        axis_taps_chunk(n, ti, height[l], twrap, y0, y1, wy0, wy1);
+        size_t *idx = tp->idx[4 * l], *i1 = tp->idx[4 * l + 1], *i2 = tp->idx[4 * l + 2], *i3 = tp->idx[4 * l + 3];
+        float *w0 = tp->w[4 * l], *w1 = tp->w[4 * l + 1], *w2 = tp->w[4 * l + 2], *w3 = tp->w[4 * l + 3];
+        for (int i = 0; i < n; i++) {
+            size_t r0 = (size_t)y0[i] * (size_t)width[l][i], r1 = (size_t)y1[i] * (size_t)width[l][i];
+            idx[i] = r0 + (size_t)x0[i];
+            i1[i] = r0 + (size_t)x1[i];
+            i2[i] = r1 + (size_t)x0[i];
+            i3[i] = r1 + (size_t)x1[i];
+        }
+        for (int i = 0; i < n; i++) {
+            float a = wl[l][i] * wy0[i], b = wl[l][i] * wy1[i];
+            w0[i] = a * wx0[i];
+            w1[i] = a * wx1[i];
+            w2[i] = b * wx0[i];
+            w3[i] = b * wx1[i];
+        }
     }
 }
 
@@ -322,17 +363,19 @@ static inline void chunk_gather_n(const lookup_plan *p, int nch, const chunk_tap
     const size_t c = (size_t)p->tex->channels, nout = (size_t)p->nout;
     const coil_texture_level *levels = p->tex->levels;
     for (int i = 0; i < count; i++) {
-        const size_t *idx = tp->idx[i];
-        const float *w = tp->w[i];
         float *o = out + (size_t)i * nout;
         const float *T = levels[tp->level[i]].texels + p->first;
-        const float *p00 = T + idx[0] * c, *p01 = T + idx[1] * c, *p10 = T + idx[2] * c, *p11 = T + idx[3] * c;
+        const float *p00 = T + tp->idx[0][i] * c, *p01 = T + tp->idx[1][i] * c;
+        const float *p10 = T + tp->idx[2][i] * c, *p11 = T + tp->idx[3][i] * c;
+        float w0 = tp->w[0][i], w1 = tp->w[1][i], w2 = tp->w[2][i], w3 = tp->w[3][i];
         float acc[COIL_TEXTURE_MAX_CHANNELS];
-        for (int k = 0; k < nch; k++) acc[k] = 0.0f + (w[0] * p00[k] + w[1] * p01[k] + w[2] * p10[k] + w[3] * p11[k]);
+        for (int k = 0; k < nch; k++) acc[k] = 0.0f + (w0 * p00[k] + w1 * p01[k] + w2 * p10[k] + w3 * p11[k]);
         if (tp->two[i]) {
             const float *U = levels[tp->level[i] + 1].texels + p->first;
-            const float *q00 = U + idx[4] * c, *q01 = U + idx[5] * c, *q10 = U + idx[6] * c, *q11 = U + idx[7] * c;
-            for (int k = 0; k < nch; k++) acc[k] += w[4] * q00[k] + w[5] * q01[k] + w[6] * q10[k] + w[7] * q11[k];
+            const float *q00 = U + tp->idx[4][i] * c, *q01 = U + tp->idx[5][i] * c;
+            const float *q10 = U + tp->idx[6][i] * c, *q11 = U + tp->idx[7][i] * c;
+            float v0 = tp->w[4][i], v1 = tp->w[5][i], v2 = tp->w[6][i], v3 = tp->w[7][i];
+            for (int k = 0; k < nch; k++) acc[k] += v0 * q00[k] + v1 * q01[k] + v2 * q10[k] + v3 * q11[k];
         }
         for (int k = 0; k < nch; k++) o[k] = acc[k];
         for (int k = nch; k < p->nout; k++) o[k] = p->fill;
