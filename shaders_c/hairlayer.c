@@ -86,8 +86,8 @@ static coil_status hairlayer_bind(void *instance, const coil_param_list *params,
 static void st_frame(const coil_shading_grid *g, int count, coil_vec3 *x_axis, coil_vec3 *y_axis, coil_vec3 *n_axis)
 {
     int nu = g->nu > 0 ? g->nu : 1, nv = g->nv > 0 ? g->nv : 1;
-    for (int p = 0; p < count; p++) {
-        int i = p % nu, j = p / nu;
+    /* Column i and row j of point p, stepped rather than divided out. */
+    for (int p = 0, i = 0, j = 0; p < count; p++, i = i + 1 < nu ? i + 1 : 0, j += i == 0) {
         int u0 = i > 0 ? p - 1 : p, u1 = i + 1 < nu ? p + 1 : p;
         int v0 = j > 0 ? p - nu : p, v1 = j + 1 < nv && p + nu < count ? p + nu : p;
         coil_vec3 dPu = coil_vec3_sub(g->P[u1], g->P[u0]), dPv = coil_vec3_sub(g->P[v1], g->P[v0]);
