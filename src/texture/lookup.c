@@ -86,21 +86,23 @@ static inline void axis_taps(float x, int size, coil_texture_wrap wrap, int *i0,
     float fx = x * (float)size - 0.5f;
     int i = ifloor(fx);
     float a = fx - (float)i;
-    *w0 = 1.0f - a;
-    *w1 = a;
     int j = i + 1;
+    float v0 = 1.0f - a, v1 = a;
     if (wrap == COIL_WRAP_PERIODIC) {
         /* i in [-1, size - 1] */
         *i0 = i < 0 ? size - 1 : i;
         *i1 = j >= size ? 0 : j;
-        return;
+    } else {
+        if (wrap == COIL_WRAP_BLACK) {
+            v0 = (unsigned)i >= (unsigned)size ? 0.0f : v0;
+            v1 = (unsigned)j >= (unsigned)size ? 0.0f : v1;
+        }
+        *i0 = i < 0 ? 0 : i >= size ? size - 1 : i;
+        *i1 = j < 0 ? 0 : j >= size ? size - 1 : j;
     }
-    if (wrap == COIL_WRAP_BLACK) {
-        if ((unsigned)i >= (unsigned)size) *w0 = 0.0f;
-        if ((unsigned)j >= (unsigned)size) *w1 = 0.0f;
-    }
-    *i0 = i < 0 ? 0 : i >= size ? size - 1 : i;
-    *i1 = j < 0 ? 0 : j >= size ? size - 1 : j;
+    /* Selects, not branches, so the loops over a chunk vectorise. */
+    *w0 = v0;
+    *w1 = v1;
 }
 
 /* acc += weight * bilinear(level l at reduced (s, t)) for the plan's channels. */
@@ -259,27 +261,13 @@ __attribute__((always_inline)) static inline void axis_taps_chunk(int n, const f
                                                                   float *w0, float *w1)
 {
     for (int k = 0; k < n; k++) {
-        int sz = size[k];
-        float fx = x[k] * (float)sz - 0.5f;
-        int i = (int)fx;
-        i -= fx < (float)i;      /* ifloor */
-        float a = fx - (float)i;
-        int j = i + 1;
-        float v0 = 1.0f - a, v1 = a;
-        if (wrap == COIL_WRAP_PERIODIC) {
-            /* i in [-1, size - 1] */
-            i0[k] = i < 0 ? sz - 1 : i;
-            i1[k] = j >= sz ? 0 : j;
-        } else {
-            if (wrap == COIL_WRAP_BLACK) {
-                v0 = (unsigned)i >= (unsigned)sz ? 0.0f : v0;
-                v1 = (unsigned)j >= (unsigned)sz ? 0.0f : v1;
-            }
-            i0[k] = i < 0 ? 0 : i >= sz ? sz - 1 : i;
-            i1[k] = j < 0 ? 0 : j >= sz ? sz - 1 : j;
-        }
-        w0[k] = v0;
-        w1[k] = v1;
+        int a, b;
+        float wa, wb;
+        axis_taps(x[k], size[k], wrap, &a, &b, &wa, &wb);
+        i0[k] = a;
+        i1[k] = b;
+        w0[k] = wa;
+        w1[k] = wb;
     }
 }
 
