@@ -175,26 +175,35 @@ static void draw_piece(int res, float ax, float ay, float bx, float by, float r,
     float peak = 2.0f * r < 1.0f ? 2.0f * r : 1.0f;
     int px0 = (int)floorf(x0), px1 = (int)ceilf(x1);
     int wx0 = ((px0 % res) + res) % res;
+    enum { RUN = 64 };
     for (int py = (int)floorf(y0); py <= (int)ceilf(y1); py++) {
         int wy = ((py % res) + res) % res;
         float cy = (float)py + 0.5f;
-        for (int px = px0, wx = wx0; px <= px1; px++, wx = wx + 1 < res ? wx + 1 : 0) {
-            float cx = (float)px + 0.5f;
-            float u = ((cx - ax) * dx + (cy - ay) * dy) * inv_len2;
-            u = u < 0.0f ? 0.0f : u > 1.0f ? 1.0f : u;
-            float ex = ax + u * dx - cx, ey = ay + u * dy - cy;
-            float d = sqrtf(ex * ex + ey * ey);
-            float a = r + 0.5f - d;
-            if (!(a > 0.0f)) continue;
-            if (a > peak) a = peak;
-            size_t i = (size_t)wy * (size_t)res + (size_t)wx;
-            /* Pieces of one strand meet at joints: each pixel takes a
-             * strand's best coverage, not the sum of its pieces. */
-            if (a > best[i]) {
-                best[i] = a;
-                tan_out[3 * i] = tangent.x;
-                tan_out[3 * i + 1] = tangent.y;
-                tan_out[3 * i + 2] = tangent.z;
+        /* A row in runs: first every pixel's coverage (arithmetic only, so
+         * the loop vectorises), then the covered ones stored. */
+        for (int run = px0, wx = wx0; run <= px1; run += RUN) {
+            int m = px1 - run + 1 < RUN ? px1 - run + 1 : RUN;
+            float cover[RUN];
+            for (int k = 0; k < m; k++) {
+                float cx = (float)(run + k) + 0.5f;
+                float u = ((cx - ax) * dx + (cy - ay) * dy) * inv_len2;
+                u = u < 0.0f ? 0.0f : u > 1.0f ? 1.0f : u;
+                float ex = ax + u * dx - cx, ey = ay + u * dy - cy;
+                float a = r + 0.5f - sqrtf(ex * ex + ey * ey);
+                cover[k] = a > peak ? peak : a; /* peak > 0: the sign stays */
+            }
+            for (int k = 0; k < m; k++, wx = wx + 1 < res ? wx + 1 : 0) {
+                float a = cover[k];
+                if (!(a > 0.0f)) continue;
+                size_t i = (size_t)wy * (size_t)res + (size_t)wx;
+                /* Pieces of one strand meet at joints: each pixel takes a
+                 * strand's best coverage, not the sum of its pieces. */
+                if (a > best[i]) {
+                    best[i] = a;
+                    tan_out[3 * i] = tangent.x;
+                    tan_out[3 * i + 1] = tangent.y;
+                    tan_out[3 * i + 2] = tangent.z;
+                }
             }
         }
     }
