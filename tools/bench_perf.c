@@ -506,6 +506,38 @@ static void bench_textures(bench_run *r)
         bench_note(r, "textures: %.1f M lookups per CPU second, %s (1024^2 RGB, 16x16 grids, footprints 0.5-64 texels; median of %d%s)\n",
                bench_median(rate, runs) / 1e6, kinds[k].label, runs, k < 2 ? "; target >= 20" : "");
     }
+    /* A shader's colour, opacity and height from one texture at the same
+     * points (the cluster shader's strand maps), in one
+     * coil_texture_grid_maps call per grid; each map counts as a lookup. */
+    float *more = malloc(sizeof(float) * N * 2);
+    if (!more) {
+        fprintf(stderr, "coil-bench: out of memory\n");
+        exit(1);
+    }
+    coil_texture_options colour, alpha, height;
+    coil_texture_options_init(&colour);
+    colour.channels = 3;
+    coil_texture_options_init(&alpha);
+    alpha.first_channel = 1;
+    height = alpha;
+    height.first_channel = 2;
+    const coil_texture_map maps[3] = {{tex, &colour, out}, {tex, &alpha, more}, {tex, &height, more + N}};
+    double rate[16];
+    for (int r = 0; r < runs; r++) {
+        double t0 = thread_cpu_seconds();
+        for (int rep = 0; rep < reps; rep++)
+            for (int g = 0; g < ADJACENT; g++) {
+                size_t o = (size_t)g * N;
+                coil_shading_grid grid = {.count = N, .nu = 16, .nv = 16, .s = s + o, .t = t + o};
+                coil_texture_grid_maps(&grid, NULL, NULL, 3, maps);
+                sink += out[0] + more[N];
+            }
+        rate[r] = 3.0 * reps * ADJACENT * N / (thread_cpu_seconds() - t0);
+    }
+    bench_note(r, "textures: %.1f M lookups per CPU second, trilinear, colour + opacity + height of one texture in one "
+                  "call, adjacent grids (1024^2 RGB, 16x16 grids; median of %d)\n",
+               bench_median(rate, runs) / 1e6, runs);
+    free(more);
     (void)sink;
     free(pixels);
     free(s);
