@@ -21,6 +21,7 @@ tests += ['raytrace_opacity']
 tests += ['rib_objects'] # polygons with holes, retained geometry (docs/scene-format.md)
 tests += ['reyes_work'] # quads diced whole, hidden grids not shaded (docs/performance.md)
 tests += ['shadow_bounds'] # shadow-map bounds: fast lookups equal the full filter (docs/shadows.md)
+tests += ['texture_maps'] # fast lookup paths equal the plain ones (docs/textures.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,

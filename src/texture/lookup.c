@@ -86,21 +86,23 @@ static inline void axis_taps(float x, int size, coil_texture_wrap wrap, int *i0,
     float fx = x * (float)size - 0.5f;
     int i = ifloor(fx);
     float a = fx - (float)i;
-    *w0 = 1.0f - a;
-    *w1 = a;
     int j = i + 1;
+    float v0 = 1.0f - a, v1 = a;
     if (wrap == COIL_WRAP_PERIODIC) {
         /* i in [-1, size - 1] */
         *i0 = i < 0 ? size - 1 : i;
         *i1 = j >= size ? 0 : j;
-        return;
+    } else {
+        if (wrap == COIL_WRAP_BLACK) {
+            v0 = (unsigned)i >= (unsigned)size ? 0.0f : v0;
+            v1 = (unsigned)j >= (unsigned)size ? 0.0f : v1;
+        }
+        *i0 = i < 0 ? 0 : i >= size ? size - 1 : i;
+        *i1 = j < 0 ? 0 : j >= size ? size - 1 : j;
     }
-    if (wrap == COIL_WRAP_BLACK) {
-        if ((unsigned)i >= (unsigned)size) *w0 = 0.0f;
-        if ((unsigned)j >= (unsigned)size) *w1 = 0.0f;
-    }
-    *i0 = i < 0 ? 0 : i >= size ? size - 1 : i;
-    *i1 = j < 0 ? 0 : j >= size ? size - 1 : j;
+    /* Selects, not branches, so the loops over a chunk vectorise. */
+    *w0 = v0;
+    *w1 = v1;
 }
 
 /* acc += weight * bilinear(level l at reduced (s, t)) for the plan's channels. */
@@ -188,8 +190,8 @@ static void anisotropic_add(const lookup_plan *p, int n, float s, float t, float
     }
 }
 
-/* n: the channels read, p->nread, passed as a constant where it is 1 or 3
- * so the channel loops unroll. */
+/* The anisotropic filter at one point. n: the channels read, p->nread,
+ * passed as a constant where it is 1 or 3 so the channel loops unroll. */
 static inline void lookup_one(const lookup_plan *p, int n, float s, float t, float dsu, float dtu, float dsv,
                               float dtv, float *out)
 {
@@ -204,21 +206,193 @@ static inline void lookup_one(const lookup_plan *p, int n, float s, float t, flo
     /* The footprint's axes in texels of the finest level. */
     float au = dsu * p->swidth, bu = dtu * p->twidth;
     float av = dsv * p->swidth, bv = dtv * p->twidth;
-    if (p->anisotropic) {
-        anisotropic_add(p, n, s, t, au, bu, av, bv, dsu, dtu, dsv, dtv, acc);
-    } else {
-        float lu2 = au * au + bu * bu, lv2 = av * av + bv * bv;
-        float w2 = lu2 > lv2 ? lu2 : lv2;
-        if (p->blur > 0.0f) {
-            trilinear_add(p, n, s, t, sqrtf(w2) + p->blur, 1.0f, acc);
-        } else {
-            /* log2 of the width is half log2 of its square: no sqrt. */
-            float lod = w2 > 1.0f && w2 < 1e30f ? 0.5f * log2_from_one(w2) : w2 > 1.0f ? 100.0f : 0.0f;
-            trilinear_add_lod(p, n, s, t, lod, 1.0f, acc);
-        }
-    }
+    anisotropic_add(p, n, s, t, au, bu, av, bv, dsu, dtu, dsv, dtv, acc);
     for (int k = 0; k < n; k++) out[k] = acc[k];
     for (int k = n; k < p->nout; k++) out[k] = p->fill;
+}
+
+/* ---- trilinear lookups a chunk at a time ------------------------------- */
+
+#define CHUNK 64
+
+/* lod[i]: the mip level lookup_one's trilinear filter picks for point i,
+ * log2 of the footprint's longer axis (plus blur) in texels of the finest
+ * level. Branch-free without blur, so the loop vectorises. */
+static void chunk_lods(const lookup_plan *p, int n, const float *dsu, const float *dtu, const float *dsv,
+                       const float *dtv, float *lod)
+{
+    const float sw = p->swidth, tw = p->twidth, blur = p->blur;
+    for (int i = 0; i < n; i++) {
+        float au = finite_or(dsu[i], 0.0f) * sw, bu = finite_or(dtu[i], 0.0f) * tw;
+        float av = finite_or(dsv[i], 0.0f) * sw, bv = finite_or(dtv[i], 0.0f) * tw;
+        float lu2 = au * au + bu * bu, lv2 = av * av + bv * bv;
+        lod[i] = lu2 > lv2 ? lu2 : lv2;
+    }
+    if (blur > 0.0f) {
+        for (int i = 0; i < n; i++) {
+            float width = sqrtf(lod[i]) + blur;
+            lod[i] = width > 1.0f && width < 1e30f ? log2_from_one(width) : width > 1.0f ? 100.0f : 0.0f;
+        }
+        return;
+    }
+    /* log2 of the width is half log2 of its square: no sqrt. */
+    for (int i = 0; i < n; i++) {
+        float w2 = lod[i], l = 0.5f * log2_from_one(w2);
+        lod[i] = w2 > 1.0f && w2 < 1e30f ? l : w2 > 1.0f ? 100.0f : 0.0f;
+    }
+}
+
+/* One chunk's bilinear taps, shared by every map of the same size looked up
+ * at the same points: per point the level, whether the next one is blended
+ * in, and four texels (index in the level, weight with the level's share)
+ * in each of the two: taps 0-3 in the level, 4-7 in the next, each over
+ * the chunk's points (structure of arrays, so the loops making them
+ * vectorise). */
+typedef struct chunk_taps {
+    int level[CHUNK];
+    unsigned char two[CHUNK];
+    size_t idx[8][CHUNK];
+    float w[8][CHUNK];
+} chunk_taps;
+
+/* axis_taps over points 0..n-1, each at its level's size. */
+__attribute__((always_inline)) static inline void axis_taps_chunk(int n, const float *x, const int *size,
+                                                                  coil_texture_wrap wrap, int *i0, int *i1,
+                                                                  float *w0, float *w1)
+{
+    for (int k = 0; k < n; k++) {
+        int a, b;
+        float wa, wb;
+        axis_taps(x[k], size[k], wrap, &a, &b, &wa, &wb);
+        i0[k] = a;
+        i1[k] = b;
+        w0[k] = wa;
+        w1[k] = wb;
+    }
+}
+
+/* The taps of points 0..n-1 for lods from chunk_lods (the same as
+ * trilinear_add_lod's). Inlined into both calls, so that the periodic one
+ * has its wrap modes constant. */
+__attribute__((always_inline)) static inline void chunk_taps_wrap(const lookup_plan *p, int n, const float *s,
+                                                                  const float *t, const float *lod,
+                                                                  coil_texture_wrap swrap, coil_texture_wrap twrap,
+                                                                  chunk_taps *tp)
+{
+    const int last = p->tex->nlevels - 1;
+    const coil_texture_level *levels = p->tex->levels;
+    float si[CHUNK], ti[CHUNK], wl[2][CHUNK];
+    int width[2][CHUNK], height[2][CHUNK];
+    for (int i = 0; i < n; i++) {
+        si[i] = reduce(finite_or(s[i], 0.0f), swrap);
+        ti[i] = reduce(finite_or(t[i], 0.0f), twrap);
+    }
+    /* The level and its share: beyond the coarsest level all of it. */
+    for (int i = 0; i < n; i++) {
+        float l = lod[i];
+        int below = l < (float)last, l0 = below ? (int)l : last;
+        float f = below ? l - (float)l0 : 0.0f;
+        tp->level[i] = l0;
+        tp->two[i] = f > 0.0f;
+        wl[0][i] = 1.0f * (1.0f - f);
+        wl[1][i] = 1.0f * f;
+    }
+    for (int i = 0; i < n; i++) {
+        int l0 = tp->level[i], l1 = l0 < last ? l0 + 1 : last;
+        width[0][i] = levels[l0].width;
+        height[0][i] = levels[l0].height;
+        width[1][i] = levels[l1].width;
+        height[1][i] = levels[l1].height;
+    }
+    for (int l = 0; l < 2; l++) {
+        int x0[CHUNK], x1[CHUNK], y0[CHUNK], y1[CHUNK];
+        float wx0[CHUNK], wx1[CHUNK], wy0[CHUNK], wy1[CHUNK];
+        axis_taps_chunk(n, si, width[l], swrap, x0, x1, wx0, wx1);
+        axis_taps_chunk(n, ti, height[l], twrap, y0, y1, wy0, wy1);
+        size_t *idx = tp->idx[4 * l], *i1 = tp->idx[4 * l + 1], *i2 = tp->idx[4 * l + 2], *i3 = tp->idx[4 * l + 3];
+        float *w0 = tp->w[4 * l], *w1 = tp->w[4 * l + 1], *w2 = tp->w[4 * l + 2], *w3 = tp->w[4 * l + 3];
+        for (int i = 0; i < n; i++) {
+            size_t r0 = (size_t)y0[i] * (size_t)width[l][i], r1 = (size_t)y1[i] * (size_t)width[l][i];
+            idx[i] = r0 + (size_t)x0[i];
+            i1[i] = r0 + (size_t)x1[i];
+            i2[i] = r1 + (size_t)x0[i];
+            i3[i] = r1 + (size_t)x1[i];
+        }
+        for (int i = 0; i < n; i++) {
+            float a = wl[l][i] * wy0[i], b = wl[l][i] * wy1[i];
+            w0[i] = a * wx0[i];
+            w1[i] = a * wx1[i];
+            w2[i] = b * wx0[i];
+            w3[i] = b * wx1[i];
+        }
+    }
+}
+
+static const float no_derivatives[CHUNK];
+
+static void chunk_taps_make(const lookup_plan *p, int n, const float *s, const float *t, const float *dsu,
+                            const float *dtu, const float *dsv, const float *dtv, chunk_taps *tp)
+{
+    float lod[CHUNK];
+    chunk_lods(p, n, dsu ? dsu : no_derivatives, dtu ? dtu : no_derivatives, dsv ? dsv : no_derivatives,
+               dtv ? dtv : no_derivatives, lod);
+    /* Tiled maps wrap periodically both ways: that case gets its own loop
+     * with the wrap modes constant. */
+    if (p->swrap == COIL_WRAP_PERIODIC && p->twrap == COIL_WRAP_PERIODIC)
+        chunk_taps_wrap(p, n, s, t, lod, COIL_WRAP_PERIODIC, COIL_WRAP_PERIODIC, tp);
+    else
+        chunk_taps_wrap(p, n, s, t, lod, p->swrap, p->twrap, tp);
+}
+
+/* The plan's channels at the taps into out (nout per point). n: the
+ * channels read, a constant where it is 1 or 3 so the loops unroll. */
+static inline void chunk_gather_n(const lookup_plan *p, int nch, const chunk_taps *tp, int count, float *out)
+{
+    const size_t c = (size_t)p->tex->channels, nout = (size_t)p->nout;
+    const coil_texture_level *levels = p->tex->levels;
+    for (int i = 0; i < count; i++) {
+        float *o = out + (size_t)i * nout;
+        const float *T = levels[tp->level[i]].texels + p->first;
+        const float *p00 = T + tp->idx[0][i] * c, *p01 = T + tp->idx[1][i] * c;
+        const float *p10 = T + tp->idx[2][i] * c, *p11 = T + tp->idx[3][i] * c;
+        float w0 = tp->w[0][i], w1 = tp->w[1][i], w2 = tp->w[2][i], w3 = tp->w[3][i];
+        float acc[COIL_TEXTURE_MAX_CHANNELS];
+        for (int k = 0; k < nch; k++) acc[k] = 0.0f + (w0 * p00[k] + w1 * p01[k] + w2 * p10[k] + w3 * p11[k]);
+        if (tp->two[i]) {
+            const float *U = levels[tp->level[i] + 1].texels + p->first;
+            const float *q00 = U + tp->idx[4][i] * c, *q01 = U + tp->idx[5][i] * c;
+            const float *q10 = U + tp->idx[6][i] * c, *q11 = U + tp->idx[7][i] * c;
+            float v0 = tp->w[4][i], v1 = tp->w[5][i], v2 = tp->w[6][i], v3 = tp->w[7][i];
+            for (int k = 0; k < nch; k++) acc[k] += v0 * q00[k] + v1 * q01[k] + v2 * q10[k] + v3 * q11[k];
+        }
+        for (int k = 0; k < nch; k++) o[k] = acc[k];
+        for (int k = nch; k < p->nout; k++) o[k] = p->fill;
+    }
+}
+
+static void chunk_gather(const lookup_plan *p, const chunk_taps *tp, int count, float *out)
+{
+    if (p->nread == 1) chunk_gather_n(p, 1, tp, count, out);
+    else if (p->nread == 3) chunk_gather_n(p, 3, tp, count, out);
+    else chunk_gather_n(p, p->nread, tp, count, out);
+}
+
+/* Whether two plans' taps are the same: the same level sizes, wrap modes and
+ * filter widths (channels, fill and texels may differ). */
+static int same_taps(const lookup_plan *a, const lookup_plan *b)
+{
+    if (a->swrap != b->swrap || a->twrap != b->twrap || a->swidth != b->swidth || a->twidth != b->twidth ||
+        a->blur != b->blur || a->tex->nlevels != b->tex->nlevels)
+        return 0;
+    for (int l = 0; l < a->tex->nlevels; l++)
+        if (a->tex->levels[l].width != b->tex->levels[l].width || a->tex->levels[l].height != b->tex->levels[l].height)
+            return 0;
+    return 1;
+}
+
+static void fill_out(const lookup_plan *p, int count, float *out)
+{
+    for (size_t i = 0; i < (size_t)(count > 0 ? count : 0) * (size_t)p->nout; i++) out[i] = p->fill;
 }
 
 static void lookup_plan_run(const lookup_plan *plan, int count, const float *s, const float *t, const float *dsu,
@@ -229,10 +403,20 @@ static void lookup_plan_run(const lookup_plan *plan, int count, const float *s, 
     const lookup_plan local = *plan, *p = &local;
     size_t nout = (size_t)p->nout;
     if (!p->tex || !s || !t) {
-        for (size_t i = 0; i < (size_t)(count > 0 ? count : 0) * nout; i++) out[i] = p->fill;
+        fill_out(p, count, out);
         return;
     }
     int has_u = dsu && dtu, has_v = dsv && dtv;
+    if (!p->anisotropic) {
+        chunk_taps tp;
+        for (int first = 0; first < count; first += CHUNK) {
+            int n = count - first < CHUNK ? count - first : CHUNK;
+            chunk_taps_make(p, n, s + first, t + first, has_u ? dsu + first : NULL, has_u ? dtu + first : NULL,
+                            has_v ? dsv + first : NULL, has_v ? dtv + first : NULL, &tp);
+            chunk_gather(p, &tp, n, out + (size_t)first * nout);
+        }
+        return;
+    }
 #define LOOKUP_LOOP(N)                                                                                      \
     for (int i = 0; i < count; i++)                                                                         \
         lookup_one(p, N, s[i], t[i], has_u ? dsu[i] : 0.0f, has_u ? dtu[i] : 0.0f, has_v ? dsv[i] : 0.0f, \
@@ -280,36 +464,84 @@ void coil_texture_grid_footprint(const coil_shading_grid *grid, const float *s, 
                                  int n, float *dsu, float *dtu, float *dsv, float *dtv)
 {
     int nu = grid->nu, nv = grid->nv;
-    int topology = nu > 0 && nv > 0 && (long long)nu * nv >= grid->count;
+    if (!(nu > 0 && nv > 0 && (long long)nu * nv >= grid->count)) {
+        for (int k = 0; k < n; k++) dsu[k] = dtu[k] = dsv[k] = dtv[k] = 0.0f;
+        return;
+    }
+    /* The column and row are stepped, not divided out per point. */
+    int col = first % nu, row = first / nu;
     for (int k = 0; k < n; k++) {
         int i = first + k;
-        if (!topology) {
-            dsu[k] = dtu[k] = dsv[k] = dtv[k] = 0.0f;
-            continue;
-        }
-        int col = i % nu, row = i / nu;
         dsu[k] = grid_du(s, i, col, nu);
         dtu[k] = grid_du(t, i, col, nu);
         dsv[k] = grid_dv(s, i, row, nu, nv);
         dtv[k] = grid_dv(t, i, row, nu, nv);
+        if (++col == nu) {
+            col = 0;
+            row++;
+        }
+    }
+}
+
+/* Looks up every plan over the grid into outs[j]. Per chunk of points the
+ * footprint is taken once, and the taps once for all plans that share them
+ * (same level sizes, wrap modes and widths). */
+static void grid_run_plans(const lookup_plan *plans, float *const *outs, int nplans, const coil_shading_grid *grid,
+                           const float *s, const float *t)
+{
+    if (!grid || grid->count <= 0) return;
+    if (!s) s = grid->s;
+    if (!t) t = grid->t;
+    if (!s || !t) {
+        for (int j = 0; j < nplans; j++) fill_out(&plans[j], grid->count, outs[j]);
+        return;
+    }
+    float dsu[CHUNK], dtu[CHUNK], dsv[CHUNK], dtv[CHUNK];
+    chunk_taps tp;
+    for (int first = 0; first < grid->count; first += CHUNK) {
+        int n = grid->count - first < CHUNK ? grid->count - first : CHUNK;
+        coil_texture_grid_footprint(grid, s, t, first, n, dsu, dtu, dsv, dtv);
+        unsigned char done[COIL_TEXTURE_GRID_MAPS] = {0};
+        for (int j = 0; j < nplans; j++) {
+            const lookup_plan *p = &plans[j];
+            if (done[j]) continue;
+            if (!p->tex || p->anisotropic) {
+                lookup_plan_run(p, n, s + first, t + first, dsu, dtu, dsv, dtv,
+                                outs[j] + (size_t)first * (size_t)p->nout);
+                continue;
+            }
+            chunk_taps_make(p, n, s + first, t + first, dsu, dtu, dsv, dtv, &tp);
+            for (int k = j; k < nplans; k++) {
+                const lookup_plan *q = &plans[k];
+                if (done[k] || !q->tex || q->anisotropic || !same_taps(p, q)) continue;
+                chunk_gather(q, &tp, n, outs[k] + (size_t)first * (size_t)q->nout);
+                done[k] = 1;
+            }
+        }
     }
 }
 
 static void grid_run(const lookup_plan *p, const coil_shading_grid *grid, const float *s, const float *t,
                      float *out)
 {
-    if (!grid || grid->count <= 0) return;
-    if (!s) s = grid->s;
-    if (!t) t = grid->t;
-    if (!s || !t) {
-        lookup_plan_run(p, grid->count, NULL, NULL, NULL, NULL, NULL, NULL, out); /* the fill */
-        return;
-    }
-    float dsu[GRID_CHUNK], dtu[GRID_CHUNK], dsv[GRID_CHUNK], dtv[GRID_CHUNK];
-    for (int first = 0; first < grid->count; first += GRID_CHUNK) {
-        int n = grid->count - first < GRID_CHUNK ? grid->count - first : GRID_CHUNK;
-        coil_texture_grid_footprint(grid, s, t, first, n, dsu, dtu, dsv, dtv);
-        lookup_plan_run(p, n, s + first, t + first, dsu, dtu, dsv, dtv, out + (size_t)first * (size_t)p->nout);
+    grid_run_plans(p, &out, 1, grid, s, t);
+}
+
+void coil_texture_grid_maps(const coil_shading_grid *grid, const float *s, const float *t, int nmaps,
+                            const coil_texture_map *maps)
+{
+    if (!maps) return;
+    for (int first = 0; first < nmaps; first += COIL_TEXTURE_GRID_MAPS) {
+        int n = nmaps - first < COIL_TEXTURE_GRID_MAPS ? nmaps - first : COIL_TEXTURE_GRID_MAPS, used = 0;
+        lookup_plan plans[COIL_TEXTURE_GRID_MAPS];
+        float *outs[COIL_TEXTURE_GRID_MAPS];
+        for (int j = 0; j < n; j++) {
+            const coil_texture_map *m = &maps[first + j];
+            if (!m->out) continue;
+            plan_lookup(&plans[used], m->tex, m->opt, clamp_channels(m->opt ? m->opt->channels : 1));
+            outs[used++] = m->out;
+        }
+        grid_run_plans(plans, outs, used, grid, s, t);
     }
 }
 
