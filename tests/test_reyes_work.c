@@ -9,6 +9,7 @@
 
 #include "coil/coil.h"
 #include "hide/occlusion.h"
+#include "image/image.h"
 #include "reyes/grid.h"
 #include "reyes/patch.h"
 #include "scene/scene.h"
@@ -207,6 +208,82 @@ static void depth_maps_keep_what_interpolated_opacity_reaches(void **state)
     assert_true(level[0] < 0.5 * level[1]);
 }
 
+static coil_render_stats render_files(const char *text)
+{
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = load(ctx, text);
+    coil_render_settings s;
+    coil_render_settings_init(&s);
+    coil_render_stats st;
+    memset(&st, 0, sizeof st);
+    if (coil_render(ctx, scene, &s, &st) != COIL_OK) fail_msg("%s", coil_context_error(ctx));
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return st;
+}
+
+static long file_size(const char *path, unsigned char **data)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    *data = malloc((size_t)n);
+    assert_non_null(*data);
+    assert_int_equal(fread(*data, 1, (size_t)n, f), (size_t)n);
+    fclose(f);
+    return n;
+}
+
+/* Twenty cards of opacity 0.5 let through 2^-20 of what is behind them, under
+ * the compositing cutoff: an opaque card behind them is not shaded when no
+ * output stores depth, and the PNG is the same byte for byte as when an EXR
+ * beside it asks for depth (and gets the far card's, behind the layers). */
+static void transparent_layers_hide_what_is_behind_them(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/coil-reyes-work-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char layers[4096] = "";
+    size_t n = 0;
+    for (int k = 0; k < 20; k++)
+        n += (size_t)snprintf(layers + n, sizeof layers - n,
+                              "Polygon \"P\" [-2 -2 %d  2 -2 %d  2 2 %d  -2 2 %d]\n", 4 + k, 4 + k, 4 + k, 4 + k);
+    const char *fmt = "Format 32 32 1\nProjection \"perspective\" \"fov\" 40\nDisplay \"%s/a.png\" \"file\" \"rgba\"\n%s"
+                      "WorldBegin\nSurface \"constant\"\nColor [1 0.5 0.25]\nOpacity [0.5 0.5 0.5]\n%s"
+                      "Opacity [1 1 1]\nColor [0 0 1]\nPolygon \"P\" [-9 -9 40  9 -9 40  9 9 40  -9 9 40]\nWorldEnd\n";
+    char text[8192], extra[512], a[600], b[600];
+    snprintf(text, sizeof text, fmt, dir, "", layers);
+    coil_render_stats culled = render_files(text);
+    snprintf(a, sizeof a, "%s/a.png", dir);
+    snprintf(b, sizeof b, "%s/b.png", dir);
+    assert_int_equal(rename(a, b), 0);
+    snprintf(extra, sizeof extra, "Display \"+%s/a.exr\" \"openexr\" \"rgbaz\"\n", dir);
+    snprintf(text, sizeof text, fmt, dir, extra, layers);
+    coil_render_stats exact = render_files(text);
+    assert_true(culled.grids_occluded > exact.grids_occluded);
+    assert_true(culled.sample_hits < exact.sample_hits);
+    unsigned char *pa, *pb;
+    long na = file_size(a, &pa), nb = file_size(b, &pb);
+    assert_int_equal(na, nb);
+    assert_memory_equal(pa, pb, (size_t)na);
+    free(pa);
+    free(pb);
+    /* the depth written is the far card's, seen through the layers */
+    coil_context *ctx = coil_context_new();
+    coil_image img;
+    snprintf(a, sizeof a, "%s/a.exr", dir);
+    if (coil_image_read_exr(ctx, a, &img) != COIL_OK) fail_msg("%s", coil_context_error(ctx));
+    assert_near(img.z[16 * 32 + 16], 40.0, 0.01);
+    free(img.rgba);
+    free(img.z);
+    coil_context_free(ctx);
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 /* The test itself: every sample of the pixels a box touches must be nearer. */
 static void occlusion_asks_every_sample_the_box_touches(void **state)
 {
@@ -215,12 +292,12 @@ static void occlusion_asks_every_sample_the_box_touches(void **state)
     assert_true(coil_samples_init(&b, 2, 2, 8, 8, 1, 1e-3f, 1e3f));
     coil_samples_begin(&b, 10, 20, 8, 8);
     assert_false(coil_samples_occluded(&b, 12.0f, 22.0f, 14.5f, 23.5f, 5.0f)); /* nothing there yet */
-    for (int s = 0; s < b.nsamples; s++) b.zopaque[s] = 2.0f;
+    for (int s = 0; s < b.nsamples; s++) b.zcull[s] = 2.0f;
     assert_true(coil_samples_occluded(&b, 12.0f, 22.0f, 14.5f, 23.5f, 5.0f));
     assert_true(coil_samples_occluded(&b, 12.0f, 22.0f, 14.5f, 23.5f, 2.0f)); /* as the hider: not nearer */
     assert_false(coil_samples_occluded(&b, 12.0f, 22.0f, 14.5f, 23.5f, 1.5f));
     /* one far sample in the last pixel the box reaches (x 14, y 23) */
-    b.zopaque[((23 - 20) * 8 + (14 - 10)) * 4 + 3] = 9.0f;
+    b.zcull[((23 - 20) * 8 + (14 - 10)) * 4 + 3] = 9.0f;
     assert_false(coil_samples_occluded(&b, 12.0f, 22.0f, 14.5f, 23.5f, 5.0f));
     /* a box ending a rounding step short of pixel 14 still asks it */
     assert_false(coil_samples_occluded(&b, 12.0f, 22.0f, 13.9999f, 23.5f, 5.0f));
@@ -239,6 +316,7 @@ int main(void)
         cmocka_unit_test(a_quad_face_covers_its_area),
         cmocka_unit_test(hidden_grids_are_not_shaded),
         cmocka_unit_test(depth_maps_keep_what_interpolated_opacity_reaches),
+        cmocka_unit_test(transparent_layers_hide_what_is_behind_them),
         cmocka_unit_test(occlusion_asks_every_sample_the_box_touches),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

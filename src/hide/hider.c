@@ -60,6 +60,9 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->sx = coil_calloc(n + CHUNK - 1, sizeof(float));
     b->sy = coil_calloc(n + CHUNK - 1, sizeof(float));
     b->zopaque = coil_calloc(n + CHUNK - 1, sizeof(float));
+    b->zcull = coil_calloc(n + CHUNK - 1, sizeof(float));
+    b->tprod = coil_alloc(n, sizeof(float));
+    b->zfar = coil_alloc(n, sizeof(float));
     b->copaque = coil_alloc(n, sizeof(coil_color));
     b->head = coil_alloc(n, sizeof(int));
     b->rr = coil_alloc(n, sizeof(float));
@@ -71,7 +74,7 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->frags = coil_alloc(b->frags_cap, sizeof(coil_fragment));
     b->sort_cap = 64;
     b->sort_scratch = coil_alloc(b->sort_cap, sizeof(coil_fragment));
-    if (!b->sx || !b->sy || !b->zopaque || !b->copaque || !b->head || !b->rr || !b->rg || !b->rb || !b->ra || !b->pixel_used || !b->frags ||
+    if (!b->sx || !b->sy || !b->zopaque || !b->zcull || !b->tprod || !b->zfar || !b->copaque || !b->head || !b->rr || !b->rg || !b->rb || !b->ra || !b->pixel_used || !b->frags ||
         !b->sort_scratch) {
         coil_samples_free(b);
         return 0;
@@ -96,7 +99,7 @@ void coil_samples_free(coil_sample_buffer *b)
     free(b->fwx);
     free(b->pixel_used);
     free(b->fwy);
-    free(b->sx); free(b->sy); free(b->zopaque); free(b->copaque); free(b->head);
+    free(b->sx); free(b->sy); free(b->zopaque); free(b->zcull); free(b->tprod); free(b->zfar); free(b->copaque); free(b->head);
     free(b->rr); free(b->rg); free(b->rb); free(b->ra); free(b->frags); free(b->sort_scratch);
     memset(b, 0, sizeof *b);
 }
@@ -112,6 +115,9 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
     b->hits = 0;
     for (int s = 0; s < b->nsamples; s++) {
         b->zopaque[s] = INFINITY;
+        b->zcull[s] = INFINITY;
+        b->tprod[s] = 1.0f;
+        b->zfar[s] = -INFINITY;
         b->head[s] = -1;
     }
     if (b->zsecond)
@@ -215,11 +221,12 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
             return;
         }
         b->zopaque[s] = z;
+        if (z < b->zcull[s]) b->zcull[s] = z;
         b->copaque[s] = c;
         b->hits++;
         return;
     }
-    if (!b->keep_transparent || !(z < b->zopaque[s])) return;
+    if (!b->keep_transparent || !(z < b->zcull[s])) return;
     if ((size_t)b->nfrags == b->frags_cap && !grow_fragments(b)) return; /* out of memory: drop the fragment */
     coil_fragment *f = &b->frags[b->nfrags];
     f->z = z;
@@ -228,6 +235,15 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
     f->next = b->head[s];
     b->head[s] = b->nfrags++;
     b->hits++;
+    if (!b->cull_transparent) return;
+    /* Each channel's transmittance is at most the product of the largest;
+     * half the cutoff covers the product's rounding in another order. */
+    b->tprod[s] *= coil_maxf(1.0f - o.r, coil_maxf(1.0f - o.g, 1.0f - o.b));
+    if (z > b->zfar[s]) b->zfar[s] = z;
+    if (b->tprod[s] < 0.5f * b->opaque_transmittance) {
+        float past = nextafterf(b->zfar[s], INFINITY);
+        if (past < b->zcull[s]) b->zcull[s] = past;
+    }
 }
 
 void coil_samples_store(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
@@ -565,7 +581,7 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(qb->miny * fys)));
     int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(qb->maxy * fys)));
     if (X0 > X1) return;
-    qs.zlimit = b->zsecond ? b->zsecond : b->zopaque;
+    qs.zlimit = b->zsecond ? b->zsecond : b->zcull;
     const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
     /* A narrow bound is cheaper to scan whole than to clip row by row. */
     const int clip_rows = X1 - X0 >= 2 * xs;

@@ -52,6 +52,17 @@ typedef struct coil_sample_buffer {
     float opaque_threshold;
     int keep_transparent;
     float *zsecond;
+    /* The depth beyond which nothing can change a sample, tested before
+     * anything is stored or shaded: its opaque depth, and with
+     * cull_transparent set, once the transparent fragments stored so far
+     * let through less than half of opaque_transmittance in every channel,
+     * just past the farthest of them (the resolve stops before it, whatever
+     * comes nearer later). That leaves the nearest opaque depth (zopaque,
+     * the pixels' z) unknown behind such samples, so it is for passes whose
+     * depth nobody reads. tprod and zfar: the stored fragments' product of
+     * their largest transmittance and their farthest depth. */
+    float *zcull, *tprod, *zfar;
+    int cull_transparent;
     /* Compositing stops once a sample lets through less than this in every
      * channel (COIL_OPAQUE_TRANSMITTANCE; 0 composites every fragment). */
     float opaque_transmittance;

@@ -22,7 +22,7 @@ int coil_samples_occluded(const coil_sample_buffer *b, float minx, float miny, f
     if (!pixel_span(minx, maxx, b->px0, b->px0 + b->pw, &x0, &x1) ||
         !pixel_span(miny, maxy, b->py0, b->py0 + b->ph, &y0, &y1))
         return 0;
-    const float *limit = b->zsecond ? b->zsecond : b->zopaque;
+    const float *limit = b->zsecond ? b->zsecond : b->zcull;
     const int spp = b->spp, run = (x1 - x0 + 1) * spp;
     for (int y = y0; y <= y1; y++) {
         const float *z = limit + ((size_t)(y - b->py0) * (size_t)b->pw + (size_t)(x0 - b->px0)) * (size_t)spp;

@@ -10,10 +10,11 @@
 #include "hide/hider.h"
 
 /* 1 when every sample of the pixels that the raster box [minx, maxx] x
- * [miny, maxy] touches, clipped to the buffer's region, holds a depth at or
- * nearer than zmin (the second-nearest opaque depth for midpoint maps, the
- * nearest otherwise). 0 when any does not, or the box misses the region or
- * is not a number. */
+ * [miny, maxy] touches, clipped to the buffer's region, has its culling
+ * depth at or nearer than zmin (the second-nearest opaque depth for
+ * midpoint maps, else zcull: the nearest opaque depth, or where
+ * transparent layers already hide the rest). 0 when any does not, or the
+ * box misses the region or is not a number. */
 int coil_samples_occluded(const coil_sample_buffer *b, float minx, float miny, float maxx, float maxy, float zmin);
 
 #endif

@@ -141,6 +141,7 @@ typedef struct job {
     const coil_display *aov;    /* an output variable's pass (shade/aov.c), or NULL: colour */
     int aov_sink;               /* its sink in the outputs */
     coil_frame_tile tile;       /* image passes of a farm tile (render/tiles.c) */
+    int cull_transparent;       /* samples stop taking what transparent layers hide (hide/hider.h) */
 } job;
 
 typedef struct worker {
@@ -437,6 +438,7 @@ static int worker_init(worker *w, job *j)
         !coil_samples_depth_mode(&w->samples, j->map->opaque_threshold, j->map->keep_transparent, j->midpoint))
         return 0;
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
+    w->samples.cull_transparent = j->cull_transparent;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
     w->env.textures = j->ctx->textures;
@@ -731,16 +733,33 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
 
 /* Runs a set-up job on nthreads workers. In image passes this thread hands
  * finished strips to `out`, top to bottom. */
+/* Whether samples may stop taking surfaces behind transparent layers that
+ * already hide them (hide/hider.h: the colour is the same, but the nearest
+ * opaque depth behind them is not found). Only in image passes of the
+ * stochastic hider whose depth nothing reads: no output of the pass stores
+ * z and no in-memory image is asked for. (Blended curves test the depth;
+ * maps never keep or keep all transparent fragments.) */
+static int depth_unread(const job *j, const outputs *out)
+{
+    if (j->mode != JOB_IMAGE || j->hider != COIL_HIDER_HIDDEN || j->midpoint || !out || out->image) return 0;
+    for (int i = 0; i < out->n; i++) {
+        const coil_display *d = &out->displays[i];
+        if (j->aov ? i != j->aov_sink : d->aov != COIL_AOV_NONE) continue; /* another pass's */
+        if (d->zfile || (d->channels & COIL_CHANNEL_Z)) return 0;
+    }
+    return 1;
+}
+
 static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out,
                            const coil_render_settings *settings, coil_render_stats *stats)
 {
     if (nthreads > j->nbuckets) nthreads = j->nbuckets > 0 ? j->nbuckets : 1;
     /* Each worker holds a sample buffer for a bucket and its filter margin
-     * (hider.c: about 48 bytes a sample) and grid-sized shading arrays
+     * (hider.c: about 60 bytes a sample) and grid-sized shading arrays
      * (grid.c, env.c: about 400 bytes a point). Big buckets times many
      * samples can exceed the limit: use fewer threads, or refuse. */
     double per_worker = (double)(j->bucket_size + 2 * j->filter.radius_x) *
-                            (double)(j->bucket_size + 2 * j->filter.radius_y) * (double)j->xs * (double)j->ys * 48.0 +
+                            (double)(j->bucket_size + 2 * j->filter.radius_y) * (double)j->xs * (double)j->ys * 60.0 +
                         (double)j->grid_size * 400.0;
     coil_status lim = coil_check_memory(ctx, per_worker, "a render thread (its sample and grid buffers)");
     if (lim != COIL_OK) return lim;
@@ -752,6 +771,7 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     }
     /* Blend fragments (hide/blend.h) may take half of each worker's share. */
     j->blend_max_bytes = ctx->memory_limit / (size_t)nthreads / 2;
+    j->cull_transparent = depth_unread(j, out);
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
     coil_status st = COIL_OK;
