@@ -274,6 +274,7 @@ static void map_files_hold_the_generated_pixels(void **state)
     char err[512];
     coil_context *ctx = coil_context_new();
     assert_non_null(ctx);
+    coil_context_set_threads(ctx, 2); /* layers sliced two at a time: a batch of 2, then 1 */
     assert_int_equal(coil_curly_maps_write(ctx, "test_curly_maps", &p, 3, err, sizeof err), COIL_OK);
     coil_curly_tile tile;
     assert_int_equal(coil_curly_tile_build(&p, (size_t)1 << 30, &tile, err, sizeof err), COIL_OK);

@@ -5,6 +5,7 @@
 #include <string.h>
 #include "coil/shader.h"
 #include "hair/layers.h"
+#include "hair/parallel.h"
 #include "image/image.h"
 #include "util/mem.h"
 
@@ -19,10 +20,29 @@ int coil_curly_map_name(char *buf, size_t size, const char *prefix, coil_curly_m
 typedef coil_status (*layer_fn)(void *user, int k, int res, const float *opacity, const float *tangent, char *err,
                                 size_t errlen);
 
-/* Checks, builds the tile and slices it at k / n for every layer. The
- * maps' memory (with a third more for mip-map pyramids) must fit. */
-static coil_status each_layer(const coil_curly_params *p, int nlayers, size_t memory_limit, layer_fn fn, void *user,
-                              char *err, size_t errlen)
+/* Layers first .. first + count - 1 sliced side by side, layer first + i
+ * into buffer i: slices only read the tile, so any thread count gives the
+ * same pixels. */
+typedef struct slice_job {
+    const coil_curly_tile *tile;
+    int first, nlayers;
+    float **opacity, **tangent;
+} slice_job;
+
+static int slice_some(void *user, int begin, int end)
+{
+    const slice_job *job = user;
+    for (int i = begin; i < end; i++)
+        coil_curly_slice(job->tile, (float)(job->first + i) / (float)job->nlayers, job->opacity[i], job->tangent[i]);
+    return 1;
+}
+
+/* Checks, builds the tile and slices it at k / n for every layer, a batch
+ * of `threads` layers at a time, handing them to fn in order. The maps'
+ * memory (with a third more for mip-map pyramids) and the batch's buffers
+ * must fit. */
+static coil_status each_layer(const coil_curly_params *p, int nlayers, size_t memory_limit, int threads, layer_fn fn,
+                              void *user, char *err, size_t errlen)
 {
     if (nlayers < 1 || nlayers > COIL_HAIR_LAYERS_MAX) {
         snprintf(err, errlen, "%d layers: the count must be from 1 to %d", nlayers, COIL_HAIR_LAYERS_MAX);
@@ -30,8 +50,13 @@ static coil_status each_layer(const coil_curly_params *p, int nlayers, size_t me
     }
     coil_status st = coil_curly_params_check(p, err, errlen);
     if (st != COIL_OK) return st;
+    size_t npix = (size_t)p->resolution * (size_t)p->resolution;
+    int batch = coil_hair_thread_count(threads);
+    if (batch > nlayers) batch = nlayers;
+    if (batch > 64) batch = 64;
     size_t bytes = coil_curly_maps_bytes(p, nlayers);
-    if (bytes == 0 || bytes > memory_limit / 4 * 3) {
+    double buffers = (double)batch * (double)npix * 4.0 * sizeof(float);
+    if (bytes == 0 || (double)bytes + buffers > (double)(memory_limit / 4 * 3)) {
         snprintf(err, errlen, "the curly maps of %d layers at %dx%d are over the memory limit of %zu bytes", nlayers,
                  p->resolution, p->resolution, memory_limit);
         return COIL_ERROR_LIMIT;
@@ -46,18 +71,25 @@ static coil_status each_layer(const coil_curly_params *p, int nlayers, size_t me
     coil_curly_tile tile;
     st = coil_curly_tile_build(p, memory_limit, &tile, err, errlen);
     if (st != COIL_OK) return st;
-    size_t npix = (size_t)p->resolution * (size_t)p->resolution;
-    float *opacity = coil_alloc(npix, sizeof *opacity), *tangent = coil_alloc(npix, 3 * sizeof *tangent);
-    if (!opacity || !tangent) {
-        snprintf(err, errlen, "out of memory for the curly maps");
-        st = COIL_ERROR_NOMEM;
+    float *opacity[64] = {0}, *tangent[64] = {0};
+    for (int i = 0; i < batch && st == COIL_OK; i++) {
+        opacity[i] = coil_alloc(npix, sizeof **opacity);
+        tangent[i] = coil_alloc(npix, 3 * sizeof **tangent);
+        if (!opacity[i] || !tangent[i]) {
+            snprintf(err, errlen, "out of memory for the curly maps");
+            st = COIL_ERROR_NOMEM;
+        }
     }
-    for (int k = 1; k <= nlayers && st == COIL_OK; k++) {
-        coil_curly_slice(&tile, (float)k / (float)nlayers, opacity, tangent);
-        st = fn(user, k, p->resolution, opacity, tangent, err, errlen);
+    for (int first = 1; first <= nlayers && st == COIL_OK; first += batch) {
+        int count = nlayers - first + 1 < batch ? nlayers - first + 1 : batch;
+        slice_job job = {&tile, first, nlayers, opacity, tangent};
+        (void)coil_hair_parallel(count, batch, 1, slice_some, &job); /* slices cannot fail */
+        for (int i = 0; i < count && st == COIL_OK; i++) st = fn(user, first + i, p->resolution, opacity[i], tangent[i], err, errlen);
     }
-    free(opacity);
-    free(tangent);
+    for (int i = 0; i < batch; i++) {
+        free(opacity[i]);
+        free(tangent[i]);
+    }
     coil_curly_tile_free(&tile);
     return st;
 }
@@ -92,7 +124,8 @@ coil_status coil_curly_maps_register(coil_context *ctx, const char *prefix, cons
                                      int nlayers, char *err, size_t errlen)
 {
     register_job job = {ctx, prefix};
-    return each_layer(params, nlayers, coil_context_memory_limit(ctx), register_layer, &job, err, errlen);
+    return each_layer(params, nlayers, coil_context_memory_limit(ctx), coil_context_threads(ctx), register_layer, &job,
+                      err, errlen);
 }
 
 typedef struct write_job {
@@ -163,7 +196,8 @@ coil_status coil_curly_maps_write(coil_context *ctx, const char *prefix, const c
         snprintf(err, errlen, "out of memory for the curly maps");
         return COIL_ERROR_NOMEM;
     }
-    st = each_layer(params, nlayers, coil_context_memory_limit(ctx), write_layer, &job, err, errlen);
+    st = each_layer(params, nlayers, coil_context_memory_limit(ctx), coil_context_threads(ctx), write_layer, &job, err,
+                    errlen);
     free(job.rgba);
     return st;
 }
