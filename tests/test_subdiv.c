@@ -388,6 +388,33 @@ static void test_unknown_tag_warns_once(void **state)
     assert_int_equal(meshes, 1);
 }
 
+/* Topology OpenSubdiv's limit surfaces are not given is skipped with a
+ * warning, and the meshes around it still load: a fold (faces 0 and 3
+ * share two edges) with creases read uninitialised memory in the library,
+ * faces running the same way along an edge, and an edge of three faces. */
+static void test_unsupported_topology_is_skipped(void **state)
+{
+    (void)state;
+    const char *good = "SubdivisionMesh \"catmull-clark\" [4] [0 1 2 3] [\"interpolateboundary\"] [0 0] [] [] "
+                       "\"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\n";
+    const char *bad[3] = {
+        "SubdivisionMesh \"catmull-clark\" [4 4 4] [0 1 2 3  1 0 4 5  3 2 1 8] [\"interpolateboundary\" \"crease\"] "
+        "[0 0 2 1] [0 1] [3] \"P\" [0 0 0  1 0 0  1 1 0  0 1 0  0 -1 0  1 -1 0  0 0 1  1 0 1  0.5 0.5 0.5]\n",
+        "SubdivisionMesh \"catmull-clark\" [4 4] [0 1 2 3  0 1 4 5] [\"interpolateboundary\"] [0 0] [] [] "
+        "\"P\" [0 0 0  1 0 0  1 1 0  0 1 0  1 -1 0  0 -1 0]\n",
+        "SubdivisionMesh \"catmull-clark\" [4 4 4] [0 1 2 3  1 0 4 5  0 1 6 7] [\"interpolateboundary\"] [0 0] [] [] "
+        "\"P\" [0 0 0  1 0 0  1 1 0  0 1 0  0 -1 0  1 -1 0  1 0 1  0 0 1]\n",
+    };
+    const char *why[3] = {"share more than one edge", "run the same way along the edge", "is in 3 faces"};
+    for (int k = 0; k < 3; k++) {
+        char text[2048];
+        snprintf(text, sizeof text, "WorldBegin\n%s%s%sWorldEnd\n", good, bad[k], good);
+        int meshes;
+        assert_int_equal(load_counting(text, why[k], &meshes), 1);
+        assert_int_equal(meshes, 2);
+    }
+}
+
 static void test_hierarchical_mesh(void **state)
 {
     (void)state;
@@ -408,6 +435,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_smooth_cube_inside),
+        cmocka_unit_test(test_unsupported_topology_is_skipped),
         cmocka_unit_test(test_sharp_cube_is_the_cube),
         cmocka_unit_test(test_corner_stays),
         cmocka_unit_test(test_flat_grid_stays_flat),

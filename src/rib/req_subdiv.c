@@ -222,6 +222,80 @@ static coil_status check_crease_edges(coil_parser *p, const coil_request *req, c
     return st;
 }
 
+/* One side of a face's edge, for the topology check. */
+typedef struct edge_side {
+    uint64_t key;               /* the edge (edge_key) */
+    int face, forward;          /* forward: drawn from the smaller point */
+} edge_side;
+
+static int compare_sides(const void *a, const void *b)
+{
+    const edge_side *x = a, *y = b;
+    if (x->key != y->key) return x->key < y->key ? -1 : 1;
+    return (x->face > y->face) - (x->face < y->face);
+}
+
+static int compare_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* What OpenSubdiv's limit surfaces (Bfr) are not given: an edge of more
+ * than two faces, one drawn twice the same way round (faces that disagree
+ * on which side is out), or two faces sharing more than one edge (a fold;
+ * its irregular patches read uninitialised memory inside the library).
+ * Writes what it found into why and returns 1. */
+static int unsupported_topology(const coil_arg *nv, const coil_arg *vi, char *why, size_t len, int *oom)
+{
+    *oom = 0;
+    size_t n = (size_t)vi->count;
+    edge_side *sides = coil_alloc(n + 1, sizeof *sides);
+    uint64_t *pairs = coil_alloc(n + 1, sizeof *pairs);
+    if (!sides || !pairs) {
+        free(sides);
+        free(pairs);
+        *oom = 1;
+        return 0;
+    }
+    for (int f = 0, c = 0; f < nv->count; c += nv->ints[f], f++)
+        for (int k = 0; k < nv->ints[f]; k++) {
+            int a = vi->ints[c + k], b = vi->ints[c + (k + 1) % nv->ints[f]];
+            sides[c + k] = (edge_side){edge_key(a, b), f, a < b};
+        }
+    qsort(sides, n, sizeof *sides, compare_sides);
+    int found = 0;
+    size_t npairs = 0;
+    for (size_t i = 0; i < n && !found;) {
+        size_t j = i;
+        while (j < n && sides[j].key == sides[i].key) j++;
+        unsigned a = (unsigned)(sides[i].key >> 32), b = (unsigned)(sides[i].key & 0xffffffffu);
+        if (j - i > 2) {
+            snprintf(why, len, "the edge of points %u and %u is in %zu faces", a, b, j - i);
+            found = 1;
+        } else if (j - i == 2 && sides[i].forward == sides[i + 1].forward) {
+            snprintf(why, len, "faces %d and %d run the same way along the edge of points %u and %u", sides[i].face,
+                     sides[i + 1].face, a, b);
+            found = 1;
+        } else if (j - i == 2) {
+            pairs[npairs++] = (uint64_t)(uint32_t)sides[i].face << 32 | (uint32_t)sides[i + 1].face;
+        }
+        i = j;
+    }
+    if (!found) {
+        qsort(pairs, npairs, sizeof *pairs, compare_u64);
+        for (size_t i = 1; i < npairs && !found; i++)
+            if (pairs[i] == pairs[i - 1]) {
+                snprintf(why, len, "faces %u and %u share more than one edge", (unsigned)(pairs[i] >> 32),
+                         (unsigned)(pairs[i] & 0xffffffffu));
+                found = 1;
+            }
+    }
+    free(sides);
+    free(pairs);
+    return found;
+}
+
 /* A primitive variable and where it goes: vertex-class data follows the limit
  * surface, varying data the face linearly, and face-varying, uniform and
  * constant data (spread over each face's corners) bilinearly per face. */
@@ -423,6 +497,13 @@ coil_status coil_req_subdivision_mesh(coil_parser *p, const coil_request *req)
     int64_t ncorners = 0;
     st = check_faces(p, req, sch == COIL_SUBDIV_LOOP, npoints, &ncorners);
     if (st != COIL_OK) return st;
+    char why[160];
+    int oom;
+    if (unsupported_topology(nv, &req->args[ARG_VERTICES], why, sizeof why, &oom)) {
+        coil_rib_warn(p, req->line, req->col, "SubdivisionMesh: %s, which coil cannot subdivide; skipped", why);
+        return COIL_OK;
+    }
+    if (oom) return coil_req_error(p, req, COIL_ERROR_NOMEM, "out of memory");
     subdiv_tags tags;
     st = read_tags(p, req, npoints, nv->count, &tags);
     if (st != COIL_OK) return st;
