@@ -145,6 +145,25 @@ static void shadow_lookup_outside_the_map(void **state)
     coil_context_free(ctx);
 }
 
+/* fuzz_scene: subdivision meshes with a fold (two faces sharing two edges)
+ * and faces running the same way along an edge, with creases and
+ * "interpolateboundary": OpenSubdiv's irregular patches read uninitialised
+ * memory on them and a later mesh crashed. They are skipped with a
+ * warning now; the file then stops at its own syntax error. */
+static void folded_subdivision_meshes_are_skipped(void **state)
+{
+    (void)state;
+    char path[4096];
+    data_path(path, sizeof path, "regressions/scene_subdiv_fold.rib");
+    coil_context *ctx = coil_context_new();
+    coil_context_set_warning_handler(ctx, silent, NULL);
+    coil_scene *scene = NULL;
+    assert_int_equal(coil_scene_load_file(ctx, path, &scene), COIL_ERROR_INPUT);
+    assert_non_null(strstr(coil_context_error(ctx), "scene_subdiv_fold.rib:11:"));
+    assert_null(scene);
+    coil_context_free(ctx);
+}
+
 /* fuzz_exr: an EXR whose first channel is one coil does not read (a name
  * sorting after "R") crashed inside OpenEXRCore 3.1's unpacker, which
  * wrote through the NULL pointer meant to skip it. Unused channels are now
@@ -350,6 +369,7 @@ int main(void)
         cmocka_unit_test(camera_inside_geometry_finishes),
         cmocka_unit_test(shadow_lookup_outside_the_map),
         cmocka_unit_test(exr_with_unused_first_channel_reads),
+        cmocka_unit_test(folded_subdivision_meshes_are_skipped),
         cmocka_unit_test(tiny_files_claiming_huge_images_are_refused),
         cmocka_unit_test(unreadable_files_fail_with_their_name),
         cmocka_unit_test(foreign_rib_loads_warns_once_and_renders),
