@@ -245,15 +245,13 @@ static void bench_hair(bench_run *r)
 
 /* ---- the frame-filling hair workload (issue 13) ------------------------ */
 
-static coil_scene *load_hair_scene(coil_context *ctx, const hair_scene *h)
+static coil_scene *load_hair_scene(coil_context *ctx, const char *text)
 {
-    char *text = hair_workload_text(h);
     coil_scene *scene = NULL;
     if (!text || coil_scene_load_string(ctx, text, "frame-workload", NULL, &scene) != COIL_OK) {
-        fprintf(stderr, "coil-bench: frame workload: %s\n", coil_context_error(ctx));
+        fprintf(stderr, "coil-bench: frame workload: %s\n", text ? coil_context_error(ctx) : "out of memory");
         exit(1);
     }
-    free(text);
     return scene;
 }
 
@@ -271,9 +269,12 @@ static double frame_time(const hair_scene *h, int threads, int cpu, coil_render_
 {
     coil_context *ctx = bench_context();
     coil_context_set_threads(ctx, threads);
+    /* the scene file's text is made first: loading is reading it, as coil render does */
+    char *text = hair_workload_text(h);
     double t0 = bench_now(), c0 = cpu_now();
-    coil_scene *scene = load_hair_scene(ctx, h);
+    coil_scene *scene = load_hair_scene(ctx, text);
     double t1 = bench_now(), c1 = cpu_now();
+    free(text);
     coil_render_stats st = render_once(ctx, scene, threads);
     double c2 = cpu_now();
     if (out) *out = st;
