@@ -236,52 +236,76 @@ static long file_size(const char *path, unsigned char **data)
     return n;
 }
 
-/* Twenty cards of opacity 0.5 let through 2^-20 of what is behind them, under
- * the compositing cutoff: an opaque card behind them is not shaded when no
- * output stores depth, and the PNG is the same byte for byte as when an EXR
- * beside it asks for depth (and gets the far card's, behind the layers). */
-static void transparent_layers_hide_what_is_behind_them(void **state)
+/* `count` cards of opacity `opacity` in front of an opaque card, rendered to
+ * a PNG alone and with an EXR beside it that asks for depth (so nothing is
+ * culled): the PNGs must be the same byte for byte. Returns the two renders'
+ * stats; *far_z is the EXR's depth at the centre. */
+static void layered_cards(int count, const char *opacity, coil_render_stats *culled, coil_render_stats *exact,
+                          double *far_z)
 {
-    (void)state;
     char dir[] = "/tmp/coil-reyes-work-XXXXXX";
     assert_non_null(mkdtemp(dir));
     char layers[4096] = "";
     size_t n = 0;
-    for (int k = 0; k < 20; k++)
+    for (int k = 0; k < count; k++)
         n += (size_t)snprintf(layers + n, sizeof layers - n,
                               "Polygon \"P\" [-2 -2 %d  2 -2 %d  2 2 %d  -2 2 %d]\n", 4 + k, 4 + k, 4 + k, 4 + k);
     const char *fmt = "Format 32 32 1\nProjection \"perspective\" \"fov\" 40\nDisplay \"%s/a.png\" \"file\" \"rgba\"\n%s"
-                      "WorldBegin\nSurface \"constant\"\nColor [1 0.5 0.25]\nOpacity [0.5 0.5 0.5]\n%s"
+                      "WorldBegin\nSurface \"constant\"\nColor [1 0.5 0.25]\nOpacity [%s]\n%s"
                       "Opacity [1 1 1]\nColor [0 0 1]\nPolygon \"P\" [-9 -9 40  9 -9 40  9 9 40  -9 9 40]\nWorldEnd\n";
     char text[8192], extra[512], a[600], b[600];
-    snprintf(text, sizeof text, fmt, dir, "", layers);
-    coil_render_stats culled = render_files(text);
+    snprintf(text, sizeof text, fmt, dir, "", opacity, layers);
+    *culled = render_files(text);
     snprintf(a, sizeof a, "%s/a.png", dir);
     snprintf(b, sizeof b, "%s/b.png", dir);
     assert_int_equal(rename(a, b), 0);
     snprintf(extra, sizeof extra, "Display \"+%s/a.exr\" \"openexr\" \"rgbaz\"\n", dir);
-    snprintf(text, sizeof text, fmt, dir, extra, layers);
-    coil_render_stats exact = render_files(text);
-    assert_true(culled.grids_occluded > exact.grids_occluded);
-    assert_true(culled.sample_hits < exact.sample_hits);
+    snprintf(text, sizeof text, fmt, dir, extra, opacity, layers);
+    *exact = render_files(text);
     unsigned char *pa, *pb;
     long na = file_size(a, &pa), nb = file_size(b, &pb);
     assert_int_equal(na, nb);
     assert_memory_equal(pa, pb, (size_t)na);
     free(pa);
     free(pb);
-    /* the depth written is the far card's, seen through the layers */
     coil_context *ctx = coil_context_new();
     coil_image img;
     snprintf(a, sizeof a, "%s/a.exr", dir);
     if (coil_image_read_exr(ctx, a, &img) != COIL_OK) fail_msg("%s", coil_context_error(ctx));
-    assert_near(img.z[16 * 32 + 16], 40.0, 0.01);
+    *far_z = img.z[16 * 32 + 16];
     free(img.rgba);
     free(img.z);
     coil_context_free(ctx);
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     assert_int_equal(system(cmd), 0);
+}
+
+/* Twenty cards of opacity 0.5 let through 2^-20 of what is behind them,
+ * under the compositing cutoff: the opaque card behind them is not shaded
+ * when no output stores depth, the PNG is the same, and the EXR that asks
+ * for depth gets the far card's, behind the layers. */
+static void transparent_layers_hide_what_is_behind_them(void **state)
+{
+    (void)state;
+    coil_render_stats culled, exact;
+    double z;
+    layered_cards(20, "0.5 0.5 0.5", &culled, &exact, &z);
+    assert_true(culled.grids_occluded > exact.grids_occluded);
+    assert_true(culled.sample_hits < exact.sample_hits);
+    assert_near(z, 40.0, 0.01);
+}
+
+/* Opacity over 1 in a channel lets (1 - o)^n grow again: six cards of
+ * (1.5, 0.95, 0.95) pass 0.05^6 by their largest channel but 0.5^6 in red,
+ * so nothing may be culled behind them. */
+static void opacity_outside_one_culls_nothing(void **state)
+{
+    (void)state;
+    coil_render_stats culled, exact;
+    double z;
+    layered_cards(6, "1.5 0.95 0.95", &culled, &exact, &z);
+    assert_int_equal(culled.sample_hits, exact.sample_hits);
 }
 
 /* The test itself: every sample of the pixels a box touches must be nearer. */
@@ -317,6 +341,7 @@ int main(void)
         cmocka_unit_test(hidden_grids_are_not_shaded),
         cmocka_unit_test(depth_maps_keep_what_interpolated_opacity_reaches),
         cmocka_unit_test(transparent_layers_hide_what_is_behind_them),
+        cmocka_unit_test(opacity_outside_one_culls_nothing),
         cmocka_unit_test(occlusion_asks_every_sample_the_box_touches),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

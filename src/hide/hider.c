@@ -237,8 +237,13 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
     b->hits++;
     if (!b->cull_transparent) return;
     /* Each channel's transmittance is at most the product of the largest;
-     * half the cutoff covers the product's rounding in another order. */
-    b->tprod[s] *= coil_maxf(1.0f - o.r, coil_maxf(1.0f - o.g, 1.0f - o.b));
+     * half the cutoff covers the product's rounding in another order. An
+     * opacity outside 0..1 breaks that bound (a negative factor squared
+     * can grow), so such a sample is never culled. */
+    if (o.r >= 0.0f && o.r <= 1.0f && o.g >= 0.0f && o.g <= 1.0f && o.b >= 0.0f && o.b <= 1.0f)
+        b->tprod[s] *= coil_maxf(1.0f - o.r, coil_maxf(1.0f - o.g, 1.0f - o.b));
+    else
+        b->tprod[s] = INFINITY;
     if (z > b->zfar[s]) b->zfar[s] = z;
     if (b->tprod[s] < 0.5f * b->opaque_transmittance) {
         float past = nextafterf(b->zfar[s], INFINITY);
