@@ -104,6 +104,11 @@ void coil_samples_resolve(coil_sample_buffer *b);
 void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                          int x0, int y0, int w, int h, float *rgba, float *z, int stride);
 
+/* The depth of pixel (x, y): the nearest opaque depth among its own
+ * samples, or with a midpoint buffer (zsecond) Woo's midpoint between the
+ * two nearest surfaces, as zfiles and shadow maps store it. */
+float coil_samples_pixel_depth(const coil_sample_buffer *b, int x, int y);
+
 /* The position of sample k of pixel (x, y): stratified jitter. */
 void coil_sample_position(uint64_t seed, int x, int y, int xs, int ys, int k, float *sx, float *sy);
 

@@ -23,6 +23,7 @@
 #include "hide/occlusion.h"
 #include "image/image.h"
 #include "raytrace/raytrace.h"
+#include "render/buckets.h"
 #include "render/raytrace_hider.h"
 #include "render/outputs.h"
 #include "render/render.h"
@@ -40,58 +41,6 @@ void coil_render_settings_init(coil_render_settings *s)
 {
     memset(s, 0, sizeof *s);
     s->write_files = 1;
-}
-
-/* ---- set-up: top-level patches and bucket lists ------------------------ */
-
-/* A primitive's top-level patches: its elements, or a mesh's faces (a quad
- * of two triangles is diced as one patch). */
-static int64_t top_patch_count(const coil_primitive *p)
-{
-    if (p->kind == COIL_PRIM_MESH && p->u.mesh->faces) return p->u.mesh->nfaces;
-    return coil_primitive_elements(p);
-}
-
-static int count_top_patches(const coil_scene *scene, coil_prim_filter f, size_t *out)
-{
-    size_t n = 0;
-    for (int i = 0; i < scene->nprims; i++) {
-        const coil_primitive *p = &scene->prims[i];
-        if (!coil_prim_wanted(p, f)) continue;
-        n += (size_t)top_patch_count(p);
-    }
-    *out = n;
-    return 1;
-}
-
-static void fill_top_patches(const coil_scene *scene, coil_prim_filter f, coil_vec3 eye, int eye_is_direction,
-                             coil_patch *patches)
-{
-    size_t n = 0;
-    coil_patch base = {0};
-    base.u1 = base.v1 = 1.0f;
-    base.eye = eye;
-    base.eye_is_direction = eye_is_direction;
-    for (int i = 0; i < scene->nprims; i++) {
-        const coil_primitive *p = &scene->prims[i];
-        if (!coil_prim_wanted(p, f)) continue;
-        base.prim = p;
-        if (p->kind == COIL_PRIM_CURVES) {
-            for (int c = 0; c < p->u.curves->ncurves; c++)
-                if (coil_curve_segment_count(p->u.curves, c) > 0) {
-                    patches[n] = base;
-                    patches[n++].element = c;
-                }
-            continue;
-        }
-        /* every other kind: elements 0 .. count-1 (meshes: their faces) */
-        int64_t count = top_patch_count(p);
-        for (int64_t e = 0; e < count; e++) {
-            patches[n] = base;
-            patches[n].mesh_face = p->kind == COIL_PRIM_MESH && p->u.mesh->faces;
-            patches[n++].element = (int)e;
-        }
-    }
 }
 
 /* ---- the render job shared by the threads ------------------------------ */
@@ -118,18 +67,13 @@ typedef struct job {
     coil_filter_table filter;
     int xs, ys;
     uint64_t seed;
-    int bucket_size, grid_size;
+    int grid_size;
     int width, height;          /* output image (crop region) */
-    int bx, by, nbuckets;       /* bucket grid */
-    coil_patch *patches;
-    size_t npatches;
-    size_t *bucket_start;       /* nbuckets+1 offsets into bucket_items */
-    uint32_t *bucket_items;
+    coil_buckets buckets;       /* the bucket grid and each bucket's patches */
     atomic_int next_bucket;
     pthread_mutex_t lock;
     pthread_cond_t changed;
     int rows_written;           /* strips handed to the sinks */
-    double seconds_bound;       /* setup_buckets: bounding the patches */
     int failed;
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
@@ -335,9 +279,9 @@ static int wait_for_strip(job *j, int row)
 static void render_bucket(worker *w, int b)
 {
     job *j = w->job;
-    int bxi = b % j->bx, byi = b / j->bx;
-    int x0 = j->camera.x0 + bxi * j->bucket_size, y0 = j->camera.y0 + byi * j->bucket_size;
-    int bw = j->bucket_size, bh = j->bucket_size;
+    int bxi = b % j->buckets.bx, byi = b / j->buckets.bx;
+    int x0 = j->camera.x0 + bxi * j->buckets.size, y0 = j->camera.y0 + byi * j->buckets.size;
+    int bw = j->buckets.size, bh = j->buckets.size;
     if (x0 + bw > j->camera.x1) bw = j->camera.x1 - x0;
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
@@ -360,9 +304,9 @@ static void render_bucket(worker *w, int b)
     } else {
         /* A bucket can take long (a close-up of dense hair): interrupts are
          * looked at between its patches and, in shade_and_sample, its grids. */
-        for (size_t k = j->bucket_start[b]; k < j->bucket_start[b + 1]; k++) {
+        for (size_t k = j->buckets.start[b]; k < j->buckets.start[b + 1]; k++) {
             if (coil_context_cancelled(j->ctx, j->cancel)) break;
-            coil_dice_patch(&w->dicer, &j->patches[j->bucket_items[k]], shade_and_sample, w);
+            coil_dice_patch(&w->dicer, &j->buckets.patches[j->buckets.items[k]], shade_and_sample, w);
         }
         w->stats.seconds_dice += coil_now_seconds() - td - (w->stats.seconds_shade + w->stats.seconds_sample - inner0);
     }
@@ -390,7 +334,7 @@ static void render_bucket(worker *w, int b)
         }
         pthread_mutex_lock(&j->lock);
         st->done++;
-        if (st->done == j->bx) pthread_cond_broadcast(&j->changed);
+        if (st->done == j->buckets.bx) pthread_cond_broadcast(&j->changed);
         pthread_mutex_unlock(&j->lock);
     }
     w->stats.seconds_filter += coil_now_seconds() - t0;
@@ -402,13 +346,13 @@ static void *worker_main(void *arg)
     job *j = w->job;
     for (;;) {
         int b = atomic_fetch_add(&j->next_bucket, 1);
-        if (b >= j->nbuckets) break;
+        if (b >= j->buckets.count) break;
         if (coil_context_cancelled(j->ctx, j->cancel)) {
             fail_job(j, "interrupted");
             break;
         }
         double t0 = coil_now_seconds();
-        int ok = wait_for_strip(j, b / j->bx);
+        int ok = wait_for_strip(j, b / j->buckets.bx);
         w->stats.seconds_wait += coil_now_seconds() - t0;
         if (!ok) break;
         render_bucket(w, b);
@@ -420,7 +364,7 @@ static int worker_init(worker *w, job *j)
 {
     memset(w, 0, sizeof *w);
     w->job = j;
-    int max_w = j->bucket_size + 2 * j->filter.radius_x, max_h = j->bucket_size + 2 * j->filter.radius_y;
+    int max_w = j->buckets.size + 2 * j->filter.radius_x, max_h = j->buckets.size + 2 * j->filter.radius_y;
     if (!coil_dicer_init(&w->dicer, &j->camera, j->grid_size)) return 0;
     if (j->hider != COIL_HIDER_RAYTRACE || j->mode != JOB_IMAGE) {
         w->dicer.hidden = piece_hidden;
@@ -456,7 +400,7 @@ static int worker_init(worker *w, job *j)
     if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE && !coil_rt_tracer_init(&w->tracer, j->rt, j->grid_size))
         return 0;
     if (j->hider == COIL_HIDER_BLEND &&
-        !coil_blend_init(&w->blend, j->bucket_size, j->bucket_size,
+        !coil_blend_init(&w->blend, j->buckets.size, j->buckets.size,
                          j->scene->options.blend_order_pixel ? COIL_BLEND_ORDER_PIXEL : COIL_BLEND_ORDER_SEGMENT,
                          j->blend_max_bytes))
         return 0;
@@ -557,145 +501,26 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
     return COIL_OK;
 }
 
-typedef struct near_item {
-    float z;
-    uint32_t patch;
-} near_item;
-
-/* Nearest first, then scene order: the same order whatever the threads. */
-static int cmp_near(const void *a, const void *b)
-{
-    const near_item *x = a, *y = b;
-    if (x->z != y->z) return x->z < y->z ? -1 : 1;
-    return x->patch < y->patch ? -1 : x->patch > y->patch;
-}
-
-/* Each bucket's patches nearest first, so that near surfaces are sampled
- * before what they hide and the hidden grids are not shaded
- * (hide/occlusion.h). Returns 0 if out of memory. */
-static int sort_nearest_first(job *j, const float *near)
-{
-    size_t longest = 0;
-    for (int b = 0; b < j->nbuckets; b++) {
-        size_t len = j->bucket_start[b + 1] - j->bucket_start[b];
-        if (len > longest) longest = len;
-    }
-    near_item *items = coil_alloc(longest ? longest : 1, sizeof *items);
-    if (!items) return 0;
-    for (int b = 0; b < j->nbuckets; b++) {
-        uint32_t *list = j->bucket_items + j->bucket_start[b];
-        size_t len = j->bucket_start[b + 1] - j->bucket_start[b];
-        for (size_t k = 0; k < len; k++) {
-            float z = near[list[k]];
-            items[k] = (near_item){z == z ? z : INFINITY, list[k]}; /* NaN last */
-        }
-        qsort(items, len, sizeof *items, cmp_near);
-        for (size_t k = 0; k < len; k++) list[k] = items[k].patch;
-    }
-    free(items);
-    return 1;
-}
-
-/* Shared by every pass: patches of the wanted primitives, sorted into the
- * buckets their raster bounds touch (grown by the filter radius), in two
- * passes (count, then fill). */
+/* Shared by every pass: the bucket grid and lists (render/buckets.h), and
+ * for image passes the rows of pixels in flight. */
 static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
                                  int eye_is_direction, job *j)
 {
     const coil_options *opt = &scene->options;
     j->scene = scene;
-    j->bucket_size = coil_image_bucket_size(opt);
-    if (j->mode == JOB_MAP) j->bucket_size = j->map->bucket_size;
+    int size = j->mode == JOB_MAP ? j->map->bucket_size : coil_image_bucket_size(opt);
     j->grid_size = opt->grid_size >= 4 && opt->grid_size <= 65536 ? opt->grid_size : 256;
     j->width = j->camera.x1 - j->camera.x0;
     j->height = j->camera.y1 - j->camera.y0;
-    j->bx = (j->width + j->bucket_size - 1) / j->bucket_size;
-    j->by = (j->height + j->bucket_size - 1) / j->bucket_size;
-    j->nbuckets = j->bx * j->by;
-
-    size_t n;
-    count_top_patches(scene, pf, &n);
-    coil_status st = coil_check_memory(ctx, (double)n * (double)(sizeof(coil_patch) + 16), "the scene's patches");
-    if (st != COIL_OK) return st;
-    if (n > UINT32_MAX) return coil_fail(ctx, COIL_ERROR_LIMIT, "more than 2^32 patches in one scene");
-    j->patches = coil_alloc(n ? n : 1, sizeof *j->patches);
-    j->bucket_start = coil_calloc((size_t)j->nbuckets + 1, sizeof *j->bucket_start);
-    if (!j->patches || !j->bucket_start) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for patches");
-    fill_top_patches(scene, pf, eye, eye_is_direction, j->patches);
-    j->npatches = n;
-
-    int rx = j->filter.radius_x, ry = j->filter.radius_y;
-    int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
-    float *near = coil_alloc(n ? n : 1, sizeof(float));
-    if (!ranges || !near) {
-        free(ranges);
-        free(near);
-        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
-    }
-    double t_bound = coil_now_seconds();
-    for (size_t i = 0; i < n; i++) {
-        coil_vec3 lo, hi;
-        coil_patch_bound(&j->patches[i], &lo, &hi);
-        j->patches[i].has_bound = 1; /* reused when each bucket dices it */
-        j->patches[i].bound_lo = lo;
-        j->patches[i].bound_hi = hi;
-        near[i] = coil_box_near_depth(&j->camera, lo, hi);
-        float r[4];
-        int straddles;
-        int *q = &ranges[4 * i];
-        /* NaN bounds (degenerate geometry or camera) touch no bucket */
-        if (!coil_raster_bound(&j->camera, lo, hi, r, &straddles) || !(r[0] <= r[2]) || !(r[1] <= r[3])) {
-            q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
-            continue;
-        }
-        float bx0 = (r[0] - (float)rx - (float)j->camera.x0) / (float)j->bucket_size;
-        float by0 = (r[1] - (float)ry - (float)j->camera.y0) / (float)j->bucket_size;
-        float bx1 = (r[2] + (float)rx - (float)j->camera.x0) / (float)j->bucket_size;
-        float by1 = (r[3] + (float)ry - (float)j->camera.y0) / (float)j->bucket_size;
-        q[0] = bx0 < 0.0f ? 0 : bx0 >= (float)j->bx ? j->bx : (int)bx0;
-        q[1] = by0 < 0.0f ? 0 : by0 >= (float)j->by ? j->by : (int)by0;
-        q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)j->bx ? j->bx - 1 : (int)bx1;
-        q[3] = by1 < 0.0f ? -1 : by1 >= (float)j->by ? j->by - 1 : (int)by1;
-        for (int y = q[1]; y <= q[3]; y++)
-            for (int x = q[0]; x <= q[2]; x++) j->bucket_start[y * j->bx + x + 1]++;
-    }
-    j->seconds_bound = coil_now_seconds() - t_bound;
-    for (int b = 0; b < j->nbuckets; b++) j->bucket_start[b + 1] += j->bucket_start[b];
-    size_t total = j->bucket_start[j->nbuckets];
-    st = coil_check_memory(ctx, (double)total * 4.0, "the bucket lists");
-    if (st != COIL_OK) {
-        free(ranges);
-        free(near);
-        return st;
-    }
-    j->bucket_items = coil_alloc(total ? total : 1, sizeof *j->bucket_items);
-    size_t *fill = coil_alloc((size_t)j->nbuckets, sizeof *fill);
-    if (!j->bucket_items || !fill) {
-        free(ranges);
-        free(near);
-        free(fill);
-        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for bucket lists");
-    }
-    memcpy(fill, j->bucket_start, (size_t)j->nbuckets * sizeof *fill);
-    for (size_t i = 0; i < n; i++) {
-        const int *q = &ranges[4 * i];
-        for (int y = q[1]; y <= q[3]; y++)
-            for (int x = q[0]; x <= q[2]; x++) j->bucket_items[fill[y * j->bx + x]++] = (uint32_t)i;
-    }
-    free(ranges);
-    free(fill);
     /* Blended curves are drawn in the order they come; every other hider's
      * result does not depend on it. */
-    if (j->hider != COIL_HIDER_BLEND && !sort_nearest_first(j, near)) {
-        free(near);
-        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
-    }
-    free(near);
-
+    coil_status st = coil_buckets_build(ctx, scene, pf, eye, eye_is_direction, &j->camera, size, j->filter.radius_x,
+                                        j->filter.radius_y, j->hider != COIL_HIDER_BLEND, &j->buckets);
+    if (st != COIL_OK) return st;
     if (j->mode == JOB_IMAGE)
         for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
-            j->strips[i].rgba = coil_alloc((size_t)j->width * (size_t)j->bucket_size, 4 * sizeof(float));
-            j->strips[i].z = coil_alloc((size_t)j->width * (size_t)j->bucket_size, sizeof(float));
+            j->strips[i].rgba = coil_alloc((size_t)j->width * (size_t)j->buckets.size, 4 * sizeof(float));
+            j->strips[i].z = coil_alloc((size_t)j->width * (size_t)j->buckets.size, sizeof(float));
             if (!j->strips[i].rgba || !j->strips[i].z)
                 return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
         }
@@ -705,9 +530,7 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
 static void free_job(job *j)
 {
     coil_filter_table_free(&j->filter);
-    free(j->patches);
-    free(j->bucket_start);
-    free(j->bucket_items);
+    coil_buckets_free(&j->buckets);
     for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
         free(j->strips[i].rgba);
         free(j->strips[i].z);
@@ -753,13 +576,13 @@ static int depth_unread(const job *j, const outputs *out)
 static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out,
                            const coil_render_settings *settings, coil_render_stats *stats)
 {
-    if (nthreads > j->nbuckets) nthreads = j->nbuckets > 0 ? j->nbuckets : 1;
+    if (nthreads > j->buckets.count) nthreads = j->buckets.count > 0 ? j->buckets.count : 1;
     /* Each worker holds a sample buffer for a bucket and its filter margin
      * (hider.c: about 60 bytes a sample) and grid-sized shading arrays
      * (grid.c, env.c: about 400 bytes a point). Big buckets times many
      * samples can exceed the limit: use fewer threads, or refuse. */
-    double per_worker = (double)(j->bucket_size + 2 * j->filter.radius_x) *
-                            (double)(j->bucket_size + 2 * j->filter.radius_y) * (double)j->xs * (double)j->ys * 60.0 +
+    double per_worker = (double)(j->buckets.size + 2 * j->filter.radius_x) *
+                            (double)(j->buckets.size + 2 * j->filter.radius_y) * (double)j->xs * (double)j->ys * 60.0 +
                         (double)j->grid_size * 400.0;
     coil_status lim = coil_check_memory(ctx, per_worker, "a render thread (its sample and grid buffers)");
     if (lim != COIL_OK) return lim;
@@ -795,15 +618,15 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
             }
             started++;
         }
-        for (int row = 0; j->mode == JOB_IMAGE && row < j->by; row++) {
+        for (int row = 0; j->mode == JOB_IMAGE && row < j->buckets.by; row++) {
             strip *sp = &j->strips[row % STRIPS_IN_FLIGHT];
             pthread_mutex_lock(&j->lock);
-            while (!j->failed && sp->done < j->bx) pthread_cond_wait(&j->changed, &j->lock);
+            while (!j->failed && sp->done < j->buckets.bx) pthread_cond_wait(&j->changed, &j->lock);
             int failed = j->failed;
             pthread_mutex_unlock(&j->lock);
             if (failed) break;
-            int y = row * j->bucket_size;
-            int rows = j->bucket_size;
+            int y = row * j->buckets.size;
+            int rows = j->buckets.size;
             if (y + rows > j->height) rows = j->height - y;
             double t0 = coil_now_seconds();
             if (!write_strip(j, out, sp, y, rows)) break;
@@ -814,7 +637,7 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
             pthread_cond_broadcast(&j->changed);
             pthread_mutex_unlock(&j->lock);
             if (settings && settings->progress)
-                settings->progress(settings->progress_user, (double)(row + 1) / (double)j->by);
+                settings->progress(settings->progress_user, (double)(row + 1) / (double)j->buckets.by);
         }
         for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
         pthread_mutex_destroy(&j->lock);
@@ -916,7 +739,7 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
     else if (st == COIL_OK)
         st = coil_outputs_open(ctx, scene, settings, &j->camera, j->width, j->height, out);
     stats->seconds_setup = coil_now_seconds() - t_start - stats->seconds_shadow;
-    stats->seconds_bound = j->seconds_bound;
+    stats->seconds_bound = j->buckets.seconds_bound;
     if (st == COIL_OK) st = run_job(ctx, j, nthreads, out, settings, stats);
     /* Each output variable's display: the same buckets again, its variable
      * in place of colour (docs/scene-format.md, "Arbitrary output variables"). */

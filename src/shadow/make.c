@@ -47,16 +47,8 @@ static int store_depth(void *user, const coil_sample_buffer *sb, int x0, int y0,
 {
     coil_depth_map *m = user;
     for (int y = y0; y < y0 + h; y++)
-        for (int x = x0; x < x0 + w; x++) {
-            int s0 = ((y - sb->py0) * sb->pw + (x - sb->px0)) * sb->spp;
-            float d = INFINITY;
-            for (int s = s0; s < s0 + sb->spp; s++) {
-                float z = sb->zopaque[s];
-                if (sb->zsecond && z < INFINITY && sb->zsecond[s] < INFINITY) z = 0.5f * (z + sb->zsecond[s]);
-                d = z < d ? z : d; /* fminf's result (a NaN z is passed over), without its call */
-            }
-            m->depth[(size_t)y * (size_t)m->width + (size_t)x] = d;
-        }
+        for (int x = x0; x < x0 + w; x++)
+            m->depth[(size_t)y * (size_t)m->width + (size_t)x] = coil_samples_pixel_depth(sb, x, y);
     return 1;
 }
 
