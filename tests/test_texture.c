@@ -8,6 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <unistd.h>
 
 #include "coil/coil.h"
@@ -541,6 +543,22 @@ static void make_texture_from_png(void **state)
     assert_int_equal(coil_make_texture(ctx, png, out, COIL_WRAP_CLAMP, COIL_WRAP_CLAMP, "bicubic", 2, 2),
                      COIL_ERROR_INPUT);
     assert_non_null(strstr(coil_context_error(ctx), "bicubic"));
+    /* Written as images are: through a symbolic link to the file it names
+     * (the link stays a link), never onto a directory. */
+    char link[600], target[600];
+    dir_file(dir, "link.tex", link, sizeof link);
+    dir_file(dir, "target.tex", target, sizeof target);
+    assert_int_equal(symlink("target.tex", link), 0);
+    assert_int_equal(coil_make_texture(ctx, png, link, COIL_WRAP_CLAMP, COIL_WRAP_CLAMP, "box", 1, 1), COIL_OK);
+    struct stat sb;
+    assert_int_equal(lstat(link, &sb), 0);
+    assert_true(S_ISLNK(sb.st_mode));
+    assert_int_equal(coil_texture_open(ctx, target, &tex), COIL_OK);
+    assert_int_equal(coil_make_texture(ctx, png, dir->path, COIL_WRAP_CLAMP, COIL_WRAP_CLAMP, "box", 1, 1),
+                     COIL_ERROR_IO);
+    assert_non_null(strstr(coil_context_error(ctx), "directory"));
+    unlink(link);
+    unlink(target);
     coil_context_free(ctx);
 }
 

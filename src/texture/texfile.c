@@ -8,6 +8,7 @@
  * for it: sizes against the memory limit, and every tile's packed size
  * against what its pixels could compress to. */
 #include <errno.h>
+#include <inttypes.h>
 #include <fcntl.h>
 #include <math.h>
 #include <openexr.h>
@@ -486,7 +487,8 @@ coil_status coil_texture_write_exr(const coil_texture *tex, const char *path, ch
         snprintf(err, errlen, "%s: a texture file holds 1 to 4 channels, not %d", path, tex->channels);
         return COIL_ERROR_INPUT;
     }
-    int namelen = snprintf(NULL, 0, "%s.tmp-%ld", path, (long)getpid());
+    /* unique to this process and this call, as the image sink's are */
+    int namelen = snprintf(NULL, 0, "%s.tmp-%ld-%" PRIxPTR, path, (long)getpid(), (uintptr_t)tex);
     char *temp = coil_alloc((size_t)namelen + 1, 1);
     tiled_writer *w = coil_calloc(1, sizeof *w);
     if (!temp || !w) {
@@ -495,7 +497,7 @@ coil_status coil_texture_write_exr(const coil_texture *tex, const char *path, ch
         snprintf(err, errlen, "%s: out of memory", path);
         return COIL_ERROR_NOMEM;
     }
-    snprintf(temp, (size_t)namelen + 1, "%s.tmp-%ld", path, (long)getpid());
+    snprintf(temp, (size_t)namelen + 1, "%s.tmp-%ld-%" PRIxPTR, path, (long)getpid(), (uintptr_t)tex);
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = coil_exr_on_error;
     init.user_data = w;
@@ -550,8 +552,17 @@ coil_status coil_make_texture(coil_context *ctx, const char *in, const char *out
     tex->swrap = swrap == COIL_WRAP_DEFAULT ? COIL_WRAP_PERIODIC : swrap;
     tex->twrap = twrap == COIL_WRAP_DEFAULT ? COIL_WRAP_PERIODIC : twrap;
     coil_texture_build_levels(tex, &pf);
-    st = coil_texture_write_exr(tex, out, err, sizeof err);
+    /* As images are written (image/target.c): through a symbolic link to
+     * the file it names, never onto a directory or a device. */
+    coil_output_target target;
+    st = coil_output_resolve(ctx, out, &target);
+    if (st == COIL_OK && target.direct) {
+        st = coil_fail(ctx, COIL_ERROR_IO, "%s: a texture is written to a file, not a device", out);
+    } else if (st == COIL_OK) {
+        st = coil_texture_write_exr(tex, target.path, err, sizeof err);
+        if (st != COIL_OK) coil_fail(ctx, st, "%s", err);
+    }
+    coil_output_target_free(&target);
     coil_texture_free(tex);
-    if (st != COIL_OK) return coil_fail(ctx, st, "%s", err);
-    return COIL_OK;
+    return st;
 }
