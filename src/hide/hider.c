@@ -670,6 +670,10 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
     for (int j = 0; j < g->nv; j++)
         for (int i = 0; i < g->nu; i++) {
             int a = j * row + i, bb = a + 1, c = a + row, d = c + 1;
+            /* A depth map keeps no sample below its threshold, and each
+             * channel of a sample lies within its corners' (curly layers'
+             * gaps: over half their micropolygons in a light's view). */
+            if (!b->keep_transparent && !corner_reaches(g->Oi, a, bb, c, d, b->opaque_threshold)) continue;
             quad_bound q;
             q.minx = coil_minf(coil_minf(rx[a], rx[bb]), coil_minf(rx[c], rx[d]));
             q.maxx = coil_maxf(coil_maxf(rx[a], rx[bb]), coil_maxf(rx[c], rx[d]));
@@ -678,10 +682,6 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
             if (q.maxx < rx0 || q.minx >= rx1 || q.maxy < ry0 || q.miny >= ry1) continue;
             if (!(q.minx <= q.maxx && q.miny <= q.maxy)) continue; /* NaN corners */
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
-            /* A depth map keeps no sample below its threshold, and a
-             * sample's opacity lies within its corners' (curly layers' gaps:
-             * over half their micropolygons in a light's view). */
-            if (!b->keep_transparent && !corner_reaches(g->Oi, a, bb, c, d, b->opaque_threshold)) continue;
             q.zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
             reached++;
             sample_quad(b, g, a, bb, c, d, smooth, &q);

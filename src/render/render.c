@@ -160,23 +160,6 @@ static int grid_faces_away(const coil_grid *g)
     return 1;
 }
 
-/* A depth map keeps only samples whose least opacity channel reaches its
- * threshold, and each channel of a sample lies within its micropolygon's
- * corners' (smooth) or is its first corner's (constant): a grid whose
- * channels' largest values do not all reach it stores nothing. Curly
- * layers' gaps make a quarter of their grids in a light's view such. */
-static int reaches_threshold(const coil_grid *g, float threshold)
-{
-    /* per channel the largest opacity: a sample's channel is at most that */
-    float r = -INFINITY, gr = -INFINITY, b = -INFINITY;
-    for (int k = 0; k < g->count; k++) {
-        r = coil_maxf(g->Oi[k].r, r);
-        gr = coil_maxf(g->Oi[k].g, gr);
-        b = coil_maxf(g->Oi[k].b, b);
-    }
-    return !(coil_minf(r, coil_minf(gr, b)) < threshold);
-}
-
 /* The dicer's question before it dices a piece: is all of its bound
  * already covered, nearer, in this bucket's samples? (Blended curves keep
  * their own buffer.) */
@@ -258,10 +241,6 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     }
     /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
     int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
-    if (j->mode == JOB_MAP && !w->samples.keep_transparent && !reaches_threshold(g, w->samples.opaque_threshold)) {
-        w->stats.seconds_sample += coil_now_seconds() - t2;
-        return;
-    }
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
     w->stats.seconds_sample += coil_now_seconds() - t2;
 }
