@@ -81,6 +81,16 @@ float coil_filter_default_width(coil_filter_kind kind)
  * 1% of its peak while a width-4 table stays at 64K floats. */
 #define FILTER_TABLE_RESOLUTION 64
 
+/* out[(g * res + c) * 4 + i] = in[(4 g + i) * res + c], 0 past the last offset. */
+static void interleave(float *out, const float *in, int offsets, int res)
+{
+    for (int g = 0; g < (offsets + 3) / 4; g++)
+        for (int c = 0; c < res; c++)
+            for (int i = 0; i < 4; i++)
+                out[((size_t)g * (size_t)res + (size_t)c) * 4 + (size_t)i] =
+                    4 * g + i < offsets ? in[(size_t)(4 * g + i) * (size_t)res + (size_t)c] : 0.0f;
+}
+
 int coil_filter_table_init(coil_filter_table *t, coil_filter_kind kind, float xwidth, float ywidth)
 {
     memset(t, 0, sizeof *t);
@@ -104,7 +114,10 @@ int coil_filter_table_init(coil_filter_table *t, coil_filter_kind kind, float xw
     t->wy = coil_alloc((size_t)t->ny, sizeof *t->wy);
     t->sub_wx = coil_alloc((size_t)(2 * t->radius_x + 1) * (size_t)t->resolution, sizeof *t->sub_wx);
     t->sub_wy = coil_alloc((size_t)(2 * t->radius_y + 1) * (size_t)t->resolution, sizeof *t->sub_wy);
-    if (!t->weights || !t->wx || !t->wy || !t->sub_wx || !t->sub_wy) {
+    size_t groups_x = (size_t)(2 * t->radius_x + 4) / 4, groups_y = (size_t)(2 * t->radius_y + 4) / 4;
+    t->sub_wx4 = coil_alloc(groups_x * (size_t)t->resolution * 4, sizeof *t->sub_wx4);
+    t->sub_wy4 = coil_alloc(groups_y * (size_t)t->resolution * 4, sizeof *t->sub_wy4);
+    if (!t->weights || !t->wx || !t->wy || !t->sub_wx || !t->sub_wy || !t->sub_wx4 || !t->sub_wy4) {
         coil_filter_table_free(t);
         return 0;
     }
@@ -127,6 +140,8 @@ int coil_filter_table_init(coil_filter_table *t, coil_filter_kind kind, float xw
             float y = ((float)c + 0.5f) / (float)t->resolution - 0.5f - (float)(d - t->radius_y);
             t->sub_wy[d * t->resolution + c] = coil_filter_table_y(t, y);
         }
+    interleave(t->sub_wx4, t->sub_wx, 2 * t->radius_x + 1, t->resolution);
+    interleave(t->sub_wy4, t->sub_wy, 2 * t->radius_y + 1, t->resolution);
     for (int iy = 0; iy < t->ny; iy++)
         for (int ix = 0; ix < t->nx; ix++) {
             float x = ((float)ix + 0.5f) / (float)t->resolution - xwidth * 0.5f;
@@ -143,5 +158,7 @@ void coil_filter_table_free(coil_filter_table *t)
     free(t->wy);
     free(t->sub_wx);
     free(t->sub_wy);
-    t->weights = t->wx = t->wy = t->sub_wx = t->sub_wy = NULL;
+    free(t->sub_wx4);
+    free(t->sub_wy4);
+    t->weights = t->wx = t->wy = t->sub_wx = t->sub_wy = t->sub_wx4 = t->sub_wy4 = NULL;
 }

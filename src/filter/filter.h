@@ -36,6 +36,11 @@ typedef struct coil_filter_table {
      * so filtering a sample looks up 2 (2 radius + 1) weights and computes
      * none (separable filters only). */
     float *sub_wx, *sub_wy;
+    /* The same weights four offsets at a time: entry [(g * resolution +
+     * c) * 4 + i] is sub_wx's [(4 g + i) * resolution + c] (0 past the
+     * last offset), so one cell's weights towards four neighbours are one
+     * 16-byte load. */
+    float *sub_wx4, *sub_wy4;
 } coil_filter_table;
 
 int coil_filter_table_init(coil_filter_table *table, coil_filter_kind kind, float xwidth, float ywidth);
