@@ -25,39 +25,48 @@ static float depth_in_order(const coil_sample_buffer *b, int s0)
     return zmin;
 }
 
+/* The nearest depth of the pixel whose samples start at s0. Four running
+ * minima side by side, not one chain of dependent compares: the minimum of
+ * a set is the same whatever the order, but for the sign of a zero, so a
+ * zero is looked up in order. */
+static inline float pixel_depth(const coil_sample_buffer *b, int s0)
+{
+    if (b->zsecond) return depth_in_order(b, s0);
+    const float *zs = b->zopaque + s0;
+    int k = 0;
+    float zmin = INFINITY;
+#if defined(__SSE2__)
+    /* _mm_min_ps(z, m) is z < m ? z : m, lane by lane */
+    __m128 m = _mm_set1_ps(INFINITY);
+    for (; k + 4 <= b->spp; k += 4) m = _mm_min_ps(_mm_loadu_ps(zs + k), m);
+    m = _mm_min_ps(_mm_movehl_ps(m, m), m);
+    m = _mm_min_ps(_mm_shuffle_ps(m, m, 1), m);
+    zmin = _mm_cvtss_f32(m);
+#endif
+    for (; k < b->spp; k++) zmin = zs[k] < zmin ? zs[k] : zmin;
+    return zmin == 0.0f ? depth_in_order(b, s0) : zmin;
+}
+
 float coil_samples_pixel_depth(const coil_sample_buffer *b, int x, int y)
 {
-    int s0 = ((y - b->py0) * b->pw + (x - b->px0)) * b->spp;
-    if (b->zsecond) return depth_in_order(b, s0);
-    /* Four running minima side by side, not one chain of dependent
-     * compares: the minimum of a set is the same whatever the order, but
-     * for the sign of a zero, so a zero is looked up in order. */
-    const float *zs = b->zopaque + s0;
-    float m[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
-    int k = 0;
-    for (; k + 4 <= b->spp; k += 4)
-        for (int l = 0; l < 4; l++) m[l] = zs[k + l] < m[l] ? zs[k + l] : m[l];
-    for (; k < b->spp; k++) m[0] = zs[k] < m[0] ? zs[k] : m[0];
-    float zmin = m[0];
-    for (int l = 1; l < 4; l++) zmin = m[l] < zmin ? m[l] : zmin;
-    return zmin == 0.0f ? depth_in_order(b, s0) : zmin;
+    return pixel_depth(b, ((y - b->py0) * b->pw + (x - b->px0)) * b->spp);
 }
 
 /* Separable filters: each sample's 1-D weights towards the 2r+1 pixel
  * columns and rows around its own pixel, looked up by its place in the
  * pixel (coil_filter_table.sub_wx), so gathering is multiply-adds. Laid out
- * per pixel: [pixel][offset][sample], the samples contiguous. Returns 0 if
- * out of memory (then the 2-D path is used). */
+ * per pixel: [pixel][offset][sample], the samples contiguous, for one row
+ * of pixels at a time: the 2 ry + 1 rows an output row gathers from are a
+ * ring (fwx, fwy), each row made just before the first output row that
+ * needs it, so the weights are read back from the nearest cache. */
+#define MAX_KERNEL 65 /* 2 radius + 1: filter widths are at most 64 */
 
-/* The gather skips what weighs exactly 0 (see gather_plan), known from the
- * cells the samples of each place in the pixel (sample k of every pixel)
- * fell in: their lowest and highest cell across and down, over the bucket.
- * Kept for up to PLAN_SAMPLES samples a pixel. */
-#define PLAN_SAMPLES 256
-typedef struct cell_span {
-    int valid;
-    float xlo[PLAN_SAMPLES], xhi[PLAN_SAMPLES], ylo[PLAN_SAMPLES], yhi[PLAN_SAMPLES];
-} cell_span;
+/* A pixel's weights along one axis: its offsets rounded up to whole groups
+ * of four (as the interleaved tables, sub_wx4), `spp` floats each. */
+static inline size_t weights_per_pixel(int offsets, int spp)
+{
+    return (size_t)((offsets + 3) / 4 * 4) * (size_t)spp;
+}
 
 /* A sample's cell along one axis: its place in the pixel times the
  * resolution, clamped to the pixel's cells before truncating (which is what
@@ -70,98 +79,116 @@ static inline float cell_of(float pos, float origin, float fres, float top)
     return f < top ? f : top;
 }
 
-/* One sample (slot k) the plain way: its weights looked up one by one. */
-static void sample_weights(coil_sample_buffer *b, const coil_filter_table *f, cell_span *span, float *wx, float *wy,
-                           int s, int k, int px, int py)
-{
-    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
-    const float fres = (float)res, top = (float)(res - 1);
-    float fx = cell_of(b->sx[s], (float)px, fres, top), fy = cell_of(b->sy[s], (float)py, fres, top);
-    if (span->valid) {
-        span->xlo[k] = fx < span->xlo[k] ? fx : span->xlo[k];
-        span->xhi[k] = fx > span->xhi[k] ? fx : span->xhi[k];
-        span->ylo[k] = fy < span->ylo[k] ? fy : span->ylo[k];
-        span->yhi[k] = fy > span->yhi[k] ? fy : span->yhi[k];
-    }
-    int cx = (int)fx, cy = (int)fy;
-    for (int d = 0; d < kx; d++) wx[d * spp + k] = f->sub_wx[d * res + cx];
-    for (int d = 0; d < ky; d++) wy[d * spp + k] = f->sub_wy[d * res + cy];
-}
-
 #if defined(__SSE2__)
-/* Four samples' cells along one axis (cell_of), tracked in lo/hi. */
-static inline __m128i cells4(const float *pos, __m128 origin, __m128 fres, __m128 top, float *lo, float *hi,
-                             int track)
+/* Four samples' cell_of. */
+static inline __m128 cells4(const float *pos, __m128 origin, __m128 fres, __m128 top)
 {
     __m128 f = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(pos), origin), fres);
     /* max(f, 0) gives 0 for a NaN f, min(f, top) keeps f below top */
-    f = _mm_min_ps(_mm_max_ps(f, _mm_setzero_ps()), top);
-    if (track) {
-        _mm_storeu_ps(lo, _mm_min_ps(f, _mm_loadu_ps(lo)));
-        _mm_storeu_ps(hi, _mm_max_ps(f, _mm_loadu_ps(hi)));
-    }
-    return _mm_cvttps_epi32(f);
+    return _mm_min_ps(_mm_max_ps(f, _mm_setzero_ps()), top);
 }
 
-/* Four samples' weights towards `offsets` neighbours from the interleaved
- * table (sub_wx4): one load a sample gives four offsets, a transpose turns
- * them into four offsets' runs of samples. out: the first sample's weight
- * towards offset 0; a run is `spp` floats on. */
-static inline void weights4(float *out, int spp, const float *table4, int res, int offsets, __m128i cells)
+/* Four samples' weights towards `groups` groups of four neighbours from
+ * the interleaved table (sub_wx4): one load a sample gives four offsets, a
+ * transpose turns them into four offsets' runs of samples. out: the first
+ * sample's weight towards offset 0; a run is `spp` floats on. */
+static inline void weights4(float *out, int spp, const float *table4, int res, int groups, __m128 cell)
 {
+    /* byte offsets of the cells' entries: 16 bytes a cell */
     int c[4];
-    _mm_storeu_si128((__m128i *)(void *)c, cells);
-    for (int g = 0; g < offsets; g += 4) {
-        const float *t = table4 + (size_t)g * (size_t)res;
-        __m128 r0 = _mm_loadu_ps(t + 4 * c[0]), r1 = _mm_loadu_ps(t + 4 * c[1]);
-        __m128 r2 = _mm_loadu_ps(t + 4 * c[2]), r3 = _mm_loadu_ps(t + 4 * c[3]);
+    _mm_storeu_si128((__m128i *)(void *)c, _mm_slli_epi32(_mm_cvttps_epi32(cell), 4));
+    const char *t = (const char *)table4;
+    for (int g = 0; g < groups; g++, t += (size_t)res * 4 * sizeof(float), out += 4 * spp) {
+        __m128 r0 = _mm_loadu_ps((const float *)(const void *)(t + c[0]));
+        __m128 r1 = _mm_loadu_ps((const float *)(const void *)(t + c[1]));
+        __m128 r2 = _mm_loadu_ps((const float *)(const void *)(t + c[2]));
+        __m128 r3 = _mm_loadu_ps((const float *)(const void *)(t + c[3]));
         _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-        float *o = out + (size_t)g * (size_t)spp;
-        _mm_storeu_ps(o, r0);
-        if (g + 1 < offsets) _mm_storeu_ps(o + spp, r1);
-        if (g + 2 < offsets) _mm_storeu_ps(o + 2 * spp, r2);
-        if (g + 3 < offsets) _mm_storeu_ps(o + 3 * spp, r3);
+        _mm_storeu_ps(out, r0);
+        _mm_storeu_ps(out + spp, r1);
+        _mm_storeu_ps(out + 2 * spp, r2);
+        _mm_storeu_ps(out + 3 * spp, r3);
     }
 }
 #endif
 
-static int separable_weights(coil_sample_buffer *b, const coil_filter_table *f, cell_span *span)
+/* The weights of the source row py: wx, wy its first pixel's. */
+static void row_weights(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx, float *wy)
 {
-    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp;
-    size_t need = (size_t)b->nsamples * (size_t)(kx > ky ? kx : ky);
-    if (COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, need, 0) != COIL_OK ||
-        COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, need, 0) != COIL_OK)
-        return 0;
-    span->valid = spp <= PLAN_SAMPLES;
-    if (span->valid)
-        for (int k = 0; k < spp; k++) {
-            span->xlo[k] = span->ylo[k] = INFINITY;
-            span->xhi[k] = span->yhi[k] = -INFINITY;
-        }
-    int vectors = 0;
+    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
+    const size_t wxs = weights_per_pixel(kx, spp), wys = weights_per_pixel(ky, spp);
+    const float fres = (float)res, top = (float)(res - 1);
+    const float *sx = b->sx + (size_t)(py - b->py0) * (size_t)b->pw * (size_t)spp, *sy = b->sy + (sx - b->sx);
+    const float *tx = f->sub_wx, *ty = f->sub_wy;
 #if defined(__SSE2__)
-    vectors = spp / 4;
-    const int res = f->resolution;
-    const __m128 fres = _mm_set1_ps((float)res), top = _mm_set1_ps((float)(res - 1));
+    const float *tx4 = f->sub_wx4, *ty4 = f->sub_wy4;
+    const int gx = (kx + 3) / 4, gy = (ky + 3) / 4;
+    const __m128 fres4 = _mm_set1_ps(fres), top4 = _mm_set1_ps(top), oy = _mm_set1_ps((float)py);
 #endif
-    int p = 0;
-    for (int py = b->py0; py < b->py0 + b->ph; py++)
-        for (int px = b->px0; px < b->px0 + b->pw; px++, p++) {
-            float *wx = b->fwx + (size_t)p * (size_t)(kx * spp), *wy = b->fwy + (size_t)p * (size_t)(ky * spp);
-            int s = p * spp, k = 0;
+    for (int px = b->px0; px < b->px0 + b->pw; px++, wx += wxs, wy += wys, sx += spp, sy += spp) {
+        int k = 0;
 #if defined(__SSE2__)
-            const __m128 ox = _mm_set1_ps((float)px), oy = _mm_set1_ps((float)py);
-            for (; k < 4 * vectors; k += 4) {
-                __m128i cx = cells4(b->sx + s + k, ox, fres, top, span->xlo + k, span->xhi + k, span->valid);
-                __m128i cy = cells4(b->sy + s + k, oy, fres, top, span->ylo + k, span->yhi + k, span->valid);
-                weights4(wx + k, spp, f->sub_wx4, res, kx, cx);
-                weights4(wy + k, spp, f->sub_wy4, res, ky, cy);
+        const __m128 ox = _mm_set1_ps((float)px);
+        if (gx == 1 && gy == 1) /* radius 1 or 0: one group, known to the compiler */
+            for (; k + 4 <= spp; k += 4) {
+                weights4(wx + k, spp, tx4, res, 1, cells4(sx + k, ox, fres4, top4));
+                weights4(wy + k, spp, ty4, res, 1, cells4(sy + k, oy, fres4, top4));
+            }
+        else
+            for (; k + 4 <= spp; k += 4) {
+                weights4(wx + k, spp, tx4, res, gx, cells4(sx + k, ox, fres4, top4));
+                weights4(wy + k, spp, ty4, res, gy, cells4(sy + k, oy, fres4, top4));
             }
 #endif
-            for (; k < spp; k++) sample_weights(b, f, span, wx, wy, s + k, k, px, py);
+        for (; k < spp; k++) {
+            int cx = (int)cell_of(sx[k], (float)px, fres, top), cy = (int)cell_of(sy[k], (float)py, fres, top);
+            for (int d = 0; d < kx; d++) wx[d * spp + k] = tx[d * res + cx];
+            for (int d = 0; d < ky; d++) wy[d * spp + k] = ty[d * res + cy];
         }
-    (void)vectors;
-    return 1;
+    }
+}
+
+/* The gather skips what weighs exactly 0 (see gather_plan), known from the
+ * cells the samples of each place in the pixel (sample k of every pixel)
+ * fell in: their lowest and highest cell across and down, over the bucket
+ * (cell_of, before truncating). Kept for up to PLAN_SAMPLES samples a
+ * pixel. */
+#define PLAN_SAMPLES 256
+typedef struct cell_span {
+    float xlo[PLAN_SAMPLES], xhi[PLAN_SAMPLES], ylo[PLAN_SAMPLES], yhi[PLAN_SAMPLES];
+} cell_span;
+
+static void cell_spans(const coil_sample_buffer *b, const coil_filter_table *f, cell_span *span)
+{
+    const int spp = b->spp;
+    const float fres = (float)f->resolution, top = (float)(f->resolution - 1);
+    for (int k = 0; k < spp; k++) {
+        span->xlo[k] = span->ylo[k] = INFINITY;
+        span->xhi[k] = span->yhi[k] = -INFINITY;
+    }
+    int s = 0;
+    for (int py = b->py0; py < b->py0 + b->ph; py++)
+        for (int px = b->px0; px < b->px0 + b->pw; px++) {
+            int k = 0;
+#if defined(__SSE2__)
+            const __m128 fres4 = _mm_set1_ps(fres), top4 = _mm_set1_ps(top);
+            const __m128 ox = _mm_set1_ps((float)px), oy = _mm_set1_ps((float)py);
+            for (; k + 4 <= spp; k += 4, s += 4) {
+                __m128 cx = cells4(b->sx + s, ox, fres4, top4), cy = cells4(b->sy + s, oy, fres4, top4);
+                _mm_storeu_ps(span->xlo + k, _mm_min_ps(cx, _mm_loadu_ps(span->xlo + k)));
+                _mm_storeu_ps(span->xhi + k, _mm_max_ps(cx, _mm_loadu_ps(span->xhi + k)));
+                _mm_storeu_ps(span->ylo + k, _mm_min_ps(cy, _mm_loadu_ps(span->ylo + k)));
+                _mm_storeu_ps(span->yhi + k, _mm_max_ps(cy, _mm_loadu_ps(span->yhi + k)));
+            }
+#endif
+            for (; k < spp; k++, s++) {
+                float cx = cell_of(b->sx[s], (float)px, fres, top), cy = cell_of(b->sy[s], (float)py, fres, top);
+                span->xlo[k] = cx < span->xlo[k] ? cx : span->xlo[k];
+                span->xhi[k] = cx > span->xhi[k] ? cx : span->xhi[k];
+                span->ylo[k] = cy < span->ylo[k] ? cy : span->ylo[k];
+                span->yhi[k] = cy > span->yhi[k] ? cy : span->yhi[k];
+            }
+        }
 }
 
 /* Accumulated filter sums of one output pixel. */
@@ -200,12 +227,12 @@ static inline float lane_sum(lane_vector v)
     return f[0] + f[1] + f[2] + f[3];
 }
 
-/* The terms an output pixel gathers, in order: per source pixel (rows,
- * then columns) the lane vectors that hold a sample whose weight can be
- * non-zero, then such samples past the last whole vector; each as its
- * place in the colours (c) and weights (wx, wy) from the output pixel's
- * first source pixel (x - rx, y - ry). A filter's support is narrower than
- * the pixels it reaches (gaussian 2: a pixel's neighbour takes half its
+/* The terms an output pixel gathers, in order: per row of source pixels,
+ * per source pixel the lane vectors that hold a sample whose weight can be
+ * non-zero, then the row's such samples past the last whole vector; each
+ * as its place in the colours (c) and weights (wx, wy) from the row's
+ * first source pixel (x - rx). A filter's support is narrower than the
+ * pixels it reaches (gaussian 2: a pixel's neighbour takes half its
  * strata, a corner a quarter), and what the plan leaves out are terms
  * w * c with w = +0 or -0: a sum started at +0 never becomes -0, so adding
  * them changes nothing while c is finite. Each lane still adds the same
@@ -217,7 +244,7 @@ typedef struct gather_tap {
     int c, wx, wy;
 } gather_tap;
 typedef struct gather_plan {
-    int nvec, ntail;  /* taps[0, nvec): lane vectors; then ntail single samples */
+    int nvec[MAX_KERNEL], ntail[MAX_KERNEL]; /* a row's lane vectors, then its single samples */
     gather_tap taps[PLAN_TAPS];
 } gather_plan;
 
@@ -236,45 +263,46 @@ static void live_samples(unsigned char *live, const float *table, int res, int o
         }
 }
 
-static int plan_gather(const coil_sample_buffer *b, const coil_filter_table *f, const cell_span *span,
-                       gather_plan *plan)
+static int plan_gather(const coil_sample_buffer *b, const coil_filter_table *f, gather_plan *plan)
 {
 #if !defined(__GNUC__)
     /* without lane vectors the gather is one sum in k: no plan */
-    (void)b, (void)f, (void)span, (void)plan;
+    (void)b, (void)f, (void)plan;
     return 0;
 #else
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, nvec = spp / LANES;
-    /* the plan's sizes and every place it names fit in an int */
-    if (!span->valid || kx * spp > PLAN_TAPS || ky * spp > PLAN_TAPS || kx * ky > PLAN_TAPS ||
-        (size_t)kx * (size_t)ky * (size_t)(nvec + spp % LANES) > PLAN_TAPS ||
-        (size_t)b->pw * (size_t)ky * (size_t)(kx > ky ? kx : ky) * (size_t)spp > (size_t)1 << 30)
+    if (spp > PLAN_SAMPLES || kx * spp > PLAN_TAPS || ky * spp > PLAN_TAPS ||
+        kx * ky * (nvec + spp % LANES) > PLAN_TAPS)
         return 0;
+    /* every place a tap names fits in an int */
+    const int wxs = (int)weights_per_pixel(kx, spp), wys = (int)weights_per_pixel(ky, spp);
+    cell_span span;
+    cell_spans(b, f, &span);
     unsigned char xlive[PLAN_TAPS], ylive[PLAN_TAPS];
-    live_samples(xlive, f->sub_wx, f->resolution, kx, span->xlo, span->xhi, spp);
-    live_samples(ylive, f->sub_wy, f->resolution, ky, span->ylo, span->yhi, spp);
-    gather_tap tails[PLAN_TAPS];
-    plan->nvec = plan->ntail = 0;
-    for (int row = 0; row < ky; row++)
-        for (int col = 0; col < kx; col++) {
-            /* the source pixel (x - rx + col, y - ry + row) is ox, oy offsets
-             * from the output pixel in its weights */
-            int ox = kx - 1 - col, oy = ky - 1 - row, src = row * b->pw + col;
-            const unsigned char *lx = xlive + ox * spp, *ly = ylive + oy * spp;
-            for (int k = 0; k < spp; k++) {
-                int v = k < nvec * LANES;
-                if (v && k % LANES != 0) continue;
-                int live = 0;
-                for (int i = k; i < (v ? k + LANES : k + 1); i++) live |= lx[i] & ly[i];
-                if (!live) continue;
-                gather_tap t = {src * spp + k, (src * kx + ox) * spp + k, (src * ky + oy) * spp + k};
-                if (v)
-                    plan->taps[plan->nvec++] = t;
-                else
-                    tails[plan->ntail++] = t;
+    live_samples(xlive, f->sub_wx, f->resolution, kx, span.xlo, span.xhi, spp);
+    live_samples(ylive, f->sub_wy, f->resolution, ky, span.ylo, span.yhi, spp);
+    int n = 0;
+    for (int row = 0; row < ky; row++) {
+        /* the source pixel (x - rx + col, y - ry + row) is ox, oy offsets
+         * from the output pixel in its weights */
+        int oy = ky - 1 - row;
+        plan->nvec[row] = plan->ntail[row] = 0;
+        for (int tail = 0; tail < 2; tail++)
+            for (int col = 0; col < kx; col++) {
+                int ox = kx - 1 - col;
+                const unsigned char *lx = xlive + ox * spp, *ly = ylive + oy * spp;
+                for (int k = tail ? nvec * LANES : 0; k < (tail ? spp : nvec * LANES); k += tail ? 1 : LANES) {
+                    int live = 0;
+                    for (int i = k; i < (tail ? k + 1 : k + LANES); i++) live |= lx[i] & ly[i];
+                    if (!live) continue;
+                    plan->taps[n++] = (gather_tap){col * spp + k, col * wxs + ox * spp + k, col * wys + oy * spp + k};
+                    if (tail)
+                        plan->ntail[row]++;
+                    else
+                        plan->nvec[row]++;
+                }
             }
-        }
-    memcpy(plan->taps + plan->nvec, tails, (size_t)plan->ntail * sizeof *tails);
+    }
     return 1;
 #endif
 }
@@ -308,33 +336,42 @@ static inline void gather_separable(const float *wx, const float *wy, const floa
 }
 
 #if defined(__GNUC__)
-/* Every term of the plan towards one output pixel; c0, wx0, wy0: its first
- * source pixel's colours and weights. */
-static inline void gather_planned(const gather_plan *plan, const coil_sample_buffer *b, size_t c0, size_t wx0,
-                                  size_t wy0, filter_lanes *acc, filter_sum *tail)
+/* Every term of the plan towards one output pixel, its sums in f. c0: its
+ * first source pixel's first sample; wxr, wyr: the weights of its source
+ * rows' first source pixels (x - rx). */
+static inline void gather_planned(const gather_plan *plan, int ky, const coil_sample_buffer *b, size_t c0,
+                                  const float *const *wxr, const float *const *wyr, filter_sum *f)
 {
+    const size_t row_step = (size_t)b->pw * (size_t)b->spp;
     const float *cr = b->rr + c0, *cg = b->rg + c0, *cb = b->rb + c0, *ca = b->ra + c0;
-    const float *wx = b->fwx + wx0, *wy = b->fwy + wy0;
-    filter_lanes l = *acc;
-    for (int n = 0; n < plan->nvec; n++) {
-        const gather_tap *t = &plan->taps[n];
-        lane_vector wt = load_lanes(wx + t->wx) * load_lanes(wy + t->wy);
-        l.r += wt * load_lanes(cr + t->c);
-        l.g += wt * load_lanes(cg + t->c);
-        l.b += wt * load_lanes(cb + t->c);
-        l.a += wt * load_lanes(ca + t->c);
-        l.w += wt;
+    const gather_tap *t = plan->taps;
+    filter_lanes l;
+    memset(&l, 0, sizeof l);
+    filter_sum tail = {0, 0, 0, 0, 0};
+    for (int row = 0; row < ky; row++, cr += row_step, cg += row_step, cb += row_step, ca += row_step) {
+        const float *wx = wxr[row], *wy = wyr[row];
+        for (const gather_tap *end = t + plan->nvec[row]; t < end; t++) {
+            lane_vector wt = load_lanes(wx + t->wx) * load_lanes(wy + t->wy);
+            l.r += wt * load_lanes(cr + t->c);
+            l.g += wt * load_lanes(cg + t->c);
+            l.b += wt * load_lanes(cb + t->c);
+            l.a += wt * load_lanes(ca + t->c);
+            l.w += wt;
+        }
+        for (const gather_tap *end = t + plan->ntail[row]; t < end; t++) {
+            float wt = wx[t->wx] * wy[t->wy];
+            tail.r += wt * cr[t->c];
+            tail.g += wt * cg[t->c];
+            tail.b += wt * cb[t->c];
+            tail.a += wt * ca[t->c];
+            tail.w += wt;
+        }
     }
-    *acc = l;
-    for (int n = plan->nvec; n < plan->nvec + plan->ntail; n++) {
-        const gather_tap *t = &plan->taps[n];
-        float wt = wx[t->wx] * wy[t->wy];
-        tail->r += wt * cr[t->c];
-        tail->g += wt * cg[t->c];
-        tail->b += wt * cb[t->c];
-        tail->a += wt * ca[t->c];
-        tail->w += wt;
-    }
+    f->r = tail.r + lane_sum(l.r);
+    f->g = tail.g + lane_sum(l.g);
+    f->b = tail.b + lane_sum(l.b);
+    f->a = tail.a + lane_sum(l.a);
+    f->w = tail.w + lane_sum(l.w);
 }
 #endif
 
@@ -347,17 +384,44 @@ static void store_pixel(const filter_sum *f, float *out)
     out[3] = f->a * inv;
 }
 
+#define USED_COLUMNS 4096
+
 void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                          int x0, int y0, int w, int h, float *rgba, float *z, int stride)
 {
     const int rx = filter->radius_x, ry = filter->radius_y, spp = b->spp, kx = 2 * rx + 1, ky = 2 * ry + 1;
-    cell_span span;
+    /* a source pixel's weights towards every offset, a ring row's */
+    const size_t wxs = weights_per_pixel(kx, spp), wys = weights_per_pixel(ky, spp);
+    const size_t ring_x = (size_t)b->pw * wxs, ring_y = (size_t)b->pw * wys;
+    int separable = filter->separable && kx <= MAX_KERNEL && ky <= MAX_KERNEL &&
+                    COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, (size_t)ky * ring_x, 0) == COIL_OK &&
+                    COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, (size_t)ky * ring_y, 0) == COIL_OK;
     gather_plan plan;
-    int separable = filter->separable && separable_weights(b, filter, &span);
-    int planned = separable && plan_gather(b, filter, &span, &plan);
-    /* a source pixel's weights towards every offset */
-    const size_t wxs = (size_t)kx * (size_t)spp, wys = (size_t)ky * (size_t)spp;
-    for (int y = y0; y < y0 + h; y++)
+    int planned = separable && plan_gather(b, filter, &plan);
+    int next_row = y0 - ry; /* the next source row whose weights are made */
+    /* per column of the region: any used pixel in the rows y - ry .. y + ry */
+    unsigned char used_column[USED_COLUMNS];
+    int columns_used = b->pw <= USED_COLUMNS;
+    for (int y = y0; y < y0 + h; y++) {
+        if (columns_used) {
+            const unsigned char *u = b->pixel_used + (size_t)(y - ry - b->py0) * (size_t)b->pw;
+            memcpy(used_column, u, (size_t)b->pw);
+            for (int row = 1; row < ky; row++)
+                for (int c = 0; c < b->pw; c++) used_column[c] |= u[(size_t)row * (size_t)b->pw + (size_t)c];
+        }
+        /* the rows y - ry .. y + ry: their weights in the ring */
+        const float *wxr[MAX_KERNEL], *wyr[MAX_KERNEL];
+        if (separable) {
+            for (; next_row <= y + ry; next_row++) {
+                size_t slot = (size_t)((next_row - b->py0) % ky);
+                row_weights(b, filter, next_row, b->fwx + slot * ring_x, b->fwy + slot * ring_y);
+            }
+            for (int row = 0; row < ky; row++) {
+                size_t slot = (size_t)((y - ry + row - b->py0) % ky);
+                wxr[row] = b->fwx + slot * ring_x + (size_t)(x0 - rx - b->px0) * wxs;
+                wyr[row] = b->fwy + slot * ring_y + (size_t)(x0 - rx - b->px0) * wys;
+            }
+        }
         for (int x = x0; x < x0 + w; x++) {
             float cx = (float)x + 0.5f, cy = (float)y + 0.5f;
             filter_sum f = {0, 0, 0, 0, 0};
@@ -365,26 +429,30 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
             size_t p0 = (size_t)(y - ry - b->py0) * (size_t)b->pw + (size_t)(x - rx - b->px0);
             /* Nothing but empty samples around: the pixel is empty, whatever the weights. */
             int used = 0;
-            for (int row = 0; row < ky; row++)
-                for (int col = 0; col < kx; col++) used |= b->pixel_used[p0 + (size_t)row * (size_t)b->pw + (size_t)col];
-            filter_lanes lanes;
-            memset(&lanes, 0, sizeof lanes);
+            if (columns_used)
+                for (int col = 0; col < kx; col++) used |= used_column[x - rx - b->px0 + col];
+            else
+                for (int row = 0; row < ky; row++) {
+                    const unsigned char *u = b->pixel_used + p0 + (size_t)row * (size_t)b->pw;
+                    for (int col = 0; col < kx; col++) used |= u[col];
+                }
             if (!used) {
                 /* the sums stay 0 */
             }
 #if defined(__GNUC__)
             else if (planned)
-                gather_planned(&plan, b, p0 * (size_t)spp, p0 * wxs, p0 * wys, &lanes, &f);
+                gather_planned(&plan, ky, b, p0 * (size_t)spp, wxr, wyr, &f);
 #endif
-            else
+            else {
+                filter_lanes lanes;
+                memset(&lanes, 0, sizeof lanes);
                 for (int row = 0; row < ky; row++) {
-                    size_t p = p0 + (size_t)row * (size_t)b->pw;
-                    const float *cr = b->rr + p * (size_t)spp, *cg = b->rg + p * (size_t)spp;
-                    const float *cb = b->rb + p * (size_t)spp, *ca = b->ra + p * (size_t)spp;
+                    size_t s0 = (p0 + (size_t)row * (size_t)b->pw) * (size_t)spp;
                     if (separable) {
+                        const float *cr = b->rr + s0, *cg = b->rg + s0, *cb = b->rb + s0, *ca = b->ra + s0;
                         /* from the row's first source pixel, kx - 1 offsets across */
-                        const float *wx = b->fwx + p * wxs + (size_t)(kx - 1) * (size_t)spp;
-                        const float *wy = b->fwy + p * wys + (size_t)(ky - 1 - row) * (size_t)spp;
+                        const float *wx = wxr[row] + (size_t)(kx - 1) * (size_t)spp;
+                        const float *wy = wyr[row] + (size_t)(ky - 1 - row) * (size_t)spp;
                         for (int col = 0; col < kx; col++) {
                             gather_separable(wx, wy, cr, cg, cb, ca, spp, &lanes, &f);
                             cr += spp, cg += spp, cb += spp, ca += spp;
@@ -392,23 +460,29 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                             wy += wys;
                         }
                     } else {
-                        for (size_t s0 = p * (size_t)spp; s0 < (p + (size_t)kx) * (size_t)spp; s0 += (size_t)spp)
-                            for (int k = 0; k < spp; k++) {
-                                float wt = coil_filter_table_lookup(filter, b->sx[s0 + k] - cx, b->sy[s0 + k] - cy);
-                                f.r += wt * b->rr[s0 + k];
-                                f.g += wt * b->rg[s0 + k];
-                                f.b += wt * b->rb[s0 + k];
-                                f.a += wt * b->ra[s0 + k];
-                                f.w += wt;
-                            }
+                        for (size_t s = s0; s < s0 + (size_t)kx * (size_t)spp; s++) {
+                            float wt = coil_filter_table_lookup(filter, b->sx[s] - cx, b->sy[s] - cy);
+                            f.r += wt * b->rr[s];
+                            f.g += wt * b->rg[s];
+                            f.b += wt * b->rb[s];
+                            f.a += wt * b->ra[s];
+                            f.w += wt;
+                        }
                     }
                 }
-            f.r += lane_sum(lanes.r);
-            f.g += lane_sum(lanes.g);
-            f.b += lane_sum(lanes.b);
-            f.a += lane_sum(lanes.a);
-            f.w += lane_sum(lanes.w);
+                f.r += lane_sum(lanes.r);
+                f.g += lane_sum(lanes.g);
+                f.b += lane_sum(lanes.b);
+                f.a += lane_sum(lanes.a);
+                f.w += lane_sum(lanes.w);
+            }
             store_pixel(&f, &rgba[((size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)) * 4]);
-            if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = coil_samples_pixel_depth(b, x, y);
+            if (z) z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] = pixel_depth(b, (int)(p0 + (size_t)ry * (size_t)b->pw + (size_t)rx) * spp);
+            if (separable)
+                for (int row = 0; row < ky; row++) {
+                    wxr[row] += wxs;
+                    wyr[row] += wys;
+                }
         }
+    }
 }
