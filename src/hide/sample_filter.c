@@ -112,83 +112,83 @@ static inline void weights4(float *out, int spp, const float *table4, int res, i
 }
 #endif
 
-/* The weights of the source row py: wx, wy its first pixel's. */
-static void row_weights(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx, float *wy)
+/* The cells a sample can fall in, by its place k in the pixel: sample k
+ * lies in the stratum (k % xs, k / xs) of its pixel (the hider's jitter,
+ * coil_sample_position), so in that stratum's cells or, where rounding puts
+ * a sample at the stratum's top edge, the next cell up. As cell_of gives
+ * them: from lo to below hi. The gather's plan (gather_plan) rests on
+ * these; row_weights checks every sample against them, and one outside
+ * ends the plan for the output rows still to come, which then take every
+ * term. Kept for up to PLAN_SAMPLES samples a pixel. */
+#define PLAN_SAMPLES 256
+typedef struct cell_span {
+    float xlo[PLAN_SAMPLES], xhi[PLAN_SAMPLES], ylo[PLAN_SAMPLES], yhi[PLAN_SAMPLES];
+} cell_span;
+
+static void stratum_spans(const coil_sample_buffer *b, int res, cell_span *span)
+{
+    for (int k = 0; k < b->spp; k++) {
+        int i = k % b->xs, j = k / b->xs;
+        int xtop = (i + 1) * res / b->xs + 1, ytop = (j + 1) * res / b->ys + 1;
+        span->xlo[k] = (float)(i * res / b->xs);
+        span->ylo[k] = (float)(j * res / b->ys);
+        span->xhi[k] = (float)(xtop < res ? xtop : res);
+        span->yhi[k] = (float)(ytop < res ? ytop : res);
+    }
+}
+
+/* The weights of the source row py: wx, wy its first pixel's. Returns 0 if
+ * check is given and a sample is outside it. */
+static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx, float *wy,
+                       const cell_span *check)
 {
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
     const size_t wxs = weights_per_pixel(kx, spp), wys = weights_per_pixel(ky, spp);
     const float fres = (float)res, top = (float)(res - 1);
     const float *sx = b->sx + (size_t)(py - b->py0) * (size_t)b->pw * (size_t)spp, *sy = b->sy + (sx - b->sx);
     const float *tx = f->sub_wx, *ty = f->sub_wy;
+    int inside = 1;
 #if defined(__SSE2__)
     const float *tx4 = f->sub_wx4, *ty4 = f->sub_wy4;
     const int gx = (kx + 3) / 4, gy = (ky + 3) / 4;
     const __m128 fres4 = _mm_set1_ps(fres), top4 = _mm_set1_ps(top), oy = _mm_set1_ps((float)py);
+    __m128 outside = _mm_setzero_ps();
 #endif
     for (int px = b->px0; px < b->px0 + b->pw; px++, wx += wxs, wy += wys, sx += spp, sy += spp) {
         int k = 0;
 #if defined(__SSE2__)
         const __m128 ox = _mm_set1_ps((float)px);
-        if (gx == 1 && gy == 1) /* radius 1 or 0: one group, known to the compiler */
-            for (; k + 4 <= spp; k += 4) {
-                weights4(wx + k, spp, tx4, res, 1, cells4(sx + k, ox, fres4, top4));
-                weights4(wy + k, spp, ty4, res, 1, cells4(sy + k, oy, fres4, top4));
+        for (; k + 4 <= spp; k += 4) {
+            __m128 cx = cells4(sx + k, ox, fres4, top4), cy = cells4(sy + k, oy, fres4, top4);
+            if (check) {
+                __m128 out_x = _mm_or_ps(_mm_cmplt_ps(cx, _mm_loadu_ps(check->xlo + k)),
+                                         _mm_cmpge_ps(cx, _mm_loadu_ps(check->xhi + k)));
+                __m128 out_y = _mm_or_ps(_mm_cmplt_ps(cy, _mm_loadu_ps(check->ylo + k)),
+                                         _mm_cmpge_ps(cy, _mm_loadu_ps(check->yhi + k)));
+                outside = _mm_or_ps(outside, _mm_or_ps(out_x, out_y));
             }
-        else
-            for (; k + 4 <= spp; k += 4) {
-                weights4(wx + k, spp, tx4, res, gx, cells4(sx + k, ox, fres4, top4));
-                weights4(wy + k, spp, ty4, res, gy, cells4(sy + k, oy, fres4, top4));
+            if (gx == 1 && gy == 1) { /* radius 1 or 0: one group, known to the compiler */
+                weights4(wx + k, spp, tx4, res, 1, cx);
+                weights4(wy + k, spp, ty4, res, 1, cy);
+            } else {
+                weights4(wx + k, spp, tx4, res, gx, cx);
+                weights4(wy + k, spp, ty4, res, gy, cy);
             }
+        }
 #endif
         for (; k < spp; k++) {
-            int cx = (int)cell_of(sx[k], (float)px, fres, top), cy = (int)cell_of(sy[k], (float)py, fres, top);
+            float fx = cell_of(sx[k], (float)px, fres, top), fy = cell_of(sy[k], (float)py, fres, top);
+            if (check && !(fx >= check->xlo[k] && fx < check->xhi[k] && fy >= check->ylo[k] && fy < check->yhi[k]))
+                inside = 0;
+            int cx = (int)fx, cy = (int)fy;
             for (int d = 0; d < kx; d++) wx[d * spp + k] = tx[d * res + cx];
             for (int d = 0; d < ky; d++) wy[d * spp + k] = ty[d * res + cy];
         }
     }
-}
-
-/* The gather skips what weighs exactly 0 (see gather_plan), known from the
- * cells the samples of each place in the pixel (sample k of every pixel)
- * fell in: their lowest and highest cell across and down, over the bucket
- * (cell_of, before truncating). Kept for up to PLAN_SAMPLES samples a
- * pixel. */
-#define PLAN_SAMPLES 256
-typedef struct cell_span {
-    float xlo[PLAN_SAMPLES], xhi[PLAN_SAMPLES], ylo[PLAN_SAMPLES], yhi[PLAN_SAMPLES];
-} cell_span;
-
-static void cell_spans(const coil_sample_buffer *b, const coil_filter_table *f, cell_span *span)
-{
-    const int spp = b->spp;
-    const float fres = (float)f->resolution, top = (float)(f->resolution - 1);
-    for (int k = 0; k < spp; k++) {
-        span->xlo[k] = span->ylo[k] = INFINITY;
-        span->xhi[k] = span->yhi[k] = -INFINITY;
-    }
-    int s = 0;
-    for (int py = b->py0; py < b->py0 + b->ph; py++)
-        for (int px = b->px0; px < b->px0 + b->pw; px++) {
-            int k = 0;
 #if defined(__SSE2__)
-            const __m128 fres4 = _mm_set1_ps(fres), top4 = _mm_set1_ps(top);
-            const __m128 ox = _mm_set1_ps((float)px), oy = _mm_set1_ps((float)py);
-            for (; k + 4 <= spp; k += 4, s += 4) {
-                __m128 cx = cells4(b->sx + s, ox, fres4, top4), cy = cells4(b->sy + s, oy, fres4, top4);
-                _mm_storeu_ps(span->xlo + k, _mm_min_ps(cx, _mm_loadu_ps(span->xlo + k)));
-                _mm_storeu_ps(span->xhi + k, _mm_max_ps(cx, _mm_loadu_ps(span->xhi + k)));
-                _mm_storeu_ps(span->ylo + k, _mm_min_ps(cy, _mm_loadu_ps(span->ylo + k)));
-                _mm_storeu_ps(span->yhi + k, _mm_max_ps(cy, _mm_loadu_ps(span->yhi + k)));
-            }
+    if (_mm_movemask_ps(outside)) inside = 0;
 #endif
-            for (; k < spp; k++, s++) {
-                float cx = cell_of(b->sx[s], (float)px, fres, top), cy = cell_of(b->sy[s], (float)py, fres, top);
-                span->xlo[k] = cx < span->xlo[k] ? cx : span->xlo[k];
-                span->xhi[k] = cx > span->xhi[k] ? cx : span->xhi[k];
-                span->ylo[k] = cy < span->ylo[k] ? cy : span->ylo[k];
-                span->yhi[k] = cy > span->yhi[k] ? cy : span->yhi[k];
-            }
-        }
+    return inside;
 }
 
 /* Accumulated filter sums of one output pixel. */
@@ -244,8 +244,13 @@ typedef struct gather_tap {
     int c, wx, wy;
 } gather_tap;
 typedef struct gather_plan {
-    int nvec[MAX_KERNEL], ntail[MAX_KERNEL]; /* a row's lane vectors, then its single samples */
+    int nvec, ntail;              /* taps[0, nvec): lane vectors; then ntail single samples */
+    unsigned char row[PLAN_TAPS]; /* each tap's source row, 0 .. 2 ry */
     gather_tap taps[PLAN_TAPS];
+    /* The taps of the output row being filtered: from the first source
+     * row's first source pixel, the others' weights being elsewhere in the
+     * ring (set by plan_rows). */
+    gather_tap here[PLAN_TAPS];
 } gather_plan;
 
 /* live[d * spp + k]: whether sample k of some pixel fell in a cell where
@@ -255,19 +260,17 @@ static void live_samples(unsigned char *live, const float *table, int res, int o
 {
     for (int d = 0; d < offsets; d++)
         for (int k = 0; k < spp; k++) {
-            /* truncation keeps order: every cell the slot took is in [lo, hi] */
             int any = 0;
-            if (lo[k] <= hi[k])
-                for (int c = (int)lo[k]; c <= (int)hi[k] && !any; c++) any = table[d * res + c] != 0.0f;
+            for (int c = (int)lo[k]; c < (int)hi[k] && !any; c++) any = table[d * res + c] != 0.0f;
             live[d * spp + k] = (unsigned char)any;
         }
 }
 
-static int plan_gather(const coil_sample_buffer *b, const coil_filter_table *f, gather_plan *plan)
+static int plan_gather(const coil_sample_buffer *b, const coil_filter_table *f, cell_span *span, gather_plan *plan)
 {
 #if !defined(__GNUC__)
     /* without lane vectors the gather is one sum in k: no plan */
-    (void)b, (void)f, (void)plan;
+    (void)b, (void)f, (void)span, (void)plan;
     return 0;
 #else
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, nvec = spp / LANES;
@@ -276,33 +279,33 @@ static int plan_gather(const coil_sample_buffer *b, const coil_filter_table *f, 
         return 0;
     /* every place a tap names fits in an int */
     const int wxs = (int)weights_per_pixel(kx, spp), wys = (int)weights_per_pixel(ky, spp);
-    cell_span span;
-    cell_spans(b, f, &span);
+    stratum_spans(b, f->resolution, span);
     unsigned char xlive[PLAN_TAPS], ylive[PLAN_TAPS];
-    live_samples(xlive, f->sub_wx, f->resolution, kx, span.xlo, span.xhi, spp);
-    live_samples(ylive, f->sub_wy, f->resolution, ky, span.ylo, span.yhi, spp);
-    int n = 0;
-    for (int row = 0; row < ky; row++) {
-        /* the source pixel (x - rx + col, y - ry + row) is ox, oy offsets
-         * from the output pixel in its weights */
-        int oy = ky - 1 - row;
-        plan->nvec[row] = plan->ntail[row] = 0;
-        for (int tail = 0; tail < 2; tail++)
+    live_samples(xlive, f->sub_wx, f->resolution, kx, span->xlo, span->xhi, spp);
+    live_samples(ylive, f->sub_wy, f->resolution, ky, span->ylo, span->yhi, spp);
+    /* the vectors of every row first, then the single samples, so that
+     * each sum still adds its terms row by row */
+    plan->nvec = plan->ntail = 0;
+    for (int tail = 0; tail < 2; tail++)
+        for (int row = 0; row < ky; row++)
             for (int col = 0; col < kx; col++) {
-                int ox = kx - 1 - col;
+                /* the source pixel (x - rx + col, y - ry + row) is ox, oy
+                 * offsets from the output pixel in its weights */
+                int ox = kx - 1 - col, oy = ky - 1 - row;
                 const unsigned char *lx = xlive + ox * spp, *ly = ylive + oy * spp;
                 for (int k = tail ? nvec * LANES : 0; k < (tail ? spp : nvec * LANES); k += tail ? 1 : LANES) {
                     int live = 0;
                     for (int i = k; i < (tail ? k + 1 : k + LANES); i++) live |= lx[i] & ly[i];
                     if (!live) continue;
-                    plan->taps[n++] = (gather_tap){col * spp + k, col * wxs + ox * spp + k, col * wys + oy * spp + k};
+                    int n = plan->nvec + plan->ntail;
+                    plan->row[n] = (unsigned char)row;
+                    plan->taps[n] = (gather_tap){col * spp + k, col * wxs + ox * spp + k, col * wys + oy * spp + k};
                     if (tail)
-                        plan->ntail[row]++;
+                        plan->ntail++;
                     else
-                        plan->nvec[row]++;
+                        plan->nvec++;
                 }
             }
-    }
     return 1;
 #endif
 }
@@ -336,41 +339,64 @@ static inline void gather_separable(const float *wx, const float *wy, const floa
 }
 
 #if defined(__GNUC__)
-/* Every term of the plan towards one output pixel, its sums in f. c0: its
- * first source pixel's first sample; wxr, wyr: the weights of its source
- * rows' first source pixels (x - rx). */
-static inline void gather_planned(const gather_plan *plan, int ky, const coil_sample_buffer *b, size_t c0,
-                                  const float *const *wxr, const float *const *wyr, filter_sum *f)
+/* The taps for the output row whose source rows' weights are wxr, wyr,
+ * from the first source row's (differences within one ring, which fit in
+ * an int as the ring fits in memory). */
+static void plan_rows(gather_plan *plan, const coil_sample_buffer *b, const float *const *wxr,
+                      const float *const *wyr)
 {
-    const size_t row_step = (size_t)b->pw * (size_t)b->spp;
+    const int row_step = b->pw * b->spp;
+    for (int n = 0; n < plan->nvec + plan->ntail; n++) {
+        int row = plan->row[n];
+        plan->here[n].c = plan->taps[n].c + row * row_step;
+        plan->here[n].wx = plan->taps[n].wx + (int)(wxr[row] - wxr[0]);
+        plan->here[n].wy = plan->taps[n].wy + (int)(wyr[row] - wyr[0]);
+    }
+}
+
+/* Every term of the plan towards one output pixel, its sums in f. c0: its
+ * first source pixel's first sample; wx, wy: that pixel's weights. */
+static inline void gather_planned(const gather_plan *plan, const coil_sample_buffer *b, size_t c0, const float *wx,
+                                  const float *wy, filter_sum *f)
+{
     const float *cr = b->rr + c0, *cg = b->rg + c0, *cb = b->rb + c0, *ca = b->ra + c0;
-    const gather_tap *t = plan->taps;
+    const gather_tap *t = plan->here, *end = t + plan->nvec;
     filter_lanes l;
     memset(&l, 0, sizeof l);
-    filter_sum tail = {0, 0, 0, 0, 0};
-    for (int row = 0; row < ky; row++, cr += row_step, cg += row_step, cb += row_step, ca += row_step) {
-        const float *wx = wxr[row], *wy = wyr[row];
-        for (const gather_tap *end = t + plan->nvec[row]; t < end; t++) {
-            lane_vector wt = load_lanes(wx + t->wx) * load_lanes(wy + t->wy);
-            l.r += wt * load_lanes(cr + t->c);
-            l.g += wt * load_lanes(cg + t->c);
-            l.b += wt * load_lanes(cb + t->c);
-            l.a += wt * load_lanes(ca + t->c);
-            l.w += wt;
-        }
-        for (const gather_tap *end = t + plan->ntail[row]; t < end; t++) {
-            float wt = wx[t->wx] * wy[t->wy];
-            tail.r += wt * cr[t->c];
-            tail.g += wt * cg[t->c];
-            tail.b += wt * cb[t->c];
-            tail.a += wt * ca[t->c];
-            tail.w += wt;
-        }
+    for (; t < end; t++) {
+        lane_vector wt = load_lanes(wx + t->wx) * load_lanes(wy + t->wy);
+        l.r += wt * load_lanes(cr + t->c);
+        l.g += wt * load_lanes(cg + t->c);
+        l.b += wt * load_lanes(cb + t->c);
+        l.a += wt * load_lanes(ca + t->c);
+        l.w += wt;
     }
+    filter_sum tail = {0, 0, 0, 0, 0};
+    for (end += plan->ntail; t < end; t++) {
+        float wt = wx[t->wx] * wy[t->wy];
+        tail.r += wt * cr[t->c];
+        tail.g += wt * cg[t->c];
+        tail.b += wt * cb[t->c];
+        tail.a += wt * ca[t->c];
+        tail.w += wt;
+    }
+#if defined(__SSE2__)
+    /* the four channels' lane sums side by side: transposed, lane 0 + lane
+     * 1 + lane 2 + lane 3 is each channel's lane_sum */
+    __m128 r = l.r, g = l.g, bl = l.b, a = l.a;
+    _MM_TRANSPOSE4_PS(r, g, bl, a);
+    float sum[4];
+    _mm_storeu_ps(sum, _mm_add_ps(_mm_add_ps(_mm_add_ps(r, g), bl), a));
+    f->r = tail.r + sum[0];
+    f->g = tail.g + sum[1];
+    f->b = tail.b + sum[2];
+    f->a = tail.a + sum[3];
+#else
     f->r = tail.r + lane_sum(l.r);
     f->g = tail.g + lane_sum(l.g);
     f->b = tail.b + lane_sum(l.b);
     f->a = tail.a + lane_sum(l.a);
+#endif
     f->w = tail.w + lane_sum(l.w);
 }
 #endif
@@ -397,9 +423,11 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                     COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, (size_t)ky * ring_x, 0) == COIL_OK &&
                     COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, (size_t)ky * ring_y, 0) == COIL_OK;
     gather_plan plan;
-    int planned = separable && plan_gather(b, filter, &plan);
+    cell_span span;
+    int planned = separable && plan_gather(b, filter, &span, &plan);
     int next_row = y0 - ry; /* the next source row whose weights are made */
-    /* per column of the region: any used pixel in the rows y - ry .. y + ry */
+    /* per column of the region: any used pixel among the kx by ky around
+     * (in the rows y - ry .. y + ry) */
     unsigned char used_column[USED_COLUMNS];
     int columns_used = b->pw <= USED_COLUMNS;
     for (int y = y0; y < y0 + h; y++) {
@@ -408,19 +436,28 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
             memcpy(used_column, u, (size_t)b->pw);
             for (int row = 1; row < ky; row++)
                 for (int c = 0; c < b->pw; c++) used_column[c] |= u[(size_t)row * (size_t)b->pw + (size_t)c];
+            /* then at column c: any in the columns c - rx .. c + rx */
+            for (int c = 0; c + kx <= b->pw; c++)
+                for (int col = 1; col < kx; col++) used_column[c] |= used_column[c + col];
+            memmove(used_column + rx, used_column, (size_t)(b->pw - 2 * rx));
         }
         /* the rows y - ry .. y + ry: their weights in the ring */
         const float *wxr[MAX_KERNEL], *wyr[MAX_KERNEL];
         if (separable) {
             for (; next_row <= y + ry; next_row++) {
                 size_t slot = (size_t)((next_row - b->py0) % ky);
-                row_weights(b, filter, next_row, b->fwx + slot * ring_x, b->fwy + slot * ring_y);
+                if (!row_weights(b, filter, next_row, b->fwx + slot * ring_x, b->fwy + slot * ring_y,
+                                 planned ? &span : NULL))
+                    planned = 0;
             }
             for (int row = 0; row < ky; row++) {
                 size_t slot = (size_t)((y - ry + row - b->py0) % ky);
                 wxr[row] = b->fwx + slot * ring_x + (size_t)(x0 - rx - b->px0) * wxs;
                 wyr[row] = b->fwy + slot * ring_y + (size_t)(x0 - rx - b->px0) * wys;
             }
+#if defined(__GNUC__)
+            if (planned) plan_rows(&plan, b, wxr, wyr);
+#endif
         }
         for (int x = x0; x < x0 + w; x++) {
             float cx = (float)x + 0.5f, cy = (float)y + 0.5f;
@@ -430,7 +467,7 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
             /* Nothing but empty samples around: the pixel is empty, whatever the weights. */
             int used = 0;
             if (columns_used)
-                for (int col = 0; col < kx; col++) used |= used_column[x - rx - b->px0 + col];
+                used = used_column[x - b->px0];
             else
                 for (int row = 0; row < ky; row++) {
                     const unsigned char *u = b->pixel_used + p0 + (size_t)row * (size_t)b->pw;
@@ -441,7 +478,7 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
             }
 #if defined(__GNUC__)
             else if (planned)
-                gather_planned(&plan, ky, b, p0 * (size_t)spp, wxr, wyr, &f);
+                gather_planned(&plan, b, p0 * (size_t)spp, wxr[0], wyr[0], &f);
 #endif
             else {
                 filter_lanes lanes;
