@@ -138,9 +138,11 @@ static void stratum_spans(const coil_sample_buffer *b, int res, cell_span *span)
 }
 
 /* The weights of the source row py: wx, wy its first pixel's. Returns 0 if
- * check is given and a sample is outside it. */
-static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx, float *wy,
-                       const cell_span *check)
+ * check is given and a sample is outside it. gx, gy: the groups of four
+ * offsets across and down (row_weights passes them as constants for the
+ * common radius). */
+static inline int row_weights_groups(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx,
+                                     float *wy, const cell_span *check, int gx, int gy)
 {
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
     const size_t wxs = weights_per_pixel(kx, spp), wys = weights_per_pixel(ky, spp);
@@ -150,7 +152,6 @@ static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, 
     int inside = 1;
 #if defined(__SSE2__)
     const float *tx4 = f->sub_wx4, *ty4 = f->sub_wy4;
-    const int gx = (kx + 3) / 4, gy = (ky + 3) / 4;
     const __m128 fres4 = _mm_set1_ps(fres), top4 = _mm_set1_ps(top), oy = _mm_set1_ps((float)py);
     __m128 outside = _mm_setzero_ps();
 #endif
@@ -167,13 +168,8 @@ static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, 
                                          _mm_cmpge_ps(cy, _mm_loadu_ps(check->yhi + k)));
                 outside = _mm_or_ps(outside, _mm_or_ps(out_x, out_y));
             }
-            if (gx == 1 && gy == 1) { /* radius 1 or 0: one group, known to the compiler */
-                weights4(wx + k, spp, tx4, res, 1, cx);
-                weights4(wy + k, spp, ty4, res, 1, cy);
-            } else {
-                weights4(wx + k, spp, tx4, res, gx, cx);
-                weights4(wy + k, spp, ty4, res, gy, cy);
-            }
+            weights4(wx + k, spp, tx4, res, gx, cx);
+            weights4(wy + k, spp, ty4, res, gy, cy);
         }
 #endif
         for (; k < spp; k++) {
@@ -187,8 +183,20 @@ static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, 
     }
 #if defined(__SSE2__)
     if (_mm_movemask_ps(outside)) inside = 0;
+#else
+    (void)gx, (void)gy;
 #endif
     return inside;
+}
+
+static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx, float *wy,
+                       const cell_span *check)
+{
+    int gx = (2 * f->radius_x + 4) / 4, gy = (2 * f->radius_y + 4) / 4;
+    /* radius 0 or 1: one group each way */
+    if (gx == 1 && gy == 1)
+        return check ? row_weights_groups(b, f, py, wx, wy, check, 1, 1) : row_weights_groups(b, f, py, wx, wy, NULL, 1, 1);
+    return row_weights_groups(b, f, py, wx, wy, check, gx, gy);
 }
 
 /* Accumulated filter sums of one output pixel. */
