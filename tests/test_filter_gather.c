@@ -147,36 +147,45 @@ static void every_filter_and_sample_count(void **state)
 }
 
 /* The gather's plan rests on each sample lying in its stratum; samples put
- * anywhere in their pixels (here: one sample in the middle of the bucket,
- * then all of them) must still give the plain gather's sums. */
+ * elsewhere in their pixels (one sample in the middle of the bucket, moved
+ * down and across or only across, then all of them) must still give the
+ * plain gather's sums. */
 static void samples_outside_their_strata(void **state)
 {
     (void)state;
     coil_filter_table t;
     assert_int_equal(coil_filter_table_init(&t, COIL_FILTER_GAUSSIAN, 2.0f, 2.0f), 1);
-    coil_sample_buffer b;
     const int w = 6, h = 6;
-    assert_int_equal(coil_samples_init(&b, 4, 4, w + 2, h + 2, 3, 1e-3f, 1e6f), 1);
-    for (int round = 0; round < 2; round++) {
+    /* samples across and down, which sample moves where (-1: every sample
+     * anywhere): at 4x4 the stratum (0, 0) to the bottom right, at 8x8 the
+     * stratum (4, 0) to the left edge, into lane vectors the plan leaves out
+     * for some neighbours */
+    const struct {
+        int xs, ys, k;
+        float mx, my;
+    } rounds[] = {{4, 4, 0, 0.99f, 0.99f}, {8, 8, 4, 0.01f, 0.05f}, {4, 4, 0, -1.0f, -1.0f}};
+    for (size_t round = 0; round < sizeof rounds / sizeof rounds[0]; round++) {
+        coil_sample_buffer b;
+        assert_int_equal(coil_samples_init(&b, rounds[round].xs, rounds[round].ys, w + 2, h + 2, 3, 1e-3f, 1e6f), 1);
         coil_samples_begin(&b, 40 - 1, 20 - 1, w + 2, h + 2);
         fill(&b, 77u + (unsigned)round, 0);
         unsigned st = 5;
         for (int s = 0; s < b.nsamples; s++) {
             int p = s / b.spp;
             int px = b.px0 + p % b.pw, py = b.py0 + p / b.pw;
-            if (round == 0 && px == 43 && py == 23 && s % b.spp == 0) {
-                /* sample 0, of the stratum (0, 0), at the pixel's bottom
-                 * right: the pixels right of and below it weigh it */
-                b.sx[s] = (float)px + 0.99f;
-                b.sy[s] = (float)py + 0.99f;
-            } else if (round == 1) {
+            if (rounds[round].mx < 0.0f) {
                 b.sx[s] = (float)px + (float)(next_random(&st) % 1000) / 1000.0f;
                 b.sy[s] = (float)py + (float)(next_random(&st) % 1000) / 1000.0f;
+            } else if (px == 43 && py == 23 && s % b.spp == rounds[round].k) {
+                b.sx[s] = (float)px + rounds[round].mx;
+                b.sy[s] = (float)py + rounds[round].my;
             }
         }
-        check_region(&t, &b, 40, 20, w, h, round == 0 ? "one sample moved" : "every sample moved");
+        char what[64];
+        snprintf(what, sizeof what, "%dx%d, samples moved (round %d)", b.xs, b.ys, (int)round);
+        check_region(&t, &b, 40, 20, w, h, what);
+        coil_samples_free(&b);
     }
-    coil_samples_free(&b);
     coil_filter_table_free(&t);
 }
 

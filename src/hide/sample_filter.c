@@ -123,6 +123,7 @@ static inline void weights4(float *out, int spp, const float *table4, int res, i
 #define PLAN_SAMPLES 256
 typedef struct cell_span {
     float xlo[PLAN_SAMPLES], xhi[PLAN_SAMPLES], ylo[PLAN_SAMPLES], yhi[PLAN_SAMPLES];
+    int check_x, check_y; /* whether the plan rests on the spans across, down */
 } cell_span;
 
 static void stratum_spans(const coil_sample_buffer *b, int res, cell_span *span)
@@ -142,7 +143,7 @@ static void stratum_spans(const coil_sample_buffer *b, int res, cell_span *span)
  * offsets across and down (row_weights passes them as constants for the
  * common radius). */
 static inline int row_weights_groups(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx,
-                                     float *wy, const cell_span *check, int gx, int gy)
+                                     float *wy, const cell_span *check, int check_x, int check_y, int gx, int gy)
 {
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
     const size_t wxs = weights_per_pixel(kx, spp), wys = weights_per_pixel(ky, spp);
@@ -161,20 +162,20 @@ static inline int row_weights_groups(const coil_sample_buffer *b, const coil_fil
         const __m128 ox = _mm_set1_ps((float)px);
         for (; k + 4 <= spp; k += 4) {
             __m128 cx = cells4(sx + k, ox, fres4, top4), cy = cells4(sy + k, oy, fres4, top4);
-            if (check) {
-                __m128 out_x = _mm_or_ps(_mm_cmplt_ps(cx, _mm_loadu_ps(check->xlo + k)),
-                                         _mm_cmpge_ps(cx, _mm_loadu_ps(check->xhi + k)));
-                __m128 out_y = _mm_or_ps(_mm_cmplt_ps(cy, _mm_loadu_ps(check->ylo + k)),
-                                         _mm_cmpge_ps(cy, _mm_loadu_ps(check->yhi + k)));
-                outside = _mm_or_ps(outside, _mm_or_ps(out_x, out_y));
-            }
+            if (check_x)
+                outside = _mm_or_ps(outside, _mm_or_ps(_mm_cmplt_ps(cx, _mm_loadu_ps(check->xlo + k)),
+                                                       _mm_cmpge_ps(cx, _mm_loadu_ps(check->xhi + k))));
+            if (check_y)
+                outside = _mm_or_ps(outside, _mm_or_ps(_mm_cmplt_ps(cy, _mm_loadu_ps(check->ylo + k)),
+                                                       _mm_cmpge_ps(cy, _mm_loadu_ps(check->yhi + k))));
             weights4(wx + k, spp, tx4, res, gx, cx);
             weights4(wy + k, spp, ty4, res, gy, cy);
         }
 #endif
         for (; k < spp; k++) {
             float fx = cell_of(sx[k], (float)px, fres, top), fy = cell_of(sy[k], (float)py, fres, top);
-            if (check && !(fx >= check->xlo[k] && fx < check->xhi[k] && fy >= check->ylo[k] && fy < check->yhi[k]))
+            if ((check_x && !(fx >= check->xlo[k] && fx < check->xhi[k])) ||
+                (check_y && !(fy >= check->ylo[k] && fy < check->yhi[k])))
                 inside = 0;
             int cx = (int)fx, cy = (int)fy;
             for (int d = 0; d < kx; d++) wx[d * spp + k] = tx[d * res + cx];
@@ -193,10 +194,14 @@ static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, 
                        const cell_span *check)
 {
     int gx = (2 * f->radius_x + 4) / 4, gy = (2 * f->radius_y + 4) / 4;
-    /* radius 0 or 1: one group each way */
-    if (gx == 1 && gy == 1)
-        return check ? row_weights_groups(b, f, py, wx, wy, check, 1, 1) : row_weights_groups(b, f, py, wx, wy, NULL, 1, 1);
-    return row_weights_groups(b, f, py, wx, wy, check, gx, gy);
+    int cx = check && check->check_x, cy = check && check->check_y;
+    /* radius 0 or 1: one group each way; the checks the plan needs */
+    if (gx == 1 && gy == 1) {
+        if (cx && cy) return row_weights_groups(b, f, py, wx, wy, check, 1, 1, 1, 1);
+        if (cy) return row_weights_groups(b, f, py, wx, wy, check, 0, 1, 1, 1);
+        if (!cx) return row_weights_groups(b, f, py, wx, wy, check, 0, 0, 1, 1);
+    }
+    return row_weights_groups(b, f, py, wx, wy, check, cx, cy, gx, gy);
 }
 
 /* Accumulated filter sums of one output pixel. */
@@ -274,26 +279,16 @@ static void live_samples(unsigned char *live, const float *table, int res, int o
         }
 }
 
-static int plan_gather(const coil_sample_buffer *b, const coil_filter_table *f, cell_span *span, gather_plan *plan)
+/* The plan's taps from the samples' liveness across (xlive) and down
+ * (ylive); with plan NULL only counted. Returns the number of taps. */
+static int plan_taps(gather_plan *plan, const coil_sample_buffer *b, int kx, int ky, const unsigned char *xlive,
+                     const unsigned char *ylive)
 {
-#if !defined(__GNUC__)
-    /* without lane vectors the gather is one sum in k: no plan */
-    (void)b, (void)f, (void)span, (void)plan;
-    return 0;
-#else
-    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, nvec = spp / LANES;
-    if (spp > PLAN_SAMPLES || kx * spp > PLAN_TAPS || ky * spp > PLAN_TAPS ||
-        kx * ky * (nvec + spp % LANES) > PLAN_TAPS)
-        return 0;
-    /* every place a tap names fits in an int */
+    const int spp = b->spp, nvec = spp / LANES;
     const int wxs = (int)weights_per_pixel(kx, spp), wys = (int)weights_per_pixel(ky, spp);
-    stratum_spans(b, f->resolution, span);
-    unsigned char xlive[PLAN_TAPS], ylive[PLAN_TAPS];
-    live_samples(xlive, f->sub_wx, f->resolution, kx, span->xlo, span->xhi, spp);
-    live_samples(ylive, f->sub_wy, f->resolution, ky, span->ylo, span->yhi, spp);
+    int nv = 0, nt = 0;
     /* the vectors of every row first, then the single samples, so that
      * each sum still adds its terms row by row */
-    plan->nvec = plan->ntail = 0;
     for (int tail = 0; tail < 2; tail++)
         for (int row = 0; row < ky; row++)
             for (int col = 0; col < kx; col++) {
@@ -305,15 +300,43 @@ static int plan_gather(const coil_sample_buffer *b, const coil_filter_table *f, 
                     int live = 0;
                     for (int i = k; i < (tail ? k + 1 : k + LANES); i++) live |= lx[i] & ly[i];
                     if (!live) continue;
-                    int n = plan->nvec + plan->ntail;
-                    plan->row[n] = (unsigned char)row;
-                    plan->taps[n] = (gather_tap){col * spp + k, col * wxs + ox * spp + k, col * wys + oy * spp + k};
+                    if (plan) {
+                        plan->row[nv + nt] = (unsigned char)row;
+                        plan->taps[nv + nt] =
+                            (gather_tap){col * spp + k, col * wxs + ox * spp + k, col * wys + oy * spp + k};
+                    }
                     if (tail)
-                        plan->ntail++;
+                        nt++;
                     else
-                        plan->nvec++;
+                        nv++;
                 }
             }
+    if (plan) plan->nvec = nv, plan->ntail = nt;
+    return nv + nt;
+}
+
+static int plan_gather(const coil_sample_buffer *b, const coil_filter_table *f, cell_span *span, gather_plan *plan)
+{
+#if !defined(__GNUC__)
+    /* without lane vectors the gather is one sum in k: no plan */
+    (void)b, (void)f, (void)span, (void)plan;
+    return 0;
+#else
+    const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, nvec = spp / LANES;
+    /* the plan fits, and every place a tap names fits in an int */
+    if (spp > PLAN_SAMPLES || kx * spp > PLAN_TAPS || ky * spp > PLAN_TAPS ||
+        kx * ky * (nvec + spp % LANES) > PLAN_TAPS)
+        return 0;
+    stratum_spans(b, f->resolution, span);
+    unsigned char xlive[PLAN_TAPS], ylive[PLAN_TAPS], every[PLAN_TAPS];
+    live_samples(xlive, f->sub_wx, f->resolution, kx, span->xlo, span->xhi, spp);
+    live_samples(ylive, f->sub_wy, f->resolution, ky, span->ylo, span->yhi, spp);
+    int n = plan_taps(plan, b, kx, ky, xlive, ylive);
+    /* An axis whose liveness leaves no vector out (at 4x4 a vector is a
+     * stratum row, so across nothing is ever left out) needs no check. */
+    memset(every, 1, sizeof every);
+    span->check_x = plan_taps(NULL, b, kx, ky, every, ylive) != n;
+    span->check_y = plan_taps(NULL, b, kx, ky, xlive, every) != n;
     return 1;
 #endif
 }
