@@ -59,17 +59,31 @@ static void bench_rates(bench_run *r)
     coil_context *ctx = bench_context();
     coil_scene *scene = load_head(ctx, 0, 0);
     int runs = !r->full ? 3 : 7;
-    double shade[16], sample[16];
+    double shade[16], sample[16], seconds[16], hits[16];
     coil_render_stats st = {0};
     for (int i = 0; i < runs; i++) {
         st = render_once(ctx, scene, 1);
         shade[i] = (double)st.shaded_points / st.seconds_shade;
         sample[i] = (double)st.micropolygons / st.seconds_sample;
+        seconds[i] = st.seconds_sample;
+        hits[i] = (double)st.sample_hits / st.seconds_sample;
     }
     bench_note(r, "shade   : %.2f M vertices/s per thread (plastic, 3 spotlights; median of %d; target >= 5)\n",
            bench_median(shade, runs) / 1e6, runs);
-    bench_note(r, "sample  : %.2f M micropolygons/s per thread (%dx%d samples; median of %d; target >= 8)\n",
-           bench_median(sample, runs) / 1e6, scene->options.xsamples, scene->options.ysamples, runs);
+    /* The sampling target (8 M micropolygons/s) was set when the head's
+     * triangles were diced as collapsed quads: HEAD_MICROPOLYGONS_THEN of
+     * them, about 1.9 sample hits each. Its meaning is kept by counting
+     * the head's sampling in those micropolygons: the same image's hiding
+     * in at most HEAD_MICROPOLYGONS_THEN / 8e6 seconds. */
+    enum { HEAD_MICROPOLYGONS_THEN = 1210927 }; /* --stats of scenes/head.coil rendered by commit 7231760 */
+    double t = bench_median(seconds, runs);
+    bench_note(r, "sample  : the head's sampling %.3f s: %.2f M of its %llu micropolygons/s, %.1f M sample hits/s per thread "
+                  "(%dx%d samples; median of %d)\n",
+           t, bench_median(sample, runs) / 1e6, (unsigned long long)st.micropolygons, bench_median(hits, runs) / 1e6,
+           scene->options.xsamples, scene->options.ysamples, runs);
+    bench_note(r, "          in the measure the target was set in (the head as %d micropolygons): %.2f M micropolygons/s "
+                  "(target >= 8)\n",
+           HEAD_MICROPOLYGONS_THEN, (double)HEAD_MICROPOLYGONS_THEN / t / 1e6);
     bench_note(r, "          head: %llu grids, %llu vertices, %llu micropolygons, %llu samples\n",
            (unsigned long long)st.grids, (unsigned long long)st.shaded_points,
            (unsigned long long)st.micropolygons, (unsigned long long)st.samples);

@@ -61,8 +61,6 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->sy = coil_calloc(n + CHUNK - 1, sizeof(float));
     b->zopaque = coil_calloc(n + CHUNK - 1, sizeof(float));
     b->zcull = coil_calloc(n + CHUNK - 1, sizeof(float));
-    b->tprod = coil_alloc(n, sizeof(float));
-    b->zfar = coil_alloc(n, sizeof(float));
     b->copaque = coil_alloc(n, sizeof(coil_color));
     b->head = coil_alloc(n, sizeof(int));
     b->rr = coil_alloc(n, sizeof(float));
@@ -74,12 +72,20 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->frags = coil_alloc(b->frags_cap, sizeof(coil_fragment));
     b->sort_cap = 64;
     b->sort_scratch = coil_alloc(b->sort_cap, sizeof(coil_fragment));
-    if (!b->sx || !b->sy || !b->zopaque || !b->zcull || !b->tprod || !b->zfar || !b->copaque || !b->head || !b->rr || !b->rg || !b->rb || !b->ra || !b->pixel_used || !b->frags ||
+    if (!b->sx || !b->sy || !b->zopaque || !b->zcull || !b->copaque || !b->head || !b->rr || !b->rg || !b->rb || !b->ra || !b->pixel_used || !b->frags ||
         !b->sort_scratch) {
         coil_samples_free(b);
         return 0;
     }
     return 1;
+}
+
+int coil_samples_cull_transparent(coil_sample_buffer *b)
+{
+    if (!b->tprod) b->tprod = coil_alloc((size_t)b->capacity, sizeof(float));
+    if (!b->zfar) b->zfar = coil_alloc((size_t)b->capacity, sizeof(float));
+    b->cull_transparent = b->tprod && b->zfar;
+    return b->cull_transparent;
 }
 
 int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int keep_transparent, int midpoint)
@@ -116,10 +122,13 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
     for (int s = 0; s < b->nsamples; s++) {
         b->zopaque[s] = INFINITY;
         b->zcull[s] = INFINITY;
-        b->tprod[s] = 1.0f;
-        b->zfar[s] = -INFINITY;
         b->head[s] = -1;
     }
+    if (b->cull_transparent)
+        for (int s = 0; s < b->nsamples; s++) {
+            b->tprod[s] = 1.0f;
+            b->zfar[s] = -INFINITY;
+        }
     if (b->zsecond)
         for (int s = 0; s < b->nsamples; s++) b->zsecond[s] = INFINITY;
     int s = 0;

@@ -60,7 +60,8 @@ typedef struct coil_sample_buffer {
      * comes nearer later). That leaves the nearest opaque depth (zopaque,
      * the pixels' z) unknown behind such samples, so it is for passes whose
      * depth nobody reads. tprod and zfar: the stored fragments' product of
-     * their largest transmittance and their farthest depth. */
+     * their largest transmittance and their farthest depth, allocated only
+     * for passes that cull (coil_samples_cull_transparent). */
     float *zcull, *tprod, *zfar;
     int cull_transparent;
     /* Compositing stops once a sample lets through less than this in every
@@ -79,6 +80,9 @@ void coil_samples_free(coil_sample_buffer *b);
 /* Switches the buffer to shadow-map use (see the fields above). Returns 0
  * if out of memory. */
 int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int keep_transparent, int midpoint);
+/* Turns cull_transparent on (see the fields), with the two arrays it
+ * keeps. Returns 0 if out of memory. */
+int coil_samples_cull_transparent(coil_sample_buffer *b);
 /* Starts a bucket: the pixel region [px0, px0+pw) x [py0, py0+ph). */
 void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph);
 

@@ -361,7 +361,7 @@ static int worker_init(worker *w, job *j)
         !coil_samples_depth_mode(&w->samples, j->map->opaque_threshold, j->map->keep_transparent, j->midpoint))
         return 0;
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
-    w->samples.cull_transparent = j->cull_transparent;
+    if (j->cull_transparent && !coil_samples_cull_transparent(&w->samples)) return 0;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
     w->env.textures = j->ctx->textures;
