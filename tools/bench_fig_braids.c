@@ -26,6 +26,27 @@ static bench_point *braid_point(const bench_run *r, const char *sample, int n, c
     return p;
 }
 
+/* The braids issue asks more than the thesis's "grows": time linear in
+ * clusters, segments and sides (R^2 >= 0.98). Checked on each series. */
+static void linear_target(bench_figure *f, const char *why_not)
+{
+    for (int k = 0; k < f->nseries; k++) {
+        const bench_series *s = &f->s[k];
+        if (s->n < 3) continue;
+        double x[BENCH_MAX_POINTS], y[BENCH_MAX_POINTS];
+        for (int i = 0; i < s->n; i++) {
+            x[i] = s->p[i].x;
+            y[i] = s->p[i].median;
+        }
+        bench_fit fit = bench_linear_fit(x, y, s->n);
+        char what[96];
+        snprintf(what, sizeof what, "linear in %s%s%s", f->variable, s->name[0] ? ": " : "", s->name);
+        bench_finding *fd = bench_figure_finding(f, what, "not the thesis: the braids issue asks R^2 >= 0.98", fit.r2 >= 0.98,
+                                                 "R^2 %.3f, slope %.4g s per %s", fit.r2, fit.slope, f->variable);
+        if (fd && !fd->holds) snprintf(fd->why, sizeof fd->why, "%s", why_not);
+    }
+}
+
 static const char *setup_fmt = "scenes/braid_sample.coil at %dx%d: four braids of five control points, 4 samples a "
                                "span, radius 0.05, 16 samples, three-point rig with shadows, the strand texture as "
                                "colour, opacity and bump map; %s";
@@ -46,6 +67,7 @@ static void fig_6_15(bench_run *r, const char *sample)
         bench_progress(r, "fig 6.15: %d clusters", c);
         braid_point(r, sample, 1, from, tt, s, c, r->runs, NULL);
     }
+    linear_target(&f, "noise: each cluster adds its own cylinders, so the micropolygons grow with clusters");
     snprintf(f.why_not, sizeof f.why_not, "the backdrop and shadow maps' fixed cost hides a cluster's within noise");
     bench_figure_done(r, &f);
 }
@@ -77,6 +99,8 @@ static void fig_6_17(bench_run *r, const char *sample)
              "the colours are spread over a micropolygon");
     bench_figure_finding(&f, "smooth shading costs more", "about 3% more", extra >= 0.0 && extra <= 0.10,
                          "smooth over constant: %+.1f%% (mean over segments)", 100.0 * extra);
+    linear_target(&f, "REYES dices by size on screen: more segments make smaller faces of the same area, so the "
+                      "micropolygons (see the counts) and the time grow far less than the polygons");
     snprintf(f.why_not, sizeof f.why_not, "the braids' fixed cost (backdrop, shadow maps) hides a segment's within noise");
     bench_figure_done(r, &f);
 }
@@ -100,6 +124,8 @@ static void fig_6_19(bench_run *r, const char *sample)
         bench_progress(r, "fig 6.19: %d sides", v[i]);
         braid_point(r, sample, 3, from, tt, s, v[i], r->runs, NULL);
     }
+    linear_target(&f, "REYES dices by size on screen: more sides make smaller faces of the same area, so the "
+                      "micropolygons (see the counts) and the time level off");
     snprintf(f.why_not, sizeof f.why_not, "more sides make smaller triangles of the same screen area: the "
              "micropolygons, set by the shading rate, barely change");
     bench_figure_done(r, &f);
