@@ -149,6 +149,7 @@ typedef struct coil_render_stats {
     double seconds_bucket;     /* starting buckets (sample positions), summed over threads */
     double seconds_wait;       /* workers waiting for the writer to free a strip, summed */
     uint64_t grids_occluded;   /* grids diced but not shaded: hidden behind nearer surfaces */
+    uint64_t grids_reused;     /* grids sampled as a neighbouring bucket shaded them (not counted in grids) */
 } coil_render_stats;
 
 /* The hider: how the visible surfaces of a scene become pixels. */

@@ -299,7 +299,7 @@ static void print_stats(const coil_render_stats *s, double load)
             "coil stats:\n"
             "  primitives     %12llu\n"
             "  splits         %12llu\n"
-            "  grids          %12llu (and %llu hidden, not shaded)\n"
+            "  grids          %12llu (and %llu hidden, not shaded; %llu shaded in a neighbouring bucket)\n"
             "  shaded points  %12llu\n"
             "  micropolygons  %12llu\n"
             "  samples        %12llu\n"
@@ -317,7 +317,7 @@ static void print_stats(const coil_render_stats *s, double load)
             "  output         %10.3f s\n"
             "  total          %10.3f s (wall clock)\n",
             (unsigned long long)s->primitives, (unsigned long long)s->splits, (unsigned long long)s->grids,
-            (unsigned long long)s->grids_occluded,
+            (unsigned long long)s->grids_occluded, (unsigned long long)s->grids_reused,
             (unsigned long long)s->shaded_points, (unsigned long long)s->micropolygons,
             (unsigned long long)s->samples, (unsigned long long)s->sample_hits, s->threads, load, s->seconds_setup, s->seconds_bound,
             s->seconds_shadow, s->seconds_dice, s->seconds_shade, s->seconds_sample, s->seconds_filter,

@@ -25,6 +25,7 @@
 #include "raytrace/raytrace.h"
 #include "render/buckets.h"
 #include "render/raytrace_hider.h"
+#include "render/grid_cache.h"
 #include "render/outputs.h"
 #include "render/render.h"
 #include "render/tiles.h"
@@ -51,6 +52,10 @@ typedef struct strip {
     float *rgba, *z;            /* bucket_size rows of the image width */
     int done;                   /* buckets finished in this strip */
 } strip;
+
+/* The most the grids kept for neighbouring buckets may take (and at most a
+ * sixteenth of the memory limit): a row of buckets' straddling grids. */
+#define GRID_CACHE_BYTES ((size_t)32 << 20)
 
 /* What a pass makes: the image, or a map from a light (shadow/make.c). */
 typedef enum job_mode { JOB_IMAGE, JOB_MAP } job_mode;
@@ -86,6 +91,9 @@ typedef struct job {
     int aov_sink;               /* its sink in the outputs */
     coil_frame_tile tile;       /* image passes of a farm tile (render/tiles.c) */
     int cull_transparent;       /* samples stop taking what transparent layers hide (hide/hider.h) */
+    int share_grids;            /* REYES dicing: pieces do not depend on the bucket, so grids can be shared */
+    float image_region[4];      /* the frame's raster region with the filter's margin */
+    coil_grid_cache *grid_cache; /* shaded grids for the next buckets (render/grid_cache.h), or NULL */
 } job;
 
 typedef struct worker {
@@ -99,6 +107,7 @@ typedef struct worker {
     coil_render_stats stats;
     coil_rt_tracer tracer;      /* the ray-traced hider's per-thread buffers */
     coil_ray_opacity opacity;   /* shader opacity at shadow-ray hits (with an Embree scene) */
+    int row;                    /* the bucket row being rendered */
     int ok;
 } worker;
 
@@ -170,12 +179,53 @@ static int piece_hidden(void *user, const coil_patch *piece, const float r[4], f
     return coil_samples_occluded(&w->samples, r[0], r[1], r[2], r[3], znear);
 }
 
+/* The last bucket row whose region (the bucket and the filter's margin)
+ * the raster bound reaches, and whether it reaches more than one bucket. */
+static int rows_reached(const job *j, float minx, float miny, float maxx, float maxy, int *last_row)
+{
+    const coil_buckets *bk = &j->buckets;
+    float size = (float)bk->size, rx = (float)j->filter.radius_x, ry = (float)j->filter.radius_y;
+    float x0 = (float)j->camera.x0, y0 = (float)j->camera.y0;
+    /* bucket i's region: [x0 + i size - rx, x0 + (i + 1) size + rx) */
+    float c0 = floorf((minx - x0 - rx) / size), c1 = floorf((maxx - x0 + rx) / size);
+    float r0 = floorf((miny - y0 - ry) / size), r1 = floorf((maxy - y0 + ry) / size);
+    if (!(c0 == c0 && c1 == c1 && r0 == r0 && r1 == r1)) return 0; /* NaN */
+    c0 = coil_maxf(c0, 0.0f);
+    r0 = coil_maxf(r0, 0.0f);
+    c1 = coil_minf(c1, (float)(bk->bx - 1));
+    r1 = coil_minf(r1, (float)(bk->by - 1));
+    *last_row = (int)r1;
+    return c1 > c0 || r1 > r0;
+}
+
+/* Samples a grid another bucket shaded (render/grid_cache.h). */
+static void sample_kept(worker *w, const coil_patch *patch, const coil_cached_grid *kept)
+{
+    job *j = w->job;
+    const float *reg = w->dicer.region;
+    if (kept->maxx < reg[0] || kept->minx >= reg[2] || kept->maxy < reg[1] || kept->miny >= reg[3]) return;
+    if (coil_samples_occluded(&w->samples, kept->minx, kept->miny, kept->maxx, kept->maxy, kept->zmin)) return;
+    double t0 = coil_now_seconds();
+    const coil_attributes *attr = patch->prim->attr;
+    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && kept->grid.nu == 1;
+    int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
+    w->stats.micropolygons += coil_samples_add_grid(&w->samples, &kept->grid, attr->smooth, cull_back);
+    w->stats.seconds_sample += coil_now_seconds() - t0;
+}
+
 /* Dice, shade and sample one piece. */
 static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv)
 {
     worker *w = user;
     job *j = w->job;
     if (coil_context_cancelled(j->ctx, j->cancel)) return; /* render_bucket reports it */
+    if (j->grid_cache) {
+        const coil_cached_grid *kept = coil_grid_cache_find(j->grid_cache, patch, nu, nv, w->row);
+        if (kept) {
+            sample_kept(w, patch, kept);
+            return;
+        }
+    }
     coil_grid *g = &w->grid;
     const coil_camera *cam = &j->camera;
     /* dicing is timed with splitting, around coil_dice_patch in render_bucket */
@@ -241,6 +291,9 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     }
     /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
     int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
+    int last_row;
+    if (j->grid_cache && rows_reached(j, minx, miny, maxx, maxy, &last_row))
+        coil_grid_cache_keep(j->grid_cache, patch, nu, nv, g, cull_back, minx, miny, maxx, maxy, zmin, last_row);
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
     w->stats.seconds_sample += coil_now_seconds() - t2;
 }
@@ -264,6 +317,7 @@ static void render_bucket(worker *w, int b)
     if (x0 + bw > j->camera.x1) bw = j->camera.x1 - x0;
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
+    w->row = byi;
     double tb = coil_now_seconds();
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
     if (j->hider == COIL_HIDER_BLEND) coil_blend_begin(&w->blend, x0, y0, bw, bh);
@@ -317,6 +371,7 @@ static void render_bucket(worker *w, int b)
         pthread_mutex_unlock(&j->lock);
     }
     w->stats.seconds_filter += coil_now_seconds() - t0;
+    if (j->grid_cache) coil_grid_cache_bucket_done(j->grid_cache, byi);
 }
 
 static void *worker_main(void *arg)
@@ -362,6 +417,10 @@ static int worker_init(worker *w, job *j)
         return 0;
     if (j->mode == JOB_IMAGE && j->midpoint && !coil_samples_depth_mode(&w->samples, 1.0f, 1, 1)) return 0;
     if (j->cull_transparent && !coil_samples_cull_transparent(&w->samples)) return 0;
+    /* Where grids are shared, a piece straddling buckets is diced whole
+     * once rather than split at each bucket's edge and the parts shaded
+     * apart; it is still split at the image's edge. */
+    if (j->share_grids) w->dicer.split_region = j->image_region;
     if (!coil_shading_env_init(&w->env, j->scene, j->grid_size)) return 0;
     w->env.shadows = j->shadows;
     w->env.textures = j->ctx->textures;
@@ -531,6 +590,7 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
     total->seconds_bucket += w->seconds_bucket;
     total->seconds_wait += w->seconds_wait;
     total->grids_occluded += w->grids_occluded;
+    total->grids_reused += w->grids_reused;
 }
 
 /* Runs a set-up job on nthreads workers. In image passes this thread hands
@@ -574,6 +634,21 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     /* Blend fragments (hide/blend.h) may take half of each worker's share. */
     j->blend_max_bytes = ctx->memory_limit / (size_t)nthreads / 2;
     j->cull_transparent = depth_unread(j, out);
+    /* Grids that straddle buckets are shaded once (render/grid_cache.h);
+     * without the memory for it each bucket shades its own. The blend
+     * hider's curves and the ray tracer do not dice into buckets' grids. */
+    j->grid_cache = NULL;
+    j->share_grids = !(j->mode == JOB_IMAGE && j->hider != COIL_HIDER_HIDDEN);
+    /* the whole frame's, not a crop window's or a farm tile's: their pieces
+     * are then the whole image's, and so are their pixels */
+    j->image_region[0] = (float)-j->filter.radius_x;
+    j->image_region[1] = (float)-j->filter.radius_y;
+    j->image_region[2] = (float)(j->camera.xres + j->filter.radius_x);
+    j->image_region[3] = (float)(j->camera.yres + j->filter.radius_y);
+    if (j->share_grids && j->buckets.count > 1) {
+        size_t cap = ctx->memory_limit / 16;
+        j->grid_cache = coil_grid_cache_new(j->buckets.bx, j->buckets.by, cap < GRID_CACHE_BYTES ? cap : GRID_CACHE_BYTES);
+    }
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
     coil_status st = COIL_OK;
@@ -629,6 +704,9 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
         worker_free(&workers[i]);
     }
     free(workers);
+    stats->grids_reused += coil_grid_cache_hits(j->grid_cache);
+    coil_grid_cache_free(j->grid_cache);
+    j->grid_cache = NULL;
     if (stats->threads < started) stats->threads = started;
     return st;
 }

@@ -30,6 +30,7 @@ int coil_dicer_init(coil_dicer *d, const coil_camera *camera, int grid_size)
     d->camera = camera;
     d->grid_size = grid_size < 4 ? 4 : grid_size;
     d->rate_scale = 1.0f;
+    d->split_region = NULL;
     d->min_shading_rate = 0.0f;
     d->stack_cap = 2 * MAX_SPLIT_DEPTH + 8;
     d->stack = coil_alloc((size_t)d->stack_cap, sizeof *d->stack);
@@ -255,8 +256,8 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
          * bucket is split first and its outside part culled, rather than
          * diced and shaded whole in every bucket it touches. */
         const float margin = 4.0f;
-        int reaches_out = r[0] < d->region[0] - margin || r[1] < d->region[1] - margin ||
-                          r[2] > d->region[2] + margin || r[3] > d->region[3] + margin;
+        const float *sr = d->split_region ? d->split_region : d->region;
+        int reaches_out = r[0] < sr[0] - margin || r[1] < sr[1] - margin || r[2] > sr[2] + margin || r[3] > sr[3] + margin;
         int worth_it = r[2] - r[0] > 4.0f * margin || r[3] - r[1] > 4.0f * margin;
         int fits = (double)(nu + 1) * (double)(nv + 1) <= (double)d->grid_size;
         if (fits && reaches_out && worth_it && can_split && (nu > 1 || nv > 1)) fits = 0;

@@ -17,6 +17,12 @@ typedef struct coil_dicer {
     float rate_scale;           /* multiplies every ShadingRate (shadow passes dice coarser) */
     float min_shading_rate;     /* floor of the scaled rate: one sample's area (0: none) */
     float region[4];            /* raster region of interest: x0 y0 x1 y1 */
+    /* Pieces reaching far outside this region are split and the outside
+     * culled rather than diced whole: the region itself (NULL, the
+     * default), or one fixed for all regions (the whole image when grids
+     * straddling regions are shared, render/grid_cache.h), so that the
+     * pieces do not depend on the region. */
+    const float *split_region;
     coil_patch *stack;
     int stack_cap;
     uint64_t splits, culled;

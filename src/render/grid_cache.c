@@ -1,0 +1,218 @@
+#include "render/grid_cache.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util/mem.h"
+
+/* What identifies a piece: its primitive's element and its parameter
+ * range (the split tree's node), and the grid it is diced into. */
+typedef struct piece_key {
+    const coil_primitive *prim;
+    int element, mesh_face, nu, nv;
+    float u0, u1, v0, v1;
+} piece_key;
+
+typedef struct entry {
+    struct entry *next;     /* in its slot's chain */
+    piece_key key;
+    int last_row;
+    size_t bytes;
+    coil_cached_grid kept;
+} entry;
+
+struct coil_grid_cache {
+    pthread_mutex_t lock;
+    entry **slots;
+    size_t nslots;          /* a power of two */
+    int columns, rows;
+    int *done;              /* buckets finished, per row */
+    int finished_rows;      /* rows 0 .. finished_rows - 1 are all done */
+    size_t bytes, max_bytes;
+    uint64_t hits;
+};
+
+#define SLOTS 4096
+
+static piece_key key_of(const coil_patch *p, int nu, int nv)
+{
+    piece_key k;
+    memset(&k, 0, sizeof k); /* compared and hashed as bytes: no stray padding */
+    k.prim = p->prim;
+    k.element = p->element;
+    k.mesh_face = p->mesh_face;
+    k.nu = nu;
+    k.nv = nv;
+    k.u0 = p->u0;
+    k.u1 = p->u1;
+    k.v0 = p->v0;
+    k.v1 = p->v1;
+    return k;
+}
+
+static size_t hash_key(const piece_key *k)
+{
+    const unsigned char *b = (const unsigned char *)k;
+    uint64_t h = 1469598103934665603ull; /* FNV-1a */
+    for (size_t i = 0; i < sizeof *k; i++) h = (h ^ b[i]) * 1099511628211ull;
+    return (size_t)(h ^ (h >> 29));
+}
+
+coil_grid_cache *coil_grid_cache_new(int columns, int rows, size_t max_bytes)
+{
+    if (columns < 1 || rows < 1) return NULL;
+    coil_grid_cache *c = coil_calloc(1, sizeof *c);
+    if (!c) return NULL;
+    c->slots = coil_calloc(SLOTS, sizeof *c->slots);
+    c->done = coil_calloc((size_t)rows, sizeof *c->done);
+    if (!c->slots || !c->done || pthread_mutex_init(&c->lock, NULL) != 0) {
+        free(c->slots);
+        free(c->done);
+        free(c);
+        return NULL;
+    }
+    c->nslots = SLOTS;
+    c->columns = columns;
+    c->rows = rows;
+    c->max_bytes = max_bytes;
+    return c;
+}
+
+void coil_grid_cache_free(coil_grid_cache *c)
+{
+    if (!c) return;
+    for (size_t i = 0; i < c->nslots; i++)
+        for (entry *e = c->slots[i], *next; e; e = next) {
+            next = e->next;
+            free(e);
+        }
+    pthread_mutex_destroy(&c->lock);
+    free(c->slots);
+    free(c->done);
+    free(c);
+}
+
+/* Under the lock. */
+static entry *lookup(coil_grid_cache *c, const piece_key *k)
+{
+    for (entry *e = c->slots[hash_key(k) & (c->nslots - 1)]; e; e = e->next)
+        if (memcmp(&e->key, k, sizeof *k) == 0) return e;
+    return NULL;
+}
+
+const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, int row)
+{
+    piece_key k = key_of(patch, nu, nv);
+    pthread_mutex_lock(&c->lock);
+    entry *e = lookup(c, &k);
+    /* An entry reaching no further than rows above the caller's can go
+     * while the caller reads it; such a grid misses the caller's bucket
+     * anyway. */
+    if (e && e->last_row < row) e = NULL;
+    if (e) c->hits++;
+    pthread_mutex_unlock(&c->lock);
+    return e ? &e->kept : NULL;
+}
+
+void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, const coil_grid *g,
+                          int with_facing, float minx, float miny, float maxx, float maxy, float zmin, int last_row)
+{
+    size_t n = (size_t)g->count;
+    /* rx, ry, rz; Ci, Oi; Ng, I */
+    size_t bytes = sizeof(entry) + n * (3 * sizeof(float) + 2 * sizeof(coil_color) +
+                                       (with_facing ? 2 * sizeof(coil_vec3) : 0));
+    pthread_mutex_lock(&c->lock);
+    int room = c->bytes + bytes <= c->max_bytes;
+    if (room) c->bytes += bytes; /* reserved now, so two threads cannot both pass the limit */
+    pthread_mutex_unlock(&c->lock);
+    if (!room) return;
+    entry *e = malloc(bytes);
+    if (!e) {
+        pthread_mutex_lock(&c->lock);
+        c->bytes -= bytes;
+        pthread_mutex_unlock(&c->lock);
+        return;
+    }
+    memset(e, 0, sizeof *e);
+    e->key = key_of(patch, nu, nv);
+    e->last_row = last_row;
+    e->bytes = bytes;
+    coil_grid *k = &e->kept.grid;
+    k->nu = g->nu;
+    k->nv = g->nv;
+    k->count = k->capacity = g->count;
+    /* the arrays after the entry, vectors and colours first (alignment) */
+    unsigned char *p = (unsigned char *)(e + 1);
+    k->Ci = (coil_color *)p;
+    p += n * sizeof(coil_color);
+    k->Oi = (coil_color *)p;
+    p += n * sizeof(coil_color);
+    if (with_facing) {
+        k->Ng = (coil_vec3 *)p;
+        p += n * sizeof(coil_vec3);
+        k->I = (coil_vec3 *)p;
+        p += n * sizeof(coil_vec3);
+        memcpy(k->Ng, g->Ng, n * sizeof(coil_vec3));
+        memcpy(k->I, g->I, n * sizeof(coil_vec3));
+    }
+    k->rx = (float *)p;
+    p += n * sizeof(float);
+    k->ry = (float *)p;
+    p += n * sizeof(float);
+    k->rz = (float *)p;
+    memcpy(k->Ci, g->Ci, n * sizeof(coil_color));
+    memcpy(k->Oi, g->Oi, n * sizeof(coil_color));
+    memcpy(k->rx, g->rx, n * sizeof(float));
+    memcpy(k->ry, g->ry, n * sizeof(float));
+    memcpy(k->rz, g->rz, n * sizeof(float));
+    e->kept.minx = minx;
+    e->kept.miny = miny;
+    e->kept.maxx = maxx;
+    e->kept.maxy = maxy;
+    e->kept.zmin = zmin;
+    pthread_mutex_lock(&c->lock);
+    /* Another thread kept the same piece meanwhile (its copy is the same),
+     * or the rows it reaches are done already. */
+    int keep = !lookup(c, &e->key) && last_row >= c->finished_rows;
+    if (keep) {
+        size_t slot = hash_key(&e->key) & (c->nslots - 1);
+        e->next = c->slots[slot];
+        c->slots[slot] = e;
+    } else {
+        c->bytes -= bytes;
+    }
+    pthread_mutex_unlock(&c->lock);
+    if (!keep) free(e);
+}
+
+void coil_grid_cache_bucket_done(coil_grid_cache *c, int row)
+{
+    if (row < 0 || row >= c->rows) return;
+    entry *gone = NULL;
+    pthread_mutex_lock(&c->lock);
+    c->done[row]++;
+    int before = c->finished_rows;
+    while (c->finished_rows < c->rows && c->done[c->finished_rows] >= c->columns) c->finished_rows++;
+    if (c->finished_rows > before)
+        for (size_t i = 0; i < c->nslots; i++)
+            for (entry **link = &c->slots[i]; *link;) {
+                entry *e = *link;
+                if (e->last_row < c->finished_rows) {
+                    *link = e->next;
+                    c->bytes -= e->bytes;
+                    e->next = gone;
+                    gone = e;
+                } else {
+                    link = &e->next;
+                }
+            }
+    pthread_mutex_unlock(&c->lock);
+    while (gone) {
+        entry *next = gone->next;
+        free(gone);
+        gone = next;
+    }
+}
+
+uint64_t coil_grid_cache_hits(const coil_grid_cache *c) { return c ? c->hits : 0; }

@@ -1,0 +1,55 @@
+/* Shaded grids kept for the neighbouring buckets that dice the same piece.
+ *
+ * Buckets are diced independently: a piece whose grid straddles a bucket
+ * edge is reached, diced and shaded again in every bucket it touches. The
+ * piece is the same each time (the split tree below a top-level patch does
+ * not depend on the bucket unless the bucket made it split, and then the
+ * keys differ), so its shaded grid is too: the first bucket to shade it
+ * keeps what the hider reads (raster positions, Ci, Oi, and Ng and I for
+ * back-face culling) under the piece's key, and the others sample that.
+ * Shading is a pure function of the piece, so a hit gives exactly what the
+ * bucket would have computed: images do not change, with or without hits,
+ * whatever the threads do.
+ *
+ * Entries are dropped once every bucket row they reach is finished; the
+ * cache never holds more than its byte limit (past it, buckets shade for
+ * themselves). Safe to use from the render's threads at once. */
+#ifndef COIL_RENDER_GRID_CACHE_H
+#define COIL_RENDER_GRID_CACHE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "reyes/grid.h"
+#include "reyes/patch.h"
+
+typedef struct coil_grid_cache coil_grid_cache;
+
+/* A kept grid: read-only to its users. */
+typedef struct coil_cached_grid {
+    coil_grid grid;                 /* nu, nv, count; rx, ry, rz, Ci, Oi, Ng, I (the rest NULL) */
+    float minx, miny, maxx, maxy, zmin; /* its raster bound and nearest depth */
+} coil_cached_grid;
+
+/* A cache for a pass of `rows` bucket rows of `columns` buckets holding at
+ * most max_bytes of grids. NULL if out of memory. */
+coil_grid_cache *coil_grid_cache_new(int columns, int rows, size_t max_bytes);
+void coil_grid_cache_free(coil_grid_cache *c);
+
+/* The grid kept for (patch, nu, nv), or NULL, for a bucket of `row`. It
+ * stays valid until that bucket is finished (coil_grid_cache_bucket_done). */
+const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, int row);
+
+/* Keeps a copy of shaded grid g for (patch, nu, nv), to be dropped when the
+ * bucket rows up to last_row are finished; with_facing: Ng and I too. A
+ * piece kept already, or no room under the limit, keeps nothing. */
+void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, const coil_grid *g,
+                          int with_facing, float minx, float miny, float maxx, float maxy, float zmin, int last_row);
+
+/* A bucket of `row` is finished: entries no unfinished row can reach go. */
+void coil_grid_cache_bucket_done(coil_grid_cache *c, int row);
+
+/* Grids found (statistics). */
+uint64_t coil_grid_cache_hits(const coil_grid_cache *c);
+
+#endif
