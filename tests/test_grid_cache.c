@@ -48,7 +48,7 @@ static void keeps_and_finds_by_piece(void **state)
     (void)state;
     coil_primitive prim[2];
     memset(prim, 0, sizeof prim);
-    coil_grid_cache *c = coil_grid_cache_new(4, 3, 1 << 20);
+    coil_grid_cache *c = coil_grid_cache_new(4, 3, 4 << 20);
     assert_non_null(c);
     coil_grid g;
     fill_grid(&g, 3.0f);
@@ -92,7 +92,7 @@ static void drops_grids_when_their_rows_are_done(void **state)
     (void)state;
     coil_primitive prim;
     memset(&prim, 0, sizeof prim);
-    coil_grid_cache *c = coil_grid_cache_new(2, 3, 1 << 20);
+    coil_grid_cache *c = coil_grid_cache_new(2, 3, 4 << 20);
     coil_grid g;
     fill_grid(&g, 0.0f);
     coil_patch a = piece(&prim, 0, 0.0f, 1.0f), b = piece(&prim, 1, 0.0f, 1.0f);
@@ -113,7 +113,8 @@ static void drops_grids_when_their_rows_are_done(void **state)
     coil_grid_cache_free(c);
 }
 
-/* Past its byte limit the cache keeps nothing more. */
+/* The cache takes memory in 2 MiB chunks and no more than its limit: the
+ * grids that fit in one chunk are kept, the next is not. */
 static void keeps_no_more_than_its_limit(void **state)
 {
     (void)state;
@@ -121,10 +122,20 @@ static void keeps_no_more_than_its_limit(void **state)
     memset(&prim, 0, sizeof prim);
     coil_grid g;
     fill_grid(&g, 0.0f);
-    coil_grid_cache *c = coil_grid_cache_new(1, 1, 64);
+    coil_grid_cache *c = coil_grid_cache_new(1, 1, 1 << 20); /* under a chunk: nothing */
     coil_patch a = piece(&prim, 0, 0.0f, 1.0f);
     coil_grid_cache_keep(c, &a, 2, 2, &g, 1, 0, 0, 1, 1, 0, 0);
     assert_null(coil_grid_cache_find(c, &a, 2, 2, 0));
+    coil_grid_cache_free(c);
+    /* one chunk of 1 KiB blocks (this grid's entry is under 1 KiB) */
+    c = coil_grid_cache_new(1, 1, 2 << 20);
+    int kept = 0;
+    for (int i = 0; i < 3000; i++) {
+        coil_patch p = piece(&prim, i, 0.0f, 1.0f);
+        coil_grid_cache_keep(c, &p, 2, 2, &g, 1, 0, 0, 1, 1, 0, 0);
+        kept += coil_grid_cache_find(c, &p, 2, 2, 0) != NULL;
+    }
+    assert_int_equal(kept, 2048);
     coil_grid_cache_free(c);
     coil_grid_free(&g);
 }

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/array.h"
 #include "util/mem.h"
 
 /* What identifies a piece: its primitive's element and its parameter
@@ -15,12 +16,22 @@ typedef struct piece_key {
 } piece_key;
 
 typedef struct entry {
-    struct entry *next;     /* in its slot's chain */
+    struct entry *next;     /* in its slot's chain, or in its size class's free list */
     piece_key key;
     int last_row;
-    size_t bytes;
+    int size_class;
     coil_cached_grid kept;
 } entry;
+
+/* Entries come from blocks of 2^k bytes cut from 2 MiB chunks that the
+ * cache keeps until it is freed: grids are kept and dropped all through a
+ * render, and through malloc the heap's top grew and was given back over
+ * and over, a page fault per new page (on curly hair as much time as the
+ * sharing saved). Chunks are aligned to, and asked to be, transparent huge
+ * pages where the system has them: one fault a chunk. */
+#define MIN_CLASS 10 /* 1 KiB */
+#define CLASSES 12   /* up to a whole chunk */
+#define CHUNK_BYTES ((size_t)2 << 20)
 
 struct coil_grid_cache {
     pthread_mutex_t lock;
@@ -29,11 +40,45 @@ struct coil_grid_cache {
     int columns, rows;
     int *done;              /* buckets finished, per row */
     int finished_rows;      /* rows 0 .. finished_rows - 1 are all done */
-    size_t bytes, max_bytes;
+    entry *free_blocks[CLASSES];
+    void **chunks;           /* the newest last */
+    size_t nchunks, chunks_cap;
+    size_t chunk_used;       /* bytes of the newest chunk cut into blocks */
+    size_t bytes, max_bytes; /* in chunks */
     uint64_t hits;
 };
 
 #define SLOTS 4096
+
+/* Under the lock: a block of class k, or NULL (too big, no room, or out of memory). */
+static entry *take_block(coil_grid_cache *c, int k)
+{
+    if (k >= CLASSES) return NULL;
+    if (c->free_blocks[k]) {
+        entry *e = c->free_blocks[k];
+        c->free_blocks[k] = e->next;
+        return e;
+    }
+    /* blocks start a multiple of their size into a chunk: all aligned */
+    size_t block = (size_t)1 << (k + MIN_CLASS), at = (c->chunk_used + block - 1) / block * block;
+    if (c->nchunks == 0 || at + block > CHUNK_BYTES) {
+        if (c->bytes + CHUNK_BYTES > c->max_bytes) return NULL;
+        if (COIL_ARRAY_RESERVE(c->chunks, &c->chunks_cap, c->nchunks + 1, 0) != COIL_OK) return NULL;
+        void *mem = coil_alloc_aligned_huge(CHUNK_BYTES);
+        if (!mem) return NULL;
+        c->chunks[c->nchunks++] = mem;
+        c->bytes += CHUNK_BYTES;
+        at = 0;
+    }
+    c->chunk_used = at + block;
+    return (entry *)((unsigned char *)c->chunks[c->nchunks - 1] + at);
+}
+
+static void give_block(coil_grid_cache *c, entry *e)
+{
+    e->next = c->free_blocks[e->size_class];
+    c->free_blocks[e->size_class] = e;
+}
 
 static piece_key key_of(const coil_patch *p, int nu, int nv)
 {
@@ -82,11 +127,8 @@ coil_grid_cache *coil_grid_cache_new(int columns, int rows, size_t max_bytes)
 void coil_grid_cache_free(coil_grid_cache *c)
 {
     if (!c) return;
-    for (size_t i = 0; i < c->nslots; i++)
-        for (entry *e = c->slots[i], *next; e; e = next) {
-            next = e->next;
-            free(e);
-        }
+    for (size_t i = 0; i < c->nchunks; i++) free(c->chunks[i]);
+    free(c->chunks);
     pthread_mutex_destroy(&c->lock);
     free(c->slots);
     free(c->done);
@@ -122,22 +164,16 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
     /* rx, ry, rz; Ci, Oi; Ng, I */
     size_t bytes = sizeof(entry) + n * (3 * sizeof(float) + 2 * sizeof(coil_color) +
                                        (with_facing ? 2 * sizeof(coil_vec3) : 0));
+    int size_class = 0;
+    while (size_class < CLASSES && ((size_t)1 << (size_class + MIN_CLASS)) < bytes) size_class++;
     pthread_mutex_lock(&c->lock);
-    int room = c->bytes + bytes <= c->max_bytes;
-    if (room) c->bytes += bytes; /* reserved now, so two threads cannot both pass the limit */
+    entry *e = take_block(c, size_class);
     pthread_mutex_unlock(&c->lock);
-    if (!room) return;
-    entry *e = malloc(bytes);
-    if (!e) {
-        pthread_mutex_lock(&c->lock);
-        c->bytes -= bytes;
-        pthread_mutex_unlock(&c->lock);
-        return;
-    }
+    if (!e) return;
     memset(e, 0, sizeof *e);
     e->key = key_of(patch, nu, nv);
     e->last_row = last_row;
-    e->bytes = bytes;
+    e->size_class = size_class;
     coil_grid *k = &e->kept.grid;
     k->nu = g->nu;
     k->nv = g->nv;
@@ -180,16 +216,14 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
         e->next = c->slots[slot];
         c->slots[slot] = e;
     } else {
-        c->bytes -= bytes;
+        give_block(c, e);
     }
     pthread_mutex_unlock(&c->lock);
-    if (!keep) free(e);
 }
 
 void coil_grid_cache_bucket_done(coil_grid_cache *c, int row)
 {
     if (row < 0 || row >= c->rows) return;
-    entry *gone = NULL;
     pthread_mutex_lock(&c->lock);
     c->done[row]++;
     int before = c->finished_rows;
@@ -200,19 +234,12 @@ void coil_grid_cache_bucket_done(coil_grid_cache *c, int row)
                 entry *e = *link;
                 if (e->last_row < c->finished_rows) {
                     *link = e->next;
-                    c->bytes -= e->bytes;
-                    e->next = gone;
-                    gone = e;
+                    give_block(c, e);
                 } else {
                     link = &e->next;
                 }
             }
     pthread_mutex_unlock(&c->lock);
-    while (gone) {
-        entry *next = gone->next;
-        free(gone);
-        gone = next;
-    }
 }
 
 uint64_t coil_grid_cache_hits(const coil_grid_cache *c) { return c ? c->hits : 0; }

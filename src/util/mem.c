@@ -1,7 +1,14 @@
+/* madvise()'s MADV_HUGEPAGE is Linux's, outside POSIX. */
+#if defined(__linux__)
+#define _DEFAULT_SOURCE
+#endif
 #include "util/mem.h"
 
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 void *coil_alloc(size_t count, size_t size)
 {
@@ -15,6 +22,17 @@ void *coil_calloc(size_t count, size_t size)
     size_t bytes;
     if (!coil_mul_size(count, size, &bytes)) return NULL;
     return calloc(bytes ? bytes : 1, 1);
+}
+
+void *coil_alloc_aligned_huge(size_t bytes)
+{
+    const size_t huge = (size_t)2 << 20;
+    void *p = NULL;
+    if (bytes == 0 || posix_memalign(&p, huge, bytes) != 0) return NULL;
+#if defined(MADV_HUGEPAGE)
+    (void)madvise(p, bytes, MADV_HUGEPAGE); /* advice: refused, the pages are ordinary */
+#endif
+    return p;
 }
 
 void *coil_realloc(void *p, size_t count, size_t size)
