@@ -240,11 +240,12 @@ static inline float lane_sum(lane_vector v)
     return f[0] + f[1] + f[2] + f[3];
 }
 
-/* The terms an output pixel gathers, in order: per row of source pixels,
- * per source pixel the lane vectors that hold a sample whose weight can be
- * non-zero, then the row's such samples past the last whole vector; each
- * as its place in the colours (c) and weights (wx, wy) from the row's
- * first source pixel (x - rx). A filter's support is narrower than the
+/* The terms an output pixel gathers, in order: row by row of source
+ * pixels, pixel by pixel, the lane vectors that hold a sample whose weight
+ * can be non-zero; then, in the same order, such samples past the last
+ * whole vector (they add to other sums than the lanes). Each tap is its
+ * place in the colours (c) and weights (wx, wy) from its row's first
+ * source pixel (x - rx). A filter's support is narrower than the
  * pixels it reaches (gaussian 2: a pixel's neighbour takes half its
  * strata, a corner a quarter), and what the plan leaves out are terms
  * w * c with w = +0 or -0: a sum started at +0 never becomes -0, so adding
