@@ -203,10 +203,21 @@ static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, 
     return 1;
 }
 
+/* Doubles the fragment pool into a new block rather than realloc's: a new
+ * block of 2 MiB or more is backed by huge pages (util/mem.c), so the tens
+ * of megabytes a bucket of twenty curly layers fills fault in a few dozen
+ * times, not thousands (realloc's moved pages are ordinary ones). */
 static int grow_fragments(coil_sample_buffer *b)
 {
-    if (b->nfrags == INT_MAX) return 0;
-    return COIL_ARRAY_RESERVE(b->frags, &b->frags_cap, (size_t)b->nfrags + 1, 0) == COIL_OK;
+    if (b->nfrags == INT_MAX || b->frags_cap > SIZE_MAX / 2 / sizeof(coil_fragment)) return 0;
+    size_t cap = b->frags_cap * 2;
+    coil_fragment *f = coil_alloc(cap, sizeof *f);
+    if (!f) return 0;
+    memcpy(f, b->frags, (size_t)b->nfrags * sizeof *f);
+    free(b->frags);
+    b->frags = f;
+    b->frags_cap = cap;
+    return 1;
 }
 
 static inline float interpolate_in_range(const float w[3], float a, float b, float c)

@@ -4,35 +4,61 @@
 #endif
 #include "util/mem.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
 
+/* Blocks from this size on are aligned to 2 MiB and asked to be backed by
+ * transparent huge pages where the system has them: one page fault for
+ * each 2 MiB instead of 512 (texture levels, curly maps, depth maps; on
+ * curly hair the faults of the maps' first touch were 4% of the render). */
+#define HUGE_FROM ((size_t)2 << 20)
+
+static void *alloc_huge(size_t bytes)
+{
+    void *p = NULL;
+    if (posix_memalign(&p, HUGE_FROM, bytes) != 0) return NULL;
+#if defined(MADV_HUGEPAGE)
+    (void)madvise(p, bytes / HUGE_FROM * HUGE_FROM, MADV_HUGEPAGE); /* advice: refused, the pages are ordinary */
+#endif
+    return p;
+}
+
 void *coil_alloc(size_t count, size_t size)
 {
     size_t bytes;
     if (!coil_mul_size(count, size, &bytes)) return NULL;
-    return malloc(bytes ? bytes : 1);
+    return bytes >= HUGE_FROM ? alloc_huge(bytes) : malloc(bytes ? bytes : 1);
 }
 
 void *coil_calloc(size_t count, size_t size)
 {
     size_t bytes;
     if (!coil_mul_size(count, size, &bytes)) return NULL;
-    return calloc(bytes ? bytes : 1, 1);
+    if (bytes < HUGE_FROM) return calloc(bytes ? bytes : 1, 1);
+    void *p = alloc_huge(bytes);
+    if (p) memset(p, 0, bytes);
+    return p;
+}
+
+void coil_advise_huge(void *p, size_t bytes)
+{
+#if defined(MADV_HUGEPAGE)
+    uintptr_t lo = ((uintptr_t)p + HUGE_FROM - 1) & ~(uintptr_t)(HUGE_FROM - 1);
+    uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)(HUGE_FROM - 1);
+    if (p && hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
 }
 
 void *coil_alloc_aligned_huge(size_t bytes)
 {
-    const size_t huge = (size_t)2 << 20;
-    void *p = NULL;
-    if (bytes == 0 || posix_memalign(&p, huge, bytes) != 0) return NULL;
-#if defined(MADV_HUGEPAGE)
-    (void)madvise(p, bytes, MADV_HUGEPAGE); /* advice: refused, the pages are ordinary */
-#endif
-    return p;
+    return bytes == 0 ? NULL : alloc_huge(bytes);
 }
 
 void *coil_realloc(void *p, size_t count, size_t size)

@@ -21,6 +21,9 @@ void *coil_calloc(size_t count, size_t size);
  * back it with transparent huge pages where it can (one page fault instead
  * of 512); uninitialised; free() it. NULL if out of memory. */
 void *coil_alloc_aligned_huge(size_t bytes);
+/* Asks for the whole 2 MiB pages inside [p, p + bytes) to be transparent
+ * huge pages (for blocks grown by realloc; advice only). */
+void coil_advise_huge(void *p, size_t bytes);
 void *coil_realloc(void *p, size_t count, size_t size);
 char *coil_strdup(const char *s);
 
