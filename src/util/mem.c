@@ -38,9 +38,10 @@ void *coil_calloc(size_t count, size_t size)
 {
     size_t bytes;
     if (!coil_mul_size(count, size, &bytes)) return NULL;
-    if (bytes < HUGE_FROM) return calloc(bytes ? bytes : 1, 1);
-    void *p = alloc_huge(bytes);
-    if (p) memset(p, 0, bytes);
+    /* calloc's fresh pages are zero without being touched: the advice
+     * covers the whole huge pages inside them */
+    void *p = calloc(bytes ? bytes : 1, 1);
+    if (bytes >= HUGE_FROM) coil_advise_huge(p, bytes);
     return p;
 }
 
