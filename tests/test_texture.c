@@ -445,6 +445,25 @@ static void tangent_map_gives_unit_vectors_in_the_surface_frame(void **state)
 
 /* ---- files ------------------------------------------------------------- */
 
+/* A texture that cannot be written (its directory is missing) is an I/O
+ * error naming the file and the reason; nothing is left anywhere. */
+static void unwritable_texture_file_fails_cleanly(void **state)
+{
+    test_dir *dir = *state;
+    char path[600];
+    dir_file(dir, "missing/ramp.tex", path, sizeof path);
+    coil_texture *tex = coil_texture_alloc("ramp", 8, 8, 1, 0);
+    assert_non_null(tex);
+    for (int i = 0; i < 64; i++) tex->levels[0].texels[i] = 0.5f;
+    coil_texture_build_levels(tex, NULL);
+    char err[512] = "";
+    assert_int_equal(coil_texture_write_exr(tex, path, err, sizeof err), COIL_ERROR_IO);
+    assert_non_null(strstr(err, "missing/ramp.tex: cannot write the texture: "));
+    assert_non_null(strstr(err, "No such file or directory"));
+    assert_int_equal(count_entries(dir, NULL, 0), 0);
+    coil_texture_free(tex);
+}
+
 static void tiled_mip_exr_round_trip(void **state)
 {
     test_dir *dir = *state;
@@ -841,6 +860,7 @@ int main(void)
         cmocka_unit_test(texture_memory_respects_the_limit),
         cmocka_unit_test_setup_teardown(file_textures_count_against_the_limit, make_dir, remove_dir),
         cmocka_unit_test(paintedplastic_shows_its_texture),
+        cmocka_unit_test_setup_teardown(unwritable_texture_file_fails_cleanly, make_dir, remove_dir),
         cmocka_unit_test(lab_shader_missing_texture_fails_the_render),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

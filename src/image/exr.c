@@ -73,10 +73,8 @@ const char *coil_exr_result_message(const coil_exr_message *message, exr_result_
 /* ---- writing ---------------------------------------------------------- */
 
 struct coil_exr_writer {
-    coil_exr_message message;       /* first: the context's user data points here */
+    coil_exr_output out;       /* first: the context's user data points here */
     exr_context_t ctx;
-    int fd;
-    int io_errno;              /* errno of a failed pwrite(2), 0 if none */
     int width, height;
     unsigned channels;
     const coil_display *display;
@@ -91,17 +89,17 @@ struct coil_exr_writer {
     char aov_names[3][80];     /* "diffuse.R", "N.X", "s": OpenEXR's layer.channel names */
 };
 
-static int64_t write_to_fd(exr_const_context_t ctxt, void *user, const void *buffer, uint64_t size,
-                           uint64_t offset, exr_stream_error_func_ptr_t error_cb)
+int64_t coil_exr_write_fd(exr_const_context_t ctxt, void *user, const void *buffer, uint64_t size, uint64_t offset,
+                          exr_stream_error_func_ptr_t error_cb)
 {
-    coil_exr_writer *writer = user;
+    coil_exr_output *out = user;
     const unsigned char *bytes = buffer;
     uint64_t done = 0;
     while (done < size) {
-        ssize_t n = pwrite(writer->fd, bytes + done, (size_t)(size - done), (off_t)(offset + done));
+        ssize_t n = pwrite(out->fd, bytes + done, (size_t)(size - done), (off_t)(offset + done));
         if (n < 0) {
             if (errno == EINTR) continue;
-            writer->io_errno = errno;
+            out->io_errno = errno;
             if (error_cb) error_cb(ctxt, EXR_ERR_WRITE_IO, "write failed");
             return -1;
         }
@@ -113,12 +111,12 @@ static int64_t write_to_fd(exr_const_context_t ctxt, void *user, const void *buf
 static void report_write_failure(const coil_exr_writer *writer, exr_result_t rv, char *err,
                                  size_t errlen)
 {
-    if (writer->io_errno) {
+    if (writer->out.io_errno) {
         char reason[128];
-        coil_describe_errno(writer->io_errno, reason, sizeof reason);
+        coil_describe_errno(writer->out.io_errno, reason, sizeof reason);
         snprintf(err, errlen, "cannot write image: %s", reason);
     } else {
-        snprintf(err, errlen, "OpenEXR: %s", coil_exr_result_message(&writer->message, rv));
+        snprintf(err, errlen, "OpenEXR: %s", coil_exr_result_message(&writer->out.message, rv));
     }
 }
 
@@ -175,7 +173,7 @@ coil_exr_writer *coil_exr_writer_open(int fd, const char *name, const coil_displ
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
-    writer->fd = fd;
+    writer->out.fd = fd;
     writer->width = width;
     writer->height = height;
     writer->channels = display->channels;
@@ -193,7 +191,7 @@ coil_exr_writer *coil_exr_writer_open(int fd, const char *name, const coil_displ
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = coil_exr_on_error;
     init.user_data = writer;
-    init.write_fn = write_to_fd;
+    init.write_fn = coil_exr_write_fd;
     exr_result_t rv = exr_start_write(&writer->ctx, name, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv != EXR_ERR_SUCCESS) writer->ctx = NULL;
     if (rv == EXR_ERR_SUCCESS) rv = define_part(writer);
@@ -313,7 +311,7 @@ int coil_exr_writer_finish(coil_exr_writer *writer, char *err, size_t errlen)
     /* exr_finish writes the chunk offset table. */
     exr_result_t rv = exr_finish(&writer->ctx);
     writer->ctx = NULL;
-    if (ok && (rv != EXR_ERR_SUCCESS || writer->io_errno)) {
+    if (ok && (rv != EXR_ERR_SUCCESS || writer->out.io_errno)) {
         report_write_failure(writer, rv, err, errlen);
         ok = 0;
     }

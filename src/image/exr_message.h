@@ -6,12 +6,27 @@
 
 #include <openexr.h>
 #include <stddef.h>
+#include <stdint.h>
 
 /* The first thing a reader or writer struct holds, so that the one error
  * callback finds the buffer through the context's user data. */
 typedef struct coil_exr_message {
     char text[256];
 } coil_exr_message;
+
+/* What a writer struct holds first when it opens its file itself (a
+ * temporary made with O_EXCL) and OpenEXRCore writes through
+ * coil_exr_write_fd: the library never opens, renames or removes a file. */
+typedef struct coil_exr_output {
+    coil_exr_message message; /* first: coil_exr_on_error finds it */
+    int fd;
+    int io_errno;             /* errno of a failed pwrite(2), 0 if none */
+} coil_exr_output;
+
+/* The write_fn of an exr_context_initializer_t whose user_data points at a
+ * coil_exr_output: pwrite(2) at the offset, whole. */
+int64_t coil_exr_write_fd(exr_const_context_t ctxt, void *user, const void *buffer, uint64_t size, uint64_t offset,
+                          exr_stream_error_func_ptr_t error_cb);
 
 /* The error_handler_fn of an exr_context_initializer_t whose user_data
  * points at a struct starting with a coil_exr_message: keeps the first

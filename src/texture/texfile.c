@@ -423,7 +423,7 @@ coil_status coil_texture_read_file(const char *path, double limit, coil_texture 
 /* ---- tiled mip-mapped EXR: writing -------------------------------------- */
 
 typedef struct tiled_writer {
-    coil_exr_message note;             /* first: the context's user data points here */
+    coil_exr_output out;               /* first: the context's user data points here */
     exr_context_t ctx;
     exr_encode_pipeline_t encoder;
     int encoder_ready;
@@ -498,9 +498,22 @@ coil_status coil_texture_write_exr(const coil_texture *tex, const char *path, ch
         return COIL_ERROR_NOMEM;
     }
     snprintf(temp, (size_t)namelen + 1, "%s.tmp-%ld-%" PRIxPTR, path, (long)getpid(), (uintptr_t)tex);
+    /* Opened here, never over an existing file (a link planted under the
+     * temporary's name is refused, not followed); OpenEXRCore writes
+     * through the descriptor. */
+    w->out.fd = open(temp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (w->out.fd < 0) {
+        char reason[128];
+        coil_describe_errno(errno, reason, sizeof reason);
+        snprintf(err, errlen, "%s: cannot write the texture: %s", path, reason);
+        free(temp);
+        free(w);
+        return COIL_ERROR_IO;
+    }
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = coil_exr_on_error;
     init.user_data = w;
+    init.write_fn = coil_exr_write_fd;
     exr_result_t rv = exr_start_write(&w->ctx, temp, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rv != EXR_ERR_SUCCESS) w->ctx = NULL;
     if (rv == EXR_ERR_SUCCESS) rv = define_tiled_part(w, tex);
@@ -513,9 +526,16 @@ coil_status coil_texture_write_exr(const coil_texture *tex, const char *path, ch
     if (w->encoder_ready) exr_encoding_destroy(w->ctx, &w->encoder);
     exr_result_t finished = w->ctx ? exr_finish(&w->ctx) : EXR_ERR_SUCCESS;
     if (rv == EXR_ERR_SUCCESS) rv = finished;
+    int io_errno = w->out.io_errno;
+    if (close(w->out.fd) != 0 && !io_errno) io_errno = errno;
     coil_status st = COIL_OK;
-    if (rv != EXR_ERR_SUCCESS) {
-        snprintf(err, errlen, "%s: cannot write the texture: %s", path, coil_exr_result_message(&w->note, rv));
+    if (io_errno) {
+        char reason[128];
+        coil_describe_errno(io_errno, reason, sizeof reason);
+        snprintf(err, errlen, "%s: cannot write the texture: %s", path, reason);
+        st = COIL_ERROR_IO;
+    } else if (rv != EXR_ERR_SUCCESS) {
+        snprintf(err, errlen, "%s: cannot write the texture: %s", path, coil_exr_result_message(&w->out.message, rv));
         st = COIL_ERROR_IO;
     } else if (rename(temp, path) != 0) {
         char reason[128];
