@@ -6,6 +6,7 @@
 
 #include "util/array.h"
 #include "util/mem.h"
+#include "util/random.h"
 
 /* What identifies a piece: its primitive's element and its parameter
  * range (the split tree's node), and the grid it is diced into. */
@@ -48,7 +49,7 @@ struct coil_grid_cache {
     uint64_t hits;
 };
 
-#define SLOTS 4096
+#define SLOTS 16384
 
 /* Under the lock: a block of class k, or NULL (too big, no room, or out of memory). */
 static entry *take_block(coil_grid_cache *c, int k)
@@ -96,12 +97,20 @@ static piece_key key_of(const coil_patch *p, int nu, int nv)
     return k;
 }
 
+/* The key's words folded by multiply-xorshift steps (util/random.h's
+ * mixer): a byte-wise hash took 2% of a hair frame's render. */
 static size_t hash_key(const piece_key *k)
 {
-    const unsigned char *b = (const unsigned char *)k;
-    uint64_t h = 1469598103934665603ull; /* FNV-1a */
-    for (size_t i = 0; i < sizeof *k; i++) h = (h ^ b[i]) * 1099511628211ull;
-    return (size_t)(h ^ (h >> 29));
+    uint32_t f[4];
+    memcpy(&f[0], &k->u0, sizeof f[0]);
+    memcpy(&f[1], &k->u1, sizeof f[1]);
+    memcpy(&f[2], &k->v0, sizeof f[2]);
+    memcpy(&f[3], &k->v1, sizeof f[3]);
+    uint64_t h = coil_mix64((uint64_t)(uintptr_t)k->prim ^ ((uint64_t)(uint32_t)k->element << 32));
+    h = coil_mix64(h ^ ((uint64_t)f[0] << 32 | f[1]));
+    h = coil_mix64(h ^ ((uint64_t)f[2] << 32 | f[3]));
+    h = coil_mix64(h ^ ((uint64_t)(uint32_t)k->nu << 32 | (uint32_t)k->nv) ^ (uint64_t)k->mesh_face);
+    return (size_t)h;
 }
 
 coil_grid_cache *coil_grid_cache_new(int columns, int rows, size_t max_bytes)
