@@ -46,30 +46,49 @@ void coil_dicer_free(coil_dicer *d)
     d->stack = NULL;
 }
 
-/* The box of a camera-space box's corners in a shadow camera's space. */
+/* The box of a camera-space box's corners in a shadow camera's space.
+ * Each corner is mat4_point's sum of products in mat4_point's order, from
+ * the 2 x 3 products of the box's coordinates with the matrix rows: the
+ * same floats as eight calls, for a quarter of the multiplications. */
 static void box_to_view(const coil_mat4 *view, coil_vec3 *lo, coil_vec3 *hi)
 {
-    coil_vec3 a = *lo, b = *hi;
+    const float (*m)[4] = view->m;
+    float px[2][4], py[2][4], pz[2][4];
+    for (int c = 0; c < 4; c++) {
+        px[0][c] = lo->x * m[0][c];
+        px[1][c] = hi->x * m[0][c];
+        py[0][c] = lo->y * m[1][c];
+        py[1][c] = hi->y * m[1][c];
+        pz[0][c] = lo->z * m[2][c];
+        pz[1][c] = hi->z * m[2][c];
+    }
     *lo = v3(INFINITY, INFINITY, INFINITY);
     *hi = v3(-INFINITY, -INFINITY, -INFINITY);
     for (int c = 0; c < 8; c++) {
-        coil_vec3 q = mat4_point(view, v3((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z));
+        int a = c & 1, b = (c >> 1) & 1, e = (c >> 2) & 1;
+        float x = px[a][0] + py[b][0] + pz[e][0] + m[3][0];
+        float y = px[a][1] + py[b][1] + pz[e][1] + m[3][1];
+        float z = px[a][2] + py[b][2] + pz[e][2] + m[3][2];
+        float w = px[a][3] + py[b][3] + pz[e][3] + m[3][3];
+        if (w != 1.0f && w != 0.0f) {
+            float iw = 1.0f / w;
+            x *= iw;
+            y *= iw;
+            z *= iw;
+        }
+        coil_vec3 q = v3(x, y, z);
         *lo = v3_min(*lo, q);
         *hi = v3_max(*hi, q);
     }
 }
 
-int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles)
+/* The raster bound of a box already in the camera's own space (its view
+ * applied). A perspective corner's raster x is x * (focal / z) * scale +
+ * offset: the box's two depths give the two reciprocals all eight corners
+ * use, so this is two divisions, not eight, for the same floats. */
+static int raster_bound_local(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles)
 {
     *straddles = 0;
-    coil_camera local;
-    if (cam->has_view) {
-        /* Work in the view's own space, then project without the view. */
-        box_to_view(&cam->view, &lo, &hi);
-        local = *cam;
-        local.has_view = 0;
-        cam = &local;
-    }
     if (hi.z < cam->near_clip || lo.z > cam->far_clip) return 0;
     if (cam->perspective && lo.z < COIL_EYE_EPSILON) {
         if (hi.z < COIL_EYE_EPSILON) return 0;
@@ -79,26 +98,32 @@ int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float 
     }
     r[0] = r[1] = INFINITY;
     r[2] = r[3] = -INFINITY;
-    for (int c = 0; c < 8; c++) {
-        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
-        coil_vec3 s = coil_camera_project(cam, q);
-        r[0] = coil_minf(r[0], s.x);
-        r[1] = coil_minf(r[1], s.y);
-        r[2] = coil_maxf(r[2], s.x);
-        r[3] = coil_maxf(r[3], s.y);
+    const float xs[2] = {lo.x, hi.x}, ys[2] = {lo.y, hi.y}, zs[2] = {lo.z, hi.z};
+    for (int e = 0; e < 2; e++) {
+        float iz = cam->perspective ? cam->focal / zs[e] : 1.0f;
+        for (int a = 0; a < 2; a++) {
+            float sx = cam->perspective ? xs[a] * iz : xs[a];
+            float sy = cam->perspective ? ys[a] * iz : ys[a];
+            float rx = sx * cam->scale_x + cam->offset_x, ry = sy * cam->scale_y + cam->offset_y;
+            r[0] = coil_minf(r[0], rx);
+            r[1] = coil_minf(r[1], ry);
+            r[2] = coil_maxf(r[2], rx);
+            r[3] = coil_maxf(r[3], ry);
+        }
     }
     return 1;
 }
 
+int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles)
+{
+    if (cam->has_view) box_to_view(&cam->view, &lo, &hi);
+    return raster_bound_local(cam, lo, hi, r, straddles);
+}
+
 float coil_box_near_depth(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi)
 {
-    if (!cam->has_view) return lo.z;
-    float z = INFINITY;
-    for (int c = 0; c < 8; c++) {
-        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
-        z = coil_minf(mat4_point(&cam->view, q).z, z);
-    }
-    return z;
+    if (cam->has_view) box_to_view(&cam->view, &lo, &hi);
+    return lo.z;
 }
 
 void coil_dice_rates(float lu, float lv, float shading_rate, int *nu, int *nv)
@@ -108,6 +133,72 @@ void coil_dice_rates(float lu, float lv, float shading_rate, int *nu, int *nv)
     /* NaN (from absurd coordinates) counts as 1: converting it to int is undefined */
     *nu = !(fu >= 1.0f) ? 1 : fu > 1e6f ? 1000000 : (int)fu;
     *nv = !(fv >= 1.0f) ? 1 : fv > 1e6f ? 1000000 : (int)fv;
+}
+
+/* A point already in the camera's own space (its view applied) in raster x, y. */
+static inline void project_local(const coil_camera *cam, coil_vec3 q, float *x, float *y)
+{
+    float sx = q.x, sy = q.y;
+    if (cam->perspective) {
+        float iz = cam->focal / q.z;
+        sx *= iz;
+        sy *= iz;
+    }
+    *x = sx * cam->scale_x + cam->offset_x;
+    *y = sy * cam->scale_y + cam->offset_y;
+}
+
+static inline coil_vec3 lerp_point(coil_vec3 a, coil_vec3 b, float t)
+{
+    float s = 1.0f - t;
+    return v3(s * a.x + t * b.x, s * a.y + t * b.y, s * a.z + t * b.z);
+}
+
+/* estimate_extent's lattice for a mesh piece from its four corners alone.
+ * A bilinear piece's u- and v-lines are straight, and so are their images
+ * (perspective maps lines to lines, in order while they stay in front of
+ * the eye, which a piece that does not straddle the eye plane does): a
+ * lattice row's polyline is as long as the line between its two ends. So
+ * the rows need only the lattice's left and right edges, the columns its
+ * top and bottom: 16 points, not 25, made by lerping the corners in the
+ * camera's own space (a view that is affine maps lerps to lerps), four
+ * transforms instead of 25. The lengths equal the lattice's up to float
+ * rounding. Returns 0 (use the lattice) for a projective view. */
+static int mesh_extent(const coil_camera *cam, const coil_patch *p, float *lu, float *lv)
+{
+    enum { N = ESTIMATE_N };
+    coil_vec3 c[4];
+    coil_triangle_corners(p, c);
+    if (cam->has_view) {
+        const coil_mat4 *m = &cam->view;
+        if (m->m[0][3] != 0.0f || m->m[1][3] != 0.0f || m->m[2][3] != 0.0f || m->m[3][3] != 1.0f) return 0;
+        for (int k = 0; k < 4; k++) c[k] = mat4_point(m, c[k]);
+    }
+    /* edges: left (c0-c2) and right (c1-c3) at v steps, top (c0-c1) and
+     * bottom (c2-c3) at u steps; their shared corners projected once */
+    float lx[N + 1], ly[N + 1], rx[N + 1], ry[N + 1], tx[N + 1], ty[N + 1], bx[N + 1], by[N + 1];
+    for (int k = 0; k <= N; k++) {
+        float t = (float)k / (float)N;
+        project_local(cam, k == 0 ? c[0] : k == N ? c[2] : lerp_point(c[0], c[2], t), &lx[k], &ly[k]);
+        project_local(cam, k == 0 ? c[1] : k == N ? c[3] : lerp_point(c[1], c[3], t), &rx[k], &ry[k]);
+    }
+    tx[0] = lx[0]; ty[0] = ly[0]; tx[N] = rx[0]; ty[N] = ry[0];
+    bx[0] = lx[N]; by[0] = ly[N]; bx[N] = rx[N]; by[N] = ry[N];
+    for (int k = 1; k < N; k++) {
+        float t = (float)k / (float)N;
+        project_local(cam, lerp_point(c[0], c[1], t), &tx[k], &ty[k]);
+        project_local(cam, lerp_point(c[2], c[3], t), &bx[k], &by[k]);
+    }
+    float best_u = 0.0f, best_v = 0.0f;
+    for (int k = 0; k <= N; k++) {
+        float ux = rx[k] - lx[k], uy = ry[k] - ly[k];
+        float vx = bx[k] - tx[k], vy = by[k] - ty[k];
+        best_u = coil_maxf(best_u, sqrtf(ux * ux + uy * uy));
+        best_v = coil_maxf(best_v, sqrtf(vx * vx + vy * vy));
+    }
+    *lu = best_u;
+    *lv = best_v;
+    return 1;
 }
 
 /* Longest raster polyline along u (over the lattice rows) and along v. */
@@ -129,6 +220,7 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
         *lv = len;
         return;
     }
+    if (p->prim->kind == COIL_PRIM_MESH && mesh_extent(cam, p, lu, lv)) return;
     int nu = coil_patch_splits_u(p) ? N : 1;
     coil_patch_positions(p, nu, N, P);
     coil_vec3 R[W * W];
@@ -224,9 +316,13 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         coil_patch p = d->stack[--top];
         coil_vec3 lo = p.bound_lo, hi = p.bound_hi;
         if (!p.has_bound) coil_patch_bound(&p, &lo, &hi);
+        /* the box in the camera's own space, once: for the raster bound
+         * and the near depth the occlusion test asks with */
+        coil_vec3 vlo = lo, vhi = hi;
+        if (cam->has_view) box_to_view(&cam->view, &vlo, &vhi);
         float r[4];
         int straddles;
-        if (!coil_raster_bound(cam, lo, hi, r, &straddles) || !overlaps(r, d->region)) {
+        if (!raster_bound_local(cam, vlo, vhi, r, &straddles) || !overlaps(r, d->region)) {
             d->culled++;
             continue;
         }
@@ -266,7 +362,7 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         float size = (r[2] - r[0]) + (r[3] - r[1]);
         if (p.grandparent_size > 0.0f && size >= 0.9f * p.grandparent_size) can_split = 0;
         if (fits || !can_split) {
-            if (d->hidden && d->hidden(d->hidden_user, &p, r, coil_box_near_depth(cam, lo, hi))) {
+            if (d->hidden && d->hidden(d->hidden_user, &p, r, vlo.z)) {
                 d->hidden_pieces++;
                 continue;
             }
