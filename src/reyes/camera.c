@@ -9,6 +9,7 @@
 coil_status coil_camera_init(coil_context *ctx, coil_camera *cam, const coil_options *opt, const float crop[4])
 {
     cam->perspective = opt->projection == COIL_PROJECTION_PERSPECTIVE;
+    cam->has_view = 0; /* the render's own camera: no view beyond camera space */
     cam->xres = opt->xres;
     cam->yres = opt->yres;
     float l, r, b, t;

@@ -172,7 +172,7 @@ static int mesh_extent(const coil_camera *cam, const coil_patch *p, float *lu, f
     if (cam->has_view) {
         const coil_mat4 *m = &cam->view;
         if (m->m[0][3] != 0.0f || m->m[1][3] != 0.0f || m->m[2][3] != 0.0f || m->m[3][3] != 1.0f) return 0;
-        for (int k = 0; k < 4; k++) c[k] = mat4_point(m, c[k]);
+        for (int k = 0; k < 4; k++) c[k] = coil_camera_view_point(cam, c[k]);
     }
     /* edges: left (c0-c2) and right (c1-c3) at v steps, top (c0-c1) and
      * bottom (c2-c3) at u steps; their shared corners projected once */
