@@ -284,11 +284,32 @@ static void check_rates(const coil_camera *cam, const coil_patch *p)
     }
 }
 
+static void screen_camera(coil_camera *cam, int perspective);
+
 static void light_camera(coil_camera *cam, int perspective)
 {
     /* a light up and to the side, looking back at the mesh */
     coil_mat4 view = mat4_mul(mat4_translate(-0.5f, -2.0f, 1.0f), mat4_rotate(25.0f, 1, 0.2f, 0));
     coil_camera_init_view(cam, &view, perspective, 50.0f, 3.0f, 256, 256, 0.01f, 1000.0f);
+}
+
+/* A view with a homogeneous divide (w = 1 + z/20): the dicer's general
+ * paths, not its affine shortcuts. */
+static void projective_camera(coil_camera *cam)
+{
+    coil_mat4 view = mat4_translate(0.2f, -0.1f, 0.5f);
+    view.m[2][3] = 0.05f;
+    coil_camera_init_view(cam, &view, 1, 50.0f, 3.0f, 256, 256, 0.01f, 1000.0f);
+}
+
+/* The cameras the checks run under: the render's own (orthographic,
+ * perspective), a light's (orthographic, perspective), a projective view. */
+enum { CAMERA_KINDS = 5 };
+static void camera_of_kind(coil_camera *cam, int kind)
+{
+    if (kind < 2) screen_camera(cam, kind);
+    else if (kind < 4) light_camera(cam, kind - 2);
+    else projective_camera(cam);
 }
 
 static void screen_camera(coil_camera *cam, int perspective)
@@ -309,10 +330,9 @@ static void edge_estimate_gives_the_lattice_rates(void **state)
     (void)state;
     scene s;
     make_scene(&s, 0);
-    for (int kind = 0; kind < 4; kind++) {
+    for (int kind = 0; kind < CAMERA_KINDS; kind++) {
         coil_camera cam;
-        if (kind < 2) screen_camera(&cam, kind);
-        else light_camera(&cam, kind - 2);
+        camera_of_kind(&cam, kind);
         for (int face = 0; face < 3; face++) {
             coil_patch whole = {.prim = &s.prim, .element = face, .mesh_face = 1, .u1 = 1, .v1 = 1};
             coil_patch part = {.prim = &s.prim, .element = face, .mesh_face = 1, .u0 = 0.3f, .u1 = 0.8f, .v0 = 0.1f, .v1 = 0.7f};
@@ -361,10 +381,9 @@ static void raster_bounds_equal_corner_projection(void **state)
                                    {{0.1f, 0.2f, 2}, {0.11f, 0.25f, 2.01f}},
                                    {{-3, -2, 10}, {-2.5f, 4, 40}},
                                    {{-0.7f, -0.3f, 4.5f}, {0.2f, 1.3f, 5.5f}}};
-    for (int kind = 0; kind < 4; kind++) {
+    for (int kind = 0; kind < CAMERA_KINDS; kind++) {
         coil_camera cam;
-        if (kind < 2) screen_camera(&cam, kind);
-        else light_camera(&cam, kind - 2);
+        camera_of_kind(&cam, kind);
         for (int b = 0; b < 4; b++) {
             float r[4], want[4], znear;
             int straddles;

@@ -46,37 +46,36 @@ void coil_dicer_free(coil_dicer *d)
     d->stack = NULL;
 }
 
-/* The box of a camera-space box's corners in a shadow camera's space.
- * Each corner is mat4_point's sum of products in mat4_point's order, from
- * the 2 x 3 products of the box's coordinates with the matrix rows: the
- * same floats as eight calls, for a quarter of the multiplications. */
+/* The box of a camera-space box's corners in a shadow camera's space: the
+ * same floats as taking each corner through mat4_point. */
 static void box_to_view(const coil_mat4 *view, coil_vec3 *lo, coil_vec3 *hi)
 {
     const float (*m)[4] = view->m;
-    float px[2][4], py[2][4], pz[2][4];
-    for (int c = 0; c < 4; c++) {
-        px[0][c] = lo->x * m[0][c];
-        px[1][c] = hi->x * m[0][c];
-        py[0][c] = lo->y * m[1][c];
-        py[1][c] = hi->y * m[1][c];
-        pz[0][c] = lo->z * m[2][c];
-        pz[1][c] = hi->z * m[2][c];
+    const float in_lo[3] = {lo->x, lo->y, lo->z}, in_hi[3] = {hi->x, hi->y, hi->z};
+    if (m[0][3] == 0.0f && m[1][3] == 0.0f && m[2][3] == 0.0f && m[3][3] == 1.0f &&
+        isfinite(in_lo[0] + in_lo[1] + in_lo[2] + in_hi[0] + in_hi[1] + in_hi[2])) {
+        /* Affine, finite: every corner's w is 1 and a coordinate is
+         * ((x m0 + y m1) + z m2) + m3 rounded step by step. Rounding is
+         * monotonic, so the least corner takes the least of each product
+         * and the greatest the greatest (Arvo's box transform, exact here
+         * in floats): 2 sums an axis instead of 8 corners. */
+        float out_lo[3], out_hi[3];
+        for (int c = 0; c < 3; c++) {
+            float a = in_lo[0] * m[0][c], A = in_hi[0] * m[0][c];
+            float b = in_lo[1] * m[1][c], B = in_hi[1] * m[1][c];
+            float e = in_lo[2] * m[2][c], E = in_hi[2] * m[2][c];
+            out_lo[c] = coil_minf(a, A) + coil_minf(b, B) + coil_minf(e, E) + m[3][c];
+            out_hi[c] = coil_maxf(a, A) + coil_maxf(b, B) + coil_maxf(e, E) + m[3][c];
+        }
+        *lo = v3(out_lo[0], out_lo[1], out_lo[2]);
+        *hi = v3(out_hi[0], out_hi[1], out_hi[2]);
+        return;
     }
+    coil_vec3 a = *lo, b = *hi;
     *lo = v3(INFINITY, INFINITY, INFINITY);
     *hi = v3(-INFINITY, -INFINITY, -INFINITY);
     for (int c = 0; c < 8; c++) {
-        int a = c & 1, b = (c >> 1) & 1, e = (c >> 2) & 1;
-        float x = px[a][0] + py[b][0] + pz[e][0] + m[3][0];
-        float y = px[a][1] + py[b][1] + pz[e][1] + m[3][1];
-        float z = px[a][2] + py[b][2] + pz[e][2] + m[3][2];
-        float w = px[a][3] + py[b][3] + pz[e][3] + m[3][3];
-        if (w != 1.0f && w != 0.0f) {
-            float iw = 1.0f / w;
-            x *= iw;
-            y *= iw;
-            z *= iw;
-        }
-        coil_vec3 q = v3(x, y, z);
+        coil_vec3 q = mat4_point(view, v3((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z));
         *lo = v3_min(*lo, q);
         *hi = v3_max(*hi, q);
     }
