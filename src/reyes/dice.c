@@ -163,11 +163,10 @@ static inline coil_vec3 lerp_point(coil_vec3 a, coil_vec3 b, float t)
  * camera's own space (a view that is affine maps lerps to lerps), four
  * transforms instead of 25. The lengths equal the lattice's up to float
  * rounding. Returns 0 (use the lattice) for a projective view. */
-static int mesh_extent(const coil_camera *cam, const coil_patch *p, float *lu, float *lv)
+static int mesh_extent(const coil_camera *cam, const coil_vec3 corners[4], float *lu, float *lv)
 {
     enum { N = ESTIMATE_N };
-    coil_vec3 c[4];
-    coil_triangle_corners(p, c);
+    coil_vec3 c[4] = {corners[0], corners[1], corners[2], corners[3]};
     if (cam->has_view) {
         const coil_mat4 *m = &cam->view;
         if (m->m[0][3] != 0.0f || m->m[1][3] != 0.0f || m->m[2][3] != 0.0f || m->m[3][3] != 1.0f) return 0;
@@ -201,7 +200,8 @@ static int mesh_extent(const coil_camera *cam, const coil_patch *p, float *lu, f
 }
 
 /* Longest raster polyline along u (over the lattice rows) and along v. */
-static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *lu, float *lv)
+static void estimate_extent(const coil_camera *cam, const coil_patch *p, const coil_vec3 *corners, float *lu,
+                            float *lv)
 {
     enum { N = ESTIMATE_N, W = N + 1 };
     coil_vec3 P[W * W];
@@ -219,7 +219,7 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
         *lv = len;
         return;
     }
-    if (p->prim->kind == COIL_PRIM_MESH && mesh_extent(cam, p, lu, lv)) return;
+    if (corners && mesh_extent(cam, corners, lu, lv)) return;
     int nu = coil_patch_splits_u(p) ? N : 1;
     coil_patch_positions(p, nu, N, P);
     coil_vec3 R[W * W];
@@ -314,7 +314,21 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
     while (top > 0) {
         coil_patch p = d->stack[--top];
         coil_vec3 lo = p.bound_lo, hi = p.bound_hi;
-        if (!p.has_bound) coil_patch_bound(&p, &lo, &hi);
+        /* A mesh piece's corners make both its bound and its size estimate
+         * (a top-level piece's bound is known: its corners wait until the
+         * piece is not culled). */
+        coil_vec3 corners[4];
+        const int mesh = p.prim->kind == COIL_PRIM_MESH;
+        int have_corners = 0;
+        if (!p.has_bound) {
+            if (mesh) {
+                coil_triangle_corners(&p, corners);
+                coil_triangle_corners_bound(corners, &lo, &hi);
+                have_corners = 1;
+            } else {
+                coil_patch_bound(&p, &lo, &hi);
+            }
+        }
         /* the box in the camera's own space, once: for the raster bound
          * and the near depth the occlusion test asks with */
         coil_vec3 vlo = lo, vhi = hi;
@@ -342,7 +356,8 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
             continue;
         }
         float lu, lv;
-        estimate_extent(cam, &p, &lu, &lv);
+        if (mesh && !have_corners) coil_triangle_corners(&p, corners);
+        estimate_extent(cam, &p, mesh ? corners : NULL, &lu, &lv);
         int nu, nv;
         coil_dice_rates(lu, lv, rate, &nu, &nv);
         coil_patch_adjust_rates(&p, &nu, &nv);

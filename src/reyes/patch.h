@@ -64,6 +64,9 @@ void coil_triangle_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
 /* A mesh piece's corners at (u0,v0), (u1,v0), (u0,v1), (u1,v1): the piece is
  * their bilinear blend, so its u- and v-lines are straight. */
 void coil_triangle_corners(const coil_patch *p, coil_vec3 c[4]);
+/* The piece's bound from its corners: bilinear, so they bound it exactly
+ * (coil_triangle_bound is this of coil_triangle_corners). */
+void coil_triangle_corners_bound(const coil_vec3 c[4], coil_vec3 *lo, coil_vec3 *hi);
 void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
 void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
 /* The centre line alone at nv+1 points: the size estimate of a ribbon one

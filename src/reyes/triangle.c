@@ -82,22 +82,19 @@ static void fill_rowc(coil_color *out, coil_color l, coil_color r, const float *
     for (int i = 0; i < n; i++) out[i] = lerpc(l, r, u[i]);
 }
 
-/* The point at face parameters (u, v), grouped as the dicer groups it. */
-static coil_vec3 face_point(const coil_mesh *m, const face *f, float u, float v)
-{
-    coil_vec3 l, r;
-    row_ends3(m->P, f, v, &l, &r);
-    return lerp3(l, r, u);
-}
-
+/* The corners as the dicer makes its points: row ends at v0 and v1, then
+ * the lerp at u0 and u1. */
 void coil_triangle_corners(const coil_patch *p, coil_vec3 c[4])
 {
     const coil_mesh *m = p->prim->u.mesh;
     face f = face_of(p);
-    c[0] = face_point(m, &f, p->u0, p->v0);
-    c[1] = face_point(m, &f, p->u1, p->v0);
-    c[2] = face_point(m, &f, p->u0, p->v1);
-    c[3] = face_point(m, &f, p->u1, p->v1);
+    coil_vec3 l0, r0, l1, r1;
+    row_ends3(m->P, &f, p->v0, &l0, &r0);
+    row_ends3(m->P, &f, p->v1, &l1, &r1);
+    c[0] = lerp3(l0, r0, p->u0);
+    c[1] = lerp3(l0, r0, p->u1);
+    c[2] = lerp3(l1, r1, p->u0);
+    c[3] = lerp3(l1, r1, p->u1);
 }
 
 void coil_triangle_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
@@ -116,13 +113,17 @@ void coil_triangle_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
     }
 }
 
-/* The patch is bilinear, so its four corners bound it exactly. */
+void coil_triangle_corners_bound(const coil_vec3 c[4], coil_vec3 *lo, coil_vec3 *hi)
+{
+    *lo = v3_min(v3_min(c[0], c[1]), v3_min(c[2], c[3]));
+    *hi = v3_max(v3_max(c[0], c[1]), v3_max(c[2], c[3]));
+}
+
 void coil_triangle_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
 {
     coil_vec3 c[4];
     coil_triangle_corners(p, c);
-    *lo = v3_min(v3_min(c[0], c[1]), v3_min(c[2], c[3]));
-    *hi = v3_max(v3_max(c[0], c[1]), v3_max(c[2], c[3]));
+    coil_triangle_corners_bound(c, lo, hi);
 }
 
 void coil_triangle_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
