@@ -409,6 +409,30 @@ static void view_point_equals_mat4_point(void **state)
     }
 }
 
+/* coil_dice_rates rounds up without libm: the rates ceilf gives, at and
+ * either side of whole numbers, for huge, infinite, NaN and negative sizes. */
+static void dice_rates_equal_ceilf(void **state)
+{
+    (void)state;
+    const float rates[3] = {1.0f, 0.25f, 3.0f};
+    const float special[8] = {0.0f, -0.0f, -3.5f, 1e7f, 3e9f, INFINITY, -INFINITY, NAN};
+    for (int r = 0; r < 3; r++) {
+        float side = sqrtf(rates[r]);
+        for (int k = 0; k < 3000 + 8; k++) {
+            float x = k < 3000 ? (float)(k / 3) * side : special[k - 3000];
+            if (k < 3000 && k % 3 == 1) x = nextafterf(x, INFINITY);
+            if (k < 3000 && k % 3 == 2) x = nextafterf(x, -INFINITY);
+            int nu, nv;
+            coil_dice_rates(x, 0.5f * x, rates[r], &nu, &nv);
+            float fu = ceilf(x / side), fv = ceilf(0.5f * x / side);
+            int want_u = !(fu >= 1.0f) ? 1 : fu > 1e6f ? 1000000 : (int)fu;
+            int want_v = !(fv >= 1.0f) ? 1 : fv > 1e6f ? 1000000 : (int)fv;
+            assert_int_equal(nu, want_u);
+            assert_int_equal(nv, want_v);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -417,6 +441,7 @@ int main(void)
         cmocka_unit_test(edge_estimate_gives_the_lattice_rates),
         cmocka_unit_test(raster_bounds_equal_corner_projection),
         cmocka_unit_test(view_point_equals_mat4_point),
+        cmocka_unit_test(dice_rates_equal_ceilf),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -125,10 +125,20 @@ float coil_box_near_depth(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi)
     return lo.z;
 }
 
+/* ceilf without a libm call (baseline x86-64 has no rounding instruction
+ * and dicing asks twice a piece): below 2^23 in magnitude through int,
+ * above it (every such float is whole), NaN and infinities by ceilf. */
+static inline float ceil_rate(float x)
+{
+    if (!(x > -8388608.0f && x < 8388608.0f)) return ceilf(x);
+    float f = (float)(int)x;
+    return f < x ? f + 1.0f : f;
+}
+
 void coil_dice_rates(float lu, float lv, float shading_rate, int *nu, int *nv)
 {
     float side = sqrtf(shading_rate > 1e-6f ? shading_rate : 1e-6f);
-    float fu = ceilf(lu / side), fv = ceilf(lv / side);
+    float fu = ceil_rate(lu / side), fv = ceil_rate(lv / side);
     /* NaN (from absurd coordinates) counts as 1: converting it to int is undefined */
     *nu = !(fu >= 1.0f) ? 1 : fu > 1e6f ? 1000000 : (int)fu;
     *nv = !(fv >= 1.0f) ? 1 : fv > 1e6f ? 1000000 : (int)fv;
@@ -301,13 +311,20 @@ static void split(const coil_patch *p, int along_u, float size, coil_patch *a, c
     }
 }
 
+static uint64_t split_budget(const coil_dicer *d, float rate)
+{
+    double region_area = (double)(d->region[2] - d->region[0]) * (double)(d->region[3] - d->region[1]);
+    double grids = region_area / ((double)rate * (double)d->grid_size);
+    return SPLIT_BUDGET_BASE + (uint64_t)(SPLIT_BUDGET_PER_GRID * (grids < 1e9 ? grids : 1e9));
+}
+
 int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, void *user)
 {
     const coil_camera *cam = d->camera;
     float rate = effective_rate(d, patch->prim->attr->shading_rate);
-    double region_area = (double)(d->region[2] - d->region[0]) * (double)(d->region[3] - d->region[1]);
-    double grids = region_area / ((double)rate * (double)d->grid_size);
-    uint64_t budget = SPLIT_BUDGET_BASE + (uint64_t)(SPLIT_BUDGET_PER_GRID * (grids < 1e9 ? grids : 1e9));
+    /* every budget allows SPLIT_BUDGET_BASE splits: the rest of it is
+     * worked out only for a patch that gets that far */
+    uint64_t budget = 0;
     uint64_t splits = 0;
     int top = 0;
     d->stack[top++] = *patch;
@@ -339,7 +356,9 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
             d->culled++;
             continue;
         }
-        int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap && splits < budget;
+        if (splits >= SPLIT_BUDGET_BASE && budget == 0) budget = split_budget(d, rate);
+        int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap &&
+                        (splits < SPLIT_BUDGET_BASE || splits < budget);
         if (straddles) {
             /* A piece reaching behind the eye has no raster bound; it can
              * still be culled by the planes through the eye and the
