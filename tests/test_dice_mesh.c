@@ -70,30 +70,23 @@ static double mix(const float *x, int stride, int c, const int *idx, const doubl
     return r;
 }
 
+static double comp(coil_vec3 v, int c) { return c == 0 ? v.x : c == 1 ? v.y : v.z; }
+static double ccomp(coil_color v, int c) { return c == 0 ? v.r : c == 1 ? v.g : v.b; }
+
 static double vec_at(const coil_vec3 *x, int c, const int *idx, const double w[4])
 {
-    float f[21];
-    for (int k = 0; k < 7; k++) {
-        f[3 * k] = x[k].x;
-        f[3 * k + 1] = x[k].y;
-        f[3 * k + 2] = x[k].z;
-    }
-    return mix(f, 3, c, idx, w);
+    double r = 0;
+    for (int k = 0; k < 4; k++)
+        if (idx[k] >= 0) r += w[k] * comp(x[idx[k]], c);
+    return r;
 }
 
 static double color_at(const coil_color *x, int c, const int *idx, const double w[4])
 {
-    float f[21];
-    for (int k = 0; k < 7; k++) {
-        f[3 * k] = x[k].r;
-        f[3 * k + 1] = x[k].g;
-        f[3 * k + 2] = x[k].b;
-    }
-    return mix(f, 3, c, idx, w);
+    coil_vec3 v[7];
+    for (int k = 0; k < 7; k++) v[k] = v3(x[k].r, x[k].g, x[k].b);
+    return vec_at(v, c, idx, w);
 }
-
-static double comp(coil_vec3 v, int c) { return c == 0 ? v.x : c == 1 ? v.y : v.z; }
-static double ccomp(coil_color v, int c) { return c == 0 ? v.r : c == 1 ? v.g : v.b; }
 
 #define TOL 2e-6
 
@@ -312,14 +305,19 @@ static void camera_of_kind(coil_camera *cam, int kind)
     else projective_camera(cam);
 }
 
+/* The render's camera, off-centre (a ScreenWindow not about the axis), so
+ * that raster offsets are not the image centre. */
 static void screen_camera(coil_camera *cam, int perspective)
 {
     coil_options opt;
     coil_options_defaults(&opt);
-    opt.xres = 320;
-    opt.yres = 240;
     opt.projection = perspective ? COIL_PROJECTION_PERSPECTIVE : COIL_PROJECTION_ORTHOGRAPHIC;
-    opt.fov = 40;
+    opt.xres = 400;
+    opt.yres = 300;
+    opt.fov = 35;
+    opt.has_screen_window = 1;
+    const float window[4] = {-1.2f, 1.5f, -0.9f, 1.1f};
+    memcpy(opt.screen_window, window, sizeof window);
     coil_context *ctx = coil_context_new();
     assert_int_equal(coil_camera_init(ctx, cam, &opt, opt.crop), COIL_OK);
     coil_context_free(ctx);
@@ -401,11 +399,13 @@ static void raster_bounds_equal_corner_projection(void **state)
 static void view_point_equals_mat4_point(void **state)
 {
     (void)state;
-    coil_camera cam;
-    light_camera(&cam, 1);
-    for (int k = 0; k < 7; k++) {
-        coil_vec3 a = coil_camera_view_point(&cam, mesh_P[k]), b = mat4_point(&cam.view, mesh_P[k]);
-        assert_true(a.x == b.x && a.y == b.y && a.z == b.z);
+    for (int kind = 2; kind < CAMERA_KINDS; kind++) {
+        coil_camera cam;
+        camera_of_kind(&cam, kind);
+        for (int k = 0; k < 7; k++) {
+            coil_vec3 a = coil_camera_view_point(&cam, mesh_P[k]), b = mat4_point(&cam.view, mesh_P[k]);
+            assert_true(a.x == b.x && a.y == b.y && a.z == b.z);
+        }
     }
 }
 

@@ -28,23 +28,17 @@ typedef struct coil_camera {
  * including a perspective view too narrow for 32-bit positions. */
 coil_status coil_camera_init(coil_context *ctx, coil_camera *cam, const coil_options *opt, const float crop[4]);
 
-/* A camera-space point in a shadow camera's view space: mat4_point's
- * arithmetic in its order (the same floats), inline because projecting a
- * grid does it once a vertex. */
+/* A camera-space point in a shadow camera's view space, as mat4_point
+ * gives it. Inline for affine views (lights' are), where mat4_point's w is
+ * 1 and no divide is done: the same sums in the same order, so the same
+ * floats for finite points, without a call a vertex. */
 static inline coil_vec3 coil_camera_view_point(const coil_camera *cam, coil_vec3 p)
 {
     const float (*m)[4] = cam->view.m;
-    float x = p.x * m[0][0] + p.y * m[1][0] + p.z * m[2][0] + m[3][0];
-    float y = p.x * m[0][1] + p.y * m[1][1] + p.z * m[2][1] + m[3][1];
-    float z = p.x * m[0][2] + p.y * m[1][2] + p.z * m[2][2] + m[3][2];
-    float w = p.x * m[0][3] + p.y * m[1][3] + p.z * m[2][3] + m[3][3];
-    if (w != 1.0f && w != 0.0f) {
-        float iw = 1.0f / w;
-        x *= iw;
-        y *= iw;
-        z *= iw;
-    }
-    return v3(x, y, z);
+    if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) return mat4_point(&cam->view, p);
+    return v3(p.x * m[0][0] + p.y * m[1][0] + p.z * m[2][0] + m[3][0],
+              p.x * m[0][1] + p.y * m[1][1] + p.z * m[2][1] + m[3][1],
+              p.x * m[0][2] + p.y * m[1][2] + p.z * m[2][2] + m[3][2]);
 }
 
 /* Projects a camera-space point; z stays camera-space depth. Perspective

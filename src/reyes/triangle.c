@@ -82,6 +82,19 @@ static void fill_rowc(coil_color *out, coil_color l, coil_color r, const float *
     for (int i = 0; i < n; i++) out[i] = lerpc(l, r, u[i]);
 }
 
+/* One row of a colour: the vertex colours x blended, or the constant c
+ * where the mesh has none. */
+static void color_row(coil_color *out, const coil_color *x, coil_color c, const face *f, float v, const float *u, int n)
+{
+    if (!x) {
+        for (int i = 0; i < n; i++) out[i] = c;
+        return;
+    }
+    coil_color l, r;
+    row_endsc(x, f, v, &l, &r);
+    fill_rowc(out, l, r, u, n);
+}
+
 /* The corners as the dicer makes its points: row ends at v0 and v1, then
  * the lerp at u0 and u1. */
 void coil_triangle_corners(const coil_patch *p, coil_vec3 c[4])
@@ -154,7 +167,6 @@ void coil_triangle_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
         g->u[i] = u;
         g->dPdv[i] = v3_add(v3_scale(DA, 1.0f - u), v3_scale(CB, u));
     }
-    coil_color Cs = a->color, Os = a->opacity;
     for (int j = 0; j <= nv; j++) {
         const int k0 = j * row;
         const float v = p->v0 + dv * (float)j;
@@ -194,19 +206,7 @@ void coil_triangle_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
                 g->t[k0 + i] = v;
             }
         }
-        if (m->Cs) {
-            coil_color cl, cr;
-            row_endsc(m->Cs, &f, v, &cl, &cr);
-            fill_rowc(g->Cs + k0, cl, cr, uc, row);
-        } else {
-            for (int i = 0; i < row; i++) g->Cs[k0 + i] = Cs;
-        }
-        if (m->Os) {
-            coil_color ol, or_;
-            row_endsc(m->Os, &f, v, &ol, &or_);
-            fill_rowc(g->Os + k0, ol, or_, uc, row);
-        } else {
-            for (int i = 0; i < row; i++) g->Os[k0 + i] = Os;
-        }
+        color_row(g->Cs + k0, m->Cs, a->color, &f, v, uc, row);
+        color_row(g->Os + k0, m->Os, a->opacity, &f, v, uc, row);
     }
 }
