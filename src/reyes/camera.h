@@ -28,11 +28,24 @@ typedef struct coil_camera {
  * including a perspective view too narrow for 32-bit positions. */
 coil_status coil_camera_init(coil_context *ctx, coil_camera *cam, const coil_options *opt, const float crop[4]);
 
+/* A camera-space point in a shadow camera's view space, as mat4_point
+ * gives it. Inline for affine views (lights' are), where mat4_point's w is
+ * 1 and no divide is done: the same sums in the same order, so the same
+ * floats for finite points, without a call a vertex. */
+static inline coil_vec3 coil_camera_view_point(const coil_camera *cam, coil_vec3 p)
+{
+    const float (*m)[4] = cam->view.m;
+    if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) return mat4_point(&cam->view, p);
+    return v3(p.x * m[0][0] + p.y * m[1][0] + p.z * m[2][0] + m[3][0],
+              p.x * m[0][1] + p.y * m[1][1] + p.z * m[2][1] + m[3][1],
+              p.x * m[0][2] + p.y * m[1][2] + p.z * m[2][2] + m[3][2]);
+}
+
 /* Projects a camera-space point; z stays camera-space depth. Perspective
  * projection needs p.z > 0. */
 static inline coil_vec3 coil_camera_project(const coil_camera *cam, coil_vec3 p)
 {
-    if (cam->has_view) p = mat4_point(&cam->view, p);
+    if (cam->has_view) p = coil_camera_view_point(cam, p);
     float sx = p.x, sy = p.y;
     if (cam->perspective) {
         float iz = cam->focal / p.z;
