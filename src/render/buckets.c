@@ -4,6 +4,8 @@
 #include "render/buckets.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -98,9 +100,80 @@ static int sort_nearest_first(coil_buckets *bl, const float *near)
     return 1;
 }
 
+/* Bounding the patches, the serial part before any bucket starts: each
+ * patch's bound, nearest depth and bucket range depend on that patch alone,
+ * so threads take chunks of them in turn and the lists are the same for any
+ * thread count. */
+#define BOUND_CHUNK 512
+#define MAX_BOUND_THREADS 64
+
+typedef struct bound_job {
+    coil_buckets *bl;
+    const coil_camera *camera;
+    int rx, ry;
+    int *ranges;                /* 4 per patch: bucket columns and rows it touches */
+    float *near;
+    size_t n, chunk;
+    atomic_size_t next;         /* first patch not yet taken */
+} bound_job;
+
+static void bound_patch(bound_job *bj, size_t i)
+{
+    coil_buckets *bl = bj->bl;
+    const coil_camera *camera = bj->camera;
+    coil_vec3 lo, hi;
+    coil_patch_bound(&bl->patches[i], &lo, &hi);
+    bl->patches[i].has_bound = 1; /* reused when each bucket dices it */
+    bl->patches[i].bound_lo = lo;
+    bl->patches[i].bound_hi = hi;
+    bj->near[i] = coil_box_near_depth(camera, lo, hi);
+    float r[4];
+    int straddles;
+    int *q = &bj->ranges[4 * i];
+    /* NaN bounds (degenerate geometry or camera) touch no bucket */
+    if (!coil_raster_bound(camera, lo, hi, r, &straddles) || !(r[0] <= r[2]) || !(r[1] <= r[3])) {
+        q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
+        return;
+    }
+    float bx0 = (r[0] - (float)bj->rx - (float)camera->x0) / (float)bl->size;
+    float by0 = (r[1] - (float)bj->ry - (float)camera->y0) / (float)bl->size;
+    float bx1 = (r[2] + (float)bj->rx - (float)camera->x0) / (float)bl->size;
+    float by1 = (r[3] + (float)bj->ry - (float)camera->y0) / (float)bl->size;
+    q[0] = bx0 < 0.0f ? 0 : bx0 >= (float)bl->bx ? bl->bx : (int)bx0;
+    q[1] = by0 < 0.0f ? 0 : by0 >= (float)bl->by ? bl->by : (int)by0;
+    q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)bl->bx ? bl->bx - 1 : (int)bx1;
+    q[3] = by1 < 0.0f ? -1 : by1 >= (float)bl->by ? bl->by - 1 : (int)by1;
+}
+
+static void *bound_chunks(void *arg)
+{
+    bound_job *bj = arg;
+    for (;;) {
+        size_t begin = atomic_fetch_add(&bj->next, bj->chunk);
+        if (begin >= bj->n) break;
+        size_t end = bj->n - begin < bj->chunk ? bj->n : begin + bj->chunk;
+        for (size_t i = begin; i < end; i++) bound_patch(bj, i);
+    }
+    return NULL;
+}
+
+/* On up to `threads` threads, the calling one among them; a thread that
+ * cannot be started leaves its share to the others. */
+static void bound_all(bound_job *bj, int threads)
+{
+    size_t chunks = (bj->n + bj->chunk - 1) / bj->chunk;
+    if (threads > MAX_BOUND_THREADS) threads = MAX_BOUND_THREADS;
+    if ((size_t)threads > chunks) threads = (int)chunks;
+    pthread_t ids[MAX_BOUND_THREADS];
+    int started = 0;
+    while (started < threads - 1 && pthread_create(&ids[started], NULL, bound_chunks, bj) == 0) started++;
+    bound_chunks(bj);
+    for (int i = 0; i < started; i++) pthread_join(ids[i], NULL);
+}
+
 coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
                               int eye_is_direction, const coil_camera *camera, int size, int margin_x, int margin_y,
-                              int nearest_first, coil_buckets *bl)
+                              int nearest_first, int threads, coil_buckets *bl)
 {
     memset(bl, 0, sizeof *bl);
     bl->size = size;
@@ -127,29 +200,11 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
     }
     double t_bound = coil_now_seconds();
+    bound_job bj = {bl, camera, rx, ry, ranges, near, n, BOUND_CHUNK, 0};
+    atomic_init(&bj.next, 0);
+    bound_all(&bj, threads);
     for (size_t i = 0; i < n; i++) {
-        coil_vec3 lo, hi;
-        coil_patch_bound(&bl->patches[i], &lo, &hi);
-        bl->patches[i].has_bound = 1; /* reused when each bucket dices it */
-        bl->patches[i].bound_lo = lo;
-        bl->patches[i].bound_hi = hi;
-        near[i] = coil_box_near_depth(camera, lo, hi);
-        float r[4];
-        int straddles;
-        int *q = &ranges[4 * i];
-        /* NaN bounds (degenerate geometry or camera) touch no bucket */
-        if (!coil_raster_bound(camera, lo, hi, r, &straddles) || !(r[0] <= r[2]) || !(r[1] <= r[3])) {
-            q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
-            continue;
-        }
-        float bx0 = (r[0] - (float)rx - (float)camera->x0) / (float)bl->size;
-        float by0 = (r[1] - (float)ry - (float)camera->y0) / (float)bl->size;
-        float bx1 = (r[2] + (float)rx - (float)camera->x0) / (float)bl->size;
-        float by1 = (r[3] + (float)ry - (float)camera->y0) / (float)bl->size;
-        q[0] = bx0 < 0.0f ? 0 : bx0 >= (float)bl->bx ? bl->bx : (int)bx0;
-        q[1] = by0 < 0.0f ? 0 : by0 >= (float)bl->by ? bl->by : (int)by0;
-        q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)bl->bx ? bl->bx - 1 : (int)bx1;
-        q[3] = by1 < 0.0f ? -1 : by1 >= (float)bl->by ? bl->by - 1 : (int)by1;
+        const int *q = &ranges[4 * i];
         for (int y = q[1]; y <= q[3]; y++)
             for (int x = q[0]; x <= q[2]; x++) bl->start[y * bl->bx + x + 1]++;
     }
