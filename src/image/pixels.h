@@ -3,6 +3,8 @@
 #ifndef COIL_IMAGE_PIXELS_H
 #define COIL_IMAGE_PIXELS_H
 
+#include <stdint.h>
+
 #include "image/display.h"
 
 /* RISpec's defaults: Exposure 1 1, Quantize "rgba" 255 0 255 0.5, linear. */
@@ -19,5 +21,10 @@ float coil_pixel_transfer(const coil_pixel_values *v, float x);
 /* round(one * x + dither * r) clamped to [min, max], r in [-1, 1] drawn
  * for (pixel, channel). NaN counts as 0. */
 unsigned coil_pixel_quantize(const coil_pixel_values *v, float x, int px, int py, int channel);
+/* coil_pixel_quantize in two steps, for the channels of one pixel: the
+ * dither's draw for the pixel once (its costly part), then each channel
+ * from it; the values are coil_pixel_quantize's. */
+uint64_t coil_pixel_dither_key(const coil_pixel_values *v, int px, int py);
+unsigned coil_pixel_quantize_keyed(const coil_pixel_values *v, float x, uint64_t key, int channel);
 
 #endif

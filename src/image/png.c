@@ -24,6 +24,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "core/error.h"
 #include "image/image.h"
@@ -119,17 +120,18 @@ static void encode_row(coil_png_writer *writer, const float *rgba)
     for (int x = 0; x < writer->width; x++) {
         const float *p = rgba + (size_t)x * 4;
         float alpha = clamp_unit(p[3]);
+        uint64_t key = coil_pixel_dither_key(v, x, writer->y);
         if (has_rgb) {
             for (int c = 0; c < 3; c++) {
                 float colour = p[c]; /* exposed already (render/outputs.c) */
                 if (has_alpha) colour = alpha > 0.0f ? colour / alpha : 0.0f; /* else over black */
                 colour = coil_pixel_transfer(v, colour);
-                put_sample(out, writer->bits, coil_pixel_quantize(v, colour, x, writer->y, c));
+                put_sample(out, writer->bits, coil_pixel_quantize_keyed(v, colour, key, c));
                 out += bytes;
             }
         }
         if (has_alpha) {
-            put_sample(out, writer->bits, coil_pixel_quantize(v, alpha, x, writer->y, 3));
+            put_sample(out, writer->bits, coil_pixel_quantize_keyed(v, alpha, key, 3));
             out += bytes;
         }
     }
@@ -140,9 +142,15 @@ static int start_png(coil_png_writer *writer)
 {
     if (setjmp(png_jmpbuf(writer->png))) return 0;
     png_set_write_fn(writer->png, writer, write_to_fd, flush_nothing);
-    /* The writer runs beside the render threads: zlib's fast level keeps it
-     * from taking a core's share of the time for a few percent of size. */
-    png_set_compression_level(writer->png, 2);
+    /* The writer runs beside the render threads, so it should cost little:
+     * one fixed filter (Paeth) instead of libpng's adaptive choice among
+     * five per row, and zlib's run-length strategy (Z_RLE, OpenCV's default
+     * for PNG) instead of a search for matches. On coil's renders this takes
+     * about 30-50% less time than level 2 with adaptive filters and gives
+     * files 2-15% smaller, except dense dithered hair (about 8% larger);
+     * docs/performance.md has the figures. The pixels are the same. */
+    png_set_compression_strategy(writer->png, Z_RLE);
+    png_set_filter(writer->png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
     int colour_type = writer->samples == 4   ? PNG_COLOR_TYPE_RGB_ALPHA
                       : writer->samples == 3 ? PNG_COLOR_TYPE_RGB
                                              : PNG_COLOR_TYPE_GRAY;
