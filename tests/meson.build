@@ -22,6 +22,7 @@ tests += ['rib_objects'] # polygons with holes, retained geometry (docs/scene-fo
 tests += ['reyes_work'] # quads diced whole, hidden grids not shaded (docs/performance.md)
 tests += ['shadow_bounds'] # shadow-map bounds: fast lookups equal the full filter (docs/shadows.md)
 tests += ['texture_maps'] # fast lookup paths equal the plain ones (docs/textures.md)
+tests += ['render_threads'] # threads share out bucket lists, buffers and output work; results unchanged (docs/performance.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,
