@@ -60,6 +60,7 @@ static void bucket_lists_do_not_depend_on_threads(void **state)
     coil_context *ctx = coil_context_new();
     coil_scene *scene = load(ctx, text);
     coil_camera cam;
+    memset(&cam, 0, sizeof cam); /* as the renderer's job, which is calloc'd */
     assert_int_equal(coil_camera_init(ctx, &cam, &scene->options, scene->options.crop), COIL_OK);
     coil_buckets one, many;
     assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 16, 2, 2, 1, 1, &one), COIL_OK);

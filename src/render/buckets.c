@@ -74,38 +74,48 @@ static int cmp_near(const void *a, const void *b)
     return x->patch < y->patch ? -1 : x->patch > y->patch;
 }
 
-/* Each bucket's patches nearest first, so that near surfaces are sampled
- * before what they hide and the hidden grids are not shaded
- * (hide/occlusion.h). Returns 0 if out of memory. */
-static int sort_nearest_first(coil_buckets *bl, const float *near)
+/* Bounding the patches and sorting each bucket's list are the serial part
+ * before any bucket starts. Each patch's bound, nearest depth and bucket
+ * range depend on that patch alone, and each bucket's order on its own
+ * list, so threads take chunks of them in turn and the lists are the same
+ * for any thread count. */
+#define BOUND_CHUNK 512
+#define SORT_CHUNK 4
+#define MAX_SETUP_THREADS 64
+
+typedef struct chunks {
+    void (*work)(void *user, size_t begin, size_t end);
+    void *user;
+    size_t n, chunk;
+    atomic_size_t next;         /* first item not yet taken */
+} chunks;
+
+static void *take_chunks(void *arg)
 {
-    size_t longest = 0;
-    for (int b = 0; b < bl->count; b++) {
-        size_t len = bl->start[b + 1] - bl->start[b];
-        if (len > longest) longest = len;
+    chunks *c = arg;
+    for (;;) {
+        size_t begin = atomic_fetch_add(&c->next, c->chunk);
+        if (begin >= c->n) break;
+        c->work(c->user, begin, c->n - begin < c->chunk ? c->n : begin + c->chunk);
     }
-    near_item *items = coil_alloc(longest ? longest : 1, sizeof *items);
-    if (!items) return 0;
-    for (int b = 0; b < bl->count; b++) {
-        uint32_t *list = bl->items + bl->start[b];
-        size_t len = bl->start[b + 1] - bl->start[b];
-        for (size_t k = 0; k < len; k++) {
-            float z = near[list[k]];
-            items[k] = (near_item){z == z ? z : INFINITY, list[k]}; /* NaN last */
-        }
-        qsort(items, len, sizeof *items, cmp_near);
-        for (size_t k = 0; k < len; k++) list[k] = items[k].patch;
-    }
-    free(items);
-    return 1;
+    return NULL;
 }
 
-/* Bounding the patches, the serial part before any bucket starts: each
- * patch's bound, nearest depth and bucket range depend on that patch alone,
- * so threads take chunks of them in turn and the lists are the same for any
- * thread count. */
-#define BOUND_CHUNK 512
-#define MAX_BOUND_THREADS 64
+/* work over [0, n) on up to `threads` threads, the calling one among them;
+ * a thread that cannot be started leaves its share to the others. */
+static void run_chunks(void (*work)(void *, size_t, size_t), void *user, size_t n, size_t chunk, int threads)
+{
+    chunks c = {work, user, n, chunk, 0};
+    atomic_init(&c.next, 0);
+    size_t count = (n + chunk - 1) / chunk;
+    if (threads > MAX_SETUP_THREADS) threads = MAX_SETUP_THREADS;
+    if ((size_t)threads > count) threads = (int)count;
+    pthread_t ids[MAX_SETUP_THREADS];
+    int started = 0;
+    while (started < threads - 1 && pthread_create(&ids[started], NULL, take_chunks, &c) == 0) started++;
+    take_chunks(&c);
+    for (int i = 0; i < started; i++) pthread_join(ids[i], NULL);
+}
 
 typedef struct bound_job {
     coil_buckets *bl;
@@ -113,62 +123,73 @@ typedef struct bound_job {
     int rx, ry;
     int *ranges;                /* 4 per patch: bucket columns and rows it touches */
     float *near;
-    size_t n, chunk;
-    atomic_size_t next;         /* first patch not yet taken */
 } bound_job;
 
-static void bound_patch(bound_job *bj, size_t i)
+static void bound_patches(void *user, size_t begin, size_t end)
 {
+    bound_job *bj = user;
     coil_buckets *bl = bj->bl;
     const coil_camera *camera = bj->camera;
-    coil_vec3 lo, hi;
-    coil_patch_bound(&bl->patches[i], &lo, &hi);
-    bl->patches[i].has_bound = 1; /* reused when each bucket dices it */
-    bl->patches[i].bound_lo = lo;
-    bl->patches[i].bound_hi = hi;
-    bj->near[i] = coil_box_near_depth(camera, lo, hi);
-    float r[4];
-    int straddles;
-    int *q = &bj->ranges[4 * i];
-    /* NaN bounds (degenerate geometry or camera) touch no bucket */
-    if (!coil_raster_bound(camera, lo, hi, r, &straddles) || !(r[0] <= r[2]) || !(r[1] <= r[3])) {
-        q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
+    for (size_t i = begin; i < end; i++) {
+        coil_vec3 lo, hi;
+        coil_patch_bound(&bl->patches[i], &lo, &hi);
+        bl->patches[i].has_bound = 1; /* reused when each bucket dices it */
+        bl->patches[i].bound_lo = lo;
+        bl->patches[i].bound_hi = hi;
+        bj->near[i] = coil_box_near_depth(camera, lo, hi);
+        float r[4];
+        int straddles;
+        int *q = &bj->ranges[4 * i];
+        /* NaN bounds (degenerate geometry or camera) touch no bucket */
+        if (!coil_raster_bound(camera, lo, hi, r, &straddles) || !(r[0] <= r[2]) || !(r[1] <= r[3])) {
+            q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
+            continue;
+        }
+        float bx0 = (r[0] - (float)bj->rx - (float)camera->x0) / (float)bl->size;
+        float by0 = (r[1] - (float)bj->ry - (float)camera->y0) / (float)bl->size;
+        float bx1 = (r[2] + (float)bj->rx - (float)camera->x0) / (float)bl->size;
+        float by1 = (r[3] + (float)bj->ry - (float)camera->y0) / (float)bl->size;
+        q[0] = bx0 < 0.0f ? 0 : bx0 >= (float)bl->bx ? bl->bx : (int)bx0;
+        q[1] = by0 < 0.0f ? 0 : by0 >= (float)bl->by ? bl->by : (int)by0;
+        q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)bl->bx ? bl->bx - 1 : (int)bx1;
+        q[3] = by1 < 0.0f ? -1 : by1 >= (float)bl->by ? bl->by - 1 : (int)by1;
+    }
+}
+
+typedef struct sort_job {
+    coil_buckets *bl;
+    const float *near;
+    atomic_int failed;          /* out of memory for a chunk's scratch */
+} sort_job;
+
+/* Each bucket's patches nearest first, so that near surfaces are sampled
+ * before what they hide and the hidden grids are not shaded
+ * (hide/occlusion.h). */
+static void sort_buckets(void *user, size_t begin, size_t end)
+{
+    sort_job *sj = user;
+    coil_buckets *bl = sj->bl;
+    size_t longest = 0;
+    for (size_t b = begin; b < end; b++) {
+        size_t len = bl->start[b + 1] - bl->start[b];
+        if (len > longest) longest = len;
+    }
+    near_item *items = coil_alloc(longest ? longest : 1, sizeof *items);
+    if (!items) {
+        atomic_store(&sj->failed, 1);
         return;
     }
-    float bx0 = (r[0] - (float)bj->rx - (float)camera->x0) / (float)bl->size;
-    float by0 = (r[1] - (float)bj->ry - (float)camera->y0) / (float)bl->size;
-    float bx1 = (r[2] + (float)bj->rx - (float)camera->x0) / (float)bl->size;
-    float by1 = (r[3] + (float)bj->ry - (float)camera->y0) / (float)bl->size;
-    q[0] = bx0 < 0.0f ? 0 : bx0 >= (float)bl->bx ? bl->bx : (int)bx0;
-    q[1] = by0 < 0.0f ? 0 : by0 >= (float)bl->by ? bl->by : (int)by0;
-    q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)bl->bx ? bl->bx - 1 : (int)bx1;
-    q[3] = by1 < 0.0f ? -1 : by1 >= (float)bl->by ? bl->by - 1 : (int)by1;
-}
-
-static void *bound_chunks(void *arg)
-{
-    bound_job *bj = arg;
-    for (;;) {
-        size_t begin = atomic_fetch_add(&bj->next, bj->chunk);
-        if (begin >= bj->n) break;
-        size_t end = bj->n - begin < bj->chunk ? bj->n : begin + bj->chunk;
-        for (size_t i = begin; i < end; i++) bound_patch(bj, i);
+    for (size_t b = begin; b < end; b++) {
+        uint32_t *list = bl->items + bl->start[b];
+        size_t len = bl->start[b + 1] - bl->start[b];
+        for (size_t k = 0; k < len; k++) {
+            float z = sj->near[list[k]];
+            items[k] = (near_item){z == z ? z : INFINITY, list[k]}; /* NaN last */
+        }
+        qsort(items, len, sizeof *items, cmp_near);
+        for (size_t k = 0; k < len; k++) list[k] = items[k].patch;
     }
-    return NULL;
-}
-
-/* On up to `threads` threads, the calling one among them; a thread that
- * cannot be started leaves its share to the others. */
-static void bound_all(bound_job *bj, int threads)
-{
-    size_t chunks = (bj->n + bj->chunk - 1) / bj->chunk;
-    if (threads > MAX_BOUND_THREADS) threads = MAX_BOUND_THREADS;
-    if ((size_t)threads > chunks) threads = (int)chunks;
-    pthread_t ids[MAX_BOUND_THREADS];
-    int started = 0;
-    while (started < threads - 1 && pthread_create(&ids[started], NULL, bound_chunks, bj) == 0) started++;
-    bound_chunks(bj);
-    for (int i = 0; i < started; i++) pthread_join(ids[i], NULL);
+    free(items);
 }
 
 coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
@@ -200,9 +221,8 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
     }
     double t_bound = coil_now_seconds();
-    bound_job bj = {bl, camera, rx, ry, ranges, near, n, BOUND_CHUNK, 0};
-    atomic_init(&bj.next, 0);
-    bound_all(&bj, threads);
+    bound_job bj = {bl, camera, rx, ry, ranges, near};
+    run_chunks(bound_patches, &bj, n, BOUND_CHUNK, threads);
     for (size_t i = 0; i < n; i++) {
         const int *q = &ranges[4 * i];
         for (int y = q[1]; y <= q[3]; y++)
@@ -233,7 +253,10 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
     }
     free(ranges);
     free(fill);
-    if (nearest_first && !sort_nearest_first(bl, near)) {
+    sort_job sj = {bl, near, 0};
+    atomic_init(&sj.failed, 0);
+    if (nearest_first) run_chunks(sort_buckets, &sj, (size_t)bl->count, SORT_CHUNK, threads);
+    if (atomic_load(&sj.failed)) {
         free(near);
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
     }
