@@ -1,7 +1,7 @@
 /* What the render's threads share out must not change the result: the
- * bucket lists built on several threads, the image and its PNG file for any
- * thread count, and the PNG writer's samples (one dither hash a pixel) equal
- * to Quantize as RISpec defines it, channel by channel. */
+ * image and its PNG file are the same for any thread count, and the PNG
+ * writer's samples (one dither hash a pixel) equal Quantize as RISpec
+ * defines it, channel by channel. */
 #include "test_common.h"
 
 #include <math.h>
@@ -12,9 +12,6 @@
 
 #include "coil/coil.h"
 #include "image/image.h"
-#include "render/buckets.h"
-#include "reyes/camera.h"
-#include "scene/scene.h"
 #include "util/random.h"
 #include "ctx_fixture.h"
 #include "test_dir.h"
@@ -49,39 +46,6 @@ static coil_scene *load(coil_context *ctx, const char *text)
     if (coil_scene_load_string(ctx, text, "threads.rib", NULL, &scene) != COIL_OK)
         fail_msg("load: %s", coil_context_error(ctx));
     return scene;
-}
-
-/* Bounding on several threads (chunks of 512 patches) gives the lists,
- * bounds and order of one thread. */
-static void bucket_lists_do_not_depend_on_threads(void **state)
-{
-    (void)state;
-    char *text = curves_scene(3000, 16);
-    coil_context *ctx = coil_context_new();
-    coil_scene *scene = load(ctx, text);
-    coil_camera cam;
-    memset(&cam, 0, sizeof cam); /* as the renderer's job, which is calloc'd */
-    assert_int_equal(coil_camera_init(ctx, &cam, &scene->options, scene->options.crop), COIL_OK);
-    coil_buckets one, many;
-    assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 16, 2, 2, 1, 1, &one), COIL_OK);
-    assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 16, 2, 2, 1, 7, &many),
-                     COIL_OK);
-    assert_int_equal(one.npatches, 3000);
-    assert_int_equal(many.npatches, one.npatches);
-    assert_int_equal(many.count, one.count);
-    assert_memory_equal(many.start, one.start, ((size_t)one.count + 1) * sizeof *one.start);
-    assert_true(one.start[one.count] > one.npatches); /* curves cross buckets */
-    assert_memory_equal(many.items, one.items, one.start[one.count] * sizeof *one.items);
-    for (size_t i = 0; i < one.npatches; i++) {
-        assert_int_equal(many.patches[i].has_bound, 1);
-        assert_memory_equal(&many.patches[i].bound_lo, &one.patches[i].bound_lo, sizeof(coil_vec3));
-        assert_memory_equal(&many.patches[i].bound_hi, &one.patches[i].bound_hi, sizeof(coil_vec3));
-    }
-    coil_buckets_free(&one);
-    coil_buckets_free(&many);
-    coil_scene_free(scene);
-    coil_context_free(ctx);
-    free(text);
 }
 
 static unsigned char *read_file(const char *path, size_t *size)
@@ -222,7 +186,6 @@ static void png_samples_are_quantize_of_each_channel(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(bucket_lists_do_not_depend_on_threads),
         cmocka_unit_test_setup_teardown(image_and_file_do_not_depend_on_threads, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(png_samples_are_quantize_of_each_channel, make_dir, remove_dir),
     };

@@ -4,8 +4,6 @@
 #include "render/buckets.h"
 
 #include <math.h>
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -74,127 +72,35 @@ static int cmp_near(const void *a, const void *b)
     return x->patch < y->patch ? -1 : x->patch > y->patch;
 }
 
-/* Bounding the patches and sorting each bucket's list are the serial part
- * before any bucket starts. Each patch's bound, nearest depth and bucket
- * range depend on that patch alone, and each bucket's order on its own
- * list, so threads take chunks of them in turn and the lists are the same
- * for any thread count. */
-#define BOUND_CHUNK 512
-#define SORT_CHUNK 4
-#define MAX_SETUP_THREADS 64
-
-typedef struct chunks {
-    void (*work)(void *user, size_t begin, size_t end);
-    void *user;
-    size_t n, chunk;
-    atomic_size_t next;         /* first item not yet taken */
-} chunks;
-
-static void *take_chunks(void *arg)
-{
-    chunks *c = arg;
-    for (;;) {
-        size_t begin = atomic_fetch_add(&c->next, c->chunk);
-        if (begin >= c->n) break;
-        c->work(c->user, begin, c->n - begin < c->chunk ? c->n : begin + c->chunk);
-    }
-    return NULL;
-}
-
-/* work over [0, n) on up to `threads` threads, the calling one among them;
- * a thread that cannot be started leaves its share to the others. */
-static void run_chunks(void (*work)(void *, size_t, size_t), void *user, size_t n, size_t chunk, int threads)
-{
-    chunks c = {work, user, n, chunk, 0};
-    atomic_init(&c.next, 0);
-    size_t count = (n + chunk - 1) / chunk;
-    if (threads > MAX_SETUP_THREADS) threads = MAX_SETUP_THREADS;
-    if ((size_t)threads > count) threads = (int)count;
-    pthread_t ids[MAX_SETUP_THREADS];
-    int started = 0;
-    while (started < threads - 1 && pthread_create(&ids[started], NULL, take_chunks, &c) == 0) started++;
-    take_chunks(&c);
-    for (int i = 0; i < started; i++) pthread_join(ids[i], NULL);
-}
-
-typedef struct bound_job {
-    coil_buckets *bl;
-    const coil_camera *camera;
-    int rx, ry;
-    int *ranges;                /* 4 per patch: bucket columns and rows it touches */
-    float *near;
-} bound_job;
-
-static void bound_patches(void *user, size_t begin, size_t end)
-{
-    bound_job *bj = user;
-    coil_buckets *bl = bj->bl;
-    const coil_camera *camera = bj->camera;
-    for (size_t i = begin; i < end; i++) {
-        coil_vec3 lo, hi;
-        coil_patch_bound(&bl->patches[i], &lo, &hi);
-        bl->patches[i].has_bound = 1; /* reused when each bucket dices it */
-        bl->patches[i].bound_lo = lo;
-        bl->patches[i].bound_hi = hi;
-        bj->near[i] = coil_box_near_depth(camera, lo, hi);
-        float r[4];
-        int straddles;
-        int *q = &bj->ranges[4 * i];
-        /* NaN bounds (degenerate geometry or camera) touch no bucket */
-        if (!coil_raster_bound(camera, lo, hi, r, &straddles) || !(r[0] <= r[2]) || !(r[1] <= r[3])) {
-            q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
-            continue;
-        }
-        float bx0 = (r[0] - (float)bj->rx - (float)camera->x0) / (float)bl->size;
-        float by0 = (r[1] - (float)bj->ry - (float)camera->y0) / (float)bl->size;
-        float bx1 = (r[2] + (float)bj->rx - (float)camera->x0) / (float)bl->size;
-        float by1 = (r[3] + (float)bj->ry - (float)camera->y0) / (float)bl->size;
-        q[0] = bx0 < 0.0f ? 0 : bx0 >= (float)bl->bx ? bl->bx : (int)bx0;
-        q[1] = by0 < 0.0f ? 0 : by0 >= (float)bl->by ? bl->by : (int)by0;
-        q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)bl->bx ? bl->bx - 1 : (int)bx1;
-        q[3] = by1 < 0.0f ? -1 : by1 >= (float)bl->by ? bl->by - 1 : (int)by1;
-    }
-}
-
-typedef struct sort_job {
-    coil_buckets *bl;
-    const float *near;
-    atomic_int failed;          /* out of memory for a chunk's scratch */
-} sort_job;
-
 /* Each bucket's patches nearest first, so that near surfaces are sampled
  * before what they hide and the hidden grids are not shaded
- * (hide/occlusion.h). */
-static void sort_buckets(void *user, size_t begin, size_t end)
+ * (hide/occlusion.h). Returns 0 if out of memory. */
+static int sort_nearest_first(coil_buckets *bl, const float *near)
 {
-    sort_job *sj = user;
-    coil_buckets *bl = sj->bl;
     size_t longest = 0;
-    for (size_t b = begin; b < end; b++) {
+    for (int b = 0; b < bl->count; b++) {
         size_t len = bl->start[b + 1] - bl->start[b];
         if (len > longest) longest = len;
     }
     near_item *items = coil_alloc(longest ? longest : 1, sizeof *items);
-    if (!items) {
-        atomic_store(&sj->failed, 1);
-        return;
-    }
-    for (size_t b = begin; b < end; b++) {
+    if (!items) return 0;
+    for (int b = 0; b < bl->count; b++) {
         uint32_t *list = bl->items + bl->start[b];
         size_t len = bl->start[b + 1] - bl->start[b];
         for (size_t k = 0; k < len; k++) {
-            float z = sj->near[list[k]];
+            float z = near[list[k]];
             items[k] = (near_item){z == z ? z : INFINITY, list[k]}; /* NaN last */
         }
         qsort(items, len, sizeof *items, cmp_near);
         for (size_t k = 0; k < len; k++) list[k] = items[k].patch;
     }
     free(items);
+    return 1;
 }
 
 coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
                               int eye_is_direction, const coil_camera *camera, int size, int margin_x, int margin_y,
-                              int nearest_first, int threads, coil_buckets *bl)
+                              int nearest_first, coil_buckets *bl)
 {
     memset(bl, 0, sizeof *bl);
     bl->size = size;
@@ -221,10 +127,29 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
     }
     double t_bound = coil_now_seconds();
-    bound_job bj = {bl, camera, rx, ry, ranges, near};
-    run_chunks(bound_patches, &bj, n, BOUND_CHUNK, threads);
     for (size_t i = 0; i < n; i++) {
-        const int *q = &ranges[4 * i];
+        coil_vec3 lo, hi;
+        coil_patch_bound(&bl->patches[i], &lo, &hi);
+        bl->patches[i].has_bound = 1; /* reused when each bucket dices it */
+        bl->patches[i].bound_lo = lo;
+        bl->patches[i].bound_hi = hi;
+        near[i] = coil_box_near_depth(camera, lo, hi);
+        float r[4];
+        int straddles;
+        int *q = &ranges[4 * i];
+        /* NaN bounds (degenerate geometry or camera) touch no bucket */
+        if (!coil_raster_bound(camera, lo, hi, r, &straddles) || !(r[0] <= r[2]) || !(r[1] <= r[3])) {
+            q[0] = 1; q[1] = 1; q[2] = 0; q[3] = 0; /* empty */
+            continue;
+        }
+        float bx0 = (r[0] - (float)rx - (float)camera->x0) / (float)bl->size;
+        float by0 = (r[1] - (float)ry - (float)camera->y0) / (float)bl->size;
+        float bx1 = (r[2] + (float)rx - (float)camera->x0) / (float)bl->size;
+        float by1 = (r[3] + (float)ry - (float)camera->y0) / (float)bl->size;
+        q[0] = bx0 < 0.0f ? 0 : bx0 >= (float)bl->bx ? bl->bx : (int)bx0;
+        q[1] = by0 < 0.0f ? 0 : by0 >= (float)bl->by ? bl->by : (int)by0;
+        q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)bl->bx ? bl->bx - 1 : (int)bx1;
+        q[3] = by1 < 0.0f ? -1 : by1 >= (float)bl->by ? bl->by - 1 : (int)by1;
         for (int y = q[1]; y <= q[3]; y++)
             for (int x = q[0]; x <= q[2]; x++) bl->start[y * bl->bx + x + 1]++;
     }
@@ -253,10 +178,7 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
     }
     free(ranges);
     free(fill);
-    sort_job sj = {bl, near, 0};
-    atomic_init(&sj.failed, 0);
-    if (nearest_first) run_chunks(sort_buckets, &sj, (size_t)bl->count, SORT_CHUNK, threads);
-    if (atomic_load(&sj.failed)) {
+    if (nearest_first && !sort_nearest_first(bl, near)) {
         free(near);
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
     }

@@ -497,7 +497,7 @@ static coil_status setup_image(coil_context *ctx, const coil_scene *scene, const
 /* Shared by every pass: the bucket grid and lists (render/buckets.h), and
  * for image passes the rows of pixels in flight. */
 static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
-                                 int eye_is_direction, int threads, job *j)
+                                 int eye_is_direction, job *j)
 {
     const coil_options *opt = &scene->options;
     j->scene = scene;
@@ -508,7 +508,7 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     /* Blended curves are drawn in the order they come; every other hider's
      * result does not depend on it. */
     coil_status st = coil_buckets_build(ctx, scene, pf, eye, eye_is_direction, &j->camera, size, j->filter.radius_x,
-                                        j->filter.radius_y, j->hider != COIL_HIDER_BLEND, threads, &j->buckets);
+                                        j->filter.radius_y, j->hider != COIL_HIDER_BLEND, &j->buckets);
     if (st != COIL_OK) return st;
     if (j->mode == JOB_IMAGE)
         for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
@@ -590,44 +590,46 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     j->cull_transparent = depth_unread(j, out);
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
+    coil_status st = COIL_OK; /* each worker sets up its buffers in its own thread (worker_main) */
     int started = 0;
-    coil_status st = COIL_OK;
-    pthread_mutex_init(&j->lock, NULL);
-    pthread_cond_init(&j->changed, NULL);
-    atomic_init(&j->next_bucket, 0);
-    for (int i = 0; i < nthreads; i++) {
-        workers[i].job = j;
-        if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
-            fail_job(j, "could not start a render thread");
-            break;
+    if (st == COIL_OK) {
+        pthread_mutex_init(&j->lock, NULL);
+        pthread_cond_init(&j->changed, NULL);
+        atomic_init(&j->next_bucket, 0);
+        for (int i = 0; i < nthreads; i++) {
+            workers[i].job = j;
+            if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
+                fail_job(j, "could not start a render thread");
+                break;
+            }
+            started++;
         }
-        started++;
+        for (int row = 0; j->mode == JOB_IMAGE && row < j->buckets.by; row++) {
+            strip *sp = &j->strips[row % STRIPS_IN_FLIGHT];
+            pthread_mutex_lock(&j->lock);
+            while (!j->failed && sp->done < j->buckets.bx) pthread_cond_wait(&j->changed, &j->lock);
+            int failed = j->failed;
+            pthread_mutex_unlock(&j->lock);
+            if (failed) break;
+            int y = row * j->buckets.size;
+            int rows = j->buckets.size;
+            if (y + rows > j->height) rows = j->height - y;
+            double t0 = coil_now_seconds();
+            if (!write_strip(j, out, sp, y, rows)) break;
+            stats->seconds_output += coil_now_seconds() - t0;
+            pthread_mutex_lock(&j->lock);
+            sp->done = 0;
+            j->rows_written = row + 1;
+            pthread_cond_broadcast(&j->changed);
+            pthread_mutex_unlock(&j->lock);
+            if (settings && settings->progress)
+                settings->progress(settings->progress_user, (double)(row + 1) / (double)j->buckets.by);
+        }
+        for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
+        pthread_mutex_destroy(&j->lock);
+        pthread_cond_destroy(&j->changed);
+        if (j->failed) st = coil_fail(ctx, j->init_failed ? COIL_ERROR_NOMEM : COIL_ERROR_RENDER, "%s", j->error);
     }
-    for (int row = 0; j->mode == JOB_IMAGE && row < j->buckets.by; row++) {
-        strip *sp = &j->strips[row % STRIPS_IN_FLIGHT];
-        pthread_mutex_lock(&j->lock);
-        while (!j->failed && sp->done < j->buckets.bx) pthread_cond_wait(&j->changed, &j->lock);
-        int failed = j->failed;
-        pthread_mutex_unlock(&j->lock);
-        if (failed) break;
-        int y = row * j->buckets.size;
-        int rows = j->buckets.size;
-        if (y + rows > j->height) rows = j->height - y;
-        double t0 = coil_now_seconds();
-        if (!write_strip(j, out, sp, y, rows)) break;
-        stats->seconds_output += coil_now_seconds() - t0;
-        pthread_mutex_lock(&j->lock);
-        sp->done = 0;
-        j->rows_written = row + 1;
-        pthread_cond_broadcast(&j->changed);
-        pthread_mutex_unlock(&j->lock);
-        if (settings && settings->progress)
-            settings->progress(settings->progress_user, (double)(row + 1) / (double)j->buckets.by);
-    }
-    for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
-    pthread_mutex_destroy(&j->lock);
-    pthread_cond_destroy(&j->changed);
-    if (j->failed) st = coil_fail(ctx, j->init_failed ? COIL_ERROR_NOMEM : COIL_ERROR_RENDER, "%s", j->error);
     for (int i = 0; i < nthreads; i++) {
         if (!workers[i].ok) continue;
         add_stats(stats, &workers[i].stats);
@@ -665,7 +667,7 @@ static coil_status draw_map_pass(void *renderer, const coil_map_pass *pass, coil
     coil_status st = COIL_OK;
     if (!coil_filter_table_init(&j->filter, COIL_FILTER_BOX, 1.0f, 1.0f))
         st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
-    if (st == COIL_OK) st = setup_buckets(ctx, r->scene, pass->prims, pass->eye, pass->eye_is_direction, r->threads, j);
+    if (st == COIL_OK) st = setup_buckets(ctx, r->scene, pass->prims, pass->eye, pass->eye_is_direction, j);
     if (st == COIL_OK) st = run_job(ctx, j, r->threads, NULL, NULL, stats);
     free_job(j);
     free(j);
@@ -715,7 +717,7 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
     default: /* the ray-traced hider uses the buckets but not their patch lists */
         if (st == COIL_OK)
             st = setup_buckets(ctx, scene, hider == COIL_HIDER_RAYTRACE ? COIL_PRIMS_NONE : COIL_PRIMS_ALL,
-                               v3(0, 0, j->camera.perspective ? 0.0f : 1.0f), !j->camera.perspective, nthreads, j);
+                               v3(0, 0, j->camera.perspective ? 0.0f : 1.0f), !j->camera.perspective, j);
         break;
     }
     if (st == COIL_OK && settings->tile > 0)
