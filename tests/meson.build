@@ -24,6 +24,7 @@ tests += ['shadow_bounds'] # shadow-map bounds: fast lookups equal the full filt
 tests += ['texture_maps'] # fast lookup paths equal the plain ones (docs/textures.md)
 tests += ['grid_cache'] # straddling grids shaded once; images independent of buckets (docs/performance.md)
 tests += ['dice_mesh'] # mesh faces diced row by row, edge size estimates, raster bounds (docs/performance.md)
+tests += ['render_threads'] # images and PNG files the same for any thread count; PNG samples are Quantize (docs/performance.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,
