@@ -56,24 +56,37 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     size_t n;
     if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
     b->capacity = (int)n;
-    /* zeroed and padded: the sampler reads whole chunks (CHUNK, below) */
-    b->sx = coil_calloc(n + CHUNK - 1, sizeof(float));
-    b->sy = coil_calloc(n + CHUNK - 1, sizeof(float));
-    b->zopaque = coil_calloc(n + CHUNK - 1, sizeof(float));
-    b->zcull = coil_calloc(n + CHUNK - 1, sizeof(float));
-    b->copaque = coil_alloc(n, sizeof(coil_color));
-    b->head = coil_alloc(n, sizeof(int));
-    b->rr = coil_alloc(n, sizeof(float));
-    b->rg = coil_alloc(n, sizeof(float));
-    b->rb = coil_alloc(n, sizeof(float));
-    b->ra = coil_alloc(n, sizeof(float));
+    /* The per-sample arrays in one zeroed block, each padded by a chunk
+     * (the sampler reads whole chunks, CHUNK below) and starting on a cache
+     * line. One block of several megabytes is backed by huge pages
+     * (util/mem.c): as a dozen blocks of a few hundred kilobytes each
+     * worker's first bucket faulted in 1,400 pages. */
+    struct {
+        void **array;
+        size_t element;
+    } parts[] = {
+        {(void **)&b->sx, sizeof(float)},   {(void **)&b->sy, sizeof(float)},
+        {(void **)&b->zopaque, sizeof(float)}, {(void **)&b->zcull, sizeof(float)},
+        {(void **)&b->copaque, sizeof(coil_color)}, {(void **)&b->head, sizeof(int)},
+        {(void **)&b->rr, sizeof(float)},   {(void **)&b->rg, sizeof(float)},
+        {(void **)&b->rb, sizeof(float)},   {(void **)&b->ra, sizeof(float)},
+    };
+    enum { NPARTS = sizeof parts / sizeof parts[0], LINE = 64 };
+    size_t offset[NPARTS], total = 0;
+    for (int i = 0; i < NPARTS; i++) {
+        offset[i] = total;
+        total += ((n + CHUNK - 1) * parts[i].element + LINE - 1) / LINE * LINE; /* n < 2^30: no overflow */
+    }
+    b->arrays = coil_alloc(total, 1);
+    if (b->arrays) memset(b->arrays, 0, total);
+    if (b->arrays)
+        for (int i = 0; i < NPARTS; i++) *parts[i].array = b->arrays + offset[i];
     b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
     b->frags_cap = 1024;
     b->frags = coil_alloc(b->frags_cap, sizeof(coil_fragment));
     b->sort_cap = 64;
     b->sort_scratch = coil_alloc(b->sort_cap, sizeof(coil_fragment));
-    if (!b->sx || !b->sy || !b->zopaque || !b->zcull || !b->copaque || !b->head || !b->rr || !b->rg || !b->rb || !b->ra || !b->pixel_used || !b->frags ||
-        !b->sort_scratch) {
+    if (!b->arrays || !b->pixel_used || !b->frags || !b->sort_scratch) {
         coil_samples_free(b);
         return 0;
     }
@@ -105,8 +118,11 @@ void coil_samples_free(coil_sample_buffer *b)
     free(b->fwx);
     free(b->pixel_used);
     free(b->fwy);
-    free(b->sx); free(b->sy); free(b->zopaque); free(b->zcull); free(b->tprod); free(b->zfar); free(b->copaque); free(b->head);
-    free(b->rr); free(b->rg); free(b->rb); free(b->ra); free(b->frags); free(b->sort_scratch);
+    free(b->arrays);
+    free(b->tprod);
+    free(b->zfar);
+    free(b->frags);
+    free(b->sort_scratch);
     memset(b, 0, sizeof *b);
 }
 

@@ -31,6 +31,7 @@ typedef struct coil_sample_buffer {
     int nsamples, capacity;
     uint64_t seed;
     float near_clip, far_clip;
+    unsigned char *arrays; /* the block sx .. ra below lie in */
     float *sx, *sy;        /* raster sample positions */
     float *zopaque;        /* depth of the nearest opaque surface (+inf: none) */
     coil_color *copaque;
