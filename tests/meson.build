@@ -23,6 +23,8 @@ tests += ['reyes_work'] # quads diced whole, hidden grids not shaded (docs/perfo
 tests += ['shadow_bounds'] # shadow-map bounds: fast lookups equal the full filter (docs/shadows.md)
 tests += ['texture_maps'] # fast lookup paths equal the plain ones (docs/textures.md)
 tests += ['grid_cache'] # straddling grids shaded once; images independent of buckets (docs/performance.md)
+tests += ['dice_mesh'] # mesh faces diced row by row, edge size estimates, raster bounds (docs/performance.md)
+tests += ['render_threads'] # images and PNG files the same for any thread count; PNG samples are Quantize (docs/performance.md)
 tests += ['filter_gather'] # the pixel filter's fast gather equals a plain one (docs/performance.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',

@@ -80,6 +80,7 @@ typedef struct job {
     pthread_cond_t changed;
     int rows_written;           /* strips handed to the sinks */
     int failed;
+    int init_failed;            /* a worker could not allocate its buffers */
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
     coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h),
@@ -374,10 +375,24 @@ static void render_bucket(worker *w, int b)
     if (j->grid_cache) coil_grid_cache_bucket_done(j->grid_cache, byi);
 }
 
+static int worker_init(worker *w, job *j);
+static void worker_free(worker *w);
+
 static void *worker_main(void *arg)
 {
     worker *w = arg;
     job *j = w->job;
+    /* Each thread sets up its own buffers, so that n threads do not wait
+     * for n set-ups one after another before the first bucket. */
+    if (!worker_init(w, j)) {
+        worker_free(w);
+        pthread_mutex_lock(&j->lock);
+        j->init_failed = 1;
+        pthread_mutex_unlock(&j->lock);
+        fail_job(j, "out of memory for a render thread's buffers");
+        return NULL;
+    }
+    w->ok = 1;
     for (;;) {
         int b = atomic_fetch_add(&j->next_bucket, 1);
         if (b >= j->buckets.count) break;
@@ -394,10 +409,9 @@ static void *worker_main(void *arg)
     return NULL;
 }
 
+/* w comes zeroed (run_job's calloc), its job and thread set. */
 static int worker_init(worker *w, job *j)
 {
-    memset(w, 0, sizeof *w);
-    w->job = j;
     int max_w = j->buckets.size + 2 * j->filter.radius_x, max_h = j->buckets.size + 2 * j->filter.radius_y;
     if (!coil_dicer_init(&w->dicer, &j->camera, j->grid_size)) return 0;
     if (j->hider != COIL_HIDER_RAYTRACE || j->mode != JOB_IMAGE) {
@@ -651,21 +665,14 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     }
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
-    coil_status st = COIL_OK;
-    for (int i = 0; st == COIL_OK && i < nthreads; i++) {
-        if (!worker_init(&workers[i], j)) {
-            worker_free(&workers[i]);
-            st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a render thread's buffers");
-        } else {
-            workers[i].ok = 1;
-        }
-    }
+    coil_status st = COIL_OK; /* each worker sets up its buffers in its own thread (worker_main) */
     int started = 0;
     if (st == COIL_OK) {
         pthread_mutex_init(&j->lock, NULL);
         pthread_cond_init(&j->changed, NULL);
         atomic_init(&j->next_bucket, 0);
         for (int i = 0; i < nthreads; i++) {
+            workers[i].job = j;
             if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
                 fail_job(j, "could not start a render thread");
                 break;
@@ -696,7 +703,7 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
         for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
         pthread_mutex_destroy(&j->lock);
         pthread_cond_destroy(&j->changed);
-        if (j->failed) st = coil_fail(ctx, COIL_ERROR_RENDER, "%s", j->error);
+        if (j->failed) st = coil_fail(ctx, j->init_failed ? COIL_ERROR_NOMEM : COIL_ERROR_RENDER, "%s", j->error);
     }
     for (int i = 0; i < nthreads; i++) {
         if (!workers[i].ok) continue;

@@ -47,9 +47,31 @@ void coil_dicer_free(coil_dicer *d)
     d->stack = NULL;
 }
 
-/* The box of a camera-space box's corners in a shadow camera's space. */
+/* The box of a camera-space box's corners in a shadow camera's space: the
+ * same floats as taking each corner through mat4_point. */
 static void box_to_view(const coil_mat4 *view, coil_vec3 *lo, coil_vec3 *hi)
 {
+    const float (*m)[4] = view->m;
+    const float in_lo[3] = {lo->x, lo->y, lo->z}, in_hi[3] = {hi->x, hi->y, hi->z};
+    if (m[0][3] == 0.0f && m[1][3] == 0.0f && m[2][3] == 0.0f && m[3][3] == 1.0f &&
+        isfinite(in_lo[0] + in_lo[1] + in_lo[2] + in_hi[0] + in_hi[1] + in_hi[2])) {
+        /* Affine, finite: every corner's w is 1 and a coordinate is
+         * ((x m0 + y m1) + z m2) + m3 rounded step by step. Rounding is
+         * monotonic, so the least corner takes the least of each product
+         * and the greatest the greatest (Arvo's box transform, exact here
+         * in floats): 2 sums an axis instead of 8 corners. */
+        float out_lo[3], out_hi[3];
+        for (int c = 0; c < 3; c++) {
+            float a = in_lo[0] * m[0][c], A = in_hi[0] * m[0][c];
+            float b = in_lo[1] * m[1][c], B = in_hi[1] * m[1][c];
+            float e = in_lo[2] * m[2][c], E = in_hi[2] * m[2][c];
+            out_lo[c] = coil_minf(a, A) + coil_minf(b, B) + coil_minf(e, E) + m[3][c];
+            out_hi[c] = coil_maxf(a, A) + coil_maxf(b, B) + coil_maxf(e, E) + m[3][c];
+        }
+        *lo = v3(out_lo[0], out_lo[1], out_lo[2]);
+        *hi = v3(out_hi[0], out_hi[1], out_hi[2]);
+        return;
+    }
     coil_vec3 a = *lo, b = *hi;
     *lo = v3(INFINITY, INFINITY, INFINITY);
     *hi = v3(-INFINITY, -INFINITY, -INFINITY);
@@ -60,17 +82,13 @@ static void box_to_view(const coil_mat4 *view, coil_vec3 *lo, coil_vec3 *hi)
     }
 }
 
-int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles)
+/* The raster bound of a box already in the camera's own space (its view
+ * applied). A perspective corner's raster x is x * (focal / z) * scale +
+ * offset: the box's two depths give the two reciprocals all eight corners
+ * use, so this is two divisions, not eight, for the same floats. */
+static int raster_bound_local(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles)
 {
     *straddles = 0;
-    coil_camera local;
-    if (cam->has_view) {
-        /* Work in the view's own space, then project without the view. */
-        box_to_view(&cam->view, &lo, &hi);
-        local = *cam;
-        local.has_view = 0;
-        cam = &local;
-    }
     if (hi.z < cam->near_clip || lo.z > cam->far_clip) return 0;
     if (cam->perspective && lo.z < COIL_EYE_EPSILON) {
         if (hi.z < COIL_EYE_EPSILON) return 0;
@@ -80,39 +98,121 @@ int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float 
     }
     r[0] = r[1] = INFINITY;
     r[2] = r[3] = -INFINITY;
-    for (int c = 0; c < 8; c++) {
-        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
-        coil_vec3 s = coil_camera_project(cam, q);
-        r[0] = coil_minf(r[0], s.x);
-        r[1] = coil_minf(r[1], s.y);
-        r[2] = coil_maxf(r[2], s.x);
-        r[3] = coil_maxf(r[3], s.y);
+    const float xs[2] = {lo.x, hi.x}, ys[2] = {lo.y, hi.y}, zs[2] = {lo.z, hi.z};
+    for (int e = 0; e < 2; e++) {
+        float iz = cam->perspective ? cam->focal / zs[e] : 1.0f;
+        for (int a = 0; a < 2; a++) {
+            float sx = cam->perspective ? xs[a] * iz : xs[a];
+            float sy = cam->perspective ? ys[a] * iz : ys[a];
+            float rx = sx * cam->scale_x + cam->offset_x, ry = sy * cam->scale_y + cam->offset_y;
+            r[0] = coil_minf(r[0], rx);
+            r[1] = coil_minf(r[1], ry);
+            r[2] = coil_maxf(r[2], rx);
+            r[3] = coil_maxf(r[3], ry);
+        }
     }
     return 1;
 }
 
+int coil_raster_bound(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi, float r[4], int *straddles)
+{
+    if (cam->has_view) box_to_view(&cam->view, &lo, &hi);
+    return raster_bound_local(cam, lo, hi, r, straddles);
+}
+
 float coil_box_near_depth(const coil_camera *cam, coil_vec3 lo, coil_vec3 hi)
 {
-    if (!cam->has_view) return lo.z;
-    float z = INFINITY;
-    for (int c = 0; c < 8; c++) {
-        coil_vec3 q = v3((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z);
-        z = coil_minf(mat4_point(&cam->view, q).z, z);
-    }
-    return z;
+    if (cam->has_view) box_to_view(&cam->view, &lo, &hi);
+    return lo.z;
+}
+
+/* ceilf without a libm call (baseline x86-64 has no rounding instruction
+ * and dicing asks twice a piece): below 2^23 in magnitude through int,
+ * above it (every such float is whole), NaN and infinities by ceilf. */
+static inline float ceil_rate(float x)
+{
+    if (!(x > -8388608.0f && x < 8388608.0f)) return ceilf(x);
+    float f = (float)(int)x;
+    return f < x ? f + 1.0f : f;
 }
 
 void coil_dice_rates(float lu, float lv, float shading_rate, int *nu, int *nv)
 {
     float side = sqrtf(shading_rate > 1e-6f ? shading_rate : 1e-6f);
-    float fu = ceilf(lu / side), fv = ceilf(lv / side);
+    float fu = ceil_rate(lu / side), fv = ceil_rate(lv / side);
     /* NaN (from absurd coordinates) counts as 1: converting it to int is undefined */
     *nu = !(fu >= 1.0f) ? 1 : fu > 1e6f ? 1000000 : (int)fu;
     *nv = !(fv >= 1.0f) ? 1 : fv > 1e6f ? 1000000 : (int)fv;
 }
 
+/* A point already in the camera's own space (its view applied) in raster x, y. */
+static inline void project_local(const coil_camera *cam, coil_vec3 q, float *x, float *y)
+{
+    float sx = q.x, sy = q.y;
+    if (cam->perspective) {
+        float iz = cam->focal / q.z;
+        sx *= iz;
+        sy *= iz;
+    }
+    *x = sx * cam->scale_x + cam->offset_x;
+    *y = sy * cam->scale_y + cam->offset_y;
+}
+
+static inline coil_vec3 lerp_point(coil_vec3 a, coil_vec3 b, float t)
+{
+    float s = 1.0f - t;
+    return v3(s * a.x + t * b.x, s * a.y + t * b.y, s * a.z + t * b.z);
+}
+
+/* estimate_extent's lattice for a mesh piece from its four corners alone.
+ * A bilinear piece's u- and v-lines are straight, and so are their images
+ * (perspective maps lines to lines, in order while they stay in front of
+ * the eye, which a piece that does not straddle the eye plane does): a
+ * lattice row's polyline is as long as the line between its two ends. So
+ * the rows need only the lattice's left and right edges, the columns its
+ * top and bottom: 16 points, not 25, made by lerping the corners in the
+ * camera's own space (a view that is affine maps lerps to lerps), four
+ * transforms instead of 25. The lengths equal the lattice's up to float
+ * rounding. Returns 0 (use the lattice) for a projective view. */
+static int mesh_extent(const coil_camera *cam, const coil_vec3 corners[4], float *lu, float *lv)
+{
+    enum { N = ESTIMATE_N };
+    coil_vec3 c[4] = {corners[0], corners[1], corners[2], corners[3]};
+    if (cam->has_view) {
+        const coil_mat4 *m = &cam->view;
+        if (m->m[0][3] != 0.0f || m->m[1][3] != 0.0f || m->m[2][3] != 0.0f || m->m[3][3] != 1.0f) return 0;
+        for (int k = 0; k < 4; k++) c[k] = coil_camera_view_point(cam, c[k]);
+    }
+    /* edges: left (c0-c2) and right (c1-c3) at v steps, top (c0-c1) and
+     * bottom (c2-c3) at u steps; their shared corners projected once */
+    float lx[N + 1], ly[N + 1], rx[N + 1], ry[N + 1], tx[N + 1], ty[N + 1], bx[N + 1], by[N + 1];
+    for (int k = 0; k <= N; k++) {
+        float t = (float)k / (float)N;
+        project_local(cam, k == 0 ? c[0] : k == N ? c[2] : lerp_point(c[0], c[2], t), &lx[k], &ly[k]);
+        project_local(cam, k == 0 ? c[1] : k == N ? c[3] : lerp_point(c[1], c[3], t), &rx[k], &ry[k]);
+    }
+    tx[0] = lx[0]; ty[0] = ly[0]; tx[N] = rx[0]; ty[N] = ry[0];
+    bx[0] = lx[N]; by[0] = ly[N]; bx[N] = rx[N]; by[N] = ry[N];
+    for (int k = 1; k < N; k++) {
+        float t = (float)k / (float)N;
+        project_local(cam, lerp_point(c[0], c[1], t), &tx[k], &ty[k]);
+        project_local(cam, lerp_point(c[2], c[3], t), &bx[k], &by[k]);
+    }
+    float best_u = 0.0f, best_v = 0.0f;
+    for (int k = 0; k <= N; k++) {
+        float ux = rx[k] - lx[k], uy = ry[k] - ly[k];
+        float vx = bx[k] - tx[k], vy = by[k] - ty[k];
+        best_u = coil_maxf(best_u, sqrtf(ux * ux + uy * uy));
+        best_v = coil_maxf(best_v, sqrtf(vx * vx + vy * vy));
+    }
+    *lu = best_u;
+    *lv = best_v;
+    return 1;
+}
+
 /* Longest raster polyline along u (over the lattice rows) and along v. */
-static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *lu, float *lv)
+static void estimate_extent(const coil_camera *cam, const coil_patch *p, const coil_vec3 *corners, float *lu,
+                            float *lv)
 {
     enum { N = ESTIMATE_N, W = N + 1 };
     coil_vec3 P[W * W];
@@ -130,6 +230,7 @@ static void estimate_extent(const coil_camera *cam, const coil_patch *p, float *
         *lv = len;
         return;
     }
+    if (corners && mesh_extent(cam, corners, lu, lv)) return;
     int nu = coil_patch_splits_u(p) ? N : 1;
     coil_patch_positions(p, nu, N, P);
     coil_vec3 R[W * W];
@@ -211,27 +312,54 @@ static void split(const coil_patch *p, int along_u, float size, coil_patch *a, c
     }
 }
 
+static uint64_t split_budget(const coil_dicer *d, float rate)
+{
+    double region_area = (double)(d->region[2] - d->region[0]) * (double)(d->region[3] - d->region[1]);
+    double grids = region_area / ((double)rate * (double)d->grid_size);
+    return SPLIT_BUDGET_BASE + (uint64_t)(SPLIT_BUDGET_PER_GRID * (grids < 1e9 ? grids : 1e9));
+}
+
 int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, void *user)
 {
     const coil_camera *cam = d->camera;
     float rate = effective_rate(d, patch->prim->attr->shading_rate);
-    double region_area = (double)(d->region[2] - d->region[0]) * (double)(d->region[3] - d->region[1]);
-    double grids = region_area / ((double)rate * (double)d->grid_size);
-    uint64_t budget = SPLIT_BUDGET_BASE + (uint64_t)(SPLIT_BUDGET_PER_GRID * (grids < 1e9 ? grids : 1e9));
+    /* every budget allows SPLIT_BUDGET_BASE splits: the rest of it is
+     * worked out only for a patch that gets that far */
+    uint64_t budget = 0;
     uint64_t splits = 0;
     int top = 0;
     d->stack[top++] = *patch;
     while (top > 0) {
         coil_patch p = d->stack[--top];
         coil_vec3 lo = p.bound_lo, hi = p.bound_hi;
-        if (!p.has_bound) coil_patch_bound(&p, &lo, &hi);
+        /* A mesh piece's corners make both its bound and its size estimate
+         * (a top-level piece's bound is known: its corners wait until the
+         * piece is not culled). */
+        coil_vec3 corners[4];
+        const int mesh = p.prim->kind == COIL_PRIM_MESH;
+        int have_corners = 0;
+        if (!p.has_bound) {
+            if (mesh) {
+                coil_triangle_corners(&p, corners);
+                coil_triangle_corners_bound(corners, &lo, &hi);
+                have_corners = 1;
+            } else {
+                coil_patch_bound(&p, &lo, &hi);
+            }
+        }
+        /* the box in the camera's own space, once: for the raster bound
+         * and the near depth the occlusion test asks with */
+        coil_vec3 vlo = lo, vhi = hi;
+        if (cam->has_view) box_to_view(&cam->view, &vlo, &vhi);
         float r[4];
         int straddles;
-        if (!coil_raster_bound(cam, lo, hi, r, &straddles) || !overlaps(r, d->region)) {
+        if (!raster_bound_local(cam, vlo, vhi, r, &straddles) || !overlaps(r, d->region)) {
             d->culled++;
             continue;
         }
-        int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap && splits < budget;
+        if (splits >= SPLIT_BUDGET_BASE && budget == 0) budget = split_budget(d, rate);
+        int can_split = p.depth < MAX_SPLIT_DEPTH && top + 2 <= d->stack_cap &&
+                        (splits < SPLIT_BUDGET_BASE || splits < budget);
         if (straddles) {
             /* A piece reaching behind the eye has no raster bound; it can
              * still be culled by the planes through the eye and the
@@ -248,7 +376,8 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
             continue;
         }
         float lu, lv;
-        estimate_extent(cam, &p, &lu, &lv);
+        if (mesh && !have_corners) coil_triangle_corners(&p, corners);
+        estimate_extent(cam, &p, mesh ? corners : NULL, &lu, &lv);
         int nu, nv;
         coil_dice_rates(lu, lv, rate, &nu, &nv);
         coil_patch_adjust_rates(&p, &nu, &nv);
@@ -267,7 +396,7 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
         float size = (r[2] - r[0]) + (r[3] - r[1]);
         if (p.grandparent_size > 0.0f && size >= 0.9f * p.grandparent_size) can_split = 0;
         if (fits || !can_split) {
-            if (d->hidden && d->hidden(d->hidden_user, &p, r, coil_box_near_depth(cam, lo, hi))) {
+            if (d->hidden && d->hidden(d->hidden_user, &p, r, vlo.z)) {
                 d->hidden_pieces++;
                 continue;
             }
