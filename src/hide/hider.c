@@ -67,7 +67,7 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     } parts[] = {
         {(void **)&b->sx, sizeof(float)},   {(void **)&b->sy, sizeof(float)},
         {(void **)&b->zopaque, sizeof(float)}, {(void **)&b->zcull, sizeof(float)},
-        {(void **)&b->copaque, sizeof(coil_color)}, {(void **)&b->head, sizeof(int)},
+        {(void **)&b->head, sizeof(int)},
         {(void **)&b->rr, sizeof(float)},   {(void **)&b->rg, sizeof(float)},
         {(void **)&b->rb, sizeof(float)},   {(void **)&b->ra, sizeof(float)},
     };
@@ -258,7 +258,10 @@ static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_colo
         }
         b->zopaque[s] = z;
         if (z < b->zcull[s]) b->zcull[s] = z;
-        b->copaque[s] = c;
+        /* the opaque colour waits in the resolved arrays (resolve.c) */
+        b->rr[s] = c.r;
+        b->rg[s] = c.g;
+        b->rb[s] = c.b;
         b->hits++;
         return;
     }

@@ -34,13 +34,14 @@ typedef struct coil_sample_buffer {
     unsigned char *arrays; /* the block sx .. ra below lie in */
     float *sx, *sy;        /* raster sample positions */
     float *zopaque;        /* depth of the nearest opaque surface (+inf: none) */
-    coil_color *copaque;
     int *head;             /* first transparent fragment, or -1 */
     coil_fragment *frags;
     int nfrags;
     size_t frags_cap;
     /* resolved: composited colour and alpha per sample, one array per
-     * channel so the filter's gather vectorises */
+     * channel so the filter's gather vectorises. Before the resolve, rr,
+     * rg, rb hold the colour of each sample's opaque surface (where
+     * zopaque is finite; anything elsewhere). */
     float *rr, *rg, *rb, *ra;
     unsigned char *pixel_used;  /* per pixel: any sample with colour or alpha */
     coil_fragment *sort_scratch;

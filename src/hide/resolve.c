@@ -60,20 +60,21 @@ static size_t touch_fragment_lists(const coil_sample_buffer *b, int s0, int coun
 }
 
 /* coil_samples_resolve when no sample has a transparent fragment (opaque
- * scenes): each sample is its opaque surface or empty. */
+ * scenes): each sample is its opaque surface, whose colour the hider left
+ * in rr, rg, rb, or empty. Arrays and selects only: the loop vectorises. */
 static void resolve_opaque(coil_sample_buffer *b)
 {
     for (int p = 0, s = 0; p < b->pw * b->ph; p++) {
         int used = 0;
-        for (int k = 0; k < b->spp; k++, s++) {
-            int seen = b->zopaque[s] < INFINITY;
-            coil_color c = seen ? b->copaque[s] : rgb(0, 0, 0);
-            b->rr[s] = c.r;
-            b->rg[s] = c.g;
-            b->rb[s] = c.b;
-            b->ra[s] = seen ? 1.0f : 0.0f;
-            used |= seen | (c.r != 0.0f) | (c.g != 0.0f) | (c.b != 0.0f);
+        for (int k = 0; k < b->spp; k++) {
+            int seen = b->zopaque[s + k] < INFINITY;
+            b->rr[s + k] = seen ? b->rr[s + k] : 0.0f;
+            b->rg[s + k] = seen ? b->rg[s + k] : 0.0f;
+            b->rb[s + k] = seen ? b->rb[s + k] : 0.0f;
+            b->ra[s + k] = seen ? 1.0f : 0.0f;
+            used |= seen;
         }
+        s += b->spp;
         b->pixel_used[p] = (unsigned char)used;
     }
 }
@@ -129,12 +130,12 @@ void coil_samples_resolve(coil_sample_buffer *b)
             if (opaque) {
                 trans = rgb(0, 0, 0); /* counted as opaque: alpha 1, as an opaque surface behind gives */
             } else if (b->zopaque[s] < INFINITY) {
-                c = rgb_add(c, rgb_mul(trans, b->copaque[s]));
+                c = rgb_add(c, rgb_mul(trans, rgb(b->rr[s], b->rg[s], b->rb[s])));
                 trans = rgb(0, 0, 0);
             }
             alpha = 1.0f - (trans.r + trans.g + trans.b) * (1.0f / 3.0f);
         } else if (b->zopaque[s] < INFINITY) {
-            c = b->copaque[s];
+            c = rgb(b->rr[s], b->rg[s], b->rb[s]);
             alpha = 1.0f;
         }
         b->rr[s] = c.r;
