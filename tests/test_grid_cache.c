@@ -48,7 +48,7 @@ static void keeps_and_finds_by_piece(void **state)
     (void)state;
     coil_primitive prim[2];
     memset(prim, 0, sizeof prim);
-    coil_grid_cache *c = coil_grid_cache_new(4, 3, 4 << 20);
+    coil_grid_cache *c = coil_grid_cache_new(12, 9, 4 << 20);
     assert_non_null(c);
     coil_grid g;
     fill_grid(&g, 3.0f);
@@ -62,7 +62,8 @@ static void keeps_and_finds_by_piece(void **state)
     for (int i = 0; i < 9; i++) {
         assert_true(k->grid.rx[i] == g.rx[i] && k->grid.ry[i] == g.ry[i] && k->grid.rz[i] == g.rz[i]);
         assert_memory_equal(&k->grid.Ci[i], &g.Ci[i], sizeof(coil_color));
-        assert_memory_equal(&k->grid.Ng[i], &g.Ng[i], sizeof(coil_vec3));
+        /* facing kept as Ng.I against (1, 0, 0) */
+        assert_true(v3_dot(k->grid.Ng[i], k->grid.I[i]) == v3_dot(g.Ng[i], g.I[i]));
     }
     assert_true(k->minx == 1.0f && k->maxy == 4.0f && k->zmin == 0.5f);
     /* another range, element, primitive or grid size is another piece */
@@ -73,7 +74,7 @@ static void keeps_and_finds_by_piece(void **state)
     other = piece(&prim[1], 7, 0.0f, 0.5f);
     assert_null(coil_grid_cache_find(c, &other, 2, 2, 0));
     assert_null(coil_grid_cache_find(c, &p, 2, 3, 0));
-    /* a bucket below the rows it reaches does not get it */
+    /* a bucket after the last one it reaches does not get it */
     assert_null(coil_grid_cache_find(c, &p, 2, 2, 2));
     assert_int_equal(coil_grid_cache_hits(c), 1);
     /* kept twice: the first copy stays */
@@ -86,29 +87,33 @@ static void keeps_and_finds_by_piece(void **state)
     coil_grid_cache_free(c);
 }
 
-/* Entries go once every row they reach is finished, not before. */
-static void drops_grids_when_their_rows_are_done(void **state)
+/* An entry goes once its last bucket and every one before it are done,
+ * in whatever order they finish; not before. */
+static void drops_grids_when_their_buckets_are_done(void **state)
 {
     (void)state;
     coil_primitive prim;
     memset(&prim, 0, sizeof prim);
-    coil_grid_cache *c = coil_grid_cache_new(2, 3, 4 << 20);
+    coil_grid_cache *c = coil_grid_cache_new(6, 9, 4 << 20);
     coil_grid g;
     fill_grid(&g, 0.0f);
     coil_patch a = piece(&prim, 0, 0.0f, 1.0f), b = piece(&prim, 1, 0.0f, 1.0f);
-    coil_grid_cache_keep(c, &a, 2, 2, &g, 0, 0, 0, 1, 1, 0, 0); /* reaches row 0 only */
-    coil_grid_cache_keep(c, &b, 2, 2, &g, 0, 0, 0, 1, 1, 0, 1); /* rows 0 and 1 */
-    coil_grid_cache_bucket_done(c, 1);                         /* row 1 half done: nothing goes */
-    coil_grid_cache_bucket_done(c, 0);
-    assert_non_null(coil_grid_cache_find(c, &a, 2, 2, 0));
-    coil_grid_cache_bucket_done(c, 0); /* row 0 done */
+    coil_grid_cache_keep(c, &a, 2, 2, &g, 0, 0, 0, 1, 1, 0, 1); /* buckets up to 1 */
+    coil_grid_cache_keep(c, &b, 2, 2, &g, 0, 0, 0, 1, 1, 0, 3); /* up to 3 */
+    coil_grid_cache_bucket_done(c, 1); /* 1 before 0 (another thread): nothing goes */
+    assert_non_null(coil_grid_cache_find(c, &a, 2, 2, 1));
+    coil_grid_cache_bucket_done(c, 0); /* 0 and 1 done */
     assert_null(coil_grid_cache_find(c, &a, 2, 2, 0));
-    assert_non_null(coil_grid_cache_find(c, &b, 2, 2, 1));
-    coil_grid_cache_bucket_done(c, 1); /* rows 0 and 1 done */
-    assert_null(coil_grid_cache_find(c, &b, 2, 2, 1));
-    /* a grid for rows already finished is not kept at all */
-    coil_grid_cache_keep(c, &a, 2, 2, &g, 0, 0, 0, 1, 1, 0, 1);
-    assert_null(coil_grid_cache_find(c, &a, 2, 2, 1));
+    assert_non_null(coil_grid_cache_find(c, &b, 2, 2, 2));
+    coil_grid_cache_bucket_done(c, 3);
+    assert_non_null(coil_grid_cache_find(c, &b, 2, 2, 2)); /* 2 still to do */
+    coil_grid_cache_bucket_done(c, 2);
+    assert_null(coil_grid_cache_find(c, &b, 2, 2, 3));
+    /* a grid whose buckets are all done is not kept at all */
+    coil_grid_cache_keep(c, &a, 2, 2, &g, 0, 0, 0, 1, 1, 0, 3);
+    assert_null(coil_grid_cache_find(c, &a, 2, 2, 3));
+    coil_grid_cache_keep(c, &a, 2, 2, &g, 0, 0, 0, 1, 1, 0, 5);
+    assert_non_null(coil_grid_cache_find(c, &a, 2, 2, 4));
     coil_grid_free(&g);
     coil_grid_cache_free(c);
 }
@@ -122,13 +127,13 @@ static void keeps_no_more_than_its_limit(void **state)
     memset(&prim, 0, sizeof prim);
     coil_grid g;
     fill_grid(&g, 0.0f);
-    coil_grid_cache *c = coil_grid_cache_new(1, 1, 1 << 20); /* under a chunk: nothing */
+    coil_grid_cache *c = coil_grid_cache_new(1, 9, 1 << 20); /* under a chunk: nothing */
     coil_patch a = piece(&prim, 0, 0.0f, 1.0f);
     coil_grid_cache_keep(c, &a, 2, 2, &g, 1, 0, 0, 1, 1, 0, 0);
     assert_null(coil_grid_cache_find(c, &a, 2, 2, 0));
     coil_grid_cache_free(c);
     /* one chunk of 1 KiB blocks (this grid's entry is under 1 KiB) */
-    c = coil_grid_cache_new(1, 1, 2 << 20);
+    c = coil_grid_cache_new(1, 9, 2 << 20);
     int kept = 0;
     for (int i = 0; i < 3000; i++) {
         coil_patch p = piece(&prim, i, 0.0f, 1.0f);
@@ -208,7 +213,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(keeps_and_finds_by_piece),
-        cmocka_unit_test(drops_grids_when_their_rows_are_done),
+        cmocka_unit_test(drops_grids_when_their_buckets_are_done),
         cmocka_unit_test(keeps_no_more_than_its_limit),
         cmocka_unit_test(image_does_not_depend_on_buckets),
     };

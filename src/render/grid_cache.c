@@ -18,8 +18,9 @@ typedef struct piece_key {
 
 typedef struct entry {
     struct entry *next;     /* in its slot's chain, or in its size class's free list */
+    struct entry *next_out; /* kept entries with the same last bucket */
     piece_key key;
-    int last_row;
+    int last_bucket;
     int size_class;
     coil_cached_grid kept;
 } entry;
@@ -38,14 +39,17 @@ struct coil_grid_cache {
     pthread_mutex_t lock;
     entry **slots;
     size_t nslots;          /* a power of two */
-    int columns, rows;
-    int *done;              /* buckets finished, per row */
-    int finished_rows;      /* rows 0 .. finished_rows - 1 are all done */
+    int count;              /* buckets, in the order they are handed out */
+    unsigned char *done;    /* per bucket */
+    entry **last_out;       /* per bucket: the entries no bucket after it reaches */
+    int finished;           /* buckets 0 .. finished - 1 are all done */
     entry *free_blocks[CLASSES];
     void **chunks;           /* the newest last */
     size_t nchunks, chunks_cap;
     size_t chunk_used;       /* bytes of the newest chunk cut into blocks */
     size_t bytes, max_bytes; /* in chunks */
+    int max_points;
+    coil_vec3 *unit_x;       /* max_points of (1, 0, 0): every kept grid's I */
     uint64_t hits;
 };
 
@@ -113,22 +117,27 @@ static size_t hash_key(const piece_key *k)
     return (size_t)h;
 }
 
-coil_grid_cache *coil_grid_cache_new(int columns, int rows, size_t max_bytes)
+coil_grid_cache *coil_grid_cache_new(int buckets, int max_points, size_t max_bytes)
 {
-    if (columns < 1 || rows < 1) return NULL;
+    if (buckets < 1 || max_points < 1) return NULL;
     coil_grid_cache *c = coil_calloc(1, sizeof *c);
     if (!c) return NULL;
     c->slots = coil_calloc(SLOTS, sizeof *c->slots);
-    c->done = coil_calloc((size_t)rows, sizeof *c->done);
-    if (!c->slots || !c->done || pthread_mutex_init(&c->lock, NULL) != 0) {
+    c->done = coil_calloc((size_t)buckets, sizeof *c->done);
+    c->last_out = coil_calloc((size_t)buckets, sizeof *c->last_out);
+    c->unit_x = coil_alloc((size_t)max_points, sizeof *c->unit_x);
+    if (!c->slots || !c->done || !c->last_out || !c->unit_x || pthread_mutex_init(&c->lock, NULL) != 0) {
         free(c->slots);
         free(c->done);
+        free(c->last_out);
+        free(c->unit_x);
         free(c);
         return NULL;
     }
+    for (int k = 0; k < max_points; k++) c->unit_x[k] = v3(1.0f, 0.0f, 0.0f);
+    c->max_points = max_points;
     c->nslots = SLOTS;
-    c->columns = columns;
-    c->rows = rows;
+    c->count = buckets;
     c->max_bytes = max_bytes;
     return c;
 }
@@ -141,6 +150,8 @@ void coil_grid_cache_free(coil_grid_cache *c)
     pthread_mutex_destroy(&c->lock);
     free(c->slots);
     free(c->done);
+    free(c->last_out);
+    free(c->unit_x);
     free(c);
 }
 
@@ -152,27 +163,26 @@ static entry *lookup(coil_grid_cache *c, const piece_key *k)
     return NULL;
 }
 
-const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, int row)
+const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, int bucket)
 {
     piece_key k = key_of(patch, nu, nv);
     pthread_mutex_lock(&c->lock);
     entry *e = lookup(c, &k);
-    /* An entry reaching no further than rows above the caller's can go
-     * while the caller reads it; such a grid misses the caller's bucket
-     * anyway. */
-    if (e && e->last_row < row) e = NULL;
+    /* An entry whose last bucket comes before the caller's can go while
+     * the caller reads it; such a grid misses the caller's bucket anyway. */
+    if (e && e->last_bucket < bucket) e = NULL;
     if (e) c->hits++;
     pthread_mutex_unlock(&c->lock);
     return e ? &e->kept : NULL;
 }
 
 void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, const coil_grid *g,
-                          int with_facing, float minx, float miny, float maxx, float maxy, float zmin, int last_row)
+                          int with_facing, float minx, float miny, float maxx, float maxy, float zmin, int last_bucket)
 {
+    if (g->count < 1 || g->count > c->max_points) return;
     size_t n = (size_t)g->count;
-    /* rx, ry, rz; Ci, Oi; Ng, I */
-    size_t bytes = sizeof(entry) + n * (3 * sizeof(float) + 2 * sizeof(coil_color) +
-                                       (with_facing ? 2 * sizeof(coil_vec3) : 0));
+    /* rx, ry, rz; Ci, Oi; Ng */
+    size_t bytes = sizeof(entry) + n * (3 * sizeof(float) + 2 * sizeof(coil_color) + (with_facing ? sizeof(coil_vec3) : 0));
     int size_class = 0;
     while (size_class < CLASSES && ((size_t)1 << (size_class + MIN_CLASS)) < bytes) size_class++;
     pthread_mutex_lock(&c->lock);
@@ -181,7 +191,7 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
     if (!e) return;
     memset(e, 0, sizeof *e);
     e->key = key_of(patch, nu, nv);
-    e->last_row = last_row;
+    e->last_bucket = last_bucket;
     e->size_class = size_class;
     coil_grid *k = &e->kept.grid;
     k->nu = g->nu;
@@ -196,10 +206,8 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
     if (with_facing) {
         k->Ng = (coil_vec3 *)p;
         p += n * sizeof(coil_vec3);
-        k->I = (coil_vec3 *)p;
-        p += n * sizeof(coil_vec3);
-        memcpy(k->Ng, g->Ng, n * sizeof(coil_vec3));
-        memcpy(k->I, g->I, n * sizeof(coil_vec3));
+        k->I = c->unit_x;
+        for (size_t i = 0; i < n; i++) k->Ng[i] = v3(v3_dot(g->Ng[i], g->I[i]), 0.0f, 0.0f);
     }
     k->rx = (float *)p;
     p += n * sizeof(float);
@@ -219,35 +227,43 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
     pthread_mutex_lock(&c->lock);
     /* Another thread kept the same piece meanwhile (its copy is the same),
      * or the rows it reaches are done already. */
-    int keep = !lookup(c, &e->key) && last_row >= c->finished_rows;
+    int keep = !lookup(c, &e->key) && last_bucket >= c->finished && last_bucket < c->count;
     if (keep) {
         size_t slot = hash_key(&e->key) & (c->nslots - 1);
         e->next = c->slots[slot];
         c->slots[slot] = e;
+        e->next_out = c->last_out[last_bucket];
+        c->last_out[last_bucket] = e;
     } else {
         give_block(c, e);
     }
     pthread_mutex_unlock(&c->lock);
 }
 
-void coil_grid_cache_bucket_done(coil_grid_cache *c, int row)
+/* Under the lock: takes e out of its slot's chain and frees its block. */
+static void drop(coil_grid_cache *c, entry *e)
 {
-    if (row < 0 || row >= c->rows) return;
+    entry **link = &c->slots[hash_key(&e->key) & (c->nslots - 1)];
+    while (*link != e) link = &(*link)->next;
+    *link = e->next;
+    give_block(c, e);
+}
+
+void coil_grid_cache_bucket_done(coil_grid_cache *c, int bucket)
+{
+    if (bucket < 0 || bucket >= c->count) return;
     pthread_mutex_lock(&c->lock);
-    c->done[row]++;
-    int before = c->finished_rows;
-    while (c->finished_rows < c->rows && c->done[c->finished_rows] >= c->columns) c->finished_rows++;
-    if (c->finished_rows > before)
-        for (size_t i = 0; i < c->nslots; i++)
-            for (entry **link = &c->slots[i]; *link;) {
-                entry *e = *link;
-                if (e->last_row < c->finished_rows) {
-                    *link = e->next;
-                    give_block(c, e);
-                } else {
-                    link = &e->next;
-                }
-            }
+    c->done[bucket] = 1;
+    /* Buckets finish out of order on several threads: entries go once
+     * every bucket up to their last one is done. */
+    while (c->finished < c->count && c->done[c->finished]) {
+        for (entry *e = c->last_out[c->finished], *next; e; e = next) {
+            next = e->next_out;
+            drop(c, e);
+        }
+        c->last_out[c->finished] = NULL;
+        c->finished++;
+    }
     pthread_mutex_unlock(&c->lock);
 }
 

@@ -11,9 +11,11 @@
  * bucket would have computed: images do not change, with or without hits,
  * whatever the threads do.
  *
- * Entries are dropped once every bucket row they reach is finished; the
- * cache never holds more than its byte limit (past it, buckets shade for
- * themselves). Safe to use from the render's threads at once. */
+ * An entry is dropped once the last bucket it reaches, and every bucket
+ * before that one, is finished; the cache never holds more than its byte
+ * limit (past it, buckets shade for themselves). Safe to use from the
+ * render's threads at once. Buckets are numbered in the order they are
+ * handed out. */
 #ifndef COIL_RENDER_GRID_CACHE_H
 #define COIL_RENDER_GRID_CACHE_H
 
@@ -25,29 +27,31 @@
 
 typedef struct coil_grid_cache coil_grid_cache;
 
-/* A kept grid: read-only to its users. */
+/* A kept grid: read-only to its users. For back-face culling it keeps
+ * each vertex's Ng.I, the only use the hider has for them, as Ng = (Ng.I,
+ * 0, 0) against I = (1, 0, 0): the same dot product to the bit. */
 typedef struct coil_cached_grid {
     coil_grid grid;                 /* nu, nv, count; rx, ry, rz, Ci, Oi, Ng, I (the rest NULL) */
     float minx, miny, maxx, maxy, zmin; /* its raster bound and nearest depth */
 } coil_cached_grid;
 
-/* A cache for a pass of `rows` bucket rows of `columns` buckets holding at
- * most max_bytes of grids. NULL if out of memory. */
-coil_grid_cache *coil_grid_cache_new(int columns, int rows, size_t max_bytes);
+/* A cache for a pass of `buckets` buckets holding at most max_bytes of
+ * grids of at most max_points vertices. NULL if out of memory. */
+coil_grid_cache *coil_grid_cache_new(int buckets, int max_points, size_t max_bytes);
 void coil_grid_cache_free(coil_grid_cache *c);
 
-/* The grid kept for (patch, nu, nv), or NULL, for a bucket of `row`. It
- * stays valid until that bucket is finished (coil_grid_cache_bucket_done). */
-const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, int row);
+/* The grid kept for (patch, nu, nv), or NULL, for `bucket`. It stays valid
+ * until that bucket is finished (coil_grid_cache_bucket_done). */
+const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, int bucket);
 
-/* Keeps a copy of shaded grid g for (patch, nu, nv), to be dropped when the
- * bucket rows up to last_row are finished; with_facing: Ng and I too. A
- * piece kept already, or no room under the limit, keeps nothing. */
+/* Keeps a copy of shaded grid g for (patch, nu, nv), for the buckets up to
+ * last_bucket; with_facing: its vertices' Ng.I too. A piece kept already,
+ * one whose buckets are done, or no room under the limit keeps nothing. */
 void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, const coil_grid *g,
-                          int with_facing, float minx, float miny, float maxx, float maxy, float zmin, int last_row);
+                          int with_facing, float minx, float miny, float maxx, float maxy, float zmin, int last_bucket);
 
-/* A bucket of `row` is finished: entries no unfinished row can reach go. */
-void coil_grid_cache_bucket_done(coil_grid_cache *c, int row);
+/* `bucket` is finished. */
+void coil_grid_cache_bucket_done(coil_grid_cache *c, int bucket);
 
 /* Grids found (statistics). */
 uint64_t coil_grid_cache_hits(const coil_grid_cache *c);

@@ -108,7 +108,7 @@ typedef struct worker {
     coil_render_stats stats;
     coil_rt_tracer tracer;      /* the ray-traced hider's per-thread buffers */
     coil_ray_opacity opacity;   /* shader opacity at shadow-ray hits (with an Embree scene) */
-    int row;                    /* the bucket row being rendered */
+    int bucket, row, col;       /* the bucket being rendered: its number, row and column */
     int ok;
 } worker;
 
@@ -180,9 +180,12 @@ static int piece_hidden(void *user, const coil_patch *piece, const float r[4], f
     return coil_samples_occluded(&w->samples, r[0], r[1], r[2], r[3], znear);
 }
 
-/* The last bucket row whose region (the bucket and the filter's margin)
- * the raster bound reaches, and whether it reaches more than one bucket. */
-static int rows_reached(const job *j, float minx, float miny, float maxx, float maxy, int *last_row)
+/* Whether the raster bound reaches the region (the bucket and the
+ * filter's margin) of a bucket after (col, row) in the buckets' order, and
+ * the last bucket in that order it reaches. Buckets before it are done or
+ * being done: a grid only they could use is not worth keeping. */
+static int reaches_later_bucket(const job *j, int col, int row, float minx, float miny, float maxx, float maxy,
+                                int *last_bucket)
 {
     const coil_buckets *bk = &j->buckets;
     float size = (float)bk->size, rx = (float)j->filter.radius_x, ry = (float)j->filter.radius_y;
@@ -195,8 +198,9 @@ static int rows_reached(const job *j, float minx, float miny, float maxx, float 
     r0 = coil_maxf(r0, 0.0f);
     c1 = coil_minf(c1, (float)(bk->bx - 1));
     r1 = coil_minf(r1, (float)(bk->by - 1));
-    *last_row = (int)r1;
-    return c1 > c0 || r1 > r0;
+    if (c1 < c0 || r1 < r0) return 0;
+    *last_bucket = (int)r1 * bk->bx + (int)c1;
+    return *last_bucket > row * bk->bx + col;
 }
 
 /* Samples a grid another bucket shaded (render/grid_cache.h). */
@@ -221,7 +225,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     job *j = w->job;
     if (coil_context_cancelled(j->ctx, j->cancel)) return; /* render_bucket reports it */
     if (j->grid_cache) {
-        const coil_cached_grid *kept = coil_grid_cache_find(j->grid_cache, patch, nu, nv, w->row);
+        const coil_cached_grid *kept = coil_grid_cache_find(j->grid_cache, patch, nu, nv, w->bucket);
         if (kept) {
             sample_kept(w, patch, kept);
             return;
@@ -292,9 +296,9 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
     }
     /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
     int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
-    int last_row;
-    if (j->grid_cache && rows_reached(j, minx, miny, maxx, maxy, &last_row))
-        coil_grid_cache_keep(j->grid_cache, patch, nu, nv, g, cull_back, minx, miny, maxx, maxy, zmin, last_row);
+    int last_bucket;
+    if (j->grid_cache && reaches_later_bucket(j, w->col, w->row, minx, miny, maxx, maxy, &last_bucket))
+        coil_grid_cache_keep(j->grid_cache, patch, nu, nv, g, cull_back, minx, miny, maxx, maxy, zmin, last_bucket);
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
     w->stats.seconds_sample += coil_now_seconds() - t2;
 }
@@ -319,6 +323,8 @@ static void render_bucket(worker *w, int b)
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
     w->row = byi;
+    w->col = bxi;
+    w->bucket = b;
     double tb = coil_now_seconds();
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
     if (j->hider == COIL_HIDER_BLEND) coil_blend_begin(&w->blend, x0, y0, bw, bh);
@@ -372,7 +378,7 @@ static void render_bucket(worker *w, int b)
         pthread_mutex_unlock(&j->lock);
     }
     w->stats.seconds_filter += coil_now_seconds() - t0;
-    if (j->grid_cache) coil_grid_cache_bucket_done(j->grid_cache, byi);
+    if (j->grid_cache) coil_grid_cache_bucket_done(j->grid_cache, b);
 }
 
 static int worker_init(worker *w, job *j);
@@ -661,7 +667,7 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     j->image_region[3] = (float)(j->camera.yres + j->filter.radius_y);
     if (j->share_grids && j->buckets.count > 1) {
         size_t cap = ctx->memory_limit / 16;
-        j->grid_cache = coil_grid_cache_new(j->buckets.bx, j->buckets.by, cap < GRID_CACHE_BYTES ? cap : GRID_CACHE_BYTES);
+        j->grid_cache = coil_grid_cache_new(j->buckets.count, j->grid_size, cap < GRID_CACHE_BYTES ? cap : GRID_CACHE_BYTES);
     }
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
     if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
