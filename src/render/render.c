@@ -637,7 +637,7 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
 {
     if (nthreads > j->buckets.count) nthreads = j->buckets.count > 0 ? j->buckets.count : 1;
     /* Each worker holds a sample buffer for a bucket and its filter margin
-     * (hider.c: about 60 bytes a sample) and grid-sized shading arrays
+     * (hider.c: at most about 60 bytes a sample) and grid-sized shading arrays
      * (grid.c, env.c: about 400 bytes a point). Big buckets times many
      * samples can exceed the limit: use fewer threads, or refuse. */
     double per_worker = (double)(j->buckets.size + 2 * j->filter.radius_x) *
