@@ -77,10 +77,11 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
         offset[i] = total;
         total += ((n + CHUNK - 1) * parts[i].element + LINE - 1) / LINE * LINE; /* n < 2^30: no overflow */
     }
-    b->arrays = coil_alloc(total, 1);
-    if (b->arrays) memset(b->arrays, 0, total);
-    if (b->arrays)
+    b->arrays = coil_alloc(total, 1); /* not calloc: aligned, so huge pages cover all of it */
+    if (b->arrays) {
+        memset(b->arrays, 0, total);
         for (int i = 0; i < NPARTS; i++) *parts[i].array = b->arrays + offset[i];
+    }
     b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
     b->frags_cap = 1024;
     b->frags = coil_alloc(b->frags_cap, sizeof(coil_fragment));

@@ -34,11 +34,11 @@ typedef struct entry {
 #define MIN_CLASS 10 /* 1 KiB */
 #define CLASSES 12   /* up to a whole chunk */
 #define CHUNK_BYTES ((size_t)2 << 20)
+#define SLOTS 16384 /* hash chains: a power of two */
 
 struct coil_grid_cache {
     pthread_mutex_t lock;
-    entry **slots;
-    size_t nslots;          /* a power of two */
+    entry **slots;          /* SLOTS of them */
     int count;              /* buckets, in the order they are handed out */
     unsigned char *done;    /* per bucket */
     entry **last_out;       /* per bucket: the entries no bucket after it reaches */
@@ -52,8 +52,6 @@ struct coil_grid_cache {
     coil_vec3 *unit_x;       /* max_points of (1, 0, 0): every kept grid's I */
     uint64_t hits;
 };
-
-#define SLOTS 16384
 
 /* Under the lock: a block of class k, or NULL (too big, no room, or out of memory). */
 static entry *take_block(coil_grid_cache *c, int k)
@@ -69,7 +67,7 @@ static entry *take_block(coil_grid_cache *c, int k)
     if (c->nchunks == 0 || at + block > CHUNK_BYTES) {
         if (c->bytes + CHUNK_BYTES > c->max_bytes) return NULL;
         if (COIL_ARRAY_RESERVE(c->chunks, &c->chunks_cap, c->nchunks + 1, 0) != COIL_OK) return NULL;
-        void *mem = coil_alloc_aligned_huge(CHUNK_BYTES);
+        void *mem = coil_alloc(CHUNK_BYTES, 1); /* aligned, huge pages asked for (util/mem.c) */
         if (!mem) return NULL;
         c->chunks[c->nchunks++] = mem;
         c->bytes += CHUNK_BYTES;
@@ -136,7 +134,6 @@ coil_grid_cache *coil_grid_cache_new(int buckets, int max_points, size_t max_byt
     }
     for (int k = 0; k < max_points; k++) c->unit_x[k] = v3(1.0f, 0.0f, 0.0f);
     c->max_points = max_points;
-    c->nslots = SLOTS;
     c->count = buckets;
     c->max_bytes = max_bytes;
     return c;
@@ -158,7 +155,7 @@ void coil_grid_cache_free(coil_grid_cache *c)
 /* Under the lock. */
 static entry *lookup(coil_grid_cache *c, const piece_key *k)
 {
-    for (entry *e = c->slots[hash_key(k) & (c->nslots - 1)]; e; e = e->next)
+    for (entry *e = c->slots[hash_key(k) & (SLOTS - 1)]; e; e = e->next)
         if (memcmp(&e->key, k, sizeof *k) == 0) return e;
     return NULL;
 }
@@ -229,7 +226,7 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
      * or the rows it reaches are done already. */
     int keep = !lookup(c, &e->key) && last_bucket >= c->finished && last_bucket < c->count;
     if (keep) {
-        size_t slot = hash_key(&e->key) & (c->nslots - 1);
+        size_t slot = hash_key(&e->key) & (SLOTS - 1);
         e->next = c->slots[slot];
         c->slots[slot] = e;
         e->next_out = c->last_out[last_bucket];
@@ -243,7 +240,7 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
 /* Under the lock: takes e out of its slot's chain and frees its block. */
 static void drop(coil_grid_cache *c, entry *e)
 {
-    entry **link = &c->slots[hash_key(&e->key) & (c->nslots - 1)];
+    entry **link = &c->slots[hash_key(&e->key) & (SLOTS - 1)];
     while (*link != e) link = &(*link)->next;
     *link = e->next;
     give_block(c, e);

@@ -108,7 +108,7 @@ typedef struct worker {
     coil_render_stats stats;
     coil_rt_tracer tracer;      /* the ray-traced hider's per-thread buffers */
     coil_ray_opacity opacity;   /* shader opacity at shadow-ray hits (with an Embree scene) */
-    int bucket, row, col;       /* the bucket being rendered: its number, row and column */
+    int bucket;                 /* the bucket being rendered */
     int ok;
 } worker;
 
@@ -180,11 +180,28 @@ static int piece_hidden(void *user, const coil_patch *piece, const float r[4], f
     return coil_samples_occluded(&w->samples, r[0], r[1], r[2], r[3], znear);
 }
 
+/* Whether a raster bound misses the bucket's region (the bucket and the
+ * filter's margin). */
+static int outside_region(const worker *w, float minx, float miny, float maxx, float maxy)
+{
+    const float *reg = w->dicer.region;
+    return maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3];
+}
+
+/* Whether the hider culls a grid's back-facing micropolygons: image
+ * passes, one-sided surfaces; shadows see both sides, and ribbons always
+ * face the eye (their Ng is gone). */
+static int culls_back(const job *j, const coil_patch *patch, int nu)
+{
+    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
+    return j->mode == JOB_IMAGE && !patch->prim->attr->two_sided && !ribbon;
+}
+
 /* Whether the raster bound reaches the region (the bucket and the
- * filter's margin) of a bucket after (col, row) in the buckets' order, and
+ * filter's margin) of a bucket after `bucket` in the buckets' order, and
  * the last bucket in that order it reaches. Buckets before it are done or
  * being done: a grid only they could use is not worth keeping. */
-static int reaches_later_bucket(const job *j, int col, int row, float minx, float miny, float maxx, float maxy,
+static int reaches_later_bucket(const job *j, int bucket, float minx, float miny, float maxx, float maxy,
                                 int *last_bucket)
 {
     const coil_buckets *bk = &j->buckets;
@@ -200,21 +217,17 @@ static int reaches_later_bucket(const job *j, int col, int row, float minx, floa
     r1 = coil_minf(r1, (float)(bk->by - 1));
     if (c1 < c0 || r1 < r0) return 0;
     *last_bucket = (int)r1 * bk->bx + (int)c1;
-    return *last_bucket > row * bk->bx + col;
+    return *last_bucket > bucket;
 }
 
 /* Samples a grid another bucket shaded (render/grid_cache.h). */
 static void sample_kept(worker *w, const coil_patch *patch, const coil_cached_grid *kept)
 {
-    job *j = w->job;
-    const float *reg = w->dicer.region;
-    if (kept->maxx < reg[0] || kept->minx >= reg[2] || kept->maxy < reg[1] || kept->miny >= reg[3]) return;
+    if (outside_region(w, kept->minx, kept->miny, kept->maxx, kept->maxy)) return;
     if (coil_samples_occluded(&w->samples, kept->minx, kept->miny, kept->maxx, kept->maxy, kept->zmin)) return;
     double t0 = coil_now_seconds();
-    const coil_attributes *attr = patch->prim->attr;
-    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && kept->grid.nu == 1;
-    int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
-    w->stats.micropolygons += coil_samples_add_grid(&w->samples, &kept->grid, attr->smooth, cull_back);
+    w->stats.micropolygons += coil_samples_add_grid(&w->samples, &kept->grid, patch->prim->attr->smooth,
+                                                    culls_back(w->job, patch, kept->grid.nu));
     w->stats.seconds_sample += coil_now_seconds() - t0;
 }
 
@@ -249,8 +262,7 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
         maxy = coil_maxf(r.y, maxy);
         zmin = coil_minf(r.z, zmin);
     }
-    const float *reg = w->dicer.region;
-    if (maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3]) return;
+    if (outside_region(w, minx, miny, maxx, maxy)) return;
     int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
     /* Hidden everywhere behind what the bucket already holds: shading it
      * would change no sample (blended curves keep their own buffer). */
@@ -294,10 +306,9 @@ static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv
         w->stats.seconds_sample += coil_now_seconds() - t2;
         return;
     }
-    /* Shadows see both sides; ribbons always face the eye (their Ng is gone). */
-    int cull_back = j->mode == JOB_IMAGE && !attr->two_sided && !ribbon;
+    int cull_back = culls_back(j, patch, nu);
     int last_bucket;
-    if (j->grid_cache && reaches_later_bucket(j, w->col, w->row, minx, miny, maxx, maxy, &last_bucket))
+    if (j->grid_cache && reaches_later_bucket(j, w->bucket, minx, miny, maxx, maxy, &last_bucket))
         coil_grid_cache_keep(j->grid_cache, patch, nu, nv, g, cull_back, minx, miny, maxx, maxy, zmin, last_bucket);
     w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
     w->stats.seconds_sample += coil_now_seconds() - t2;
@@ -322,8 +333,6 @@ static void render_bucket(worker *w, int b)
     if (x0 + bw > j->camera.x1) bw = j->camera.x1 - x0;
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
-    w->row = byi;
-    w->col = bxi;
     w->bucket = b;
     double tb = coil_now_seconds();
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
@@ -613,8 +622,6 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
     total->grids_reused += w->grids_reused;
 }
 
-/* Runs a set-up job on nthreads workers. In image passes this thread hands
- * finished strips to `out`, top to bottom. */
 /* Whether samples may stop taking surfaces behind transparent layers that
  * already hide them (hide/hider.h: the colour is the same, but the nearest
  * opaque depth behind them is not found). Only in image passes of the
@@ -632,6 +639,8 @@ static int depth_unread(const job *j, const outputs *out)
     return 1;
 }
 
+/* Runs a set-up job on nthreads workers. In image passes this thread hands
+ * finished strips to `out`, top to bottom. */
 static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out,
                            const coil_render_settings *settings, coil_render_stats *stats)
 {
@@ -654,6 +663,8 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     /* Blend fragments (hide/blend.h) may take half of each worker's share. */
     j->blend_max_bytes = ctx->memory_limit / (size_t)nthreads / 2;
     j->cull_transparent = depth_unread(j, out);
+    worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
+    if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
     /* Grids that straddle buckets are shaded once (render/grid_cache.h);
      * without the memory for it each bucket shades its own. The blend
      * hider's curves and the ray tracer do not dice into buckets' grids. */
@@ -669,48 +680,45 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
         size_t cap = ctx->memory_limit / 16;
         j->grid_cache = coil_grid_cache_new(j->buckets.count, j->grid_size, cap < GRID_CACHE_BYTES ? cap : GRID_CACHE_BYTES);
     }
-    worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
-    if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
-    coil_status st = COIL_OK; /* each worker sets up its buffers in its own thread (worker_main) */
+    /* each worker sets up its buffers in its own thread (worker_main) */
+    coil_status st = COIL_OK;
     int started = 0;
-    if (st == COIL_OK) {
-        pthread_mutex_init(&j->lock, NULL);
-        pthread_cond_init(&j->changed, NULL);
-        atomic_init(&j->next_bucket, 0);
-        for (int i = 0; i < nthreads; i++) {
-            workers[i].job = j;
-            if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
-                fail_job(j, "could not start a render thread");
-                break;
-            }
-            started++;
+    pthread_mutex_init(&j->lock, NULL);
+    pthread_cond_init(&j->changed, NULL);
+    atomic_init(&j->next_bucket, 0);
+    for (int i = 0; i < nthreads; i++) {
+        workers[i].job = j;
+        if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
+            fail_job(j, "could not start a render thread");
+            break;
         }
-        for (int row = 0; j->mode == JOB_IMAGE && row < j->buckets.by; row++) {
-            strip *sp = &j->strips[row % STRIPS_IN_FLIGHT];
-            pthread_mutex_lock(&j->lock);
-            while (!j->failed && sp->done < j->buckets.bx) pthread_cond_wait(&j->changed, &j->lock);
-            int failed = j->failed;
-            pthread_mutex_unlock(&j->lock);
-            if (failed) break;
-            int y = row * j->buckets.size;
-            int rows = j->buckets.size;
-            if (y + rows > j->height) rows = j->height - y;
-            double t0 = coil_now_seconds();
-            if (!write_strip(j, out, sp, y, rows)) break;
-            stats->seconds_output += coil_now_seconds() - t0;
-            pthread_mutex_lock(&j->lock);
-            sp->done = 0;
-            j->rows_written = row + 1;
-            pthread_cond_broadcast(&j->changed);
-            pthread_mutex_unlock(&j->lock);
-            if (settings && settings->progress)
-                settings->progress(settings->progress_user, (double)(row + 1) / (double)j->buckets.by);
-        }
-        for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
-        pthread_mutex_destroy(&j->lock);
-        pthread_cond_destroy(&j->changed);
-        if (j->failed) st = coil_fail(ctx, j->init_failed ? COIL_ERROR_NOMEM : COIL_ERROR_RENDER, "%s", j->error);
+        started++;
     }
+    for (int row = 0; j->mode == JOB_IMAGE && row < j->buckets.by; row++) {
+        strip *sp = &j->strips[row % STRIPS_IN_FLIGHT];
+        pthread_mutex_lock(&j->lock);
+        while (!j->failed && sp->done < j->buckets.bx) pthread_cond_wait(&j->changed, &j->lock);
+        int failed = j->failed;
+        pthread_mutex_unlock(&j->lock);
+        if (failed) break;
+        int y = row * j->buckets.size;
+        int rows = j->buckets.size;
+        if (y + rows > j->height) rows = j->height - y;
+        double t0 = coil_now_seconds();
+        if (!write_strip(j, out, sp, y, rows)) break;
+        stats->seconds_output += coil_now_seconds() - t0;
+        pthread_mutex_lock(&j->lock);
+        sp->done = 0;
+        j->rows_written = row + 1;
+        pthread_cond_broadcast(&j->changed);
+        pthread_mutex_unlock(&j->lock);
+        if (settings && settings->progress)
+            settings->progress(settings->progress_user, (double)(row + 1) / (double)j->buckets.by);
+    }
+    for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
+    pthread_mutex_destroy(&j->lock);
+    pthread_cond_destroy(&j->changed);
+    if (j->failed) st = coil_fail(ctx, j->init_failed ? COIL_ERROR_NOMEM : COIL_ERROR_RENDER, "%s", j->error);
     for (int i = 0; i < nthreads; i++) {
         if (!workers[i].ok) continue;
         add_stats(stats, &workers[i].stats);

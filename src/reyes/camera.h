@@ -32,10 +32,17 @@ coil_status coil_camera_init(coil_context *ctx, coil_camera *cam, const coil_opt
  * gives it. Inline for affine views (lights' are), where mat4_point's w is
  * 1 and no divide is done: the same sums in the same order, so the same
  * floats for finite points, without a call a vertex. */
+/* Whether a view matrix is affine: w is 1 for every point, no divide. */
+static inline int coil_view_is_affine(const coil_mat4 *view)
+{
+    const float (*m)[4] = view->m;
+    return m[0][3] == 0.0f && m[1][3] == 0.0f && m[2][3] == 0.0f && m[3][3] == 1.0f;
+}
+
 static inline coil_vec3 coil_camera_view_point(const coil_camera *cam, coil_vec3 p)
 {
     const float (*m)[4] = cam->view.m;
-    if (m[0][3] != 0.0f || m[1][3] != 0.0f || m[2][3] != 0.0f || m[3][3] != 1.0f) return mat4_point(&cam->view, p);
+    if (!coil_view_is_affine(&cam->view)) return mat4_point(&cam->view, p);
     return v3(p.x * m[0][0] + p.y * m[1][0] + p.z * m[2][0] + m[3][0],
               p.x * m[0][1] + p.y * m[1][1] + p.z * m[2][1] + m[3][1],
               p.x * m[0][2] + p.y * m[1][2] + p.z * m[2][2] + m[3][2]);

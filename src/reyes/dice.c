@@ -53,7 +53,7 @@ static void box_to_view(const coil_mat4 *view, coil_vec3 *lo, coil_vec3 *hi)
 {
     const float (*m)[4] = view->m;
     const float in_lo[3] = {lo->x, lo->y, lo->z}, in_hi[3] = {hi->x, hi->y, hi->z};
-    if (m[0][3] == 0.0f && m[1][3] == 0.0f && m[2][3] == 0.0f && m[3][3] == 1.0f &&
+    if (coil_view_is_affine(view) &&
         isfinite(in_lo[0] + in_lo[1] + in_lo[2] + in_hi[0] + in_hi[1] + in_hi[2])) {
         /* Affine, finite: every corner's w is 1 and a coordinate is
          * ((x m0 + y m1) + z m2) + m3 rounded step by step. Rounding is
@@ -179,8 +179,7 @@ static int mesh_extent(const coil_camera *cam, const coil_vec3 corners[4], float
     enum { N = ESTIMATE_N };
     coil_vec3 c[4] = {corners[0], corners[1], corners[2], corners[3]};
     if (cam->has_view) {
-        const coil_mat4 *m = &cam->view;
-        if (m->m[0][3] != 0.0f || m->m[1][3] != 0.0f || m->m[2][3] != 0.0f || m->m[3][3] != 1.0f) return 0;
+        if (!coil_view_is_affine(&cam->view)) return 0;
         for (int k = 0; k < 4; k++) c[k] = coil_camera_view_point(cam, c[k]);
     }
     /* edges: left (c0-c2) and right (c1-c3) at v steps, top (c0-c1) and

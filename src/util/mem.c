@@ -27,6 +27,19 @@ static void *alloc_huge(size_t bytes)
     return p;
 }
 
+/* Asks for the whole 2 MiB pages inside [p, p + bytes) to be huge pages. */
+static void advise_huge(void *p, size_t bytes)
+{
+#if defined(MADV_HUGEPAGE)
+    uintptr_t lo = ((uintptr_t)p + HUGE_FROM - 1) & ~(uintptr_t)(HUGE_FROM - 1);
+    uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)(HUGE_FROM - 1);
+    if (p && hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
 void *coil_alloc(size_t count, size_t size)
 {
     size_t bytes;
@@ -41,25 +54,8 @@ void *coil_calloc(size_t count, size_t size)
     /* calloc's fresh pages are zero without being touched: the advice
      * covers the whole huge pages inside them */
     void *p = calloc(bytes ? bytes : 1, 1);
-    if (bytes >= HUGE_FROM) coil_advise_huge(p, bytes);
+    if (bytes >= HUGE_FROM) advise_huge(p, bytes);
     return p;
-}
-
-void coil_advise_huge(void *p, size_t bytes)
-{
-#if defined(MADV_HUGEPAGE)
-    uintptr_t lo = ((uintptr_t)p + HUGE_FROM - 1) & ~(uintptr_t)(HUGE_FROM - 1);
-    uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)(HUGE_FROM - 1);
-    if (p && hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
-#else
-    (void)p;
-    (void)bytes;
-#endif
-}
-
-void *coil_alloc_aligned_huge(size_t bytes)
-{
-    return bytes == 0 ? NULL : alloc_huge(bytes);
 }
 
 void *coil_realloc(void *p, size_t count, size_t size)

@@ -14,16 +14,11 @@ static inline int coil_mul_size(size_t a, size_t b, size_t *out)
     return 1;
 }
 
-/* malloc/calloc/realloc of count*size bytes; NULL on overflow or failure. */
+/* malloc/calloc/realloc of count*size bytes; NULL on overflow or failure.
+ * Blocks of 2 MiB or more are asked to be backed by huge pages (mem.c);
+ * coil_alloc's are also aligned to 2 MiB. */
 void *coil_alloc(size_t count, size_t size);
 void *coil_calloc(size_t count, size_t size);
-/* `bytes` (a multiple of 2 MiB) aligned to 2 MiB, with the system asked to
- * back it with transparent huge pages where it can (one page fault instead
- * of 512); uninitialised; free() it. NULL if out of memory. */
-void *coil_alloc_aligned_huge(size_t bytes);
-/* Asks for the whole 2 MiB pages inside [p, p + bytes) to be transparent
- * huge pages (for blocks grown by realloc; advice only). */
-void coil_advise_huge(void *p, size_t bytes);
 void *coil_realloc(void *p, size_t count, size_t size);
 char *coil_strdup(const char *s);
 
