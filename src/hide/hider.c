@@ -1,4 +1,5 @@
 #include "hide/hider.h"
+#include "hide/hider_internal.h"
 
 #include <limits.h>
 #include <math.h>
@@ -15,7 +16,7 @@
 /* Samples are tested CHUNK at a time: CHUNK consecutive sample indices,
  * which are one row of a pixel's strata (4 x 4 samples) or, with one row of
  * samples per pixel (shadow maps: 1 x 1), neighbouring pixels. The sample
- * arrays are padded by CHUNK - 1 so a chunk never reads past them. */
+ * arrays are padded (COIL_SAMPLE_PAD) so a chunk never reads past them. */
 #define CHUNK 4
 
 /* The hash of a pixel, shared by its samples. */
@@ -53,6 +54,9 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->opaque_threshold = 1.0f;
     b->keep_transparent = 1;
     b->opaque_transmittance = COIL_OPAQUE_TRANSMITTANCE;
+#ifdef COIL_SAMPLE_WIDE
+    b->wide = coil_samples_wide_available();
+#endif
     size_t n;
     if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
     b->capacity = (int)n;
@@ -75,7 +79,7 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     size_t offset[NPARTS], total = 0;
     for (int i = 0; i < NPARTS; i++) {
         offset[i] = total;
-        total += ((n + CHUNK - 1) * parts[i].element + LINE - 1) / LINE * LINE; /* n < 2^30: no overflow */
+        total += ((n + COIL_SAMPLE_PAD) * parts[i].element + LINE - 1) / LINE * LINE; /* n < 2^30: no overflow */
     }
     b->arrays = coil_alloc(total, 1); /* not calloc: aligned, so huge pages cover all of it */
     if (b->arrays) {
@@ -107,7 +111,7 @@ int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int k
     b->opaque_threshold = opaque_threshold;
     b->keep_transparent = keep_transparent;
     if (midpoint && !b->zsecond) {
-        b->zsecond = coil_calloc((size_t)b->capacity + CHUNK - 1, sizeof(float));
+        b->zsecond = coil_calloc((size_t)b->capacity + COIL_SAMPLE_PAD, sizeof(float));
         if (!b->zsecond) return 0;
     }
     return 1;
@@ -156,75 +160,11 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
         }
 }
 
-/* One edge of a micropolygon's triangle as a function of the sample:
- * e(s) = a sx' + b sy' + c, positive inside, in coordinates relative to the
- * quad's corner (o) to keep float precision at large raster positions.
- * The coefficients are worked out from the edge's lexicographically first
- * end point and then given the edge's sign, so the two triangles sharing an
- * edge compute exactly opposite values: a sample on it is in one of them,
- * never both or neither. */
-typedef struct raster_edge {
-    float a, b, c;
-    /* Inside is e(s) > above: 0, or for an edge whose points are inside
-     * the smallest negative float, so e(s) = 0 (+0 or -0) is inside too
-     * with one compare (and NaN is not). */
-    float above;
-} raster_edge;
-
-static void edge_setup(raster_edge *e, float ax, float ay, float bx, float by, float ox, float oy)
-{
-    /* A point on an edge belongs to one side only: the rule picks the edge
-     * by its direction, and the neighbour sees it reversed. */
-    float dx = bx - ax, dy = by - ay;
-    int owns_zero = dy > 0.0f || (dy == 0.0f && dx > 0.0f);
-    e->above = owns_zero ? -0x1p-149f : 0.0f;
-    int flip = ax > bx || (ax == bx && ay > by);
-    float px = (flip ? bx : ax) - ox, py = (flip ? by : ay) - oy;
-    float cdx = flip ? -dx : dx, cdy = flip ? -dy : dy, sign = flip ? -1.0f : 1.0f;
-    /* cdx (y - py) - cdy (x - px) */
-    e->a = sign * -cdy;
-    e->b = sign * cdx;
-    e->c = sign * (cdy * px - cdx * py);
-}
-
-static inline int edge_inside(const raster_edge *e, float x, float y, float *value)
-{
-    float v = e->a * x + e->b * y + e->c;
-    *value = v;
-    return v > e->above;
-}
-
-/* A triangle in raster space, set up for point tests with edge functions. */
-typedef struct raster_triangle {
-    raster_edge ab, bc, ca;
-    float inv_area;
-    int va, vb, vc;         /* grid vertex indices */
-} raster_triangle;
-
-static int setup_triangle(raster_triangle *t, const coil_grid *g, int a, int b, int c, float ox, float oy)
-{
-    float ax = g->rx[a], ay = g->ry[a], bx = g->rx[b], by = g->ry[b], cx = g->rx[c], cy = g->ry[c];
-    float area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-    if (!(fabsf(area) > 1e-12f)) return 0;
-    if (area < 0.0f) { /* make it counter-clockwise in raster terms */
-        int ti = b; b = c; c = ti;
-        float tx = bx; bx = cx; cx = tx;
-        float ty = by; by = cy; cy = ty;
-        area = -area;
-    }
-    edge_setup(&t->ab, ax, ay, bx, by, ox, oy);
-    edge_setup(&t->bc, bx, by, cx, cy, ox, oy);
-    edge_setup(&t->ca, cx, cy, ax, ay, ox, oy);
-    t->inv_area = 1.0f / area;
-    t->va = a; t->vb = b; t->vc = c;
-    return 1;
-}
-
 /* Doubles the fragment pool into a new block rather than realloc's: a new
  * block of 2 MiB or more is backed by huge pages (util/mem.c), so the tens
  * of megabytes a bucket of twenty curly layers fills fault in a few dozen
  * times, not thousands (realloc's moved pages are ordinary ones). */
-static int grow_fragments(coil_sample_buffer *b)
+int coil_samples_grow_fragments(coil_sample_buffer *b)
 {
     if (b->nfrags == INT_MAX || b->frags_cap > SIZE_MAX / 2 / sizeof(coil_fragment)) return 0;
     size_t cap = b->frags_cap * 2;
@@ -237,78 +177,10 @@ static int grow_fragments(coil_sample_buffer *b)
     return 1;
 }
 
-static inline float interpolate_in_range(const float w[3], float a, float b, float c)
-{
-    float v = w[0] * a + w[1] * b + w[2] * c;
-    float lo = coil_minf(a, coil_minf(b, c)), hi = coil_maxf(a, coil_maxf(b, c));
-    return v < lo ? lo : v > hi ? hi : v;
-}
-
-static inline void store_sample(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
-{
-    if (coil_minf(o.r, coil_minf(o.g, o.b)) >= b->opaque_threshold) {
-        if (b->zsecond) { /* keep the two nearest opaque depths */
-            if (z < b->zopaque[s]) {
-                b->zsecond[s] = b->zopaque[s];
-            } else {
-                if (z < b->zsecond[s]) b->zsecond[s] = z;
-                return;
-            }
-        } else if (!(z < b->zopaque[s])) {
-            return;
-        }
-        b->zopaque[s] = z;
-        if (z < b->zcull[s]) b->zcull[s] = z;
-        /* the opaque colour waits in the resolved arrays (resolve.c) */
-        b->rr[s] = c.r;
-        b->rg[s] = c.g;
-        b->rb[s] = c.b;
-        b->hits++;
-        return;
-    }
-    if (!b->keep_transparent || !(z < b->zcull[s])) return;
-    if ((size_t)b->nfrags == b->frags_cap && !grow_fragments(b)) return; /* out of memory: drop the fragment */
-    coil_fragment *f = &b->frags[b->nfrags];
-    f->z = z;
-    f->c = c;
-    f->o = o;
-    f->next = b->head[s];
-    b->head[s] = b->nfrags++;
-    b->hits++;
-    if (!b->cull_transparent) return;
-    /* Each channel's transmittance is at most the product of the largest;
-     * half the cutoff covers the product's rounding in another order. An
-     * opacity outside 0..1 breaks that bound (a negative factor squared
-     * can grow), so such a sample is never culled. */
-    if (o.r >= 0.0f && o.r <= 1.0f && o.g >= 0.0f && o.g <= 1.0f && o.b >= 0.0f && o.b <= 1.0f)
-        b->tprod[s] *= coil_maxf(1.0f - o.r, coil_maxf(1.0f - o.g, 1.0f - o.b));
-    else
-        b->tprod[s] = INFINITY;
-    if (z > b->zfar[s]) b->zfar[s] = z;
-    if (b->tprod[s] < 0.5f * b->opaque_transmittance) {
-        float past = nextafterf(b->zfar[s], INFINITY);
-        if (past < b->zcull[s]) b->zcull[s] = past;
-    }
-}
-
 void coil_samples_store(coil_sample_buffer *b, int s, float z, coil_color c, coil_color o)
 {
     store_sample(b, s, z, c, o);
 }
-
-/* The pixel of stratum X: the filter margin left of and above the image
- * has negative strata, which C's division put in pixel 0's samples, so
- * the margin was never sampled and the image's first row and column came
- * out darker. */
-static inline int floor_div(int X, int n)
-{
-    return X >= 0 ? X / n : -((-X + n - 1) / n);
-}
-
-/* A micropolygon's raster bound and nearest depth. */
-typedef struct quad_bound {
-    float minx, maxx, miny, maxy, zmin;
-} quad_bound;
 
 /* A micropolygon set up for sample tests: its two triangles (n of them not
  * degenerate) and the origin of their edge functions; with SSE2 also the
@@ -433,30 +305,7 @@ static inline unsigned cover_chunk(const quad_cover *q, const float *sx, const f
 static inline void shade_sample(coil_sample_buffer *b, const coil_grid *g, const raster_triangle *t,
                                 const float e[3][CHUNK], int l, int s, const float *zlimit, int smooth, int a)
 {
-    const float *rz = g->rz;
-    float w[3];
-    w[0] = e[1][l] * t->inv_area; /* weight of a: the edge opposite it */
-    w[1] = e[2][l] * t->inv_area;
-    w[2] = e[0][l] * t->inv_area;
-    float z = w[0] * rz[t->va] + w[1] * rz[t->vb] + w[2] * rz[t->vc];
-    if (z < b->near_clip || z > b->far_clip || !(z < zlimit[s])) return;
-    const coil_color *ci = g->Ci, *oi = g->Oi;
-    coil_color col, op;
-    if (smooth) {
-        col = rgb(w[0] * ci[t->va].r + w[1] * ci[t->vb].r + w[2] * ci[t->vc].r,
-                  w[0] * ci[t->va].g + w[1] * ci[t->vb].g + w[2] * ci[t->vc].g,
-                  w[0] * ci[t->va].b + w[1] * ci[t->vb].b + w[2] * ci[t->vc].b);
-        /* Kept within the corners' range: rounding must not make
-         * three opaque corners a 0.99999994 fragment that hides
-         * nothing behind it (zopaque). */
-        op = rgb(interpolate_in_range(w, oi[t->va].r, oi[t->vb].r, oi[t->vc].r),
-                 interpolate_in_range(w, oi[t->va].g, oi[t->vb].g, oi[t->vc].g),
-                 interpolate_in_range(w, oi[t->va].b, oi[t->vb].b, oi[t->vc].b));
-    } else {
-        col = ci[a];
-        op = oi[a];
-    }
-    store_sample(b, s, z, col, op);
+    shade_sample_at(b, g, t, e[0][l], e[1][l], e[2][l], s, zlimit, smooth, a);
 }
 
 /* The samples a micropolygon covers, stored once its scan is done (or the
@@ -556,36 +405,6 @@ static inline int scan_run(quad_scan *qs, int base, int lo, int hi)
         if (!scan_chunk(qs, base + c, live)) return 0;
     }
     return 1;
-}
-
-/* One boundary segment of a micropolygon, lower end first, for clipping a
- * row of strata to the quad's x-extent in that row. */
-typedef struct span_segment {
-    float x0, y0, x1, y1, slope;
-} span_segment;
-
-static void span_segment_setup(span_segment *e, float x0, float y0, float x1, float y1)
-{
-    if (y0 > y1) {
-        float t = x0; x0 = x1; x1 = t;
-        t = y0; y0 = y1; y1 = t;
-    }
-    e->x0 = x0; e->y0 = y0; e->x1 = x1; e->y1 = y1;
-    e->slope = y1 > y0 ? (x1 - x0) / (y1 - y0) : 0.0f;
-}
-
-/* Widens [*lo, *hi] by the x-extent of the segment clipped to the band
- * y0b <= y <= y1b. */
-static inline void band_span(const span_segment *e, float y0b, float y1b, float *lo, float *hi)
-{
-    if (e->y1 < y0b || e->y0 > y1b) return;
-    float xa = e->x0, xb = e->x1;
-    if (e->y1 > e->y0) {
-        if (e->y0 < y0b) xa = e->x0 + (y0b - e->y0) * e->slope;
-        if (e->y1 > y1b) xb = e->x0 + (y1b - e->y0) * e->slope;
-    }
-    *lo = coil_minf(*lo, coil_minf(xa, xb));
-    *hi = coil_maxf(*hi, coil_maxf(xa, xb));
 }
 
 /* Samples one micropolygon: the quad a, b, c, d (grid order) as the two
@@ -724,6 +543,12 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
             q.zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
             reached++;
+#ifdef COIL_SAMPLE_WIDE
+            if (b->wide) {
+                coil_samples_quad_wide(b, g, a, bb, c, d, smooth, &q);
+                continue;
+            }
+#endif
             sample_quad(b, g, a, bb, c, d, smooth, &q);
         }
     return reached;

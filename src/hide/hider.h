@@ -69,6 +69,9 @@ typedef struct coil_sample_buffer {
     /* Compositing stops once a sample lets through less than this in every
      * channel (COIL_OPAQUE_TRANSMITTANCE; 0 composites every fragment). */
     float opaque_transmittance;
+    /* Micropolygons are sampled 16 lanes at a time (sample_wide.c), where
+     * the processor can; else 4 (hider.c). The same image either way. */
+    int wide;
     /* separable filtering: each sample's weights towards the pixels around it */
     float *fwx, *fwy;
     size_t fwx_cap, fwy_cap;

@@ -1,0 +1,168 @@
+/* The 16-lane sampler (src/hide/sample_wide.c) against the portable one:
+ * the same grids into two buffers, one sampled each way, must leave every
+ * sample's depths, colours and fragments the same to the bit. Skipped on
+ * processors without AVX-512, where only the portable sampler runs. */
+#include "test_common.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hide/hider.h"
+#include "hide/hider_internal.h"
+#include "util/vecmath.h"
+
+typedef struct rng {
+    uint64_t s;
+} rng;
+
+static float uniform(rng *r)
+{
+    r->s = r->s * 6364136223846793005ull + 1442695040888963407ull;
+    return (float)(r->s >> 40) / 16777216.0f;
+}
+
+enum shape { HAIR, BLOBS, SLIVERS };
+
+/* A grid of nu x nv micropolygons over about [0, 40)^2 raster pixels:
+ * thin ribbons (hair), irregular quads up to several pixels wide, or
+ * near-degenerate ones with repeated and collinear corners. */
+static void random_grid(coil_grid *g, rng *r, int nu, int nv, enum shape shape, float opacity)
+{
+    g->nu = nu;
+    g->nv = nv;
+    g->count = (nu + 1) * (nv + 1);
+    float x0 = 40.0f * uniform(r), y0 = 40.0f * uniform(r);
+    float dx = 3.0f * (uniform(r) - 0.5f), dy = 3.0f * (uniform(r) - 0.5f), z0 = 1.0f + 10.0f * uniform(r);
+    for (int j = 0; j <= nv; j++)
+        for (int i = 0; i <= nu; i++) {
+            int k = j * (nu + 1) + i;
+            float x, y;
+            if (shape == HAIR) { /* along v, about 0.9 pixels across */
+                x = x0 + (float)j * dx * 0.4f + (float)i * 0.9f * dy / 3.0f + 0.05f * uniform(r);
+                y = y0 + (float)j * dy * 0.4f - (float)i * 0.9f * dx / 3.0f + 0.05f * uniform(r);
+            } else if (shape == BLOBS) {
+                x = x0 + 2.5f * (float)i + 1.5f * uniform(r);
+                y = y0 + 2.5f * (float)j + 1.5f * uniform(r);
+            } else {
+                x = x0 + (float)i * 0.5f + (uniform(r) < 0.3f ? 0.0f : 0.01f * uniform(r));
+                y = y0 + (float)i * 0.5f + (uniform(r) < 0.5f ? (float)j * 0.25f : 0.0f);
+            }
+            g->rx[k] = x;
+            g->ry[k] = y;
+            g->rz[k] = z0 + uniform(r);
+            g->Ci[k] = rgb(uniform(r), uniform(r), uniform(r));
+            float o = opacity < 0.0f ? uniform(r) : opacity;
+            g->Oi[k] = rgb(o, o, uniform(r) < 0.1f ? 1.0f : o);
+            g->Ng[k] = v3(0, 0, uniform(r) < 0.2f ? 1.0f : -1.0f);
+            g->I[k] = v3(0, 0, 1);
+        }
+}
+
+static void assert_same_floats(const float *x, const float *y, int n)
+{
+    for (int s = 0; s < n; s++) {
+        uint32_t a, b;
+        memcpy(&a, &x[s], sizeof a);
+        memcpy(&b, &y[s], sizeof b);
+        if (a != b) fail_msg("sample %d: %.9g against %.9g", s, (double)x[s], (double)y[s]);
+    }
+}
+
+typedef struct mode {
+    int xs, ys;
+    int depth;    /* shadow-map use: threshold 0.5, no transparent fragments */
+    int midpoint; /* and Woo's second depth */
+    int cull;     /* cull_transparent */
+} mode;
+
+static void compare_samplers(const mode *m, enum shape shape, float opacity, int smooth, int cull_back)
+{
+    coil_sample_buffer buf[2];
+    for (int w = 0; w < 2; w++) {
+        assert_int_equal(coil_samples_init(&buf[w], m->xs, m->ys, 36, 30, 11, 1e-3f, 1e6f), 1);
+        if (m->depth) assert_int_equal(coil_samples_depth_mode(&buf[w], 0.5f, 0, m->midpoint), 1);
+        if (m->cull) assert_int_equal(coil_samples_cull_transparent(&buf[w]), 1);
+        buf[w].wide = w;
+        coil_samples_begin(&buf[w], 3, 5, 36, 30);
+    }
+    coil_grid g;
+    assert_int_equal(coil_grid_init(&g, 2048), 1);
+    rng r = {(uint64_t)shape * 977 + (uint64_t)(opacity * 1000.0f) + (uint64_t)smooth * 7 + (uint64_t)m->xs};
+    uint64_t reached[2] = {0, 0};
+    for (int n = 0; n < 60; n++) {
+        random_grid(&g, &r, shape == HAIR ? 1 : 1 + n % 6, shape == HAIR ? 8 + n % 9 : 1 + n % 5, shape, opacity);
+        for (int w = 0; w < 2; w++) reached[w] += coil_samples_add_grid(&buf[w], &g, smooth, cull_back);
+    }
+    assert_true(reached[0] > 0);
+    assert_int_equal(reached[0], reached[1]);
+    assert_int_equal(buf[0].hits, buf[1].hits);
+    assert_true(buf[0].hits > 0);
+    assert_int_equal(buf[0].nfrags, buf[1].nfrags);
+    int n = buf[0].nsamples;
+    assert_same_floats(buf[0].zopaque, buf[1].zopaque, n);
+    assert_same_floats(buf[0].zcull, buf[1].zcull, n);
+    if (m->midpoint) assert_same_floats(buf[0].zsecond, buf[1].zsecond, n);
+    for (int w = 0; w < 2; w++) coil_samples_resolve(&buf[w]);
+    assert_same_floats(buf[0].rr, buf[1].rr, n);
+    assert_same_floats(buf[0].rg, buf[1].rg, n);
+    assert_same_floats(buf[0].rb, buf[1].rb, n);
+    assert_same_floats(buf[0].ra, buf[1].ra, n);
+    coil_grid_free(&g);
+    for (int w = 0; w < 2; w++) coil_samples_free(&buf[w]);
+}
+
+static int wide_or_skip(void)
+{
+#ifdef COIL_SAMPLE_WIDE
+    if (coil_samples_wide_available()) return 1;
+#endif
+    return 0;
+}
+
+static void images_at_4x4(void **state)
+{
+    (void)state;
+    if (!wide_or_skip()) skip();
+    const mode m = {4, 4, 0, 0, 0};
+    const enum shape shapes[3] = {HAIR, BLOBS, SLIVERS};
+    const float opacities[3] = {1.0f, 0.4f, -1.0f}; /* opaque, transparent, mixed */
+    for (int s = 0; s < 3; s++)
+        for (int o = 0; o < 3; o++)
+            for (int smooth = 0; smooth < 2; smooth++) compare_samplers(&m, shapes[s], opacities[o], smooth, smooth);
+}
+
+static void other_sample_counts(void **state)
+{
+    (void)state;
+    if (!wide_or_skip()) skip();
+    const mode modes[3] = {{3, 3, 0, 0, 0}, {5, 2, 0, 0, 1}, {1, 1, 0, 0, 0}};
+    for (int k = 0; k < 3; k++) {
+        compare_samplers(&modes[k], HAIR, -1.0f, 1, 0);
+        compare_samplers(&modes[k], BLOBS, 1.0f, 0, 0);
+        compare_samplers(&modes[k], BLOBS, 0.3f, 1, 1);
+    }
+}
+
+static void depth_maps(void **state)
+{
+    (void)state;
+    if (!wide_or_skip()) skip();
+    const mode modes[2] = {{1, 1, 1, 0, 0}, {1, 1, 1, 1, 0}};
+    for (int k = 0; k < 2; k++) {
+        compare_samplers(&modes[k], HAIR, -1.0f, 1, 0);
+        compare_samplers(&modes[k], BLOBS, 1.0f, 0, 0);
+        compare_samplers(&modes[k], SLIVERS, 0.7f, 1, 0);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(images_at_4x4),
+        cmocka_unit_test(other_sample_counts),
+        cmocka_unit_test(depth_maps),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
