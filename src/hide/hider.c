@@ -508,19 +508,11 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     store_hits(b, g, &qs.q, &qs.hq, qs.zlimit, smooth, a);
 }
 
-/* Whether a sample of the micropolygon can be opaque enough to be kept:
- * each channel is at most its largest corner's, so the least channel is at
- * most the least of those. */
-static inline int corner_reaches(const coil_color *o, int a, int b, int c, int d, float threshold)
-{
-    float r = coil_maxf(coil_maxf(o[a].r, o[b].r), coil_maxf(o[c].r, o[d].r));
-    float g = coil_maxf(coil_maxf(o[a].g, o[b].g), coil_maxf(o[c].g, o[d].g));
-    float bl = coil_maxf(coil_maxf(o[a].b, o[b].b), coil_maxf(o[c].b, o[d].b));
-    return !(coil_minf(r, coil_minf(g, bl)) < threshold);
-}
-
 uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back)
 {
+#ifdef COIL_SAMPLE_WIDE
+    if (b->wide) return coil_samples_add_grid_wide(b, g, smooth, cull_back);
+#endif
     const float rx0 = (float)b->px0, ry0 = (float)b->py0;
     const float rx1 = (float)(b->px0 + b->pw), ry1 = (float)(b->py0 + b->ph);
     const int row = g->nu + 1;
@@ -543,12 +535,6 @@ uint64_t coil_samples_add_grid(coil_sample_buffer *b, const coil_grid *g, int sm
             if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
             q.zmin = coil_minf(coil_minf(rz[a], rz[bb]), coil_minf(rz[c], rz[d]));
             reached++;
-#ifdef COIL_SAMPLE_WIDE
-            if (b->wide) {
-                coil_samples_quad_wide(b, g, a, bb, c, d, smooth, &q);
-                continue;
-            }
-#endif
             sample_quad(b, g, a, bb, c, d, smooth, &q);
         }
     return reached;

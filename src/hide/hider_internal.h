@@ -211,6 +211,17 @@ static inline void shade_sample_at(coil_sample_buffer *b, const coil_grid *g, co
     store_sample(b, s, z, col, op);
 }
 
+/* Whether a sample of the micropolygon can be opaque enough to be kept:
+ * each channel is at most its largest corner's, so the least channel is at
+ * most the least of those. */
+static inline int corner_reaches(const coil_color *o, int a, int b, int c, int d, float threshold)
+{
+    float r = coil_maxf(coil_maxf(o[a].r, o[b].r), coil_maxf(o[c].r, o[d].r));
+    float g = coil_maxf(coil_maxf(o[a].g, o[b].g), coil_maxf(o[c].g, o[d].g));
+    float bl = coil_maxf(coil_maxf(o[a].b, o[b].b), coil_maxf(o[c].b, o[d].b));
+    return !(coil_minf(r, coil_minf(g, bl)) < threshold);
+}
+
 /* Whether every sample of the micropolygon a, b, c, d is opaque enough to
  * be stored as its sample's opaque surface, as store_sample decides it:
  * constant shading takes corner a's opacity; smooth shading keeps each
@@ -233,10 +244,9 @@ static inline int quad_all_opaque(const coil_color *o, int a, int b, int c, int 
 /* Whether this processor runs it. */
 int coil_samples_wide_available(void);
 
-/* Samples micropolygon a, b, c, d (bound qb) 16 lanes at a time: the same
- * samples, values and stores as hider.c's sample_quad. */
-void coil_samples_quad_wide(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth,
-                            const quad_bound *qb);
+/* coil_samples_add_grid 16 lanes at a time: the same micropolygons
+ * reached, the same samples, values and stores. */
+uint64_t coil_samples_add_grid_wide(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back);
 #endif
 
 #endif

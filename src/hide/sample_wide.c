@@ -16,6 +16,7 @@
 
 #ifdef COIL_SAMPLE_WIDE
 #include <immintrin.h>
+#include <stdint.h>
 
 #define WIDE __attribute__((target("avx512f")))
 
@@ -24,60 +25,147 @@ int coil_samples_wide_available(void)
     return __builtin_cpu_supports("avx512f") != 0;
 }
 
-/* A micropolygon's triangles, with what a chunk reads of them as plain
- * floats: each is broadcast where it is used, folded into the arithmetic
- * ({1to16} operands), which costs less than storing 16 copies of each per
- * micropolygon (most are tested against a few chunks only). */
-typedef struct wide_quad {
-    raster_triangle tri[2];
-    int n;
-    float a[2][3], b[2][3], c[2][3], above[2][3]; /* edges ab, bc, ca */
-    float inv_area[2], z[2][3];
-    float cr[2][3], cg[2][3], cb[2][3]; /* smooth: the corners' colours */
-} wide_quad;
+/* LANES micropolygons of a grid row, set up side by side: their bounds,
+ * and their two triangles as setup_triangle makes them (slot 0 the first
+ * of (a, b, d) and (a, d, c) that is not degenerate, slot 1 the other, or
+ * slot 0 again so that it never gets a lane), edges ab, bc, ca. A chunk
+ * reads one micropolygon's coefficients as plain floats, broadcast where
+ * they are used ({1to16} operands). */
+#define LANES 16
 
-static inline void copy_triangle(wide_quad *w, int t, const coil_grid *g, int smooth)
+typedef struct quad_lanes {
+    float minx[LANES], maxx[LANES], miny[LANES], maxy[LANES], zmin[LANES];
+    int n[LANES];                                    /* triangles not degenerate */
+    float a[2][3][LANES], b[2][3][LANES], c[2][3][LANES], above[2][3][LANES];
+    float inv_area[2][LANES], z[2][3][LANES];
+    int v[2][3][LANES];                              /* the corners' vertex indices */
+} quad_lanes;
+
+WIDE static inline __m512 negate(__m512 v)
 {
-    const raster_triangle *tr = &w->tri[t];
-    const raster_edge *e[3] = {&tr->ab, &tr->bc, &tr->ca};
-    const int v[3] = {tr->va, tr->vb, tr->vc};
-    for (int k = 0; k < 3; k++) {
-        w->a[t][k] = e[k]->a;
-        w->b[t][k] = e[k]->b;
-        w->c[t][k] = e[k]->c;
-        w->above[t][k] = e[k]->above;
-        w->z[t][k] = g->rz[v[k]];
-    }
-    w->inv_area[t] = tr->inv_area;
-    if (smooth)
-        for (int k = 0; k < 3; k++) {
-            w->cr[t][k] = g->Ci[v[k]].r;
-            w->cg[t][k] = g->Ci[v[k]].g;
-            w->cb[t][k] = g->Ci[v[k]].b;
-        }
+    return _mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(v), _mm512_set1_epi32(INT32_MIN)));
 }
 
-/* quad_setup's triangles, (a, b, d) and (a, d, c). Returns 0 if both are
- * degenerate. */
-WIDE static int wide_setup(wide_quad *w, const coil_grid *g, int a, int bb, int c, int d, float ox, float oy,
-                           int smooth)
+/* edge_setup for every lane. */
+WIDE static inline void edge_lanes(quad_lanes *q, int t, int k, __m512 ax, __m512 ay, __m512 bx, __m512 by, __m512 ox,
+                                   __m512 oy)
 {
-    w->n = 0;
-    if (setup_triangle(&w->tri[w->n], g, a, bb, d, ox, oy)) w->n++;
-    if (setup_triangle(&w->tri[w->n], g, a, d, c, ox, oy)) w->n++;
-    for (int t = 0; t < w->n; t++) copy_triangle(w, t, g, smooth);
-    if (w->n == 1) { /* slot 1 repeats triangle 0, whose lanes it never gets */
-        w->tri[1] = w->tri[0];
-        copy_triangle(w, 1, g, smooth);
-    }
-    return w->n > 0;
+    const __m512 zero = _mm512_setzero_ps();
+    __m512 dx = _mm512_sub_ps(bx, ax), dy = _mm512_sub_ps(by, ay);
+    __mmask16 owns_zero = _mm512_cmp_ps_mask(dy, zero, _CMP_GT_OQ) |
+                          (_mm512_cmp_ps_mask(dy, zero, _CMP_EQ_OQ) & _mm512_cmp_ps_mask(dx, zero, _CMP_GT_OQ));
+    __mmask16 flip = _mm512_cmp_ps_mask(ax, bx, _CMP_GT_OQ) |
+                     (_mm512_cmp_ps_mask(ax, bx, _CMP_EQ_OQ) & _mm512_cmp_ps_mask(ay, by, _CMP_GT_OQ));
+    __m512 px = _mm512_sub_ps(_mm512_mask_blend_ps(flip, ax, bx), ox);
+    __m512 py = _mm512_sub_ps(_mm512_mask_blend_ps(flip, ay, by), oy);
+    __m512 cdx = _mm512_mask_blend_ps(flip, dx, negate(dx)), cdy = _mm512_mask_blend_ps(flip, dy, negate(dy));
+    __m512 sign = _mm512_mask_blend_ps(flip, _mm512_set1_ps(1.0f), _mm512_set1_ps(-1.0f));
+    _mm512_storeu_ps(q->above[t][k], _mm512_mask_blend_ps(owns_zero, zero, _mm512_set1_ps(-0x1p-149f)));
+    _mm512_storeu_ps(q->a[t][k], _mm512_mul_ps(sign, negate(cdy)));
+    _mm512_storeu_ps(q->b[t][k], _mm512_mul_ps(sign, cdx));
+    _mm512_storeu_ps(q->c[t][k], _mm512_mul_ps(sign, _mm512_sub_ps(_mm512_mul_ps(cdy, px), _mm512_mul_ps(cdx, py))));
+}
+
+/* One corner of every lane's quad: position, depth, vertex index. */
+typedef struct corner_lanes {
+    __m512 x, y, z;
+    __m512i v;
+} corner_lanes;
+
+WIDE static inline corner_lanes pick_corner(__mmask16 first, corner_lanes p, corner_lanes q)
+{
+    corner_lanes r = {_mm512_mask_blend_ps(first, q.x, p.x), _mm512_mask_blend_ps(first, q.y, p.y),
+                      _mm512_mask_blend_ps(first, q.z, p.z), _mm512_mask_blend_epi32(first, q.v, p.v)};
+    return r;
+}
+
+/* The triangle area setup_triangle tests: (b - a) x (c - a). */
+WIDE static inline __m512 doubled_area(corner_lanes a, corner_lanes b, corner_lanes c)
+{
+    return _mm512_sub_ps(_mm512_mul_ps(_mm512_sub_ps(b.x, a.x), _mm512_sub_ps(c.y, a.y)),
+                         _mm512_mul_ps(_mm512_sub_ps(b.y, a.y), _mm512_sub_ps(c.x, a.x)));
+}
+
+/* setup_triangle's triangle (a, b, c) of area `area` into slot t. */
+WIDE static inline void triangle_lanes(quad_lanes *q, int t, corner_lanes a, corner_lanes b, corner_lanes c,
+                                       __m512 area)
+{
+    __mmask16 clockwise = _mm512_cmp_ps_mask(area, _mm512_setzero_ps(), _CMP_LT_OQ);
+    corner_lanes b1 = pick_corner(clockwise, c, b), c1 = pick_corner(clockwise, b, c);
+    area = _mm512_mask_blend_ps(clockwise, area, negate(area));
+    edge_lanes(q, t, 0, a.x, a.y, b1.x, b1.y, a.x, a.y);
+    edge_lanes(q, t, 1, b1.x, b1.y, c1.x, c1.y, a.x, a.y);
+    edge_lanes(q, t, 2, c1.x, c1.y, a.x, a.y, a.x, a.y);
+    _mm512_storeu_ps(q->inv_area[t], _mm512_div_ps(_mm512_set1_ps(1.0f), area));
+    _mm512_storeu_ps(q->z[t][0], a.z);
+    _mm512_storeu_ps(q->z[t][1], b1.z);
+    _mm512_storeu_ps(q->z[t][2], c1.z);
+    _mm512_storeu_si512(q->v[t][0], a.v);
+    _mm512_storeu_si512(q->v[t][1], b1.v);
+    _mm512_storeu_si512(q->v[t][2], c1.v);
+}
+
+/* One corner of the lanes' micropolygons: vertex v + offset of each. */
+WIDE static inline corner_lanes load_corner(const coil_grid *g, __m512i v, int offset, __mmask16 lanes)
+{
+    corner_lanes r;
+    r.v = _mm512_add_epi32(v, _mm512_set1_epi32(offset));
+    r.x = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rx, 4);
+    r.y = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->ry, 4);
+    r.z = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rz, 4);
+    return r;
+}
+
+/* Sets up `count` micropolygons whose first vertices are first[0 ..]
+ * (grids of hair are one micropolygon across: lanes run along the grid,
+ * not a row); returns the lanes whose bound reaches the buffer's region
+ * (NaN corners never do). */
+WIDE static __mmask16 setup_lanes(quad_lanes *q, const coil_sample_buffer *b, const coil_grid *g, const int *first,
+                                  int count)
+{
+    const int row = g->nu + 1;
+    const __mmask16 lanes = (__mmask16)(count >= LANES ? 0xFFFF : (1u << count) - 1);
+    __m512i v = _mm512_maskz_loadu_epi32(lanes, first);
+    corner_lanes ca = load_corner(g, v, 0, lanes), cb = load_corner(g, v, 1, lanes);
+    corner_lanes cc = load_corner(g, v, row, lanes), cd = load_corner(g, v, row + 1, lanes);
+    /* coil_minf and coil_maxf are MINPS and MAXPS, NaN and signed zeros alike */
+    __m512 minx = _mm512_min_ps(_mm512_min_ps(ca.x, cb.x), _mm512_min_ps(cc.x, cd.x));
+    __m512 maxx = _mm512_max_ps(_mm512_max_ps(ca.x, cb.x), _mm512_max_ps(cc.x, cd.x));
+    __m512 miny = _mm512_min_ps(_mm512_min_ps(ca.y, cb.y), _mm512_min_ps(cc.y, cd.y));
+    __m512 maxy = _mm512_max_ps(_mm512_max_ps(ca.y, cb.y), _mm512_max_ps(cc.y, cd.y));
+    __mmask16 reach = lanes & _mm512_cmp_ps_mask(maxx, _mm512_set1_ps((float)b->px0), _CMP_NLT_UQ) &
+                      _mm512_cmp_ps_mask(minx, _mm512_set1_ps((float)(b->px0 + b->pw)), _CMP_NGE_UQ) &
+                      _mm512_cmp_ps_mask(maxy, _mm512_set1_ps((float)b->py0), _CMP_NLT_UQ) &
+                      _mm512_cmp_ps_mask(miny, _mm512_set1_ps((float)(b->py0 + b->ph)), _CMP_NGE_UQ) &
+                      _mm512_cmp_ps_mask(minx, maxx, _CMP_LE_OQ) & _mm512_cmp_ps_mask(miny, maxy, _CMP_LE_OQ);
+    if (!reach) return 0;
+    _mm512_storeu_ps(q->minx, minx);
+    _mm512_storeu_ps(q->maxx, maxx);
+    _mm512_storeu_ps(q->miny, miny);
+    _mm512_storeu_ps(q->maxy, maxy);
+    _mm512_storeu_ps(q->zmin, _mm512_min_ps(_mm512_min_ps(ca.z, cb.z), _mm512_min_ps(cc.z, cd.z)));
+    /* the triangles (a, b, d) and (a, d, c), degenerate unless |area| > 1e-12 */
+    __m512 area_abd = doubled_area(ca, cb, cd), area_adc = doubled_area(ca, cd, cc);
+    const __m512 tiny = _mm512_set1_ps(1e-12f);
+    __mmask16 has_abd = _mm512_cmp_ps_mask(_mm512_abs_ps(area_abd), tiny, _CMP_GT_OQ);
+    __mmask16 has_adc = _mm512_cmp_ps_mask(_mm512_abs_ps(area_adc), tiny, _CMP_GT_OQ);
+    _mm512_storeu_si512(q->n, _mm512_add_epi32(_mm512_maskz_set1_epi32(has_abd, 1), _mm512_maskz_set1_epi32(has_adc, 1)));
+    /* slot 0: (a, b, d) if it is a triangle, else (a, d, c); slot 1: (a, d, c) after (a, b, d), else slot 0 */
+    triangle_lanes(q, 0, ca, pick_corner(has_abd, cb, cd), pick_corner(has_abd, cd, cc),
+                   _mm512_mask_blend_ps(has_abd, area_adc, area_abd));
+    __mmask16 both = has_abd & has_adc;
+    triangle_lanes(q, 1, ca, pick_corner(both, cd, pick_corner(has_abd, cb, cd)),
+                   pick_corner(both, cc, pick_corner(has_abd, cd, cc)), _mm512_mask_blend_ps(both,
+                   _mm512_mask_blend_ps(has_abd, area_adc, area_abd), area_adc));
+    return reach;
 }
 
 /* edge_inside's value, (a x + b y) + c as the scalar computes it */
-WIDE static inline __m512 edge_value(const wide_quad *w, int t, int k, __m512 x, __m512 y)
+WIDE static inline __m512 edge_value(const quad_lanes *q, int l, int t, int k, __m512 x, __m512 y)
 {
-    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(w->a[t][k]), x), _mm512_mul_ps(_mm512_set1_ps(w->b[t][k]), y)),
-                         _mm512_set1_ps(w->c[t][k]));
+    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(q->a[t][k][l]), x),
+                                       _mm512_mul_ps(_mm512_set1_ps(q->b[t][k][l]), y)),
+                         _mm512_set1_ps(q->c[t][k][l]));
 }
 
 /* The three corners' values weighed: (w0 va + w1 vb) + w2 vc. */
@@ -87,56 +175,57 @@ WIDE static inline __m512 weigh(__m512 w0, __m512 w1, __m512 w2, __m512 va, __m5
 }
 
 /* Per lane: triangle 0's value where in0, else triangle 1's. */
-WIDE static inline __m512 pick(__mmask16 in0, __m512 v0, __m512 v1)
-{
-    return _mm512_mask_blend_ps(in0, v1, v0);
-}
-
-WIDE static inline __m512 pick1(__mmask16 in0, float v0, float v1)
+WIDE static inline __m512 pick(__mmask16 in0, float v0, float v1)
 {
     return _mm512_mask_blend_ps(in0, _mm512_set1_ps(v1), _mm512_set1_ps(v0));
 }
 
-/* Tests and stores the `live` lanes of the 16 samples from s. Returns 0
- * if the micropolygon turns out degenerate. */
-WIDE static inline int wide_chunk(coil_sample_buffer *b, const coil_grid *g, wide_quad *w, int *set_up,
-                                  const int v[4], int smooth, int opaque, const float *zlimit, __m512 zmin,
-                                  __m512 ox, __m512 oy, int s, __mmask16 live)
+/* A colour channel (0 red, 1 green, 2 blue) of corner k, weighed. */
+WIDE static inline __m512 smooth_channel(const coil_grid *g, const quad_lanes *q, int l, __mmask16 in0, int ch,
+                                         __m512 w0, __m512 w1, __m512 w2)
 {
-    /* The depth early-out, the coverage and the depth are worked out for
-     * every lane without a branch: which lanes pass is hard to predict,
-     * and the loads and compares of one chunk overlap the next's. */
+    __m512 c[3];
+    for (int k = 0; k < 3; k++) {
+        const coil_color *c0 = &g->Ci[q->v[0][k][l]], *c1 = &g->Ci[q->v[1][k][l]];
+        c[k] = ch == 0 ? pick(in0, c0->r, c1->r) : ch == 1 ? pick(in0, c0->g, c1->g) : pick(in0, c0->b, c1->b);
+    }
+    return weigh(w0, w1, w2, c[0], c[1], c[2]);
+}
+
+/* Tests and stores the `live` lanes of the 16 samples from s for
+ * micropolygon l of q: shade_sample_at for each. */
+WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, const quad_lanes *q, int l, int smooth,
+                                   int opaque, const float *zlimit, __m512 zmin, __m512 ox, __m512 oy, int first,
+                                   int s, __mmask16 live)
+{
     /* whole vectors: the arrays are padded (COIL_SAMPLE_PAD), and a
      * masked load of what a masked store just wrote waits for the store */
     __m512 zl = _mm512_loadu_ps(zlimit + s);
     __mmask16 m = _mm512_mask_cmp_ps_mask(live, zmin, zl, _CMP_LT_OQ);
-    if (!m) return 1; /* hidden behind what the samples already have */
-    if (!*set_up) { /* when a first sample passes: a hidden micropolygon costs its bound only */
-        if (!wide_setup(w, g, v[0], v[1], v[2], v[3], g->rx[v[0]], g->ry[v[0]], smooth)) return 0;
-        *set_up = 1;
-    }
+    if (!m) return; /* hidden behind what the samples already have */
     __m512 x = _mm512_sub_ps(_mm512_loadu_ps(b->sx + s), ox);
     __m512 y = _mm512_sub_ps(_mm512_loadu_ps(b->sy + s), oy);
     __m512 e0[3], e1[3];
     __mmask16 i0[3], i1[3];
     for (int k = 0; k < 3; k++) {
-        e0[k] = edge_value(w, 0, k, x, y);
-        e1[k] = edge_value(w, 1, k, x, y);
-        i0[k] = _mm512_cmp_ps_mask(e0[k], _mm512_set1_ps(w->above[0][k]), _CMP_GT_OQ);
-        i1[k] = _mm512_cmp_ps_mask(e1[k], _mm512_set1_ps(w->above[1][k]), _CMP_GT_OQ);
+        e0[k] = edge_value(q, l, 0, k, x, y);
+        e1[k] = edge_value(q, l, 1, k, x, y);
+        i0[k] = _mm512_cmp_ps_mask(e0[k], _mm512_set1_ps(q->above[0][k][l]), _CMP_GT_OQ);
+        i1[k] = _mm512_cmp_ps_mask(e1[k], _mm512_set1_ps(q->above[1][k][l]), _CMP_GT_OQ);
     }
     __mmask16 in0 = m & i0[0] & i0[1] & i0[2];
     __mmask16 in1 = m & (__mmask16)~in0 & i1[0] & i1[1] & i1[2];
     __mmask16 covered = in0 | in1;
     /* shade_sample_at's weights and depth */
-    __m512 e_ab = pick(in0, e0[0], e1[0]), e_bc = pick(in0, e0[1], e1[1]), e_ca = pick(in0, e0[2], e1[2]);
-    __m512 inv = pick1(in0, w->inv_area[0], w->inv_area[1]);
+    __m512 e_ab = _mm512_mask_blend_ps(in0, e1[0], e0[0]), e_bc = _mm512_mask_blend_ps(in0, e1[1], e0[1]);
+    __m512 e_ca = _mm512_mask_blend_ps(in0, e1[2], e0[2]);
+    __m512 inv = pick(in0, q->inv_area[0][l], q->inv_area[1][l]);
     __m512 w0 = _mm512_mul_ps(e_bc, inv), w1 = _mm512_mul_ps(e_ca, inv), w2 = _mm512_mul_ps(e_ab, inv);
-    __m512 z = weigh(w0, w1, w2, pick1(in0, w->z[0][0], w->z[1][0]), pick1(in0, w->z[0][1], w->z[1][1]),
-                     pick1(in0, w->z[0][2], w->z[1][2]));
+    __m512 z = weigh(w0, w1, w2, pick(in0, q->z[0][0][l], q->z[1][0][l]), pick(in0, q->z[0][1][l], q->z[1][1][l]),
+                     pick(in0, q->z[0][2][l], q->z[1][2][l]));
     __mmask16 ok = covered & _mm512_cmp_ps_mask(z, _mm512_set1_ps(b->near_clip), _CMP_NLT_UQ) &
                    _mm512_cmp_ps_mask(z, _mm512_set1_ps(b->far_clip), _CMP_NGT_UQ) & _mm512_cmp_ps_mask(z, zl, _CMP_LT_OQ);
-    if (!ok) return 1;
+    if (!ok) return;
     if (opaque) {
         /* store_sample's opaque surface: nearer than zopaque (zcull, which
          * z passed, is never farther), then zopaque and zcull are z */
@@ -144,55 +233,56 @@ WIDE static inline int wide_chunk(coil_sample_buffer *b, const coil_grid *g, wid
         ok = _mm512_mask_cmp_ps_mask(ok, z, zo, _CMP_LT_OQ);
         __m512 r, gg, bl;
         if (smooth) {
-            r = weigh(w0, w1, w2, pick1(in0, w->cr[0][0], w->cr[1][0]), pick1(in0, w->cr[0][1], w->cr[1][1]),
-                      pick1(in0, w->cr[0][2], w->cr[1][2]));
-            gg = weigh(w0, w1, w2, pick1(in0, w->cg[0][0], w->cg[1][0]), pick1(in0, w->cg[0][1], w->cg[1][1]),
-                       pick1(in0, w->cg[0][2], w->cg[1][2]));
-            bl = weigh(w0, w1, w2, pick1(in0, w->cb[0][0], w->cb[1][0]), pick1(in0, w->cb[0][1], w->cb[1][1]),
-                       pick1(in0, w->cb[0][2], w->cb[1][2]));
+            r = smooth_channel(g, q, l, in0, 0, w0, w1, w2);
+            gg = smooth_channel(g, q, l, in0, 1, w0, w1, w2);
+            bl = smooth_channel(g, q, l, in0, 2, w0, w1, w2);
         } else {
-            r = _mm512_set1_ps(g->Ci[v[0]].r);
-            gg = _mm512_set1_ps(g->Ci[v[0]].g);
-            bl = _mm512_set1_ps(g->Ci[v[0]].b);
+            r = _mm512_set1_ps(g->Ci[first].r);
+            gg = _mm512_set1_ps(g->Ci[first].g);
+            bl = _mm512_set1_ps(g->Ci[first].b);
         }
         /* the depths are read back by the next micropolygons: whole
          * stores, which a whole load can take straight from the store */
         _mm512_storeu_ps(b->zopaque + s, _mm512_mask_blend_ps(ok, zo, z));
-        if (zlimit == b->zcull) _mm512_storeu_ps(b->zcull + s, _mm512_mask_blend_ps(ok, zl, z));
-        else _mm512_storeu_ps(b->zcull + s, _mm512_mask_blend_ps(ok, _mm512_loadu_ps(b->zcull + s), z));
+        _mm512_storeu_ps(b->zcull + s, _mm512_mask_blend_ps(ok, zl, z));
         _mm512_mask_storeu_ps(b->rr + s, ok, r);
         _mm512_mask_storeu_ps(b->rg + s, ok, gg);
         _mm512_mask_storeu_ps(b->rb + s, ok, bl);
         b->hits += (uint64_t)__builtin_popcount((unsigned)ok);
-        return 1;
+        return;
     }
     /* Transparent or mixed: each stored as the portable sampler stores it,
      * from the same edge values. */
-    float ab[16], bc[16], ca[16];
+    float ab[LANES], bc[LANES], ca[LANES];
     _mm512_storeu_ps(ab, e_ab);
     _mm512_storeu_ps(bc, e_bc);
     _mm512_storeu_ps(ca, e_ca);
     for (unsigned left = ok; left; left &= left - 1) {
-        int l = __builtin_ctz(left);
-        const raster_triangle *t = &w->tri[(in0 >> l & 1u) ? 0 : 1];
-        shade_sample_at(b, g, t, ab[l], bc[l], ca[l], s + l, zlimit, smooth, v[0]);
+        int lane = __builtin_ctz(left), t = (in0 >> lane & 1u) ? 0 : 1;
+        raster_triangle tri; /* what shade_sample_at reads of it */
+        tri.inv_area = q->inv_area[t][l];
+        tri.va = q->v[t][0][l];
+        tri.vb = q->v[t][1][l];
+        tri.vc = q->v[t][2][l];
+        shade_sample_at(b, g, &tri, ab[lane], bc[lane], ca[lane], s + lane, zlimit, smooth, first);
     }
-    return 1;
 }
 
-WIDE void coil_samples_quad_wide(coil_sample_buffer *b, const coil_grid *g, int a, int bb, int c, int d, int smooth,
-                                 const quad_bound *qb)
+/* Samples micropolygon l of q (first vertex a): sample_quad's strata, a
+ * pixel row at a time. */
+WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const quad_lanes *q, int l, int a, int smooth)
 {
+    const int row = g->nu + 1, bb = a + 1, c = a + row, d = c + 1;
     const float *rx = g->rx, *ry = g->ry;
     /* sample_quad's bound in strata, clamped to the buffer */
     const int xs = b->xs, ys = b->ys, spp = b->spp;
     const float fxs = (float)xs, fys = (float)ys;
     float lox = (float)(b->px0 * xs), hix = (float)((b->px0 + b->pw) * xs - 1);
     float loy = (float)(b->py0 * ys), hiy = (float)((b->py0 + b->ph) * ys - 1);
-    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(qb->minx * fxs)));
-    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(qb->maxx * fxs)));
-    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(qb->miny * fys)));
-    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(qb->maxy * fys)));
+    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(q->minx[l] * fxs)));
+    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(q->maxx[l] * fxs)));
+    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(q->miny[l] * fys)));
+    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(q->maxy[l] * fys)));
     if (X0 > X1 || Y0 > Y1) return;
     const float *zlimit = b->zsecond ? b->zsecond : b->zcull;
     const int opaque = !b->zsecond && quad_all_opaque(g->Oi, a, bb, c, d, smooth, b->opaque_threshold);
@@ -204,10 +294,7 @@ WIDE void coil_samples_quad_wide(coil_sample_buffer *b, const coil_grid *g, int 
         for (int e = 0; e < 5; e++)
             span_segment_setup(&sides[e], rx[ends[e][0]], ry[ends[e][0]], rx[ends[e][1]], ry[ends[e][1]]);
     }
-    wide_quad w;
-    int set_up = 0;
-    const int v[4] = {a, bb, c, d};
-    const __m512 zmin = _mm512_set1_ps(qb->zmin), ox = _mm512_set1_ps(rx[a]), oy = _mm512_set1_ps(ry[a]);
+    const __m512 zmin = _mm512_set1_ps(q->zmin[l]), ox = _mm512_set1_ps(rx[a]), oy = _mm512_set1_ps(ry[a]);
     const int px0 = b->px0, py0 = b->py0, pw = b->pw;
     const int P0 = floor_div(X0, xs), P1 = floor_div(X1, xs);
     for (int py = floor_div(Y0, ys), last = floor_div(Y1, ys); py <= last; py++) {
@@ -225,11 +312,36 @@ WIDE void coil_samples_quad_wide(coil_sample_buffer *b, const coil_grid *g, int 
         }
         /* the row's pixels pxl .. pxr: consecutive samples */
         int base = ((py - py0) * pw + pxl - px0) * spp, n = (pxr - pxl + 1) * spp;
-        for (int o = 0; o < n; o += 16) {
-            __mmask16 live = n - o >= 16 ? (__mmask16)0xFFFF : (__mmask16)((1u << (n - o)) - 1);
-            if (!wide_chunk(b, g, &w, &set_up, v, smooth, opaque, zlimit, zmin, ox, oy, base + o, live)) return;
+        for (int o = 0; o < n; o += LANES) {
+            __mmask16 live = n - o >= LANES ? (__mmask16)0xFFFF : (__mmask16)((1u << (n - o)) - 1);
+            wide_chunk(b, g, q, l, smooth, opaque, zlimit, zmin, ox, oy, a, base + o, live);
         }
     }
+}
+
+WIDE uint64_t coil_samples_add_grid_wide(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back)
+{
+    const int row = g->nu + 1;
+    uint64_t reached = 0;
+    quad_lanes q;
+    int first[LANES], count = 0;
+    for (int j = 0; j < g->nv; j++)
+        for (int i = 0; i < g->nu; i++) {
+            first[count++] = j * row + i;
+            if (count < LANES && !(j == g->nv - 1 && i == g->nu - 1)) continue;
+            unsigned reach = setup_lanes(&q, b, g, first, count);
+            count = 0;
+            for (; reach; reach &= reach - 1) {
+                int l = __builtin_ctz(reach), a = first[l];
+                /* coil_samples_add_grid's other tests */
+                if (!b->keep_transparent && !corner_reaches(g->Oi, a, a + 1, a + row, a + row + 1, b->opaque_threshold))
+                    continue;
+                if (cull_back && v3_dot(g->Ng[a], g->I[a]) > 0.0f) continue;
+                reached++;
+                if (q.n[l] > 0) sample_lane(b, g, &q, l, a, smooth);
+            }
+        }
+    return reached;
 }
 
 #else
