@@ -1,6 +1,7 @@
 /* The 16-lane sampler (src/hide/sample_wide.c) against the portable one:
  * the same grids into two buffers, one sampled each way, must leave every
- * sample's depths, colours and fragments the same to the bit. Skipped on
+ * sample's depths, colours and fragments the same to the bit, and the
+ * sample positions made 8 at a time must be the portable ones. Skipped on
  * processors without AVX-512, where only the portable sampler runs. */
 #include "test_common.h"
 
@@ -85,8 +86,11 @@ static void compare_samplers(const mode *m, enum shape shape, float opacity, int
         if (m->depth) assert_int_equal(coil_samples_depth_mode(&buf[w], 0.5f, 0, m->midpoint), 1);
         if (m->cull) assert_int_equal(coil_samples_cull_transparent(&buf[w]), 1);
         buf[w].wide = w;
+        buf[w].wide_jitter = w && m->xs * m->ys <= COIL_JITTER_WIDE_SPP && coil_samples_wide_jitter_available();
         coil_samples_begin(&buf[w], 3, 5, 36, 30);
     }
+    assert_same_floats(buf[0].sx, buf[1].sx, buf[0].nsamples);
+    assert_same_floats(buf[0].sy, buf[1].sy, buf[0].nsamples);
     coil_grid g;
     assert_int_equal(coil_grid_init(&g, 2048), 1);
     rng r = {(uint64_t)shape * 977 + (uint64_t)(opacity * 1000.0f) + (uint64_t)smooth * 7 + (uint64_t)m->xs};

@@ -19,23 +19,6 @@
  * arrays are padded (COIL_SAMPLE_PAD) so a chunk never reads past them. */
 #define CHUNK 4
 
-/* The hash of a pixel, shared by its samples. */
-static inline uint64_t pixel_key(uint64_t seed, int x, int y)
-{
-    return coil_mix64(seed ^ coil_mix64(((uint64_t)(uint32_t)x << 32) ^ (uint64_t)(uint32_t)y));
-}
-
-/* One 64-bit hash per sample gives both jitters (24 bits each). */
-static inline void jittered(uint64_t key, int x, int y, int xs, int ys, int k, float *sx, float *sy)
-{
-    uint64_t h = coil_mix64(key + (uint64_t)(uint32_t)k * 0xD6E8FEB86659FD93ull);
-    int i = k % xs, j = k / xs;
-    float jx = (float)(h >> 40) * (1.0f / 16777216.0f);
-    float jy = (float)((h >> 16) & 0xFFFFFFu) * (1.0f / 16777216.0f);
-    *sx = (float)x + ((float)i + jx) / (float)xs;
-    *sy = (float)y + ((float)j + jy) / (float)ys;
-}
-
 void coil_sample_position(uint64_t seed, int x, int y, int xs, int ys, int k, float *sx, float *sy)
 {
     jittered(pixel_key(seed, x, y), x, y, xs, ys, k, sx, sy);
@@ -56,6 +39,7 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     b->opaque_transmittance = COIL_OPAQUE_TRANSMITTANCE;
 #ifdef COIL_SAMPLE_WIDE
     b->wide = coil_samples_wide_available();
+    b->wide_jitter = b->spp <= COIL_JITTER_WIDE_SPP && coil_samples_wide_jitter_available();
 #endif
     size_t n;
     if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
@@ -152,6 +136,12 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
         }
     if (b->zsecond)
         for (int s = 0; s < b->nsamples; s++) b->zsecond[s] = INFINITY;
+#ifdef COIL_SAMPLE_WIDE
+    if (b->wide_jitter) {
+        coil_samples_jitter_wide(b);
+        return;
+    }
+#endif
     int s = 0;
     for (int y = py0; y < py0 + ph; y++)
         for (int x = px0; x < px0 + pw; x++) {

@@ -71,7 +71,7 @@ typedef struct coil_sample_buffer {
     float opaque_transmittance;
     /* Micropolygons are sampled 16 lanes at a time (sample_wide.c), where
      * the processor can; else 4 (hider.c). The same image either way. */
-    int wide;
+    int wide, wide_jitter; /* and sample positions 8 at a time */
     /* separable filtering: each sample's weights towards the pixels around it */
     float *fwx, *fwy;
     size_t fwx_cap, fwy_cap;

@@ -8,12 +8,30 @@
 #include <math.h>
 
 #include "hide/hider.h"
+#include "util/random.h"
 #include "util/vecmath.h"
 
 /* The per-sample arrays (sx .. ra, zsecond) run this many elements past
  * the buffer's capacity, zeroed, so that the 16-lane sampler reads and
  * writes whole chunks (and the portable one chunks of 4). */
 #define COIL_SAMPLE_PAD 15
+
+/* The hash of a pixel, shared by its samples. */
+static inline uint64_t pixel_key(uint64_t seed, int x, int y)
+{
+    return coil_mix64(seed ^ coil_mix64(((uint64_t)(uint32_t)x << 32) ^ (uint64_t)(uint32_t)y));
+}
+
+/* One 64-bit hash per sample gives both jitters (24 bits each). */
+static inline void jittered(uint64_t key, int x, int y, int xs, int ys, int k, float *sx, float *sy)
+{
+    uint64_t h = coil_mix64(key + (uint64_t)(uint32_t)k * 0xD6E8FEB86659FD93ull);
+    int i = k % xs, j = k / xs;
+    float jx = (float)(h >> 40) * (1.0f / 16777216.0f);
+    float jy = (float)((h >> 16) & 0xFFFFFFu) * (1.0f / 16777216.0f);
+    *sx = (float)x + ((float)i + jx) / (float)xs;
+    *sy = (float)y + ((float)j + jy) / (float)ys;
+}
 
 /* Doubles the fragment pool (hider.c). Returns 0 if out of memory. */
 int coil_samples_grow_fragments(coil_sample_buffer *b);
@@ -243,6 +261,15 @@ static inline int quad_all_opaque(const coil_color *o, int a, int b, int c, int 
 
 /* Whether this processor runs it. */
 int coil_samples_wide_available(void);
+
+/* Whether it can make sample positions too (AVX-512DQ's 64-bit products). */
+int coil_samples_wide_jitter_available(void);
+
+/* coil_samples_begin's sample positions for the bucket set in b, 8 lanes
+ * at a time: the same hashes and arithmetic as jittered(). For at most
+ * COIL_JITTER_WIDE_SPP samples a pixel. */
+#define COIL_JITTER_WIDE_SPP 256
+void coil_samples_jitter_wide(coil_sample_buffer *b);
 
 /* coil_samples_add_grid 16 lanes at a time: the same micropolygons
  * reached, the same samples, values and stores. */

@@ -344,6 +344,52 @@ WIDE uint64_t coil_samples_add_grid_wide(coil_sample_buffer *b, const coil_grid 
     return reached;
 }
 
+int coil_samples_wide_jitter_available(void)
+{
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+}
+
+__attribute__((target("avx512f,avx512dq,avx512vl"))) static inline __m512i mix64_lanes(__m512i x)
+{
+    x = _mm512_add_epi64(x, _mm512_set1_epi64((long long)0x9E3779B97F4A7C15ull));
+    x = _mm512_mullo_epi64(_mm512_xor_si512(x, _mm512_srli_epi64(x, 30)), _mm512_set1_epi64((long long)0xBF58476D1CE4E5B9ull));
+    x = _mm512_mullo_epi64(_mm512_xor_si512(x, _mm512_srli_epi64(x, 27)), _mm512_set1_epi64((long long)0x94D049BB133111EBull));
+    return _mm512_xor_si512(x, _mm512_srli_epi64(x, 31));
+}
+
+__attribute__((target("avx512f,avx512dq,avx512vl"))) void coil_samples_jitter_wide(coil_sample_buffer *b)
+{
+    const int xs = b->xs, ys = b->ys, spp = b->spp;
+    const __m256 fxs = _mm256_set1_ps((float)xs), fys = _mm256_set1_ps((float)ys), unit = _mm256_set1_ps(1.0f / 16777216.0f);
+    const __m512i step = _mm512_set1_epi64((long long)0xD6E8FEB86659FD93ull);
+    /* each sample's stratum, i = k % xs and j = k / xs, as floats */
+    float fi[COIL_JITTER_WIDE_SPP + 8], fj[COIL_JITTER_WIDE_SPP + 8];
+    for (int k = 0; k < spp + 8 && k < COIL_JITTER_WIDE_SPP + 8; k++) {
+        fi[k] = (float)(k % xs);
+        fj[k] = (float)(k / xs);
+    }
+    int s = 0;
+    for (int y = b->py0; y < b->py0 + b->ph; y++)
+        for (int x = b->px0; x < b->px0 + b->pw; x++, s += spp) {
+            const __m512i key = _mm512_set1_epi64((long long)pixel_key(b->seed, x, y));
+            const __m256 fx = _mm256_set1_ps((float)x), fy = _mm256_set1_ps((float)y);
+            for (int k = 0; k < spp; k += 8) {
+                __m256i kk = _mm256_add_epi32(_mm256_set1_epi32(k), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+                __m512i h = mix64_lanes(_mm512_add_epi64(key, _mm512_mullo_epi64(_mm512_cvtepu32_epi64(kk), step)));
+                /* the top 24 bits and bits 16 .. 39, each exact in a float */
+                __m256 jx = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm512_cvtepi64_epi32(_mm512_srli_epi64(h, 40))), unit);
+                __m256 jy = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm512_cvtepi64_epi32(
+                                              _mm512_and_si512(_mm512_srli_epi64(h, 16), _mm512_set1_epi64(0xFFFFFF)))),
+                                          unit);
+                __m256 px = _mm256_add_ps(fx, _mm256_div_ps(_mm256_add_ps(_mm256_loadu_ps(fi + k), jx), fxs));
+                __m256 py = _mm256_add_ps(fy, _mm256_div_ps(_mm256_add_ps(_mm256_loadu_ps(fj + k), jy), fys));
+                __mmask8 m = (__mmask8)(spp - k >= 8 ? 0xFF : (1u << (spp - k)) - 1);
+                _mm256_mask_storeu_ps(b->sx + s + k, m, px);
+                _mm256_mask_storeu_ps(b->sy + s + k, m, py);
+            }
+        }
+}
+
 #else
 typedef int coil_sample_wide_unused; /* ISO C wants a declaration in every file */
 #endif
