@@ -96,7 +96,7 @@ static void compare_samplers(const mode *m, enum shape shape, float opacity, int
     rng r = {(uint64_t)shape * 977 + (uint64_t)(opacity * 1000.0f) + (uint64_t)smooth * 7 + (uint64_t)m->xs};
     uint64_t reached[2] = {0, 0};
     for (int n = 0; n < 60; n++) {
-        random_grid(&g, &r, shape == HAIR ? 1 : 1 + n % 6, shape == HAIR ? 8 + n % 9 : 1 + n % 5, shape, opacity);
+        random_grid(&g, &r, shape == HAIR ? 1 : 1 + (n * 7) % 20, shape == HAIR ? 8 + n % 9 : 1 + n % 5, shape, opacity);
         for (int w = 0; w < 2; w++) reached[w] += coil_samples_add_grid(&buf[w], &g, smooth, cull_back);
     }
     assert_true(reached[0] > 0);

@@ -105,29 +105,56 @@ WIDE static inline void triangle_lanes(quad_lanes *q, int t, corner_lanes a, cor
     _mm512_storeu_si512(q->v[t][2], c1.v);
 }
 
-/* One corner of the lanes' micropolygons: vertex v + offset of each. */
-WIDE static inline corner_lanes load_corner(const coil_grid *g, __m512i v, int offset, __mmask16 lanes)
+/* Every other float from p: p[0], p[2] .. p[30], reading only p[0 ..
+ * avail - 1] (zeros past them). */
+WIDE static inline __m512 every_other(const float *p, int avail)
+{
+    const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+    __mmask16 m0 = (__mmask16)(avail >= 16 ? 0xFFFF : avail > 0 ? (1u << avail) - 1 : 0);
+    __mmask16 m1 = (__mmask16)(avail >= 32 ? 0xFFFF : avail > 16 ? (1u << (avail - 16)) - 1 : 0);
+    return _mm512_permutex2var_ps(_mm512_maskz_loadu_ps(m0, p), even, _mm512_maskz_loadu_ps(m1, p + 16));
+}
+
+/* Corner `offset` (0, 1, row, row + 1) of the micropolygons whose first
+ * vertices are v: gathered (any grid), read in a row (lanes along a grid
+ * row: v runs on by 1) or as every other vertex (grids one micropolygon
+ * across, as hair is: v runs on by 2). */
+enum lane_layout { LANES_GATHERED, LANES_IN_A_ROW, LANES_ONE_ACROSS };
+
+WIDE static inline corner_lanes load_corner(const coil_grid *g, enum lane_layout layout, __m512i v, int first,
+                                            int offset, __mmask16 lanes)
 {
     corner_lanes r;
     r.v = _mm512_add_epi32(v, _mm512_set1_epi32(offset));
-    r.x = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rx, 4);
-    r.y = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->ry, 4);
-    r.z = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rz, 4);
+    if (layout == LANES_IN_A_ROW) {
+        r.x = _mm512_maskz_loadu_ps(lanes, g->rx + first + offset);
+        r.y = _mm512_maskz_loadu_ps(lanes, g->ry + first + offset);
+        r.z = _mm512_maskz_loadu_ps(lanes, g->rz + first + offset);
+    } else if (layout == LANES_ONE_ACROSS) {
+        int avail = g->count - first - offset;
+        r.x = every_other(g->rx + first + offset, avail);
+        r.y = every_other(g->ry + first + offset, avail);
+        r.z = every_other(g->rz + first + offset, avail);
+    } else {
+        r.x = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rx, 4);
+        r.y = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->ry, 4);
+        r.z = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rz, 4);
+    }
     return r;
 }
 
-/* Sets up `count` micropolygons whose first vertices are first[0 ..]
- * (grids of hair are one micropolygon across: lanes run along the grid,
- * not a row); returns the lanes whose bound reaches the buffer's region
- * (NaN corners never do). */
-WIDE static __mmask16 setup_lanes(quad_lanes *q, const coil_sample_buffer *b, const coil_grid *g, const int *first,
-                                  int count)
+/* Sets up `count` micropolygons whose first vertices are first[0 ..];
+ * returns the lanes whose bound reaches the buffer's region (NaN corners
+ * never do). */
+WIDE static __mmask16 setup_lanes(quad_lanes *q, const coil_sample_buffer *b, const coil_grid *g,
+                                  enum lane_layout layout, const int *first, int count)
 {
     const int row = g->nu + 1;
     const __mmask16 lanes = (__mmask16)(count >= LANES ? 0xFFFF : (1u << count) - 1);
     __m512i v = _mm512_maskz_loadu_epi32(lanes, first);
-    corner_lanes ca = load_corner(g, v, 0, lanes), cb = load_corner(g, v, 1, lanes);
-    corner_lanes cc = load_corner(g, v, row, lanes), cd = load_corner(g, v, row + 1, lanes);
+    corner_lanes ca = load_corner(g, layout, v, first[0], 0, lanes), cb = load_corner(g, layout, v, first[0], 1, lanes);
+    corner_lanes cc = load_corner(g, layout, v, first[0], row, lanes);
+    corner_lanes cd = load_corner(g, layout, v, first[0], row + 1, lanes);
     /* coil_minf and coil_maxf are MINPS and MAXPS, NaN and signed zeros alike */
     __m512 minx = _mm512_min_ps(_mm512_min_ps(ca.x, cb.x), _mm512_min_ps(cc.x, cd.x));
     __m512 maxx = _mm512_max_ps(_mm512_max_ps(ca.x, cb.x), _mm512_max_ps(cc.x, cd.x));
@@ -322,14 +349,18 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
 WIDE uint64_t coil_samples_add_grid_wide(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back)
 {
     const int row = g->nu + 1;
+    /* Lanes run along a row where rows are long, along the grid where it
+     * is one micropolygon across, and are gathered otherwise. */
+    const enum lane_layout layout = g->nu >= 8 ? LANES_IN_A_ROW : g->nu == 1 ? LANES_ONE_ACROSS : LANES_GATHERED;
     uint64_t reached = 0;
     quad_lanes q;
     int first[LANES], count = 0;
     for (int j = 0; j < g->nv; j++)
         for (int i = 0; i < g->nu; i++) {
             first[count++] = j * row + i;
-            if (count < LANES && !(j == g->nv - 1 && i == g->nu - 1)) continue;
-            unsigned reach = setup_lanes(&q, b, g, first, count);
+            int row_ends = layout == LANES_IN_A_ROW && i == g->nu - 1;
+            if (count < LANES && !row_ends && !(j == g->nv - 1 && i == g->nu - 1)) continue;
+            unsigned reach = setup_lanes(&q, b, g, layout, first, count);
             count = 0;
             for (; reach; reach &= reach - 1) {
                 int l = __builtin_ctz(reach), a = first[l];
