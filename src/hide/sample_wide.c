@@ -229,7 +229,11 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
      * masked load of what a masked store just wrote waits for the store */
     __m512 zl = _mm512_loadu_ps(zlimit + s);
     __mmask16 m = _mm512_mask_cmp_ps_mask(live, zmin, zl, _CMP_LT_OQ);
-    if (!m) return; /* hidden behind what the samples already have */
+    /* An opaque micropolygon's chunk runs through without a branch (every
+     * store is masked): whether its samples are hidden is hard to predict
+     * and known only once their depths arrive from memory, and without the
+     * branch the next chunks' loads go ahead meanwhile. */
+    if (!opaque && !m) return; /* hidden behind what the samples already have */
     __m512 x = _mm512_sub_ps(_mm512_loadu_ps(b->sx + s), ox);
     __m512 y = _mm512_sub_ps(_mm512_loadu_ps(b->sy + s), oy);
     __m512 e0[3], e1[3];
@@ -252,12 +256,10 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
                      pick(in0, q->z[0][2][l], q->z[1][2][l]));
     __mmask16 ok = covered & _mm512_cmp_ps_mask(z, _mm512_set1_ps(b->near_clip), _CMP_NLT_UQ) &
                    _mm512_cmp_ps_mask(z, _mm512_set1_ps(b->far_clip), _CMP_NGT_UQ) & _mm512_cmp_ps_mask(z, zl, _CMP_LT_OQ);
-    if (!ok) return;
     if (opaque) {
-        /* store_sample's opaque surface: nearer than zopaque (zcull, which
-         * z passed, is never farther), then zopaque and zcull are z */
-        __m512 zo = _mm512_loadu_ps(b->zopaque + s);
-        ok = _mm512_mask_cmp_ps_mask(ok, z, zo, _CMP_LT_OQ);
+        /* store_sample's opaque surface: nearer than zopaque, as zcull,
+         * which z passed, is never farther (it starts as zopaque does and
+         * only ever comes nearer); then zopaque and zcull are z */
         __m512 r, gg, bl;
         if (smooth) {
             r = smooth_channel(g, q, l, in0, 0, w0, w1, w2);
@@ -270,7 +272,7 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
         }
         /* the depths are read back by the next micropolygons: whole
          * stores, which a whole load can take straight from the store */
-        _mm512_storeu_ps(b->zopaque + s, _mm512_mask_blend_ps(ok, zo, z));
+        _mm512_mask_storeu_ps(b->zopaque + s, ok, z);
         _mm512_storeu_ps(b->zcull + s, _mm512_mask_blend_ps(ok, zl, z));
         _mm512_mask_storeu_ps(b->rr + s, ok, r);
         _mm512_mask_storeu_ps(b->rg + s, ok, gg);
@@ -278,6 +280,7 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
         b->hits += (uint64_t)__builtin_popcount((unsigned)ok);
         return;
     }
+    if (!ok) return;
     /* Transparent or mixed: each stored as the portable sampler stores it,
      * from the same edge values. */
     float ab[LANES], bc[LANES], ca[LANES];
