@@ -93,7 +93,7 @@ static void compare_samplers(const mode *m, enum shape shape, float opacity, int
     assert_same_floats(buf[0].sy, buf[1].sy, buf[0].nsamples);
     coil_grid g;
     assert_int_equal(coil_grid_init(&g, 2048), 1);
-    rng r = {(uint64_t)shape * 977 + (uint64_t)(opacity * 1000.0f) + (uint64_t)smooth * 7 + (uint64_t)m->xs};
+    rng r = {(uint64_t)shape * 977 + (uint64_t)(int64_t)(opacity * 1000.0f) + (uint64_t)smooth * 7 + (uint64_t)m->xs};
     uint64_t reached[2] = {0, 0};
     for (int n = 0; n < 60; n++) {
         random_grid(&g, &r, shape == HAIR ? 1 : 1 + (n * 7) % 20, shape == HAIR ? 8 + n % 9 : 1 + n % 5, shape, opacity);
