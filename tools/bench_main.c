@@ -194,10 +194,11 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--smoke") == 0) r.smoke = 1;
         else if ((strcmp(argv[i], "--figs") == 0 || strcmp(argv[i], "--only") == 0) && i + 1 < argc) r.figs = argv[++i];
         else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) r.outdir = argv[++i];
+        else if (strcmp(argv[i], "--reference") == 0 && i + 1 < argc) r.reference = argv[++i];
         else if (strcmp(argv[i], "--write-frame") == 0 && i + 1 < argc) return bench_write_frame(argv[++i]);
         else if (strcmp(argv[i], "--compare") == 0 && i + 2 < argc) return compare_images(argv[i + 1], argv[i + 2]);
         else {
-            fprintf(stderr, "usage: coil-bench [--full] [--figs 6.3,6.40,perf,...] [--out DIR] [--smoke]\n"
+            fprintf(stderr, "usage: coil-bench [--full] [--figs 6.3,6.40,perf,...] [--out DIR] [--smoke] [--reference BIN]\n"
                             "       coil-bench --write-frame FILE.rib | --compare A.png B.png\n"
                             "sections:");
             for (size_t k = 0; k < sizeof sections / sizeof sections[0]; k++)

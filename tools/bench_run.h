@@ -17,6 +17,7 @@ typedef struct bench_run {
                                   outweigh what those figures vary) */
     const char *figs;          /* BENCH_FIGS (NULL: everything) */
     const char *outdir;        /* out/bench */
+    const char *reference;     /* --reference: an older coil to time the frame workload against */
     double t0;                 /* start, wall clock */
     char *text;                /* report sections, as written */
     size_t text_len;
