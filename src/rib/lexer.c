@@ -118,24 +118,31 @@ static const char *skip_to_delimiter(const char *p, const char *end)
     return p;
 }
 
-static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
+/* What scan_number found. */
+typedef enum number_scan {
+    NUMBER_OK,
+    NUMBER_SYNTAX,    /* not a number: lex_number says why */
+    NUMBER_NONFINITE, /* beyond float range */
+    NUMBER_RANGE      /* beyond 1e30 */
+} number_scan;
+
+/* The one conversion of a number's text [p, end) to a double: a sign,
+ * digits with an optional point, an optional exponent, then a delimiter or
+ * the end. Up to 19 significant digits are kept in an integer mantissa, the
+ * rest only move the decimal exponent; the value is mantissa x 10^exp10
+ * (scale_pow10: exact powers divide or multiply once, so numbers of up to
+ * 15 digits and exponents within 22 are correctly rounded). *stop is where
+ * the number ends. Inline: both the lexer and the array fast path use it. */
+static inline number_scan scan_number(const char *p, const char *end, const char **stop, double *value,
+                                      int *is_integer)
 {
-    const char *start = lx->pos, *p = start, *end = lx->end;
     int negative = 0;
     if (*p == '+' || *p == '-') {
         negative = (*p == '-');
         p++;
     }
-    if (p < end && is_alpha((unsigned char)*p)) {
-        const char *w = p;
-        while (p < end && is_alpha((unsigned char)*p)) p++;
-        const char *stop = skip_to_delimiter(p, end);
-        if (stop == p && is_nonfinite_word(w, (size_t)(p - w)))
-            return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(stop - start), start);
-        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
-    }
     uint64_t mantissa = 0;
-    int digits = 0, exp10 = 0, any_digit = 0, is_integer = 1;
+    int digits = 0, exp10 = 0, any_digit = 0, integer = 1;
     while (p < end && is_digit((unsigned char)*p)) {
         any_digit = 1;
         if (digits < 19) {
@@ -147,7 +154,7 @@ static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
         p++;
     }
     if (p < end && *p == '.') {
-        is_integer = 0;
+        integer = 0;
         p++;
         while (p < end && is_digit((unsigned char)*p)) {
             any_digit = 1;
@@ -159,23 +166,16 @@ static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
             p++;
         }
     }
-    if (!any_digit) {
-        const char *stop = skip_to_delimiter(p, end);
-        if (stop == start) stop = start + 1;
-        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
-    }
+    if (!any_digit) return NUMBER_SYNTAX;
     if (p < end && (*p == 'e' || *p == 'E')) {
-        is_integer = 0;
+        integer = 0;
         const char *q = p + 1;
         int eneg = 0, evalue = 0;
         if (q < end && (*q == '+' || *q == '-')) {
             eneg = (*q == '-');
             q++;
         }
-        if (q >= end || !is_digit((unsigned char)*q)) {
-            const char *stop = skip_to_delimiter(q, end);
-            return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
-        }
+        if (q >= end || !is_digit((unsigned char)*q)) return NUMBER_SYNTAX;
         while (q < end && is_digit((unsigned char)*q)) {
             if (evalue < 100000) evalue = evalue * 10 + (*q - '0');
             q++;
@@ -183,22 +183,72 @@ static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
         exp10 += eneg ? -evalue : evalue;
         p = q;
     }
-    if (p < end && !is_delimiter((unsigned char)*p)) {
-        const char *stop = skip_to_delimiter(p, end);
-        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
-    }
+    if (p < end && !is_delimiter((unsigned char)*p)) return NUMBER_SYNTAX;
+    *stop = p;
     double v = scale_pow10((double)mantissa, exp10);
-    if (!(fabs(v) <= FLT_MAX))
-        return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(p - start), start);
+    if (!(fabs(v) <= FLT_MAX)) return NUMBER_NONFINITE;
     /* RenderMan's "infinity" is 1e30; beyond it, geometry makes dicing
      * arithmetic overflow, so such numbers are refused as input. */
-    if (fabs(v) > 1e30)
+    if (fabs(v) > 1e30) return NUMBER_RANGE;
+    *value = negative ? -v : v;
+    *is_integer = integer;
+    return NUMBER_OK;
+}
+
+/* Says what is wrong with a number scan_number refused as syntax. */
+static coil_token_kind bad_number(coil_lexer *lx, coil_token *tok)
+{
+    const char *start = lx->pos, *p = start, *end = lx->end;
+    if (*p == '+' || *p == '-') p++;
+    if (p < end && is_alpha((unsigned char)*p)) {
+        const char *w = p;
+        while (p < end && is_alpha((unsigned char)*p)) p++;
+        const char *stop = skip_to_delimiter(p, end);
+        if (stop == p && is_nonfinite_word(w, (size_t)(p - w)))
+            return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(stop - start), start);
+        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
+    }
+    int any_digit = 0;
+    while (p < end && is_digit((unsigned char)*p)) p++, any_digit = 1;
+    if (p < end && *p == '.') {
+        p++;
+        while (p < end && is_digit((unsigned char)*p)) p++, any_digit = 1;
+    }
+    if (!any_digit) {
+        const char *stop = skip_to_delimiter(p, end);
+        if (stop == start) stop = start + 1;
+        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
+    }
+    if (p < end && (*p == 'e' || *p == 'E')) {
+        const char *q = p + 1;
+        if (q < end && (*q == '+' || *q == '-')) q++;
+        if (q >= end || !is_digit((unsigned char)*q))
+            return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(skip_to_delimiter(q, end) - start),
+                        start);
+        while (q < end && is_digit((unsigned char)*q)) q++;
+        p = q;
+    }
+    return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(skip_to_delimiter(p, end) - start), start);
+}
+
+static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
+{
+    const char *start = lx->pos, *p = start;
+    double v = 0.0;
+    int is_integer = 0;
+    switch (scan_number(start, lx->end, &p, &v, &is_integer)) {
+    case NUMBER_OK: break;
+    case NUMBER_SYNTAX: return bad_number(lx, tok);
+    case NUMBER_NONFINITE:
+        return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(p - start), start);
+    case NUMBER_RANGE:
         return fail(lx, tok, COIL_ERROR_INPUT, "number '%.*s' is out of range (at most 1e30)", (int)(p - start),
                     start);
+    }
     tok->kind = COIL_TOKEN_NUMBER;
     tok->text = start;
     tok->length = (size_t)(p - start);
-    tok->number = negative ? -v : v;
+    tok->number = v;
     tok->is_integer = is_integer;
     lx->pos = p;
     return COIL_TOKEN_NUMBER;
@@ -360,4 +410,43 @@ coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
     if (c < 0x20 || c >= 0x7f)
         return fail(lx, tok, COIL_ERROR_INPUT, "unexpected byte 0x%02x (binary RIB is not supported)", c);
     return fail(lx, tok, COIL_ERROR_INPUT, "unexpected character '%c'", c);
+}
+
+size_t coil_lexer_read_floats(coil_lexer *lx, float *out, size_t max)
+{
+    if (lx->error_status != COIL_OK) return 0;
+    const char *p = lx->pos, *end = lx->end, *line_start = lx->line_start;
+    int line = lx->line;
+    size_t n = 0;
+    while (n < max) {
+        /* Whitespace and comments, as coil_lexer_next skips them. */
+        for (;;) {
+            while (p < end && is_space((unsigned char)*p)) {
+                if (*p == '\n') {
+                    line++;
+                    line_start = p + 1;
+                }
+                p++;
+            }
+            if (p < end && *p == '#') {
+                const char *nl = memchr(p, '\n', (size_t)(end - p));
+                p = nl ? nl : end;
+                continue;
+            }
+            break;
+        }
+        if (p >= end) break;
+        unsigned char c = (unsigned char)*p;
+        if (!(is_digit(c) || c == '.' || c == '-' || c == '+')) break;
+        const char *stop;
+        double v;
+        int is_integer;
+        if (scan_number(p, end, &stop, &v, &is_integer) != NUMBER_OK) break;
+        out[n++] = (float)v;
+        p = stop;
+    }
+    lx->pos = p;
+    lx->line = line;
+    lx->line_start = line_start;
+    return n;
 }

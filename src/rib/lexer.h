@@ -47,6 +47,14 @@ void coil_lexer_free(coil_lexer *lexer);
  * lexer stays at the error (every later call fails the same way). */
 coil_token_kind coil_lexer_next(coil_lexer *lexer, coil_token *token);
 
+/* Reads the numbers that come next straight into out[0..max), each the
+ * float of the value coil_lexer_next gives it, and returns how many: the
+ * fast path of big arrays (no token per number). It stops before the first
+ * token that is not a number, or that is a number it refuses (which
+ * coil_lexer_next then reads or reports at its position), or when out is
+ * full; lines and columns stay counted as coil_lexer_next counts them. */
+size_t coil_lexer_read_floats(coil_lexer *lexer, float *out, size_t max);
+
 /* "name", "number", "string", "'['", "']'", "end of file": for messages. */
 const char *coil_token_kind_name(coil_token_kind kind);
 

@@ -73,6 +73,31 @@ static const char *token_description(const coil_token *t)
     }
 }
 
+/* Makes room in fbuf for the numbers of the array that starts at the
+ * lexer's position, at most one for every two bytes before the next ']'
+ * (a number and its delimiter), so that a big array is read into one block
+ * rather than grown through copies: fresh pages are what loading a big
+ * Curves file costs most. Only a hint (a ']' in a string or comment ends the
+ * count early; fbuf then grows as it always does), bounded by the memory
+ * limit, and taken only for arrays of more than 64 KiB. */
+static coil_status reserve_array_floats(coil_parser *p)
+{
+    const char *pos = p->lexer->pos, *end = p->lexer->end;
+    const char *close = memchr(pos, ']', (size_t)(end - pos));
+    size_t bytes = (size_t)((close ? close : end) - pos);
+    if (bytes < ((size_t)64 << 10)) return COIL_OK;
+    size_t need = p->fcount + bytes / 2 + 1;
+    if (need <= p->fcap) return COIL_OK;
+    if ((double)need * sizeof *p->fbuf > (double)p->ctx->memory_limit) return COIL_OK;
+    float *block = coil_alloc(need, sizeof *block);
+    if (!block) return out_of_memory(p);
+    if (p->fcount) memcpy(block, p->fbuf, p->fcount * sizeof *block);
+    free(p->fbuf);
+    p->fbuf = block;
+    p->fcap = need;
+    return COIL_OK;
+}
+
 static int fits_int(double v) { return v >= INT_MIN && v <= INT_MAX && v == floor(v); }
 
 /* Reads a bracketed array (p->tok is '['). Numbers go to fbuf (or ibuf when
@@ -84,7 +109,18 @@ static coil_status read_array(coil_parser *p, const char *request, int want_ints
     int strings = -1; /* unknown until the first value */
     size_t start = want_ints ? p->icount : p->fcount;
     size_t sstart = p->scount;
+    if (!want_ints) {
+        coil_status st = reserve_array_floats(p);
+        if (st != COIL_OK) return st;
+    }
     for (;;) {
+        /* Runs of numbers go straight into fbuf; what the fast path does not
+         * take (the first string, ']', an error) is read as a token. */
+        if (!want_ints && strings != 1) {
+            size_t got = coil_lexer_read_floats(p->lexer, p->fbuf + p->fcount, p->fcap - p->fcount);
+            if (got) strings = 0;
+            p->fcount += got;
+        }
         coil_status st = advance(p);
         if (st != COIL_OK) return st;
         coil_token_kind k = p->tok.kind;

@@ -80,7 +80,7 @@ coil_status coil_source_read(coil_parser *p, const char *path, const char *shown
             return file_error(p, line, col, COIL_ERROR_INPUT, "%s'%s' is already being read (an include cycle)",
                               line > 0 ? "ReadArchive: " : "", shown);
         }
-    coil_status st = coil_check_memory(p->ctx, (double)sb.st_size + 1.0, "reading a scene file");
+    coil_status st = coil_check_memory(p->ctx, (double)sb.st_size + 2.0, "reading a scene file");
     if (st != COIL_OK) {
         close(fd);
         return line > 0 ? coil_rib_context_error(p, line, col, st, NULL) : st;
@@ -89,7 +89,10 @@ coil_status coil_source_read(coil_parser *p, const char *path, const char *shown
      * from its first KiB rather than read to the memory limit. Regular
      * files are bounded by their size; the lexer names the first bad byte. */
     int sniff = !S_ISREG(sb.st_mode);
-    size_t cap = (size_t)sb.st_size + 1, len = 0;
+    /* One byte more than the file and its NUL: the read that finds the end
+     * of the file then has room, and the buffer is not doubled (a copy of
+     * the whole file) only to learn that nothing is left. */
+    size_t cap = (size_t)sb.st_size + 2, len = 0;
     char *text = coil_alloc(cap, 1);
     if (!text) {
         close(fd);
