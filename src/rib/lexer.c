@@ -141,32 +141,41 @@ static inline number_scan scan_number(const char *p, const char *end, const char
         negative = (*p == '-');
         p++;
     }
+    /* The digits once, accumulated without checks: with at most 19 of them
+     * (about every number written), they all fit and the exponent is minus
+     * the count after the point. Longer runs are read again by the rule. */
+    const char *digits = p;
     uint64_t mantissa = 0;
-    int digits = 0, exp10 = 0, any_digit = 0, integer = 1;
-    while (p < end && is_digit((unsigned char)*p)) {
-        any_digit = 1;
-        if (digits < 19) {
-            mantissa = mantissa * 10 + (uint64_t)(*p - '0');
-            if (mantissa) digits++;
-        } else {
-            exp10++;
-        }
-        p++;
-    }
+    while (p < end && is_digit((unsigned char)*p)) mantissa = mantissa * 10 + (uint64_t)(*p++ - '0');
+    size_t before_point = (size_t)(p - digits), after_point = 0;
+    int integer = 1;
     if (p < end && *p == '.') {
         integer = 0;
-        p++;
-        while (p < end && is_digit((unsigned char)*p)) {
-            any_digit = 1;
-            if (digits < 19) {
-                mantissa = mantissa * 10 + (uint64_t)(*p - '0');
-                if (mantissa) digits++;
-                exp10--;
+        const char *f = ++p;
+        while (p < end && is_digit((unsigned char)*p)) mantissa = mantissa * 10 + (uint64_t)(*p++ - '0');
+        after_point = (size_t)(p - f);
+    }
+    if (before_point + after_point == 0) return NUMBER_SYNTAX;
+    int exp10 = -(int)after_point;
+    if (before_point + after_point > 19) {
+        /* The first 19 significant digits (leading zeros are none); the
+         * integer digits beyond them raise the exponent, the fraction's
+         * beyond them are dropped. */
+        int kept = 0;
+        mantissa = 0;
+        exp10 = 0;
+        for (const char *q = digits; q < p; q++) {
+            if (*q == '.') continue;
+            int fraction = q > digits + before_point;
+            if (kept < 19) {
+                mantissa = mantissa * 10 + (uint64_t)(*q - '0');
+                if (mantissa) kept++;
+                if (fraction) exp10--;
+            } else if (!fraction) {
+                exp10++;
             }
-            p++;
         }
     }
-    if (!any_digit) return NUMBER_SYNTAX;
     if (p < end && (*p == 'e' || *p == 'E')) {
         integer = 0;
         const char *q = p + 1;

@@ -73,29 +73,30 @@ static const char *token_description(const coil_token *t)
     }
 }
 
-/* Makes room in fbuf for the numbers of the array that starts at the
- * lexer's position, at most one for every two bytes before the next ']'
- * (a number and its delimiter), so that a big array is read into one block
- * rather than grown through copies: fresh pages are what loading a big
- * Curves file costs most. Only a hint (a ']' in a string or comment ends the
- * count early; fbuf then grows as it always does), bounded by the memory
- * limit, and taken only for arrays of more than 64 KiB. */
-static coil_status reserve_array_floats(coil_parser *p)
+/* Makes room in fbuf for `need` floats. Small buffers grow as arrays do;
+ * from 64 KiB on the buffer grows into blocks of whole 2 MiB pages
+ * (coil_alloc's huge pages), at least doubling: a big Curves file's "P" is
+ * read into one block that costs a page fault or two, where doubling by
+ * realloc faulted in every 4 KiB page of each step, the biggest cost of
+ * loading it. Every growth of fbuf goes through here (a coil_alloc block is
+ * never realloc'd). */
+static int reserve_floats(coil_parser *p, size_t need)
 {
-    const char *pos = p->lexer->pos, *end = p->lexer->end;
-    const char *close = memchr(pos, ']', (size_t)(end - pos));
-    size_t bytes = (size_t)((close ? close : end) - pos);
-    if (bytes < ((size_t)64 << 10)) return COIL_OK;
-    size_t need = p->fcount + bytes / 2 + 1;
-    if (need <= p->fcap) return COIL_OK;
-    if ((double)need * sizeof *p->fbuf > (double)p->ctx->memory_limit) return COIL_OK;
-    float *block = coil_alloc(need, sizeof *block);
-    if (!block) return out_of_memory(p);
+    if (need <= p->fcap) return 1;
+    const size_t huge = ((size_t)2 << 20) / sizeof *p->fbuf, small = huge / 32;
+    if (need <= small) return COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, need, 0) == COIL_OK;
+    size_t cap = p->fcap < huge ? huge : p->fcap;
+    while (cap < need) {
+        if (cap > SIZE_MAX / 2 / sizeof *p->fbuf) return 0;
+        cap *= 2;
+    }
+    float *block = coil_alloc(cap, sizeof *block);
+    if (!block) return 0;
     if (p->fcount) memcpy(block, p->fbuf, p->fcount * sizeof *block);
     free(p->fbuf);
     p->fbuf = block;
-    p->fcap = need;
-    return COIL_OK;
+    p->fcap = cap;
+    return 1;
 }
 
 static int fits_int(double v) { return v >= INT_MIN && v <= INT_MAX && v == floor(v); }
@@ -109,14 +110,11 @@ static coil_status read_array(coil_parser *p, const char *request, int want_ints
     int strings = -1; /* unknown until the first value */
     size_t start = want_ints ? p->icount : p->fcount;
     size_t sstart = p->scount;
-    if (!want_ints) {
-        coil_status st = reserve_array_floats(p);
-        if (st != COIL_OK) return st;
-    }
     for (;;) {
         /* Runs of numbers go straight into fbuf; what the fast path does not
          * take (the first string, ']', an error) is read as a token. */
         if (!want_ints && strings != 1) {
+            if (!reserve_floats(p, p->fcount + 64)) return out_of_memory(p);
             size_t got = coil_lexer_read_floats(p->lexer, p->fbuf + p->fcount, p->fcap - p->fcount);
             if (got) strings = 0;
             p->fcount += got;
@@ -136,7 +134,7 @@ static coil_status read_array(coil_parser *p, const char *request, int want_ints
                     return out_of_memory(p);
                 p->ibuf[p->icount++] = (int)p->tok.number;
             } else {
-                if (p->fcount == p->fcap && COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK)
+                if (!reserve_floats(p, p->fcount + 1))
                     return out_of_memory(p);
                 p->fbuf[p->fcount++] = (float)p->tok.number;
             }
@@ -318,7 +316,7 @@ static coil_status read_args(coil_parser *p, coil_request *req)
                 p->ibuf[p->icount++] = (int)t->number;
                 a->kind = COIL_ARG_INTS;
             } else {
-                if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
+                if (!reserve_floats(p, p->fcount + 1)) return out_of_memory(p);
                 a->first = p->fcount;
                 p->fbuf[p->fcount++] = (float)t->number;
                 a->kind = COIL_ARG_NUMBERS;
@@ -359,7 +357,7 @@ static coil_status read_args(coil_parser *p, coil_request *req)
             } else if (t->kind == COIL_TOKEN_NUMBER) {
                 a->first = p->fcount;
                 while (p->tok.kind == COIL_TOKEN_NUMBER && count < 16) {
-                    if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
+                    if (!reserve_floats(p, p->fcount + 1)) return out_of_memory(p);
                     p->fbuf[p->fcount++] = (float)p->tok.number;
                     count++;
                     coil_status st = advance(p);
@@ -414,7 +412,7 @@ static coil_status coerce_tokens(coil_parser *p, size_t first, int count, size_t
             p->fcount = start;
             return COIL_OK;
         }
-        if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
+        if (!reserve_floats(p, p->fcount + 1)) return out_of_memory(p);
         p->fbuf[p->fcount++] = (float)x;
     }
     *out = start;
@@ -450,7 +448,7 @@ static coil_status read_params(coil_parser *p, coil_request *req)
         const char *pname = p->sbuf + name_off;
         switch (p->tok.kind) {
         case COIL_TOKEN_NUMBER:
-            if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
+            if (!reserve_floats(p, p->fcount + 1)) return out_of_memory(p);
             first = p->fcount;
             p->fbuf[p->fcount++] = (float)p->tok.number;
             count = 1;

@@ -93,6 +93,11 @@ coil_status coil_source_read(coil_parser *p, const char *path, const char *shown
      * of the file then has room, and the buffer is not doubled (a copy of
      * the whole file) only to learn that nothing is left. */
     size_t cap = (size_t)sb.st_size + 2, len = 0;
+    /* A big file's text in whole 2 MiB blocks, which coil_alloc backs by
+     * huge pages: the read then faults in one page per 2 MiB, not 512 (the
+     * text lives only while its file is parsed). */
+    const size_t huge = (size_t)2 << 20;
+    if (cap >= huge / 2 && cap <= SIZE_MAX - huge) cap = (cap + huge - 1) / huge * huge;
     char *text = coil_alloc(cap, 1);
     if (!text) {
         close(fd);

@@ -108,7 +108,14 @@ void *coil_arena_alloc(coil_arena *arena, size_t count, size_t size)
     coil_arena_block *b = arena->head;
     if (!b || b->size - b->used < bytes) {
         size_t cap = bytes > ARENA_BLOCK_SIZE / 4 ? bytes : ARENA_BLOCK_SIZE;
-        b = malloc(sizeof *b + cap);
+        /* A block of 1.5 MiB or more is rounded up to whole huge pages when
+         * that wastes at most a quarter: a big Curves' points cost one page
+         * fault per 2 MiB, not 512. */
+        size_t whole = (sizeof *b + cap + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
+        if (cap >= HUGE_FROM / 4 * 3 && cap <= SIZE_MAX - 2 * HUGE_FROM && whole - cap <= cap / 4)
+            b = alloc_huge(whole);
+        else
+            b = malloc(sizeof *b + cap);
         if (!b) return NULL;
         b->size = cap;
         b->used = 0;
