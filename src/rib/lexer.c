@@ -66,19 +66,25 @@ static coil_token_kind fail(coil_lexer *lx, coil_token *tok, coil_status status,
     return COIL_TOKEN_ERROR;
 }
 
-static int is_space(unsigned char c)
-{
-    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
-}
+/* Byte classes, looked up once per byte in the inner loops. */
+enum { CLASS_SPACE = 1, CLASS_DELIMITER = 2 };
+
+#define SPACE_CLASS (CLASS_SPACE | CLASS_DELIMITER)
+static const unsigned char byte_class[256] = {
+    ['\t'] = SPACE_CLASS, ['\n'] = SPACE_CLASS, ['\v'] = SPACE_CLASS, ['\f'] = SPACE_CLASS,
+    ['\r'] = SPACE_CLASS, [' '] = SPACE_CLASS,
+    ['['] = CLASS_DELIMITER, [']'] = CLASS_DELIMITER, ['"'] = CLASS_DELIMITER, ['#'] = CLASS_DELIMITER,
+};
+#undef SPACE_CLASS
+
+static int is_space(unsigned char c) { return byte_class[c] & CLASS_SPACE; }
 
 static int is_alpha(unsigned char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 static int is_digit(unsigned char c) { return c >= '0' && c <= '9'; }
 
-/* Characters that may follow a number or a name directly. */
-static int is_delimiter(unsigned char c)
-{
-    return is_space(c) || c == '[' || c == ']' || c == '"' || c == '#';
-}
+/* Characters that may follow a number or a name directly: whitespace,
+ * brackets, a string's quote, a comment's '#'. */
+static int is_delimiter(unsigned char c) { return byte_class[c] & CLASS_DELIMITER; }
 
 /* Exact powers of ten representable in a double. */
 static const double exact_pow10[] = {
