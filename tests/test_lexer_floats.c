@@ -304,6 +304,30 @@ static size_t read_all(const char *text, size_t length, int threads, float *out,
     return n + coil_lexer_read_floats(lx, out + n, room - n);
 }
 
+/* Reads text serially and on 1 to 5 threads: the same floats, the lexer
+ * left at the same place. Returns how many numbers were read. */
+static size_t expect_same_on_threads(const char *text, size_t length)
+{
+    size_t room = length / 2 + 1024;
+    float *want = malloc(room * sizeof *want), *got = malloc(room * sizeof *got);
+    assert_non_null(want);
+    assert_non_null(got);
+    coil_lexer serial, threaded;
+    size_t n = read_all(text, length, 0, want, room, &serial);
+    for (int threads = 1; threads <= 5; threads++) {
+        assert_int_equal(read_all(text, length, threads, got, room, &threaded), n);
+        assert_memory_equal(got, want, n * sizeof *got);
+        assert_ptr_equal(threaded.pos, serial.pos);
+        assert_int_equal(threaded.line, serial.line);
+        assert_ptr_equal(threaded.line_start, serial.line_start);
+        coil_lexer_free(&threaded);
+    }
+    coil_lexer_free(&serial);
+    free(want);
+    free(got);
+    return n;
+}
+
 static void test_threads_same_as_serial(void **state)
 {
     (void)state;
@@ -311,24 +335,7 @@ static void test_threads_same_as_serial(void **state)
         size_t length;
         int count = 2000 + below(10000);
         char *text = array_text(count, round % 3 == 0 ? 0 : 1 + below(count), &length);
-        size_t room = length / 2 + 1024;
-        float *want = malloc(room * sizeof *want), *got = malloc(room * sizeof *got);
-        assert_non_null(want);
-        assert_non_null(got);
-        coil_lexer serial, threaded;
-        size_t n = read_all(text, length, 0, want, room, &serial);
-        for (int threads = 1; threads <= 5; threads++) {
-            size_t m = read_all(text, length, threads, got, room, &threaded);
-            assert_int_equal(m, n);
-            assert_memory_equal(got, want, n * sizeof *got);
-            assert_ptr_equal(threaded.pos, serial.pos);
-            assert_int_equal(threaded.line, serial.line);
-            assert_ptr_equal(threaded.line_start, serial.line_start);
-            coil_lexer_free(&threaded);
-        }
-        coil_lexer_free(&serial);
-        free(want);
-        free(got);
+        (void)expect_same_on_threads(text, length);
         free(text);
     }
 }
@@ -348,23 +355,7 @@ static void test_threads_cut_in_comment(void **state)
         n += (size_t)snprintf(text + n, cap - n, "%s", kind == 0 ? "\n" : "\" ");
         for (int i = 0; i < 100; i++) n += (size_t)snprintf(text + n, cap - n, "-%d.25\n", i);
         n += (size_t)snprintf(text + n, cap - n, "]");
-        size_t room = n / 2 + 1024;
-        float *want = malloc(room * sizeof *want), *got = malloc(room * sizeof *got);
-        assert_non_null(want);
-        assert_non_null(got);
-        coil_lexer serial, threaded;
-        size_t count = read_all(text, n, 0, want, room, &serial);
-        assert_int_equal(count, kind == 0 ? 200 : 100);
-        for (int threads = 1; threads <= 5; threads++) {
-            assert_int_equal(read_all(text, n, threads, got, room, &threaded), count);
-            assert_memory_equal(got, want, count * sizeof *got);
-            assert_ptr_equal(threaded.pos, serial.pos);
-            assert_int_equal(threaded.line, serial.line);
-            coil_lexer_free(&threaded);
-        }
-        coil_lexer_free(&serial);
-        free(want);
-        free(got);
+        assert_int_equal(expect_same_on_threads(text, n), kind == 0 ? 200 : 100);
         free(text);
     }
 }

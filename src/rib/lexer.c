@@ -358,19 +358,15 @@ static coil_token_kind lex_string(coil_lexer *lx, coil_token *tok)
     return COIL_TOKEN_STRING;
 }
 
-coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
+/* Skips whitespace and comments from p, counting lines; returns the next
+ * token's start. Inline: the array fast path keeps the line in registers. */
+static inline const char *skip_space(const char *p, const char *end, int *line, const char **line_start)
 {
-    const char *p = lx->pos, *end = lx->end;
-    if (lx->error_status != COIL_OK) {
-        tok->kind = COIL_TOKEN_ERROR;
-        return COIL_TOKEN_ERROR;
-    }
-    /* Whitespace and comments. */
     for (;;) {
         while (p < end && is_space((unsigned char)*p)) {
             if (*p == '\n') {
-                lx->line++;
-                lx->line_start = p + 1;
+                ++*line;
+                *line_start = p + 1;
             }
             p++;
         }
@@ -379,8 +375,18 @@ coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
             p = nl ? nl : end;
             continue;
         }
-        break;
+        return p;
     }
+}
+
+coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
+{
+    const char *p = lx->pos, *end = lx->end;
+    if (lx->error_status != COIL_OK) {
+        tok->kind = COIL_TOKEN_ERROR;
+        return COIL_TOKEN_ERROR;
+    }
+    p = skip_space(p, end, &lx->line, &lx->line_start);
     lx->pos = p;
     tok->line = lx->line;
     tok->col = (int)(p - lx->line_start) + 1;
@@ -434,22 +440,7 @@ size_t coil_lexer_read_floats(coil_lexer *lx, float *out, size_t max)
     int line = lx->line;
     size_t n = 0;
     while (n < max) {
-        /* Whitespace and comments, as coil_lexer_next skips them. */
-        for (;;) {
-            while (p < end && is_space((unsigned char)*p)) {
-                if (*p == '\n') {
-                    line++;
-                    line_start = p + 1;
-                }
-                p++;
-            }
-            if (p < end && *p == '#') {
-                const char *nl = memchr(p, '\n', (size_t)(end - p));
-                p = nl ? nl : end;
-                continue;
-            }
-            break;
-        }
+        p = skip_space(p, end, &line, &line_start);
         if (p >= end) break;
         unsigned char c = (unsigned char)*p;
         if (!(is_digit(c) || c == '.' || c == '-' || c == '+')) break;
