@@ -1,7 +1,7 @@
 /* The lexer's number conversion against the one it replaced (kept here as
- * the reference, digit by digit), and the array fast path
+ * the reference, digit by digit), the array fast path
  * (coil_lexer_read_floats) against token-by-token lexing: the same values,
- * the same errors, the same positions. */
+ * the same errors, the same positions; and a big array through the parser. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -15,7 +15,6 @@
 #include <string.h>
 
 #include "coil/coil.h"
-#include "rib/array_threads.h"
 #include "rib/lexer.h"
 #include "scene/scene.h"
 
@@ -265,109 +264,16 @@ static void test_fast_path_stops(void **state)
     coil_lexer_free(&lx);
 }
 
-/* ---- on threads ---------------------------------------------------------- */
+/* ---- through the parser ------------------------------------------------- */
 
-/* A long array's text: numbers, now and then a comment, a string or a bad
- * number (from `odd` on, 0: none), then ']'. */
-static char *array_text(int count, int odd, size_t *length)
-{
-    size_t cap = (size_t)count * 40 + 64, n = 0;
-    char *text = malloc(cap);
-    assert_non_null(text);
-    for (int i = 0; i < count; i++) {
-        char num[128];
-        make_number(num, sizeof num);
-        double v;
-        if (ref_number(num, &v) != REF_OK) snprintf(num, sizeof num, "%d", i);
-        if (odd && i >= odd && below(odd) == 0) {
-            static const char *const odds[] = {"# a comment 1 2 3\n", "\"s\"", "1.2.3", "nan", "1e99"};
-            snprintf(num, sizeof num, "%s", odds[below(5)]);
-        }
-        n += (size_t)snprintf(text + n, cap - n, "%s%s", num, below(9) == 0 ? "\n" : below(5) == 0 ? "\t " : " ");
-    }
-    n += (size_t)snprintf(text + n, cap - n, "] \"after\"");
-    *length = n;
-    return text;
-}
-
-/* Reads text as the parser does: a threaded read (threads > 0), then the
- * serial reader, to the first token that is not a number. */
-static size_t read_all(const char *text, size_t length, int threads, float *out, size_t room, coil_lexer *lx)
-{
-    coil_lexer_init(lx, text, length);
-    size_t n = 0;
-    if (threads > 0) {
-        size_t need = coil_array_threads_room(lx, 0);
-        assert_true(need <= room);
-        n = coil_array_threads_read(lx, out, need, threads);
-    }
-    return n + coil_lexer_read_floats(lx, out + n, room - n);
-}
-
-/* Reads text serially and on 1 to 5 threads: the same floats, the lexer
- * left at the same place. Returns how many numbers were read. */
-static size_t expect_same_on_threads(const char *text, size_t length)
-{
-    size_t room = length / 2 + 1024;
-    float *want = malloc(room * sizeof *want), *got = malloc(room * sizeof *got);
-    assert_non_null(want);
-    assert_non_null(got);
-    coil_lexer serial, threaded;
-    size_t n = read_all(text, length, 0, want, room, &serial);
-    for (int threads = 1; threads <= 5; threads++) {
-        assert_int_equal(read_all(text, length, threads, got, room, &threaded), n);
-        assert_memory_equal(got, want, n * sizeof *got);
-        assert_ptr_equal(threaded.pos, serial.pos);
-        assert_int_equal(threaded.line, serial.line);
-        assert_ptr_equal(threaded.line_start, serial.line_start);
-        coil_lexer_free(&threaded);
-    }
-    coil_lexer_free(&serial);
-    free(want);
-    free(got);
-    return n;
-}
-
-static void test_threads_same_as_serial(void **state)
-{
-    (void)state;
-    for (int round = 0; round < 12; round++) {
-        size_t length;
-        int count = 2000 + below(10000);
-        char *text = array_text(count, round % 3 == 0 ? 0 : 1 + below(count), &length);
-        (void)expect_same_on_threads(text, length);
-        free(text);
-    }
-}
-
-/* A comment (of numbers) and a string that most cuts fall inside. */
-static void test_threads_cut_in_comment(void **state)
-{
-    (void)state;
-    static const char *const long_parts[] = {"# ", "\""};
-    for (int kind = 0; kind < 2; kind++) {
-        size_t cap = 64 << 10, n = 0;
-        char *text = malloc(cap);
-        assert_non_null(text);
-        for (int i = 0; i < 100; i++) n += (size_t)snprintf(text + n, cap - n, "%d.5 ", i);
-        n += (size_t)snprintf(text + n, cap - n, "%s", long_parts[kind]);
-        for (int i = 0; i < 5000; i++) n += (size_t)snprintf(text + n, cap - n, "%d ", i);
-        n += (size_t)snprintf(text + n, cap - n, "%s", kind == 0 ? "\n" : "\" ");
-        for (int i = 0; i < 100; i++) n += (size_t)snprintf(text + n, cap - n, "-%d.25\n", i);
-        n += (size_t)snprintf(text + n, cap - n, "]");
-        assert_int_equal(expect_same_on_threads(text, n), kind == 0 ? 200 : 100);
-        free(text);
-    }
-}
-
-/* A Curves whose "P" is big enough to be read on threads: the points the
- * scene holds are the same on 1 and 2 threads, and an error after the
- * array is still reported at its place. */
-static coil_scene *load_curves(const char *text, int threads, coil_status want)
+/* A Curves whose "P" has more numbers than the parser's first big block
+ * holds (2 MiB of floats), so that its float buffer grows into blocks
+ * twice: the scene holds the points as the reference converts them, and an
+ * error after the array is still reported at its place. */
+static coil_scene *load_curves(const char *text, coil_status want)
 {
     coil_context *ctx = coil_context_new();
     assert_non_null(ctx);
-    coil_context_set_threads(ctx, threads);
     coil_scene *scene = NULL;
     coil_status st = coil_scene_load_string(ctx, text, "big", NULL, &scene);
     if (st != want) fprintf(stderr, "%s\n", coil_context_error(ctx));
@@ -377,40 +283,43 @@ static coil_scene *load_curves(const char *text, int threads, coil_status want)
     return scene;
 }
 
-static void test_threads_load_same_scene(void **state)
+static void test_big_array_loads(void **state)
 {
     (void)state;
-    const int curves = 4000, verts = 20;
-    size_t cap = (size_t)curves * verts * 3 * 24 + 1024, n = 0;
+    const int curves = 3000, verts = 60, numbers = curves * verts * 3;
+    size_t cap = (size_t)numbers * 24 + (size_t)curves * 4 + 1024, n = 0;
     char *text = malloc(cap);
+    float *want = malloc((size_t)numbers * sizeof *want);
     assert_non_null(text);
+    assert_non_null(want);
     n += (size_t)snprintf(text + n, cap - n, "WorldBegin\nCurves \"linear\" [");
     for (int i = 0; i < curves; i++) n += (size_t)snprintf(text + n, cap - n, " %d", verts);
     n += (size_t)snprintf(text + n, cap - n, "] \"nonperiodic\" \"P\" [");
-    for (int i = 0; i < curves * verts * 3; i++) {
+    for (int i = 0; i < numbers; i++) {
         char num[128];
         make_number(num, sizeof num);
         double v;
-        if (ref_number(num, &v) != REF_OK) snprintf(num, sizeof num, "%d", i % 1000);
+        if (ref_number(num, &v) != REF_OK || fabs(v) > 1e6) v = i % 1000, snprintf(num, sizeof num, "%d", i % 1000);
+        want[i] = (float)v;
         n += (size_t)snprintf(text + n, cap - n, "%s%s", num, i % 30 == 29 ? "\n" : " ");
     }
-    assert_true(n > ((size_t)1 << 20)); /* over the threaded size */
+    assert_true(numbers > (2 << 20) / 4); /* past the first big block */
     snprintf(text + n, cap - n, "] \"constantwidth\" 0.01\nWorldEnd\n");
-    coil_scene *one = load_curves(text, 1, COIL_OK), *two = load_curves(text, 2, COIL_OK);
-    assert_int_equal(one->nprims, 1);
-    assert_int_equal(two->nprims, 1);
-    const coil_curves *a = one->prims[0].u.curves, *b = two->prims[0].u.curves;
-    assert_int_equal(a->total_verts, curves * verts);
-    assert_int_equal(b->total_verts, curves * verts);
-    assert_memory_equal(a->P, b->P, (size_t)a->total_verts * sizeof *a->P);
-    coil_scene_free(one);
-    coil_scene_free(two);
+    coil_scene *scene = load_curves(text, COIL_OK);
+    assert_int_equal(scene->nprims, 1);
+    const coil_curves *c = scene->prims[0].u.curves;
+    assert_int_equal(c->total_verts, curves * verts);
+    for (int i = 0; i < curves * verts; i++) {
+        /* the camera is the world here: points pass through unchanged (but -0 becomes 0) */
+        assert_true(c->P[i].x == want[3 * i] && c->P[i].y == want[3 * i + 1] && c->P[i].z == want[3 * i + 2]);
+    }
+    coil_scene_free(scene);
     /* a bad number opening the array's third line (the file's fourth) */
     char *bad = strstr(strchr(strstr(text, "\"P\" ["), '\n') + 1, "\n") + 1;
     memset(bad, ' ', strcspn(bad, " \n"));
     memcpy(bad, "4x", 2);
-    assert_null(load_curves(text, 2, COIL_ERROR_INPUT));
-    assert_null(load_curves(text, 1, COIL_ERROR_INPUT));
+    assert_null(load_curves(text, COIL_ERROR_INPUT));
+    free(want);
     free(text);
 }
 
@@ -420,9 +329,7 @@ int main(void)
         cmocka_unit_test(test_same_as_reference),
         cmocka_unit_test(test_fast_path_same_as_tokens),
         cmocka_unit_test(test_fast_path_stops),
-        cmocka_unit_test(test_threads_same_as_serial),
-        cmocka_unit_test(test_threads_cut_in_comment),
-        cmocka_unit_test(test_threads_load_same_scene),
+        cmocka_unit_test(test_big_array_loads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,7 +2,6 @@
 # handlers by family (rib/handlers.h).
 coil_sources += files(
   'lexer.c',
-  'array_threads.c',
   'parser.c',
   'decls.c',
   'source.c',

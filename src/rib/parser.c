@@ -9,8 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hair/parallel.h"
-#include "rib/array_threads.h"
 #include "rib/diag.h"
 #include "rib/handlers.h"
 #include "rib/req_cond.h"
@@ -101,25 +99,6 @@ static int reserve_floats(coil_parser *p, size_t need)
     return 1;
 }
 
-/* Arrays of at least this much text are converted on the context's threads. */
-#define THREADED_ARRAY_BYTES ((size_t)1 << 20)
-
-/* The numbers that open a big array, converted on the context's threads
- * (rib/array_threads.c: the same floats for any thread count); *got of
- * them were added to fbuf, the rest of the array is read as any other. */
-static coil_status read_array_on_threads(coil_parser *p, size_t *got)
-{
-    *got = 0;
-    int threads = coil_hair_thread_count(coil_context_threads(p->ctx));
-    if (threads < 2) return COIL_OK;
-    size_t room = coil_array_threads_room(p->lexer, THREADED_ARRAY_BYTES);
-    if (room == 0 || (double)(p->fcount + room) * sizeof *p->fbuf > (double)p->ctx->memory_limit) return COIL_OK;
-    if (!reserve_floats(p, p->fcount + room)) return out_of_memory(p);
-    *got = coil_array_threads_read(p->lexer, p->fbuf + p->fcount, room, threads);
-    p->fcount += *got;
-    return COIL_OK;
-}
-
 static int fits_int(double v) { return v >= INT_MIN && v <= INT_MAX && v == floor(v); }
 
 /* Reads a bracketed array (p->tok is '['). Numbers go to fbuf (or ibuf when
@@ -131,12 +110,6 @@ static coil_status read_array(coil_parser *p, const char *request, int want_ints
     int strings = -1; /* unknown until the first value */
     size_t start = want_ints ? p->icount : p->fcount;
     size_t sstart = p->scount;
-    if (!want_ints) {
-        size_t got = 0;
-        coil_status st = read_array_on_threads(p, &got);
-        if (st != COIL_OK) return st;
-        if (got) strings = 0;
-    }
     for (;;) {
         /* Runs of numbers go straight into fbuf; what the fast path does not
          * take (the first string, ']', an error) is read as a token. */
