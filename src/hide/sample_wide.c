@@ -105,29 +105,56 @@ WIDE static inline void triangle_lanes(quad_lanes *q, int t, corner_lanes a, cor
     _mm512_storeu_si512(q->v[t][2], c1.v);
 }
 
-/* One corner of the lanes' micropolygons: vertex v + offset of each. */
-WIDE static inline corner_lanes load_corner(const coil_grid *g, __m512i v, int offset, __mmask16 lanes)
+/* Every other float from p: p[0], p[2] .. p[30], reading only p[0 ..
+ * avail - 1] (zeros past them). */
+WIDE static inline __m512 every_other(const float *p, int avail)
+{
+    const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+    __mmask16 m0 = (__mmask16)(avail >= 16 ? 0xFFFF : avail > 0 ? (1u << avail) - 1 : 0);
+    __mmask16 m1 = (__mmask16)(avail >= 32 ? 0xFFFF : avail > 16 ? (1u << (avail - 16)) - 1 : 0);
+    return _mm512_permutex2var_ps(_mm512_maskz_loadu_ps(m0, p), even, _mm512_maskz_loadu_ps(m1, p + 16));
+}
+
+/* Corner `offset` (0, 1, row, row + 1) of the micropolygons whose first
+ * vertices are v: gathered (any grid), read in a row (lanes along a grid
+ * row: v runs on by 1) or as every other vertex (grids one micropolygon
+ * across, as hair is: v runs on by 2). */
+enum lane_layout { LANES_GATHERED, LANES_IN_A_ROW, LANES_ONE_ACROSS };
+
+WIDE static inline corner_lanes load_corner(const coil_grid *g, enum lane_layout layout, __m512i v, int first,
+                                            int offset, __mmask16 lanes)
 {
     corner_lanes r;
     r.v = _mm512_add_epi32(v, _mm512_set1_epi32(offset));
-    r.x = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rx, 4);
-    r.y = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->ry, 4);
-    r.z = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rz, 4);
+    if (layout == LANES_IN_A_ROW) {
+        r.x = _mm512_maskz_loadu_ps(lanes, g->rx + first + offset);
+        r.y = _mm512_maskz_loadu_ps(lanes, g->ry + first + offset);
+        r.z = _mm512_maskz_loadu_ps(lanes, g->rz + first + offset);
+    } else if (layout == LANES_ONE_ACROSS) {
+        int avail = g->count - first - offset;
+        r.x = every_other(g->rx + first + offset, avail);
+        r.y = every_other(g->ry + first + offset, avail);
+        r.z = every_other(g->rz + first + offset, avail);
+    } else {
+        r.x = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rx, 4);
+        r.y = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->ry, 4);
+        r.z = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, r.v, g->rz, 4);
+    }
     return r;
 }
 
-/* Sets up `count` micropolygons whose first vertices are first[0 ..]
- * (grids of hair are one micropolygon across: lanes run along the grid,
- * not a row); returns the lanes whose bound reaches the buffer's region
- * (NaN corners never do). */
-WIDE static __mmask16 setup_lanes(quad_lanes *q, const coil_sample_buffer *b, const coil_grid *g, const int *first,
-                                  int count)
+/* Sets up `count` micropolygons whose first vertices are first[0 ..];
+ * returns the lanes whose bound reaches the buffer's region (NaN corners
+ * never do). */
+WIDE static __mmask16 setup_lanes(quad_lanes *q, const coil_sample_buffer *b, const coil_grid *g,
+                                  enum lane_layout layout, const int *first, int count)
 {
     const int row = g->nu + 1;
     const __mmask16 lanes = (__mmask16)(count >= LANES ? 0xFFFF : (1u << count) - 1);
     __m512i v = _mm512_maskz_loadu_epi32(lanes, first);
-    corner_lanes ca = load_corner(g, v, 0, lanes), cb = load_corner(g, v, 1, lanes);
-    corner_lanes cc = load_corner(g, v, row, lanes), cd = load_corner(g, v, row + 1, lanes);
+    corner_lanes ca = load_corner(g, layout, v, first[0], 0, lanes), cb = load_corner(g, layout, v, first[0], 1, lanes);
+    corner_lanes cc = load_corner(g, layout, v, first[0], row, lanes);
+    corner_lanes cd = load_corner(g, layout, v, first[0], row + 1, lanes);
     /* coil_minf and coil_maxf are MINPS and MAXPS, NaN and signed zeros alike */
     __m512 minx = _mm512_min_ps(_mm512_min_ps(ca.x, cb.x), _mm512_min_ps(cc.x, cd.x));
     __m512 maxx = _mm512_max_ps(_mm512_max_ps(ca.x, cb.x), _mm512_max_ps(cc.x, cd.x));
@@ -202,7 +229,11 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
      * masked load of what a masked store just wrote waits for the store */
     __m512 zl = _mm512_loadu_ps(zlimit + s);
     __mmask16 m = _mm512_mask_cmp_ps_mask(live, zmin, zl, _CMP_LT_OQ);
-    if (!m) return; /* hidden behind what the samples already have */
+    /* An opaque micropolygon's chunk runs through without a branch (every
+     * store is masked): whether its samples are hidden is hard to predict
+     * and known only once their depths arrive from memory, and without the
+     * branch the next chunks' loads go ahead meanwhile. */
+    if (!opaque && !m) return; /* hidden behind what the samples already have */
     __m512 x = _mm512_sub_ps(_mm512_loadu_ps(b->sx + s), ox);
     __m512 y = _mm512_sub_ps(_mm512_loadu_ps(b->sy + s), oy);
     __m512 e0[3], e1[3];
@@ -225,12 +256,10 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
                      pick(in0, q->z[0][2][l], q->z[1][2][l]));
     __mmask16 ok = covered & _mm512_cmp_ps_mask(z, _mm512_set1_ps(b->near_clip), _CMP_NLT_UQ) &
                    _mm512_cmp_ps_mask(z, _mm512_set1_ps(b->far_clip), _CMP_NGT_UQ) & _mm512_cmp_ps_mask(z, zl, _CMP_LT_OQ);
-    if (!ok) return;
     if (opaque) {
-        /* store_sample's opaque surface: nearer than zopaque (zcull, which
-         * z passed, is never farther), then zopaque and zcull are z */
-        __m512 zo = _mm512_loadu_ps(b->zopaque + s);
-        ok = _mm512_mask_cmp_ps_mask(ok, z, zo, _CMP_LT_OQ);
+        /* store_sample's opaque surface: nearer than zopaque, as zcull,
+         * which z passed, is never farther (it starts as zopaque does and
+         * only ever comes nearer); then zopaque and zcull are z */
         __m512 r, gg, bl;
         if (smooth) {
             r = smooth_channel(g, q, l, in0, 0, w0, w1, w2);
@@ -243,7 +272,7 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
         }
         /* the depths are read back by the next micropolygons: whole
          * stores, which a whole load can take straight from the store */
-        _mm512_storeu_ps(b->zopaque + s, _mm512_mask_blend_ps(ok, zo, z));
+        _mm512_mask_storeu_ps(b->zopaque + s, ok, z);
         _mm512_storeu_ps(b->zcull + s, _mm512_mask_blend_ps(ok, zl, z));
         _mm512_mask_storeu_ps(b->rr + s, ok, r);
         _mm512_mask_storeu_ps(b->rg + s, ok, gg);
@@ -251,6 +280,7 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
         b->hits += (uint64_t)__builtin_popcount((unsigned)ok);
         return;
     }
+    if (!ok) return;
     /* Transparent or mixed: each stored as the portable sampler stores it,
      * from the same edge values. */
     float ab[LANES], bc[LANES], ca[LANES];
@@ -322,14 +352,18 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
 WIDE uint64_t coil_samples_add_grid_wide(coil_sample_buffer *b, const coil_grid *g, int smooth, int cull_back)
 {
     const int row = g->nu + 1;
+    /* Lanes run along a row where rows are long, along the grid where it
+     * is one micropolygon across, and are gathered otherwise. */
+    const enum lane_layout layout = g->nu >= 8 ? LANES_IN_A_ROW : g->nu == 1 ? LANES_ONE_ACROSS : LANES_GATHERED;
     uint64_t reached = 0;
     quad_lanes q;
     int first[LANES], count = 0;
     for (int j = 0; j < g->nv; j++)
         for (int i = 0; i < g->nu; i++) {
             first[count++] = j * row + i;
-            if (count < LANES && !(j == g->nv - 1 && i == g->nu - 1)) continue;
-            unsigned reach = setup_lanes(&q, b, g, first, count);
+            int row_ends = layout == LANES_IN_A_ROW && i == g->nu - 1;
+            if (count < LANES && !row_ends && !(j == g->nv - 1 && i == g->nu - 1)) continue;
+            unsigned reach = setup_lanes(&q, b, g, layout, first, count);
             count = 0;
             for (; reach; reach &= reach - 1) {
                 int l = __builtin_ctz(reach), a = first[l];
