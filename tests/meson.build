@@ -27,6 +27,7 @@ tests += ['dice_mesh'] # mesh faces diced row by row, edge size estimates, raste
 tests += ['render_threads'] # images and PNG files the same for any thread count; PNG samples are Quantize (docs/performance.md)
 tests += ['filter_gather'] # the pixel filter's fast gather equals a plain one (docs/performance.md)
 tests += ['sample_wide'] # the 16-lane sampler stores what the portable one does (docs/performance.md)
+tests += ['filter_wide'] # the 16-lane pixel filter gives the portable one's pixels to the bit (docs/performance.md)
 tests += ['lexer_floats'] # the loader's number fast path equals the conversion it replaced (docs/performance.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',

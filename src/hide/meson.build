@@ -1,1 +1,1 @@
-coil_sources += files('hider.c', 'sample_wide.c', 'resolve.c', 'sample_filter.c', 'hiders.c', 'blend.c', 'occlusion.c')
+coil_sources += files('hider.c', 'sample_wide.c', 'resolve.c', 'sample_filter.c', 'filter_wide.c', 'hiders.c', 'blend.c', 'occlusion.c')

@@ -6,8 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hide/filter_wide.h"
+#include "hide/hider_internal.h"
 #include "util/array.h"
 
+#define TESTNOINLINE
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -29,7 +32,7 @@ static float depth_in_order(const coil_sample_buffer *b, int s0)
  * minima side by side, not one chain of dependent compares: the minimum of
  * a set is the same whatever the order, but for the sign of a zero, so a
  * zero is looked up in order. */
-static inline float pixel_depth(const coil_sample_buffer *b, int s0)
+TESTNOINLINE static inline float pixel_depth(const coil_sample_buffer *b, int s0)
 {
     if (b->zsecond) return depth_in_order(b, s0);
     const float *zs = b->zopaque + s0;
@@ -91,23 +94,24 @@ static inline __m128 cells4(const float *pos, __m128 origin, __m128 fres, __m128
 /* Four samples' weights towards `groups` groups of four neighbours from
  * the interleaved table (sub_wx4): one load a sample gives four offsets, a
  * transpose turns them into four offsets' runs of samples. out: the first
- * sample's weight towards offset 0; a run is `spp` floats on. */
-static inline void weights4(float *out, int spp, const float *table4, int res, int groups, __m128 cell)
+ * sample's weight towards offset 0; the next offset's run is `step`
+ * floats on. */
+static inline void weights4(float *out, size_t step, const float *table4, int res, int groups, __m128 cell)
 {
     /* byte offsets of the cells' entries: 16 bytes a cell */
     int c[4];
     _mm_storeu_si128((__m128i *)(void *)c, _mm_slli_epi32(_mm_cvttps_epi32(cell), 4));
     const char *t = (const char *)table4;
-    for (int g = 0; g < groups; g++, t += (size_t)res * 4 * sizeof(float), out += 4 * spp) {
+    for (int g = 0; g < groups; g++, t += (size_t)res * 4 * sizeof(float), out += 4 * step) {
         __m128 r0 = _mm_loadu_ps((const float *)(const void *)(t + c[0]));
         __m128 r1 = _mm_loadu_ps((const float *)(const void *)(t + c[1]));
         __m128 r2 = _mm_loadu_ps((const float *)(const void *)(t + c[2]));
         __m128 r3 = _mm_loadu_ps((const float *)(const void *)(t + c[3]));
         _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
         _mm_storeu_ps(out, r0);
-        _mm_storeu_ps(out + spp, r1);
-        _mm_storeu_ps(out + 2 * spp, r2);
-        _mm_storeu_ps(out + 3 * spp, r3);
+        _mm_storeu_ps(out + step, r1);
+        _mm_storeu_ps(out + 2 * step, r2);
+        _mm_storeu_ps(out + 3 * step, r3);
     }
 }
 #endif
@@ -141,12 +145,16 @@ static void stratum_spans(const coil_sample_buffer *b, int res, cell_span *span)
 /* The weights of the source row py: wx, wy its first pixel's. Returns 0 if
  * check is given and a sample is outside it. gx, gy: the groups of four
  * offsets across and down (row_weights passes them as constants for the
- * common radius). */
-static inline int row_weights_groups(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx,
-                                     float *wy, const cell_span *check, int check_x, int check_y, int gx, int gy)
+ * common radius). Laid out [pixel][offset][sample], or with wide (the
+ * 16-lane gather's, filter_wide.h) [offset][group of 4 samples][pixel][4]. */
+TESTNOINLINE static inline int row_weights_groups(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx,
+                                     float *wy, const cell_span *check, int check_x, int check_y, int gx, int gy,
+                                     int wide)
 {
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
-    const size_t wxs = weights_per_pixel(kx, spp), wys = weights_per_pixel(ky, spp);
+    /* from one pixel to the next, one group of samples, one offset */
+    const size_t wxs = wide ? 4 : weights_per_pixel(kx, spp), wys = wide ? 4 : weights_per_pixel(ky, spp);
+    const size_t group = wide ? (size_t)b->pw * 4 : 4, offset = wide ? (size_t)(spp / 4) * group : (size_t)spp;
     const float fres = (float)res, top = (float)(res - 1);
     const float *sx = b->sx + (size_t)(py - b->py0) * (size_t)b->pw * (size_t)spp, *sy = b->sy + (sx - b->sx);
     const float *tx = f->sub_wx, *ty = f->sub_wy;
@@ -168,8 +176,8 @@ static inline int row_weights_groups(const coil_sample_buffer *b, const coil_fil
             if (check_y)
                 outside = _mm_or_ps(outside, _mm_or_ps(_mm_cmplt_ps(cy, _mm_loadu_ps(check->ylo + k)),
                                                        _mm_cmpge_ps(cy, _mm_loadu_ps(check->yhi + k))));
-            weights4(wx + k, spp, tx4, res, gx, cx);
-            weights4(wy + k, spp, ty4, res, gy, cy);
+            weights4(wx + (size_t)(k / 4) * group, offset, tx4, res, gx, cx);
+            weights4(wy + (size_t)(k / 4) * group, offset, ty4, res, gy, cy);
         }
 #endif
         for (; k < spp; k++) {
@@ -178,8 +186,9 @@ static inline int row_weights_groups(const coil_sample_buffer *b, const coil_fil
                 (check_y && !(fy >= check->ylo[k] && fy < check->yhi[k])))
                 inside = 0;
             int cx = (int)fx, cy = (int)fy;
-            for (int d = 0; d < kx; d++) wx[d * spp + k] = tx[d * res + cx];
-            for (int d = 0; d < ky; d++) wy[d * spp + k] = ty[d * res + cy];
+            size_t at = (size_t)(k / 4) * group + (size_t)(k % 4);
+            for (int d = 0; d < kx; d++) wx[(size_t)d * offset + at] = tx[d * res + cx];
+            for (int d = 0; d < ky; d++) wy[(size_t)d * offset + at] = ty[d * res + cy];
         }
     }
 #if defined(__SSE2__)
@@ -191,17 +200,22 @@ static inline int row_weights_groups(const coil_sample_buffer *b, const coil_fil
 }
 
 static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx, float *wy,
-                       const cell_span *check)
+                       const cell_span *check, int wide)
 {
     int gx = (2 * f->radius_x + 4) / 4, gy = (2 * f->radius_y + 4) / 4;
     int cx = check && check->check_x, cy = check && check->check_y;
     /* radius 0 or 1: one group each way; the checks the plan needs */
-    if (gx == 1 && gy == 1) {
-        if (cx && cy) return row_weights_groups(b, f, py, wx, wy, check, 1, 1, 1, 1);
-        if (cy) return row_weights_groups(b, f, py, wx, wy, check, 0, 1, 1, 1);
-        if (!cx) return row_weights_groups(b, f, py, wx, wy, check, 0, 0, 1, 1);
+    if (gx == 1 && gy == 1 && !wide) {
+        if (cx && cy) return row_weights_groups(b, f, py, wx, wy, check, 1, 1, 1, 1, 0);
+        if (cy) return row_weights_groups(b, f, py, wx, wy, check, 0, 1, 1, 1, 0);
+        if (!cx) return row_weights_groups(b, f, py, wx, wy, check, 0, 0, 1, 1, 0);
     }
-    return row_weights_groups(b, f, py, wx, wy, check, cx, cy, gx, gy);
+    if (gx == 1 && gy == 1 && wide) {
+        if (cx && cy) return row_weights_groups(b, f, py, wx, wy, check, 1, 1, 1, 1, 1);
+        if (cy) return row_weights_groups(b, f, py, wx, wy, check, 0, 1, 1, 1, 1);
+        if (!cx) return row_weights_groups(b, f, py, wx, wy, check, 0, 0, 1, 1, 1);
+    }
+    return row_weights_groups(b, f, py, wx, wy, check, cx, cy, gx, gy, wide);
 }
 
 /* Accumulated filter sums of one output pixel. */
@@ -444,6 +458,125 @@ static void store_pixel(const filter_sum *f, float *out)
 
 #define USED_COLUMNS 4096
 
+/* used[c] for each column c of the region, the output row y's: any used
+ * pixel among the kx by ky around (rows y - ry .. y + ry). */
+static void used_columns(const coil_sample_buffer *b, int rx, int ry, int y, unsigned char *used)
+{
+    const int kx = 2 * rx + 1, ky = 2 * ry + 1;
+    const unsigned char *u = b->pixel_used + (size_t)(y - ry - b->py0) * (size_t)b->pw;
+    memcpy(used, u, (size_t)b->pw);
+    for (int row = 1; row < ky; row++)
+        for (int c = 0; c < b->pw; c++) used[c] |= u[(size_t)row * (size_t)b->pw + (size_t)c];
+    /* then at column c: any in the columns c - rx .. c + rx */
+    for (int c = 0; c + kx <= b->pw; c++)
+        for (int col = 1; col < kx; col++) used[c] |= used[c + col];
+    memmove(used + rx, used, (size_t)(b->pw - 2 * rx));
+}
+
+#ifdef COIL_FILTER_WIDE
+/* Floats read past a colour plane or weight ring by the last output
+ * pixels of a row (filter_wide.h: up to 3 pixels of 4). */
+#define WIDE_PAD 16
+
+/* The 16-lane gather's scratch in fwx past the ring: four colour planes. */
+static size_t wide_plane(const coil_sample_buffer *b)
+{
+    return (size_t)b->pw * (size_t)b->ph * (size_t)b->spp + WIDE_PAD;
+}
+
+/* Whether the region is filtered 16 lanes at a time (filter_wide.c): on
+ * processors with AVX-512 (b->wide, as the sampler), with a plan and
+ * whole groups of four samples; reserves its scratch. */
+static int wide_filter(coil_sample_buffer *b, int planned, int ky, size_t ring_x, size_t ring_y)
+{
+    return b->wide && planned && b->spp % 4 == 0 && b->pw <= USED_COLUMNS &&
+           COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, (size_t)ky * ring_x + WIDE_PAD + 4 * wide_plane(b), 0) ==
+               COIL_OK &&
+           COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, (size_t)ky * ring_y + WIDE_PAD, 0) == COIL_OK;
+}
+
+/* The resolved colours as the 16-lane gather reads them: four planes
+ * `plane` floats apart, each row [group of 4 samples][pixel][4]. */
+TESTNOINLINE static void regroup_colours(const coil_sample_buffer *b, float *planes, size_t plane)
+{
+    const int groups = b->spp / 4, pw = b->pw;
+    const float *src[4] = {b->rr, b->rg, b->rb, b->ra};
+    for (int ch = 0; ch < 4; ch++) {
+        float *dst = planes + (size_t)ch * plane;
+        for (int row = 0; row < b->ph; row++)
+            for (int p = 0; p < pw; p++) {
+                const float *s = src[ch] + ((size_t)row * (size_t)pw + (size_t)p) * (size_t)b->spp;
+                for (int g = 0; g < groups; g++)
+                    memcpy(dst + (((size_t)row * (size_t)groups + (size_t)g) * (size_t)pw + (size_t)p) * 4, s + 4 * g,
+                           4 * sizeof(float));
+            }
+        memset(dst + plane - WIDE_PAD, 0, WIDE_PAD * sizeof(float));
+    }
+}
+
+/* coil_samples_filter 16 lanes at a time: the colours regrouped as
+ * filter_wide.h lays them out, the weights made in its layout, and each
+ * output row's taps those of the plan, which is the portable gather's. */
+static void filter_wide(coil_sample_buffer *b, const coil_filter_table *filter, gather_plan *plan, cell_span *span,
+                        int x0, int y0, int w, int h, float *rgba, float *z, int stride)
+{
+    const int rx = filter->radius_x, ry = filter->radius_y, spp = b->spp, kx = 2 * rx + 1, ky = 2 * ry + 1;
+    const int groups = spp / 4, pw = b->pw;
+    const size_t ring_x = (size_t)pw * weights_per_pixel(kx, spp), ring_y = (size_t)pw * weights_per_pixel(ky, spp);
+    const size_t plane = wide_plane(b);
+    float *planes = b->fwx + (size_t)ky * ring_x + WIDE_PAD;
+    memset(b->fwx + (size_t)ky * ring_x, 0, WIDE_PAD * sizeof(float));
+    memset(b->fwy + (size_t)ky * ring_y, 0, WIDE_PAD * sizeof(float));
+    regroup_colours(b, planes, plane);
+    int planned = 1, taps_c[PLAN_TAPS], taps_wx[PLAN_TAPS], taps_wy[PLAN_TAPS];
+    int next_row = y0 - ry;
+    unsigned char used[USED_COLUMNS];
+    const size_t first = (size_t)(x0 - rx - b->px0) * 4; /* the first output pixel's first source pixel */
+    for (int y = y0; y < y0 + h; y++) {
+        used_columns(b, rx, ry, y, used);
+        for (; next_row <= y + ry; next_row++) {
+            size_t slot = (size_t)((next_row - b->py0) % ky);
+            if (!row_weights(b, filter, next_row, b->fwx + slot * ring_x, b->fwy + slot * ring_y,
+                             planned ? span : NULL, 1) &&
+                planned) {
+                /* a sample outside its stratum: every term from now on,
+                 * which is the portable unplanned gather's order */
+                unsigned char every[PLAN_TAPS];
+                memset(every, 1, sizeof every);
+                plan_taps(plan, b, kx, ky, every, every);
+                planned = 0;
+            }
+        }
+        for (int n = 0; n < plan->nvec; n++) {
+            int row = plan->row[n], col = plan->taps[n].c / spp, g = plan->taps[n].c % spp / 4;
+            int slot = (y - ry + row - b->py0) % ky, ox = kx - 1 - col, oy = ky - 1 - row;
+            taps_c[n] = ((row * groups + g) * pw + col) * 4;
+            taps_wx[n] = (int)((size_t)slot * ring_x) + ((ox * groups + g) * pw + col) * 4;
+            taps_wy[n] = (int)((size_t)slot * ring_y) + ((oy * groups + g) * pw + col) * 4;
+        }
+        const size_t c0 = (size_t)(y - ry - b->py0) * (size_t)groups * (size_t)pw * 4 + first;
+        coil_filter_wide_row r = {planes + c0,
+                                  planes + plane + c0,
+                                  planes + 2 * plane + c0,
+                                  planes + 3 * plane + c0,
+                                  b->fwx + first,
+                                  b->fwy + first,
+                                  taps_c,
+                                  taps_wx,
+                                  taps_wy,
+                                  plan->nvec,
+                                  used + (x0 - b->px0),
+                                  w,
+                                  rgba + (size_t)(y - y0) * (size_t)stride * 4};
+        coil_filter_wide_gather_row(&r);
+        if (z)
+            for (int x = x0; x < x0 + w; x++)
+                z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] =
+                    pixel_depth(b, ((y - b->py0) * pw + (x - b->px0)) * spp);
+    }
+}
+#endif
+
 void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
                          int x0, int y0, int w, int h, float *rgba, float *z, int stride)
 {
@@ -457,29 +590,26 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
     gather_plan plan;
     cell_span span;
     int planned = separable && plan_gather(b, filter, &span, &plan);
+#ifdef COIL_FILTER_WIDE
+    if (separable && wide_filter(b, planned, ky, ring_x, ring_y)) {
+        filter_wide(b, filter, &plan, &span, x0, y0, w, h, rgba, z, stride);
+        return;
+    }
+#endif
     int next_row = y0 - ry; /* the next source row whose weights are made */
     /* per column of the region: any used pixel among the kx by ky around
      * (in the rows y - ry .. y + ry) */
     unsigned char used_column[USED_COLUMNS];
     int columns_used = b->pw <= USED_COLUMNS;
     for (int y = y0; y < y0 + h; y++) {
-        if (columns_used) {
-            const unsigned char *u = b->pixel_used + (size_t)(y - ry - b->py0) * (size_t)b->pw;
-            memcpy(used_column, u, (size_t)b->pw);
-            for (int row = 1; row < ky; row++)
-                for (int c = 0; c < b->pw; c++) used_column[c] |= u[(size_t)row * (size_t)b->pw + (size_t)c];
-            /* then at column c: any in the columns c - rx .. c + rx */
-            for (int c = 0; c + kx <= b->pw; c++)
-                for (int col = 1; col < kx; col++) used_column[c] |= used_column[c + col];
-            memmove(used_column + rx, used_column, (size_t)(b->pw - 2 * rx));
-        }
+        if (columns_used) used_columns(b, rx, ry, y, used_column);
         /* the rows y - ry .. y + ry: their weights in the ring */
         const float *wxr[MAX_KERNEL], *wyr[MAX_KERNEL];
         if (separable) {
             for (; next_row <= y + ry; next_row++) {
                 size_t slot = (size_t)((next_row - b->py0) % ky);
                 if (!row_weights(b, filter, next_row, b->fwx + slot * ring_x, b->fwy + slot * ring_y,
-                                 planned ? &span : NULL))
+                                 planned ? &span : NULL, 0))
                     planned = 0;
             }
             for (int row = 0; row < ky; row++) {
