@@ -24,6 +24,34 @@ typedef struct coil_filter_wide_row {
     float *rgba;               /* 4 floats an output pixel */
 } coil_filter_wide_row;
 
+/* A colour plane regrouped: from [row][pixel][sample] (src) to each
+ * row's [group of 4 samples][pixel][4] (dst), pw x ph pixels of spp
+ * samples, spp a multiple of 4. */
+void coil_filter_wide_regroup(const float *src, float *dst, int pw, int ph, int spp);
+
+/* The nearest depth of each of n pixels of 16 samples (from z), a NaN
+ * passed over, as pixel_depth (sample_filter.c) gives it but for the sign
+ * of a zero: a 0 is to be looked up in order. */
+void coil_filter_wide_depth(const float *z, int n, float *out);
+
+/* One source row's weights in the gather's layout: what the portable
+ * row_weights (sample_filter.c) looks up, 16 samples at a time (four
+ * pixels' same four samples) from tables of 64 cells an offset. */
+typedef struct coil_filter_wide_weights {
+    const float *sx, *sy; /* the row's sample positions, [pixel][sample] */
+    int pw, spp, px0, py; /* pixels in the row, samples a pixel, the row's first pixel */
+    const float *tx, *ty; /* coil_filter_table's sub_wx, sub_wy */
+    int kx, ky;           /* offsets across and down */
+    float *wx, *wy;       /* the ring row */
+    /* With check_x (check_y): each sample k's cells across (down) from
+     * xlo[k] to below xhi[k] (ylo, yhi). */
+    const float *xlo, *xhi, *ylo, *yhi;
+    int check_x, check_y;
+} coil_filter_wide_weights;
+
+/* Returns 0 if a checked sample lies outside its cells, else 1. */
+int coil_filter_wide_row_weights(const coil_filter_wide_weights *a);
+
 /* The row's pixels as the portable gather and store_pixel give them:
  * each lane's terms in order, the lanes summed 0 + 1 + 2 + 3, then divided
  * by the summed weight (0 where it is 0); 0 where no source pixel is used.

@@ -10,7 +10,6 @@
 #include "hide/hider_internal.h"
 #include "util/array.h"
 
-#define TESTNOINLINE
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -32,7 +31,7 @@ static float depth_in_order(const coil_sample_buffer *b, int s0)
  * minima side by side, not one chain of dependent compares: the minimum of
  * a set is the same whatever the order, but for the sign of a zero, so a
  * zero is looked up in order. */
-TESTNOINLINE static inline float pixel_depth(const coil_sample_buffer *b, int s0)
+static inline float pixel_depth(const coil_sample_buffer *b, int s0)
 {
     if (b->zsecond) return depth_in_order(b, s0);
     const float *zs = b->zopaque + s0;
@@ -147,7 +146,7 @@ static void stratum_spans(const coil_sample_buffer *b, int res, cell_span *span)
  * offsets across and down (row_weights passes them as constants for the
  * common radius). Laid out [pixel][offset][sample], or with wide (the
  * 16-lane gather's, filter_wide.h) [offset][group of 4 samples][pixel][4]. */
-TESTNOINLINE static inline int row_weights_groups(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx,
+static inline int row_weights_groups(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx,
                                      float *wy, const cell_span *check, int check_x, int check_y, int gx, int gy,
                                      int wide)
 {
@@ -474,60 +473,59 @@ static void used_columns(const coil_sample_buffer *b, int rx, int ry, int y, uns
 }
 
 #ifdef COIL_FILTER_WIDE
-/* Floats read past a colour plane or weight ring by the last output
- * pixels of a row (filter_wide.h: up to 3 pixels of 4). */
+/* Floats read past a ring by the last output pixels of a row
+ * (filter_wide.h: up to 3 pixels of 4). */
 #define WIDE_PAD 16
 
-/* The 16-lane gather's scratch in fwx past the ring: four colour planes. */
-static size_t wide_plane(const coil_sample_buffer *b)
+/* The 16-lane gather's rings, as the portable one's a ring of the 2 ry + 1
+ * source rows an output row reads, each row made just before the first
+ * output row that needs it: the weights (a row's kx offsets across in fwx,
+ * ky down in fwy), then in fwx the four colours, regrouped. */
+typedef struct wide_rings {
+    size_t slot_x, slot_y, slot_c; /* floats a ring row */
+    float *wx, *wy, *c[4];
+} wide_rings;
+
+static size_t wide_rings_at(const coil_sample_buffer *b, int kx, int ky, wide_rings *r)
 {
-    return (size_t)b->pw * (size_t)b->ph * (size_t)b->spp + WIDE_PAD;
+    r->slot_x = (size_t)kx * (size_t)b->spp * (size_t)b->pw;
+    r->slot_y = (size_t)ky * (size_t)b->spp * (size_t)b->pw;
+    r->slot_c = (size_t)b->spp * (size_t)b->pw;
+    r->wx = b->fwx;
+    r->wy = b->fwy;
+    size_t ring_c = (size_t)ky * r->slot_c + WIDE_PAD;
+    for (int ch = 0; ch < 4; ch++) r->c[ch] = b->fwx + (size_t)ky * r->slot_x + WIDE_PAD + (size_t)ch * ring_c;
+    return (size_t)ky * r->slot_x + WIDE_PAD + 4 * ring_c; /* floats in fwx */
 }
 
 /* Whether the region is filtered 16 lanes at a time (filter_wide.c): on
- * processors with AVX-512 (b->wide, as the sampler), with a plan and
- * whole groups of four samples; reserves its scratch. */
-static int wide_filter(coil_sample_buffer *b, int planned, int ky, size_t ring_x, size_t ring_y)
+ * processors with AVX-512 (b->wide, as the sampler), with a plan, whole
+ * groups of four samples and 64 cells a pixel; reserves the rings, their
+ * padding zeroed. */
+static int wide_filter(coil_sample_buffer *b, const coil_filter_table *filter, int planned, wide_rings *r)
 {
-    return b->wide && planned && b->spp % 4 == 0 && b->pw <= USED_COLUMNS &&
-           COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, (size_t)ky * ring_x + WIDE_PAD + 4 * wide_plane(b), 0) ==
-               COIL_OK &&
-           COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, (size_t)ky * ring_y + WIDE_PAD, 0) == COIL_OK;
+    const int kx = 2 * filter->radius_x + 1, ky = 2 * filter->radius_y + 1;
+    if (!(b->wide && planned && b->spp % 4 == 0 && b->pw <= USED_COLUMNS && filter->resolution == 64)) return 0;
+    size_t nx = wide_rings_at(b, kx, ky, r), ny = (size_t)ky * r->slot_y + WIDE_PAD;
+    if (COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, nx, 0) != COIL_OK ||
+        COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, ny, 0) != COIL_OK)
+        return 0;
+    wide_rings_at(b, kx, ky, r); /* where the arrays are now */
+    memset(r->wx + (size_t)ky * r->slot_x, 0, WIDE_PAD * sizeof(float));
+    memset(r->wy + (size_t)ky * r->slot_y, 0, WIDE_PAD * sizeof(float));
+    for (int ch = 0; ch < 4; ch++) memset(r->c[ch] + (size_t)ky * r->slot_c, 0, WIDE_PAD * sizeof(float));
+    return 1;
 }
 
-/* The resolved colours as the 16-lane gather reads them: four planes
- * `plane` floats apart, each row [group of 4 samples][pixel][4]. */
-TESTNOINLINE static void regroup_colours(const coil_sample_buffer *b, float *planes, size_t plane)
-{
-    const int groups = b->spp / 4, pw = b->pw;
-    const float *src[4] = {b->rr, b->rg, b->rb, b->ra};
-    for (int ch = 0; ch < 4; ch++) {
-        float *dst = planes + (size_t)ch * plane;
-        for (int row = 0; row < b->ph; row++)
-            for (int p = 0; p < pw; p++) {
-                const float *s = src[ch] + ((size_t)row * (size_t)pw + (size_t)p) * (size_t)b->spp;
-                for (int g = 0; g < groups; g++)
-                    memcpy(dst + (((size_t)row * (size_t)groups + (size_t)g) * (size_t)pw + (size_t)p) * 4, s + 4 * g,
-                           4 * sizeof(float));
-            }
-        memset(dst + plane - WIDE_PAD, 0, WIDE_PAD * sizeof(float));
-    }
-}
-
-/* coil_samples_filter 16 lanes at a time: the colours regrouped as
- * filter_wide.h lays them out, the weights made in its layout, and each
- * output row's taps those of the plan, which is the portable gather's. */
+/* coil_samples_filter 16 lanes at a time: the weights and colours in
+ * filter_wide.h's layouts, and each output row's taps those of the plan,
+ * which is the portable gather's. */
 static void filter_wide(coil_sample_buffer *b, const coil_filter_table *filter, gather_plan *plan, cell_span *span,
-                        int x0, int y0, int w, int h, float *rgba, float *z, int stride)
+                        const wide_rings *rings, int x0, int y0, int w, int h, float *rgba, float *z, int stride)
 {
     const int rx = filter->radius_x, ry = filter->radius_y, spp = b->spp, kx = 2 * rx + 1, ky = 2 * ry + 1;
     const int groups = spp / 4, pw = b->pw;
-    const size_t ring_x = (size_t)pw * weights_per_pixel(kx, spp), ring_y = (size_t)pw * weights_per_pixel(ky, spp);
-    const size_t plane = wide_plane(b);
-    float *planes = b->fwx + (size_t)ky * ring_x + WIDE_PAD;
-    memset(b->fwx + (size_t)ky * ring_x, 0, WIDE_PAD * sizeof(float));
-    memset(b->fwy + (size_t)ky * ring_y, 0, WIDE_PAD * sizeof(float));
-    regroup_colours(b, planes, plane);
+    const float *colours[4] = {b->rr, b->rg, b->rb, b->ra};
     int planned = 1, taps_c[PLAN_TAPS], taps_wx[PLAN_TAPS], taps_wy[PLAN_TAPS];
     int next_row = y0 - ry;
     unsigned char used[USED_COLUMNS];
@@ -536,9 +534,15 @@ static void filter_wide(coil_sample_buffer *b, const coil_filter_table *filter, 
         used_columns(b, rx, ry, y, used);
         for (; next_row <= y + ry; next_row++) {
             size_t slot = (size_t)((next_row - b->py0) % ky);
-            if (!row_weights(b, filter, next_row, b->fwx + slot * ring_x, b->fwy + slot * ring_y,
-                             planned ? span : NULL, 1) &&
-                planned) {
+            size_t first_sample = (size_t)(next_row - b->py0) * (size_t)pw * (size_t)spp;
+            for (int ch = 0; ch < 4; ch++)
+                coil_filter_wide_regroup(colours[ch] + first_sample, rings->c[ch] + slot * rings->slot_c, pw, 1, spp);
+            coil_filter_wide_weights wr = {b->sx + first_sample, b->sy + first_sample, pw, spp, b->px0, next_row,
+                                           filter->sub_wx, filter->sub_wy, kx, ky,
+                                           rings->wx + slot * rings->slot_x, rings->wy + slot * rings->slot_y,
+                                           span->xlo, span->xhi, span->ylo, span->yhi,
+                                           planned && span->check_x, planned && span->check_y};
+            if (!coil_filter_wide_row_weights(&wr) && planned) {
                 /* a sample outside its stratum: every term from now on,
                  * which is the portable unplanned gather's order */
                 unsigned char every[PLAN_TAPS];
@@ -550,17 +554,16 @@ static void filter_wide(coil_sample_buffer *b, const coil_filter_table *filter, 
         for (int n = 0; n < plan->nvec; n++) {
             int row = plan->row[n], col = plan->taps[n].c / spp, g = plan->taps[n].c % spp / 4;
             int slot = (y - ry + row - b->py0) % ky, ox = kx - 1 - col, oy = ky - 1 - row;
-            taps_c[n] = ((row * groups + g) * pw + col) * 4;
-            taps_wx[n] = (int)((size_t)slot * ring_x) + ((ox * groups + g) * pw + col) * 4;
-            taps_wy[n] = (int)((size_t)slot * ring_y) + ((oy * groups + g) * pw + col) * 4;
+            taps_c[n] = (int)((size_t)slot * rings->slot_c) + (g * pw + col) * 4;
+            taps_wx[n] = (int)((size_t)slot * rings->slot_x) + ((ox * groups + g) * pw + col) * 4;
+            taps_wy[n] = (int)((size_t)slot * rings->slot_y) + ((oy * groups + g) * pw + col) * 4;
         }
-        const size_t c0 = (size_t)(y - ry - b->py0) * (size_t)groups * (size_t)pw * 4 + first;
-        coil_filter_wide_row r = {planes + c0,
-                                  planes + plane + c0,
-                                  planes + 2 * plane + c0,
-                                  planes + 3 * plane + c0,
-                                  b->fwx + first,
-                                  b->fwy + first,
+        coil_filter_wide_row r = {rings->c[0] + first,
+                                  rings->c[1] + first,
+                                  rings->c[2] + first,
+                                  rings->c[3] + first,
+                                  rings->wx + first,
+                                  rings->wy + first,
                                   taps_c,
                                   taps_wx,
                                   taps_wy,
@@ -569,10 +572,15 @@ static void filter_wide(coil_sample_buffer *b, const coil_filter_table *filter, 
                                   w,
                                   rgba + (size_t)(y - y0) * (size_t)stride * 4};
         coil_filter_wide_gather_row(&r);
-        if (z)
-            for (int x = x0; x < x0 + w; x++)
-                z[(size_t)(y - y0) * (size_t)stride + (size_t)(x - x0)] =
-                    pixel_depth(b, ((y - b->py0) * pw + (x - b->px0)) * spp);
+        if (!z) continue;
+        float *zrow = z + (size_t)(y - y0) * (size_t)stride;
+        const int s0 = ((y - b->py0) * pw + (x0 - b->px0)) * spp;
+        if (spp == 16 && !b->zsecond) {
+            coil_filter_wide_depth(b->zopaque + s0, w, zrow);
+            for (int i = 0; i < w; i++)
+                if (zrow[i] == 0.0f) zrow[i] = depth_in_order(b, s0 + i * spp);
+        } else
+            for (int i = 0; i < w; i++) zrow[i] = pixel_depth(b, s0 + i * spp);
     }
 }
 #endif
@@ -591,8 +599,9 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
     cell_span span;
     int planned = separable && plan_gather(b, filter, &span, &plan);
 #ifdef COIL_FILTER_WIDE
-    if (separable && wide_filter(b, planned, ky, ring_x, ring_y)) {
-        filter_wide(b, filter, &plan, &span, x0, y0, w, h, rgba, z, stride);
+    wide_rings rings;
+    if (separable && wide_filter(b, filter, planned, &rings)) {
+        filter_wide(b, filter, &plan, &span, &rings, x0, y0, w, h, rgba, z, stride);
         return;
     }
 #endif
