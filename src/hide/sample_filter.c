@@ -2,6 +2,7 @@
  * and the depth each pixel and shadow-map texel gets from its samples. */
 #include "hide/hider.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -93,24 +94,23 @@ static inline __m128 cells4(const float *pos, __m128 origin, __m128 fres, __m128
 /* Four samples' weights towards `groups` groups of four neighbours from
  * the interleaved table (sub_wx4): one load a sample gives four offsets, a
  * transpose turns them into four offsets' runs of samples. out: the first
- * sample's weight towards offset 0; the next offset's run is `step`
- * floats on. */
-static inline void weights4(float *out, size_t step, const float *table4, int res, int groups, __m128 cell)
+ * sample's weight towards offset 0; a run is `spp` floats on. */
+static inline void weights4(float *out, int spp, const float *table4, int res, int groups, __m128 cell)
 {
     /* byte offsets of the cells' entries: 16 bytes a cell */
     int c[4];
     _mm_storeu_si128((__m128i *)(void *)c, _mm_slli_epi32(_mm_cvttps_epi32(cell), 4));
     const char *t = (const char *)table4;
-    for (int g = 0; g < groups; g++, t += (size_t)res * 4 * sizeof(float), out += 4 * step) {
+    for (int g = 0; g < groups; g++, t += (size_t)res * 4 * sizeof(float), out += 4 * spp) {
         __m128 r0 = _mm_loadu_ps((const float *)(const void *)(t + c[0]));
         __m128 r1 = _mm_loadu_ps((const float *)(const void *)(t + c[1]));
         __m128 r2 = _mm_loadu_ps((const float *)(const void *)(t + c[2]));
         __m128 r3 = _mm_loadu_ps((const float *)(const void *)(t + c[3]));
         _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
         _mm_storeu_ps(out, r0);
-        _mm_storeu_ps(out + step, r1);
-        _mm_storeu_ps(out + 2 * step, r2);
-        _mm_storeu_ps(out + 3 * step, r3);
+        _mm_storeu_ps(out + spp, r1);
+        _mm_storeu_ps(out + 2 * spp, r2);
+        _mm_storeu_ps(out + 3 * spp, r3);
     }
 }
 #endif
@@ -144,16 +144,12 @@ static void stratum_spans(const coil_sample_buffer *b, int res, cell_span *span)
 /* The weights of the source row py: wx, wy its first pixel's. Returns 0 if
  * check is given and a sample is outside it. gx, gy: the groups of four
  * offsets across and down (row_weights passes them as constants for the
- * common radius). Laid out [pixel][offset][sample], or with wide (the
- * 16-lane gather's, filter_wide.h) [offset][group of 4 samples][pixel][4]. */
+ * common radius). */
 static inline int row_weights_groups(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx,
-                                     float *wy, const cell_span *check, int check_x, int check_y, int gx, int gy,
-                                     int wide)
+                                     float *wy, const cell_span *check, int check_x, int check_y, int gx, int gy)
 {
     const int kx = 2 * f->radius_x + 1, ky = 2 * f->radius_y + 1, spp = b->spp, res = f->resolution;
-    /* from one pixel to the next, one group of samples, one offset */
-    const size_t wxs = wide ? 4 : weights_per_pixel(kx, spp), wys = wide ? 4 : weights_per_pixel(ky, spp);
-    const size_t group = wide ? (size_t)b->pw * 4 : 4, offset = wide ? (size_t)(spp / 4) * group : (size_t)spp;
+    const size_t wxs = weights_per_pixel(kx, spp), wys = weights_per_pixel(ky, spp);
     const float fres = (float)res, top = (float)(res - 1);
     const float *sx = b->sx + (size_t)(py - b->py0) * (size_t)b->pw * (size_t)spp, *sy = b->sy + (sx - b->sx);
     const float *tx = f->sub_wx, *ty = f->sub_wy;
@@ -175,8 +171,8 @@ static inline int row_weights_groups(const coil_sample_buffer *b, const coil_fil
             if (check_y)
                 outside = _mm_or_ps(outside, _mm_or_ps(_mm_cmplt_ps(cy, _mm_loadu_ps(check->ylo + k)),
                                                        _mm_cmpge_ps(cy, _mm_loadu_ps(check->yhi + k))));
-            weights4(wx + (size_t)(k / 4) * group, offset, tx4, res, gx, cx);
-            weights4(wy + (size_t)(k / 4) * group, offset, ty4, res, gy, cy);
+            weights4(wx + k, spp, tx4, res, gx, cx);
+            weights4(wy + k, spp, ty4, res, gy, cy);
         }
 #endif
         for (; k < spp; k++) {
@@ -185,9 +181,8 @@ static inline int row_weights_groups(const coil_sample_buffer *b, const coil_fil
                 (check_y && !(fy >= check->ylo[k] && fy < check->yhi[k])))
                 inside = 0;
             int cx = (int)fx, cy = (int)fy;
-            size_t at = (size_t)(k / 4) * group + (size_t)(k % 4);
-            for (int d = 0; d < kx; d++) wx[(size_t)d * offset + at] = tx[d * res + cx];
-            for (int d = 0; d < ky; d++) wy[(size_t)d * offset + at] = ty[d * res + cy];
+            for (int d = 0; d < kx; d++) wx[d * spp + k] = tx[d * res + cx];
+            for (int d = 0; d < ky; d++) wy[d * spp + k] = ty[d * res + cy];
         }
     }
 #if defined(__SSE2__)
@@ -199,22 +194,17 @@ static inline int row_weights_groups(const coil_sample_buffer *b, const coil_fil
 }
 
 static int row_weights(const coil_sample_buffer *b, const coil_filter_table *f, int py, float *wx, float *wy,
-                       const cell_span *check, int wide)
+                       const cell_span *check)
 {
     int gx = (2 * f->radius_x + 4) / 4, gy = (2 * f->radius_y + 4) / 4;
     int cx = check && check->check_x, cy = check && check->check_y;
     /* radius 0 or 1: one group each way; the checks the plan needs */
-    if (gx == 1 && gy == 1 && !wide) {
-        if (cx && cy) return row_weights_groups(b, f, py, wx, wy, check, 1, 1, 1, 1, 0);
-        if (cy) return row_weights_groups(b, f, py, wx, wy, check, 0, 1, 1, 1, 0);
-        if (!cx) return row_weights_groups(b, f, py, wx, wy, check, 0, 0, 1, 1, 0);
+    if (gx == 1 && gy == 1) {
+        if (cx && cy) return row_weights_groups(b, f, py, wx, wy, check, 1, 1, 1, 1);
+        if (cy) return row_weights_groups(b, f, py, wx, wy, check, 0, 1, 1, 1);
+        if (!cx) return row_weights_groups(b, f, py, wx, wy, check, 0, 0, 1, 1);
     }
-    if (gx == 1 && gy == 1 && wide) {
-        if (cx && cy) return row_weights_groups(b, f, py, wx, wy, check, 1, 1, 1, 1, 1);
-        if (cy) return row_weights_groups(b, f, py, wx, wy, check, 0, 1, 1, 1, 1);
-        if (!cx) return row_weights_groups(b, f, py, wx, wy, check, 0, 0, 1, 1, 1);
-    }
-    return row_weights_groups(b, f, py, wx, wy, check, cx, cy, gx, gy, wide);
+    return row_weights_groups(b, f, py, wx, wy, check, cx, cy, gx, gy);
 }
 
 /* Accumulated filter sums of one output pixel. */
@@ -507,7 +497,8 @@ static int wide_filter(coil_sample_buffer *b, const coil_filter_table *filter, i
     const int kx = 2 * filter->radius_x + 1, ky = 2 * filter->radius_y + 1;
     if (!(b->wide && planned && b->spp % 4 == 0 && b->pw <= USED_COLUMNS && filter->resolution == 64)) return 0;
     size_t nx = wide_rings_at(b, kx, ky, r), ny = (size_t)ky * r->slot_y + WIDE_PAD;
-    if (COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, nx, 0) != COIL_OK ||
+    /* the taps' places in the rings are ints */
+    if (nx > INT_MAX || ny > INT_MAX || COIL_ARRAY_RESERVE(b->fwx, &b->fwx_cap, nx, 0) != COIL_OK ||
         COIL_ARRAY_RESERVE(b->fwy, &b->fwy_cap, ny, 0) != COIL_OK)
         return 0;
     wide_rings_at(b, kx, ky, r); /* where the arrays are now */
@@ -618,7 +609,7 @@ void coil_samples_filter(coil_sample_buffer *b, const coil_filter_table *filter,
             for (; next_row <= y + ry; next_row++) {
                 size_t slot = (size_t)((next_row - b->py0) % ky);
                 if (!row_weights(b, filter, next_row, b->fwx + slot * ring_x, b->fwy + slot * ring_y,
-                                 planned ? &span : NULL, 0))
+                                 planned ? &span : NULL))
                     planned = 0;
             }
             for (int row = 0; row < ky; row++) {
