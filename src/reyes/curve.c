@@ -77,8 +77,6 @@ static void load_geometry(const coil_patch *p, int k, segment *sg)
     sg->width1 = c->width ? c->width[i1] : c->constant_width;
 }
 
-static coil_vec3 seg_tangent(const segment *sg, float t);
-
 /* Unit direction of segment k of a linear curve (wrapping if periodic). */
 static coil_vec3 segment_direction(const coil_curves *c, int curve, int k)
 {
@@ -124,14 +122,6 @@ static void joint_tangents(const joint_directions *j, segment *sg)
     sg->t1 = v3_scale(v3_normalize(v3_add(j->d, j->next)), len);
 }
 
-/* dP/dt for shading and ribbon orientation: the polynomial's derivative,
- * or for linear curves the blend of the joint tangents. */
-static coil_vec3 shading_tangent(const coil_curves *c, const segment *sg, float t)
-{
-    if (c->cubic) return seg_tangent(sg, t);
-    return v3_lerp(sg->t0, sg->t1, t);
-}
-
 /* Shape, widths and the varying colours and normals, for dicing; dirs:
  * linear curves' joint directions at k. */
 static void load_segment(const coil_patch *p, int k, const joint_directions *dirs, segment *sg)
@@ -165,29 +155,57 @@ static coil_vec3 seg_tangent(const segment *sg, float t)
     return v3_add(v3_scale(v3_add(v3_scale(sg->coef[0], 3.0f * t), v3_scale(sg->coef[1], 2.0f)), t), sg->coef[2]);
 }
 
-/* The ribbon's half-width direction at centre point c with tangent T. */
+/* A linear segment's point: seg_point without its two zero terms (the
+ * same floats: 0 * t + 0 adds nothing for t in [0, 1]). */
+static inline coil_vec3 line_point(const segment *sg, float t)
+{
+    return v3_add(v3_scale(sg->coef[2], t), sg->coef[3]);
+}
+
 /* The direction from the eye to c. */
-static coil_vec3 view_vector(const coil_patch *p, coil_vec3 c)
+static inline coil_vec3 view_vector(const coil_patch *p, coil_vec3 c)
 {
     return p->eye_is_direction ? p->eye : v3_sub(c, p->eye);
 }
 
-static coil_vec3 ribbon_side(const coil_patch *p, const segment *sg, float v, coil_vec3 c, coil_vec3 T)
+/* A tangent along the view has no side facing the eye: any direction
+ * across it will do. Rare, so kept out of the row loops. */
+static coil_vec3 __attribute__((noinline)) side_across(coil_vec3 T)
 {
-    coil_vec3 w;
-    if (sg->has_n) {
-        w = v3_cross(v3_lerp(sg->n0, sg->n1, v), T);
-    } else {
-        w = v3_cross(T, view_vector(p, c));
-    }
+    coil_vec3 w = fabsf(T.x) < fabsf(T.y) ? v3_cross(T, v3(1, 0, 0)) : v3_cross(T, v3(0, 1, 0));
     float len = v3_length(w);
-    if (len < 1e-20f) {
-        /* Tangent along the view: any direction across will do. */
-        w = fabsf(T.x) < fabsf(T.y) ? v3_cross(T, v3(1, 0, 0)) : v3_cross(T, v3(0, 1, 0));
-        len = v3_length(w);
-        if (len < 1e-20f) return v3(1, 0, 0);
-    }
+    if (len < 1e-20f) return v3(1, 0, 0);
     return v3_scale(w, 1.0f / len);
+}
+
+/* The ribbon's unit half-width direction at local t with tangent T,
+ * across the view vector (or the curve's normal when it has one). */
+static inline coil_vec3 ribbon_side(const segment *sg, float t, coil_vec3 T, coil_vec3 view)
+{
+    coil_vec3 w = sg->has_n ? v3_cross(v3_lerp(sg->n0, sg->n1, t), T) : v3_cross(T, view);
+    float len = v3_length(w);
+    if (len < 1e-20f) return side_across(T);
+    return v3_scale(w, 1.0f / len);
+}
+
+/* One row of the ribbon: what every ribbon vertex of the row is made of. */
+typedef struct ribbon_row {
+    coil_vec3 c;     /* centre */
+    coil_vec3 T;     /* dP/dt */
+    coil_vec3 view;  /* from the eye to c */
+    coil_vec3 side;  /* unit, across the ribbon */
+    float width;
+} ribbon_row;
+
+static inline ribbon_row row_at(const coil_patch *p, int cubic, const segment *sg, float t)
+{
+    ribbon_row r;
+    r.c = cubic ? seg_point(sg, t) : line_point(sg, t);
+    r.T = cubic ? seg_tangent(sg, t) : v3_lerp(sg->t0, sg->t1, t);
+    r.view = view_vector(p, r.c);
+    r.side = ribbon_side(sg, t, r.T, r.view);
+    r.width = sg->width0 + (sg->width1 - sg->width0) * t;
+    return r;
 }
 
 /* Evaluation along the whole curve, keeping the segment last loaded. */
@@ -206,24 +224,35 @@ static void cursor_init(curve_cursor *cu, const coil_patch *p)
     cu->loaded = -1;
 }
 
+/* The segment holding curve parameter t = v * segments: floor(t) clamped to
+ * the segments, without floorf (truncation is floor for t >= 0; negatives
+ * and NaN are segment 0, as the clamp made them). */
+static inline int segment_of(float t, int segments)
+{
+    if (!(t >= 0.0f)) return 0;
+    if (t >= (float)(segments - 1)) return segments - 1;
+    return (int)t;
+}
+
+static void __attribute__((noinline)) cursor_load(curve_cursor *cu, int k)
+{
+    const coil_curves *c = cu->patch->prim->u.curves;
+    if (!c->cubic) {
+        /* rows walk the curve in order: the next segment reuses two directions */
+        cu->dirs = k == cu->loaded + 1 && cu->loaded >= 0
+                       ? directions_after(c, cu->patch->element, cu->loaded, cu->dirs)
+                       : directions_at(c, cu->patch->element, k);
+    }
+    load_segment(cu->patch, k, &cu->dirs, &cu->sg);
+    cu->loaded = k;
+}
+
 /* The segment holding curve parameter v, and v's place in it. */
-static const segment *cursor_at(curve_cursor *cu, float v, float *local)
+static inline const segment *cursor_at(curve_cursor *cu, float v, float *local)
 {
     float t = v * (float)cu->segments;
-    int k = (int)floorf(t);
-    if (k < 0) k = 0;
-    if (k > cu->segments - 1) k = cu->segments - 1;
-    if (k != cu->loaded) {
-        const coil_curves *c = cu->patch->prim->u.curves;
-        if (!c->cubic) {
-            /* rows walk the curve in order: the next segment reuses two directions */
-            cu->dirs = k == cu->loaded + 1 && cu->loaded >= 0
-                           ? directions_after(c, cu->patch->element, cu->loaded, cu->dirs)
-                           : directions_at(c, cu->patch->element, k);
-        }
-        load_segment(cu->patch, k, &cu->dirs, &cu->sg);
-        cu->loaded = k;
-    }
+    int k = segment_of(t, cu->segments);
+    if (k != cu->loaded) cursor_load(cu, k);
     *local = t - (float)k;
     return &cu->sg;
 }
@@ -232,28 +261,34 @@ void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
 {
     curve_cursor cu;
     cursor_init(&cu, p);
+    int cubic = p->prim->u.curves->cubic;
     for (int j = 0; j <= nv; j++) {
         float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv, t;
         const segment *sg = cursor_at(&cu, v, &t);
-        coil_vec3 c = seg_point(sg, t), T = shading_tangent(p->prim->u.curves, sg, t);
-        coil_vec3 side = ribbon_side(p, sg, t, c, T);
-        float w = sg->width0 + (sg->width1 - sg->width0) * t;
+        ribbon_row r = row_at(p, cubic, sg, t);
         for (int i = 0; i <= nu; i++) {
             float u = (float)i / (float)nu;
-            P[j * (nu + 1) + i] = v3_add(c, v3_scale(side, (u - 0.5f) * w));
+            P[j * (nu + 1) + i] = v3_add(r.c, v3_scale(r.side, (u - 0.5f) * r.width));
         }
     }
 }
 
 void coil_curve_centre_positions(const coil_patch *p, int nv, coil_vec3 *P)
 {
-    int segs = coil_curve_segment_count(p->prim->u.curves, p->element), loaded = -1;
+    const coil_curves *c = p->prim->u.curves;
+    int segs = coil_curve_segment_count(c, p->element), loaded = -1;
+    int n = c->nverts[p->element];
+    const coil_vec3 *V = c->P + c->first_vertex[p->element];
     segment sg;
     for (int j = 0; j <= nv; j++) {
         float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv;
         float t = v * (float)segs;
-        int k = (int)floorf(t);
-        k = k < 0 ? 0 : k > segs - 1 ? segs - 1 : k;
+        int k = segment_of(t, segs);
+        if (!c->cubic) {
+            /* a polyline's point is its two vertices' lerp (line_point's floats) */
+            P[j] = v3_lerp(V[k], V[(k + 1) % n], t - (float)k);
+            continue;
+        }
         if (k != loaded) {
             load_geometry(p, k, &sg);
             loaded = k;
@@ -298,10 +333,10 @@ static void ribbon_bound(const coil_patch *p, int k, float a0, float a1, coil_ve
     float grow = bow;
     for (int i = 0; i <= RIBBON_BOUND_STEPS; i++) {
         float t = a0 + h * (float)i;
-        coil_vec3 ctr = seg_point(&sg, t), T = shading_tangent(c, &sg, t);
-        coil_vec3 side = ribbon_side(p, &sg, t, ctr, T);
-        float half = 0.5f * fabsf(sg.width0 + (sg.width1 - sg.width0) * t);
-        coil_vec3 e0 = v3_add(ctr, v3_scale(side, half)), e1 = v3_sub(ctr, v3_scale(side, half));
+        ribbon_row row = row_at(p, c->cubic, &sg, t);
+        coil_vec3 side = row.side;
+        float half = 0.5f * fabsf(row.width);
+        coil_vec3 e0 = v3_add(row.c, v3_scale(side, half)), e1 = v3_sub(row.c, v3_scale(side, half));
         *lo = v3_min(*lo, v3_min(e0, e1));
         *hi = v3_max(*hi, v3_max(e0, e1));
         if (i > 0) grow = coil_maxf(grow, bow + half * v3_length(v3_sub(side, prev_side)));
@@ -408,33 +443,49 @@ void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
 {
     curve_cursor cu;
     cursor_init(&cu, p);
-    float dv = (p->v1 - p->v0) / (float)nv, du = 1.0f / (float)nu;
+    const int cubic = p->prim->u.curves->cubic, row = nu + 1;
+    const float dv = (p->v1 - p->v0) / (float)nv, du = 1.0f / (float)nu, segs = (float)cu.segments;
+    /* the grid's arrays are separate allocations: restrict lets the row's
+     * values stay in registers across the stores */
+    coil_vec3 *restrict P = g->P, *restrict dPdu_out = g->dPdu, *restrict dPdv_out = g->dPdv;
+    coil_vec3 *restrict N = g->N, *restrict Ng = g->Ng;
+    coil_color *restrict Cs = g->Cs, *restrict Os = g->Os;
+    float *restrict vv = g->v, *restrict tt = g->t;
+    /* Each row's centre, tangent, side and width once; its vertices are
+     * that row's centre moved along the side. */
     for (int j = 0; j <= nv; j++) {
         float v = p->v0 + dv * (float)j, t;
         /* the last row of a segment belongs to it, not to the next one */
         const segment *sg = cursor_at(&cu, j == nv ? v - 0.5f * dv : v, &t);
-        if (j == nv) t = v * (float)cu.segments - (float)cu.loaded;
-        coil_vec3 c = seg_point(sg, t), T = shading_tangent(p->prim->u.curves, sg, t);
-        coil_vec3 side = ribbon_side(p, sg, t, c, T);
-        float w = sg->width0 + (sg->width1 - sg->width0) * t;
-        coil_vec3 dPdu = v3_scale(side, w);
+        if (j == nv) t = v * segs - (float)cu.loaded;
+        ribbon_row r = row_at(p, cubic, sg, t);
+        coil_vec3 dPdu = v3_scale(r.side, r.width);
         /* dP/dv over the whole curve: the segment tangent times segments */
-        coil_vec3 dPdv = v3_scale(T, (float)cu.segments);
+        coil_vec3 dPdv = v3_scale(r.T, segs);
         coil_vec3 n = v3_cross(dPdu, dPdv);
-        if (v3_dot(n, view_vector(p, c)) > 0.0f) n = v3_neg(n); /* face the eye */
+        if (v3_dot(n, r.view) > 0.0f) n = v3_neg(n); /* face the eye */
         coil_color cs = rgb_add(rgb_scale(sg->cs0, 1.0f - t), rgb_scale(sg->cs1, t));
         coil_color os = rgb_add(rgb_scale(sg->os0, 1.0f - t), rgb_scale(sg->os1, t));
-        for (int i = 0; i <= nu; i++) {
-            int k = j * (nu + 1) + i;
+        for (int i = 0, k = j * row; i < row; i++, k++) {
             float u = du * (float)i;
-            g->P[k] = v3_add(c, v3_scale(side, (u - 0.5f) * w));
-            g->dPdu[k] = dPdu;
-            g->dPdv[k] = dPdv;
-            g->N[k] = n;
-            g->Ng[k] = n;
-            coil_grid_set_uv(g, k, u, v, du, dv);
-            g->Cs[k] = cs;
-            g->Os[k] = os;
+            P[k] = v3_add(r.c, v3_scale(r.side, (u - 0.5f) * r.width));
+            dPdu_out[k] = dPdu;
+            dPdv_out[k] = dPdv;
+            N[k] = n;
+            Ng[k] = n;
+            Cs[k] = cs;
+            Os[k] = os;
+            vv[k] = v;
+            tt[k] = v;
         }
+    }
+    /* u, s, du and dv are the same in every row */
+    float *restrict uu = g->u, *restrict ss = g->s, *restrict dus = g->du, *restrict dvs = g->dv;
+    for (int k = 0; k < row; k++) uu[k] = ss[k] = du * (float)k;
+    for (int j = 1; j <= nv; j++)
+        for (int i = 0; i < row; i++) uu[j * row + i] = ss[j * row + i] = uu[i];
+    for (int k = 0; k < row * (nv + 1); k++) {
+        dus[k] = du;
+        dvs[k] = dv;
     }
 }
