@@ -439,53 +439,145 @@ float coil_curve_split_point(const coil_patch *p)
     return (m > p->v0 && m < p->v1) ? m : mid;
 }
 
+/* Rows are diced in blocks of ROW_BLOCK, each quantity of a block's rows
+ * in an array of its own: what needs the rows' segments (centre, tangent,
+ * width, colours) is looked up row by row, and the rest (side vectors,
+ * normals: the square roots and divisions) runs as loops over the arrays,
+ * which the compiler vectorises. The same operations in the same order as
+ * one row at a time, so the same floats. */
+#define ROW_BLOCK 64
+
+typedef struct row_block {
+    float cx[ROW_BLOCK], cy[ROW_BLOCK], cz[ROW_BLOCK];  /* centre */
+    float Tx[ROW_BLOCK], Ty[ROW_BLOCK], Tz[ROW_BLOCK];  /* dP/dt */
+    float wx[ROW_BLOCK], wy[ROW_BLOCK], wz[ROW_BLOCK];  /* across the ribbon, then the unit side */
+    float ex[ROW_BLOCK], ey[ROW_BLOCK], ez[ROW_BLOCK];  /* view vector */
+    float nx[ROW_BLOCK], ny[ROW_BLOCK], nz[ROW_BLOCK];  /* normal, facing the eye */
+    float width[ROW_BLOCK], len[ROW_BLOCK], v[ROW_BLOCK];
+    coil_color cs[ROW_BLOCK], os[ROW_BLOCK];
+} row_block;
+
+/* Rows j0 .. j0 + m - 1 of the ribbon's block: what depends on the
+ * segments, one row at a time. */
+static void block_rows(const coil_patch *p, curve_cursor *cu, int nv, int j0, int m, row_block *b)
+{
+    const int cubic = p->prim->u.curves->cubic;
+    const float dv = (p->v1 - p->v0) / (float)nv, segs = (float)cu->segments;
+    for (int r = 0; r < m; r++) {
+        int j = j0 + r;
+        float v = p->v0 + dv * (float)j, t;
+        /* the last row of a segment belongs to it, not to the next one */
+        const segment *sg = cursor_at(cu, j == nv ? v - 0.5f * dv : v, &t);
+        if (j == nv) t = v * segs - (float)cu->loaded;
+        coil_vec3 c = cubic ? seg_point(sg, t) : line_point(sg, t);
+        coil_vec3 T = cubic ? seg_tangent(sg, t) : v3_lerp(sg->t0, sg->t1, t);
+        b->cx[r] = c.x, b->cy[r] = c.y, b->cz[r] = c.z;
+        b->Tx[r] = T.x, b->Ty[r] = T.y, b->Tz[r] = T.z;
+        b->width[r] = sg->width0 + (sg->width1 - sg->width0) * t;
+        if (sg->has_n) {
+            coil_vec3 w = v3_cross(v3_lerp(sg->n0, sg->n1, t), T);
+            b->wx[r] = w.x, b->wy[r] = w.y, b->wz[r] = w.z;
+        }
+        b->cs[r] = rgb_add(rgb_scale(sg->cs0, 1.0f - t), rgb_scale(sg->cs1, t));
+        b->os[r] = rgb_add(rgb_scale(sg->os0, 1.0f - t), rgb_scale(sg->os1, t));
+        b->v[r] = v;
+    }
+}
+
+/* The block's side vectors and normals: ribbon_side and the normal of
+ * coil_curve_dice's rows, as loops over the block's arrays. */
+static void block_sides(const coil_patch *p, int has_n, float segs, int m, row_block *restrict b)
+{
+    const coil_vec3 e = p->eye;
+    if (p->eye_is_direction) {
+        for (int r = 0; r < m; r++) b->ex[r] = e.x, b->ey[r] = e.y, b->ez[r] = e.z;
+    } else {
+        for (int r = 0; r < m; r++) b->ex[r] = b->cx[r] - e.x, b->ey[r] = b->cy[r] - e.y, b->ez[r] = b->cz[r] - e.z;
+    }
+    if (!has_n) {
+        /* cross(T, view) */
+        for (int r = 0; r < m; r++) {
+            b->wx[r] = b->Ty[r] * b->ez[r] - b->Tz[r] * b->ey[r];
+            b->wy[r] = b->Tz[r] * b->ex[r] - b->Tx[r] * b->ez[r];
+            b->wz[r] = b->Tx[r] * b->ey[r] - b->Ty[r] * b->ex[r];
+        }
+    }
+    for (int r = 0; r < m; r++) {
+        float len = sqrtf(b->wx[r] * b->wx[r] + b->wy[r] * b->wy[r] + b->wz[r] * b->wz[r]);
+        float inv = 1.0f / len;
+        b->len[r] = len;
+        b->wx[r] *= inv, b->wy[r] *= inv, b->wz[r] *= inv;
+    }
+    /* a tangent along the view: the rare rows ribbon_side turns across it */
+    for (int r = 0; r < m; r++) {
+        if (!(b->len[r] < 1e-20f)) continue;
+        coil_vec3 side = side_across(v3(b->Tx[r], b->Ty[r], b->Tz[r]));
+        b->wx[r] = side.x, b->wy[r] = side.y, b->wz[r] = side.z;
+    }
+    for (int r = 0; r < m; r++) {
+        /* n = cross(dPdu, dPdv), dPdu = side * width, dPdv = T * segments */
+        float ux = b->wx[r] * b->width[r], uy = b->wy[r] * b->width[r], uz = b->wz[r] * b->width[r];
+        float vx = b->Tx[r] * segs, vy = b->Ty[r] * segs, vz = b->Tz[r] * segs;
+        float nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+        /* face the eye */
+        int away = nx * b->ex[r] + ny * b->ey[r] + nz * b->ez[r] > 0.0f;
+        b->nx[r] = away ? -nx : nx;
+        b->ny[r] = away ? -ny : ny;
+        b->nz[r] = away ? -nz : nz;
+    }
+}
+
+/* The block's rows into the grid, one array at a time (a loop storing
+ * into all of them at once was vectorised behind run-time overlap tests
+ * that cost more than the stores). k0: the block's first vertex. */
+static inline void block_store(const row_block *b, int m, int row, int k0, float du, float dv, float segs,
+                               coil_grid *g)
+{
+    coil_vec3 *P = g->P + k0, *dPdu = g->dPdu + k0, *dPdv = g->dPdv + k0, *N = g->N + k0, *Ng = g->Ng + k0;
+    coil_color *Cs = g->Cs + k0, *Os = g->Os + k0;
+    float *u = g->u + k0, *v = g->v + k0, *s = g->s + k0, *t = g->t + k0, *gdu = g->du + k0, *gdv = g->dv + k0;
+    /* each row's vertices: its centre moved along the side */
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) {
+            float h = (du * (float)i - 0.5f) * b->width[r];
+            P[k] = v3(b->cx[r] + b->wx[r] * h, b->cy[r] + b->wy[r] * h, b->cz[r] + b->wz[r] * h);
+        }
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) {
+            dPdu[k] = v3(b->wx[r] * b->width[r], b->wy[r] * b->width[r], b->wz[r] * b->width[r]);
+            /* dP/dv over the whole curve: the segment tangent times segments */
+            dPdv[k] = v3(b->Tx[r] * segs, b->Ty[r] * segs, b->Tz[r] * segs);
+        }
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) N[k] = Ng[k] = v3(b->nx[r], b->ny[r], b->nz[r]);
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) {
+            Cs[k] = b->cs[r];
+            Os[k] = b->os[r];
+        }
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) {
+            u[k] = s[k] = du * (float)i;
+            v[k] = t[k] = b->v[r];
+            gdu[k] = du;
+            gdv[k] = dv;
+        }
+}
+
 void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
 {
     curve_cursor cu;
     cursor_init(&cu, p);
-    const int cubic = p->prim->u.curves->cubic, row = nu + 1;
+    const int row = nu + 1, has_n = p->prim->u.curves->N != NULL;
     const float dv = (p->v1 - p->v0) / (float)nv, du = 1.0f / (float)nu, segs = (float)cu.segments;
-    /* the grid's arrays are separate allocations: restrict lets the row's
-     * values stay in registers across the stores */
-    coil_vec3 *restrict P = g->P, *restrict dPdu_out = g->dPdu, *restrict dPdv_out = g->dPdv;
-    coil_vec3 *restrict N = g->N, *restrict Ng = g->Ng;
-    coil_color *restrict Cs = g->Cs, *restrict Os = g->Os;
-    float *restrict vv = g->v, *restrict tt = g->t;
-    /* Each row's centre, tangent, side and width once; its vertices are
-     * that row's centre moved along the side. */
-    for (int j = 0; j <= nv; j++) {
-        float v = p->v0 + dv * (float)j, t;
-        /* the last row of a segment belongs to it, not to the next one */
-        const segment *sg = cursor_at(&cu, j == nv ? v - 0.5f * dv : v, &t);
-        if (j == nv) t = v * segs - (float)cu.loaded;
-        ribbon_row r = row_at(p, cubic, sg, t);
-        coil_vec3 dPdu = v3_scale(r.side, r.width);
-        /* dP/dv over the whole curve: the segment tangent times segments */
-        coil_vec3 dPdv = v3_scale(r.T, segs);
-        coil_vec3 n = v3_cross(dPdu, dPdv);
-        if (v3_dot(n, r.view) > 0.0f) n = v3_neg(n); /* face the eye */
-        coil_color cs = rgb_add(rgb_scale(sg->cs0, 1.0f - t), rgb_scale(sg->cs1, t));
-        coil_color os = rgb_add(rgb_scale(sg->os0, 1.0f - t), rgb_scale(sg->os1, t));
-        for (int i = 0, k = j * row; i < row; i++, k++) {
-            float u = du * (float)i;
-            P[k] = v3_add(r.c, v3_scale(r.side, (u - 0.5f) * r.width));
-            dPdu_out[k] = dPdu;
-            dPdv_out[k] = dPdv;
-            N[k] = n;
-            Ng[k] = n;
-            Cs[k] = cs;
-            Os[k] = os;
-            vv[k] = v;
-            tt[k] = v;
-        }
-    }
-    /* u, s, du and dv are the same in every row */
-    float *restrict uu = g->u, *restrict ss = g->s, *restrict dus = g->du, *restrict dvs = g->dv;
-    for (int k = 0; k < row; k++) uu[k] = ss[k] = du * (float)k;
-    for (int j = 1; j <= nv; j++)
-        for (int i = 0; i < row; i++) uu[j * row + i] = ss[j * row + i] = uu[i];
-    for (int k = 0; k < row * (nv + 1); k++) {
-        dus[k] = du;
-        dvs[k] = dv;
+    row_block b;
+    for (int j0 = 0; j0 <= nv; j0 += ROW_BLOCK) {
+        int m = nv + 1 - j0 < ROW_BLOCK ? nv + 1 - j0 : ROW_BLOCK;
+        block_rows(p, &cu, nv, j0, m, &b);
+        block_sides(p, has_n, segs, m, &b);
+        /* a ribbon one micropolygon across (every curve the dicer emits):
+         * two vertices a row, known to the compiler */
+        if (row == 2) block_store(&b, m, 2, j0 * 2, du, dv, segs, g);
+        else block_store(&b, m, row, j0 * row, du, dv, segs, g);
     }
 }
