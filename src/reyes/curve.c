@@ -297,18 +297,25 @@ void coil_curve_centre_positions(const coil_patch *p, int nv, coil_vec3 *P)
     }
 }
 
-/* Is half-width r large against the distance from the eye to the box
- * [lo, hi]? Then a cube of side 2r around the centre line reaches far
- * nearer the eye than the camera-facing ribbon does (past the eye plane
- * once r exceeds the depth: a curve 10.1 wide at z = 5 vanished). */
-static int wide_for_its_distance(const coil_patch *p, coil_vec3 lo, coil_vec3 hi, float r)
+/* A hundredth of the distance from the eye to the box [lo, hi]: a
+ * half-width above it is large for the ribbon's distance. Then a cube of
+ * side 2r around the centre line reaches far nearer the eye than the
+ * camera-facing ribbon does (past the eye plane once r exceeds the depth:
+ * a curve 10.1 wide at z = 5 vanished). Infinite (never wide) when
+ * ribbons face a direction. */
+static float wide_limit(const coil_patch *p, coil_vec3 lo, coil_vec3 hi)
 {
-    if (p->eye_is_direction) return 0;
+    if (p->eye_is_direction) return INFINITY;
     coil_vec3 e = p->eye;
     float dx = coil_maxf(coil_maxf(lo.x - e.x, e.x - hi.x), 0.0f);
     float dy = coil_maxf(coil_maxf(lo.y - e.y, e.y - hi.y), 0.0f);
     float dz = coil_maxf(coil_maxf(lo.z - e.z, e.z - hi.z), 0.0f);
-    return r > 0.01f * sqrtf(dx * dx + dy * dy + dz * dz);
+    return 0.01f * sqrtf(dx * dx + dy * dy + dz * dz);
+}
+
+static int wide_for_its_distance(const coil_patch *p, coil_vec3 lo, coil_vec3 hi, float r)
+{
+    return r > wide_limit(p, lo, hi);
 }
 
 /* The box of the ribbon itself over t in [a0, a1] of segment k: its edges
@@ -347,6 +354,20 @@ static void ribbon_bound(const coil_patch *p, int k, float a0, float a1, coil_ve
     *hi = v3_add(*hi, g);
 }
 
+/* The box of polyline segment k's part in the piece's curve parameters
+ * [t0, t1] (its two ends), and its half-width there. */
+static inline float polyline_piece(const coil_vec3 *P, const float *width, float constant_width, int n, int nvar,
+                                   int k, float t0, float t1, coil_vec3 *lo, coil_vec3 *hi)
+{
+    float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
+    coil_vec3 p0 = P[k], p1 = P[(k + 1) % n];
+    coil_vec3 a = v3_lerp(p0, p1, a0), d = v3_lerp(p0, p1, a1);
+    float w0 = width ? width[k] : constant_width, w1 = width ? width[(k + 1) % nvar] : constant_width;
+    *lo = v3_min(a, d);
+    *hi = v3_max(a, d);
+    return 0.5f * coil_maxf(fabsf(w0 + (w1 - w0) * a0), fabsf(w0 + (w1 - w0) * a1));
+}
+
 /* Each overlapped segment's piece is bounded by its Bezier control points
  * (convex hull), grown by half the widest width. */
 void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
@@ -367,14 +388,35 @@ void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
         int n = cv->nverts[p->element], nvar = varying_count(cv, p->element);
         const coil_vec3 *P = cv->P + cv->first_vertex[p->element];
         const float *width = cv->width ? cv->width + cv->first_varying[p->element] : NULL;
+        /* Whether a segment is wide asks its own box's distance (a square
+         * root). The piece's box is no farther from the eye than any of its
+         * segments' boxes and its widest half-width no narrower (rounding
+         * is monotonic), so when the piece is not wide as a whole (and its
+         * boxes are finite), no segment is: one square root a piece. */
+        coil_vec3 plo = v3(INFINITY, INFINITY, INFINITY), phi = v3(-INFINITY, -INFINITY, -INFINITY);
+        float rmax = 0.0f, r0 = 0.0f, probe = 0.0f;
         for (int k = k0; k <= k1; k++) {
-            float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
-            coil_vec3 p0 = P[k], p1 = P[(k + 1) % n];
-            coil_vec3 a = v3_lerp(p0, p1, a0), d = v3_lerp(p0, p1, a1);
-            float w0 = width ? width[k] : cv->constant_width, w1 = width ? width[(k + 1) % nvar] : cv->constant_width;
-            float r = 0.5f * coil_maxf(fabsf(w0 + (w1 - w0) * a0), fabsf(w0 + (w1 - w0) * a1));
-            coil_vec3 hlo = v3_min(a, d), hhi = v3_max(a, d);
-            if (wide_for_its_distance(p, hlo, hhi, r)) {
+            coil_vec3 hlo, hhi;
+            float r = polyline_piece(P, width, cv->constant_width, n, nvar, k, t0, t1, &hlo, &hhi);
+            plo = v3_min(plo, hlo);
+            phi = v3_max(phi, hhi);
+            if (r > rmax) rmax = r;
+            if (k == k0) r0 = r;
+            probe += (hlo.x + hlo.y + hlo.z) + (hhi.x + hhi.y + hhi.z);
+        }
+        int none_wide = isfinite(probe) && rmax <= wide_limit(p, plo, phi);
+        if (none_wide && !width) {
+            /* one half-width throughout: the union of the padded boxes is
+             * the padded union */
+            *lo = v3_sub(plo, v3(r0, r0, r0));
+            *hi = v3_add(phi, v3(r0, r0, r0));
+            return;
+        }
+        for (int k = k0; k <= k1; k++) {
+            coil_vec3 hlo, hhi;
+            float r = polyline_piece(P, width, cv->constant_width, n, nvar, k, t0, t1, &hlo, &hhi);
+            if (!none_wide && wide_for_its_distance(p, hlo, hhi, r)) {
+                float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
                 ribbon_bound(p, k, a0, a1, &hlo, &hhi);
             } else {
                 coil_vec3 pad = v3(r, r, r);
