@@ -34,6 +34,9 @@ static int varying_count(const coil_curves *c, int curve)
     return c->periodic ? segs : segs + 1;
 }
 
+/* The index after i in [0, n), wrapping: (i + 1) % n without a division. */
+static inline int next_index(int i, int n) { return i + 1 < n ? i + 1 : 0; }
+
 /* A segment ready to evaluate: power-basis coefficients (t^3..1) of P, and
  * the varying values at its two ends. */
 typedef struct segment {
@@ -56,7 +59,7 @@ static void load_geometry(const coil_patch *p, int k, segment *sg)
     int n = c->nverts[curve];
     const coil_vec3 *P = c->P + c->first_vertex[curve];
     if (!c->cubic) {
-        coil_vec3 p0 = P[k], p1 = P[(k + 1) % n];
+        coil_vec3 p0 = P[k], p1 = P[next_index(k, n)];
         sg->coef[0] = v3(0, 0, 0);
         sg->coef[1] = v3(0, 0, 0);
         sg->coef[2] = v3_sub(p1, p0);
@@ -72,7 +75,7 @@ static void load_geometry(const coil_patch *p, int k, segment *sg)
         }
     }
     int nvar = varying_count(c, curve);
-    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
+    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + next_index(k, nvar);
     sg->width0 = c->width ? c->width[i0] : c->constant_width;
     sg->width1 = c->width ? c->width[i1] : c->constant_width;
 }
@@ -82,13 +85,14 @@ static coil_vec3 segment_direction(const coil_curves *c, int curve, int k)
 {
     int n = c->nverts[curve];
     const coil_vec3 *P = c->P + c->first_vertex[curve];
-    return v3_normalize(v3_sub(P[(k + 1) % n], P[k % n]));
+    return v3_normalize(v3_sub(P[next_index(k, n)], P[k]));
 }
 
 /* The unit directions of segment k and of its neighbours (its own where a
- * non-periodic curve ends). */
+ * non-periodic curve ends), and the unit tangents at its two joints. */
 typedef struct joint_directions {
     coil_vec3 prev, d, next;
+    coil_vec3 in, out;  /* normalize(prev + d), normalize(d + next) */
 } joint_directions;
 
 static joint_directions directions_at(const coil_curves *c, int curve, int k)
@@ -97,29 +101,33 @@ static joint_directions directions_at(const coil_curves *c, int curve, int k)
     joint_directions j;
     j.d = segment_direction(c, curve, k);
     int has_prev = k > 0 || c->periodic, has_next = k + 1 < segs || c->periodic;
-    j.prev = has_prev ? segment_direction(c, curve, (k + segs - 1) % segs) : j.d;
-    j.next = has_next ? segment_direction(c, curve, (k + 1) % segs) : j.d;
+    j.prev = has_prev ? segment_direction(c, curve, k > 0 ? k - 1 : segs - 1) : j.d;
+    j.next = has_next ? segment_direction(c, curve, next_index(k, segs)) : j.d;
+    j.in = v3_normalize(v3_add(j.prev, j.d));
+    j.out = v3_normalize(v3_add(j.d, j.next));
     return j;
 }
 
-/* Moving on to segment k + 1: two of the three directions are known. */
-static joint_directions directions_after(const coil_curves *c, int curve, int k, joint_directions j)
+/* Moving j on from segment k to k + 1: two of the three directions are
+ * known, and its first joint is segment k's last (the same sum, so the
+ * same floats). */
+static void directions_advance(const coil_curves *c, int curve, int k, joint_directions *j)
 {
     int segs = coil_curve_segment_count(c, curve);
     int has_next = k + 2 < segs || c->periodic;
-    joint_directions n;
-    n.prev = j.d;
-    n.d = j.next;
-    n.next = has_next ? segment_direction(c, curve, (k + 2) % segs) : n.d;
-    return n;
+    j->prev = j->d;
+    j->d = j->next;
+    if (has_next) j->next = segment_direction(c, curve, next_index(k + 1, segs));
+    j->in = j->out;
+    j->out = v3_normalize(v3_add(j->d, j->next));
 }
 
 static void joint_tangents(const joint_directions *j, segment *sg)
 {
     float len = v3_length(sg->coef[2]);
     /* scaled to the segment's length, as dP/dt of the polyline is */
-    sg->t0 = v3_scale(v3_normalize(v3_add(j->prev, j->d)), len);
-    sg->t1 = v3_scale(v3_normalize(v3_add(j->d, j->next)), len);
+    sg->t0 = v3_scale(j->in, len);
+    sg->t1 = v3_scale(j->out, len);
 }
 
 /* Shape, widths and the varying colours and normals, for dicing; dirs:
@@ -131,7 +139,7 @@ static void load_segment(const coil_patch *p, int k, const joint_directions *dir
     int curve = p->element;
     load_geometry(p, k, sg);
     int nvar = varying_count(c, curve);
-    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
+    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + next_index(k, nvar);
     if (!c->cubic) joint_tangents(dirs, sg);
     sg->cs0 = c->Cs ? c->Cs[i0] : a->color;
     sg->cs1 = c->Cs ? c->Cs[i1] : a->color;
@@ -239,9 +247,8 @@ static void __attribute__((noinline)) cursor_load(curve_cursor *cu, int k)
     const coil_curves *c = cu->patch->prim->u.curves;
     if (!c->cubic) {
         /* rows walk the curve in order: the next segment reuses two directions */
-        cu->dirs = k == cu->loaded + 1 && cu->loaded >= 0
-                       ? directions_after(c, cu->patch->element, cu->loaded, cu->dirs)
-                       : directions_at(c, cu->patch->element, k);
+        if (k == cu->loaded + 1 && cu->loaded >= 0) directions_advance(c, cu->patch->element, cu->loaded, &cu->dirs);
+        else cu->dirs = directions_at(c, cu->patch->element, k);
     }
     load_segment(cu->patch, k, &cu->dirs, &cu->sg);
     cu->loaded = k;
@@ -280,13 +287,18 @@ void coil_curve_centre_positions(const coil_patch *p, int nv, coil_vec3 *P)
     int n = c->nverts[p->element];
     const coil_vec3 *V = c->P + c->first_vertex[p->element];
     segment sg;
+    /* v0 + (v1 - v0) j / nv; for nv a power of two (the size estimate's)
+     * the division is a multiplication by 1 / nv, as exactly */
+    const int pow2 = nv > 0 && (nv & (nv - 1)) == 0;
+    const float inv = 1.0f / (float)nv;
     for (int j = 0; j <= nv; j++) {
-        float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv;
+        float dj = (p->v1 - p->v0) * (float)j;
+        float v = p->v0 + (pow2 ? dj * inv : dj / (float)nv);
         float t = v * (float)segs;
         int k = segment_of(t, segs);
         if (!c->cubic) {
             /* a polyline's point is its two vertices' lerp (line_point's floats) */
-            P[j] = v3_lerp(V[k], V[(k + 1) % n], t - (float)k);
+            P[j] = v3_lerp(V[k], V[next_index(k, n)], t - (float)k);
             continue;
         }
         if (k != loaded) {
@@ -327,7 +339,7 @@ static void ribbon_bound(const coil_patch *p, int k, float a0, float a1, coil_ve
 {
     const coil_curves *c = p->prim->u.curves;
     segment sg;
-    joint_directions dirs = {v3(0, 0, 0), v3(0, 0, 0), v3(0, 0, 0)};
+    joint_directions dirs = {v3(0, 0, 0), v3(0, 0, 0), v3(0, 0, 0), v3(0, 0, 0), v3(0, 0, 0)};
     if (!c->cubic) dirs = directions_at(c, p->element, k);
     load_segment(p, k, &dirs, &sg);
     *lo = v3(INFINITY, INFINITY, INFINITY);
@@ -360,9 +372,9 @@ static inline float polyline_piece(const coil_vec3 *P, const float *width, float
                                    int k, float t0, float t1, coil_vec3 *lo, coil_vec3 *hi)
 {
     float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
-    coil_vec3 p0 = P[k], p1 = P[(k + 1) % n];
+    coil_vec3 p0 = P[k], p1 = P[next_index(k, n)];
     coil_vec3 a = v3_lerp(p0, p1, a0), d = v3_lerp(p0, p1, a1);
-    float w0 = width ? width[k] : constant_width, w1 = width ? width[(k + 1) % nvar] : constant_width;
+    float w0 = width ? width[k] : constant_width, w1 = width ? width[next_index(k, nvar)] : constant_width;
     *lo = v3_min(a, d);
     *hi = v3_max(a, d);
     return 0.5f * coil_maxf(fabsf(w0 + (w1 - w0) * a0), fabsf(w0 + (w1 - w0) * a1));
