@@ -66,19 +66,25 @@ static coil_token_kind fail(coil_lexer *lx, coil_token *tok, coil_status status,
     return COIL_TOKEN_ERROR;
 }
 
-static int is_space(unsigned char c)
-{
-    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
-}
+/* Byte classes, looked up once per byte in the inner loops. */
+enum { CLASS_SPACE = 1, CLASS_DELIMITER = 2 };
+
+#define SPACE_CLASS (CLASS_SPACE | CLASS_DELIMITER)
+static const unsigned char byte_class[256] = {
+    ['\t'] = SPACE_CLASS, ['\n'] = SPACE_CLASS, ['\v'] = SPACE_CLASS, ['\f'] = SPACE_CLASS,
+    ['\r'] = SPACE_CLASS, [' '] = SPACE_CLASS,
+    ['['] = CLASS_DELIMITER, [']'] = CLASS_DELIMITER, ['"'] = CLASS_DELIMITER, ['#'] = CLASS_DELIMITER,
+};
+#undef SPACE_CLASS
+
+static int is_space(unsigned char c) { return byte_class[c] & CLASS_SPACE; }
 
 static int is_alpha(unsigned char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 static int is_digit(unsigned char c) { return c >= '0' && c <= '9'; }
 
-/* Characters that may follow a number or a name directly. */
-static int is_delimiter(unsigned char c)
-{
-    return is_space(c) || c == '[' || c == ']' || c == '"' || c == '#';
-}
+/* Characters that may follow a number or a name directly: whitespace,
+ * brackets, a string's quote, a comment's '#'. */
+static int is_delimiter(unsigned char c) { return byte_class[c] & CLASS_DELIMITER; }
 
 /* Exact powers of ten representable in a double. */
 static const double exact_pow10[] = {
@@ -118,14 +124,97 @@ static const char *skip_to_delimiter(const char *p, const char *end)
     return p;
 }
 
-static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
+/* What scan_number found. */
+typedef enum number_scan {
+    NUMBER_OK,
+    NUMBER_SYNTAX,    /* not a number: lex_number says why */
+    NUMBER_NONFINITE, /* beyond float range */
+    NUMBER_RANGE      /* beyond 1e30 */
+} number_scan;
+
+/* The one conversion of a number's text [p, end) to a double: a sign,
+ * digits with an optional point, an optional exponent, then a delimiter or
+ * the end. Up to 19 significant digits are kept in an integer mantissa, the
+ * rest only move the decimal exponent; the value is mantissa x 10^exp10
+ * (scale_pow10: exact powers divide or multiply once, so numbers of up to
+ * 15 digits and exponents within 22 are correctly rounded). *stop is where
+ * the number ends. Inline: both the lexer and the array fast path use it. */
+static inline number_scan scan_number(const char *p, const char *end, const char **stop, double *value,
+                                      int *is_integer)
 {
-    const char *start = lx->pos, *p = start, *end = lx->end;
     int negative = 0;
     if (*p == '+' || *p == '-') {
         negative = (*p == '-');
         p++;
     }
+    /* The digits once, accumulated without checks: with at most 19 of them
+     * (about every number written), they all fit and the exponent is minus
+     * the count after the point. Longer runs are read again by the rule. */
+    const char *digits = p;
+    uint64_t mantissa = 0;
+    while (p < end && is_digit((unsigned char)*p)) mantissa = mantissa * 10 + (uint64_t)(*p++ - '0');
+    size_t before_point = (size_t)(p - digits), after_point = 0;
+    int integer = 1;
+    if (p < end && *p == '.') {
+        integer = 0;
+        const char *f = ++p;
+        while (p < end && is_digit((unsigned char)*p)) mantissa = mantissa * 10 + (uint64_t)(*p++ - '0');
+        after_point = (size_t)(p - f);
+    }
+    if (before_point + after_point == 0) return NUMBER_SYNTAX;
+    int exp10 = -(int)after_point;
+    if (before_point + after_point > 19) {
+        /* The first 19 significant digits (leading zeros are none); the
+         * integer digits beyond them raise the exponent, the fraction's
+         * beyond them are dropped. */
+        int kept = 0;
+        mantissa = 0;
+        exp10 = 0;
+        for (const char *q = digits; q < p; q++) {
+            if (*q == '.') continue;
+            int fraction = q > digits + before_point;
+            if (kept < 19) {
+                mantissa = mantissa * 10 + (uint64_t)(*q - '0');
+                if (mantissa) kept++;
+                if (fraction) exp10--;
+            } else if (!fraction) {
+                exp10++;
+            }
+        }
+    }
+    if (p < end && (*p == 'e' || *p == 'E')) {
+        integer = 0;
+        const char *q = p + 1;
+        int eneg = 0, evalue = 0;
+        if (q < end && (*q == '+' || *q == '-')) {
+            eneg = (*q == '-');
+            q++;
+        }
+        if (q >= end || !is_digit((unsigned char)*q)) return NUMBER_SYNTAX;
+        while (q < end && is_digit((unsigned char)*q)) {
+            if (evalue < 100000) evalue = evalue * 10 + (*q - '0');
+            q++;
+        }
+        exp10 += eneg ? -evalue : evalue;
+        p = q;
+    }
+    if (p < end && !is_delimiter((unsigned char)*p)) return NUMBER_SYNTAX;
+    *stop = p;
+    double v = scale_pow10((double)mantissa, exp10);
+    if (!(fabs(v) <= FLT_MAX)) return NUMBER_NONFINITE;
+    /* RenderMan's "infinity" is 1e30; beyond it, geometry makes dicing
+     * arithmetic overflow, so such numbers are refused as input. */
+    if (fabs(v) > 1e30) return NUMBER_RANGE;
+    *value = negative ? -v : v;
+    *is_integer = integer;
+    return NUMBER_OK;
+}
+
+/* Says what is wrong with a number scan_number refused as syntax. */
+static coil_token_kind bad_number(coil_lexer *lx, coil_token *tok)
+{
+    const char *start = lx->pos, *p = start, *end = lx->end;
+    if (*p == '+' || *p == '-') p++;
     if (p < end && is_alpha((unsigned char)*p)) {
         const char *w = p;
         while (p < end && is_alpha((unsigned char)*p)) p++;
@@ -134,30 +223,11 @@ static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
             return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(stop - start), start);
         return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
     }
-    uint64_t mantissa = 0;
-    int digits = 0, exp10 = 0, any_digit = 0, is_integer = 1;
-    while (p < end && is_digit((unsigned char)*p)) {
-        any_digit = 1;
-        if (digits < 19) {
-            mantissa = mantissa * 10 + (uint64_t)(*p - '0');
-            if (mantissa) digits++;
-        } else {
-            exp10++;
-        }
-        p++;
-    }
+    int any_digit = 0;
+    while (p < end && is_digit((unsigned char)*p)) p++, any_digit = 1;
     if (p < end && *p == '.') {
-        is_integer = 0;
         p++;
-        while (p < end && is_digit((unsigned char)*p)) {
-            any_digit = 1;
-            if (digits < 19) {
-                mantissa = mantissa * 10 + (uint64_t)(*p - '0');
-                if (mantissa) digits++;
-                exp10--;
-            }
-            p++;
-        }
+        while (p < end && is_digit((unsigned char)*p)) p++, any_digit = 1;
     }
     if (!any_digit) {
         const char *stop = skip_to_delimiter(p, end);
@@ -165,40 +235,35 @@ static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
         return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
     }
     if (p < end && (*p == 'e' || *p == 'E')) {
-        is_integer = 0;
         const char *q = p + 1;
-        int eneg = 0, evalue = 0;
-        if (q < end && (*q == '+' || *q == '-')) {
-            eneg = (*q == '-');
-            q++;
-        }
-        if (q >= end || !is_digit((unsigned char)*q)) {
-            const char *stop = skip_to_delimiter(q, end);
-            return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
-        }
-        while (q < end && is_digit((unsigned char)*q)) {
-            if (evalue < 100000) evalue = evalue * 10 + (*q - '0');
-            q++;
-        }
-        exp10 += eneg ? -evalue : evalue;
+        if (q < end && (*q == '+' || *q == '-')) q++;
+        if (q >= end || !is_digit((unsigned char)*q))
+            return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(skip_to_delimiter(q, end) - start),
+                        start);
+        while (q < end && is_digit((unsigned char)*q)) q++;
         p = q;
     }
-    if (p < end && !is_delimiter((unsigned char)*p)) {
-        const char *stop = skip_to_delimiter(p, end);
-        return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(stop - start), start);
-    }
-    double v = scale_pow10((double)mantissa, exp10);
-    if (!(fabs(v) <= FLT_MAX))
+    return fail(lx, tok, COIL_ERROR_INPUT, "bad number '%.*s'", (int)(skip_to_delimiter(p, end) - start), start);
+}
+
+static coil_token_kind lex_number(coil_lexer *lx, coil_token *tok)
+{
+    const char *start = lx->pos, *p = start;
+    double v = 0.0;
+    int is_integer = 0;
+    switch (scan_number(start, lx->end, &p, &v, &is_integer)) {
+    case NUMBER_OK: break;
+    case NUMBER_SYNTAX: return bad_number(lx, tok);
+    case NUMBER_NONFINITE:
         return fail(lx, tok, COIL_ERROR_INPUT, "non-finite number '%.*s'", (int)(p - start), start);
-    /* RenderMan's "infinity" is 1e30; beyond it, geometry makes dicing
-     * arithmetic overflow, so such numbers are refused as input. */
-    if (fabs(v) > 1e30)
+    case NUMBER_RANGE:
         return fail(lx, tok, COIL_ERROR_INPUT, "number '%.*s' is out of range (at most 1e30)", (int)(p - start),
                     start);
+    }
     tok->kind = COIL_TOKEN_NUMBER;
     tok->text = start;
     tok->length = (size_t)(p - start);
-    tok->number = negative ? -v : v;
+    tok->number = v;
     tok->is_integer = is_integer;
     lx->pos = p;
     return COIL_TOKEN_NUMBER;
@@ -293,19 +358,15 @@ static coil_token_kind lex_string(coil_lexer *lx, coil_token *tok)
     return COIL_TOKEN_STRING;
 }
 
-coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
+/* Skips whitespace and comments from p, counting lines; returns the next
+ * token's start. Inline: the array fast path keeps the line in registers. */
+static inline const char *skip_space(const char *p, const char *end, int *line, const char **line_start)
 {
-    const char *p = lx->pos, *end = lx->end;
-    if (lx->error_status != COIL_OK) {
-        tok->kind = COIL_TOKEN_ERROR;
-        return COIL_TOKEN_ERROR;
-    }
-    /* Whitespace and comments. */
     for (;;) {
         while (p < end && is_space((unsigned char)*p)) {
             if (*p == '\n') {
-                lx->line++;
-                lx->line_start = p + 1;
+                ++*line;
+                *line_start = p + 1;
             }
             p++;
         }
@@ -314,8 +375,18 @@ coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
             p = nl ? nl : end;
             continue;
         }
-        break;
+        return p;
     }
+}
+
+coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
+{
+    const char *p = lx->pos, *end = lx->end;
+    if (lx->error_status != COIL_OK) {
+        tok->kind = COIL_TOKEN_ERROR;
+        return COIL_TOKEN_ERROR;
+    }
+    p = skip_space(p, end, &lx->line, &lx->line_start);
     lx->pos = p;
     tok->line = lx->line;
     tok->col = (int)(p - lx->line_start) + 1;
@@ -360,4 +431,28 @@ coil_token_kind coil_lexer_next(coil_lexer *lx, coil_token *tok)
     if (c < 0x20 || c >= 0x7f)
         return fail(lx, tok, COIL_ERROR_INPUT, "unexpected byte 0x%02x (binary RIB is not supported)", c);
     return fail(lx, tok, COIL_ERROR_INPUT, "unexpected character '%c'", c);
+}
+
+size_t coil_lexer_read_floats(coil_lexer *lx, float *out, size_t max)
+{
+    if (lx->error_status != COIL_OK) return 0;
+    const char *p = lx->pos, *end = lx->end, *line_start = lx->line_start;
+    int line = lx->line;
+    size_t n = 0;
+    while (n < max) {
+        p = skip_space(p, end, &line, &line_start);
+        if (p >= end) break;
+        unsigned char c = (unsigned char)*p;
+        if (!(is_digit(c) || c == '.' || c == '-' || c == '+')) break;
+        const char *stop;
+        double v;
+        int is_integer;
+        if (scan_number(p, end, &stop, &v, &is_integer) != NUMBER_OK) break;
+        out[n++] = (float)v;
+        p = stop;
+    }
+    lx->pos = p;
+    lx->line = line;
+    lx->line_start = line_start;
+    return n;
 }
