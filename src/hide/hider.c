@@ -71,11 +71,12 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
         for (int i = 0; i < NPARTS; i++) *parts[i].array = b->arrays + offset[i];
     }
     b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
+    if (b->wide) b->zpixel = coil_alloc((size_t)max_w * (size_t)max_h, sizeof(float));
     b->frags_cap = 1024;
     b->frags = coil_alloc(b->frags_cap, sizeof(coil_fragment));
     b->sort_cap = 64;
     b->sort_scratch = coil_alloc(b->sort_cap, sizeof(coil_fragment));
-    if (!b->arrays || !b->pixel_used || !b->frags || !b->sort_scratch) {
+    if (!b->arrays || !b->pixel_used || !b->frags || !b->sort_scratch || (b->wide && !b->zpixel)) {
         coil_samples_free(b);
         return 0;
     }
@@ -106,6 +107,7 @@ void coil_samples_free(coil_sample_buffer *b)
     free(b->zsecond);
     free(b->fwx);
     free(b->pixel_used);
+    free(b->zpixel);
     free(b->fwy);
     free(b->arrays);
     free(b->tprod);
@@ -129,6 +131,8 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
         b->zcull[s] = INFINITY;
         b->head[s] = -1;
     }
+    if (b->zpixel)
+        for (int p = 0; p < pw * ph; p++) b->zpixel[p] = INFINITY;
     if (b->cull_transparent)
         for (int s = 0; s < b->nsamples; s++) {
             b->tprod[s] = 1.0f;

@@ -72,6 +72,11 @@ typedef struct coil_sample_buffer {
     /* Micropolygons are sampled 16 lanes at a time (sample_wide.c), where
      * the processor can; else 4 (hider.c). The same image either way. */
     int wide, wide_jitter; /* and sample positions 8 at a time */
+    /* Per pixel, for the 16-lane sampler at 16 samples a pixel: no sample's
+     * zcull is farther, so a micropolygon no nearer than it is hidden there
+     * without reading the samples. Only ever too far (zcull comes nearer
+     * behind its back), which skips nothing that is not hidden. */
+    float *zpixel;
     /* separable filtering: each sample's weights towards the pixels around it */
     float *fwx, *fwy;
     size_t fwx_cap, fwy_cap;

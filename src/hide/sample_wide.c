@@ -223,7 +223,7 @@ WIDE static inline __m512 smooth_channel(const coil_grid *g, const quad_lanes *q
  * micropolygon l of q: shade_sample_at for each. */
 WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, const quad_lanes *q, int l, int smooth,
                                    int opaque, const float *zlimit, __m512 zmin, __m512 ox, __m512 oy, int first,
-                                   int s, __mmask16 live)
+                                   int s, __mmask16 live, float *zpixel)
 {
     /* whole vectors: the arrays are padded (COIL_SAMPLE_PAD), and a
      * masked load of what a masked store just wrote waits for the store */
@@ -273,7 +273,9 @@ WIDE static inline void wide_chunk(coil_sample_buffer *b, const coil_grid *g, co
         /* the depths are read back by the next micropolygons: whole
          * stores, which a whole load can take straight from the store */
         _mm512_mask_storeu_ps(b->zopaque + s, ok, z);
-        _mm512_storeu_ps(b->zcull + s, _mm512_mask_blend_ps(ok, zl, z));
+        __m512 zcull = _mm512_mask_blend_ps(ok, zl, z);
+        _mm512_storeu_ps(b->zcull + s, zcull);
+        if (zpixel) *zpixel = _mm512_reduce_max_ps(zcull); /* the chunk is the pixel */
         _mm512_mask_storeu_ps(b->rr + s, ok, r);
         _mm512_mask_storeu_ps(b->rg + s, ok, gg);
         _mm512_mask_storeu_ps(b->rb + s, ok, bl);
@@ -325,6 +327,9 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
             span_segment_setup(&sides[e], rx[ends[e][0]], ry[ends[e][0]], rx[ends[e][1]], ry[ends[e][1]]);
     }
     const __m512 zmin = _mm512_set1_ps(q->zmin[l]), ox = _mm512_set1_ps(rx[a]), oy = _mm512_set1_ps(ry[a]);
+    const float zmin_lane = q->zmin[l];
+    /* the per-pixel bound, where a chunk is a pixel and zcull the limit */
+    float *pixels = spp == LANES && zlimit == b->zcull ? b->zpixel : NULL;
     const int px0 = b->px0, py0 = b->py0, pw = b->pw;
     const int P0 = floor_div(X0, xs), P1 = floor_div(X1, xs);
     for (int py = floor_div(Y0, ys), last = floor_div(Y1, ys); py <= last; py++) {
@@ -341,10 +346,16 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
             pxr = floor_div(XR, xs);
         }
         /* the row's pixels pxl .. pxr: consecutive samples */
-        int base = ((py - py0) * pw + pxl - px0) * spp, n = (pxr - pxl + 1) * spp;
+        int pixel = (py - py0) * pw + pxl - px0, base = pixel * spp, n = (pxr - pxl + 1) * spp;
+        if (pixels) { /* a chunk a pixel: those no nearer than their farthest sample are passed over */
+            for (int p = pixel; p <= pixel + pxr - pxl; p++)
+                if (zmin_lane < pixels[p])
+                    wide_chunk(b, g, q, l, smooth, opaque, zlimit, zmin, ox, oy, a, p * LANES, 0xFFFF, pixels + p);
+            continue;
+        }
         for (int o = 0; o < n; o += LANES) {
             __mmask16 live = n - o >= LANES ? (__mmask16)0xFFFF : (__mmask16)((1u << (n - o)) - 1);
-            wide_chunk(b, g, q, l, smooth, opaque, zlimit, zmin, ox, oy, a, base + o, live);
+            wide_chunk(b, g, q, l, smooth, opaque, zlimit, zmin, ox, oy, a, base + o, live, NULL);
         }
     }
 }
