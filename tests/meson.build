@@ -29,6 +29,7 @@ tests += ['filter_gather'] # the pixel filter's fast gather equals a plain one (
 tests += ['sample_wide'] # the 16-lane sampler stores what the portable one does (docs/performance.md)
 tests += ['filter_wide'] # the 16-lane pixel filter gives the portable one's pixels to the bit (docs/performance.md)
 tests += ['lexer_floats'] # the loader's number fast path equals the conversion it replaced (docs/performance.md)
+tests += ['curve_dice'] # curve dicing's fast paths equal the plain formulas (docs/performance.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,

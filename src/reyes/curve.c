@@ -34,6 +34,9 @@ static int varying_count(const coil_curves *c, int curve)
     return c->periodic ? segs : segs + 1;
 }
 
+/* The index after i in [0, n), wrapping: (i + 1) % n without a division. */
+static inline int next_index(int i, int n) { return i + 1 < n ? i + 1 : 0; }
+
 /* A segment ready to evaluate: power-basis coefficients (t^3..1) of P, and
  * the varying values at its two ends. */
 typedef struct segment {
@@ -56,7 +59,7 @@ static void load_geometry(const coil_patch *p, int k, segment *sg)
     int n = c->nverts[curve];
     const coil_vec3 *P = c->P + c->first_vertex[curve];
     if (!c->cubic) {
-        coil_vec3 p0 = P[k], p1 = P[(k + 1) % n];
+        coil_vec3 p0 = P[k], p1 = P[next_index(k, n)];
         sg->coef[0] = v3(0, 0, 0);
         sg->coef[1] = v3(0, 0, 0);
         sg->coef[2] = v3_sub(p1, p0);
@@ -72,25 +75,24 @@ static void load_geometry(const coil_patch *p, int k, segment *sg)
         }
     }
     int nvar = varying_count(c, curve);
-    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
+    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + next_index(k, nvar);
     sg->width0 = c->width ? c->width[i0] : c->constant_width;
     sg->width1 = c->width ? c->width[i1] : c->constant_width;
 }
-
-static coil_vec3 seg_tangent(const segment *sg, float t);
 
 /* Unit direction of segment k of a linear curve (wrapping if periodic). */
 static coil_vec3 segment_direction(const coil_curves *c, int curve, int k)
 {
     int n = c->nverts[curve];
     const coil_vec3 *P = c->P + c->first_vertex[curve];
-    return v3_normalize(v3_sub(P[(k + 1) % n], P[k % n]));
+    return v3_normalize(v3_sub(P[next_index(k, n)], P[k]));
 }
 
 /* The unit directions of segment k and of its neighbours (its own where a
- * non-periodic curve ends). */
+ * non-periodic curve ends), and the unit tangents at its two joints. */
 typedef struct joint_directions {
     coil_vec3 prev, d, next;
+    coil_vec3 in, out;  /* normalize(prev + d), normalize(d + next) */
 } joint_directions;
 
 static joint_directions directions_at(const coil_curves *c, int curve, int k)
@@ -99,37 +101,33 @@ static joint_directions directions_at(const coil_curves *c, int curve, int k)
     joint_directions j;
     j.d = segment_direction(c, curve, k);
     int has_prev = k > 0 || c->periodic, has_next = k + 1 < segs || c->periodic;
-    j.prev = has_prev ? segment_direction(c, curve, (k + segs - 1) % segs) : j.d;
-    j.next = has_next ? segment_direction(c, curve, (k + 1) % segs) : j.d;
+    j.prev = has_prev ? segment_direction(c, curve, k > 0 ? k - 1 : segs - 1) : j.d;
+    j.next = has_next ? segment_direction(c, curve, next_index(k, segs)) : j.d;
+    j.in = v3_normalize(v3_add(j.prev, j.d));
+    j.out = v3_normalize(v3_add(j.d, j.next));
     return j;
 }
 
-/* Moving on to segment k + 1: two of the three directions are known. */
-static joint_directions directions_after(const coil_curves *c, int curve, int k, joint_directions j)
+/* Moving j on from segment k to k + 1: two of the three directions are
+ * known, and its first joint is segment k's last (the same sum, so the
+ * same floats). */
+static void directions_advance(const coil_curves *c, int curve, int k, joint_directions *j)
 {
     int segs = coil_curve_segment_count(c, curve);
     int has_next = k + 2 < segs || c->periodic;
-    joint_directions n;
-    n.prev = j.d;
-    n.d = j.next;
-    n.next = has_next ? segment_direction(c, curve, (k + 2) % segs) : n.d;
-    return n;
+    j->prev = j->d;
+    j->d = j->next;
+    if (has_next) j->next = segment_direction(c, curve, next_index(k + 1, segs));
+    j->in = j->out;
+    j->out = v3_normalize(v3_add(j->d, j->next));
 }
 
 static void joint_tangents(const joint_directions *j, segment *sg)
 {
     float len = v3_length(sg->coef[2]);
     /* scaled to the segment's length, as dP/dt of the polyline is */
-    sg->t0 = v3_scale(v3_normalize(v3_add(j->prev, j->d)), len);
-    sg->t1 = v3_scale(v3_normalize(v3_add(j->d, j->next)), len);
-}
-
-/* dP/dt for shading and ribbon orientation: the polynomial's derivative,
- * or for linear curves the blend of the joint tangents. */
-static coil_vec3 shading_tangent(const coil_curves *c, const segment *sg, float t)
-{
-    if (c->cubic) return seg_tangent(sg, t);
-    return v3_lerp(sg->t0, sg->t1, t);
+    sg->t0 = v3_scale(j->in, len);
+    sg->t1 = v3_scale(j->out, len);
 }
 
 /* Shape, widths and the varying colours and normals, for dicing; dirs:
@@ -141,7 +139,7 @@ static void load_segment(const coil_patch *p, int k, const joint_directions *dir
     int curve = p->element;
     load_geometry(p, k, sg);
     int nvar = varying_count(c, curve);
-    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + (k + 1) % nvar;
+    int i0 = c->first_varying[curve] + k, i1 = c->first_varying[curve] + next_index(k, nvar);
     if (!c->cubic) joint_tangents(dirs, sg);
     sg->cs0 = c->Cs ? c->Cs[i0] : a->color;
     sg->cs1 = c->Cs ? c->Cs[i1] : a->color;
@@ -165,29 +163,57 @@ static coil_vec3 seg_tangent(const segment *sg, float t)
     return v3_add(v3_scale(v3_add(v3_scale(sg->coef[0], 3.0f * t), v3_scale(sg->coef[1], 2.0f)), t), sg->coef[2]);
 }
 
-/* The ribbon's half-width direction at centre point c with tangent T. */
+/* A linear segment's point: seg_point without its two zero terms (the
+ * same floats: 0 * t + 0 adds nothing for t in [0, 1]). */
+static inline coil_vec3 line_point(const segment *sg, float t)
+{
+    return v3_add(v3_scale(sg->coef[2], t), sg->coef[3]);
+}
+
 /* The direction from the eye to c. */
-static coil_vec3 view_vector(const coil_patch *p, coil_vec3 c)
+static inline coil_vec3 view_vector(const coil_patch *p, coil_vec3 c)
 {
     return p->eye_is_direction ? p->eye : v3_sub(c, p->eye);
 }
 
-static coil_vec3 ribbon_side(const coil_patch *p, const segment *sg, float v, coil_vec3 c, coil_vec3 T)
+/* A tangent along the view has no side facing the eye: any direction
+ * across it will do. Rare, so kept out of the row loops. */
+static coil_vec3 __attribute__((noinline)) side_across(coil_vec3 T)
 {
-    coil_vec3 w;
-    if (sg->has_n) {
-        w = v3_cross(v3_lerp(sg->n0, sg->n1, v), T);
-    } else {
-        w = v3_cross(T, view_vector(p, c));
-    }
+    coil_vec3 w = fabsf(T.x) < fabsf(T.y) ? v3_cross(T, v3(1, 0, 0)) : v3_cross(T, v3(0, 1, 0));
     float len = v3_length(w);
-    if (len < 1e-20f) {
-        /* Tangent along the view: any direction across will do. */
-        w = fabsf(T.x) < fabsf(T.y) ? v3_cross(T, v3(1, 0, 0)) : v3_cross(T, v3(0, 1, 0));
-        len = v3_length(w);
-        if (len < 1e-20f) return v3(1, 0, 0);
-    }
+    if (len < 1e-20f) return v3(1, 0, 0);
     return v3_scale(w, 1.0f / len);
+}
+
+/* The ribbon's unit half-width direction at local t with tangent T,
+ * across the view vector (or the curve's normal when it has one). */
+static inline coil_vec3 ribbon_side(const segment *sg, float t, coil_vec3 T, coil_vec3 view)
+{
+    coil_vec3 w = sg->has_n ? v3_cross(v3_lerp(sg->n0, sg->n1, t), T) : v3_cross(T, view);
+    float len = v3_length(w);
+    if (len < 1e-20f) return side_across(T);
+    return v3_scale(w, 1.0f / len);
+}
+
+/* One row of the ribbon: what every ribbon vertex of the row is made of. */
+typedef struct ribbon_row {
+    coil_vec3 c;     /* centre */
+    coil_vec3 T;     /* dP/dt */
+    coil_vec3 view;  /* from the eye to c */
+    coil_vec3 side;  /* unit, across the ribbon */
+    float width;
+} ribbon_row;
+
+static inline ribbon_row row_at(const coil_patch *p, int cubic, const segment *sg, float t)
+{
+    ribbon_row r;
+    r.c = cubic ? seg_point(sg, t) : line_point(sg, t);
+    r.T = cubic ? seg_tangent(sg, t) : v3_lerp(sg->t0, sg->t1, t);
+    r.view = view_vector(p, r.c);
+    r.side = ribbon_side(sg, t, r.T, r.view);
+    r.width = sg->width0 + (sg->width1 - sg->width0) * t;
+    return r;
 }
 
 /* Evaluation along the whole curve, keeping the segment last loaded. */
@@ -206,24 +232,34 @@ static void cursor_init(curve_cursor *cu, const coil_patch *p)
     cu->loaded = -1;
 }
 
+/* The segment holding curve parameter t = v * segments: floor(t) clamped to
+ * the segments, without floorf (truncation is floor for t >= 0; negatives
+ * and NaN are segment 0, as the clamp made them). */
+static inline int segment_of(float t, int segments)
+{
+    if (!(t >= 0.0f)) return 0;
+    if (t >= (float)(segments - 1)) return segments - 1;
+    return (int)t;
+}
+
+static void __attribute__((noinline)) cursor_load(curve_cursor *cu, int k)
+{
+    const coil_curves *c = cu->patch->prim->u.curves;
+    if (!c->cubic) {
+        /* rows walk the curve in order: the next segment reuses two directions */
+        if (k == cu->loaded + 1 && cu->loaded >= 0) directions_advance(c, cu->patch->element, cu->loaded, &cu->dirs);
+        else cu->dirs = directions_at(c, cu->patch->element, k);
+    }
+    load_segment(cu->patch, k, &cu->dirs, &cu->sg);
+    cu->loaded = k;
+}
+
 /* The segment holding curve parameter v, and v's place in it. */
-static const segment *cursor_at(curve_cursor *cu, float v, float *local)
+static inline const segment *cursor_at(curve_cursor *cu, float v, float *local)
 {
     float t = v * (float)cu->segments;
-    int k = (int)floorf(t);
-    if (k < 0) k = 0;
-    if (k > cu->segments - 1) k = cu->segments - 1;
-    if (k != cu->loaded) {
-        const coil_curves *c = cu->patch->prim->u.curves;
-        if (!c->cubic) {
-            /* rows walk the curve in order: the next segment reuses two directions */
-            cu->dirs = k == cu->loaded + 1 && cu->loaded >= 0
-                           ? directions_after(c, cu->patch->element, cu->loaded, cu->dirs)
-                           : directions_at(c, cu->patch->element, k);
-        }
-        load_segment(cu->patch, k, &cu->dirs, &cu->sg);
-        cu->loaded = k;
-    }
+    int k = segment_of(t, cu->segments);
+    if (k != cu->loaded) cursor_load(cu, k);
     *local = t - (float)k;
     return &cu->sg;
 }
@@ -232,28 +268,39 @@ void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P)
 {
     curve_cursor cu;
     cursor_init(&cu, p);
+    int cubic = p->prim->u.curves->cubic;
     for (int j = 0; j <= nv; j++) {
         float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv, t;
         const segment *sg = cursor_at(&cu, v, &t);
-        coil_vec3 c = seg_point(sg, t), T = shading_tangent(p->prim->u.curves, sg, t);
-        coil_vec3 side = ribbon_side(p, sg, t, c, T);
-        float w = sg->width0 + (sg->width1 - sg->width0) * t;
+        ribbon_row r = row_at(p, cubic, sg, t);
         for (int i = 0; i <= nu; i++) {
             float u = (float)i / (float)nu;
-            P[j * (nu + 1) + i] = v3_add(c, v3_scale(side, (u - 0.5f) * w));
+            P[j * (nu + 1) + i] = v3_add(r.c, v3_scale(r.side, (u - 0.5f) * r.width));
         }
     }
 }
 
 void coil_curve_centre_positions(const coil_patch *p, int nv, coil_vec3 *P)
 {
-    int segs = coil_curve_segment_count(p->prim->u.curves, p->element), loaded = -1;
+    const coil_curves *c = p->prim->u.curves;
+    int segs = coil_curve_segment_count(c, p->element), loaded = -1;
+    int n = c->nverts[p->element];
+    const coil_vec3 *V = c->P + c->first_vertex[p->element];
     segment sg;
+    /* v0 + (v1 - v0) j / nv; for nv a power of two (the size estimate's)
+     * the division is a multiplication by 1 / nv, as exactly */
+    const int pow2 = nv > 0 && (nv & (nv - 1)) == 0;
+    const float inv = 1.0f / (float)nv;
     for (int j = 0; j <= nv; j++) {
-        float v = p->v0 + (p->v1 - p->v0) * (float)j / (float)nv;
+        float dj = (p->v1 - p->v0) * (float)j;
+        float v = p->v0 + (pow2 ? dj * inv : dj / (float)nv);
         float t = v * (float)segs;
-        int k = (int)floorf(t);
-        k = k < 0 ? 0 : k > segs - 1 ? segs - 1 : k;
+        int k = segment_of(t, segs);
+        if (!c->cubic) {
+            /* a polyline's point is its two vertices' lerp (line_point's floats) */
+            P[j] = v3_lerp(V[k], V[next_index(k, n)], t - (float)k);
+            continue;
+        }
         if (k != loaded) {
             load_geometry(p, k, &sg);
             loaded = k;
@@ -262,18 +309,25 @@ void coil_curve_centre_positions(const coil_patch *p, int nv, coil_vec3 *P)
     }
 }
 
-/* Is half-width r large against the distance from the eye to the box
- * [lo, hi]? Then a cube of side 2r around the centre line reaches far
- * nearer the eye than the camera-facing ribbon does (past the eye plane
- * once r exceeds the depth: a curve 10.1 wide at z = 5 vanished). */
-static int wide_for_its_distance(const coil_patch *p, coil_vec3 lo, coil_vec3 hi, float r)
+/* A hundredth of the distance from the eye to the box [lo, hi]: a
+ * half-width above it is large for the ribbon's distance. Then a cube of
+ * side 2r around the centre line reaches far nearer the eye than the
+ * camera-facing ribbon does (past the eye plane once r exceeds the depth:
+ * a curve 10.1 wide at z = 5 vanished). Infinite (never wide) when
+ * ribbons face a direction. */
+static float wide_limit(const coil_patch *p, coil_vec3 lo, coil_vec3 hi)
 {
-    if (p->eye_is_direction) return 0;
+    if (p->eye_is_direction) return INFINITY;
     coil_vec3 e = p->eye;
     float dx = coil_maxf(coil_maxf(lo.x - e.x, e.x - hi.x), 0.0f);
     float dy = coil_maxf(coil_maxf(lo.y - e.y, e.y - hi.y), 0.0f);
     float dz = coil_maxf(coil_maxf(lo.z - e.z, e.z - hi.z), 0.0f);
-    return r > 0.01f * sqrtf(dx * dx + dy * dy + dz * dz);
+    return 0.01f * sqrtf(dx * dx + dy * dy + dz * dz);
+}
+
+static int wide_for_its_distance(const coil_patch *p, coil_vec3 lo, coil_vec3 hi, float r)
+{
+    return r > wide_limit(p, lo, hi);
 }
 
 /* The box of the ribbon itself over t in [a0, a1] of segment k: its edges
@@ -285,7 +339,7 @@ static void ribbon_bound(const coil_patch *p, int k, float a0, float a1, coil_ve
 {
     const coil_curves *c = p->prim->u.curves;
     segment sg;
-    joint_directions dirs = {v3(0, 0, 0), v3(0, 0, 0), v3(0, 0, 0)};
+    joint_directions dirs = {v3(0, 0, 0), v3(0, 0, 0), v3(0, 0, 0), v3(0, 0, 0), v3(0, 0, 0)};
     if (!c->cubic) dirs = directions_at(c, p->element, k);
     load_segment(p, k, &dirs, &sg);
     *lo = v3(INFINITY, INFINITY, INFINITY);
@@ -298,10 +352,10 @@ static void ribbon_bound(const coil_patch *p, int k, float a0, float a1, coil_ve
     float grow = bow;
     for (int i = 0; i <= RIBBON_BOUND_STEPS; i++) {
         float t = a0 + h * (float)i;
-        coil_vec3 ctr = seg_point(&sg, t), T = shading_tangent(c, &sg, t);
-        coil_vec3 side = ribbon_side(p, &sg, t, ctr, T);
-        float half = 0.5f * fabsf(sg.width0 + (sg.width1 - sg.width0) * t);
-        coil_vec3 e0 = v3_add(ctr, v3_scale(side, half)), e1 = v3_sub(ctr, v3_scale(side, half));
+        ribbon_row row = row_at(p, c->cubic, &sg, t);
+        coil_vec3 side = row.side;
+        float half = 0.5f * fabsf(row.width);
+        coil_vec3 e0 = v3_add(row.c, v3_scale(side, half)), e1 = v3_sub(row.c, v3_scale(side, half));
         *lo = v3_min(*lo, v3_min(e0, e1));
         *hi = v3_max(*hi, v3_max(e0, e1));
         if (i > 0) grow = coil_maxf(grow, bow + half * v3_length(v3_sub(side, prev_side)));
@@ -310,6 +364,20 @@ static void ribbon_bound(const coil_patch *p, int k, float a0, float a1, coil_ve
     coil_vec3 g = v3(grow, grow, grow);
     *lo = v3_sub(*lo, g);
     *hi = v3_add(*hi, g);
+}
+
+/* The box of polyline segment k's part in the piece's curve parameters
+ * [t0, t1] (its two ends), and its half-width there. */
+static inline float polyline_piece(const coil_vec3 *P, const float *width, float constant_width, int n, int nvar,
+                                   int k, float t0, float t1, coil_vec3 *lo, coil_vec3 *hi)
+{
+    float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
+    coil_vec3 p0 = P[k], p1 = P[next_index(k, n)];
+    coil_vec3 a = v3_lerp(p0, p1, a0), d = v3_lerp(p0, p1, a1);
+    float w0 = width ? width[k] : constant_width, w1 = width ? width[next_index(k, nvar)] : constant_width;
+    *lo = v3_min(a, d);
+    *hi = v3_max(a, d);
+    return 0.5f * coil_maxf(fabsf(w0 + (w1 - w0) * a0), fabsf(w0 + (w1 - w0) * a1));
 }
 
 /* Each overlapped segment's piece is bounded by its Bezier control points
@@ -332,14 +400,35 @@ void coil_curve_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi)
         int n = cv->nverts[p->element], nvar = varying_count(cv, p->element);
         const coil_vec3 *P = cv->P + cv->first_vertex[p->element];
         const float *width = cv->width ? cv->width + cv->first_varying[p->element] : NULL;
+        /* Whether a segment is wide asks its own box's distance (a square
+         * root). The piece's box is no farther from the eye than any of its
+         * segments' boxes and its widest half-width no narrower (rounding
+         * is monotonic), so when the piece is not wide as a whole (and its
+         * boxes are finite), no segment is: one square root a piece. */
+        coil_vec3 plo = v3(INFINITY, INFINITY, INFINITY), phi = v3(-INFINITY, -INFINITY, -INFINITY);
+        float rmax = 0.0f, r0 = 0.0f, probe = 0.0f;
         for (int k = k0; k <= k1; k++) {
-            float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
-            coil_vec3 p0 = P[k], p1 = P[(k + 1) % n];
-            coil_vec3 a = v3_lerp(p0, p1, a0), d = v3_lerp(p0, p1, a1);
-            float w0 = width ? width[k] : cv->constant_width, w1 = width ? width[(k + 1) % nvar] : cv->constant_width;
-            float r = 0.5f * coil_maxf(fabsf(w0 + (w1 - w0) * a0), fabsf(w0 + (w1 - w0) * a1));
-            coil_vec3 hlo = v3_min(a, d), hhi = v3_max(a, d);
-            if (wide_for_its_distance(p, hlo, hhi, r)) {
+            coil_vec3 hlo, hhi;
+            float r = polyline_piece(P, width, cv->constant_width, n, nvar, k, t0, t1, &hlo, &hhi);
+            plo = v3_min(plo, hlo);
+            phi = v3_max(phi, hhi);
+            if (r > rmax) rmax = r;
+            if (k == k0) r0 = r;
+            probe += (hlo.x + hlo.y + hlo.z) + (hhi.x + hhi.y + hhi.z);
+        }
+        int none_wide = isfinite(probe) && rmax <= wide_limit(p, plo, phi);
+        if (none_wide && !width) {
+            /* one half-width throughout: the union of the padded boxes is
+             * the padded union */
+            *lo = v3_sub(plo, v3(r0, r0, r0));
+            *hi = v3_add(phi, v3(r0, r0, r0));
+            return;
+        }
+        for (int k = k0; k <= k1; k++) {
+            coil_vec3 hlo, hhi;
+            float r = polyline_piece(P, width, cv->constant_width, n, nvar, k, t0, t1, &hlo, &hhi);
+            if (!none_wide && wide_for_its_distance(p, hlo, hhi, r)) {
+                float a0 = coil_maxf(0.0f, t0 - (float)k), a1 = coil_minf(1.0f, t1 - (float)k);
                 ribbon_bound(p, k, a0, a1, &hlo, &hhi);
             } else {
                 coil_vec3 pad = v3(r, r, r);
@@ -404,37 +493,145 @@ float coil_curve_split_point(const coil_patch *p)
     return (m > p->v0 && m < p->v1) ? m : mid;
 }
 
+/* Rows are diced in blocks of ROW_BLOCK, each quantity of a block's rows
+ * in an array of its own: what needs the rows' segments (centre, tangent,
+ * width, colours) is looked up row by row, and the rest (side vectors,
+ * normals: the square roots and divisions) runs as loops over the arrays,
+ * which the compiler vectorises. The same operations in the same order as
+ * one row at a time, so the same floats. */
+#define ROW_BLOCK 64
+
+typedef struct row_block {
+    float cx[ROW_BLOCK], cy[ROW_BLOCK], cz[ROW_BLOCK];  /* centre */
+    float Tx[ROW_BLOCK], Ty[ROW_BLOCK], Tz[ROW_BLOCK];  /* dP/dt */
+    float wx[ROW_BLOCK], wy[ROW_BLOCK], wz[ROW_BLOCK];  /* across the ribbon, then the unit side */
+    float ex[ROW_BLOCK], ey[ROW_BLOCK], ez[ROW_BLOCK];  /* view vector */
+    float nx[ROW_BLOCK], ny[ROW_BLOCK], nz[ROW_BLOCK];  /* normal, facing the eye */
+    float width[ROW_BLOCK], len[ROW_BLOCK], v[ROW_BLOCK];
+    coil_color cs[ROW_BLOCK], os[ROW_BLOCK];
+} row_block;
+
+/* Rows j0 .. j0 + m - 1 of the ribbon's block: what depends on the
+ * segments, one row at a time. */
+static void block_rows(const coil_patch *p, curve_cursor *cu, int nv, int j0, int m, row_block *b)
+{
+    const int cubic = p->prim->u.curves->cubic;
+    const float dv = (p->v1 - p->v0) / (float)nv, segs = (float)cu->segments;
+    for (int r = 0; r < m; r++) {
+        int j = j0 + r;
+        float v = p->v0 + dv * (float)j, t;
+        /* the last row of a segment belongs to it, not to the next one */
+        const segment *sg = cursor_at(cu, j == nv ? v - 0.5f * dv : v, &t);
+        if (j == nv) t = v * segs - (float)cu->loaded;
+        coil_vec3 c = cubic ? seg_point(sg, t) : line_point(sg, t);
+        coil_vec3 T = cubic ? seg_tangent(sg, t) : v3_lerp(sg->t0, sg->t1, t);
+        b->cx[r] = c.x, b->cy[r] = c.y, b->cz[r] = c.z;
+        b->Tx[r] = T.x, b->Ty[r] = T.y, b->Tz[r] = T.z;
+        b->width[r] = sg->width0 + (sg->width1 - sg->width0) * t;
+        if (sg->has_n) {
+            coil_vec3 w = v3_cross(v3_lerp(sg->n0, sg->n1, t), T);
+            b->wx[r] = w.x, b->wy[r] = w.y, b->wz[r] = w.z;
+        }
+        b->cs[r] = rgb_add(rgb_scale(sg->cs0, 1.0f - t), rgb_scale(sg->cs1, t));
+        b->os[r] = rgb_add(rgb_scale(sg->os0, 1.0f - t), rgb_scale(sg->os1, t));
+        b->v[r] = v;
+    }
+}
+
+/* The block's side vectors and normals: ribbon_side and the normal of
+ * coil_curve_dice's rows, as loops over the block's arrays. */
+static void block_sides(const coil_patch *p, int has_n, float segs, int m, row_block *restrict b)
+{
+    const coil_vec3 e = p->eye;
+    if (p->eye_is_direction) {
+        for (int r = 0; r < m; r++) b->ex[r] = e.x, b->ey[r] = e.y, b->ez[r] = e.z;
+    } else {
+        for (int r = 0; r < m; r++) b->ex[r] = b->cx[r] - e.x, b->ey[r] = b->cy[r] - e.y, b->ez[r] = b->cz[r] - e.z;
+    }
+    if (!has_n) {
+        /* cross(T, view) */
+        for (int r = 0; r < m; r++) {
+            b->wx[r] = b->Ty[r] * b->ez[r] - b->Tz[r] * b->ey[r];
+            b->wy[r] = b->Tz[r] * b->ex[r] - b->Tx[r] * b->ez[r];
+            b->wz[r] = b->Tx[r] * b->ey[r] - b->Ty[r] * b->ex[r];
+        }
+    }
+    for (int r = 0; r < m; r++) {
+        float len = sqrtf(b->wx[r] * b->wx[r] + b->wy[r] * b->wy[r] + b->wz[r] * b->wz[r]);
+        float inv = 1.0f / len;
+        b->len[r] = len;
+        b->wx[r] *= inv, b->wy[r] *= inv, b->wz[r] *= inv;
+    }
+    /* a tangent along the view: the rare rows ribbon_side turns across it */
+    for (int r = 0; r < m; r++) {
+        if (!(b->len[r] < 1e-20f)) continue;
+        coil_vec3 side = side_across(v3(b->Tx[r], b->Ty[r], b->Tz[r]));
+        b->wx[r] = side.x, b->wy[r] = side.y, b->wz[r] = side.z;
+    }
+    for (int r = 0; r < m; r++) {
+        /* n = cross(dPdu, dPdv), dPdu = side * width, dPdv = T * segments */
+        float ux = b->wx[r] * b->width[r], uy = b->wy[r] * b->width[r], uz = b->wz[r] * b->width[r];
+        float vx = b->Tx[r] * segs, vy = b->Ty[r] * segs, vz = b->Tz[r] * segs;
+        float nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+        /* face the eye */
+        int away = nx * b->ex[r] + ny * b->ey[r] + nz * b->ez[r] > 0.0f;
+        b->nx[r] = away ? -nx : nx;
+        b->ny[r] = away ? -ny : ny;
+        b->nz[r] = away ? -nz : nz;
+    }
+}
+
+/* The block's rows into the grid, one array at a time (a loop storing
+ * into all of them at once was vectorised behind run-time overlap tests
+ * that cost more than the stores). k0: the block's first vertex. */
+static inline void block_store(const row_block *b, int m, int row, int k0, float du, float dv, float segs,
+                               coil_grid *g)
+{
+    coil_vec3 *P = g->P + k0, *dPdu = g->dPdu + k0, *dPdv = g->dPdv + k0, *N = g->N + k0, *Ng = g->Ng + k0;
+    coil_color *Cs = g->Cs + k0, *Os = g->Os + k0;
+    float *u = g->u + k0, *v = g->v + k0, *s = g->s + k0, *t = g->t + k0, *gdu = g->du + k0, *gdv = g->dv + k0;
+    /* each row's vertices: its centre moved along the side */
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) {
+            float h = (du * (float)i - 0.5f) * b->width[r];
+            P[k] = v3(b->cx[r] + b->wx[r] * h, b->cy[r] + b->wy[r] * h, b->cz[r] + b->wz[r] * h);
+        }
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) {
+            dPdu[k] = v3(b->wx[r] * b->width[r], b->wy[r] * b->width[r], b->wz[r] * b->width[r]);
+            /* dP/dv over the whole curve: the segment tangent times segments */
+            dPdv[k] = v3(b->Tx[r] * segs, b->Ty[r] * segs, b->Tz[r] * segs);
+        }
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) N[k] = Ng[k] = v3(b->nx[r], b->ny[r], b->nz[r]);
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) {
+            Cs[k] = b->cs[r];
+            Os[k] = b->os[r];
+        }
+    for (int r = 0, k = 0; r < m; r++)
+        for (int i = 0; i < row; i++, k++) {
+            u[k] = s[k] = du * (float)i;
+            v[k] = t[k] = b->v[r];
+            gdu[k] = du;
+            gdv[k] = dv;
+        }
+}
+
 void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
 {
     curve_cursor cu;
     cursor_init(&cu, p);
-    float dv = (p->v1 - p->v0) / (float)nv, du = 1.0f / (float)nu;
-    for (int j = 0; j <= nv; j++) {
-        float v = p->v0 + dv * (float)j, t;
-        /* the last row of a segment belongs to it, not to the next one */
-        const segment *sg = cursor_at(&cu, j == nv ? v - 0.5f * dv : v, &t);
-        if (j == nv) t = v * (float)cu.segments - (float)cu.loaded;
-        coil_vec3 c = seg_point(sg, t), T = shading_tangent(p->prim->u.curves, sg, t);
-        coil_vec3 side = ribbon_side(p, sg, t, c, T);
-        float w = sg->width0 + (sg->width1 - sg->width0) * t;
-        coil_vec3 dPdu = v3_scale(side, w);
-        /* dP/dv over the whole curve: the segment tangent times segments */
-        coil_vec3 dPdv = v3_scale(T, (float)cu.segments);
-        coil_vec3 n = v3_cross(dPdu, dPdv);
-        if (v3_dot(n, view_vector(p, c)) > 0.0f) n = v3_neg(n); /* face the eye */
-        coil_color cs = rgb_add(rgb_scale(sg->cs0, 1.0f - t), rgb_scale(sg->cs1, t));
-        coil_color os = rgb_add(rgb_scale(sg->os0, 1.0f - t), rgb_scale(sg->os1, t));
-        for (int i = 0; i <= nu; i++) {
-            int k = j * (nu + 1) + i;
-            float u = du * (float)i;
-            g->P[k] = v3_add(c, v3_scale(side, (u - 0.5f) * w));
-            g->dPdu[k] = dPdu;
-            g->dPdv[k] = dPdv;
-            g->N[k] = n;
-            g->Ng[k] = n;
-            coil_grid_set_uv(g, k, u, v, du, dv);
-            g->Cs[k] = cs;
-            g->Os[k] = os;
-        }
+    const int row = nu + 1, has_n = p->prim->u.curves->N != NULL;
+    const float dv = (p->v1 - p->v0) / (float)nv, du = 1.0f / (float)nu, segs = (float)cu.segments;
+    row_block b;
+    for (int j0 = 0; j0 <= nv; j0 += ROW_BLOCK) {
+        int m = nv + 1 - j0 < ROW_BLOCK ? nv + 1 - j0 : ROW_BLOCK;
+        block_rows(p, &cu, nv, j0, m, &b);
+        block_sides(p, has_n, segs, m, &b);
+        /* a ribbon one micropolygon across (every curve the dicer emits):
+         * two vertices a row, known to the compiler */
+        if (row == 2) block_store(&b, m, 2, j0 * 2, du, dv, segs, g);
+        else block_store(&b, m, row, j0 * row, du, dv, segs, g);
     }
 }
