@@ -25,9 +25,8 @@ tests += ['texture_maps'] # fast lookup paths equal the plain ones (docs/texture
 tests += ['grid_cache'] # straddling grids shaded once; images independent of buckets (docs/performance.md)
 tests += ['dice_mesh'] # mesh faces diced row by row, edge size estimates, raster bounds (docs/performance.md)
 tests += ['render_threads'] # images and PNG files the same for any thread count; PNG samples are Quantize (docs/performance.md)
-tests += ['filter_gather'] # the pixel filter's fast gather equals a plain one (docs/performance.md)
+tests += ['filter_gather'] # the pixel filter's fast gather equals a plain one, the 16-lane one the portable one (docs/performance.md)
 tests += ['sample_wide'] # the 16-lane sampler stores what the portable one does (docs/performance.md)
-tests += ['filter_wide'] # the 16-lane pixel filter gives the portable one's pixels to the bit (docs/performance.md)
 tests += ['lexer_floats'] # the loader's number fast path equals the conversion it replaced (docs/performance.md)
 tests += ['curve_dice'] # curve dicing's fast paths equal the plain formulas (docs/performance.md)
 foreach name : tests

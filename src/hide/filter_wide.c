@@ -6,7 +6,7 @@
  * the same multiplies and adds (no fused multiply-adds), and the lanes are
  * summed and divided as the portable code does, so the two give the same
  * floats and the image does not depend on the processor
- * (tests/test_filter_wide.c compares them). */
+ * (tests/test_filter_gather.c compares them). */
 #include "hide/filter_wide.h"
 
 #ifdef COIL_FILTER_WIDE
