@@ -258,6 +258,7 @@ static inline int quad_all_opaque(const coil_color *o, int a, int b, int c, int 
 /* The 16-lane sampler (sample_wide.c), built where the compiler can target
  * AVX-512 for one function. */
 #define COIL_SAMPLE_WIDE 1
+#define COIL_WIDE_TARGET __attribute__((target("avx512f")))
 
 /* Whether this processor runs it. */
 int coil_samples_wide_available(void);

@@ -6,7 +6,11 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "hide/hider_internal.h"
 #include "util/array.h"
+#ifdef COIL_SAMPLE_WIDE
+#include <immintrin.h>
+#endif
 
 /* Depth order, ties settled by the fragments' own values, so the order in
  * which grids arrived never shows in the composite. */
@@ -79,9 +83,32 @@ static void resolve_opaque(coil_sample_buffer *b)
     }
 }
 
+#ifdef COIL_SAMPLE_WIDE
+/* resolve_opaque a pixel of 16 samples at a time (the 16-lane sampler's
+ * buffers): the same selects. */
+COIL_WIDE_TARGET static void resolve_opaque_wide(coil_sample_buffer *b)
+{
+    const __m512 inf = _mm512_set1_ps(INFINITY), one = _mm512_set1_ps(1.0f);
+    for (int p = 0, s = 0; p < b->pw * b->ph; p++, s += 16) {
+        __mmask16 seen = _mm512_cmp_ps_mask(_mm512_loadu_ps(b->zopaque + s), inf, _CMP_LT_OQ);
+        _mm512_storeu_ps(b->rr + s, _mm512_maskz_mov_ps(seen, _mm512_loadu_ps(b->rr + s)));
+        _mm512_storeu_ps(b->rg + s, _mm512_maskz_mov_ps(seen, _mm512_loadu_ps(b->rg + s)));
+        _mm512_storeu_ps(b->rb + s, _mm512_maskz_mov_ps(seen, _mm512_loadu_ps(b->rb + s)));
+        _mm512_storeu_ps(b->ra + s, _mm512_maskz_mov_ps(seen, one));
+        b->pixel_used[p] = seen != 0;
+    }
+}
+#endif
+
 void coil_samples_resolve(coil_sample_buffer *b)
 {
     if (b->nfrags == 0) {
+#ifdef COIL_SAMPLE_WIDE
+        if (b->wide && b->spp == 16) {
+            resolve_opaque_wide(b);
+            return;
+        }
+#endif
         resolve_opaque(b);
         return;
     }

@@ -18,7 +18,7 @@
 #include <immintrin.h>
 #include <stdint.h>
 
-#define WIDE __attribute__((target("avx512f")))
+#define WIDE COIL_WIDE_TARGET
 
 int coil_samples_wide_available(void)
 {
