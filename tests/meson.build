@@ -26,6 +26,7 @@ tests += ['grid_cache'] # straddling grids shaded once; images independent of bu
 tests += ['dice_mesh'] # mesh faces diced row by row, edge size estimates, raster bounds (docs/performance.md)
 tests += ['render_threads'] # images and PNG files the same for any thread count; PNG samples are Quantize (docs/performance.md)
 tests += ['filter_gather'] # the pixel filter's fast gather equals a plain one (docs/performance.md)
+tests += ['render_stats'] # --stats' stages add up to no more than the wall clock (docs/performance.md)
 foreach name : tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : inc,

@@ -132,17 +132,71 @@ static void keeps_no_more_than_its_limit(void **state)
     coil_grid_cache_keep(c, &a, 2, 2, &g, 1, 0, 0, 1, 1, 0, 0);
     assert_null(coil_grid_cache_find(c, &a, 2, 2, 0));
     coil_grid_cache_free(c);
-    /* one chunk of 1 KiB blocks (this grid's entry is under 1 KiB) */
+    /* one chunk of this grid's blocks */
+    size_t block = coil_grid_cache_block_bytes(coil_grid_cache_entry_bytes(9, 1, 0));
+    assert_true(block > 0);
     c = coil_grid_cache_new(1, 9, 2 << 20);
     int kept = 0;
-    for (int i = 0; i < 3000; i++) {
+    for (int i = 0; i < 5000; i++) {
         coil_patch p = piece(&prim, i, 0.0f, 1.0f);
         coil_grid_cache_keep(c, &p, 2, 2, &g, 1, 0, 0, 1, 1, 0, 0);
         kept += coil_grid_cache_find(c, &p, 2, 2, 0) != NULL;
     }
-    assert_int_equal(kept, 2048);
+    assert_int_equal(kept, (int)(((size_t)2 << 20) / block));
     coil_grid_cache_free(c);
     coil_grid_free(&g);
+}
+
+/* Blocks are under a quarter over their entries, from 256
+ * bytes to a whole chunk; a grid too big for a chunk gets none. */
+static void blocks_fit_their_entries(void **state)
+{
+    (void)state;
+    for (size_t bytes = 1; bytes <= ((size_t)2 << 20); bytes += bytes / 7 + 1) {
+        size_t block = coil_grid_cache_block_bytes(bytes);
+        assert_true(block >= bytes);
+        assert_true(block % 64 == 0);
+        assert_true(block <= 256 || 4 * block < 5 * bytes);
+    }
+    assert_int_equal(coil_grid_cache_block_bytes((size_t)2 << 20), (size_t)2 << 20);
+    assert_int_equal(coil_grid_cache_block_bytes(((size_t)2 << 20) + 1), 0);
+    /* an opaque grid's entry holds no Oi */
+    assert_int_equal(coil_grid_cache_entry_bytes(100, 0, 0) - coil_grid_cache_entry_bytes(100, 0, 1),
+                     100 * sizeof(coil_color));
+}
+
+/* A grid whose every Oi is exactly 1 is kept without its own copy of Oi,
+ * yet reads back the same floats; one partly transparent vertex keeps them. */
+static void opaque_grids_read_back_the_same(void **state)
+{
+    (void)state;
+    coil_primitive prim;
+    memset(&prim, 0, sizeof prim);
+    coil_grid_cache *c = coil_grid_cache_new(4, 9, 4 << 20);
+    coil_grid g;
+    fill_grid(&g, 1.0f);
+    for (int k = 0; k < 9; k++) g.Oi[k] = (coil_color){1.0f, 1.0f, 1.0f};
+    coil_patch a = piece(&prim, 0, 0.0f, 1.0f), b = piece(&prim, 1, 0.0f, 1.0f);
+    coil_grid_cache_keep(c, &a, 2, 2, &g, 1, 0, 0, 1, 1, 0, 3);
+    g.Oi[4].g = 0.999f;
+    coil_grid_cache_keep(c, &b, 2, 2, &g, 1, 0, 0, 1, 1, 0, 3);
+    const coil_cached_grid *ka = coil_grid_cache_find(c, &a, 2, 2, 1), *kb = coil_grid_cache_find(c, &b, 2, 2, 1);
+    assert_non_null(ka);
+    assert_non_null(kb);
+    coil_color one = {1.0f, 1.0f, 1.0f};
+    for (int k = 0; k < 9; k++) {
+        assert_memory_equal(&ka->grid.Oi[k], &one, sizeof one);
+        assert_memory_equal(&kb->grid.Oi[k], &g.Oi[k], sizeof one);
+        assert_memory_equal(&ka->grid.Ci[k], &g.Ci[k], sizeof one);
+        assert_true(ka->grid.rx[k] == g.rx[k] && ka->grid.ry[k] == g.ry[k] && ka->grid.rz[k] == g.rz[k]);
+    }
+    /* the opaque one shares the cache's ones, the other its own copy */
+    assert_ptr_not_equal(ka->grid.Oi, kb->grid.Oi);
+    assert_true((const unsigned char *)kb->grid.Oi > (const unsigned char *)kb);
+    assert_true((const unsigned char *)ka->grid.Oi < (const unsigned char *)ka ||
+                (const unsigned char *)ka->grid.Oi >= (const unsigned char *)ka + coil_grid_cache_entry_bytes(9, 1, 1));
+    coil_grid_free(&g);
+    coil_grid_cache_free(c);
 }
 
 /* Spheres, a semi-transparent card and hair ribbons across the frame: at
@@ -215,6 +269,8 @@ int main(void)
         cmocka_unit_test(keeps_and_finds_by_piece),
         cmocka_unit_test(drops_grids_when_their_buckets_are_done),
         cmocka_unit_test(keeps_no_more_than_its_limit),
+        cmocka_unit_test(blocks_fit_their_entries),
+        cmocka_unit_test(opaque_grids_read_back_the_same),
         cmocka_unit_test(image_does_not_depend_on_buckets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

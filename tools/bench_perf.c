@@ -364,9 +364,7 @@ static void bench_frame(bench_run *r)
     for (int i = 0; i < runs; i++) { /* interleaved, so drift hits both alike */
         cpu[i] = frame_cpu_seconds(&frame_filling, NULL, &load[i]);
         t1[i] = frame_seconds(&frame_filling, 1, &st, NULL);
-        cover[i] = (st.seconds_setup + st.seconds_shadow + st.seconds_bound + st.seconds_bucket + st.seconds_dice +
-                    st.seconds_shade + st.seconds_sample + st.seconds_filter + st.seconds_wait + st.seconds_output) /
-                   st.seconds_total;
+        cover[i] = coil_render_stats_staged(&st) / st.seconds_total;
         filter[i] = st.seconds_filter;
         t2[i] = frame_seconds(&frame_filling, 2, NULL, NULL);
     }

@@ -150,7 +150,14 @@ typedef struct coil_render_stats {
     double seconds_wait;       /* workers waiting for the writer to free a strip, summed */
     uint64_t grids_occluded;   /* grids diced but not shaded: hidden behind nearer surfaces */
     uint64_t grids_reused;     /* grids sampled as a neighbouring bucket shaded them (not counted in grids) */
+    double seconds_output_tail; /* the part of seconds_output after the last bucket: the rest runs beside the workers */
+    double seconds_idle;       /* workers done with their last bucket while another still worked, summed */
 } coil_render_stats;
+
+/* The seconds of a render's wall clock its stages explain: setup, shadow
+ * maps, the workers' stages (summed over threads) over the thread count,
+ * and the output that did not run beside the workers. */
+COIL_API double coil_render_stats_staged(const coil_render_stats *stats);
 
 /* The hider: how the visible surfaces of a scene become pixels. */
 typedef enum coil_hider {

@@ -312,23 +312,20 @@ static void print_stats(const coil_render_stats *s, double load)
             "  shade          %10.3f s (summed over threads)\n"
             "  sample         %10.3f s (summed over threads)\n"
             "  filter         %10.3f s (summed over threads)\n"
-            "  bucket starts  %10.3f s (summed over threads)\n"
+            "  bucket starts  %10.3f s (a worker's set-up and each bucket's sample positions; summed over threads)\n"
             "  waiting        %10.3f s (for the writer; summed over threads)\n"
-            "  output         %10.3f s\n"
+            "  idle           %10.3f s (out of buckets while another thread worked; summed over threads)\n"
+            "  output         %10.3f s (%.3f s of it after the last bucket)\n"
             "  total          %10.3f s (wall clock)\n",
             (unsigned long long)s->primitives, (unsigned long long)s->splits, (unsigned long long)s->grids,
             (unsigned long long)s->grids_occluded, (unsigned long long)s->grids_reused,
             (unsigned long long)s->shaded_points, (unsigned long long)s->micropolygons,
             (unsigned long long)s->samples, (unsigned long long)s->sample_hits, s->threads, load, s->seconds_setup, s->seconds_bound,
             s->seconds_shadow, s->seconds_dice, s->seconds_shade, s->seconds_sample, s->seconds_filter,
-            s->seconds_bucket, s->seconds_wait, s->seconds_output,
+            s->seconds_bucket, s->seconds_wait, s->seconds_idle, s->seconds_output, s->seconds_output_tail,
             s->seconds_total);
-    /* The workers' stages run side by side: their sums over threads count
-     * once per thread. Output overlaps the workers, so the cover can pass 100%. */
-    double workers = s->seconds_dice + s->seconds_shade + s->seconds_sample + s->seconds_filter +
-                     s->seconds_bucket + s->seconds_wait;
-    double staged = s->seconds_setup + s->seconds_shadow + workers / (s->threads > 0 ? s->threads : 1) +
-                    s->seconds_output;
+    /* Output beside the workers is inside their time: only its tail counts. */
+    double staged = coil_render_stats_staged(s);
     if (s->seconds_total > 0.0)
         fprintf(stderr, "  accounted      %10.1f %% of the wall clock\n", 100.0 * staged / s->seconds_total);
 }

@@ -25,14 +25,17 @@ typedef struct entry {
     coil_cached_grid kept;
 } entry;
 
-/* Entries come from blocks of 2^k bytes cut from 2 MiB chunks that the
- * cache keeps until it is freed: grids are kept and dropped all through a
- * render, and through malloc the heap's top grew and was given back over
- * and over, a page fault per new page (on curly hair as much time as the
- * sharing saved). Chunks are aligned to, and asked to be, transparent huge
- * pages where the system has them: one fault a chunk. */
-#define MIN_CLASS 10 /* 1 KiB */
-#define CLASSES 12   /* up to a whole chunk */
+/* Entries come from blocks cut from 2 MiB chunks that the cache keeps
+ * until it is freed: grids are kept and dropped all through a render, and
+ * through malloc the heap's top grew and was given back over and over, a
+ * page fault per new page (on curly hair as much time as the sharing
+ * saved). Chunks are aligned to, and asked to be, transparent huge pages
+ * where the system has them: one fault a chunk, but each costs the
+ * clearing of 2 MiB, so blocks are sized in quarter octaves (class c holds
+ * (4 + c % 4) << (c / 4 + 6) bytes: 256, 320, 384, 448, 512, 640, ...), at
+ * less than a quarter over the entry rather than up to twice it, all multiples
+ * of 64 bytes, so blocks cut one after another stay aligned. */
+#define CLASSES 53 /* the last, (4 << 19) bytes, is a whole chunk */
 #define CHUNK_BYTES ((size_t)2 << 20)
 #define SLOTS 16384 /* hash chains: a power of two */
 
@@ -50,8 +53,19 @@ struct coil_grid_cache {
     size_t bytes, max_bytes; /* in chunks */
     int max_points;
     coil_vec3 *unit_x;       /* max_points of (1, 0, 0): every kept grid's I */
+    coil_color *opaque;      /* max_points of (1, 1, 1): the Oi of every opaque kept grid */
     uint64_t hits;
 };
+
+static size_t class_bytes(int k) { return (size_t)(4 + k % 4) << (k / 4 + 6); }
+
+/* The smallest class that holds `bytes`, or CLASSES when none does. */
+static int class_of(size_t bytes)
+{
+    int k = 0;
+    while (k < CLASSES && class_bytes(k) < bytes) k++;
+    return k;
+}
 
 /* Under the lock: a block of class k, or NULL (too big, no room, or out of memory). */
 static entry *take_block(coil_grid_cache *c, int k)
@@ -62,8 +76,7 @@ static entry *take_block(coil_grid_cache *c, int k)
         c->free_blocks[k] = e->next;
         return e;
     }
-    /* blocks start a multiple of their size into a chunk: all aligned */
-    size_t block = (size_t)1 << (k + MIN_CLASS), at = (c->chunk_used + block - 1) / block * block;
+    size_t block = class_bytes(k), at = c->chunk_used;
     if (c->nchunks == 0 || at + block > CHUNK_BYTES) {
         if (c->bytes + CHUNK_BYTES > c->max_bytes) return NULL;
         if (COIL_ARRAY_RESERVE(c->chunks, &c->chunks_cap, c->nchunks + 1, 0) != COIL_OK) return NULL;
@@ -124,15 +137,20 @@ coil_grid_cache *coil_grid_cache_new(int buckets, int max_points, size_t max_byt
     c->done = coil_calloc((size_t)buckets, sizeof *c->done);
     c->last_out = coil_calloc((size_t)buckets, sizeof *c->last_out);
     c->unit_x = coil_alloc((size_t)max_points, sizeof *c->unit_x);
-    if (!c->slots || !c->done || !c->last_out || !c->unit_x || pthread_mutex_init(&c->lock, NULL) != 0) {
+    c->opaque = coil_alloc((size_t)max_points, sizeof *c->opaque);
+    if (!c->slots || !c->done || !c->last_out || !c->unit_x || !c->opaque || pthread_mutex_init(&c->lock, NULL) != 0) {
         free(c->slots);
         free(c->done);
         free(c->last_out);
         free(c->unit_x);
+        free(c->opaque);
         free(c);
         return NULL;
     }
-    for (int k = 0; k < max_points; k++) c->unit_x[k] = v3(1.0f, 0.0f, 0.0f);
+    for (int k = 0; k < max_points; k++) {
+        c->unit_x[k] = v3(1.0f, 0.0f, 0.0f);
+        c->opaque[k] = (coil_color){1.0f, 1.0f, 1.0f};
+    }
     c->max_points = max_points;
     c->count = buckets;
     c->max_bytes = max_bytes;
@@ -149,6 +167,7 @@ void coil_grid_cache_free(coil_grid_cache *c)
     free(c->done);
     free(c->last_out);
     free(c->unit_x);
+    free(c->opaque);
     free(c);
 }
 
@@ -173,15 +192,35 @@ const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patc
     return e ? &e->kept : NULL;
 }
 
+/* Whether every vertex's Oi is exactly (1, 1, 1). */
+static int grid_opaque(const coil_grid *g)
+{
+    int all = 1;
+    for (int i = 0; i < g->count; i++) all &= (g->Oi[i].r == 1.0f) & (g->Oi[i].g == 1.0f) & (g->Oi[i].b == 1.0f);
+    return all;
+}
+
+size_t coil_grid_cache_entry_bytes(int points, int with_facing, int opaque)
+{
+    size_t n = points > 0 ? (size_t)points : 0;
+    /* rx, ry, rz; Ci, Oi unless opaque; Ng.I's vector */
+    return sizeof(entry) + n * (3 * sizeof(float) + (opaque ? 1 : 2) * sizeof(coil_color) +
+                                (with_facing ? sizeof(coil_vec3) : 0));
+}
+
+size_t coil_grid_cache_block_bytes(size_t entry_bytes)
+{
+    int k = class_of(entry_bytes);
+    return k < CLASSES ? class_bytes(k) : 0;
+}
+
 void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, const coil_grid *g,
                           int with_facing, float minx, float miny, float maxx, float maxy, float zmin, int last_bucket)
 {
     if (g->count < 1 || g->count > c->max_points) return;
     size_t n = (size_t)g->count;
-    /* rx, ry, rz; Ci, Oi; Ng */
-    size_t bytes = sizeof(entry) + n * (3 * sizeof(float) + 2 * sizeof(coil_color) + (with_facing ? sizeof(coil_vec3) : 0));
-    int size_class = 0;
-    while (size_class < CLASSES && ((size_t)1 << (size_class + MIN_CLASS)) < bytes) size_class++;
+    int opaque = grid_opaque(g);
+    int size_class = class_of(coil_grid_cache_entry_bytes(g->count, with_facing, opaque));
     pthread_mutex_lock(&c->lock);
     entry *e = take_block(c, size_class);
     pthread_mutex_unlock(&c->lock);
@@ -198,8 +237,13 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
     unsigned char *p = (unsigned char *)(e + 1);
     k->Ci = (coil_color *)p;
     p += n * sizeof(coil_color);
-    k->Oi = (coil_color *)p;
-    p += n * sizeof(coil_color);
+    if (opaque) {
+        k->Oi = c->opaque; /* every value 1: the same floats */
+    } else {
+        k->Oi = (coil_color *)p;
+        p += n * sizeof(coil_color);
+        memcpy(k->Oi, g->Oi, n * sizeof(coil_color));
+    }
     if (with_facing) {
         k->Ng = (coil_vec3 *)p;
         p += n * sizeof(coil_vec3);
@@ -212,7 +256,6 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
     p += n * sizeof(float);
     k->rz = (float *)p;
     memcpy(k->Ci, g->Ci, n * sizeof(coil_color));
-    memcpy(k->Oi, g->Oi, n * sizeof(coil_color));
     memcpy(k->rx, g->rx, n * sizeof(float));
     memcpy(k->ry, g->ry, n * sizeof(float));
     memcpy(k->rz, g->rz, n * sizeof(float));

@@ -5,8 +5,8 @@
  * piece is the same each time (the split tree below a top-level patch does
  * not depend on the bucket unless the bucket made it split, and then the
  * keys differ), so its shaded grid is too: the first bucket to shade it
- * keeps what the hider reads (raster positions, Ci, Oi, and Ng and I for
- * back-face culling) under the piece's key, and the others sample that.
+ * keeps what the hider reads (raster positions, Ci, Oi unless every
+ * vertex is opaque, and Ng and I for back-face culling) under the piece's key, and the others sample that.
  * Shading is a pure function of the piece, so a hit gives exactly what the
  * bucket would have computed: images do not change, with or without hits,
  * whatever the threads do.
@@ -49,6 +49,12 @@ const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patc
  * one whose buckets are done, or no room under the limit keeps nothing. */
 void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, const coil_grid *g,
                           int with_facing, float minx, float miny, float maxx, float maxy, float zmin, int last_bucket);
+
+/* The bytes an entry of a grid of `points` vertices takes (with_facing:
+ * with its Ng.I; opaque: every Oi exactly 1, which it does not copy), and
+ * the block the cache holds it in (0: too big to keep). */
+size_t coil_grid_cache_entry_bytes(int points, int with_facing, int opaque);
+size_t coil_grid_cache_block_bytes(size_t entry_bytes);
 
 /* `bucket` is finished. */
 void coil_grid_cache_bucket_done(coil_grid_cache *c, int bucket);

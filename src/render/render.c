@@ -110,6 +110,7 @@ typedef struct worker {
     coil_ray_opacity opacity;   /* shader opacity at shadow-ray hits (with an Embree scene) */
     int bucket;                 /* the bucket being rendered */
     int ok;
+    double t_end;               /* when it took no more buckets */
 } worker;
 
 static void fail_job(job *j, const char *msg)
@@ -398,8 +399,12 @@ static void *worker_main(void *arg)
     worker *w = arg;
     job *j = w->job;
     /* Each thread sets up its own buffers, so that n threads do not wait
-     * for n set-ups one after another before the first bucket. */
-    if (!worker_init(w, j)) {
+     * for n set-ups one after another before the first bucket (counted
+     * with the buckets' starts). */
+    double t_init = coil_now_seconds();
+    int init_ok = worker_init(w, j);
+    w->stats.seconds_bucket += coil_now_seconds() - t_init;
+    if (!init_ok) {
         worker_free(w);
         pthread_mutex_lock(&j->lock);
         j->init_failed = 1;
@@ -421,6 +426,7 @@ static void *worker_main(void *arg)
         if (!ok) break;
         render_bucket(w, b);
     }
+    w->t_end = coil_now_seconds();
     return NULL;
 }
 
@@ -620,6 +626,7 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
     total->seconds_wait += w->seconds_wait;
     total->grids_occluded += w->grids_occluded;
     total->grids_reused += w->grids_reused;
+    total->seconds_idle += w->seconds_idle;
 }
 
 /* Whether samples may stop taking surfaces behind transparent layers that
@@ -706,7 +713,10 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
         if (y + rows > j->height) rows = j->height - y;
         double t0 = coil_now_seconds();
         if (!write_strip(j, out, sp, y, rows)) break;
-        stats->seconds_output += coil_now_seconds() - t0;
+        double t_write = coil_now_seconds() - t0;
+        stats->seconds_output += t_write;
+        /* every bucket is done once the last strip is: its writing is a serial tail */
+        if (row == j->buckets.by - 1) stats->seconds_output_tail += t_write;
         pthread_mutex_lock(&j->lock);
         sp->done = 0;
         j->rows_written = row + 1;
@@ -716,6 +726,12 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
             settings->progress(settings->progress_user, (double)(row + 1) / (double)j->buckets.by);
     }
     for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
+    /* a worker out of buckets waits for the others: time the stages do not hold */
+    double last_end = 0.0;
+    for (int i = 0; i < started; i++)
+        if (workers[i].ok && workers[i].t_end > last_end) last_end = workers[i].t_end;
+    for (int i = 0; i < started; i++)
+        if (workers[i].ok) workers[i].stats.seconds_idle += last_end - workers[i].t_end;
     pthread_mutex_destroy(&j->lock);
     pthread_cond_destroy(&j->changed);
     if (j->failed) st = coil_fail(ctx, j->init_failed ? COIL_ERROR_NOMEM : COIL_ERROR_RENDER, "%s", j->error);
@@ -871,7 +887,9 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     if (st == COIL_OK) {
         double t0 = coil_now_seconds();
         st = coil_outputs_finish(ctx, &out, settings);
-        stats.seconds_output += coil_now_seconds() - t0;
+        double t_finish = coil_now_seconds() - t0;
+        stats.seconds_output += t_finish;
+        stats.seconds_output_tail += t_finish;
     } else {
         coil_outputs_abort(&out);
     }
@@ -903,6 +921,7 @@ static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
     total->seconds_bound += frame->seconds_bound;
     total->seconds_shadow += frame->seconds_shadow;
     total->seconds_output += frame->seconds_output;
+    total->seconds_output_tail += frame->seconds_output_tail;
     if (frame->threads > total->threads) total->threads = frame->threads;
 }
 
