@@ -91,23 +91,6 @@ static void bench_rates(bench_run *r)
     coil_context_free(ctx);
 }
 
-static void bench_threads(bench_run *r)
-{
-    coil_context *ctx = bench_context();
-    coil_scene *scene = load_head(ctx, 0, 0);
-    int runs = !r->full ? 3 : 5;
-    double t1[16], t2[16];
-    for (int i = 0; i < runs; i++) { /* interleaved, so drift hits both alike */
-        t1[i] = render_once(ctx, scene, 1).seconds_total;
-        t2[i] = render_once(ctx, scene, 2).seconds_total;
-    }
-    double m1 = bench_median(t1, runs), m2 = bench_median(t2, runs);
-    bench_note(r, "threads : head 1 thread %.3f s, 2 threads %.3f s: speed-up %.2fx (median of %d; target >= 1.8)\n", m1,
-           m2, m1 / m2, runs);
-    coil_scene_free(scene);
-    coil_context_free(ctx);
-}
-
 /* Peak resident memory of a child process that runs work(arg); the child
  * reports its own getrusage through a pipe. */
 static long child_peak_kib(void (*work)(const void *), const void *arg)
@@ -269,6 +252,16 @@ static coil_scene *load_hair_scene(coil_context *ctx, const char *text)
     return scene;
 }
 
+/* The workload's text, or exit when there was no memory for it. */
+static char *need_text(char *text)
+{
+    if (!text) {
+        fprintf(stderr, "coil-bench: out of memory for a workload\n");
+        exit(1);
+    }
+    return text;
+}
+
 static double cpu_now(void)
 {
     struct timespec ts;
@@ -380,6 +373,60 @@ static void bench_frame(bench_run *r)
            (unsigned long long)st.shaded_points, (unsigned long long)st.sample_hits, 100.0 * bench_median(cover, runs));
     bench_note(r, "          sampling %.2f M micropolygons/s\n", (double)st.micropolygons / st.seconds_sample / 1e6);
     frame_scaling(r, !r->full ? 1 : 3);
+}
+
+/* ---- 1 against 2 threads on each hair workload -------------------------- */
+
+/* Seconds of one load (the scene text, or the reference head when text is
+ * NULL) and one render on `threads` threads, wall clock (what threads are
+ * for); the render's own wall clock in *render. */
+static double load_and_render(const char *text, const char *name, int threads, double *render)
+{
+    coil_context *ctx = bench_context();
+    coil_context_set_threads(ctx, threads);
+    double t0 = bench_now();
+    coil_scene *scene = text ? bench_load(ctx, text, name) : load_head(ctx, 0, 0);
+    double t1 = bench_now();
+    coil_render_stats st = render_once(ctx, scene, threads);
+    *render = st.seconds_total;
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    return t1 - t0 + st.seconds_total;
+}
+
+/* The 2-thread speed-up of the head, the frame-filling workload and two
+ * sample hairstyles, side by side: 1 and 2 threads turn about, run after
+ * run, so the machine's drift hits both alike; medians of the times and
+ * of the pairs' ratios, for the render and for load + render. */
+static void bench_threads(bench_run *r)
+{
+    int runs = !r->full ? 3 : 5;
+    struct {
+        const char *name, *file; /* file NULL: the head, or the frame workload */
+        int frame;
+    } loads[4] = {{"head", NULL, 0}, {"frame", NULL, 1}, {"curly_sample", "scenes/curly_sample.coil", 0},
+                  {"twists", "scenes/twists.coil", 0}};
+    bench_note(r, "threads : 1 against 2 threads, wall clock, interleaved, medians of %d (target >= 1.9x on each)\n", runs);
+    bench_note(r, "          %-13s %9s %9s %8s %8s | %9s %9s %8s\n", "workload", "render 1", "render 2", "speed-up",
+               "pairs", "+load 1", "+load 2", "speed-up");
+    for (int k = 0; k < 4; k++) {
+        char *text = loads[k].frame ? need_text(hair_workload_text(&frame_filling))
+                     : loads[k].file ? bench_read_source(loads[k].file) : NULL;
+        double r1[16], r2[16], a1[16], a2[16], ratio[16], ratio_all[16];
+        for (int i = 0; i < runs; i++) {
+            a1[i] = load_and_render(text, loads[k].name, 1, &r1[i]);
+            a2[i] = load_and_render(text, loads[k].name, 2, &r2[i]);
+            ratio[i] = r1[i] / r2[i];
+            ratio_all[i] = a1[i] / a2[i];
+        }
+        double m1 = bench_median(r1, runs), m2 = bench_median(r2, runs);
+        double l1 = bench_median(a1, runs), l2 = bench_median(a2, runs);
+        bench_note(r, "          %-13s %7.3f s %7.3f s %7.2fx %7.2fx | %7.3f s %7.3f s %7.2fx (pairs %.2fx)\n",
+                   loads[k].name, m1, m2, m1 / m2, bench_median(ratio, runs), l1, l2, l1 / l2,
+                   bench_median(ratio_all, runs));
+        fflush(stdout);
+        free(text);
+    }
 }
 
 /* ---- building hair: scenes/straight.coil's load on 1 and 2 threads ------ */
@@ -647,5 +694,12 @@ void bench_section_hairload(bench_run *r)
 {
     bench_note(r, "## Building hair\n\n```\n");
     bench_hairload(r);
+    bench_note(r, "```\n\n");
+}
+
+void bench_section_threads(bench_run *r)
+{
+    bench_note(r, "## Threads\n\n```\n");
+    bench_threads(r);
     bench_note(r, "```\n\n");
 }
