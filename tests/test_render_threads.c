@@ -12,6 +12,9 @@
 
 #include "coil/coil.h"
 #include "image/image.h"
+#include "render/buckets.h"
+#include "reyes/camera.h"
+#include "reyes/dice.h"
 #include "util/random.h"
 #include "ctx_fixture.h"
 #include "test_dir.h"
@@ -183,11 +186,53 @@ static void png_samples_are_quantize_of_each_channel(void **state)
     free(rgba);
 }
 
+/* The bucket lists' set-up shares its bounding and sorting out over the
+ * threads: enough patches to share, and the lists, each bucket's order
+ * and the patches' kept bounds are the same as on one thread. */
+static void bucket_lists_do_not_depend_on_threads(void **state)
+{
+    (void)state;
+    char *text = curves_scene(5000, 8);
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = load(ctx, text);
+    coil_camera cam;
+    assert_int_equal(coil_camera_init(ctx, &cam, &scene->options, scene->options.crop), COIL_OK);
+    coil_buckets one, three;
+    assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 8, 2, 2, 1, 1, &one), COIL_OK);
+    assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 8, 2, 2, 1, 3, &three),
+                     COIL_OK);
+    assert_int_equal(one.npatches, 5000);
+    assert_int_equal(three.npatches, one.npatches);
+    assert_int_equal(three.count, one.count);
+    assert_memory_equal(three.start, one.start, ((size_t)one.count + 1) * sizeof *one.start);
+    assert_true(one.start[one.count] > 5000); /* curves reach several buckets */
+    assert_memory_equal(three.items, one.items, one.start[one.count] * sizeof *one.items);
+    for (size_t i = 0; i < one.npatches; i++) {
+        assert_int_equal(three.patches[i].has_bound, 1);
+        assert_memory_equal(&three.patches[i].bound_lo, &one.patches[i].bound_lo, sizeof(coil_vec3));
+        assert_memory_equal(&three.patches[i].bound_hi, &one.patches[i].bound_hi, sizeof(coil_vec3));
+    }
+    /* nearest first, then scene order, within each bucket: the sort ran in every share */
+    for (int b = 0; b < three.count; b++)
+        for (size_t k = three.start[b] + 1; k < three.start[b + 1]; k++) {
+            const coil_patch *p = &three.patches[three.items[k - 1]], *q = &three.patches[three.items[k]];
+            float zp = coil_box_near_depth(&cam, p->bound_lo, p->bound_hi);
+            float zq = coil_box_near_depth(&cam, q->bound_lo, q->bound_hi);
+            assert_true(zp < zq || (zp == zq && three.items[k - 1] < three.items[k]));
+        }
+    coil_buckets_free(&one);
+    coil_buckets_free(&three);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(image_and_file_do_not_depend_on_threads, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(png_samples_are_quantize_of_each_channel, make_dir, remove_dir),
+        cmocka_unit_test(bucket_lists_do_not_depend_on_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

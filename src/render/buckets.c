@@ -4,6 +4,8 @@
 #include "render/buckets.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -72,19 +74,19 @@ static int cmp_near(const void *a, const void *b)
     return x->patch < y->patch ? -1 : x->patch > y->patch;
 }
 
-/* Each bucket's patches nearest first, so that near surfaces are sampled
- * before what they hide and the hidden grids are not shaded
+/* Buckets b0 .. b1 - 1's patches nearest first, so that near surfaces are
+ * sampled before what they hide and the hidden grids are not shaded
  * (hide/occlusion.h). Returns 0 if out of memory. */
-static int sort_nearest_first(coil_buckets *bl, const float *near)
+static int sort_nearest_first(coil_buckets *bl, const float *near, int b0, int b1)
 {
     size_t longest = 0;
-    for (int b = 0; b < bl->count; b++) {
+    for (int b = b0; b < b1; b++) {
         size_t len = bl->start[b + 1] - bl->start[b];
         if (len > longest) longest = len;
     }
     near_item *items = coil_alloc(longest ? longest : 1, sizeof *items);
     if (!items) return 0;
-    for (int b = 0; b < bl->count; b++) {
+    for (int b = b0; b < b1; b++) {
         uint32_t *list = bl->items + bl->start[b];
         size_t len = bl->start[b + 1] - bl->start[b];
         for (size_t k = 0; k < len; k++) {
@@ -98,36 +100,12 @@ static int sort_nearest_first(coil_buckets *bl, const float *near)
     return 1;
 }
 
-coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
-                              int eye_is_direction, const coil_camera *camera, int size, int margin_x, int margin_y,
-                              int nearest_first, coil_buckets *bl)
+/* Patches i0 .. i1 - 1 bounded (kept in the patch), their nearest depth
+ * and the buckets each touches, as [x0, y0, x1, y1] (empty: x0 > x1). */
+static void bound_patches(coil_buckets *bl, const coil_camera *camera, int rx, int ry, float *near, int *ranges,
+                          size_t i0, size_t i1)
 {
-    memset(bl, 0, sizeof *bl);
-    bl->size = size;
-    bl->bx = (camera->x1 - camera->x0 + size - 1) / size;
-    bl->by = (camera->y1 - camera->y0 + size - 1) / size;
-    bl->count = bl->bx * bl->by;
-
-    size_t n = count_top_patches(scene, pf);
-    coil_status st = coil_check_memory(ctx, (double)n * (double)(sizeof(coil_patch) + 16), "the scene's patches");
-    if (st != COIL_OK) return st;
-    if (n > UINT32_MAX) return coil_fail(ctx, COIL_ERROR_LIMIT, "more than 2^32 patches in one scene");
-    bl->patches = coil_alloc(n ? n : 1, sizeof *bl->patches);
-    bl->start = coil_calloc((size_t)bl->count + 1, sizeof *bl->start);
-    if (!bl->patches || !bl->start) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for patches");
-    fill_top_patches(scene, pf, eye, eye_is_direction, bl->patches);
-    bl->npatches = n;
-
-    const int rx = margin_x, ry = margin_y;
-    int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
-    float *near = coil_alloc(n ? n : 1, sizeof(float));
-    if (!ranges || !near) {
-        free(ranges);
-        free(near);
-        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
-    }
-    double t_bound = coil_now_seconds();
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = i0; i < i1; i++) {
         coil_vec3 lo, hi;
         coil_patch_bound(&bl->patches[i], &lo, &hi);
         bl->patches[i].has_bound = 1; /* reused when each bucket dices it */
@@ -150,6 +128,177 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
         q[1] = by0 < 0.0f ? 0 : by0 >= (float)bl->by ? bl->by : (int)by0;
         q[2] = bx1 < 0.0f ? -1 : bx1 >= (float)bl->bx ? bl->bx - 1 : (int)bx1;
         q[3] = by1 < 0.0f ? -1 : by1 >= (float)bl->by ? bl->by - 1 : (int)by1;
+    }
+}
+
+/* The set-up's two parallel steps, bounding the patches and sorting the
+ * buckets, cut into chunks that this thread and helpers take in turn.
+ * Every patch's bound and every bucket's order depend on it alone, so the
+ * lists are the same whoever takes which chunk. A helper the system is
+ * slow to start (a busy machine) takes none: this thread does not wait for
+ * it to start, only for chunks taken to be finished, and the last one out
+ * frees the shared state (helpers are detached). */
+typedef struct shared_step {
+    coil_buckets *bl;
+    const coil_camera *camera;
+    int rx, ry, sort;
+    float *near;
+    int *ranges;
+    size_t *bounds;          /* chunk k: [bounds[k], bounds[k + 1]), patches or buckets */
+    size_t chunks;
+    atomic_size_t next;      /* the next chunk to take */
+    atomic_int ok;
+    atomic_int refs;         /* this thread and the helpers still to leave */
+    pthread_mutex_t lock;
+    pthread_cond_t finished;
+    size_t done;             /* chunks finished, under lock */
+} shared_step;
+
+/* Takes chunks until none is left. */
+static void take_chunks(shared_step *sh)
+{
+    for (;;) {
+        size_t k = atomic_fetch_add(&sh->next, 1);
+        if (k >= sh->chunks) return;
+        if (sh->sort) {
+            if (!sort_nearest_first(sh->bl, sh->near, (int)sh->bounds[k], (int)sh->bounds[k + 1]))
+                atomic_store(&sh->ok, 0);
+        } else {
+            bound_patches(sh->bl, sh->camera, sh->rx, sh->ry, sh->near, sh->ranges, sh->bounds[k], sh->bounds[k + 1]);
+        }
+        pthread_mutex_lock(&sh->lock);
+        if (++sh->done == sh->chunks) pthread_cond_broadcast(&sh->finished);
+        pthread_mutex_unlock(&sh->lock);
+    }
+}
+
+static void leave(shared_step *sh)
+{
+    if (atomic_fetch_sub(&sh->refs, 1) != 1) return;
+    pthread_mutex_destroy(&sh->lock);
+    pthread_cond_destroy(&sh->finished);
+    free(sh->bounds);
+    free(sh);
+}
+
+static void *helper(void *arg)
+{
+    take_chunks(arg);
+    leave(arg);
+    return NULL;
+}
+
+/* About this much work a chunk (patches bounded, or bucket entries sorted),
+ * and below two chunks' worth no helper is started. */
+#define CHUNK_WORK 1024
+#define MAX_HELPERS 15
+
+/* Bounds the patches (sort 0) or sorts the buckets (sort 1) with up to
+ * threads - 1 helpers. Sorting chunks are cut by entries, not buckets, so
+ * that each holds about as much work. */
+static void share_out(coil_buckets *bl, const coil_camera *camera, int rx, int ry, float *near, int *ranges,
+                      int threads, int sort, int *ok)
+{
+    size_t items = sort ? (size_t)bl->count : bl->npatches, work = sort ? bl->start[bl->count] : bl->npatches;
+    int helpers = threads - 1 < MAX_HELPERS ? threads - 1 : MAX_HELPERS;
+    if (work < 2 * CHUNK_WORK) helpers = 0;
+    shared_step *sh = helpers > 0 ? coil_calloc(1, sizeof *sh) : NULL;
+    size_t most = work / CHUNK_WORK + 2;
+    if (sh) sh->bounds = coil_alloc(most + 1, sizeof *sh->bounds);
+    if (sh && (!sh->bounds || pthread_mutex_init(&sh->lock, NULL) != 0)) {
+        free(sh->bounds);
+        free(sh);
+        sh = NULL;
+    }
+    if (sh && pthread_cond_init(&sh->finished, NULL) != 0) {
+        pthread_mutex_destroy(&sh->lock);
+        free(sh->bounds);
+        free(sh);
+        sh = NULL;
+    }
+    if (!sh) { /* alone: one chunk, here */
+        if (sort) *ok &= sort_nearest_first(bl, near, 0, bl->count);
+        else bound_patches(bl, camera, rx, ry, near, ranges, 0, bl->npatches);
+        return;
+    }
+    sh->bl = bl;
+    sh->camera = camera;
+    sh->rx = rx;
+    sh->ry = ry;
+    sh->sort = sort;
+    sh->near = near;
+    sh->ranges = ranges;
+    size_t n = 0, at = 0;
+    sh->bounds[0] = 0;
+    while (at < items && n < most) {
+        size_t to = at;
+        if (!sort) {
+            to = at + CHUNK_WORK < items ? at + CHUNK_WORK : items;
+        } else {
+            size_t goal = bl->start[at] + CHUNK_WORK;
+            while (to < items && bl->start[to] < goal) to++;
+            if (to == at) to++;
+        }
+        if (n + 1 == most) to = items;
+        sh->bounds[++n] = to;
+        at = to;
+    }
+    sh->chunks = n;
+    atomic_init(&sh->next, 0);
+    atomic_init(&sh->ok, 1);
+    atomic_init(&sh->refs, 1 + helpers);
+    for (int k = 0; k < helpers; k++) {
+        pthread_t t;
+        pthread_attr_t attr;
+        int started = pthread_attr_init(&attr) == 0;
+        if (started) {
+            pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
+            started = pthread_create(&t, &attr, helper, sh) == 0;
+            pthread_attr_destroy(&attr);
+        }
+        if (!started) atomic_fetch_sub(&sh->refs, 1); /* this thread does its share */
+    }
+    take_chunks(sh);
+    pthread_mutex_lock(&sh->lock);
+    while (sh->done < sh->chunks) pthread_cond_wait(&sh->finished, &sh->lock);
+    pthread_mutex_unlock(&sh->lock);
+    *ok &= atomic_load(&sh->ok);
+    leave(sh);
+}
+
+coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
+                              int eye_is_direction, const coil_camera *camera, int size, int margin_x, int margin_y,
+                              int nearest_first, int threads, coil_buckets *bl)
+{
+    memset(bl, 0, sizeof *bl);
+    bl->size = size;
+    bl->bx = (camera->x1 - camera->x0 + size - 1) / size;
+    bl->by = (camera->y1 - camera->y0 + size - 1) / size;
+    bl->count = bl->bx * bl->by;
+
+    size_t n = count_top_patches(scene, pf);
+    coil_status st = coil_check_memory(ctx, (double)n * (double)(sizeof(coil_patch) + 16), "the scene's patches");
+    if (st != COIL_OK) return st;
+    if (n > UINT32_MAX) return coil_fail(ctx, COIL_ERROR_LIMIT, "more than 2^32 patches in one scene");
+    bl->patches = coil_alloc(n ? n : 1, sizeof *bl->patches);
+    bl->start = coil_calloc((size_t)bl->count + 1, sizeof *bl->start);
+    if (!bl->patches || !bl->start) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for patches");
+    fill_top_patches(scene, pf, eye, eye_is_direction, bl->patches);
+    bl->npatches = n;
+
+    const int rx = margin_x, ry = margin_y;
+    int ok = 1;
+    int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
+    float *near = coil_alloc(n ? n : 1, sizeof(float));
+    if (!ranges || !near) {
+        free(ranges);
+        free(near);
+        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
+    }
+    double t_bound = coil_now_seconds();
+    share_out(bl, camera, rx, ry, near, ranges, threads, 0, &ok);
+    for (size_t i = 0; i < n; i++) {
+        const int *q = &ranges[4 * i];
         for (int y = q[1]; y <= q[3]; y++)
             for (int x = q[0]; x <= q[2]; x++) bl->start[y * bl->bx + x + 1]++;
     }
@@ -178,7 +327,8 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
     }
     free(ranges);
     free(fill);
-    if (nearest_first && !sort_nearest_first(bl, near)) {
+    if (nearest_first) share_out(bl, camera, rx, ry, near, NULL, threads, 1, &ok);
+    if (!ok) {
         free(near);
         return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
     }

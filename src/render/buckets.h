@@ -27,10 +27,11 @@ typedef struct coil_buckets {
  * bucket reaching margin_x, margin_y pixels further (the pixel filter's
  * radius). nearest_first sorts each bucket's patches by their bounds'
  * nearest depth, then scene order (hide/occlusion.h); otherwise they stay
- * in scene order. */
+ * in scene order. Bounding and sorting are shared out over `threads`
+ * threads (the lists are the same for any number). */
 coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
                               int eye_is_direction, const coil_camera *camera, int size, int margin_x, int margin_y,
-                              int nearest_first, coil_buckets *out);
+                              int nearest_first, int threads, coil_buckets *out);
 void coil_buckets_free(coil_buckets *b);
 
 #endif

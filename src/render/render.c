@@ -74,6 +74,7 @@ typedef struct job {
     uint64_t seed;
     int grid_size;
     int width, height;          /* output image (crop region) */
+    int threads;                /* the render's threads (setting up the buckets shares out over them) */
     coil_buckets buckets;       /* the bucket grid and each bucket's patches */
     atomic_int next_bucket;
     pthread_mutex_t lock;
@@ -588,7 +589,7 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     /* Blended curves are drawn in the order they come; every other hider's
      * result does not depend on it. */
     coil_status st = coil_buckets_build(ctx, scene, pf, eye, eye_is_direction, &j->camera, size, j->filter.radius_x,
-                                        j->filter.radius_y, j->hider != COIL_HIDER_BLEND, &j->buckets);
+                                        j->filter.radius_y, j->hider != COIL_HIDER_BLEND, j->threads, &j->buckets);
     if (st != COIL_OK) return st;
     if (j->mode == JOB_IMAGE)
         for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
@@ -775,6 +776,7 @@ static coil_status draw_map_pass(void *renderer, const coil_map_pass *pass, coil
     coil_status st = COIL_OK;
     if (!coil_filter_table_init(&j->filter, COIL_FILTER_BOX, 1.0f, 1.0f))
         st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
+    j->threads = r->threads;
     if (st == COIL_OK) st = setup_buckets(ctx, r->scene, pass->prims, pass->eye, pass->eye_is_direction, j);
     if (st == COIL_OK) st = run_job(ctx, j, r->threads, NULL, NULL, stats);
     free_job(j);
@@ -816,6 +818,7 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
 {
     coil_status st = COIL_OK;
     j->hider = hider;
+    j->threads = nthreads;
     /* The Embree scene serves the ray-traced hider and ray-traced shadows
      * under any hider (src/raytrace/). */
     if (hider == COIL_HIDER_RAYTRACE || coil_rt_shadows_wanted(scene, j->raytrace_shadows))
