@@ -76,15 +76,7 @@ uint64_t coil_pixel_dither_key(const coil_pixel_values *v, int px, int py)
 
 unsigned coil_pixel_quantize_keyed(const coil_pixel_values *v, float x, uint64_t key, int channel)
 {
-    double q = (double)v->zero + ((double)v->one - (double)v->zero) * (isnan(x) ? 0.0 : (double)x);
-    if (v->dither != 0.0f) {
-        float u = coil_unit_float(coil_mix64(key + (unsigned)channel)); /* = coil_random4(..., channel) */
-        q += (double)v->dither * (2.0 * (double)u - 1.0);
-    }
-    q = floor(q + 0.5);
-    if (q < (double)v->qmin) q = v->qmin;
-    if (q > (double)v->qmax) q = v->qmax;
-    return q > 0.0 ? (unsigned)q : 0u;
+    return coil_pixel_quantize_inline(v, x, key, channel);
 }
 
 unsigned coil_pixel_quantize(const coil_pixel_values *v, float x, int px, int py, int channel)

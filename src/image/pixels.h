@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "image/display.h"
+#include "util/random.h"
 
 /* RISpec's defaults: Exposure 1 1, Quantize "rgba" 255 0 255 0.5, linear. */
 void coil_pixel_values_default(coil_pixel_values *v);
@@ -26,5 +27,30 @@ unsigned coil_pixel_quantize(const coil_pixel_values *v, float x, int px, int py
  * from it; the values are coil_pixel_quantize's. */
 uint64_t coil_pixel_dither_key(const coil_pixel_values *v, int px, int py);
 unsigned coil_pixel_quantize_keyed(const coil_pixel_values *v, float x, uint64_t key, int channel);
+
+/* floor(y), exactly, without libm's call (baseline x86-64 has no rounding
+ * instruction): doubles of magnitude 2^52 and more, infinities and NaN are
+ * their own floor. */
+static inline double coil_pixel_floor(double y)
+{
+    if (!(y > -4503599627370496.0 && y < 4503599627370496.0)) return y;
+    double t = (double)(int64_t)y;
+    return t > y ? t - 1.0 : t;
+}
+
+/* coil_pixel_quantize_keyed's body, for the writers' per-sample loops
+ * (inlined there; the same operations, so the same values). */
+static inline unsigned coil_pixel_quantize_inline(const coil_pixel_values *v, float x, uint64_t key, int channel)
+{
+    double q = (double)v->zero + ((double)v->one - (double)v->zero) * (x != x ? 0.0 : (double)x);
+    if (v->dither != 0.0f) {
+        float u = coil_unit_float(coil_mix64(key + (unsigned)channel)); /* = coil_random4(..., channel) */
+        q += (double)v->dither * (2.0 * (double)u - 1.0);
+    }
+    q = coil_pixel_floor(q + 0.5);
+    if (q < (double)v->qmin) q = v->qmin;
+    if (q > (double)v->qmax) q = v->qmax;
+    return q > 0.0 ? (unsigned)q : 0u;
+}
 
 #endif

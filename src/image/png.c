@@ -115,23 +115,27 @@ static void encode_row(coil_png_writer *writer, const float *rgba)
     int bytes = writer->bits / 8;
     int has_rgb = (writer->channels & COIL_CHANNEL_RGB) != 0;
     int has_alpha = (writer->channels & COIL_CHANNEL_A) != 0;
-    const coil_pixel_values *v = &writer->values;
+    const coil_pixel_values v = writer->values; /* a copy: the stores to the row cannot alias it */
+    const int srgb = v.transfer == COIL_TRANSFER_SRGB;
     unsigned char *out = writer->row;
+    /* The quantizer inlined (the writer's time is the renderer's serial
+     * tail and shares the cores with the workers); the values are
+     * coil_pixel_quantize_keyed's. */
     for (int x = 0; x < writer->width; x++) {
         const float *p = rgba + (size_t)x * 4;
         float alpha = clamp_unit(p[3]);
-        uint64_t key = coil_pixel_dither_key(v, x, writer->y);
+        uint64_t key = coil_pixel_dither_key(&v, x, writer->y);
         if (has_rgb) {
             for (int c = 0; c < 3; c++) {
                 float colour = p[c]; /* exposed already (render/outputs.c) */
                 if (has_alpha) colour = alpha > 0.0f ? colour / alpha : 0.0f; /* else over black */
-                colour = coil_pixel_transfer(v, colour);
-                put_sample(out, writer->bits, coil_pixel_quantize_keyed(v, colour, key, c));
+                if (srgb) colour = coil_pixel_transfer(&v, colour);
+                put_sample(out, writer->bits, coil_pixel_quantize_inline(&v, colour, key, c));
                 out += bytes;
             }
         }
         if (has_alpha) {
-            put_sample(out, writer->bits, coil_pixel_quantize_keyed(v, alpha, key, 3));
+            put_sample(out, writer->bits, coil_pixel_quantize_inline(&v, alpha, key, 3));
             out += bytes;
         }
     }

@@ -112,6 +112,10 @@ typedef struct worker {
     int bucket;                 /* the bucket being rendered */
     int ok;
     double t_end;               /* when it took no more buckets */
+    /* Workers lie side by side in one array: a cache line apart, one's
+     * statistics (written a grid at a time) and the next one's dicer and
+     * buffers (read all the time) are never in the same line. */
+    unsigned char gap[64];
 } worker;
 
 static void fail_job(job *j, const char *msg)
