@@ -12,6 +12,7 @@
 
 #include "coil/coil.h"
 #include "image/image.h"
+#include "image/pixels.h"
 #include "render/buckets.h"
 #include "reyes/camera.h"
 #include "reyes/dice.h"
@@ -186,6 +187,26 @@ static void png_samples_are_quantize_of_each_channel(void **state)
     free(rgba);
 }
 
+/* The writer's floor without libm is floor: halves, negatives, the edges
+ * of exact integers, infinities and NaN. */
+static void pixel_floor_is_floor(void **state)
+{
+    (void)state;
+    const double edge = 4503599627370496.0; /* 2^52 */
+    const double cases[] = {0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 254.5, 255.49999999, -1e-300, 1e-300,
+                            65535.5, -65535.5, edge - 0.5, -(edge - 0.5), edge, -edge, 2.0 * edge + 2.0,
+                            1e300, -1e300, INFINITY, -INFINITY};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double f = coil_pixel_floor(cases[i]);
+        if (!(f == floor(cases[i]))) fail_msg("floor(%.17g): %.17g, want %.17g", cases[i], f, floor(cases[i]));
+    }
+    for (int i = 0; i < 100000; i++) {
+        double y = ((double)coil_random4(4, 5, (uint64_t)i, 0, 0) - 0.5) * 140000.0;
+        assert_true(coil_pixel_floor(y) == floor(y));
+    }
+    assert_true(isnan(coil_pixel_floor(NAN)));
+}
+
 /* The bucket lists' set-up shares its bounding and sorting out over the
  * threads: enough patches to share, and the lists, each bucket's order
  * and the patches' kept bounds are the same as on one thread. */
@@ -233,6 +254,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(image_and_file_do_not_depend_on_threads, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(png_samples_are_quantize_of_each_channel, make_dir, remove_dir),
         cmocka_unit_test(bucket_lists_do_not_depend_on_threads),
+        cmocka_unit_test(pixel_floor_is_floor),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
