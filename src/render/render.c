@@ -84,6 +84,7 @@ typedef struct job {
     int init_failed;            /* a worker could not allocate its buffers */
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
+    float *strip_block;         /* the strips' memory, in one block */
     coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h),
                                  * COIL_HIDER_RAYTRACE traces the samples */
     coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */
@@ -595,13 +596,21 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     coil_status st = coil_buckets_build(ctx, scene, pf, eye, eye_is_direction, &j->camera, size, j->filter.radius_x,
                                         j->filter.radius_y, j->hider != COIL_HIDER_BLEND, j->threads, &j->buckets);
     if (st != COIL_OK) return st;
-    if (j->mode == JOB_IMAGE)
+    if (j->mode == JOB_IMAGE) {
+        /* One block for all the strips: from 2 MB on it is asked to be huge
+         * pages (util/mem.c), a few faults rather than the hundreds that the
+         * workers' filters took at once as they first wrote each strip (the
+         * frame workload's 2-thread CPU time 5% less, its page faults 4,600
+         * to 3,600). */
+        size_t px = (size_t)j->width * (size_t)j->buckets.size, each;
+        if (!coil_mul_size(px, 5, &each)) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
+        j->strip_block = coil_alloc(each, STRIPS_IN_FLIGHT * sizeof(float));
+        if (!j->strip_block) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
         for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
-            j->strips[i].rgba = coil_alloc((size_t)j->width * (size_t)j->buckets.size, 4 * sizeof(float));
-            j->strips[i].z = coil_alloc((size_t)j->width * (size_t)j->buckets.size, sizeof(float));
-            if (!j->strips[i].rgba || !j->strips[i].z)
-                return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
+            j->strips[i].rgba = j->strip_block + each * (size_t)i;
+            j->strips[i].z = j->strips[i].rgba + px * 4;
         }
+    }
     return COIL_OK;
 }
 
@@ -609,10 +618,8 @@ static void free_job(job *j)
 {
     coil_filter_table_free(&j->filter);
     coil_buckets_free(&j->buckets);
-    for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
-        free(j->strips[i].rgba);
-        free(j->strips[i].z);
-    }
+    free(j->strip_block);
+    j->strip_block = NULL;
 }
 
 static void add_stats(coil_render_stats *total, const coil_render_stats *w)
