@@ -73,6 +73,32 @@ static const char *token_description(const coil_token *t)
     }
 }
 
+/* Makes room in fbuf for `need` floats. Small buffers grow as arrays do;
+ * from 64 KiB on the buffer grows into blocks of whole 2 MiB pages
+ * (coil_alloc's huge pages), at least doubling: a big Curves file's "P" is
+ * read into one block that costs a page fault or two, where doubling by
+ * realloc faulted in every 4 KiB page of each step, the biggest cost of
+ * loading it. Every growth of fbuf goes through here (a coil_alloc block is
+ * never realloc'd). */
+static int reserve_floats(coil_parser *p, size_t need)
+{
+    if (need <= p->fcap) return 1;
+    const size_t huge = ((size_t)2 << 20) / sizeof *p->fbuf, small = huge / 32;
+    if (need <= small) return COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, need, 0) == COIL_OK;
+    size_t cap = p->fcap < huge ? huge : p->fcap;
+    while (cap < need) {
+        if (cap > SIZE_MAX / 2 / sizeof *p->fbuf) return 0;
+        cap *= 2;
+    }
+    float *block = coil_alloc(cap, sizeof *block);
+    if (!block) return 0;
+    if (p->fcount) memcpy(block, p->fbuf, p->fcount * sizeof *block);
+    free(p->fbuf);
+    p->fbuf = block;
+    p->fcap = cap;
+    return 1;
+}
+
 static int fits_int(double v) { return v >= INT_MIN && v <= INT_MAX && v == floor(v); }
 
 /* Reads a bracketed array (p->tok is '['). Numbers go to fbuf (or ibuf when
@@ -85,6 +111,14 @@ static coil_status read_array(coil_parser *p, const char *request, int want_ints
     size_t start = want_ints ? p->icount : p->fcount;
     size_t sstart = p->scount;
     for (;;) {
+        /* Runs of numbers go straight into fbuf; what the fast path does not
+         * take (the first string, ']', an error) is read as a token. */
+        if (!want_ints && strings != 1) {
+            if (!reserve_floats(p, p->fcount + 64)) return out_of_memory(p);
+            size_t got = coil_lexer_read_floats(p->lexer, p->fbuf + p->fcount, p->fcap - p->fcount);
+            if (got) strings = 0;
+            p->fcount += got;
+        }
         coil_status st = advance(p);
         if (st != COIL_OK) return st;
         coil_token_kind k = p->tok.kind;
@@ -100,7 +134,7 @@ static coil_status read_array(coil_parser *p, const char *request, int want_ints
                     return out_of_memory(p);
                 p->ibuf[p->icount++] = (int)p->tok.number;
             } else {
-                if (p->fcount == p->fcap && COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK)
+                if (!reserve_floats(p, p->fcount + 1))
                     return out_of_memory(p);
                 p->fbuf[p->fcount++] = (float)p->tok.number;
             }
@@ -282,7 +316,7 @@ static coil_status read_args(coil_parser *p, coil_request *req)
                 p->ibuf[p->icount++] = (int)t->number;
                 a->kind = COIL_ARG_INTS;
             } else {
-                if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
+                if (!reserve_floats(p, p->fcount + 1)) return out_of_memory(p);
                 a->first = p->fcount;
                 p->fbuf[p->fcount++] = (float)t->number;
                 a->kind = COIL_ARG_NUMBERS;
@@ -323,7 +357,7 @@ static coil_status read_args(coil_parser *p, coil_request *req)
             } else if (t->kind == COIL_TOKEN_NUMBER) {
                 a->first = p->fcount;
                 while (p->tok.kind == COIL_TOKEN_NUMBER && count < 16) {
-                    if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
+                    if (!reserve_floats(p, p->fcount + 1)) return out_of_memory(p);
                     p->fbuf[p->fcount++] = (float)p->tok.number;
                     count++;
                     coil_status st = advance(p);
@@ -378,7 +412,7 @@ static coil_status coerce_tokens(coil_parser *p, size_t first, int count, size_t
             p->fcount = start;
             return COIL_OK;
         }
-        if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
+        if (!reserve_floats(p, p->fcount + 1)) return out_of_memory(p);
         p->fbuf[p->fcount++] = (float)x;
     }
     *out = start;
@@ -414,7 +448,7 @@ static coil_status read_params(coil_parser *p, coil_request *req)
         const char *pname = p->sbuf + name_off;
         switch (p->tok.kind) {
         case COIL_TOKEN_NUMBER:
-            if (COIL_ARRAY_RESERVE(p->fbuf, &p->fcap, p->fcount + 1, 0) != COIL_OK) return out_of_memory(p);
+            if (!reserve_floats(p, p->fcount + 1)) return out_of_memory(p);
             first = p->fcount;
             p->fbuf[p->fcount++] = (float)p->tok.number;
             count = 1;
