@@ -207,13 +207,37 @@ static void pixel_floor_is_floor(void **state)
     assert_true(isnan(coil_pixel_floor(NAN)));
 }
 
-/* The bucket lists' set-up shares its bounding and sorting out over the
- * threads: enough patches to share, and the lists, each bucket's order
- * and the patches' kept bounds are the same as on one thread. */
+/* n curves of 6 vertices, each at its own depth (some share one), in 8-pixel buckets. */
+static char *depth_scene(int n)
+{
+    size_t cap = (size_t)n * 6 * 3 * 16 + 4096;
+    char *text = malloc(cap);
+    assert_non_null(text);
+    size_t len = (size_t)snprintf(text, cap,
+                                  "Format 96 64 1\nOption \"limits\" \"bucketsize\" [8 8]\n"
+                                  "Projection \"perspective\" \"fov\" 40\nTranslate 0 0 3\nWorldBegin\n"
+                                  "Curves \"linear\" [");
+    for (int i = 0; i < n; i++) len += (size_t)snprintf(text + len, cap - len, "6 ");
+    len += (size_t)snprintf(text + len, cap - len, "] \"nonperiodic\" \"P\" [");
+    for (int i = 0; i < n; i++) {
+        float x = -1.0f + 2.0f * coil_random4(3, 1, (uint64_t)i, 0, 0), y = -0.7f + 1.4f * coil_random4(3, 1, (uint64_t)i, 0, 1);
+        float z = 0.002f * (float)(i % 401) - 0.4f; /* in front of and behind z = 0 */
+        for (int k = 0; k < 6; k++)
+            len += (size_t)snprintf(text + len, cap - len, "%.4f %.4f %.4f ", (double)(x + 0.03f * (float)k),
+                                    (double)(y - 0.05f * (float)k), (double)(z + 0.1f * (float)k));
+    }
+    snprintf(text + len, cap - len, "] \"constantwidth\" 0.01\nWorldEnd\n");
+    return text;
+}
+
+/* The bucket lists' set-up shares its bounding out over the threads:
+ * enough patches to share, and the lists, each bucket's order (nearest
+ * first, then scene order) and the patches' kept bounds are the same as on
+ * one thread. */
 static void bucket_lists_do_not_depend_on_threads(void **state)
 {
     (void)state;
-    char *text = curves_scene(5000, 8);
+    char *text = depth_scene(5000);
     coil_context *ctx = coil_context_new();
     coil_scene *scene = load(ctx, text);
     coil_camera cam;
@@ -233,14 +257,17 @@ static void bucket_lists_do_not_depend_on_threads(void **state)
         assert_memory_equal(&three.patches[i].bound_lo, &one.patches[i].bound_lo, sizeof(coil_vec3));
         assert_memory_equal(&three.patches[i].bound_hi, &one.patches[i].bound_hi, sizeof(coil_vec3));
     }
-    /* nearest first, then scene order, within each bucket: the sort ran in every share */
+    /* nearest first, then scene order, within each bucket */
+    int reordered = 0;
     for (int b = 0; b < three.count; b++)
         for (size_t k = three.start[b] + 1; k < three.start[b + 1]; k++) {
             const coil_patch *p = &three.patches[three.items[k - 1]], *q = &three.patches[three.items[k]];
             float zp = coil_box_near_depth(&cam, p->bound_lo, p->bound_hi);
             float zq = coil_box_near_depth(&cam, q->bound_lo, q->bound_hi);
             assert_true(zp < zq || (zp == zq && three.items[k - 1] < three.items[k]));
+            reordered |= three.items[k - 1] > three.items[k];
         }
+    assert_true(reordered); /* depth, not scene order, decided somewhere */
     coil_buckets_free(&one);
     coil_buckets_free(&three);
     coil_scene_free(scene);
