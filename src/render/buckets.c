@@ -198,11 +198,11 @@ static void *helper(void *arg)
 static void share_out(coil_buckets *bl, const coil_camera *camera, int rx, int ry, float *near, int *ranges,
                       int threads)
 {
-    size_t items = bl->npatches, work = bl->npatches;
+    size_t items = bl->npatches;
     int helpers = threads - 1 < MAX_HELPERS ? threads - 1 : MAX_HELPERS;
-    if (work < 2 * CHUNK_WORK) helpers = 0;
+    if (items < 2 * CHUNK_WORK) helpers = 0;
     shared_step *sh = helpers > 0 ? coil_calloc(1, sizeof *sh) : NULL;
-    size_t most = work / CHUNK_WORK + 2;
+    size_t most = items / CHUNK_WORK + 1; /* chunks at most */
     if (sh) sh->bounds = coil_alloc(most + 1, sizeof *sh->bounds);
     if (sh && (!sh->bounds || pthread_mutex_init(&sh->lock, NULL) != 0)) {
         free(sh->bounds);
@@ -229,7 +229,6 @@ static void share_out(coil_buckets *bl, const coil_camera *camera, int rx, int r
     sh->bounds[0] = 0;
     while (at < items && n < most) {
         size_t to = at + CHUNK_WORK < items ? at + CHUNK_WORK : items;
-        if (n + 1 == most) to = items;
         sh->bounds[++n] = to;
         at = to;
     }
