@@ -20,8 +20,10 @@
 #include "ctx_fixture.h"
 #include "test_dir.h"
 
-/* A hairstyle-like scene: n linear curves of 6 vertices over a small frame. */
-static char *curves_scene(int n, int bucket)
+/* A hairstyle-like scene: n linear curves of 6 vertices over a small
+ * frame, with `depths` > 0 each at one of that many depths (some share
+ * one) in front of and behind z = 0, else all starting at z = 0. */
+static char *curves_scene_at(int n, int bucket, int depths)
 {
     size_t cap = (size_t)n * 6 * 3 * 16 + 4096;
     char *text = malloc(cap);
@@ -36,13 +38,16 @@ static char *curves_scene(int n, int bucket)
     len += (size_t)snprintf(text + len, cap - len, "] \"nonperiodic\" \"P\" [");
     for (int i = 0; i < n; i++) {
         float x = -1.0f + 2.0f * coil_random4(3, 1, (uint64_t)i, 0, 0), y = -0.7f + 1.4f * coil_random4(3, 1, (uint64_t)i, 0, 1);
+        float z = depths > 0 ? 0.002f * (float)(i % depths) - 0.4f : 0.0f;
         for (int k = 0; k < 6; k++)
             len += (size_t)snprintf(text + len, cap - len, "%.4f %.4f %.4f ", (double)(x + 0.03f * (float)k),
-                                    (double)(y - 0.05f * (float)k), (double)(0.1f * (float)k));
+                                    (double)(y - 0.05f * (float)k), (double)(z + 0.1f * (float)k));
     }
     snprintf(text + len, cap - len, "] \"constantwidth\" 0.01\nWorldEnd\n");
     return text;
 }
+
+static char *curves_scene(int n, int bucket) { return curves_scene_at(n, bucket, 0); }
 
 static coil_scene *load(coil_context *ctx, const char *text)
 {
@@ -207,29 +212,6 @@ static void pixel_floor_is_floor(void **state)
     assert_true(isnan(coil_pixel_floor(NAN)));
 }
 
-/* n curves of 6 vertices, each at its own depth (some share one), in 8-pixel buckets. */
-static char *depth_scene(int n)
-{
-    size_t cap = (size_t)n * 6 * 3 * 16 + 4096;
-    char *text = malloc(cap);
-    assert_non_null(text);
-    size_t len = (size_t)snprintf(text, cap,
-                                  "Format 96 64 1\nOption \"limits\" \"bucketsize\" [8 8]\n"
-                                  "Projection \"perspective\" \"fov\" 40\nTranslate 0 0 3\nWorldBegin\n"
-                                  "Curves \"linear\" [");
-    for (int i = 0; i < n; i++) len += (size_t)snprintf(text + len, cap - len, "6 ");
-    len += (size_t)snprintf(text + len, cap - len, "] \"nonperiodic\" \"P\" [");
-    for (int i = 0; i < n; i++) {
-        float x = -1.0f + 2.0f * coil_random4(3, 1, (uint64_t)i, 0, 0), y = -0.7f + 1.4f * coil_random4(3, 1, (uint64_t)i, 0, 1);
-        float z = 0.002f * (float)(i % 401) - 0.4f; /* in front of and behind z = 0 */
-        for (int k = 0; k < 6; k++)
-            len += (size_t)snprintf(text + len, cap - len, "%.4f %.4f %.4f ", (double)(x + 0.03f * (float)k),
-                                    (double)(y - 0.05f * (float)k), (double)(z + 0.1f * (float)k));
-    }
-    snprintf(text + len, cap - len, "] \"constantwidth\" 0.01\nWorldEnd\n");
-    return text;
-}
-
 /* The bucket lists' set-up shares its bounding out over the threads:
  * enough patches to share, and the lists, each bucket's order (nearest
  * first, then scene order) and the patches' kept bounds are the same as on
@@ -237,7 +219,7 @@ static char *depth_scene(int n)
 static void bucket_lists_do_not_depend_on_threads(void **state)
 {
     (void)state;
-    char *text = depth_scene(5000);
+    char *text = curves_scene_at(5000, 8, 401);
     coil_context *ctx = coil_context_new();
     coil_scene *scene = load(ctx, text);
     coil_camera cam;
