@@ -12,12 +12,18 @@
 
 #include "coil/coil.h"
 #include "image/image.h"
+#include "image/pixels.h"
+#include "render/buckets.h"
+#include "reyes/camera.h"
+#include "reyes/dice.h"
 #include "util/random.h"
 #include "ctx_fixture.h"
 #include "test_dir.h"
 
-/* A hairstyle-like scene: n linear curves of 6 vertices over a small frame. */
-static char *curves_scene(int n, int bucket)
+/* A hairstyle-like scene: n linear curves of 6 vertices over a small
+ * frame, with `depths` > 0 each at one of that many depths (some share
+ * one) in front of and behind z = 0, else all starting at z = 0. */
+static char *curves_scene_at(int n, int bucket, int depths)
 {
     size_t cap = (size_t)n * 6 * 3 * 16 + 4096;
     char *text = malloc(cap);
@@ -32,13 +38,16 @@ static char *curves_scene(int n, int bucket)
     len += (size_t)snprintf(text + len, cap - len, "] \"nonperiodic\" \"P\" [");
     for (int i = 0; i < n; i++) {
         float x = -1.0f + 2.0f * coil_random4(3, 1, (uint64_t)i, 0, 0), y = -0.7f + 1.4f * coil_random4(3, 1, (uint64_t)i, 0, 1);
+        float z = depths > 0 ? 0.002f * (float)(i % depths) - 0.4f : 0.0f;
         for (int k = 0; k < 6; k++)
             len += (size_t)snprintf(text + len, cap - len, "%.4f %.4f %.4f ", (double)(x + 0.03f * (float)k),
-                                    (double)(y - 0.05f * (float)k), (double)(0.1f * (float)k));
+                                    (double)(y - 0.05f * (float)k), (double)(z + 0.1f * (float)k));
     }
     snprintf(text + len, cap - len, "] \"constantwidth\" 0.01\nWorldEnd\n");
     return text;
 }
+
+static char *curves_scene(int n, int bucket) { return curves_scene_at(n, bucket, 0); }
 
 static coil_scene *load(coil_context *ctx, const char *text)
 {
@@ -183,11 +192,78 @@ static void png_samples_are_quantize_of_each_channel(void **state)
     free(rgba);
 }
 
+/* The writer's floor without libm is floor: halves, negatives, the edges
+ * of exact integers, infinities and NaN. */
+static void pixel_floor_is_floor(void **state)
+{
+    (void)state;
+    const double edge = 4503599627370496.0; /* 2^52 */
+    const double cases[] = {0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 254.5, 255.49999999, -1e-300, 1e-300,
+                            65535.5, -65535.5, edge - 0.5, -(edge - 0.5), edge, -edge, 2.0 * edge + 2.0,
+                            1e300, -1e300, INFINITY, -INFINITY};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double f = coil_pixel_floor(cases[i]);
+        if (!(f == floor(cases[i]))) fail_msg("floor(%.17g): %.17g, want %.17g", cases[i], f, floor(cases[i]));
+    }
+    for (int i = 0; i < 100000; i++) {
+        double y = ((double)coil_random4(4, 5, (uint64_t)i, 0, 0) - 0.5) * 140000.0;
+        assert_true(coil_pixel_floor(y) == floor(y));
+    }
+    assert_true(isnan(coil_pixel_floor(NAN)));
+}
+
+/* The bucket lists' set-up shares its bounding out over the threads:
+ * enough patches to share, and the lists, each bucket's order (nearest
+ * first, then scene order) and the patches' kept bounds are the same as on
+ * one thread. */
+static void bucket_lists_do_not_depend_on_threads(void **state)
+{
+    (void)state;
+    char *text = curves_scene_at(5000, 8, 401);
+    coil_context *ctx = coil_context_new();
+    coil_scene *scene = load(ctx, text);
+    coil_camera cam;
+    assert_int_equal(coil_camera_init(ctx, &cam, &scene->options, scene->options.crop), COIL_OK);
+    coil_buckets one, three;
+    assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 8, 2, 2, 1, 1, &one), COIL_OK);
+    assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 8, 2, 2, 1, 3, &three),
+                     COIL_OK);
+    assert_int_equal(one.npatches, 5000);
+    assert_int_equal(three.npatches, one.npatches);
+    assert_int_equal(three.count, one.count);
+    assert_memory_equal(three.start, one.start, ((size_t)one.count + 1) * sizeof *one.start);
+    assert_true(one.start[one.count] > 5000); /* curves reach several buckets */
+    assert_memory_equal(three.items, one.items, one.start[one.count] * sizeof *one.items);
+    for (size_t i = 0; i < one.npatches; i++) {
+        assert_int_equal(three.patches[i].has_bound, 1);
+        assert_memory_equal(&three.patches[i].bound_lo, &one.patches[i].bound_lo, sizeof(coil_vec3));
+        assert_memory_equal(&three.patches[i].bound_hi, &one.patches[i].bound_hi, sizeof(coil_vec3));
+    }
+    /* nearest first, then scene order, within each bucket */
+    int reordered = 0;
+    for (int b = 0; b < three.count; b++)
+        for (size_t k = three.start[b] + 1; k < three.start[b + 1]; k++) {
+            const coil_patch *p = &three.patches[three.items[k - 1]], *q = &three.patches[three.items[k]];
+            float zp = coil_box_near_depth(&cam, p->bound_lo, p->bound_hi);
+            float zq = coil_box_near_depth(&cam, q->bound_lo, q->bound_hi);
+            assert_true(zp < zq || (zp == zq && three.items[k - 1] < three.items[k]));
+            reordered |= three.items[k - 1] > three.items[k];
+        }
+    assert_true(reordered); /* depth, not scene order, decided somewhere */
+    coil_buckets_free(&one);
+    coil_buckets_free(&three);
+    coil_scene_free(scene);
+    coil_context_free(ctx);
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(image_and_file_do_not_depend_on_threads, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(png_samples_are_quantize_of_each_channel, make_dir, remove_dir),
+        cmocka_unit_test(bucket_lists_do_not_depend_on_threads),
+        cmocka_unit_test(pixel_floor_is_floor),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

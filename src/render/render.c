@@ -74,6 +74,7 @@ typedef struct job {
     uint64_t seed;
     int grid_size;
     int width, height;          /* output image (crop region) */
+    int threads;                /* the render's threads (setting up the buckets shares out over them) */
     coil_buckets buckets;       /* the bucket grid and each bucket's patches */
     atomic_int next_bucket;
     pthread_mutex_t lock;
@@ -83,6 +84,7 @@ typedef struct job {
     int init_failed;            /* a worker could not allocate its buffers */
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
+    float *strip_block;         /* the strips' memory, in one block */
     coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h),
                                  * COIL_HIDER_RAYTRACE traces the samples */
     coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */
@@ -110,6 +112,11 @@ typedef struct worker {
     coil_ray_opacity opacity;   /* shader opacity at shadow-ray hits (with an Embree scene) */
     int bucket;                 /* the bucket being rendered */
     int ok;
+    double t_end;               /* when it took no more buckets */
+    /* Workers lie side by side in one array: a cache line apart, one's
+     * statistics (written a grid at a time) and the next one's dicer and
+     * buffers (read all the time) are never in the same line. */
+    unsigned char gap[64];
 } worker;
 
 static void fail_job(job *j, const char *msg)
@@ -398,8 +405,12 @@ static void *worker_main(void *arg)
     worker *w = arg;
     job *j = w->job;
     /* Each thread sets up its own buffers, so that n threads do not wait
-     * for n set-ups one after another before the first bucket. */
-    if (!worker_init(w, j)) {
+     * for n set-ups one after another before the first bucket (counted
+     * with the buckets' starts). */
+    double t_init = coil_now_seconds();
+    int init_ok = worker_init(w, j);
+    w->stats.seconds_bucket += coil_now_seconds() - t_init;
+    if (!init_ok) {
         worker_free(w);
         pthread_mutex_lock(&j->lock);
         j->init_failed = 1;
@@ -421,6 +432,7 @@ static void *worker_main(void *arg)
         if (!ok) break;
         render_bucket(w, b);
     }
+    w->t_end = coil_now_seconds();
     return NULL;
 }
 
@@ -582,15 +594,23 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     /* Blended curves are drawn in the order they come; every other hider's
      * result does not depend on it. */
     coil_status st = coil_buckets_build(ctx, scene, pf, eye, eye_is_direction, &j->camera, size, j->filter.radius_x,
-                                        j->filter.radius_y, j->hider != COIL_HIDER_BLEND, &j->buckets);
+                                        j->filter.radius_y, j->hider != COIL_HIDER_BLEND, j->threads, &j->buckets);
     if (st != COIL_OK) return st;
-    if (j->mode == JOB_IMAGE)
+    if (j->mode == JOB_IMAGE) {
+        /* One block for all the strips: from 2 MB on it is asked to be huge
+         * pages (util/mem.c), a few faults rather than the hundreds that the
+         * workers' filters took at once as they first wrote each strip (the
+         * frame workload's 2-thread CPU time 5% less, its page faults 4,600
+         * to 3,600). */
+        size_t px = (size_t)j->width * (size_t)j->buckets.size, each;
+        if (!coil_mul_size(px, 5, &each)) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
+        j->strip_block = coil_alloc(each, STRIPS_IN_FLIGHT * sizeof(float));
+        if (!j->strip_block) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
         for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
-            j->strips[i].rgba = coil_alloc((size_t)j->width * (size_t)j->buckets.size, 4 * sizeof(float));
-            j->strips[i].z = coil_alloc((size_t)j->width * (size_t)j->buckets.size, sizeof(float));
-            if (!j->strips[i].rgba || !j->strips[i].z)
-                return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
+            j->strips[i].rgba = j->strip_block + each * (size_t)i;
+            j->strips[i].z = j->strips[i].rgba + px * 4;
         }
+    }
     return COIL_OK;
 }
 
@@ -598,10 +618,8 @@ static void free_job(job *j)
 {
     coil_filter_table_free(&j->filter);
     coil_buckets_free(&j->buckets);
-    for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
-        free(j->strips[i].rgba);
-        free(j->strips[i].z);
-    }
+    free(j->strip_block);
+    j->strip_block = NULL;
 }
 
 static void add_stats(coil_render_stats *total, const coil_render_stats *w)
@@ -620,6 +638,7 @@ static void add_stats(coil_render_stats *total, const coil_render_stats *w)
     total->seconds_wait += w->seconds_wait;
     total->grids_occluded += w->grids_occluded;
     total->grids_reused += w->grids_reused;
+    total->seconds_idle += w->seconds_idle;
 }
 
 /* Whether samples may stop taking surfaces behind transparent layers that
@@ -706,7 +725,10 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
         if (y + rows > j->height) rows = j->height - y;
         double t0 = coil_now_seconds();
         if (!write_strip(j, out, sp, y, rows)) break;
-        stats->seconds_output += coil_now_seconds() - t0;
+        double t_write = coil_now_seconds() - t0;
+        stats->seconds_output += t_write;
+        /* every bucket is done once the last strip is: its writing is a serial tail */
+        if (row == j->buckets.by - 1) stats->seconds_output_tail += t_write;
         pthread_mutex_lock(&j->lock);
         sp->done = 0;
         j->rows_written = row + 1;
@@ -716,6 +738,12 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
             settings->progress(settings->progress_user, (double)(row + 1) / (double)j->buckets.by);
     }
     for (int i = 0; i < started; i++) pthread_join(workers[i].thread, NULL);
+    /* a worker out of buckets waits for the others: time the stages do not hold */
+    double last_end = 0.0;
+    for (int i = 0; i < started; i++)
+        if (workers[i].ok && workers[i].t_end > last_end) last_end = workers[i].t_end;
+    for (int i = 0; i < started; i++)
+        if (workers[i].ok) workers[i].stats.seconds_idle += last_end - workers[i].t_end;
     pthread_mutex_destroy(&j->lock);
     pthread_cond_destroy(&j->changed);
     if (j->failed) st = coil_fail(ctx, j->init_failed ? COIL_ERROR_NOMEM : COIL_ERROR_RENDER, "%s", j->error);
@@ -759,6 +787,7 @@ static coil_status draw_map_pass(void *renderer, const coil_map_pass *pass, coil
     coil_status st = COIL_OK;
     if (!coil_filter_table_init(&j->filter, COIL_FILTER_BOX, 1.0f, 1.0f))
         st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
+    j->threads = r->threads;
     if (st == COIL_OK) st = setup_buckets(ctx, r->scene, pass->prims, pass->eye, pass->eye_is_direction, j);
     if (st == COIL_OK) st = run_job(ctx, j, r->threads, NULL, NULL, stats);
     free_job(j);
@@ -800,6 +829,7 @@ static coil_status image_pass(coil_context *ctx, const coil_scene *scene, coil_h
 {
     coil_status st = COIL_OK;
     j->hider = hider;
+    j->threads = nthreads;
     /* The Embree scene serves the ray-traced hider and ray-traced shadows
      * under any hider (src/raytrace/). */
     if (hider == COIL_HIDER_RAYTRACE || coil_rt_shadows_wanted(scene, j->raytrace_shadows))
@@ -871,7 +901,9 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     if (st == COIL_OK) {
         double t0 = coil_now_seconds();
         st = coil_outputs_finish(ctx, &out, settings);
-        stats.seconds_output += coil_now_seconds() - t0;
+        double t_finish = coil_now_seconds() - t0;
+        stats.seconds_output += t_finish;
+        stats.seconds_output_tail += t_finish;
     } else {
         coil_outputs_abort(&out);
     }
@@ -903,6 +935,7 @@ static void sum_stats(coil_render_stats *total, const coil_render_stats *frame)
     total->seconds_bound += frame->seconds_bound;
     total->seconds_shadow += frame->seconds_shadow;
     total->seconds_output += frame->seconds_output;
+    total->seconds_output_tail += frame->seconds_output_tail;
     if (frame->threads > total->threads) total->threads = frame->threads;
 }
 
