@@ -12,7 +12,7 @@
 #ifdef COIL_FILTER_WIDE
 #include <immintrin.h>
 
-#define WIDE __attribute__((target("avx512f")))
+#define WIDE COIL_WIDE_TARGET
 
 /* Within each 128-bit block (one pixel): lanes 0-1 of a with b's, 2-3. */
 WIDE static inline __m512 low_halves(__m512 a, __m512 b)

@@ -4,7 +4,9 @@
 #ifndef COIL_HIDE_FILTER_WIDE_H
 #define COIL_HIDE_FILTER_WIDE_H
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include "hide/hider_internal.h"
+
+#ifdef COIL_SAMPLE_WIDE /* where the 16-lane sampler is built, and on the same processors */
 #define COIL_FILTER_WIDE 1
 
 /* One output row. The colours and weights are laid out by groups of four

@@ -69,15 +69,17 @@ typedef struct coil_sample_buffer {
     /* Compositing stops once a sample lets through less than this in every
      * channel (COIL_OPAQUE_TRANSMITTANCE; 0 composites every fragment). */
     float opaque_transmittance;
-    /* Micropolygons are sampled 16 lanes at a time (sample_wide.c), where
-     * the processor can; else 4 (hider.c). The same image either way. */
+    /* Micropolygons are sampled, and the pixel filter gathers, 16 lanes at
+     * a time (sample_wide.c, filter_wide.c) where the processor can; else 4
+     * (hider.c, sample_filter.c). The same image either way. */
     int wide, wide_jitter; /* and sample positions 8 at a time */
     /* Per pixel, for the 16-lane sampler at 16 samples a pixel: no sample's
      * zcull is farther, so a micropolygon no nearer than it is hidden there
      * without reading the samples. Only ever too far (zcull comes nearer
      * behind its back), which skips nothing that is not hidden. */
     float *zpixel;
-    /* separable filtering: each sample's weights towards the pixels around it */
+    /* separable filtering: each sample's weights towards the pixels around
+     * it (the wide gather: its weights and its regrouped colours) */
     float *fwx, *fwy;
     size_t fwx_cap, fwy_cap;
 } coil_sample_buffer;
