@@ -87,7 +87,9 @@ static void compare_samplers(const mode *m, enum shape shape, float opacity, int
         if (m->cull) assert_int_equal(coil_samples_cull_transparent(&buf[w]), 1);
         buf[w].wide = w;
         buf[w].wide_jitter = w && m->xs * m->ys <= COIL_JITTER_WIDE_SPP && coil_samples_wide_jitter_available();
-        coil_samples_begin(&buf[w], 3, 5, 36, 30);
+        /* at 3x3 the region starts left of and above the image, as the
+         * first bucket's filter margin does */
+        coil_samples_begin(&buf[w], m->xs == 3 ? -3 : 3, m->xs == 3 ? -2 : 5, 36, 30);
     }
     assert_same_floats(buf[0].sx, buf[1].sx, buf[0].nsamples);
     assert_same_floats(buf[0].sy, buf[1].sy, buf[0].nsamples);

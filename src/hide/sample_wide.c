@@ -35,6 +35,9 @@ int coil_samples_wide_available(void)
 
 typedef struct quad_lanes {
     float minx[LANES], maxx[LANES], miny[LANES], maxy[LANES], zmin[LANES];
+    /* sample_quad's bound in strata, clamped to the buffer, and the pixel
+     * columns and rows of its ends */
+    int X0[LANES], X1[LANES], Y0[LANES], Y1[LANES], P0[LANES], P1[LANES], R0[LANES], R1[LANES];
     int n[LANES];                                    /* triangles not degenerate */
     float a[2][3][LANES], b[2][3][LANES], c[2][3][LANES], above[2][3][LANES];
     float inv_area[2][LANES], z[2][3][LANES];
@@ -105,6 +108,34 @@ WIDE static inline void triangle_lanes(quad_lanes *q, int t, corner_lanes a, cor
     _mm512_storeu_si512(q->v[t][2], c1.v);
 }
 
+/* X0 = max(lo, min(hi + 1, floor(minx * xs))), X1 = min(hi, max(lo - 1,
+ * floor(maxx * xs))) as sample_quad's scalar code makes them (MINPS and
+ * MAXPS are coil_minf and coil_maxf), and the pixel of each, floor(X / xs):
+ * X is a whole number of a few million at most, so the quotient's rounding
+ * never crosses a whole number. */
+WIDE static inline void strata_axis(__m512 lo_edge, __m512 hi_edge, int first, int count, int per_pixel, int *X0,
+                                    int *X1, int *P0, int *P1)
+{
+    const __m512 n = _mm512_set1_ps((float)per_pixel), one = _mm512_set1_ps(1.0f);
+    const __m512 lo = _mm512_set1_ps((float)(first * per_pixel));
+    const __m512 hi = _mm512_set1_ps((float)((first + count) * per_pixel - 1));
+    __m512 x0 = _mm512_max_ps(lo, _mm512_min_ps(_mm512_add_ps(hi, one),
+                                                _mm512_roundscale_ps(_mm512_mul_ps(lo_edge, n), _MM_FROUND_TO_NEG_INF)));
+    __m512 x1 = _mm512_min_ps(hi, _mm512_max_ps(_mm512_sub_ps(lo, one),
+                                                _mm512_roundscale_ps(_mm512_mul_ps(hi_edge, n), _MM_FROUND_TO_NEG_INF)));
+    _mm512_storeu_si512(X0, _mm512_cvttps_epi32(x0));
+    _mm512_storeu_si512(X1, _mm512_cvttps_epi32(x1));
+    _mm512_storeu_si512(P0, _mm512_cvttps_epi32(_mm512_roundscale_ps(_mm512_div_ps(x0, n), _MM_FROUND_TO_NEG_INF)));
+    _mm512_storeu_si512(P1, _mm512_cvttps_epi32(_mm512_roundscale_ps(_mm512_div_ps(x1, n), _MM_FROUND_TO_NEG_INF)));
+}
+
+WIDE static inline void strata_lanes(quad_lanes *q, const coil_sample_buffer *b, __m512 minx, __m512 maxx, __m512 miny,
+                                     __m512 maxy)
+{
+    strata_axis(minx, maxx, b->px0, b->pw, b->xs, q->X0, q->X1, q->P0, q->P1);
+    strata_axis(miny, maxy, b->py0, b->ph, b->ys, q->Y0, q->Y1, q->R0, q->R1);
+}
+
 /* Every other float from p: p[0], p[2] .. p[30], reading only p[0 ..
  * avail - 1] (zeros past them). */
 WIDE static inline __m512 every_other(const float *p, int avail)
@@ -171,6 +202,7 @@ WIDE static __mmask16 setup_lanes(quad_lanes *q, const coil_sample_buffer *b, co
     _mm512_storeu_ps(q->miny, miny);
     _mm512_storeu_ps(q->maxy, maxy);
     _mm512_storeu_ps(q->zmin, _mm512_min_ps(_mm512_min_ps(ca.z, cb.z), _mm512_min_ps(cc.z, cd.z)));
+    strata_lanes(q, b, minx, maxx, miny, maxy);
     /* the triangles (a, b, d) and (a, d, c), degenerate unless |area| > 1e-12 */
     __m512 area_abd = doubled_area(ca, cb, cd), area_adc = doubled_area(ca, cd, cc);
     const __m512 tiny = _mm512_set1_ps(1e-12f);
@@ -306,16 +338,10 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
 {
     const int row = g->nu + 1, bb = a + 1, c = a + row, d = c + 1;
     const float *rx = g->rx, *ry = g->ry;
-    /* sample_quad's bound in strata, clamped to the buffer */
-    const int xs = b->xs, ys = b->ys, spp = b->spp;
-    const float fxs = (float)xs, fys = (float)ys;
-    float lox = (float)(b->px0 * xs), hix = (float)((b->px0 + b->pw) * xs - 1);
-    float loy = (float)(b->py0 * ys), hiy = (float)((b->py0 + b->ph) * ys - 1);
-    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(q->minx[l] * fxs)));
-    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(q->maxx[l] * fxs)));
-    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(q->miny[l] * fys)));
-    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(q->maxy[l] * fys)));
-    if (X0 > X1 || Y0 > Y1) return;
+    const int xs = b->xs, spp = b->spp;
+    const float fxs = (float)xs;
+    const int X0 = q->X0[l], X1 = q->X1[l];
+    if (X0 > X1 || q->Y0[l] > q->Y1[l]) return;
     const float *zlimit = b->zsecond ? b->zsecond : b->zcull;
     const int opaque = !b->zsecond && quad_all_opaque(g->Oi, a, bb, c, d, smooth, b->opaque_threshold);
     const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
@@ -331,8 +357,8 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
     /* the per-pixel bound, where a chunk is a pixel and zcull the limit */
     float *pixels = spp == LANES && zlimit == b->zcull ? b->zpixel : NULL;
     const int px0 = b->px0, py0 = b->py0, pw = b->pw;
-    const int P0 = floor_div(X0, xs), P1 = floor_div(X1, xs);
-    for (int py = floor_div(Y0, ys), last = floor_div(Y1, ys); py <= last; py++) {
+    const int P0 = q->P0[l], P1 = q->P1[l];
+    for (int py = q->R0[l], last = q->R1[l]; py <= last; py++) {
         int pxl = P0, pxr = P1;
         if (clip_rows) { /* the pixel row's part of the quad */
             float band0 = (float)py - pad, band1 = (float)(py + 1) + pad;
