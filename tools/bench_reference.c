@@ -16,6 +16,7 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "bench_harness.h"
@@ -30,7 +31,14 @@
 #define PEER_CYCLES_OVER_REFERENCE (41.0 / 5.7)
 
 /* CPU seconds (user + system) of `exe render scene --threads 1 --quiet -o
- * out`, or -1 if it could not run or failed. */
+ * out`, or -1 if it could not run or failed; *wall its wall clock. */
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static double children_cpu(void)
 {
     struct rusage ru;
@@ -38,10 +46,10 @@ static double children_cpu(void)
     return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
-static double render_cpu(const char *exe, const char *scene, const char *out)
+static double render_cpu(const char *exe, const char *scene, const char *out, double *wall)
 {
     fflush(stdout);
-    double before = children_cpu();
+    double before = children_cpu(), t0 = now_seconds();
     pid_t pid = fork();
     if (pid < 0) return -1;
     if (pid == 0) {
@@ -55,6 +63,7 @@ static double render_cpu(const char *exe, const char *scene, const char *out)
     }
     int status; /* a waited-for child's times join RUSAGE_CHILDREN */
     if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    if (wall) *wall = now_seconds() - t0;
     return children_cpu() - before;
 }
 
@@ -120,21 +129,21 @@ void bench_section_reference(bench_run *r)
     }
     enum { MAX_RUNS = 15 };
     int runs = r->full ? 9 : 5;
-    double now[MAX_RUNS], ref[MAX_RUNS], ratio[MAX_RUNS];
+    double now[MAX_RUNS], ref[MAX_RUNS], ratio[MAX_RUNS], now_wall[MAX_RUNS], ref_wall[MAX_RUNS], wall_ratio[MAX_RUNS];
     /* one run of each unmeasured, to EXR for the images' difference (and
      * the files into the page cache); the timed runs write PNG */
-    if (render_cpu(coil, scene, exr_now) < 0 || render_cpu(r->reference, scene, exr_ref) < 0) {
+    if (render_cpu(coil, scene, exr_now, NULL) < 0 || render_cpu(r->reference, scene, exr_ref, NULL) < 0) {
         bench_note(r, "reference: skipped (%s or %s did not render %s)\n", coil, r->reference, scene);
         return;
     }
     for (int i = 0; i < runs; i++) {
         /* A B, then B A: neither always runs on a machine the other warmed */
         if (i % 2 == 0) {
-            now[i] = render_cpu(coil, scene, out_now);
-            ref[i] = render_cpu(r->reference, scene, out_ref);
+            now[i] = render_cpu(coil, scene, out_now, &now_wall[i]);
+            ref[i] = render_cpu(r->reference, scene, out_ref, &ref_wall[i]);
         } else {
-            ref[i] = render_cpu(r->reference, scene, out_ref);
-            now[i] = render_cpu(coil, scene, out_now);
+            ref[i] = render_cpu(r->reference, scene, out_ref, &ref_wall[i]);
+            now[i] = render_cpu(coil, scene, out_now, &now_wall[i]);
         }
         if (now[i] < 0 || ref[i] < 0) {
             bench_note(r, "reference: a render failed\n");
@@ -142,6 +151,7 @@ void bench_section_reference(bench_run *r)
             return;
         }
         ratio[i] = now[i] / ref[i];
+        wall_ratio[i] = now_wall[i] / ref_wall[i];
     }
     double m_now = bench_median(now, runs), m_ref = bench_median(ref, runs), m_ratio = bench_median(ratio, runs);
     double lo = ratio[0], hi = ratio[0];
@@ -150,10 +160,13 @@ void bench_section_reference(bench_run *r)
         hi = ratio[i] > hi ? ratio[i] : hi;
     }
     double diff = mean_difference(exr_now, exr_ref);
+    double m_wall = bench_median(wall_ratio, runs);
     bench_note(r, "reference: the frame workload through `coil render` to PNG, 1 thread, whole process: %.3f s CPU"
                   " against %.3f s for the reference build (%s): %.3fx, pairs %.3f to %.3f (medians of %d; target"
-                  " <= 0.25); image mean difference (EXR) %.5f (target <= 0.002)\n",
-               m_now, m_ref, r->reference, m_ratio, lo, hi, runs, diff);
+                  " <= 0.25); wall clock %.3f s against %.3f s: %.3fx (the PNG writer runs on a thread of its own);"
+                  " image mean difference (EXR) %.5f (target <= 0.002)\n",
+               m_now, m_ref, r->reference, m_ratio, lo, hi, runs, bench_median(now_wall, runs),
+               bench_median(ref_wall, runs), m_wall, diff);
     bench_note(r, "          with the reference at commit 7231760 (as make bench builds it), against the issue's peers"
                   " (their times over 7231760's as the issue measured them): 1/%.1f of the other REYES renderer's"
                   " time (target 1/25), 1/%.1f of Cycles' (target 1/30)\n",
