@@ -69,6 +69,7 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     if (b->arrays) {
         memset(b->arrays, 0, total);
         for (int i = 0; i < NPARTS; i++) *parts[i].array = b->arrays + offset[i];
+        for (size_t s = 0; s < n; s++) b->head[s] = -1; /* no fragment yet (coil_samples_begin) */
     }
     b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
     if (b->wide) b->zpixel = coil_alloc((size_t)max_w * (size_t)max_h, sizeof(float));
@@ -123,13 +124,17 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
     b->py0 = py0;
     b->pw = pw;
     b->ph = ph;
+    /* Heads are -1 from coil_samples_init on, and only fragments set them:
+     * after a bucket without any (opaque hair) they need no clearing, a
+     * fifth of what a bucket start writes. */
+    if (b->nfrags > 0)
+        for (int s = 0; s < b->nsamples; s++) b->head[s] = -1;
     b->nsamples = pw * ph * b->spp;
     b->nfrags = 0;
     b->hits = 0;
     for (int s = 0; s < b->nsamples; s++) {
         b->zopaque[s] = INFINITY;
         b->zcull[s] = INFINITY;
-        b->head[s] = -1;
     }
     if (b->zpixel)
         for (int p = 0; p < pw * ph; p++) b->zpixel[p] = INFINITY;
