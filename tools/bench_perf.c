@@ -670,8 +670,6 @@ void bench_section_perf(bench_run *r)
                   "none is installed).\n\n```\n");
     bench_progress(r, "perf: rates");
     bench_rates(r);
-    bench_progress(r, "perf: threads");
-    bench_threads(r);
     bench_progress(r, "perf: memory");
     bench_memory(r);
     bench_progress(r, "perf: straight-hair workload");
@@ -680,6 +678,10 @@ void bench_section_perf(bench_run *r)
     bench_frame(r);
     bench_progress(r, "perf: hairstyles against the reference head");
     bench_hairstyles(r);
+    /* last: its renders leave this process large, and the memory figures'
+     * children above start as copies of it */
+    bench_progress(r, "perf: threads");
+    bench_threads(r);
     bench_note(r, "```\n\n");
 }
 

@@ -7,6 +7,7 @@
  * Both are timed as whole processes through `coil render` on 1 thread, as a
  * user runs them, in turn (A B B A ...), so that drift in the machine's
  * speed hits both alike; the ratio is taken pair by pair. */
+#define _DEFAULT_SOURCE /* wait4: a child's own peak memory */
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -65,6 +66,28 @@ static double render_cpu(const char *exe, const char *scene, const char *out, do
     if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
     if (wall) *wall = now_seconds() - t0;
     return children_cpu() - before;
+}
+
+/* Peak resident memory in MiB of `exe render scene --threads n --quiet -o
+ * out` as a fresh process, or -1. */
+static double render_peak_mib(const char *exe, const char *scene, const char *out, const char *threads)
+{
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid < 0) return -1;
+    if (pid == 0) {
+        int null = open("/dev/null", O_WRONLY);
+        if (null >= 0) {
+            dup2(null, STDOUT_FILENO);
+            dup2(null, STDERR_FILENO);
+        }
+        execl(exe, exe, "render", scene, "--threads", threads, "--quiet", "-o", out, (char *)NULL);
+        _exit(127);
+    }
+    int status;
+    struct rusage ru;
+    if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    return (double)ru.ru_maxrss / 1024.0;
 }
 
 /* This build's coil: beside tools/, where coil-bench runs from. */
@@ -167,6 +190,8 @@ void bench_section_reference(bench_run *r)
                   " image mean difference (EXR) %.5f (target <= 0.002)\n",
                m_now, m_ref, r->reference, m_ratio, lo, hi, runs, bench_median(now_wall, runs),
                bench_median(ref_wall, runs), m_wall, diff);
+    bench_note(r, "          peak memory of `coil render` (a fresh process, 2 threads): %.1f MiB (target <= 64)\n",
+               render_peak_mib(coil, scene, out_now, "2"));
     bench_note(r, "          with the reference at commit 7231760 (as make bench builds it), against the issue's peers"
                   " (their times over 7231760's as the issue measured them): 1/%.1f of the other REYES renderer's"
                   " time (target 1/25), 1/%.1f of Cycles' (target 1/30)\n",
