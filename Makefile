@@ -75,18 +75,21 @@ fuzz-short:
 # The frame workload's reference (issue 13): commit 7231760 built beside
 # this tree from the git history, for the bench's side-by-side line. Where
 # the history does not have it (a shallow clone) the line is skipped.
+# The stamp names the commit built, so another REFERENCE builds afresh.
 REFERENCE ?= 7231760
 REF_BUILD ?= build-ref
-$(REF_BUILD)/build/coil:
+REF_STAMP = $(REF_BUILD)/built-$(REFERENCE)
+$(REF_STAMP):
 	@git cat-file -e $(REFERENCE)^{commit} 2>/dev/null || { echo "no commit $(REFERENCE) in this history"; exit 1; }
-	rm -rf $(REF_BUILD) && mkdir -p $(REF_BUILD)/src
+	rm -rf $(REF_BUILD)/src $(REF_BUILD)/build $(REF_BUILD)/built-* && mkdir -p $(REF_BUILD)/src
 	git archive $(REFERENCE) | tar -x -C $(REF_BUILD)/src
 	$(MESON) setup $(REF_BUILD)/build $(REF_BUILD)/src --buildtype=release -Dtests=false
 	$(NINJA) -C $(REF_BUILD)/build coil
+	touch $@
 
 bench: all
-	@$(MAKE) --no-print-directory $(REF_BUILD)/build/coil || echo "(no reference build: the bench skips its side-by-side line)"
-	$(BUILD)/tools/coil-bench $$(test -x $(REF_BUILD)/build/coil && echo --reference $(REF_BUILD)/build/coil)
+	@$(MAKE) --no-print-directory $(REF_STAMP) || echo "(no reference build: the bench skips its side-by-side line)"
+	$(BUILD)/tools/coil-bench $$(test -f $(REF_STAMP) && echo --reference $(REF_BUILD)/build/coil)
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) $(REF_BUILD) out

@@ -8,7 +8,10 @@ cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
 # coil never reads errno or FP exceptions; these let GCC vectorise the
 # shading loops (sqrtf, compare-and-select).
-add_project_arguments('-fno-math-errno', '-fno-trapping-math', language : 'c')
+# No fused multiply-adds: the AVX-512 paths (src/hide/sample_wide.c,
+# filter_wide.c) must give the portable paths' floats, whatever the compiler's
+# default (GCC's GNU modes and clang contract a*b+c where FMA is there).
+add_project_arguments('-fno-math-errno', '-fno-trapping-math', '-ffp-contract=off', language : 'c')
 
 m_dep = cc.find_library('m', required : false)
 thread_dep = dependency('threads')

@@ -163,12 +163,56 @@ static void depth_maps(void **state)
     }
 }
 
+/* Opaque axis-aligned quads whose corners lie on stratum edges (every 0.75
+ * pixels at 4x4), far from the origin: a sample jittered close to the top
+ * of its stratum rounds onto the next stratum's edge, which belongs to the
+ * quad on its far side, and it must still be covered (a hole otherwise),
+ * the same way by both samplers. */
+static void stratum_aligned_quads_leave_no_holes(void **state)
+{
+    (void)state;
+    coil_grid g;
+    assert_int_equal(coil_grid_init(&g, 41 * 41), 1);
+    int runs = wide_or_skip() ? 2 : 1;
+    coil_sample_buffer buf[2];
+    for (int w = 0; w < runs; w++) assert_int_equal(coil_samples_init(&buf[w], 4, 4, 26, 26, 5, 1e-3f, 1e6f), 1);
+    for (int t = 0; t < 40; t++) { /* a bucket's worth at forty places: a hole is about one in 300,000 samples */
+        float x0 = 1000.0f + 23.0f * (float)t, y0 = 500.0f + 15.0f * (float)t;
+        g.nu = g.nv = 40;
+        g.count = 41 * 41;
+        for (int j = 0; j <= 40; j++)
+            for (int i = 0; i <= 40; i++) {
+                int k = j * 41 + i;
+                g.rx[k] = x0 + 0.75f * (float)i;
+                g.ry[k] = y0 + 0.75f * (float)j;
+                g.rz[k] = 2.0f;
+                g.Ci[k] = rgb(0.5f, 0.5f, 0.5f);
+                g.Oi[k] = rgb(1.0f, 1.0f, 1.0f);
+                g.Ng[k] = v3(0, 0, -1);
+                g.I[k] = v3(0, 0, 1);
+            }
+        for (int w = 0; w < runs; w++) {
+            buf[w].wide = w;
+            coil_samples_begin(&buf[w], (int)x0 + 2, (int)y0 + 2, 26, 26); /* inside the grid's 30 x 30 pixels */
+            coil_samples_add_grid(&buf[w], &g, 0, 0);
+            for (int s = 0; s < buf[w].nsamples; s++)
+                if (!(buf[w].zopaque[s] < INFINITY))
+                    fail_msg("sampler %d: sample %d at (%.9g, %.9g) is a hole", w, s, (double)buf[w].sx[s],
+                             (double)buf[w].sy[s]);
+        }
+        if (runs == 2) assert_same_floats(buf[0].zopaque, buf[1].zopaque, buf[0].nsamples);
+    }
+    for (int w = 0; w < runs; w++) coil_samples_free(&buf[w]);
+    coil_grid_free(&g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(images_at_4x4),
         cmocka_unit_test(other_sample_counts),
         cmocka_unit_test(depth_maps),
+        cmocka_unit_test(stratum_aligned_quads_leave_no_holes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

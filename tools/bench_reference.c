@@ -62,8 +62,10 @@ static double render_cpu(const char *exe, const char *scene, const char *out, do
         execl(exe, exe, "render", scene, "--threads", "1", "--quiet", "-o", out, (char *)NULL);
         _exit(127);
     }
-    int status; /* a waited-for child's times join RUSAGE_CHILDREN */
-    if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    int status, got; /* a waited-for child's times join RUSAGE_CHILDREN */
+    while ((got = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+    }
+    if (got < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
     if (wall) *wall = now_seconds() - t0;
     return children_cpu() - before;
 }
@@ -84,9 +86,11 @@ static double render_peak_mib(const char *exe, const char *scene, const char *ou
         execl(exe, exe, "render", scene, "--threads", threads, "--quiet", "-o", out, (char *)NULL);
         _exit(127);
     }
-    int status;
+    int status, got;
     struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+    while ((got = wait4(pid, &status, 0, &ru)) < 0 && errno == EINTR) {
+    }
+    if (got < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
     return (double)ru.ru_maxrss / 1024.0;
 }
 
@@ -155,8 +159,10 @@ void bench_section_reference(bench_run *r)
     double now[MAX_RUNS], ref[MAX_RUNS], ratio[MAX_RUNS], now_wall[MAX_RUNS], ref_wall[MAX_RUNS], wall_ratio[MAX_RUNS];
     /* one run of each unmeasured, to EXR for the images' difference (and
      * the files into the page cache); the timed runs write PNG */
-    if (render_cpu(coil, scene, exr_now, NULL) < 0 || render_cpu(r->reference, scene, exr_ref, NULL) < 0) {
-        bench_note(r, "reference: skipped (%s or %s did not render %s)\n", coil, r->reference, scene);
+    int now_ok = render_cpu(coil, scene, exr_now, NULL) >= 0, ref_ok = now_ok && render_cpu(r->reference, scene, exr_ref, NULL) >= 0;
+    if (!now_ok || !ref_ok) {
+        bench_note(r, "reference: FAILED: %s did not render %s\n", now_ok ? r->reference : coil, scene);
+        r->failures++;
         return;
     }
     for (int i = 0; i < runs; i++) {
@@ -183,6 +189,11 @@ void bench_section_reference(bench_run *r)
         hi = ratio[i] > hi ? ratio[i] : hi;
     }
     double diff = mean_difference(exr_now, exr_ref);
+    if (diff < 0) {
+        bench_note(r, "reference: FAILED: %s and %s could not be read or differ in size\n", exr_now, exr_ref);
+        r->failures++;
+        return;
+    }
     double m_wall = bench_median(wall_ratio, runs);
     bench_note(r, "reference: the frame workload through `coil render` to PNG, 1 thread, whole process: %.3f s CPU"
                   " against %.3f s for the reference build (%s): %.3fx, pairs %.3f to %.3f (medians of %d; target"
@@ -190,9 +201,14 @@ void bench_section_reference(bench_run *r)
                   " image mean difference (EXR) %.5f (target <= 0.002)\n",
                m_now, m_ref, r->reference, m_ratio, lo, hi, runs, bench_median(now_wall, runs),
                bench_median(ref_wall, runs), m_wall, diff);
-    bench_note(r, "          peak memory of `coil render` (a fresh process, 2 threads): %.1f MiB (target <= 64)\n",
-               render_peak_mib(coil, scene, out_now, "2"));
-    bench_note(r, "          with the reference at commit 7231760 (as make bench builds it), against the issue's peers"
+    double peak = render_peak_mib(coil, scene, out_now, "2");
+    if (peak < 0) {
+        bench_note(r, "          peak memory: FAILED (the 2-thread render did not finish)\n");
+        r->failures++;
+    } else {
+        bench_note(r, "          peak memory of `coil render` (a fresh process, 2 threads): %.1f MiB (target <= 64)\n", peak);
+    }
+    bench_note(r, "          if the reference is commit 7231760 (as make bench builds it), against the issue's peers"
                   " (their times over 7231760's as the issue measured them): 1/%.1f of the other REYES renderer's"
                   " time (target 1/25), 1/%.1f of Cycles' (target 1/30)\n",
                PEER_REYES_OVER_REFERENCE / m_ratio, PEER_CYCLES_OVER_REFERENCE / m_ratio);

@@ -439,10 +439,16 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     const float fxs = (float)xs, fys = (float)ys;
     float lox = (float)(b->px0 * xs), hix = (float)((b->px0 + b->pw) * xs - 1);
     float loy = (float)(b->py0 * ys), hiy = (float)((b->py0 + b->ph) * ys - 1);
-    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(qb->minx * fxs)));
-    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(qb->maxx * fxs)));
-    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(qb->miny * fys)));
-    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(qb->maxy * fys)));
+    /* One stratum more on each side: a sample jittered near the top of
+     * the stratum before can round onto the next stratum's edge (x + (i +
+     * jx) / xs giving the whole number), and if that is the quad's own edge
+     * the quad must take it: its neighbour does not own the edge, and the
+     * sample would be a hole. The edge functions decide; the rest of the
+     * extra strata they reject. */
+    int X0 = (int)coil_maxf(lox, coil_minf(hix + 1.0f, floorf(qb->minx * fxs) - 1.0f));
+    int X1 = (int)coil_minf(hix, coil_maxf(lox - 1.0f, floorf(qb->maxx * fxs) + 1.0f));
+    int Y0 = (int)coil_maxf(loy, coil_minf(hiy + 1.0f, floorf(qb->miny * fys) - 1.0f));
+    int Y1 = (int)coil_minf(hiy, coil_maxf(loy - 1.0f, floorf(qb->maxy * fys) + 1.0f));
     if (X0 > X1) return;
     qs.zlimit = b->zsecond ? b->zsecond : b->zcull;
     const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */

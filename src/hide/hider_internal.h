@@ -5,6 +5,7 @@
 #ifndef COIL_HIDE_HIDER_INTERNAL_H
 #define COIL_HIDE_HIDER_INTERNAL_H
 
+#include <float.h>
 #include <math.h>
 
 #include "hide/hider.h"
@@ -244,13 +245,16 @@ static inline int corner_reaches(const coil_color *o, int a, int b, int c, int d
  * be stored as its sample's opaque surface, as store_sample decides it:
  * constant shading takes corner a's opacity; smooth shading keeps each
  * channel within its corners' range, so all four corners at or above the
- * threshold (none NaN) will do. */
+ * threshold (none NaN or infinite) will do. */
 static inline int quad_all_opaque(const coil_color *o, int a, int b, int c, int d, int smooth, float threshold)
 {
     if (!smooth) return coil_minf(o[a].r, coil_minf(o[a].g, o[a].b)) >= threshold;
     const int v[4] = {a, b, c, d};
+    /* finite too: an infinite corner weighed 0 gives NaN, which is no opaque sample */
     for (int k = 0; k < 4; k++)
-        if (!(o[v[k]].r >= threshold && o[v[k]].g >= threshold && o[v[k]].b >= threshold)) return 0;
+        if (!(o[v[k]].r >= threshold && o[v[k]].g >= threshold && o[v[k]].b >= threshold && o[v[k]].r <= FLT_MAX &&
+              o[v[k]].g <= FLT_MAX && o[v[k]].b <= FLT_MAX))
+            return 0;
     return 1;
 }
 

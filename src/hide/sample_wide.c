@@ -108,8 +108,8 @@ WIDE static inline void triangle_lanes(quad_lanes *q, int t, corner_lanes a, cor
     _mm512_storeu_si512(q->v[t][2], c1.v);
 }
 
-/* X0 = max(lo, min(hi + 1, floor(minx * xs))), X1 = min(hi, max(lo - 1,
- * floor(maxx * xs))) as sample_quad's scalar code makes them (MINPS and
+/* X0 = max(lo, min(hi + 1, floor(minx * xs) - 1)), X1 = min(hi, max(lo -
+ * 1, floor(maxx * xs) + 1)) as sample_quad's scalar code makes them (MINPS and
  * MAXPS are coil_minf and coil_maxf), and the pixel of each, floor(X / xs):
  * X is a whole number of a few million at most, so the quotient's rounding
  * never crosses a whole number. */
@@ -119,10 +119,11 @@ WIDE static inline void strata_axis(__m512 lo_edge, __m512 hi_edge, int first, i
     const __m512 n = _mm512_set1_ps((float)per_pixel), one = _mm512_set1_ps(1.0f);
     const __m512 lo = _mm512_set1_ps((float)(first * per_pixel));
     const __m512 hi = _mm512_set1_ps((float)((first + count) * per_pixel - 1));
-    __m512 x0 = _mm512_max_ps(lo, _mm512_min_ps(_mm512_add_ps(hi, one),
-                                                _mm512_roundscale_ps(_mm512_mul_ps(lo_edge, n), _MM_FROUND_TO_NEG_INF)));
-    __m512 x1 = _mm512_min_ps(hi, _mm512_max_ps(_mm512_sub_ps(lo, one),
-                                                _mm512_roundscale_ps(_mm512_mul_ps(hi_edge, n), _MM_FROUND_TO_NEG_INF)));
+    /* one stratum more on each side, as sample_quad's bound */
+    __m512 f0 = _mm512_sub_ps(_mm512_roundscale_ps(_mm512_mul_ps(lo_edge, n), _MM_FROUND_TO_NEG_INF), one);
+    __m512 f1 = _mm512_add_ps(_mm512_roundscale_ps(_mm512_mul_ps(hi_edge, n), _MM_FROUND_TO_NEG_INF), one);
+    __m512 x0 = _mm512_max_ps(lo, _mm512_min_ps(_mm512_add_ps(hi, one), f0));
+    __m512 x1 = _mm512_min_ps(hi, _mm512_max_ps(_mm512_sub_ps(lo, one), f1));
     _mm512_storeu_si512(X0, _mm512_cvttps_epi32(x0));
     _mm512_storeu_si512(X1, _mm512_cvttps_epi32(x1));
     _mm512_storeu_si512(P0, _mm512_cvttps_epi32(_mm512_roundscale_ps(_mm512_div_ps(x0, n), _MM_FROUND_TO_NEG_INF)));

@@ -27,8 +27,11 @@ typedef struct coil_buckets {
  * bucket reaching margin_x, margin_y pixels further (the pixel filter's
  * radius). nearest_first sorts each bucket's patches by their bounds'
  * nearest depth, then scene order (hide/occlusion.h); otherwise they stay
- * in scene order. Bounding and sorting are shared out over `threads`
- * threads (the lists are the same for any number). */
+ * in scene order. Bounding is shared out over `threads` threads, sorting
+ * is one radix sort on this thread (the lists are the same for any number).
+ * The helpers are detached: one may still be leaving the shared state for
+ * a moment after this returns (it touches nothing of the caller's), so a
+ * program that unloads the library must not do so straight after a render. */
 coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
                               int eye_is_direction, const coil_camera *camera, int size, int margin_x, int margin_y,
                               int nearest_first, int threads, coil_buckets *out);
