@@ -31,8 +31,6 @@
 #define PEER_REYES_OVER_REFERENCE (33.0 / 5.7)
 #define PEER_CYCLES_OVER_REFERENCE (41.0 / 5.7)
 
-/* CPU seconds (user + system) of `exe render scene --threads 1 --quiet -o
- * out`, or -1 if it could not run or failed; *wall its wall clock. */
 static double now_seconds(void)
 {
     struct timespec ts;
@@ -40,43 +38,16 @@ static double now_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static double children_cpu(void)
-{
-    struct rusage ru;
-    getrusage(RUSAGE_CHILDREN, &ru);
-    return (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-}
-
-static double render_cpu(const char *exe, const char *scene, const char *out, double *wall)
+/* Runs `exe render scene --threads n --quiet -o out` as a fresh process:
+ * its CPU seconds (user + system), wall clock and peak resident memory in
+ * MiB (any may be NULL). Returns 0 if it could not run or failed. */
+static int run_render(const char *exe, const char *scene, const char *out, const char *threads, double *cpu,
+                      double *wall, double *peak_mib)
 {
     fflush(stdout);
-    double before = children_cpu(), t0 = now_seconds();
+    double t0 = now_seconds();
     pid_t pid = fork();
-    if (pid < 0) return -1;
-    if (pid == 0) {
-        int null = open("/dev/null", O_WRONLY);
-        if (null >= 0) {
-            dup2(null, STDOUT_FILENO);
-            dup2(null, STDERR_FILENO);
-        }
-        execl(exe, exe, "render", scene, "--threads", "1", "--quiet", "-o", out, (char *)NULL);
-        _exit(127);
-    }
-    int status, got; /* a waited-for child's times join RUSAGE_CHILDREN */
-    while ((got = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
-    }
-    if (got < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-    if (wall) *wall = now_seconds() - t0;
-    return children_cpu() - before;
-}
-
-/* Peak resident memory in MiB of `exe render scene --threads n --quiet -o
- * out` as a fresh process, or -1. */
-static double render_peak_mib(const char *exe, const char *scene, const char *out, const char *threads)
-{
-    fflush(stdout);
-    pid_t pid = fork();
-    if (pid < 0) return -1;
+    if (pid < 0) return 0;
     if (pid == 0) {
         int null = open("/dev/null", O_WRONLY);
         if (null >= 0) {
@@ -90,8 +61,12 @@ static double render_peak_mib(const char *exe, const char *scene, const char *ou
     struct rusage ru;
     while ((got = wait4(pid, &status, 0, &ru)) < 0 && errno == EINTR) {
     }
-    if (got < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-    return (double)ru.ru_maxrss / 1024.0;
+    if (got < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return 0;
+    if (wall) *wall = now_seconds() - t0;
+    if (cpu)
+        *cpu = (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    if (peak_mib) *peak_mib = (double)ru.ru_maxrss / 1024.0;
+    return 1;
 }
 
 /* This build's coil: beside tools/, where coil-bench runs from. */
@@ -159,7 +134,8 @@ void bench_section_reference(bench_run *r)
     double now[MAX_RUNS], ref[MAX_RUNS], ratio[MAX_RUNS], now_wall[MAX_RUNS], ref_wall[MAX_RUNS], wall_ratio[MAX_RUNS];
     /* one run of each unmeasured, to EXR for the images' difference (and
      * the files into the page cache); the timed runs write PNG */
-    int now_ok = render_cpu(coil, scene, exr_now, NULL) >= 0, ref_ok = now_ok && render_cpu(r->reference, scene, exr_ref, NULL) >= 0;
+    int now_ok = run_render(coil, scene, exr_now, "1", NULL, NULL, NULL);
+    int ref_ok = now_ok && run_render(r->reference, scene, exr_ref, "1", NULL, NULL, NULL);
     if (!now_ok || !ref_ok) {
         bench_note(r, "reference: FAILED: %s did not render %s\n", now_ok ? r->reference : coil, scene);
         r->failures++;
@@ -167,14 +143,14 @@ void bench_section_reference(bench_run *r)
     }
     for (int i = 0; i < runs; i++) {
         /* A B, then B A: neither always runs on a machine the other warmed */
-        if (i % 2 == 0) {
-            now[i] = render_cpu(coil, scene, out_now, &now_wall[i]);
-            ref[i] = render_cpu(r->reference, scene, out_ref, &ref_wall[i]);
-        } else {
-            ref[i] = render_cpu(r->reference, scene, out_ref, &ref_wall[i]);
-            now[i] = render_cpu(coil, scene, out_now, &now_wall[i]);
-        }
-        if (now[i] < 0 || ref[i] < 0) {
+        int ok;
+        if (i % 2 == 0)
+            ok = run_render(coil, scene, out_now, "1", &now[i], &now_wall[i], NULL) &&
+                 run_render(r->reference, scene, out_ref, "1", &ref[i], &ref_wall[i], NULL);
+        else
+            ok = run_render(r->reference, scene, out_ref, "1", &ref[i], &ref_wall[i], NULL) &&
+                 run_render(coil, scene, out_now, "1", &now[i], &now_wall[i], NULL);
+        if (!ok) {
             bench_note(r, "reference: a render failed\n");
             r->failures++;
             return;
@@ -201,8 +177,8 @@ void bench_section_reference(bench_run *r)
                   " image mean difference (EXR) %.5f (target <= 0.002)\n",
                m_now, m_ref, r->reference, m_ratio, lo, hi, runs, bench_median(now_wall, runs),
                bench_median(ref_wall, runs), m_wall, diff);
-    double peak = render_peak_mib(coil, scene, out_now, "2");
-    if (peak < 0) {
+    double peak;
+    if (!run_render(coil, scene, out_now, "2", NULL, NULL, &peak)) {
         bench_note(r, "          peak memory: FAILED (the 2-thread render did not finish)\n");
         r->failures++;
     } else {

@@ -453,7 +453,7 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
     qs.zlimit = b->zsecond ? b->zsecond : b->zcull;
     const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
     /* A narrow bound is cheaper to scan whole than to clip row by row. */
-    const int clip_rows = X1 - X0 >= 2 * xs;
+    const int clip_rows = X1 - X0 >= 2 * xs + 2; /* two pixels wide, less the extra strata */
     span_segment sides[5];
     if (clip_rows) { /* the boundary of both triangles: the quad's four sides and the diagonal */
         const int ends[5][2] = {{a, bb}, {bb, d}, {d, c}, {c, a}, {a, d}};

@@ -126,8 +126,18 @@ WIDE static inline void strata_axis(__m512 lo_edge, __m512 hi_edge, int first, i
     __m512 x1 = _mm512_min_ps(hi, _mm512_max_ps(_mm512_sub_ps(lo, one), f1));
     _mm512_storeu_si512(X0, _mm512_cvttps_epi32(x0));
     _mm512_storeu_si512(X1, _mm512_cvttps_epi32(x1));
-    _mm512_storeu_si512(P0, _mm512_cvttps_epi32(_mm512_roundscale_ps(_mm512_div_ps(x0, n), _MM_FROUND_TO_NEG_INF)));
-    _mm512_storeu_si512(P1, _mm512_cvttps_epi32(_mm512_roundscale_ps(_mm512_div_ps(x1, n), _MM_FROUND_TO_NEG_INF)));
+    /* The pixels: those of the strata, less the extra stratum's pixel
+     * unless the bound comes within a thousandth of a pixel of that pixel
+     * (a sample inside lies within the bound, or on it rounded up from the
+     * pixel before; rounding reaches far less than the margin), so the
+     * extra stratum costs a pixel only where a bound sits on a pixel edge. */
+    const __m512 margin = _mm512_set1_ps(1e-3f);
+    __m512 p0 = _mm512_roundscale_ps(_mm512_div_ps(x0, n), _MM_FROUND_TO_NEG_INF);
+    __m512 p1 = _mm512_roundscale_ps(_mm512_div_ps(x1, n), _MM_FROUND_TO_NEG_INF);
+    p0 = _mm512_max_ps(p0, _mm512_roundscale_ps(_mm512_sub_ps(lo_edge, margin), _MM_FROUND_TO_NEG_INF));
+    p1 = _mm512_min_ps(p1, _mm512_roundscale_ps(_mm512_add_ps(hi_edge, margin), _MM_FROUND_TO_NEG_INF));
+    _mm512_storeu_si512(P0, _mm512_cvttps_epi32(p0));
+    _mm512_storeu_si512(P1, _mm512_cvttps_epi32(p1));
 }
 
 WIDE static inline void strata_lanes(quad_lanes *q, const coil_sample_buffer *b, __m512 minx, __m512 maxx, __m512 miny,
@@ -346,7 +356,7 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
     const float *zlimit = b->zsecond ? b->zsecond : b->zcull;
     const int opaque = !b->zsecond && quad_all_opaque(g->Oi, a, bb, c, d, smooth, b->opaque_threshold);
     const float pad = 1e-3f; /* raster pixels: rounding in the span never loses a sample */
-    const int clip_rows = X1 - X0 >= 2 * xs;
+    const int clip_rows = X1 - X0 >= 2 * xs + 2; /* two pixels wide, less the extra strata */
     span_segment sides[5];
     if (clip_rows) {
         const int ends[5][2] = {{a, bb}, {bb, d}, {d, c}, {c, a}, {a, d}};
