@@ -16,8 +16,9 @@ typedef struct check {
     int bound_violations;
 } check;
 
-static void check_grid(void *user, const coil_patch *p, int nu, int nv)
+static void check_grid(void *user, const coil_patch *p, int nu, int nv, const float raster[4])
 {
+    (void)raster;
     check *c = user;
     c->grids++;
     assert_true((nu + 1) * (nv + 1) <= c->grid_size);

@@ -232,8 +232,9 @@ typedef struct emitted {
     int count, nu, nv;
 } emitted;
 
-static void record(void *user, const coil_patch *piece, int nu, int nv)
+static void record(void *user, const coil_patch *piece, int nu, int nv, const float raster[4])
 {
+    (void)raster;
     (void)piece;
     emitted *e = user;
     e->count++;

@@ -238,13 +238,30 @@ static void sample_kept(worker *w, const coil_patch *patch, const coil_cached_gr
     w->stats.seconds_sample += coil_now_seconds() - t0;
 }
 
+/* Whether a raster bound reaches the region of a bucket before `bucket`
+ * in the buckets' order (row by row): only such a bucket can have kept the
+ * piece's grid. The first bucket it reaches is its top row's leftmost. */
+static int reaches_earlier_bucket(const job *j, int bucket, const float raster[4])
+{
+    const coil_buckets *bk = &j->buckets;
+    float size = (float)bk->size;
+    float c0 = floorf((raster[0] - (float)j->camera.x0 - (float)j->filter.radius_x) / size);
+    float r0 = floorf((raster[1] - (float)j->camera.y0 - (float)j->filter.radius_y) / size);
+    if (!(c0 == c0 && r0 == r0)) return 1; /* NaN: ask the cache */
+    c0 = coil_minf(coil_maxf(c0, 0.0f), (float)(bk->bx - 1));
+    r0 = coil_minf(coil_maxf(r0, 0.0f), (float)(bk->by - 1));
+    return (int)r0 * bk->bx + (int)c0 < bucket;
+}
+
 /* Dice, shade and sample one piece. */
-static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv)
+static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv, const float raster[4])
 {
     worker *w = user;
     job *j = w->job;
     if (coil_context_cancelled(j->ctx, j->cancel)) return; /* render_bucket reports it */
-    if (j->grid_cache) {
+    /* A piece no earlier bucket reached is in no cache: the lookup (a lock
+     * and two cache misses) is for pieces that straddle into this bucket. */
+    if (j->grid_cache && reaches_earlier_bucket(j, w->bucket, raster)) {
         const coil_cached_grid *kept = coil_grid_cache_find(j->grid_cache, patch, nu, nv, w->bucket);
         if (kept) {
             sample_kept(w, patch, kept);

@@ -404,7 +404,7 @@ int coil_dice_patch(coil_dicer *d, const coil_patch *patch, coil_dice_fn emit, v
                 if (nu >= nv && nu > 1) nu = (nu + 1) / 2;
                 else nv = (nv + 1) / 2;
             }
-            emit(user, &p, nu, nv);
+            emit(user, &p, nu, nv, r);
             continue;
         }
         int along_u = coil_patch_splits_u(&p) && nu >= nv;

@@ -8,8 +8,10 @@
 #include "reyes/camera.h"
 #include "reyes/patch.h"
 
-/* Called for every diceable piece with its grid resolution. */
-typedef void (*coil_dice_fn)(void *user, const coil_patch *patch, int nu, int nv);
+/* Called for every diceable piece with its grid resolution and its raster
+ * bound (minx, miny, maxx, maxy: the box around its bound in space, so the
+ * diced grid lies inside it). */
+typedef void (*coil_dice_fn)(void *user, const coil_patch *patch, int nu, int nv, const float raster[4]);
 
 typedef struct coil_dicer {
     const coil_camera *camera;
