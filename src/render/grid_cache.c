@@ -133,18 +133,17 @@ coil_grid_cache *coil_grid_cache_new(int buckets, int max_points, size_t max_byt
     if (buckets < 1 || max_points < 1) return NULL;
     coil_grid_cache *c = coil_calloc(1, sizeof *c);
     if (!c) return NULL;
+    if (pthread_mutex_init(&c->lock, NULL) != 0) {
+        free(c);
+        return NULL;
+    }
     c->slots = coil_calloc(SLOTS, sizeof *c->slots);
     c->done = coil_calloc((size_t)buckets, sizeof *c->done);
     c->last_out = coil_calloc((size_t)buckets, sizeof *c->last_out);
     c->unit_x = coil_alloc((size_t)max_points, sizeof *c->unit_x);
     c->opaque = coil_alloc((size_t)max_points, sizeof *c->opaque);
-    if (!c->slots || !c->done || !c->last_out || !c->unit_x || !c->opaque || pthread_mutex_init(&c->lock, NULL) != 0) {
-        free(c->slots);
-        free(c->done);
-        free(c->last_out);
-        free(c->unit_x);
-        free(c->opaque);
-        free(c);
+    if (!c->slots || !c->done || !c->last_out || !c->unit_x || !c->opaque) {
+        coil_grid_cache_free(c);
         return NULL;
     }
     for (int k = 0; k < max_points; k++) {

@@ -2,10 +2,12 @@
  * threads that split, dice, shade and sample each bucket -> filtered pixel
  * rows streamed to the output sinks in order.
  *
- * Buckets are independent (a patch overlapping several buckets is diced in
- * each, culled to the bucket), sample positions depend only on the pixel,
- * and each bucket's work is done by one thread, so the image does not
- * depend on the number of threads. Memory stays bounded: only a few rows of
+ * A patch overlapping several buckets is split in each, and a grid that
+ * straddles them is shaded once and kept for the others (a bucket's pieces:
+ * piece.c; the kept grids: grid_cache.c). Sample positions depend only on
+ * the pixel, each bucket's work is done by one thread, and a kept grid is
+ * what its bucket would have shaded, so the image does not depend on the
+ * number of threads. Memory stays bounded: only a few rows of
  * buckets are in flight, and finished rows go straight to the files. */
 #include <math.h>
 #include <pthread.h>
@@ -20,12 +22,12 @@
 #include "filter/filter.h"
 #include "hide/blend.h"
 #include "hide/hider.h"
-#include "hide/occlusion.h"
 #include "image/image.h"
 #include "raytrace/raytrace.h"
 #include "render/buckets.h"
 #include "render/raytrace_hider.h"
 #include "render/grid_cache.h"
+#include "render/job.h"
 #include "render/outputs.h"
 #include "render/render.h"
 #include "render/tiles.h"
@@ -44,82 +46,7 @@ void coil_render_settings_init(coil_render_settings *s)
     s->write_files = 1;
 }
 
-/* ---- the render job shared by the threads ------------------------------ */
-
-#define STRIPS_IN_FLIGHT 3
-
-typedef struct strip {
-    float *rgba, *z;            /* bucket_size rows of the image width */
-    int done;                   /* buckets finished in this strip */
-} strip;
-
-/* The most the grids kept for neighbouring buckets may take (and at most a
- * sixteenth of the memory limit): a row of buckets' straddling grids. */
-#define GRID_CACHE_BYTES ((size_t)32 << 20)
-
-/* What a pass makes: the image, or a map from a light (shadow/make.c). */
-typedef enum job_mode { JOB_IMAGE, JOB_MAP } job_mode;
-
-typedef struct job {
-    coil_context *ctx;
-    const coil_scene *scene;
-    job_mode mode;
-    const coil_light_shadows *shadows; /* image passes: per scene light, or NULL */
-    const volatile sig_atomic_t *cancel;
-    const coil_map_pass *map;   /* map passes: what to draw, where texels go */
-    int midpoint;
-    coil_camera camera;
-    coil_filter_table filter;
-    int xs, ys;
-    uint64_t seed;
-    int grid_size;
-    int width, height;          /* output image (crop region) */
-    int threads;                /* the render's threads (setting up the buckets shares out over them) */
-    coil_buckets buckets;       /* the bucket grid and each bucket's patches */
-    atomic_int next_bucket;
-    pthread_mutex_t lock;
-    pthread_cond_t changed;
-    int rows_written;           /* strips handed to the sinks */
-    int failed;
-    int init_failed;            /* a worker could not allocate its buffers */
-    char error[COIL_ERROR_MAX];
-    strip strips[STRIPS_IN_FLIGHT];
-    float *strip_block;         /* the strips' memory, in one block */
-    coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h),
-                                 * COIL_HIDER_RAYTRACE traces the samples */
-    coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */
-    int raytrace_shadows;       /* settings: all shadows by rays */
-    size_t blend_max_bytes;     /* each worker's bound on one bucket's blend fragments */
-    const coil_display *aov;    /* an output variable's pass (shade/aov.c), or NULL: colour */
-    int aov_sink;               /* its sink in the outputs */
-    coil_frame_tile tile;       /* image passes of a farm tile (render/tiles.c) */
-    int cull_transparent;       /* samples stop taking what transparent layers hide (hide/hider.h) */
-    int share_grids;            /* REYES dicing: pieces do not depend on the bucket, so grids can be shared */
-    float image_region[4];      /* the frame's raster region with the filter's margin */
-    coil_grid_cache *grid_cache; /* shaded grids for the next buckets (render/grid_cache.h), or NULL */
-} job;
-
-typedef struct worker {
-    job *job;
-    pthread_t thread;
-    coil_dicer dicer;
-    coil_grid grid;
-    coil_sample_buffer samples;
-    coil_blend_buffer blend;    /* Hider "blend" only */
-    coil_shading_env env;
-    coil_render_stats stats;
-    coil_rt_tracer tracer;      /* the ray-traced hider's per-thread buffers */
-    coil_ray_opacity opacity;   /* shader opacity at shadow-ray hits (with an Embree scene) */
-    int bucket;                 /* the bucket being rendered */
-    int ok;
-    double t_end;               /* when it took no more buckets */
-    /* Workers lie side by side in one array: a cache line apart, one's
-     * statistics (written a grid at a time) and the next one's dicer and
-     * buffers (read all the time) are never in the same line. */
-    unsigned char gap[64];
-} worker;
-
-static void fail_job(job *j, const char *msg)
+void coil_render_job_fail(job *j, const char *msg)
 {
     pthread_mutex_lock(&j->lock);
     if (!j->failed) {
@@ -128,214 +55,6 @@ static void fail_job(job *j, const char *msg)
     }
     pthread_cond_broadcast(&j->changed);
     pthread_mutex_unlock(&j->lock);
-}
-
-/* Packs the shading inputs of a two-column ribbon grid into one column of
- * row midpoints (in place: row j reads entries 2j, 2j+1 >= j). The raster
- * positions are already computed and stay as they are. */
-static void centre_line(coil_grid *g)
-{
-    for (int j = 0; j <= g->nv; j++) {
-        int a = 2 * j, b = 2 * j + 1;
-        g->P[j] = v3_scale(v3_add(g->P[a], g->P[b]), 0.5f);
-        g->I[j] = v3_scale(v3_add(g->I[a], g->I[b]), 0.5f);
-        g->N[j] = g->N[a];
-        g->Ng[j] = g->Ng[a];
-        g->dPdu[j] = g->dPdu[a];
-        g->dPdv[j] = g->dPdv[a];
-        g->u[j] = 0.5f;
-        g->v[j] = g->v[a];
-        g->s[j] = 0.5f;
-        g->t[j] = g->t[a];
-        g->du[j] = g->du[a];
-        g->dv[j] = g->dv[a];
-        g->Cs[j] = g->Cs[a];
-        g->Os[j] = g->Os[a];
-    }
-}
-
-/* Gives each row's shaded colour to both of its vertices (backwards, so
- * nothing is overwritten before it is read). */
-static void spread_rows(coil_grid *g, int nv)
-{
-    for (int j = nv; j >= 0; j--) {
-        g->Ci[2 * j] = g->Ci[2 * j + 1] = g->Ci[j];
-        g->Oi[2 * j] = g->Oi[2 * j + 1] = g->Oi[j];
-    }
-}
-
-/* 1 when every micropolygon's first corner faces away from the eye, the
- * test coil_samples_add_grid culls one-sided micropolygons by. */
-static int grid_faces_away(const coil_grid *g)
-{
-    const int row = g->nu + 1;
-    for (int j = 0; j < g->nv; j++)
-        for (int i = 0; i < g->nu; i++) {
-            int a = j * row + i;
-            if (!(v3_dot(g->Ng[a], g->I[a]) > 0.0f)) return 0;
-        }
-    return 1;
-}
-
-/* The dicer's question before it dices a piece: is all of its bound
- * already covered, nearer, in this bucket's samples? (Blended curves keep
- * their own buffer.) */
-static int piece_hidden(void *user, const coil_patch *piece, const float r[4], float znear)
-{
-    worker *w = user;
-    if (w->job->hider == COIL_HIDER_BLEND && piece->prim->kind == COIL_PRIM_CURVES) return 0;
-    return coil_samples_occluded(&w->samples, r[0], r[1], r[2], r[3], znear);
-}
-
-/* Whether a raster bound misses the bucket's region (the bucket and the
- * filter's margin). */
-static int outside_region(const worker *w, float minx, float miny, float maxx, float maxy)
-{
-    const float *reg = w->dicer.region;
-    return maxx < reg[0] || minx >= reg[2] || maxy < reg[1] || miny >= reg[3];
-}
-
-/* Whether the hider culls a grid's back-facing micropolygons: image
- * passes, one-sided surfaces; shadows see both sides, and ribbons always
- * face the eye (their Ng is gone). */
-static int culls_back(const job *j, const coil_patch *patch, int nu)
-{
-    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
-    return j->mode == JOB_IMAGE && !patch->prim->attr->two_sided && !ribbon;
-}
-
-/* Whether the raster bound reaches the region (the bucket and the
- * filter's margin) of a bucket after `bucket` in the buckets' order, and
- * the last bucket in that order it reaches. Buckets before it are done or
- * being done: a grid only they could use is not worth keeping. */
-static int reaches_later_bucket(const job *j, int bucket, float minx, float miny, float maxx, float maxy,
-                                int *last_bucket)
-{
-    const coil_buckets *bk = &j->buckets;
-    float size = (float)bk->size, rx = (float)j->filter.radius_x, ry = (float)j->filter.radius_y;
-    float x0 = (float)j->camera.x0, y0 = (float)j->camera.y0;
-    /* bucket i's region: [x0 + i size - rx, x0 + (i + 1) size + rx) */
-    float c0 = floorf((minx - x0 - rx) / size), c1 = floorf((maxx - x0 + rx) / size);
-    float r0 = floorf((miny - y0 - ry) / size), r1 = floorf((maxy - y0 + ry) / size);
-    if (!(c0 == c0 && c1 == c1 && r0 == r0 && r1 == r1)) return 0; /* NaN */
-    c0 = coil_maxf(c0, 0.0f);
-    r0 = coil_maxf(r0, 0.0f);
-    c1 = coil_minf(c1, (float)(bk->bx - 1));
-    r1 = coil_minf(r1, (float)(bk->by - 1));
-    if (c1 < c0 || r1 < r0) return 0;
-    *last_bucket = (int)r1 * bk->bx + (int)c1;
-    return *last_bucket > bucket;
-}
-
-/* Samples a grid another bucket shaded (render/grid_cache.h). */
-static void sample_kept(worker *w, const coil_patch *patch, const coil_cached_grid *kept)
-{
-    if (outside_region(w, kept->minx, kept->miny, kept->maxx, kept->maxy)) return;
-    if (coil_samples_occluded(&w->samples, kept->minx, kept->miny, kept->maxx, kept->maxy, kept->zmin)) return;
-    double t0 = coil_now_seconds();
-    w->stats.micropolygons += coil_samples_add_grid(&w->samples, &kept->grid, patch->prim->attr->smooth,
-                                                    culls_back(w->job, patch, kept->grid.nu));
-    w->stats.seconds_sample += coil_now_seconds() - t0;
-}
-
-/* Whether a raster bound reaches the region of a bucket before `bucket`
- * in the buckets' order (row by row): only such a bucket can have kept the
- * piece's grid. The first bucket it reaches is its top row's leftmost. */
-static int reaches_earlier_bucket(const job *j, int bucket, const float raster[4])
-{
-    const coil_buckets *bk = &j->buckets;
-    float size = (float)bk->size;
-    float c0 = floorf((raster[0] - (float)j->camera.x0 - (float)j->filter.radius_x) / size);
-    float r0 = floorf((raster[1] - (float)j->camera.y0 - (float)j->filter.radius_y) / size);
-    if (!(c0 == c0 && r0 == r0)) return 1; /* NaN: ask the cache */
-    c0 = coil_minf(coil_maxf(c0, 0.0f), (float)(bk->bx - 1));
-    r0 = coil_minf(coil_maxf(r0, 0.0f), (float)(bk->by - 1));
-    return (int)r0 * bk->bx + (int)c0 < bucket;
-}
-
-/* Dice, shade and sample one piece. */
-static void shade_and_sample(void *user, const coil_patch *patch, int nu, int nv, const float raster[4])
-{
-    worker *w = user;
-    job *j = w->job;
-    if (coil_context_cancelled(j->ctx, j->cancel)) return; /* render_bucket reports it */
-    /* A piece no earlier bucket reached is in no cache: the lookup (a lock
-     * and two cache misses) is for pieces that straddle into this bucket. */
-    if (j->grid_cache && reaches_earlier_bucket(j, w->bucket, raster)) {
-        const coil_cached_grid *kept = coil_grid_cache_find(j->grid_cache, patch, nu, nv, w->bucket);
-        if (kept) {
-            sample_kept(w, patch, kept);
-            return;
-        }
-    }
-    coil_grid *g = &w->grid;
-    const coil_camera *cam = &j->camera;
-    /* dicing is timed with splitting, around coil_dice_patch in render_bucket */
-    coil_patch_dice(patch, nu, nv, g);
-    float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY, zmin = INFINITY;
-    for (int k = 0; k < g->count; k++) {
-        g->I[k] = cam->perspective ? g->P[k] : v3(0.0f, 0.0f, g->P[k].z);
-        coil_vec3 r = coil_camera_project(cam, g->P[k]);
-        g->rx[k] = r.x;
-        g->ry[k] = r.y;
-        g->rz[k] = r.z;
-        /* not libm's fminf (a call per vertex); r first, so a NaN is skipped as fminf does */
-        minx = coil_minf(r.x, minx);
-        maxx = coil_maxf(r.x, maxx);
-        miny = coil_minf(r.y, miny);
-        maxy = coil_maxf(r.y, maxy);
-        zmin = coil_minf(r.z, zmin);
-    }
-    if (outside_region(w, minx, miny, maxx, maxy)) return;
-    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
-    /* Hidden everywhere behind what the bucket already holds: shading it
-     * would change no sample (blended curves keep their own buffer). */
-    if (!(ribbon && j->hider == COIL_HIDER_BLEND) &&
-        coil_samples_occluded(&w->samples, minx, miny, maxx, maxy, zmin)) {
-        w->stats.grids_occluded++;
-        return;
-    }
-
-    double t1 = coil_now_seconds();
-    const coil_attributes *attr = patch->prim->attr;
-    /* One-sided and facing away at every micropolygon: the hider would
-     * cull them all, so the grid is not shaded (RenderMan's backface
-     * culling; it halves the work of closed shells such as hair layers). */
-    if (j->mode == JOB_IMAGE && !attr->two_sided && !(patch->prim->kind == COIL_PRIM_CURVES && nu == 1) &&
-        grid_faces_away(g))
-        return;
-    /* A hair ribbon is far thinner than a micropolygon is long: its two
-     * edges would shade alike, so its centre line is shaded once a row and
-     * the result given to both edges. */
-    if (ribbon) centre_line(g);
-    int shaded = ribbon ? nv + 1 : g->count;
-    coil_shading_grid sg = coil_grid_for_shading(g, shaded, ribbon ? 1 : nu + 1, nv + 1);
-    w->env.attr = attr;
-    if (w->env.aov) coil_aov_begin(&w->env, shaded);
-    attr->surface->desc->shade(attr->surface->data, &sg, &w->env);
-    if (w->env.aov) coil_aov_resolve(&w->env, &sg);
-    if (ribbon) spread_rows(g, nv);
-    double t2 = coil_now_seconds();
-    w->stats.seconds_shade += t2 - t1;
-    w->stats.grids++;
-    w->stats.shaded_points += (uint64_t)shaded;
-    if (ribbon && j->hider == COIL_HIDER_BLEND) {
-        /* LeBlanc: curves are drawn over the background once it is done */
-        uint64_t q0 = w->blend.quads;
-        if (!coil_blend_add_grid(&w->blend, g, coil_curve_segment_count(patch->prim->u.curves, patch->element),
-                                 attr->smooth, cam->near_clip, cam->far_clip))
-            fail_job(j, "the hair in one bucket needs more blend fragments than the memory limit allows "
-                        "(use a smaller Option \"limits\" \"bucketsize\" or a larger --max-memory)");
-        w->stats.micropolygons += w->blend.quads - q0;
-        w->stats.seconds_sample += coil_now_seconds() - t2;
-        return;
-    }
-    int cull_back = culls_back(j, patch, nu);
-    int last_bucket;
-    if (j->grid_cache && reaches_later_bucket(j, w->bucket, minx, miny, maxx, maxy, &last_bucket))
-        coil_grid_cache_keep(j->grid_cache, patch, nu, nv, g, cull_back, minx, miny, maxx, maxy, zmin, last_bucket);
-    w->stats.micropolygons += coil_samples_add_grid(&w->samples, g, attr->smooth, cull_back);
-    w->stats.seconds_sample += coil_now_seconds() - t2;
 }
 
 static int wait_for_strip(job *j, int row)
@@ -372,19 +91,19 @@ static void render_bucket(worker *w, int b)
     w->stats.seconds_bucket += td - tb;
     if (j->mode == JOB_IMAGE && j->hider == COIL_HIDER_RAYTRACE) {
         if (!coil_rt_trace_bucket(&w->tracer, &w->samples, &w->env, &w->stats))
-            fail_job(j, "out of memory tracing a bucket's rays");
+            coil_render_job_fail(j, "out of memory tracing a bucket's rays");
         w->stats.seconds_sample += coil_now_seconds() - td;
     } else {
         /* A bucket can take long (a close-up of dense hair): interrupts are
          * looked at between its patches and, in shade_and_sample, its grids. */
         for (size_t k = j->buckets.start[b]; k < j->buckets.start[b + 1]; k++) {
             if (coil_context_cancelled(j->ctx, j->cancel)) break;
-            coil_dice_patch(&w->dicer, &j->buckets.patches[j->buckets.items[k]], shade_and_sample, w);
+            coil_dice_patch(&w->dicer, &j->buckets.patches[j->buckets.items[k]], coil_render_piece, w);
         }
         w->stats.seconds_dice += coil_now_seconds() - td - (w->stats.seconds_shade + w->stats.seconds_sample - inner0);
     }
     if (coil_context_cancelled(j->ctx, j->cancel)) {
-        fail_job(j, "interrupted");
+        coil_render_job_fail(j, "interrupted");
         return;
     }
     w->stats.splits += w->dicer.splits - splits0;
@@ -394,7 +113,7 @@ static void render_bucket(worker *w, int b)
 
     double t0 = coil_now_seconds();
     if (j->mode == JOB_MAP) {
-        if (!j->map->store(j->map->user, &w->samples, x0, y0, bw, bh)) fail_job(j, j->map->store_failure);
+        if (!j->map->store(j->map->user, &w->samples, x0, y0, bw, bh)) coil_render_job_fail(j, j->map->store_failure);
     } else {
         coil_samples_resolve(&w->samples);
         strip *st = &j->strips[byi % STRIPS_IN_FLIGHT];
@@ -432,7 +151,7 @@ static void *worker_main(void *arg)
         pthread_mutex_lock(&j->lock);
         j->init_failed = 1;
         pthread_mutex_unlock(&j->lock);
-        fail_job(j, "out of memory for a render thread's buffers");
+        coil_render_job_fail(j, "out of memory for a render thread's buffers");
         return NULL;
     }
     w->ok = 1;
@@ -440,7 +159,7 @@ static void *worker_main(void *arg)
         int b = atomic_fetch_add(&j->next_bucket, 1);
         if (b >= j->buckets.count) break;
         if (coil_context_cancelled(j->ctx, j->cancel)) {
-            fail_job(j, "interrupted");
+            coil_render_job_fail(j, "interrupted");
             break;
         }
         double t0 = coil_now_seconds();
@@ -459,7 +178,7 @@ static int worker_init(worker *w, job *j)
     int max_w = j->buckets.size + 2 * j->filter.radius_x, max_h = j->buckets.size + 2 * j->filter.radius_y;
     if (!coil_dicer_init(&w->dicer, &j->camera, j->grid_size)) return 0;
     if (j->hider != COIL_HIDER_RAYTRACE || j->mode != JOB_IMAGE) {
-        w->dicer.hidden = piece_hidden;
+        w->dicer.hidden = coil_render_piece_hidden;
         w->dicer.hidden_user = w;
     }
     /* Depth is linear across a micropolygon, so shadow maps need no more
@@ -524,7 +243,7 @@ static int write_strip(job *j, outputs *o, const strip *st, int y, int rows)
     for (int i = 0; i < o->n; i++) {
         if (j->aov ? i != j->aov_sink : o->displays[i].aov != COIL_AOV_NONE) continue;
         if (coil_sink_write_rows(j->ctx, o->sinks[i], rows, st->rgba, st->z) != COIL_OK) {
-            fail_job(j, coil_context_error(j->ctx));
+            coil_render_job_fail(j, coil_context_error(j->ctx));
             return 0;
         }
     }
@@ -725,7 +444,7 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     for (int i = 0; i < nthreads; i++) {
         workers[i].job = j;
         if (pthread_create(&workers[i].thread, NULL, worker_main, &workers[i]) != 0) {
-            fail_job(j, "could not start a render thread");
+            coil_render_job_fail(j, "could not start a render thread");
             break;
         }
         started++;
