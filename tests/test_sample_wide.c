@@ -206,6 +206,40 @@ static void stratum_aligned_quads_leave_no_holes(void **state)
     coil_grid_free(&g);
 }
 
+/* A micropolygon whose corners are finite but so far apart that the
+ * boundary's slopes overflow (as a fuzzed scene made): a pixel row's span
+ * is then infinite, and both samplers must pass over the row rather than
+ * convert an infinity to a stratum (undefined; the sanitizer build traps). */
+static void overflowing_spans_are_passed_over(void **state)
+{
+    (void)state;
+    coil_grid g;
+    assert_int_equal(coil_grid_init(&g, 4), 1);
+    g.nu = g.nv = 1;
+    g.count = 4;
+    const float corner[4][2] = {{3.0e38f, 0.0f}, {3.1e38f, 0.0f}, {-3.0e38f, 100.0f}, {-3.1e38f, 100.0f}};
+    for (int k = 0; k < 4; k++) {
+        g.rx[k] = corner[k][0];
+        g.ry[k] = corner[k][1];
+        g.rz[k] = 2.0f;
+        g.Ci[k] = rgb(0.5f, 0.5f, 0.5f);
+        g.Oi[k] = rgb(1.0f, 1.0f, 1.0f);
+        g.Ng[k] = v3(0, 0, -1);
+        g.I[k] = v3(0, 0, 1);
+    }
+    int runs = wide_or_skip() ? 2 : 1;
+    coil_sample_buffer buf[2];
+    for (int w = 0; w < runs; w++) {
+        assert_int_equal(coil_samples_init(&buf[w], 4, 4, 16, 16, 5, 1e-3f, 1e6f), 1);
+        buf[w].wide = w;
+        coil_samples_begin(&buf[w], 0, 40, 16, 16); /* rows where every side's span is -inf */
+        coil_samples_add_grid(&buf[w], &g, 0, 0);
+    }
+    if (runs == 2) assert_same_floats(buf[0].zopaque, buf[1].zopaque, buf[0].nsamples);
+    for (int w = 0; w < runs; w++) coil_samples_free(&buf[w]);
+    coil_grid_free(&g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -213,6 +247,7 @@ int main(void)
         cmocka_unit_test(other_sample_counts),
         cmocka_unit_test(depth_maps),
         cmocka_unit_test(stratum_aligned_quads_leave_no_holes),
+        cmocka_unit_test(overflowing_spans_are_passed_over),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

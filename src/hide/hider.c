@@ -473,12 +473,7 @@ static void sample_quad(coil_sample_buffer *b, const coil_grid *g, int a, int bb
         int XL = X0, XR = X1;
         if (clip_rows) {
             float band0 = (float)Y / fys - pad, band1 = (float)(Y + 1) / fys + pad;
-            float spanlo = INFINITY, spanhi = -INFINITY;
-            for (int e = 0; e < 5; e++) band_span(&sides[e], band0, band1, &spanlo, &spanhi);
-            if (!(spanlo <= spanhi)) continue;
-            XL = (int)coil_maxf((float)X0, floorf((spanlo - pad) * fxs));
-            XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
-            if (XL > XR) continue;
+            if (!band_strata(sides, band0, band1, pad, fxs, X0, X1, &XL, &XR)) continue;
         }
         /* the pixel columns and samples of XL and XR, stepped from X0's:
          * a few steps, no division */

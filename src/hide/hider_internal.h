@@ -199,6 +199,22 @@ static inline void band_span(const span_segment *e, float y0b, float y1b, float 
     *hi = coil_maxf(*hi, coil_maxf(xa, xb));
 }
 
+/* The strata columns [*XL, *XR] within [X0, X1] that the quad's boundary
+ * (sides) reaches in the band y0b <= y <= y1b, widened by pad raster pixels;
+ * 0 where it reaches none. A huge micropolygon's span can overflow to an
+ * infinity or NaN: compared in float first, so no conversion is out of range. */
+static inline int band_strata(const span_segment sides[5], float y0b, float y1b, float pad, float fxs, int X0,
+                              int X1, int *XL, int *XR)
+{
+    float lo = INFINITY, hi = -INFINITY;
+    for (int e = 0; e < 5; e++) band_span(&sides[e], y0b, y1b, &lo, &hi);
+    float left = floorf((lo - pad) * fxs), right = floorf((hi + pad) * fxs);
+    if (!(lo <= hi && left <= (float)X1 && right >= (float)X0 && left <= right)) return 0;
+    *XL = left > (float)X0 ? (int)left : X0;
+    *XR = right < (float)X1 ? (int)right : X1;
+    return 1;
+}
+
 /* Stores sample s, whose edge values in triangle t are e_ab, e_bc, e_ca,
  * if it is in front and between the clipping planes. */
 static inline void shade_sample_at(coil_sample_buffer *b, const coil_grid *g, const raster_triangle *t, float e_ab,

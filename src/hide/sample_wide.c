@@ -373,12 +373,8 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
         int pxl = P0, pxr = P1;
         if (clip_rows) { /* the pixel row's part of the quad */
             float band0 = (float)py - pad, band1 = (float)(py + 1) + pad;
-            float spanlo = INFINITY, spanhi = -INFINITY;
-            for (int e = 0; e < 5; e++) band_span(&sides[e], band0, band1, &spanlo, &spanhi);
-            if (!(spanlo <= spanhi)) continue;
-            int XL = (int)coil_maxf((float)X0, floorf((spanlo - pad) * fxs));
-            int XR = (int)coil_minf((float)X1, floorf((spanhi + pad) * fxs));
-            if (XL > XR) continue;
+            int XL, XR;
+            if (!band_strata(sides, band0, band1, pad, fxs, X0, X1, &XL, &XR)) continue;
             pxl = floor_div(XL, xs);
             pxr = floor_div(XR, xs);
         }
