@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "util/array.h"
+#include "util/lock.h"
 #include "util/mem.h"
 #include "util/random.h"
 
@@ -181,7 +182,7 @@ static entry *lookup(coil_grid_cache *c, const piece_key *k)
 const coil_cached_grid *coil_grid_cache_find(coil_grid_cache *c, const coil_patch *patch, int nu, int nv, int bucket)
 {
     piece_key k = key_of(patch, nu, nv);
-    pthread_mutex_lock(&c->lock);
+    coil_lock_briefly_held(&c->lock);
     entry *e = lookup(c, &k);
     /* An entry whose last bucket comes before the caller's can go while
      * the caller reads it; such a grid misses the caller's bucket anyway. */
@@ -220,7 +221,7 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
     size_t n = (size_t)g->count;
     int opaque = grid_opaque(g);
     int size_class = class_of(coil_grid_cache_entry_bytes(g->count, with_facing, opaque));
-    pthread_mutex_lock(&c->lock);
+    coil_lock_briefly_held(&c->lock);
     entry *e = take_block(c, size_class);
     pthread_mutex_unlock(&c->lock);
     if (!e) return;
@@ -263,7 +264,7 @@ void coil_grid_cache_keep(coil_grid_cache *c, const coil_patch *patch, int nu, i
     e->kept.maxx = maxx;
     e->kept.maxy = maxy;
     e->kept.zmin = zmin;
-    pthread_mutex_lock(&c->lock);
+    coil_lock_briefly_held(&c->lock);
     /* Another thread kept the same piece meanwhile (its copy is the same),
      * or the rows it reaches are done already. */
     int keep = !lookup(c, &e->key) && last_bucket >= c->finished && last_bucket < c->count;
@@ -291,7 +292,7 @@ static void drop(coil_grid_cache *c, entry *e)
 void coil_grid_cache_bucket_done(coil_grid_cache *c, int bucket)
 {
     if (bucket < 0 || bucket >= c->count) return;
-    pthread_mutex_lock(&c->lock);
+    coil_lock_briefly_held(&c->lock);
     c->done[bucket] = 1;
     /* Buckets finish out of order on several threads: entries go once
      * every bucket up to their last one is done. */
