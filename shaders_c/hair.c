@@ -80,130 +80,176 @@ typedef struct hair_terms {
     float fdir_half_gap;     /* (Fr - Ft) / 2 */
 } hair_terms;
 
-/* (1 - c^2)^exponent, the sine of the angle to T raised to twice the
- * exponent; clamped at 0 because |c| may exceed 1 by rounding. */
-static inline float sine_power(float c, float exponent)
+/* The shader works in structure-of-arrays form, so that its loops
+ * vectorise: the grid's and the lights' arrays hold xyz structures, which
+ * GCC does not vectorise through. A per-grid vector is three arrays of the
+ * scratch slot it lives in (x, then y, then z, capacity floats each). */
+typedef struct soa3 {
+    float *x, *y, *z;
+} soa3;
+
+static soa3 soa_view(void *slot, int capacity)
 {
-    float s2 = 1.0f - c * c;
-    return coil_pow(s2 > 0.0f ? s2 : 0.0f, exponent);
+    float *f = slot;
+    return (soa3){f, f + capacity, f + 2 * (size_t)capacity};
 }
 
-/* kappa's cosine between the planes (T, L) and (T, V), given T x L and the
- * unit T x V (zero when it has no direction). */
-static inline float hair_kappa(coil_vec3 t_cross_l, coil_vec3 unit_t_cross_v)
+/* One light over a block of points: its unit L and Cl, Fdir and a term,
+ * copied out of the light's xyz arrays. */
+#define HAIR_BLOCK 64
+
+typedef struct light_block {
+    float lx[HAIR_BLOCK], ly[HAIR_BLOCK], lz[HAIR_BLOCK];
+    float r[HAIR_BLOCK], g[HAIR_BLOCK], b[HAIR_BLOCK];
+    float fdir[HAIR_BLOCK], term[HAIR_BLOCK];
+} light_block;
+
+/* term[p] = (1 - c^2)^exponent for the cosines c in term: the sine of the
+ * angle to T raised to twice the exponent; clamped at 0 because |c| may
+ * exceed 1 by rounding. */
+static void sine_powers(float *term, int n, float exponent)
 {
-    float c2 = t_cross_l.x * t_cross_l.x + t_cross_l.y * t_cross_l.y + t_cross_l.z * t_cross_l.z;
-    float inv = 1.0f / sqrtf(c2 > HAIR_CROSS_EPSILON ? c2 : 1.0f);
-    inv = c2 > HAIR_CROSS_EPSILON ? inv : 0.0f;
-    float kappa = (t_cross_l.x * unit_t_cross_v.x + t_cross_l.y * unit_t_cross_v.y +
-                   t_cross_l.z * unit_t_cross_v.z) * inv;
-    kappa = kappa > 1.0f ? 1.0f : kappa;
-    return kappa < -1.0f ? -1.0f : kappa;
+    for (int p = 0; p < n; p++) {
+        float s2 = 1.0f - term[p] * term[p];
+        term[p] = s2 > 0.0f ? s2 : 0.0f;
+    }
+    coil_pow_array(term, n, exponent);
 }
 
-static inline coil_vec3 cross(coil_vec3 a, coil_vec3 b)
+/* Fdir = ((1 + kappa)/2) Fr + ((1 - kappa)/2) Ft (Goldman 1997), kappa the
+ * cosine between the planes (T, L) and (T, V): (T x L).(unit T x V) / |T x
+ * L|, 0 where T x L has no direction. Points p0 .. p0 + n - 1. */
+static void light_fdir(const hair_terms *k, const soa3 *T, const soa3 *TxV, int p0, int n, light_block *lb)
 {
-    coil_vec3 r = {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-    return r;
+    const float *restrict tx = T->x + p0, *restrict ty = T->y + p0, *restrict tz = T->z + p0;
+    const float *restrict cx = TxV->x + p0, *restrict cy = TxV->y + p0, *restrict cz = TxV->z + p0;
+    for (int p = 0; p < n; p++) {
+        float ax = ty[p] * lb->lz[p] - tz[p] * lb->ly[p];
+        float ay = tz[p] * lb->lx[p] - tx[p] * lb->lz[p];
+        float az = tx[p] * lb->ly[p] - ty[p] * lb->lx[p];
+        float c2 = ax * ax + ay * ay + az * az;
+        float inv = 1.0f / sqrtf(c2 > HAIR_CROSS_EPSILON ? c2 : 1.0f);
+        inv = c2 > HAIR_CROSS_EPSILON ? inv : 0.0f;
+        float kappa = (ax * cx[p] + ay * cy[p] + az * cz[p]) * inv;
+        kappa = kappa > 1.0f ? 1.0f : kappa;
+        kappa = kappa < -1.0f ? -1.0f : kappa;
+        lb->fdir[p] = k->fdir_mean + k->fdir_half_gap * kappa;
+    }
 }
 
-/* Fdir = ((1 + kappa)/2) Fr + ((1 - kappa)/2) Ft for one light (Goldman 1997). */
-static void light_fdir(const hair_terms *k, int count, const coil_vec3 *T, const coil_vec3 *TxV,
-                       const coil_vec3 *L, float *fdir)
+/* acc += Cl * w[p] for the block. */
+static void add_weighted(const soa3 *acc, int p0, int n, const light_block *lb, const float *w)
 {
-    for (int p = 0; p < count; p++)
-        fdir[p] = k->fdir_mean + k->fdir_half_gap * hair_kappa(cross(T[p], L[p]), TxV[p]);
+    float *restrict r = acc->x + p0, *restrict g = acc->y + p0, *restrict b = acc->z + p0;
+    for (int p = 0; p < n; p++) {
+        r[p] += lb->r[p] * w[p];
+        g[p] += lb->g[p] * w[p];
+        b[p] += lb->b[p] * w[p];
+    }
 }
 
 /* Adds one light's Cl * Fdir * (1 - (T.L)^2)^(Kb/2) to diffuse. */
-static void add_light_diffuse(const hair_terms *k, int count, const coil_vec3 *T,
-                              const coil_vec3 *L, const coil_color *Cl, const float *fdir,
-                              coil_color *diffuse)
+static void add_light_diffuse(const hair_terms *k, const soa3 *T, int p0, int n, light_block *lb,
+                              const soa3 *diffuse)
 {
+    const float *restrict tx = T->x + p0, *restrict ty = T->y + p0, *restrict tz = T->z + p0;
     if (k->diffuse_exponent == 0.5f) {
         /* Kb = 1, the thesis's default, is plain Kajiya-Kay: sin(T, L). */
-        for (int p = 0; p < count; p++) {
-            float t_dot_l = T[p].x * L[p].x + T[p].y * L[p].y + T[p].z * L[p].z;
+        for (int p = 0; p < n; p++) {
+            float t_dot_l = tx[p] * lb->lx[p] + ty[p] * lb->ly[p] + tz[p] * lb->lz[p];
             float s2 = 1.0f - t_dot_l * t_dot_l;
-            float w = fdir[p] * sqrtf(s2 > 0.0f ? s2 : 0.0f);
-            diffuse[p].r += Cl[p].r * w;
-            diffuse[p].g += Cl[p].g * w;
-            diffuse[p].b += Cl[p].b * w;
+            lb->term[p] = lb->fdir[p] * sqrtf(s2 > 0.0f ? s2 : 0.0f);
         }
-        return;
+    } else {
+        for (int p = 0; p < n; p++) lb->term[p] = tx[p] * lb->lx[p] + ty[p] * lb->ly[p] + tz[p] * lb->lz[p];
+        sine_powers(lb->term, n, k->diffuse_exponent);
+        for (int p = 0; p < n; p++) lb->term[p] = lb->fdir[p] * lb->term[p];
     }
-    for (int p = 0; p < count; p++) {
-        float t_dot_l = T[p].x * L[p].x + T[p].y * L[p].y + T[p].z * L[p].z;
-        float w = fdir[p] * sine_power(t_dot_l, k->diffuse_exponent);
-        diffuse[p].r += Cl[p].r * w;
-        diffuse[p].g += Cl[p].g * w;
-        diffuse[p].b += Cl[p].b * w;
-    }
+    add_weighted(diffuse, p0, n, lb, lb->term);
 }
 
 /* Adds one light's Cl * Fdir * (1 - (T.H)^2)^(1/(2 Kn)) to specular. */
-static void add_light_specular(const hair_terms *k, int count, const coil_vec3 *T,
-                               const coil_vec3 *V, const coil_vec3 *L, const coil_color *Cl,
-                               const float *fdir, coil_color *specular)
+static void add_light_specular(const hair_terms *k, const soa3 *T, const soa3 *V, int p0, int n, light_block *lb,
+                               const soa3 *specular)
 {
+    const float *restrict tx = T->x + p0, *restrict ty = T->y + p0, *restrict tz = T->z + p0;
+    const float *restrict vx = V->x + p0, *restrict vy = V->y + p0, *restrict vz = V->z + p0;
+    float h2[HAIR_BLOCK];
+    for (int p = 0; p < n; p++) {
+        float hx = lb->lx[p] + vx[p], hy = lb->ly[p] + vy[p], hz = lb->lz[p] + vz[p];
+        h2[p] = hx * hx + hy * hy + hz * hz;
+        lb->term[p] = (tx[p] * hx + ty[p] * hy + tz[p] * hz) * coil_shader_inverse_sqrt(h2[p]);
+    }
+    sine_powers(lb->term, n, k->specular_exponent);
+    /* L = -V exactly (the light straight behind the hair, seen through
+     * it) leaves H undefined: no highlight rather than a full one. */
+    for (int p = 0; p < n; p++) lb->term[p] = lb->fdir[p] * (h2[p] > 0.0f ? lb->term[p] : 0.0f);
+    add_weighted(specular, p0, n, lb, lb->term);
+}
+
+/* v = scale * v / |v| at each of count points, 0 where v is 0. */
+static void normalise(const soa3 *v, int count, float scale)
+{
+    float *restrict x = v->x, *restrict y = v->y, *restrict z = v->z;
     for (int p = 0; p < count; p++) {
-        float hx = L[p].x + V[p].x, hy = L[p].y + V[p].y, hz = L[p].z + V[p].z;
-        float h2 = hx * hx + hy * hy + hz * hz;
-        float t_dot_h = (T[p].x * hx + T[p].y * hy + T[p].z * hz) * coil_shader_inverse_sqrt(h2);
-        /* L = -V exactly (the light straight behind the hair, seen through
-         * it) leaves H undefined: no highlight rather than a full one. */
-        float term = h2 > 0.0f ? sine_power(t_dot_h, k->specular_exponent) : 0.0f;
-        float w = fdir[p] * term;
-        specular[p].r += Cl[p].r * w;
-        specular[p].g += Cl[p].g * w;
-        specular[p].b += Cl[p].b * w;
+        float inv = scale * coil_shader_inverse_sqrt(x[p] * x[p] + y[p] * y[p] + z[p] * z[p]);
+        x[p] *= inv;
+        y[p] *= inv;
+        z[p] *= inv;
     }
 }
 
 /* Scratch use: vec3 slots 0 (unit T), 1 (V), 2 (unit T x V); color slots 0
- * (ambient), 1 (diffuse), 2 (specular); float slot 0 (Fdir). T itself may
- * sit in any vec3 slot: it is read into slot 0 before anything is written. */
+ * (ambient), 1 (diffuse), 2 (specular); each as three arrays. T must not be
+ * in vec3 slots 0-2. */
 void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid *grid,
                            const coil_shading_env *env, const coil_vec3 *T)
 {
     int capacity = coil_scratch_capacity(env);
     int count = grid->count < capacity ? grid->count : capacity;
     if (count < 0) count = 0;
-    coil_vec3 *unit_T = coil_scratch_vec3(env, 0);
-    coil_vec3 *V = coil_scratch_vec3(env, 1);
-    coil_vec3 *TxV = coil_scratch_vec3(env, 2);
-    coil_color *ambient = coil_scratch_color(env, 0);
-    coil_color *diffuse = coil_scratch_color(env, 1);
-    coil_color *specular = coil_scratch_color(env, 2);
-    float *fdir = coil_scratch_float(env, 0);
+    const soa3 unit_T = soa_view(coil_scratch_vec3(env, 0), capacity);
+    const soa3 V = soa_view(coil_scratch_vec3(env, 1), capacity);
+    const soa3 TxV = soa_view(coil_scratch_vec3(env, 2), capacity);
+    const soa3 ambient = soa_view(coil_scratch_color(env, 0), capacity);
+    const soa3 diffuse = soa_view(coil_scratch_color(env, 1), capacity);
+    const soa3 specular = soa_view(coil_scratch_color(env, 2), capacity);
 
     /* No tangent (a zero dPdv, or none given) leaves T zero: every light
-     * then counts as perpendicular to the hair, with kappa 0. */
+     * then counts as perpendicular to the hair, with kappa 0. V =
+     * -normalize(I), as coil_shading_normals gives it, but only over the
+     * points the scratch buffers hold. */
     for (int p = 0; p < count; p++) {
         coil_vec3 t = T ? T[p] : (coil_vec3){0.0f, 0.0f, 0.0f};
-        float inv = coil_shader_inverse_sqrt(t.x * t.x + t.y * t.y + t.z * t.z);
-        unit_T[p].x = t.x * inv;
-        unit_T[p].y = t.y * inv;
-        unit_T[p].z = t.z * inv;
+        unit_T.x[p] = t.x;
+        unit_T.y[p] = t.y;
+        unit_T.z[p] = t.z;
+        V.x[p] = grid->I[p].x;
+        V.y[p] = grid->I[p].y;
+        V.z[p] = grid->I[p].z;
     }
-    /* V = -normalize(I), as coil_shading_normals gives it, but only over
-     * the points the scratch buffers hold. */
-    for (int p = 0; p < count; p++) {
-        coil_vec3 I = grid->I[p];
-        float inv = -coil_shader_inverse_sqrt(I.x * I.x + I.y * I.y + I.z * I.z);
-        V[p].x = I.x * inv;
-        V[p].y = I.y * inv;
-        V[p].z = I.z * inv;
+    normalise(&unit_T, count, 1.0f);
+    normalise(&V, count, -1.0f);
+    {
+        const float *restrict tx = unit_T.x, *restrict ty = unit_T.y, *restrict tz = unit_T.z;
+        const float *restrict vx = V.x, *restrict vy = V.y, *restrict vz = V.z;
+        float *restrict cx = TxV.x, *restrict cy = TxV.y, *restrict cz = TxV.z;
+        for (int p = 0; p < count; p++) {
+            float x = ty[p] * vz[p] - tz[p] * vy[p], y = tz[p] * vx[p] - tx[p] * vz[p];
+            float z = tx[p] * vy[p] - ty[p] * vx[p];
+            float c2 = x * x + y * y + z * z;
+            float inv = 1.0f / sqrtf(c2 > HAIR_CROSS_EPSILON ? c2 : 1.0f);
+            inv = c2 > HAIR_CROSS_EPSILON ? inv : 0.0f;
+            cx[p] = x * inv;
+            cy[p] = y * inv;
+            cz[p] = z * inv;
+        }
     }
-    for (int p = 0; p < count; p++) {
-        coil_vec3 c = cross(unit_T[p], V[p]);
-        float c2 = c.x * c.x + c.y * c.y + c.z * c.z;
-        float inv = 1.0f / sqrtf(c2 > HAIR_CROSS_EPSILON ? c2 : 1.0f);
-        inv = c2 > HAIR_CROSS_EPSILON ? inv : 0.0f;
-        TxV[p].x = c.x * inv;
-        TxV[p].y = c.y * inv;
-        TxV[p].z = c.z * inv;
-        ambient[p] = diffuse[p] = specular[p] = (coil_color){0.0f, 0.0f, 0.0f};
+    for (int c = 0; c < 3; c++) {
+        float *a = c == 0 ? ambient.x : c == 1 ? ambient.y : ambient.z;
+        float *d = c == 0 ? diffuse.x : c == 1 ? diffuse.y : diffuse.z;
+        float *s = c == 0 ? specular.x : c == 1 ? specular.y : specular.z;
+        for (int p = 0; p < count; p++) a[p] = d[p] = s[p] = 0.0f;
     }
 
     const hair_terms k = {
@@ -221,17 +267,26 @@ void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid
         const coil_vec3 *L;
         const coil_color *Cl;
         coil_light_eval(env, i, grid, &L, &Cl);
-        if (flags & COIL_LIGHT_AMBIENT) {
-            for (int p = 0; p < count; p++) {
-                ambient[p].r += Cl[p].r;
-                ambient[p].g += Cl[p].g;
-                ambient[p].b += Cl[p].b;
+        for (int p0 = 0; p0 < count; p0 += HAIR_BLOCK) {
+            const int n = count - p0 < HAIR_BLOCK ? count - p0 : HAIR_BLOCK;
+            light_block lb;
+            for (int p = 0; p < n; p++) {
+                lb.lx[p] = L[p0 + p].x;
+                lb.ly[p] = L[p0 + p].y;
+                lb.lz[p] = L[p0 + p].z;
+                lb.r[p] = Cl[p0 + p].r;
+                lb.g[p] = Cl[p0 + p].g;
+                lb.b[p] = Cl[p0 + p].b;
+                lb.term[p] = 1.0f;
             }
-            continue;
+            if (flags & COIL_LIGHT_AMBIENT) {
+                add_weighted(&ambient, p0, n, &lb, lb.term);
+                continue;
+            }
+            light_fdir(&k, &unit_T, &TxV, p0, n, &lb);
+            if (wants_diffuse) add_light_diffuse(&k, &unit_T, p0, n, &lb, &diffuse);
+            if (wants_specular) add_light_specular(&k, &unit_T, &V, p0, n, &lb, &specular);
         }
-        light_fdir(&k, count, unit_T, TxV, L, fdir);
-        if (wants_diffuse) add_light_diffuse(&k, count, unit_T, L, Cl, fdir, diffuse);
-        if (wants_specular) add_light_specular(&k, count, unit_T, V, L, Cl, fdir, specular);
     }
 
     const float Ka = model->Ka, Kd = model->Kd;
@@ -243,9 +298,9 @@ void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid
         Oi[p].r = Os[p].r;
         Oi[p].g = Os[p].g;
         Oi[p].b = Os[p].b;
-        Ci[p].r = Os[p].r * (Cs[p].r * (Ka * ambient[p].r + Kd * diffuse[p].r) + Ks.r * specular[p].r);
-        Ci[p].g = Os[p].g * (Cs[p].g * (Ka * ambient[p].g + Kd * diffuse[p].g) + Ks.g * specular[p].g);
-        Ci[p].b = Os[p].b * (Cs[p].b * (Ka * ambient[p].b + Kd * diffuse[p].b) + Ks.b * specular[p].b);
+        Ci[p].r = Os[p].r * (Cs[p].r * (Ka * ambient.x[p] + Kd * diffuse.x[p]) + Ks.r * specular.x[p]);
+        Ci[p].g = Os[p].g * (Cs[p].g * (Ka * ambient.y[p] + Kd * diffuse.y[p]) + Ks.g * specular.y[p]);
+        Ci[p].b = Os[p].b * (Cs[p].b * (Ka * ambient.z[p] + Kd * diffuse.z[p]) + Ks.b * specular.z[p]);
     }
     /* Points past the env's buffers (never handed over by the renderer)
      * are left invisible rather than unwritten. */

@@ -64,7 +64,8 @@ coil_status coil_hair_model_bind(coil_hair_model *model, const coil_param_list *
 /* Writes grid->Ci and grid->Oi with the model, T[i] being the tangent at
  * point i (any length; normalised here; NULL or zero means none). A variant
  * changes Os by passing a copy of the grid with its own Os. Uses vec3 and
- * color scratch slots 0-2 and float slot 0; T may itself be in any slot. */
+ * color scratch slots 0-2; T must be in none of those (vec3 slot 3 or
+ * above, or the grid's own). */
 void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid *grid,
                            const coil_shading_env *env, const coil_vec3 *T);
 

@@ -64,6 +64,10 @@ static coil_status spotlight_bind(void *instance, const coil_param_list *params,
     return COIL_OK;
 }
 
+/* Points a block: the arithmetic runs on local arrays (structure of
+ * arrays), between copies from P and to L and Cl, so its loops vectorise. */
+#define SPOT_BLOCK 64
+
 static void spotlight_illuminate(const void *instance, int count, const coil_vec3 *P,
                                  coil_vec3 *L, coil_color *Cl)
 {
@@ -72,25 +76,34 @@ static void spotlight_illuminate(const void *instance, int count, const coil_vec
     const float cos_outer = light->cos_outer, inv_penumbra = light->inv_penumbra;
     const float beam = light->beamdistribution;
     const coil_color color = light->Cl;
-    for (int p = 0; p < count; p++) {
+    for (int p0 = 0; p0 < count; p0 += SPOT_BLOCK) {
+        const int m = count - p0 < SPOT_BLOCK ? count - p0 : SPOT_BLOCK;
+        float lx[SPOT_BLOCK], ly[SPOT_BLOCK], lz[SPOT_BLOCK], distance2[SPOT_BLOCK];
+        float cosangle[SPOT_BLOCK], beam_falloff[SPOT_BLOCK], atten[SPOT_BLOCK];
         /* Lv: from the light to the point, as inside illuminate(). */
-        float lx = P[p].x - from.x, ly = P[p].y - from.y, lz = P[p].z - from.z;
-        float distance2 = lx * lx + ly * ly + lz * lz;
-        float inv_distance = coil_shader_inverse_sqrt(distance2);
-        float cosangle = (lx * A.x + ly * A.y + lz * A.z) * inv_distance;
-        float t = (cosangle - cos_outer) * inv_penumbra;
-        t = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
-        float edge = t * t * (3.0f - 2.0f * t); /* smoothstep */
-        /* pow of a negative cosine (cones wider than PI/2) would be NaN. */
-        float beam_falloff = coil_pow(cosangle > 0.0f ? cosangle : 0.0f, beam);
-        float atten = beam_falloff * edge * coil_shader_inverse(distance2);
-        atten = cosangle >= cos_outer ? atten : 0.0f;
-        L[p].x = -lx;
-        L[p].y = -ly;
-        L[p].z = -lz;
-        Cl[p].r = color.r * atten;
-        Cl[p].g = color.g * atten;
-        Cl[p].b = color.b * atten;
+        for (int i = 0; i < m; i++) {
+            lx[i] = P[p0 + i].x - from.x;
+            ly[i] = P[p0 + i].y - from.y;
+            lz[i] = P[p0 + i].z - from.z;
+        }
+        for (int i = 0; i < m; i++) {
+            distance2[i] = lx[i] * lx[i] + ly[i] * ly[i] + lz[i] * lz[i];
+            cosangle[i] = (lx[i] * A.x + ly[i] * A.y + lz[i] * A.z) * coil_shader_inverse_sqrt(distance2[i]);
+            /* pow of a negative cosine (cones wider than PI/2) would be NaN. */
+            beam_falloff[i] = cosangle[i] > 0.0f ? cosangle[i] : 0.0f;
+        }
+        coil_pow_array(beam_falloff, m, beam);
+        for (int i = 0; i < m; i++) {
+            float t = (cosangle[i] - cos_outer) * inv_penumbra;
+            t = t < 0.0f ? 0.0f : (t > 1.0f ? 1.0f : t);
+            float edge = t * t * (3.0f - 2.0f * t); /* smoothstep */
+            float a = beam_falloff[i] * edge * coil_shader_inverse(distance2[i]);
+            atten[i] = cosangle[i] >= cos_outer ? a : 0.0f;
+        }
+        for (int i = 0; i < m; i++) {
+            L[p0 + i] = (coil_vec3){-lx[i], -ly[i], -lz[i]};
+            Cl[p0 + i] = (coil_color){color.r * atten[i], color.g * atten[i], color.b * atten[i]};
+        }
     }
 }
 

@@ -681,6 +681,30 @@ static void test_env_buffers_and_bounds(void **state)
     assert_int_equal(coil_light_count(&f->env), 0);
 }
 
+/* coil_pow_array (a pass per bit of the exponent, for vectorised shaders)
+ * gives coil_pow's floats to the bit, across its blocks of 64 points, for
+ * whole, fractional, out-of-range and NaN exponents. */
+static void test_pow_array_matches_pow(void **state)
+{
+    (void)state;
+    const float exponents[] = {0.0f, 1.0f, 2.0f, 3.0f, 5.0f, 7.0f, 10.0f, 16.0f, 0.5f, 2.5f, 17.0f, 1e30f, -1.0f, NAN};
+    enum { N = 200 };
+    for (size_t e = 0; e < sizeof exponents / sizeof exponents[0]; e++) {
+        float x[N], want[N];
+        uint32_t seed = 12345u + (uint32_t)e;
+        for (int p = 0; p < N; p++) {
+            seed = seed * 1664525u + 1013904223u;
+            x[p] = p == 0 ? 0.0f : p == 1 ? 1.0f : 1.5f * (float)(seed >> 8) / 16777216.0f;
+            want[p] = coil_pow(x[p], exponents[e]);
+        }
+        coil_pow_array(x, N, exponents[e]);
+        for (int p = 0; p < N; p++)
+            if (memcmp(&x[p], &want[p], sizeof x[p]) != 0 && !(isnan(x[p]) && isnan(want[p])))
+                fail_msg("exponent %g, point %d: %.9g against coil_pow's %.9g", (double)exponents[e], p,
+                         (double)x[p], (double)want[p]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -703,6 +727,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_register_user_shader, setup, teardown),
         cmocka_unit_test_setup_teardown(test_context_registers_builtins, setup, teardown),
         cmocka_unit_test_setup_teardown(test_env_buffers_and_bounds, setup, teardown),
+        cmocka_unit_test(test_pow_array_matches_pow),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -43,11 +43,12 @@ static inline float coil_vec3_dot(coil_vec3 a, coil_vec3 b) { return a.x * b.x +
 static inline float coil_vec3_length(coil_vec3 a) { return sqrtf(coil_vec3_dot(a, a)); }
 
 /* x^e for x >= 0: whole exponents up to 16 by multiplication (shaders'
- * usual 2, 5, 10), others by powf. */
+ * usual 2, 5, 10), others (and NaN) by powf. */
 static inline float coil_pow(float x, float e)
 {
+    if (!(e >= 0.0f && e <= 16.0f)) return powf(x, e); /* tested before (int)e: no out-of-range conversion */
     int n = (int)e;
-    if ((float)n != e || n < 0 || n > 16) return powf(x, e);
+    if ((float)n != e) return powf(x, e);
     float r = 1.0f, b = x;
     while (n) {
         if (n & 1) r *= b;
@@ -55,6 +56,31 @@ static inline float coil_pow(float x, float e)
         n >>= 1;
     }
     return r;
+}
+
+/* x[p] = coil_pow(x[p], e) for p < count, e the same for every point: the
+ * same multiplications (so the same floats), a pass over the points per
+ * bit of e, which lets the compiler vectorise what a loop of coil_pow
+ * calls, with its data-dependent inner loop, cannot. */
+static inline void coil_pow_array(float *x, int count, float e)
+{
+    if (!(e >= 0.0f && e <= 16.0f) || (float)(int)e != e) {
+        for (int p = 0; p < count; p++) x[p] = powf(x[p], e);
+        return;
+    }
+    const int n = (int)e;
+    for (int p0 = 0; p0 < count; p0 += 64) {
+        float r[64], *b = x + p0;
+        int m = count - p0 < 64 ? count - p0 : 64;
+        for (int i = 0; i < m; i++) r[i] = 1.0f;
+        for (int k = n; k; k >>= 1) {
+            if (k & 1)
+                for (int i = 0; i < m; i++) r[i] *= b[i];
+            if (k > 1)
+                for (int i = 0; i < m; i++) b[i] *= b[i];
+        }
+        for (int i = 0; i < m; i++) b[i] = r[i];
+    }
 }
 
 /* ---- parameters ------------------------------------------------------- */

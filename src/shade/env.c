@@ -88,15 +88,22 @@ static inline float inverse_length(float len2)
     return len2 > 0.0f ? inv : 0.0f;
 }
 
-/* Makes every L a unit vector; zero vectors (a point at the light) stay zero. */
+/* Makes every L a unit vector; zero vectors (a point at the light) stay
+ * zero. A block at a time through local arrays, so the square roots and
+ * divisions vectorise (GCC does not vectorise through xyz structures). */
 static void normalize_directions(coil_vec3 *L, int count)
 {
-    for (int p = 0; p < count; p++) {
-        float len2 = L[p].x * L[p].x + L[p].y * L[p].y + L[p].z * L[p].z;
-        float inv = inverse_length(len2);
-        L[p].x *= inv;
-        L[p].y *= inv;
-        L[p].z *= inv;
+    enum { BLOCK = 64 };
+    for (int p0 = 0; p0 < count; p0 += BLOCK) {
+        const int m = count - p0 < BLOCK ? count - p0 : BLOCK;
+        float x[BLOCK], y[BLOCK], z[BLOCK], inv[BLOCK];
+        for (int i = 0; i < m; i++) {
+            x[i] = L[p0 + i].x;
+            y[i] = L[p0 + i].y;
+            z[i] = L[p0 + i].z;
+        }
+        for (int i = 0; i < m; i++) inv[i] = inverse_length(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]);
+        for (int i = 0; i < m; i++) L[p0 + i] = v3(x[i] * inv[i], y[i] * inv[i], z[i] * inv[i]);
     }
 }
 
