@@ -10,27 +10,18 @@
 #include "util/clock.h"
 #include "util/vecmath.h"
 
-/* Packs the shading inputs of a two-column ribbon grid into one column of
- * row midpoints (in place: row j reads entries 2j, 2j+1 >= j). The raster
- * positions are already computed and stay as they are. */
+/* Packs a ribbon grid (coil_curve_dice_ribbon: the other shading inputs
+ * are packed already) into one column of row midpoints, in place (row j
+ * reads entries 2j, 2j+1 >= j). The raster positions are already computed
+ * and stay as they are. v is diced in both columns and packed here, as
+ * before: coil_blend_add_grid reads it at 2j after shading. */
 static void centre_line(coil_grid *g)
 {
     for (int j = 0; j <= g->nv; j++) {
         int a = 2 * j, b = 2 * j + 1;
         g->P[j] = v3_scale(v3_add(g->P[a], g->P[b]), 0.5f);
         g->I[j] = v3_scale(v3_add(g->I[a], g->I[b]), 0.5f);
-        g->N[j] = g->N[a];
-        g->Ng[j] = g->Ng[a];
-        g->dPdu[j] = g->dPdu[a];
-        g->dPdv[j] = g->dPdv[a];
-        g->u[j] = 0.5f;
         g->v[j] = g->v[a];
-        g->s[j] = 0.5f;
-        g->t[j] = g->t[a];
-        g->du[j] = g->du[a];
-        g->dv[j] = g->dv[a];
-        g->Cs[j] = g->Cs[a];
-        g->Os[j] = g->Os[a];
     }
 }
 
@@ -150,8 +141,14 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
     }
     coil_grid *g = &w->grid;
     const coil_camera *cam = &j->camera;
-    /* dicing is timed with splitting, around coil_dice_patch in render_bucket */
-    coil_patch_dice(patch, nu, nv, g);
+    /* A hair ribbon is far thinner than a micropolygon is long: its two
+     * edges would shade alike, so its centre line is shaded once a row and
+     * the result given to both edges, and what the edges share is diced
+     * once a row. Dicing is timed with splitting, around coil_dice_patch in
+     * render_bucket. */
+    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
+    if (ribbon) coil_curve_dice_ribbon(patch, nv, g);
+    else coil_patch_dice(patch, nu, nv, g);
     float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY, zmin = INFINITY;
     for (int k = 0; k < g->count; k++) {
         g->I[k] = cam->perspective ? g->P[k] : v3(0.0f, 0.0f, g->P[k].z);
@@ -167,7 +164,6 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
         zmin = coil_minf(r.z, zmin);
     }
     if (outside_region(w, minx, miny, maxx, maxy)) return;
-    int ribbon = patch->prim->kind == COIL_PRIM_CURVES && nu == 1;
     /* Hidden everywhere behind what the bucket already holds: shading it
      * would change no sample (blended curves keep their own buffer). */
     if (!(ribbon && j->hider == COIL_HIDER_BLEND) &&
@@ -181,12 +177,7 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
     /* One-sided and facing away at every micropolygon: the hider would
      * cull them all, so the grid is not shaded (RenderMan's backface
      * culling; it halves the work of closed shells such as hair layers). */
-    if (j->mode == JOB_IMAGE && !attr->two_sided && !(patch->prim->kind == COIL_PRIM_CURVES && nu == 1) &&
-        grid_faces_away(g))
-        return;
-    /* A hair ribbon is far thinner than a micropolygon is long: its two
-     * edges would shade alike, so its centre line is shaded once a row and
-     * the result given to both edges. */
+    if (j->mode == JOB_IMAGE && !attr->two_sided && !ribbon && grid_faces_away(g)) return;
     if (ribbon) centre_line(g);
     int shaded = ribbon ? nv + 1 : g->count;
     coil_shading_grid sg = coil_grid_for_shading(g, shaded, ribbon ? 1 : nu + 1, nv + 1);

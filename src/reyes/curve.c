@@ -583,19 +583,23 @@ static void block_sides(const coil_patch *p, int has_n, float segs, int m, row_b
 
 /* The block's rows into the grid, one array at a time (a loop storing
  * into all of them at once was vectorised behind run-time overlap tests
- * that cost more than the stores). k0: the block's first vertex. */
-static inline void block_store(const row_block *b, int m, int row, int k0, float du, float dv, float segs,
-                               coil_grid *g)
+ * that cost more than the stores). row: vertices a row; P, k0: the
+ * block's first vertex. Each row's vertices: its centre moved along the
+ * side. */
+static inline void store_positions(const row_block *b, int m, int row, float du, coil_vec3 *P)
 {
-    coil_vec3 *P = g->P + k0, *dPdu = g->dPdu + k0, *dPdv = g->dPdv + k0, *N = g->N + k0, *Ng = g->Ng + k0;
-    coil_color *Cs = g->Cs + k0, *Os = g->Os + k0;
-    float *u = g->u + k0, *v = g->v + k0, *s = g->s + k0, *t = g->t + k0, *gdu = g->du + k0, *gdv = g->dv + k0;
-    /* each row's vertices: its centre moved along the side */
     for (int r = 0, k = 0; r < m; r++)
         for (int i = 0; i < row; i++, k++) {
             float h = (du * (float)i - 0.5f) * b->width[r];
             P[k] = v3(b->cx[r] + b->wx[r] * h, b->cy[r] + b->wy[r] * h, b->cz[r] + b->wz[r] * h);
         }
+}
+
+/* dPdu, dPdv, N, Ng, Cs and Os: the same for every vertex of a row. */
+static inline void store_row_values(const row_block *b, int m, int row, int k0, float segs, coil_grid *g)
+{
+    coil_vec3 *dPdu = g->dPdu + k0, *dPdv = g->dPdv + k0, *N = g->N + k0, *Ng = g->Ng + k0;
+    coil_color *Cs = g->Cs + k0, *Os = g->Os + k0;
     for (int r = 0, k = 0; r < m; r++)
         for (int i = 0; i < row; i++, k++) {
             dPdu[k] = v3(b->wx[r] * b->width[r], b->wy[r] * b->width[r], b->wz[r] * b->width[r]);
@@ -609,6 +613,14 @@ static inline void block_store(const row_block *b, int m, int row, int k0, float
             Cs[k] = b->cs[r];
             Os[k] = b->os[r];
         }
+}
+
+static inline void block_store(const row_block *b, int m, int row, int k0, float du, float dv, float segs,
+                               coil_grid *g)
+{
+    float *u = g->u + k0, *v = g->v + k0, *s = g->s + k0, *t = g->t + k0, *gdu = g->du + k0, *gdv = g->dv + k0;
+    store_positions(b, m, row, du, g->P + k0);
+    store_row_values(b, m, row, k0, segs, g);
     for (int r = 0, k = 0; r < m; r++)
         for (int i = 0; i < row; i++, k++) {
             u[k] = s[k] = du * (float)i;
@@ -618,7 +630,26 @@ static inline void block_store(const row_block *b, int m, int row, int k0, float
         }
 }
 
-void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
+/* coil_curve_dice_ribbon's rows j0 .. j0 + m - 1: P (and v) at both of a
+ * row's vertices, the rest once, at the row's own index. */
+static inline void ribbon_store(const row_block *b, int m, int j0, float dv, float segs, coil_grid *g)
+{
+    float *u = g->u + j0, *s = g->s + j0, *t = g->t + j0, *gdu = g->du + j0, *gdv = g->dv + j0;
+    float *v = g->v + 2 * j0;
+    store_positions(b, m, 2, 1.0f, g->P + 2 * j0);
+    store_row_values(b, m, 1, j0, segs, g);
+    for (int r = 0; r < m; r++) {
+        /* the centre line's u; du = 1 / nu */
+        u[r] = s[r] = 0.5f;
+        t[r] = b->v[r];
+        gdu[r] = 1.0f;
+        gdv[r] = dv;
+    }
+    for (int r = 0; r < m; r++) v[2 * r] = v[2 * r + 1] = b->v[r];
+}
+
+/* Rows in blocks; ribbon: coil_curve_dice_ribbon's layout (nu = 1). */
+static void dice_rows(const coil_patch *p, int nu, int nv, int ribbon, coil_grid *g)
 {
     curve_cursor cu;
     cursor_init(&cu, p);
@@ -631,7 +662,18 @@ void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g)
         block_sides(p, has_n, segs, m, &b);
         /* a ribbon one micropolygon across (every curve the dicer emits):
          * two vertices a row, known to the compiler */
-        if (row == 2) block_store(&b, m, 2, j0 * 2, du, dv, segs, g);
+        if (ribbon) ribbon_store(&b, m, j0, dv, segs, g);
+        else if (row == 2) block_store(&b, m, 2, j0 * 2, du, dv, segs, g);
         else block_store(&b, m, row, j0 * row, du, dv, segs, g);
     }
+}
+
+void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g) { dice_rows(p, nu, nv, 0, g); }
+
+void coil_curve_dice_ribbon(const coil_patch *p, int nv, coil_grid *g)
+{
+    g->nu = 1;
+    g->nv = nv;
+    g->count = 2 * (nv + 1);
+    dice_rows(p, 1, nv, 1, g);
 }
