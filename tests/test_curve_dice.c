@@ -1,6 +1,7 @@
 /* Curve dicing's fast paths (rows in blocks as arrays, the segment cursor,
- * a polyline piece's bound asked once whether it is wide) against the
- * plain formulas, row by row and segment by segment: the same floats. */
+ * a polyline piece's bound asked once whether it is wide, a hair ribbon
+ * diced packed) against the plain formulas, row by row and segment by
+ * segment: the same floats. */
 #include "test_common.h"
 
 #include <stdlib.h>
@@ -15,6 +16,7 @@ typedef struct curve_set {
     coil_vec3 P[NCURVES * NV];
     float width[NCURVES * NV];
     coil_color cs[NCURVES * NV], os[NCURVES * NV];
+    coil_vec3 N[NCURVES * NV];
     int nverts[NCURVES], first[NCURVES];
     coil_curves curves;
     coil_attributes attr;
@@ -42,6 +44,7 @@ static void make_curves(curve_set *c, int periodic, int varying, uint32_t seed)
             c->width[k * NV + i] = 0.002f + 0.028f * next_random(&seed);
             c->cs[k * NV + i] = rgb(next_random(&seed), next_random(&seed), next_random(&seed));
             c->os[k * NV + i] = rgb(next_random(&seed), next_random(&seed), next_random(&seed));
+            c->N[k * NV + i] = v3(next_random(&seed) * 2 - 1, next_random(&seed) * 2 - 1, -1);
         }
     }
     /* linear: one varying value a vertex, periodic or not */
@@ -165,6 +168,124 @@ static void dice_equals_plain_rows(void **state)
     coil_grid_free(&g);
 }
 
+/* Every array of the grid filled with NaN bits, so that a value the dicer
+ * leaves out cannot pass for the one before it. */
+static void poison(coil_grid *g)
+{
+    size_t n = (size_t)g->capacity;
+    coil_vec3 *vecs[] = {g->P, g->N, g->Ng, g->I, g->dPdu, g->dPdv};
+    float *floats[] = {g->u, g->v, g->s, g->t, g->du, g->dv};
+    coil_color *colors[] = {g->Cs, g->Os};
+    for (size_t i = 0; i < sizeof vecs / sizeof vecs[0]; i++) memset(vecs[i], 0xff, n * sizeof(coil_vec3));
+    for (size_t i = 0; i < sizeof floats / sizeof floats[0]; i++) memset(floats[i], 0xff, n * sizeof(float));
+    for (size_t i = 0; i < sizeof colors / sizeof colors[0]; i++) memset(colors[i], 0xff, n * sizeof(coil_color));
+}
+
+/* The renderer's packing of a full two-column ribbon into its centre line
+ * before ribbons were diced packed: row j's inputs from vertex 2j, P the
+ * edges' midpoint, u = s = 0.5. */
+static void pack_full(coil_grid *g)
+{
+    for (int j = 0; j <= g->nv; j++) {
+        int a = 2 * j, b = 2 * j + 1;
+        g->P[j] = v3_scale(v3_add(g->P[a], g->P[b]), 0.5f);
+        g->N[j] = g->N[a];
+        g->Ng[j] = g->Ng[a];
+        g->dPdu[j] = g->dPdu[a];
+        g->dPdv[j] = g->dPdv[a];
+        g->u[j] = g->s[j] = 0.5f;
+        g->v[j] = g->v[a];
+        g->t[j] = g->t[a];
+        g->du[j] = g->du[a];
+        g->dv[j] = g->dv[a];
+        g->Cs[j] = g->Cs[a];
+        g->Os[j] = g->Os[a];
+    }
+}
+
+/* What the renderer packs of a ribbon diced packed: P and v. */
+static void pack_ribbon(coil_grid *g)
+{
+    for (int j = 0; j <= g->nv; j++) {
+        g->P[j] = v3_scale(v3_add(g->P[2 * j], g->P[2 * j + 1]), 0.5f);
+        g->v[j] = g->v[2 * j];
+    }
+}
+
+static void check_bits(const void *a, const void *b, size_t size, int n, const char *what)
+{
+    const unsigned char *x = a, *y = b;
+    for (int k = 0; k < n; k++)
+        if (memcmp(x + (size_t)k * size, y + (size_t)k * size, size) != 0)
+            fail_msg("%s[%d] differs from the full dice's", what, k);
+}
+
+/* The ribbon dicer's grid, packed, against the full dice packed as before,
+ * bit for bit: both P columns before packing (the projection's), every
+ * shading input of the centre line, and v at both columns (the blend
+ * hider reads it after shading). Linear and cubic curves, periodic or not,
+ * with and without normals, constant or varying widths and colours. */
+static void ribbon_dice_equals_full_dice_packed(void **state)
+{
+    (void)state;
+    static const struct { int cubic, basis, vstep, periodic; } kinds[] = {
+        {0, 0, 1, 0}, {0, 0, 1, 1}, {1, COIL_BASIS_BEZIER, 3, 0}, {1, COIL_BASIS_BSPLINE, 1, 0},
+        {1, COIL_BASIS_BSPLINE, 1, 1}, {1, COIL_BASIS_CATMULL_ROM, 1, 0},
+    };
+    static const float ranges[][2] = {{0, 1}, {0.25f, 0.75f}, {0.1f, 0.37f}, {0.9f, 1}};
+    static const int rows[] = {1, 12, 63, 64, 65, 150};
+    coil_grid full, packed;
+    assert_int_equal(coil_grid_init(&full, 2 * 151), 1);
+    assert_int_equal(coil_grid_init(&packed, 2 * 151), 1);
+    curve_set *c = malloc(sizeof *c);
+    assert_non_null(c);
+    for (size_t kind = 0; kind < sizeof kinds / sizeof kinds[0]; kind++)
+        for (int variant = 0; variant < 4; variant++) {
+            make_curves(c, kinds[kind].periodic, variant & 1, 41u + 7u * (uint32_t)kind + (uint32_t)variant);
+            c->curves.cubic = kinds[kind].cubic;
+            c->curves.basis = (coil_curve_basis)kinds[kind].basis;
+            c->curves.vstep = kinds[kind].vstep;
+            if (variant & 2) c->curves.N = c->N;
+            for (int e = 0; e < 2; e++)
+                for (int curve = 0; curve < NCURVES; curve += 2)
+                    for (size_t r = 0; r < sizeof ranges / sizeof ranges[0]; r++)
+                        for (size_t m = 0; m < sizeof rows / sizeof rows[0]; m++) {
+                            int nv = rows[m];
+                            coil_patch p = {.prim = &c->prim, .element = curve, .u1 = 1,
+                                            .v0 = ranges[r][0], .v1 = ranges[r][1]};
+                            p.eye = e ? v3(0.1f, -0.2f, 1.0f) : v3(0, 0, 0);
+                            p.eye_is_direction = e;
+                            poison(&full);
+                            poison(&packed);
+                            coil_patch_dice(&p, 1, nv, &full);
+                            coil_curve_dice_ribbon(&p, nv, &packed);
+                            assert_int_equal(packed.nu, 1);
+                            assert_int_equal(packed.nv, nv);
+                            assert_int_equal(packed.count, full.count);
+                            int rowsn = nv + 1;
+                            check_bits(packed.P, full.P, sizeof(coil_vec3), full.count, "P");
+                            pack_full(&full);
+                            pack_ribbon(&packed);
+                            check_bits(packed.P, full.P, sizeof(coil_vec3), rowsn, "centre P");
+                            check_bits(packed.N, full.N, sizeof(coil_vec3), rowsn, "N");
+                            check_bits(packed.Ng, full.Ng, sizeof(coil_vec3), rowsn, "Ng");
+                            check_bits(packed.dPdu, full.dPdu, sizeof(coil_vec3), rowsn, "dPdu");
+                            check_bits(packed.dPdv, full.dPdv, sizeof(coil_vec3), rowsn, "dPdv");
+                            check_bits(packed.u, full.u, sizeof(float), rowsn, "u");
+                            check_bits(packed.s, full.s, sizeof(float), rowsn, "s");
+                            check_bits(packed.v, full.v, sizeof(float), full.count, "v");
+                            check_bits(packed.t, full.t, sizeof(float), rowsn, "t");
+                            check_bits(packed.du, full.du, sizeof(float), rowsn, "du");
+                            check_bits(packed.dv, full.dv, sizeof(float), rowsn, "dv");
+                            check_bits(packed.Cs, full.Cs, sizeof(coil_color), rowsn, "Cs");
+                            check_bits(packed.Os, full.Os, sizeof(coil_color), rowsn, "Os");
+                        }
+        }
+    free(c);
+    coil_grid_free(&full);
+    coil_grid_free(&packed);
+}
+
 /* A polyline piece's bound: the union of its segments' end-cut boxes, each
  * grown by its own half-width (none of these is wide for its distance). */
 static void polyline_bound_equals_plain_union(void **state)
@@ -257,6 +378,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(dice_equals_plain_rows),
+        cmocka_unit_test(ribbon_dice_equals_full_dice_packed),
         cmocka_unit_test(polyline_bound_equals_plain_union),
         cmocka_unit_test(wide_near_ribbon_bounded_by_its_edges),
         cmocka_unit_test(centre_line_equals_plain_lerp),
