@@ -10,19 +10,27 @@
 #include "util/clock.h"
 #include "util/vecmath.h"
 
+/* I, from the eye to each of the first n points of P. */
+static void eye_vectors(coil_grid *g, int n, int perspective)
+{
+    for (int k = 0; k < n; k++) g->I[k] = perspective ? g->P[k] : v3(0.0f, 0.0f, g->P[k].z);
+}
+
 /* Packs a ribbon grid (coil_curve_dice_ribbon: the other shading inputs
  * are packed already) into one column of row midpoints, in place (row j
- * reads entries 2j, 2j+1 >= j). The raster positions are already computed
- * and stay as they are. v is diced in both columns and packed here, as
- * before: coil_blend_add_grid reads it at 2j after shading. */
-static void centre_line(coil_grid *g)
+ * reads entries 2j, 2j+1 >= j), and sets I there: the midpoint of the
+ * edges' I is the midpoint's (the same floats). The raster positions are
+ * already computed and stay as they are. v is diced in both columns and
+ * packed here, as before: coil_blend_add_grid reads it at 2j after
+ * shading. */
+static void centre_line(coil_grid *g, int perspective)
 {
     for (int j = 0; j <= g->nv; j++) {
         int a = 2 * j, b = 2 * j + 1;
         g->P[j] = v3_scale(v3_add(g->P[a], g->P[b]), 0.5f);
-        g->I[j] = v3_scale(v3_add(g->I[a], g->I[b]), 0.5f);
         g->v[j] = g->v[a];
     }
+    eye_vectors(g, g->nv + 1, perspective);
 }
 
 /* Gives each row's shaded colour to both of its vertices (backwards, so
@@ -151,7 +159,6 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
     else coil_patch_dice(patch, nu, nv, g);
     float minx = INFINITY, miny = INFINITY, maxx = -INFINITY, maxy = -INFINITY, zmin = INFINITY;
     for (int k = 0; k < g->count; k++) {
-        g->I[k] = cam->perspective ? g->P[k] : v3(0.0f, 0.0f, g->P[k].z);
         coil_vec3 r = coil_camera_project(cam, g->P[k]);
         g->rx[k] = r.x;
         g->ry[k] = r.y;
@@ -174,11 +181,13 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
 
     double t1 = coil_now_seconds();
     const coil_attributes *attr = patch->prim->attr;
+    /* I only now: culled grids need none */
+    if (ribbon) centre_line(g, cam->perspective);
+    else eye_vectors(g, g->count, cam->perspective);
     /* One-sided and facing away at every micropolygon: the hider would
      * cull them all, so the grid is not shaded (RenderMan's backface
      * culling; it halves the work of closed shells such as hair layers). */
     if (j->mode == JOB_IMAGE && !attr->two_sided && !ribbon && grid_faces_away(g)) return;
-    if (ribbon) centre_line(g);
     int shaded = ribbon ? nv + 1 : g->count;
     coil_shading_grid sg = coil_grid_for_shading(g, shaded, ribbon ? 1 : nu + 1, nv + 1);
     w->env.attr = attr;
