@@ -3,6 +3,8 @@ coil_sources += files(
   'core/context.c',
   'core/error.c',
   'util/array.c',
+  'util/dynlib.c',
+  'util/embree.c',
   'util/mem.c',
   'util/name_map.c',
   'util/vecmath.c',

@@ -28,6 +28,7 @@ tests += ['render_threads'] # images and PNG files the same for any thread count
 tests += ['filter_gather'] # the pixel filter's fast gather equals a plain one, the 16-lane one the portable one (docs/performance.md)
 tests += ['sample_wide'] # the 16-lane sampler stores what the portable one does (docs/performance.md)
 tests += ['lexer_floats'] # the loader's number fast path equals the conversion it replaced (docs/performance.md)
+tests += ['dynlib'] # Embree and libtiff opened on first use (docs/performance.md, Start-up)
 tests += ['curve_dice'] # curve dicing's fast paths equal the plain formulas (docs/performance.md)
 tests += ['render_stats'] # --stats' stages add up to no more than the wall clock (docs/performance.md)
 foreach name : tests

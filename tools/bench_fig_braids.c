@@ -39,7 +39,7 @@ static void linear_target(bench_figure *f, const char *why_not)
             y[i] = s->p[i].median;
         }
         bench_fit fit = bench_linear_fit(x, y, s->n);
-        char what[96];
+        char what[112]; /* "linear in " + variable[48] + ": " + name[48] */
         snprintf(what, sizeof what, "linear in %s%s%s", f->variable, s->name[0] ? ": " : "", s->name);
         bench_finding *fd = bench_figure_finding(f, what, "not the thesis: the braids issue asks R^2 >= 0.98", fit.r2 >= 0.98,
                                                  "R^2 %.3f, slope %.4g s per %s", fit.r2, fit.slope, f->variable);

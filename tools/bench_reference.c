@@ -130,7 +130,7 @@ void bench_section_reference(bench_run *r)
         return;
     }
     enum { MAX_RUNS = 15 };
-    int runs = r->full ? 9 : 5;
+    int runs = r->full ? 15 : 9;
     double now[MAX_RUNS], ref[MAX_RUNS], ratio[MAX_RUNS], now_wall[MAX_RUNS], ref_wall[MAX_RUNS], wall_ratio[MAX_RUNS];
     /* one run of each unmeasured, to EXR for the images' difference (and
      * the files into the page cache); the timed runs write PNG */

@@ -3,17 +3,18 @@
  * hand-written collision grid (hair/head_sdf.h) with the same results. */
 #include "hair/head_embree.h"
 
-#include <embree3/rtcore.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/embree.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
 struct coil_head_embree {
+    coil_embree rtc;            /* Embree's functions, opened for this head */
     RTCDevice device;
     RTCScene scene;
     int ntris;
@@ -34,8 +35,9 @@ static void on_error(void *user, enum RTCError code, const char *str)
 void coil_head_embree_free(coil_head_embree *h)
 {
     if (!h) return;
-    if (h->scene) rtcReleaseScene(h->scene);
-    if (h->device) rtcReleaseDevice(h->device);
+    if (h->scene) h->rtc.rtcReleaseScene(h->scene);
+    if (h->device) h->rtc.rtcReleaseDevice(h->device);
+    coil_embree_close(&h->rtc);
     free(h->P);
     free(h->face_N);
     free(h);
@@ -73,19 +75,23 @@ coil_status coil_head_embree_build(const coil_mesh_data *mesh, size_t memory_lim
         h->face_N[t] = len > 0.0f ? v3_scale(n, 1.0f / len) : v3(0, 0, 0);
     }
     h->ntris = mesh->ntris;
-    h->device = rtcNewDevice("threads=1,set_affinity=0,verbose=0");
+    if (!coil_embree_open(&h->rtc, err, errlen)) {
+        coil_head_embree_free(h);
+        return COIL_ERROR_RENDER;
+    }
+    h->device = h->rtc.rtcNewDevice("threads=1,set_affinity=0,verbose=0");
     if (!h->device) {
         coil_head_embree_free(h);
         snprintf(err, errlen, "Embree: could not create a device");
         return COIL_ERROR_RENDER;
     }
-    rtcSetDeviceErrorFunction(h->device, on_error, h);
-    h->scene = rtcNewScene(h->device);
-    RTCGeometry g = rtcNewGeometry(h->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    float *V = g ? rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+    h->rtc.rtcSetDeviceErrorFunction(h->device, on_error, h);
+    h->scene = h->rtc.rtcNewScene(h->device);
+    RTCGeometry g = h->rtc.rtcNewGeometry(h->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    float *V = g ? h->rtc.rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                            (size_t)h->ntris * 3)
                  : NULL;
-    unsigned *I = g ? rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+    unsigned *I = g ? h->rtc.rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
                                               (size_t)h->ntris)
                     : NULL;
     if (V && I) {
@@ -95,11 +101,11 @@ coil_status coil_head_embree_build(const coil_mesh_data *mesh, size_t memory_lim
             V[3 * k + 2] = h->P[k].z;
             I[k] = (unsigned)k;
         }
-        rtcCommitGeometry(g);
-        rtcAttachGeometry(h->scene, g);
+        h->rtc.rtcCommitGeometry(g);
+        h->rtc.rtcAttachGeometry(h->scene, g);
     }
-    if (g) rtcReleaseGeometry(g);
-    rtcCommitScene(h->scene);
+    if (g) h->rtc.rtcReleaseGeometry(g);
+    h->rtc.rtcCommitScene(h->scene);
     if (h->error || !V || !I) {
         snprintf(err, errlen, "%s", h->error ? h->message : "Embree: out of memory for the head");
         coil_head_embree_free(h);
@@ -169,7 +175,7 @@ static int nearest_within(const coil_head_embree *h, coil_vec3 p, float radius, 
     q.radius = radius;
     struct RTCPointQueryContext ctx;
     rtcInitPointQueryContext(&ctx);
-    rtcPointQuery(h->scene, &q, &ctx, visit, best);
+    h->rtc.rtcPointQuery(h->scene, &q, &ctx, visit, best);
     return best->tri >= 0;
 }
 
@@ -209,7 +215,7 @@ int coil_head_embree_ray(const coil_head_embree *h, coil_vec3 org, coil_vec3 dir
     rh.ray.tfar = tfar;
     rh.ray.mask = 0xFFFFFFFFu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(h->scene, &ctx, &rh);
+    h->rtc.rtcIntersect1(h->scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return 0;
     *t = rh.ray.tfar;
     *tri = (int)rh.hit.primID;
@@ -233,7 +239,7 @@ static int inside(const coil_head_embree *h, coil_vec3 p)
     rh.ray.tfar = INFINITY;
     rh.ray.mask = 0xFFFFFFFFu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(h->scene, &ctx, &rh);
+    h->rtc.rtcIntersect1(h->scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return 0;
     coil_vec3 n = h->face_N[rh.hit.primID];
     return n.x * rh.ray.dir_x + n.y * rh.ray.dir_y + n.z * rh.ray.dir_z > 0.0f;

@@ -8,7 +8,10 @@
  *
  * libtiff closes the descriptor it writes through, and the sink owns its
  * descriptor, so the writer works on a dup(2) of it. Its messages go to a
- * handler per file (TIFFOpenOptions), never to a global one. */
+ * handler per file (TIFFOpenOptions), never to a global one.
+ *
+ * libtiff is opened by each writer (util/dynlib.h), not linked: with the
+ * codecs it pulls in it cost every coil process about 4 ms of start-up. */
 #include <errno.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -21,9 +24,46 @@
 #include "image/image.h"
 #include "image/pixels.h"
 #include "image/writers.h"
+#include "util/dynlib.h"
 #include "util/mem.h"
 
+/* The libtiff functions the writer calls, typed from tiffio.h. */
+typedef struct tiff_api {
+    void *library;
+    __typeof__(&TIFFOpenOptionsAlloc) OpenOptionsAlloc;
+    __typeof__(&TIFFOpenOptionsFree) OpenOptionsFree;
+    __typeof__(&TIFFOpenOptionsSetErrorHandlerExtR) OpenOptionsSetErrorHandlerExtR;
+    __typeof__(&TIFFOpenOptionsSetWarningHandlerExtR) OpenOptionsSetWarningHandlerExtR;
+    __typeof__(&TIFFFdOpenExt) FdOpenExt;
+    __typeof__(&TIFFSetField) SetField;
+    __typeof__(&TIFFDefaultStripSize) DefaultStripSize;
+    __typeof__(&TIFFWriteScanline) WriteScanline;
+    __typeof__(&TIFFFlush) Flush;
+    __typeof__(&TIFFClose) Close;
+} tiff_api;
+
+static int tiff_api_open(tiff_api *api, char *err, size_t errlen)
+{
+    /* libtiff 4.5 and later (the TIFFOpenOptions functions) is soname 6 */
+    static const char *const names[] = {"libtiff.so.6", "libtiff.so"};
+    const coil_dynlib_symbol symbols[] = {
+        {"TIFFOpenOptionsAlloc", &api->OpenOptionsAlloc},
+        {"TIFFOpenOptionsFree", &api->OpenOptionsFree},
+        {"TIFFOpenOptionsSetErrorHandlerExtR", &api->OpenOptionsSetErrorHandlerExtR},
+        {"TIFFOpenOptionsSetWarningHandlerExtR", &api->OpenOptionsSetWarningHandlerExtR},
+        {"TIFFFdOpenExt", &api->FdOpenExt},
+        {"TIFFSetField", &api->SetField},
+        {"TIFFDefaultStripSize", &api->DefaultStripSize},
+        {"TIFFWriteScanline", &api->WriteScanline},
+        {"TIFFFlush", &api->Flush},
+        {"TIFFClose", &api->Close},
+    };
+    api->library = coil_dynlib_open(names, 2, symbols, (int)(sizeof symbols / sizeof symbols[0]), err, errlen);
+    return api->library != NULL;
+}
+
 struct coil_tiff_writer {
+    tiff_api tiff;
     TIFF *tif;
     int width, height, y;
     int samples;               /* per pixel: 4, 3 or 1 */
@@ -52,7 +92,8 @@ static int on_tiff_warning(TIFF *tif, void *user, const char *module, const char
 
 static void free_writer(coil_tiff_writer *w)
 {
-    if (w->tif) TIFFClose(w->tif);
+    if (w->tif) w->tiff.Close(w->tif);
+    coil_dynlib_close(w->tiff.library);
     free(w->row);
     free(w);
 }
@@ -65,6 +106,10 @@ coil_tiff_writer *coil_tiff_writer_open(int fd, const coil_display *display, int
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
+    if (!tiff_api_open(&w->tiff, err, errlen)) {
+        free(w);
+        return NULL;
+    }
     w->width = width;
     w->height = height;
     w->values = coil_pixel_values_for(display);
@@ -75,18 +120,18 @@ coil_tiff_writer *coil_tiff_writer_open(int fd, const coil_display *display, int
     w->bits = w->depth ? 32 : coil_pixel_bits(&w->values);
     w->row = coil_alloc((size_t)width, (size_t)w->samples * (size_t)(w->bits / 8));
     int dupfd = dup(fd);
-    TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
+    TIFFOpenOptions *opts = w->tiff.OpenOptionsAlloc();
     if (!w->row || dupfd < 0 || !opts) {
         snprintf(err, errlen, dupfd < 0 ? "cannot write image: %s" : "out of memory", strerror(errno));
         if (dupfd >= 0) close(dupfd);
-        if (opts) TIFFOpenOptionsFree(opts);
+        if (opts) w->tiff.OpenOptionsFree(opts);
         free_writer(w);
         return NULL;
     }
-    TIFFOpenOptionsSetErrorHandlerExtR(opts, on_tiff_error, w);
-    TIFFOpenOptionsSetWarningHandlerExtR(opts, on_tiff_warning, w);
-    w->tif = TIFFFdOpenExt(dupfd, display->path, "w", opts);
-    TIFFOpenOptionsFree(opts);
+    w->tiff.OpenOptionsSetErrorHandlerExtR(opts, on_tiff_error, w);
+    w->tiff.OpenOptionsSetWarningHandlerExtR(opts, on_tiff_warning, w);
+    w->tif = w->tiff.FdOpenExt(dupfd, display->path, "w", opts);
+    w->tiff.OpenOptionsFree(opts);
     if (!w->tif) {
         close(dupfd);
         snprintf(err, errlen, "TIFF encoder: %s", w->message[0] ? w->message : "cannot start the file");
@@ -94,19 +139,20 @@ coil_tiff_writer *coil_tiff_writer_open(int fd, const coil_display *display, int
         return NULL;
     }
     TIFF *t = w->tif;
-    int ok = TIFFSetField(t, TIFFTAG_IMAGEWIDTH, (uint32_t)width) && TIFFSetField(t, TIFFTAG_IMAGELENGTH, (uint32_t)height) &&
-             TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)w->samples) &&
-             TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, (uint16_t)w->bits) &&
-             TIFFSetField(t, TIFFTAG_SAMPLEFORMAT, (uint16_t)(w->bits == 32 ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT)) &&
-             TIFFSetField(t, TIFFTAG_PHOTOMETRIC, (uint16_t)(colour ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK)) &&
-             TIFFSetField(t, TIFFTAG_PLANARCONFIG, (uint16_t)PLANARCONFIG_CONTIG) &&
-             TIFFSetField(t, TIFFTAG_ORIENTATION, (uint16_t)ORIENTATION_TOPLEFT) &&
-             TIFFSetField(t, TIFFTAG_COMPRESSION, (uint16_t)COMPRESSION_ADOBE_DEFLATE) &&
-             TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, TIFFDefaultStripSize(t, 0)) &&
-             TIFFSetField(t, TIFFTAG_SOFTWARE, "coil");
+    __typeof__(&TIFFSetField) set = w->tiff.SetField;
+    int ok = set(t, TIFFTAG_IMAGEWIDTH, (uint32_t)width) && set(t, TIFFTAG_IMAGELENGTH, (uint32_t)height) &&
+             set(t, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)w->samples) &&
+             set(t, TIFFTAG_BITSPERSAMPLE, (uint16_t)w->bits) &&
+             set(t, TIFFTAG_SAMPLEFORMAT, (uint16_t)(w->bits == 32 ? SAMPLEFORMAT_IEEEFP : SAMPLEFORMAT_UINT)) &&
+             set(t, TIFFTAG_PHOTOMETRIC, (uint16_t)(colour ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK)) &&
+             set(t, TIFFTAG_PLANARCONFIG, (uint16_t)PLANARCONFIG_CONTIG) &&
+             set(t, TIFFTAG_ORIENTATION, (uint16_t)ORIENTATION_TOPLEFT) &&
+             set(t, TIFFTAG_COMPRESSION, (uint16_t)COMPRESSION_ADOBE_DEFLATE) &&
+             set(t, TIFFTAG_ROWSPERSTRIP, w->tiff.DefaultStripSize(t, 0)) &&
+             set(t, TIFFTAG_SOFTWARE, "coil");
     if (ok && colour && alpha) {
         uint16_t extra = EXTRASAMPLE_ASSOCALPHA;
-        ok = TIFFSetField(t, TIFFTAG_EXTRASAMPLES, (uint16_t)1, &extra);
+        ok = set(t, TIFFTAG_EXTRASAMPLES, (uint16_t)1, &extra);
     }
     if (!ok) {
         snprintf(err, errlen, "TIFF encoder: %s", w->message[0] ? w->message : "cannot set the header");
@@ -154,7 +200,7 @@ int coil_tiff_writer_rows(coil_tiff_writer *w, int nrows, const float *rgba, con
                 out += bytes;
             }
         }
-        if (TIFFWriteScanline(w->tif, w->row, (uint32_t)w->y, 0) < 0) {
+        if (w->tiff.WriteScanline(w->tif, w->row, (uint32_t)w->y, 0) < 0) {
             snprintf(err, errlen, "TIFF encoder: %s", w->message[0] ? w->message : "cannot write a row");
             return 0;
         }
@@ -165,7 +211,7 @@ int coil_tiff_writer_rows(coil_tiff_writer *w, int nrows, const float *rgba, con
 
 int coil_tiff_writer_finish(coil_tiff_writer *w, char *err, size_t errlen)
 {
-    int ok = TIFFFlush(w->tif) == 1;
+    int ok = w->tiff.Flush(w->tif) == 1;
     if (!ok) snprintf(err, errlen, "TIFF encoder: %s", w->message[0] ? w->message : "cannot finish the file");
     free_writer(w);
     return ok;

@@ -58,8 +58,9 @@ coil_status coil_rt_scene_check(coil_context *ctx, coil_rt_scene *rt)
 void coil_rt_scene_free(coil_rt_scene *rt)
 {
     if (!rt) return;
-    if (rt->scene) rtcReleaseScene(rt->scene);
-    if (rt->device) rtcReleaseDevice(rt->device);
+    if (rt->scene) rt->rtc.rtcReleaseScene(rt->scene);
+    if (rt->device) rt->rtc.rtcReleaseDevice(rt->device);
+    coil_embree_close(&rt->rtc);
     for (int i = 0; i < rt->ngeoms; i++) free(rt->geoms[i].segments);
     free(rt->geoms);
     pthread_mutex_destroy(&rt->error_lock);
@@ -374,9 +375,9 @@ static coil_status build_tessellated(coil_context *ctx, coil_rt_scene *rt, coil_
     if (total_t > 1e9) return coil_fail(ctx, COIL_ERROR_LIMIT, "more than 10^9 ray-traced triangles in one primitive");
     coil_status st = budget(ctx, rt, (double)nelem * ((double)per_v * 16.0 + (double)per_t * 12.0));
     if (st != COIL_OK) return st;
-    float *V = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+    float *V = rt->rtc.rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                        nelem * per_v);
-    unsigned *I = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+    unsigned *I = rt->rtc.rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
                                           nelem * per_t);
     if (!V || !I) return coil_fail(ctx, COIL_ERROR_NOMEM, "Embree: out of memory for geometry buffers");
     coil_vec3 *P = coil_alloc(per_v, sizeof *P);
@@ -414,9 +415,9 @@ static coil_status build_mesh(coil_context *ctx, coil_rt_scene *rt, coil_rt_geom
     const coil_mesh *m = g->prim->u.mesh;
     coil_status st = budget(ctx, rt, (double)m->nverts * 12.0 + (double)m->ntris * 12.0);
     if (st != COIL_OK) return st;
-    float *V = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+    float *V = rt->rtc.rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                        (size_t)m->nverts);
-    unsigned *I = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+    unsigned *I = rt->rtc.rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
                                           (size_t)m->ntris);
     if (!V || !I) return coil_fail(ctx, COIL_ERROR_NOMEM, "Embree: out of memory for geometry buffers");
     for (int k = 0; k < m->nverts; k++) {
@@ -470,8 +471,8 @@ static coil_status build_curves(coil_context *ctx, coil_rt_scene *rt, coil_rt_ge
     if (st != COIL_OK) return st;
     g->segments = coil_alloc((size_t)nsegs, sizeof *g->segments);
     if (!g->segments) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for ray-traced curves");
-    float *V = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), nverts);
-    unsigned *I = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned),
+    float *V = rt->rtc.rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), nverts);
+    unsigned *I = rt->rtc.rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned),
                                           (size_t)nsegs);
     if (!V || !I) return coil_fail(ctx, COIL_ERROR_NOMEM, "Embree: out of memory for geometry buffers");
     size_t v = 0;
@@ -534,7 +535,7 @@ static coil_status build_curves(coil_context *ctx, coil_rt_scene *rt, coil_rt_ge
         coil_vec3 *pts = coil_alloc(v ? v : 1, sizeof *pts);
         if (!pts) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for ray-traced curves");
         for (size_t k = 0; k < v; k++) pts[k] = v3(V[4 * k], V[4 * k + 1], V[4 * k + 2]);
-        rtcSetGeometryTessellationRate(geom, cubic_tessellation(rt->has_camera ? &rt->camera : NULL, pts, v));
+        rt->rtc.rtcSetGeometryTessellationRate(geom, cubic_tessellation(rt->has_camera ? &rt->camera : NULL, pts, v));
         free(pts);
     }
     return COIL_OK;
@@ -595,18 +596,23 @@ coil_status coil_rt_scene_build(coil_context *ctx, const coil_scene *scene, cons
         else snprintf(config, sizeof config, "set_affinity=0,verbose=0");
         device_config = config;
     }
-    rt->device = rtcNewDevice(device_config);
+    char why[COIL_ERROR_MAX];
+    if (!coil_embree_open(&rt->rtc, why, sizeof why)) {
+        coil_rt_scene_free(rt);
+        return coil_fail(ctx, COIL_ERROR_RENDER, "ray tracing needs Embree 3: %s", why);
+    }
+    rt->device = rt->rtc.rtcNewDevice(device_config);
     if (!rt->device) {
-        enum RTCError code = rtcGetDeviceError(NULL);
+        enum RTCError code = rt->rtc.rtcGetDeviceError(NULL);
         coil_rt_scene_free(rt);
         return coil_fail(ctx, COIL_ERROR_RENDER, "Embree: could not create a device (%s) with \"%s\"",
                          error_name(code), device_config);
     }
-    rtcSetDeviceErrorFunction(rt->device, on_embree_error, rt);
-    rt->scene = rtcNewScene(rt->device);
+    rt->rtc.rtcSetDeviceErrorFunction(rt->device, on_embree_error, rt);
+    rt->scene = rt->rtc.rtcNewScene(rt->device);
     coil_status st = coil_rt_scene_check(ctx, rt);
     if (st == COIL_OK) {
-        rtcSetSceneFlags(rt->scene, RTC_SCENE_FLAG_ROBUST);
+        rt->rtc.rtcSetSceneFlags(rt->scene, RTC_SCENE_FLAG_ROBUST);
         rt->geoms = coil_calloc((size_t)(scene->nprims ? scene->nprims : 1), sizeof *rt->geoms);
         if (!rt->geoms) st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for the ray-tracing scene");
     }
@@ -629,10 +635,10 @@ coil_status coil_rt_scene_build(coil_context *ctx, const coil_scene *scene, cons
                 break;
             }
             if (nsegs == 0) continue;
-            geom = rtcNewGeometry(rt->device, (enum RTCGeometryType)curve_type(p->u.curves, curves));
+            geom = rt->rtc.rtcNewGeometry(rt->device, (enum RTCGeometryType)curve_type(p->u.curves, curves));
         } else {
             if (coil_primitive_elements(p) == 0) continue;
-            geom = rtcNewGeometry(rt->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+            geom = rt->rtc.rtcNewGeometry(rt->device, RTC_GEOMETRY_TYPE_TRIANGLE);
         }
         if (!geom) {
             st = coil_rt_scene_check(ctx, rt);
@@ -643,18 +649,18 @@ coil_status coil_rt_scene_build(coil_context *ctx, const coil_scene *scene, cons
         else if (p->kind == COIL_PRIM_MESH) st = build_mesh(ctx, rt, g, geom);
         else st = build_curves(ctx, rt, g, geom, nsegs);
         if (st == COIL_OK) {
-            rtcSetGeometryUserData(geom, g);
-            if (g->transparent || g->one_sided) rtcSetGeometryIntersectFilterFunction(geom, intersect_filter);
-            if (g->transparent) rtcSetGeometryOccludedFilterFunction(geom, occlusion_filter);
-            rtcCommitGeometry(geom);
-            rtcAttachGeometryByID(rt->scene, geom, (unsigned)i);
+            rt->rtc.rtcSetGeometryUserData(geom, g);
+            if (g->transparent || g->one_sided) rt->rtc.rtcSetGeometryIntersectFilterFunction(geom, intersect_filter);
+            if (g->transparent) rt->rtc.rtcSetGeometryOccludedFilterFunction(geom, occlusion_filter);
+            rt->rtc.rtcCommitGeometry(geom);
+            rt->rtc.rtcAttachGeometryByID(rt->scene, geom, (unsigned)i);
         }
-        rtcReleaseGeometry(geom);
+        rt->rtc.rtcReleaseGeometry(geom);
         coil_status e = coil_rt_scene_check(ctx, rt); /* Embree's own message first */
         if (e != COIL_OK) st = e;
     }
     if (st == COIL_OK) {
-        rtcCommitScene(rt->scene);
+        rt->rtc.rtcCommitScene(rt->scene);
         st = coil_rt_scene_check(ctx, rt);
     }
     if (st != COIL_OK) {
@@ -711,7 +717,7 @@ int coil_rt_trace_layers(const coil_rt_scene *rt, coil_vec3 org, coil_vec3 dir, 
     rh.ray.tfar = tfar;
     rh.ray.mask = 0xFFFFFFFFu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(rt->scene, &rc.base, &rh);
+    rt->rtc.rtcIntersect1(rt->scene, &rc.base, &rh);
     int n = 0;
     float tend = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID ? rh.ray.tfar : INFINITY;
     for (int k = 0; k < rc.n; k++)
@@ -909,7 +915,7 @@ static coil_color shadow_ray(const coil_rt_scene *rt, coil_rt_opacity *op, coil_
     ray.tfar = tfar;
     ray.mask = 0xFFFFFFFFu;
     if (!(ray.tfar > ray.tnear)) return sc.trans;
-    rtcOccluded1(rt->scene, &sc.base, &ray);
+    rt->rtc.rtcOccluded1(rt->scene, &sc.base, &ray);
     if (ray.tfar < 0.0f) { /* -inf: something opaque, or nothing left */
         coil_rt_opacity_discard(op, sc.target);
         return rgb(0, 0, 0);

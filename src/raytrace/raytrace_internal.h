@@ -8,6 +8,7 @@
 
 #include "raytrace/raytrace.h"
 #include "reyes/patch.h"
+#include "util/embree.h"
 
 /* Embree primitive of a curves geometry: curve and segment. */
 typedef struct coil_rt_segment {
@@ -27,6 +28,7 @@ typedef struct coil_rt_geom {
 } coil_rt_geom;
 
 struct coil_rt_scene {
+    coil_embree rtc;            /* Embree's functions, opened for this scene */
     RTCDevice device;
     RTCScene scene;
     const coil_scene *source;
