@@ -74,7 +74,19 @@ typedef struct job {
     int share_grids;            /* REYES dicing: pieces do not depend on the bucket, so grids can be shared */
     float image_region[4];      /* the frame's raster region with the filter's margin */
     coil_grid_cache *grid_cache; /* shaded grids for the next buckets (render/grid_cache.h), or NULL */
+    /* Buckets are handed out a row at a time; with several threads each
+     * row is cut into as many spans, taken in turn, so that the buckets in
+     * work at once are a span apart, not neighbours that would both shade
+     * the grids they share. column_order[i]: the i-th column of a row
+     * handed out; column_rank[c]: column c's place among them. A bucket's
+     * place in the whole order (bucket_place) numbers it for the grid cache. */
+    int *column_order, *column_rank;
 } job;
+
+static inline int bucket_place(const job *j, int column, int row)
+{
+    return row * j->buckets.bx + j->column_rank[column];
+}
 
 typedef struct worker {
     job *job;

@@ -84,6 +84,22 @@ static int culls_back(const job *j, const coil_patch *patch, int nu)
     return j->mode == JOB_IMAGE && !patch->prim->attr->two_sided && !ribbon;
 }
 
+/* The first and last places in the handing-out order (job.h) among the
+ * columns c0 .. c1 of a row. */
+static int first_place(const job *j, int c0, int c1)
+{
+    int best = j->column_rank[c0];
+    for (int c = c0 + 1; c <= c1; c++) best = j->column_rank[c] < best ? j->column_rank[c] : best;
+    return best;
+}
+
+static int last_place(const job *j, int c0, int c1)
+{
+    int best = j->column_rank[c0];
+    for (int c = c0 + 1; c <= c1; c++) best = j->column_rank[c] > best ? j->column_rank[c] : best;
+    return best;
+}
+
 /* Whether the raster bound reaches the region (the bucket and the
  * filter's margin) of a bucket after `bucket` in the buckets' order, and
  * the last bucket in that order it reaches. Buckets before it are done or
@@ -103,7 +119,7 @@ static int reaches_later_bucket(const job *j, int bucket, float minx, float miny
     c1 = coil_minf(c1, (float)(bk->bx - 1));
     r1 = coil_minf(r1, (float)(bk->by - 1));
     if (c1 < c0 || r1 < r0) return 0;
-    *last_bucket = (int)r1 * bk->bx + (int)c1;
+    *last_bucket = (int)r1 * bk->bx + last_place(j, (int)c0, (int)c1);
     return *last_bucket > bucket;
 }
 
@@ -120,17 +136,19 @@ static void sample_kept(worker *w, const coil_patch *patch, const coil_cached_gr
 
 /* Whether a raster bound reaches the region of a bucket before `bucket`
  * in the buckets' order (row by row): only such a bucket can have kept the
- * piece's grid. The first bucket it reaches is its top row's leftmost. */
+ * piece's grid. The first bucket it reaches is in its top row. */
 static int reaches_earlier_bucket(const job *j, int bucket, const float raster[4])
 {
     const coil_buckets *bk = &j->buckets;
     float size = (float)bk->size;
     float c0 = floorf((raster[0] - (float)j->camera.x0 - (float)j->filter.radius_x) / size);
+    float c1 = floorf((raster[2] - (float)j->camera.x0 + (float)j->filter.radius_x) / size);
     float r0 = floorf((raster[1] - (float)j->camera.y0 - (float)j->filter.radius_y) / size);
-    if (!(c0 == c0 && r0 == r0)) return 1; /* NaN: ask the cache */
+    if (!(c0 == c0 && c1 == c1 && r0 == r0)) return 1; /* NaN: ask the cache */
     c0 = coil_minf(coil_maxf(c0, 0.0f), (float)(bk->bx - 1));
+    c1 = coil_minf(coil_maxf(c1, c0), (float)(bk->bx - 1));
     r0 = coil_minf(coil_maxf(r0, 0.0f), (float)(bk->by - 1));
-    return (int)r0 * bk->bx + (int)c0 < bucket;
+    return (int)r0 * bk->bx + first_place(j, (int)c0, (int)c1) < bucket;
 }
 
 /* Dice, shade and sample one piece. */

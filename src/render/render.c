@@ -67,7 +67,8 @@ static int wait_for_strip(job *j, int row)
     return ok;
 }
 
-static void render_bucket(worker *w, int b)
+/* Renders bucket b (row-major), the place-th handed out. */
+static void render_bucket(worker *w, int b, int place)
 {
     job *j = w->job;
     int bxi = b % j->buckets.bx, byi = b / j->buckets.bx;
@@ -76,7 +77,7 @@ static void render_bucket(worker *w, int b)
     if (x0 + bw > j->camera.x1) bw = j->camera.x1 - x0;
     if (y0 + bh > j->camera.y1) bh = j->camera.y1 - y0;
     int rx = j->filter.radius_x, ry = j->filter.radius_y;
-    w->bucket = b;
+    w->bucket = place;
     double tb = coil_now_seconds();
     coil_samples_begin(&w->samples, x0 - rx, y0 - ry, bw + 2 * rx, bh + 2 * ry);
     if (j->hider == COIL_HIDER_BLEND) coil_blend_begin(&w->blend, x0, y0, bw, bh);
@@ -130,7 +131,7 @@ static void render_bucket(worker *w, int b)
         pthread_mutex_unlock(&j->lock);
     }
     w->stats.seconds_filter += coil_now_seconds() - t0;
-    if (j->grid_cache) coil_grid_cache_bucket_done(j->grid_cache, b);
+    if (j->grid_cache) coil_grid_cache_bucket_done(j->grid_cache, place);
 }
 
 static int worker_init(worker *w, job *j);
@@ -156,17 +157,18 @@ static void *worker_main(void *arg)
     }
     w->ok = 1;
     for (;;) {
-        int b = atomic_fetch_add(&j->next_bucket, 1);
-        if (b >= j->buckets.count) break;
+        int place = atomic_fetch_add(&j->next_bucket, 1);
+        if (place >= j->buckets.count) break;
         if (coil_context_cancelled(j->ctx, j->cancel)) {
             coil_render_job_fail(j, "interrupted");
             break;
         }
+        int row = place / j->buckets.bx;
         double t0 = coil_now_seconds();
-        int ok = wait_for_strip(j, b / j->buckets.bx);
+        int ok = wait_for_strip(j, row);
         w->stats.seconds_wait += coil_now_seconds() - t0;
         if (!ok) break;
-        render_bucket(w, b);
+        render_bucket(w, row * j->buckets.bx + j->column_order[place % j->buckets.bx], place);
     }
     w->t_end = coil_now_seconds();
     return NULL;
@@ -394,6 +396,22 @@ static int depth_unread(const job *j, const outputs *out)
     return 1;
 }
 
+/* A row's n columns in the order they are handed out: cut into `threads`
+ * spans (each at least two columns), the spans' first columns, then their
+ * second ones, and so on; on one thread, left to right. */
+static void order_columns(int n, int threads, int *order, int *rank)
+{
+    int spans = threads < n / 2 ? threads : n / 2;
+    if (spans < 1) spans = 1;
+    int i = 0;
+    for (int k = 0; i < n; k++)
+        for (int s = 0; s < spans; s++) {
+            int first = (int)((long long)n * s / spans), end = (int)((long long)n * (s + 1) / spans);
+            if (first + k < end) order[i++] = first + k;
+        }
+    for (i = 0; i < n; i++) rank[order[i]] = i;
+}
+
 /* Runs a set-up job on nthreads workers. In image passes this thread hands
  * finished strips to `out`, top to bottom. */
 static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out,
@@ -419,7 +437,15 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
     j->blend_max_bytes = ctx->memory_limit / (size_t)nthreads / 2;
     j->cull_transparent = depth_unread(j, out);
     worker *workers = coil_calloc((size_t)nthreads, sizeof *workers);
-    if (!workers) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
+    j->column_order = coil_alloc((size_t)(j->buckets.bx > 0 ? j->buckets.bx : 1), 2 * sizeof(int));
+    if (!workers || !j->column_order) {
+        free(workers);
+        free(j->column_order);
+        j->column_order = NULL;
+        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for threads");
+    }
+    j->column_rank = j->column_order + (j->buckets.bx > 0 ? j->buckets.bx : 1);
+    order_columns(j->buckets.bx, nthreads, j->column_order, j->column_rank);
     /* Grids that straddle buckets are shaded once (render/grid_cache.h);
      * without the memory for it each bucket shades its own. The blend
      * hider's curves and the ray tracer do not dice into buckets' grids. */
@@ -489,6 +515,8 @@ static coil_status run_job(coil_context *ctx, job *j, int nthreads, outputs *out
         worker_free(&workers[i]);
     }
     free(workers);
+    free(j->column_order);
+    j->column_order = j->column_rank = NULL;
     stats->grids_reused += coil_grid_cache_hits(j->grid_cache);
     coil_grid_cache_free(j->grid_cache);
     j->grid_cache = NULL;
