@@ -75,10 +75,11 @@ static void ribbon(coil_grid *g, float xa, float ya, float xb, float yb, float w
         g->rx[k] = px[k];
         g->ry[k] = py[k];
         g->rz[k] = z;
-        g->v[k] = k < 2 ? 0.0f : 1.0f;
         g->Ci[k] = c;
         g->Oi[k] = (coil_color){1, 1, 1};
     }
+    g->v[0] = 0.0f; /* once a row, as a shaded ribbon has it */
+    g->v[1] = 1.0f;
 }
 
 typedef struct fixture {
@@ -412,6 +413,33 @@ static void settings_override_the_scene_hider(void **state)
     coil_image_free(d);
 }
 
+/* A curve of four segments diced in four rows inside one pixel: each
+ * quad is its own segment, so the pixel gets four fragments. v is once a
+ * row (0, 1/4, ... 1), as the shaded centre line leaves it; the entries
+ * after it hold a two-column layout's values, which an index at 2j would
+ * read (it grouped the quads as segments 1, 3, 3, 3: two fragments). */
+static void quads_group_by_their_rows_segments(void **state)
+{
+    fixture *f = *state;
+    coil_grid *g = &f->grid;
+    g->nu = 1;
+    g->nv = 4;
+    g->count = 10;
+    for (int j = 0; j <= 4; j++)
+        for (int i = 0; i < 2; i++) {
+            int k = 2 * j + i;
+            g->rx[k] = 0.1f + 0.2f * (float)j;
+            g->ry[k] = i ? 0.55f : 0.45f;
+            g->rz[k] = 2.0f;
+            g->Ci[k] = (coil_color){1, 0, 0};
+            g->Oi[k] = (coil_color){1, 1, 1};
+        }
+    for (int k = 0; k < 10; k++) g->v[k] = k <= 4 ? 0.25f * (float)k : 0.25f * (float)(k / 2);
+    coil_blend_begin(&f->blend, 0, 0, 4, 4);
+    assert_int_equal(coil_blend_add_grid(&f->blend, g, 4, 0, 1e-3f, 1e6f), 1);
+    assert_int_equal(f->blend.nfrags, 4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -421,6 +449,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(two_overlapping_segments_blend_back_to_front, setup, teardown),
         cmocka_unit_test_setup_teardown(separate_segments_do_not_depend_on_order, setup, teardown),
         cmocka_unit_test_setup_teardown(pixel_order_sorts_by_depth_in_the_pixel, setup, teardown),
+        cmocka_unit_test_setup_teardown(quads_group_by_their_rows_segments, setup, teardown),
         cmocka_unit_test(blend_without_curves_is_the_reyes_image),
         cmocka_unit_test(curve_area_is_its_ribbon),
         cmocka_unit_test(hair_behind_an_opaque_surface_is_hidden),

@@ -203,13 +203,10 @@ static void pack_full(coil_grid *g)
     }
 }
 
-/* What the renderer packs of a ribbon diced packed: P and v. */
+/* What the renderer packs of a ribbon diced packed: P. */
 static void pack_ribbon(coil_grid *g)
 {
-    for (int j = 0; j <= g->nv; j++) {
-        g->P[j] = v3_scale(v3_add(g->P[2 * j], g->P[2 * j + 1]), 0.5f);
-        g->v[j] = g->v[2 * j];
-    }
+    for (int j = 0; j <= g->nv; j++) g->P[j] = v3_scale(v3_add(g->P[2 * j], g->P[2 * j + 1]), 0.5f);
 }
 
 static void check_bits(const void *a, const void *b, size_t size, int n, const char *what)
@@ -221,9 +218,8 @@ static void check_bits(const void *a, const void *b, size_t size, int n, const c
 }
 
 /* The ribbon dicer's grid, packed, against the full dice packed as before,
- * bit for bit: both P columns before packing (the projection's), every
- * shading input of the centre line, and v at both columns (the blend
- * hider reads it after shading). Linear and cubic curves, periodic or not,
+ * bit for bit: both P columns before packing (the projection's) and every
+ * shading input of the centre line (v too, which the blend hider reads). Linear and cubic curves, periodic or not,
  * with and without normals, constant or varying widths and colours. */
 static void ribbon_dice_equals_full_dice_packed(void **state)
 {
@@ -273,7 +269,7 @@ static void ribbon_dice_equals_full_dice_packed(void **state)
                             check_bits(packed.dPdv, full.dPdv, sizeof(coil_vec3), rowsn, "dPdv");
                             check_bits(packed.u, full.u, sizeof(float), rowsn, "u");
                             check_bits(packed.s, full.s, sizeof(float), rowsn, "s");
-                            check_bits(packed.v, full.v, sizeof(float), full.count, "v");
+                            check_bits(packed.v, full.v, sizeof(float), rowsn, "v");
                             check_bits(packed.t, full.t, sizeof(float), rowsn, "t");
                             check_bits(packed.du, full.du, sizeof(float), rowsn, "du");
                             check_bits(packed.dv, full.dv, sizeof(float), rowsn, "dv");

@@ -125,10 +125,11 @@ double coil_blend_pixel_coverage(const float *x, const float *y, int n, int px, 
 
 /* ---- drawing segments -------------------------------------------------- */
 
-/* The curve segment a grid row quad belongs to (by its middle). */
+/* The curve segment a grid row quad belongs to (by its middle). v is the
+ * centre line's, once a row (blend.h). */
 static int quad_segment(const coil_grid *g, int j, int segments)
 {
-    float v = 0.5f * (g->v[2 * j] + g->v[2 * j + 2]);
+    float v = 0.5f * (g->v[j] + g->v[j + 1]);
     int k = (int)floorf(v * (float)segments);
     return k < 0 ? 0 : k >= segments ? segments - 1 : k;
 }

@@ -63,7 +63,8 @@ void coil_blend_free(coil_blend_buffer *b);
 void coil_blend_begin(coil_blend_buffer *b, int x0, int y0, int w, int h);
 
 /* Adds the ribbon quads of a shaded curve grid (nu = 1; rx, ry, rz, Ci, Oi
- * set; v the curve parameter, `segments` the curve's segment count), one
+ * at both vertices of a row; v[j] row j's curve parameter, once a row, as
+ * the shaded centre line has it; `segments` the curve's segment count), one
  * fragment per curve segment per pixel. smooth: colour interpolated along
  * the ribbon, else each quad takes its first row's. Quads with a vertex
  * outside [near_clip, far_clip] are left out. Returns 0 when the bucket's

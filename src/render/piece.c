@@ -16,19 +16,16 @@ static void eye_vectors(coil_grid *g, int n, int perspective)
     for (int k = 0; k < n; k++) g->I[k] = perspective ? g->P[k] : v3(0.0f, 0.0f, g->P[k].z);
 }
 
-/* Packs a ribbon grid (coil_curve_dice_ribbon: the other shading inputs
- * are packed already) into one column of row midpoints, in place (row j
- * reads entries 2j, 2j+1 >= j), and sets I there: the midpoint of the
- * edges' I is the midpoint's (the same floats). The raster positions are
- * already computed and stay as they are. v is diced in both columns and
- * packed here, as before: coil_blend_add_grid reads it at 2j after
- * shading. */
+/* Packs a ribbon grid's P (coil_curve_dice_ribbon: the other shading
+ * inputs are packed already) into one column of row midpoints, in place
+ * (row j reads entries 2j, 2j+1 >= j), and sets I there: the midpoint of
+ * the edges' I is the midpoint's (the same floats). The raster positions
+ * are already computed and stay as they are. */
 static void centre_line(coil_grid *g, int perspective)
 {
     for (int j = 0; j <= g->nv; j++) {
         int a = 2 * j, b = 2 * j + 1;
         g->P[j] = v3_scale(v3_add(g->P[a], g->P[b]), 0.5f);
-        g->v[j] = g->v[a];
     }
     eye_vectors(g, g->nv + 1, perspective);
 }

@@ -630,22 +630,20 @@ static inline void block_store(const row_block *b, int m, int row, int k0, float
         }
 }
 
-/* coil_curve_dice_ribbon's rows j0 .. j0 + m - 1: P (and v) at both of a
- * row's vertices, the rest once, at the row's own index. */
+/* coil_curve_dice_ribbon's rows j0 .. j0 + m - 1: P at both of a row's
+ * vertices, the rest once, at the row's own index. */
 static inline void ribbon_store(const row_block *b, int m, int j0, float dv, float segs, coil_grid *g)
 {
-    float *u = g->u + j0, *s = g->s + j0, *t = g->t + j0, *gdu = g->du + j0, *gdv = g->dv + j0;
-    float *v = g->v + 2 * j0;
+    float *u = g->u + j0, *s = g->s + j0, *v = g->v + j0, *t = g->t + j0, *gdu = g->du + j0, *gdv = g->dv + j0;
     store_positions(b, m, 2, 1.0f, g->P + 2 * j0);
     store_row_values(b, m, 1, j0, segs, g);
     for (int r = 0; r < m; r++) {
         /* the centre line's u; du = 1 / nu */
         u[r] = s[r] = 0.5f;
-        t[r] = b->v[r];
+        v[r] = t[r] = b->v[r];
         gdu[r] = 1.0f;
         gdv[r] = dv;
     }
-    for (int r = 0; r < m; r++) v[2 * r] = v[2 * r + 1] = b->v[r];
 }
 
 /* Rows in blocks; ribbon: coil_curve_dice_ribbon's layout (nu = 1). */

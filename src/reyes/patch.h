@@ -74,11 +74,11 @@ void coil_curve_positions(const coil_patch *p, int nu, int nv, coil_vec3 *P);
 void coil_curve_centre_positions(const coil_patch *p, int nv, coil_vec3 *P);
 void coil_curve_dice(const coil_patch *p, int nu, int nv, coil_grid *g);
 /* A hair ribbon (one micropolygon across) diced for shading its centre
- * line once a row (render/piece.c): P (the projection needs the edges) and
- * v (the blend hider reads it so) at both vertices of row j, 2j and 2j + 1,
- * as coil_patch_dice has them; N, Ng, dPdu, dPdv, t, du, dv, Cs and Os
- * once, at index j (0..nv), the same floats as the row's vertices have;
- * u = s = 0.5 there; not I. The caller packs P, v and I after projecting. */
+ * line once a row (render/piece.c): P (the projection needs the edges) at
+ * both vertices of row j, 2j and 2j + 1, as coil_patch_dice has them; N,
+ * Ng, dPdu, dPdv, v, t, du, dv, Cs and Os once, at index j (0..nv), the
+ * same floats as the row's vertices have; u = s = 0.5 there; not I. The
+ * caller packs P and I after projecting. */
 void coil_curve_dice_ribbon(const coil_patch *p, int nv, coil_grid *g);
 
 void coil_quadric_bound(const coil_patch *p, coil_vec3 *lo, coil_vec3 *hi);
