@@ -35,7 +35,7 @@ static inline double coil_pixel_floor(double y)
 {
     if (!(y > -4503599627370496.0 && y < 4503599627370496.0)) return y;
     double t = (double)(int64_t)y;
-    return t > y ? t - 1.0 : t;
+    return t - (t > y ? 1.0 : 0.0); /* selects, not a branch: dithered values make it unpredictable */
 }
 
 /* coil_pixel_quantize_keyed's body, for the writers' per-sample loops
@@ -48,8 +48,10 @@ static inline unsigned coil_pixel_quantize_inline(const coil_pixel_values *v, fl
         q += (double)v->dither * (2.0 * (double)u - 1.0);
     }
     q = coil_pixel_floor(q + 0.5);
-    if (q < (double)v->qmin) q = v->qmin;
-    if (q > (double)v->qmax) q = v->qmax;
+    /* as selects (min and max): dithered black and white fall either side
+     * of the limits at random, which mispredicted branches paid for */
+    q = q < (double)v->qmin ? (double)v->qmin : q;
+    q = q > (double)v->qmax ? (double)v->qmax : q;
     return q > 0.0 ? (unsigned)q : 0u;
 }
 
