@@ -7,6 +7,7 @@ coil_sources += files(
   'util/embree.c',
   'util/mem.c',
   'util/name_map.c',
+  'util/parallel.c',
   'util/vecmath.c',
 )
 foreach stage : ['scene', 'state', 'rib', 'geometry', 'hair', 'reyes', 'texture', 'shade', 'shadow', 'hide', 'raytrace', 'filter', 'image', 'render']

@@ -1,5 +1,5 @@
 /* Hair generation on several threads gives the curves one thread gives, bit
- * for bit (src/hair/parallel.h). */
+ * for bit (src/util/parallel.h). */
 #include "test_common.h"
 
 #include <string.h>
@@ -7,7 +7,7 @@
 #include "hair/duplicate.h"
 #include "hair/head_sdf.h"
 #include "hair/interpolate.h"
-#include "hair/parallel.h"
+#include "util/parallel.h"
 #include "hair/polyline.h"
 #include "hair/style.h"
 #include "hair_meshes.h"
@@ -71,10 +71,10 @@ static void ranges_cover_every_item_once(void **state)
     int threads[4] = {1, 2, 3, 7};
     for (int t = 0; t < 4; t++) {
         memset(visits, 0, sizeof visits);
-        assert_int_equal(coil_hair_parallel(1000, threads[t], 10, count_visits, visits), 1);
+        assert_int_equal(coil_parallel(1000, threads[t], 10, count_visits, visits), 1);
         for (int i = 0; i < 1000; i++) assert_int_equal(visits[i], 1);
     }
-    assert_int_equal(coil_hair_parallel(0, 4, 1, count_visits, visits), 1);
+    assert_int_equal(coil_parallel(0, 4, 1, count_visits, visits), 1);
 }
 
 static int fail_second_half(void *user, int begin, int end)
@@ -87,8 +87,8 @@ static int fail_second_half(void *user, int begin, int end)
 static void a_failed_range_fails_the_whole(void **state)
 {
     (void)state;
-    assert_int_equal(coil_hair_parallel(100, 2, 1, fail_second_half, NULL), 0);
-    assert_int_equal(coil_hair_parallel(100, 1, 1, fail_second_half, NULL), 1); /* one range from 0 */
+    assert_int_equal(coil_parallel(100, 2, 1, fail_second_half, NULL), 0);
+    assert_int_equal(coil_parallel(100, 1, 1, fail_second_half, NULL), 1); /* one range from 0 */
 }
 
 /* Styling with collision, duplicates, interpolation and polylines, on 1 and

@@ -16,6 +16,7 @@
  * about y = 0.035, neck cut at y = -0.6. */
 #include "geometry/mesh_data.h"
 
+#include "core/context.h"
 #include "core/error.h"
 
 #include <math.h>
@@ -24,6 +25,7 @@
 #include <string.h>
 
 #include "util/mem.h"
+#include "util/parallel.h"
 #include "util/vecmath.h"
 
 #define PI_D 3.14159265358979323846
@@ -37,6 +39,13 @@ static double dv_len(dvec a) { return sqrt(dv_dot(a, a)); }
 
 static double clampd(double x, double lo, double hi) { return x < lo ? lo : x > hi ? hi : x; }
 
+/* fmin and fmax for the head's finite values, inline: base_field runs
+ * about half a million times for a head, and libm's calls kept it from
+ * being compiled as one piece of arithmetic. The same results (minsd and
+ * maxsd, which libm's amount to without a NaN). */
+static double mind(double a, double b) { return a < b ? a : b; }
+static double maxd(double a, double b) { return a > b ? a : b; }
+
 static double smoothstep(double e0, double e1, double x)
 {
     double t = clampd((x - e0) / (e1 - e0), 0.0, 1.0);
@@ -47,8 +56,8 @@ static double smoothstep(double e0, double e1, double x)
  * when |a - b| >= k, twice differentiable everywhere. */
 static double smooth_min(double a, double b, double k)
 {
-    double h = fmax(k - fabs(a - b), 0.0) / k;
-    return fmin(a, b) - h * h * h * k / 6.0;
+    double h = maxd(k - fabs(a - b), 0.0) / k;
+    return mind(a, b) - h * h * h * k / 6.0;
 }
 
 static double smooth_max(double a, double b, double k) { return -smooth_min(-a, -b, k); }
@@ -61,7 +70,7 @@ static double ellipsoid(dvec p, dvec centre, dvec radii)
     dvec a = dv(q.x / radii.x, q.y / radii.y, q.z / radii.z);
     dvec b = dv(a.x / radii.x, a.y / radii.y, a.z / radii.z);
     double k0 = dv_len(a), k1 = dv_len(b);
-    if (k1 == 0.0) return -fmin(radii.x, fmin(radii.y, radii.z));
+    if (k1 == 0.0) return -mind(radii.x, mind(radii.y, radii.z));
     return k0 * (k0 - 1.0) / k1;
 }
 
@@ -161,7 +170,7 @@ static dvec base_point(dvec dir)
             break;
         }
         inside = t;
-        t += fmin(fmax(-0.5 * f, 0.002), 0.05);
+        t += mind(maxd(-0.5 * f, 0.002), 0.05);
     }
     for (int i = 0; i < 24; i++) {
         double mid = 0.5 * (inside + outside);
@@ -252,24 +261,45 @@ static dvec head_point(double theta, double phi)
 /* Relative density of rings by height: finer across the face. */
 static double ring_density(double y) { return 1.0 + 0.8 * exp(-((y - 0.38) / 0.22) * ((y - 0.38) / 0.22)); }
 
-/* Latitudes theta[0..nlat] (0 = crown, pi = bottom of the neck) with equal
- * steps of density-weighted arc length averaged over several meridians. */
-static int choose_latitudes(int nlat, double *theta)
+/* Finding a lattice point (head_point) is most of the head's cost, and the
+ * points are independent: meridians and lattice rows are shared out over
+ * the context's threads (util/parallel.h), each written where the serial
+ * loop wrote it, so the head is the same for any thread count. */
+enum { MERIDIANS = 8, SAMPLES = 256 };
+
+/* Meridian m's running density-weighted arc length at each sample. */
+static int meridian_lengths(void *user, int begin, int end)
 {
-    enum { MERIDIANS = 8, SAMPLES = 256 };
-    double *length = coil_calloc(SAMPLES + 1, sizeof *length);
-    if (!length) return 0;
-    for (int m = 0; m < MERIDIANS; m++) {
-        double phi = 2.0 * PI_D * (m + 0.5) / MERIDIANS;
+    double *sums = user;
+    for (int m = begin; m < end; m++) {
+        double phi = 2.0 * PI_D * (m + 0.5) / MERIDIANS, sum = 0.0;
         dvec prev = head_point(0.0, phi);
-        double sum = 0.0;
         for (int i = 1; i <= SAMPLES; i++) {
             dvec p = head_point(PI_D * i / SAMPLES, phi);
             sum += dv_len(dv_sub(p, prev)) * ring_density(0.5 * (p.y + prev.y));
-            length[i] += sum / MERIDIANS;
+            sums[m * (SAMPLES + 1) + i] = sum;
             prev = p;
         }
     }
+    return 1;
+}
+
+/* Latitudes theta[0..nlat] (0 = crown, pi = bottom of the neck) with equal
+ * steps of density-weighted arc length averaged over several meridians. */
+static int choose_latitudes(int nlat, int threads, double *theta)
+{
+    double *length = coil_calloc(SAMPLES + 1, sizeof *length);
+    double *sums = coil_alloc(MERIDIANS * (SAMPLES + 1), sizeof *sums);
+    if (!length || !sums) {
+        free(length);
+        free(sums);
+        return 0;
+    }
+    coil_parallel(MERIDIANS, threads, 1, meridian_lengths, sums);
+    /* the meridians' means added in the serial loop's order */
+    for (int m = 0; m < MERIDIANS; m++)
+        for (int i = 1; i <= SAMPLES; i++) length[i] += sums[m * (SAMPLES + 1) + i] / MERIDIANS;
+    free(sums);
     theta[0] = 0.0;
     theta[nlat] = PI_D;
     int i = 1;
@@ -331,6 +361,31 @@ static int welded_vertex(const lattice *L, int v)
     return 1 + (v - 1) / row * L->nlon + (v - 1) % row % L->nlon;
 }
 
+/* The lattice's rows [begin, end) of points (P and st). */
+typedef struct lattice_job {
+    const lattice *L;
+    const double *theta;
+    coil_mesh_data *m;
+} lattice_job;
+
+static int lattice_rows(void *user, int begin, int end)
+{
+    const lattice_job *jb = user;
+    const int nlat = jb->L->nlat, nlon = jb->L->nlon;
+    for (int k = begin; k < end; k++) {
+        int count = (k == 0 || k == nlat) ? 1 : nlon + 1;
+        for (int j = 0; j < count; j++) {
+            int v = lattice_vertex(jb->L, k, j);
+            double phi = column_longitude((double)(j % nlon) / nlon);
+            dvec p = head_point(jb->theta[k], phi);
+            jb->m->P[v] = v3((float)p.x, (float)p.y, (float)p.z);
+            jb->m->st[2 * (size_t)v] = count == 1 ? 0.5f : j == nlon ? 1.0f : (float)(phi / (2.0 * PI_D));
+            jb->m->st[2 * (size_t)v + 1] = (float)(jb->theta[k] / PI_D);
+        }
+    }
+    return 1;
+}
+
 static void emit_triangle(coil_mesh_data *m, int t, int a, int b, int c)
 {
     m->tris[3 * t] = a;
@@ -381,24 +436,15 @@ coil_status coil_head_build(coil_context *ctx, int detail, coil_mesh_data *out)
     if (!theta || !m.P || !m.N || !m.st || !m.tris || !m.tri_group || !m.tri_material ||
         !m.group_names || !m.material_names || !m.group_names[0] || !m.group_names[1] ||
         !m.material_names[0] || !m.material_names[1] || !welded.P || !welded.tris ||
-        !choose_latitudes(nlat, theta)) {
+        !choose_latitudes(nlat, ctx->threads, theta)) {
         free(theta);
         coil_mesh_data_free(&m);
         coil_mesh_data_free(&welded);
         return coil_fail_nomem(ctx, "building the head");
     }
 
-    for (int k = 0; k <= nlat; k++) {
-        int count = (k == 0 || k == nlat) ? 1 : row;
-        for (int j = 0; j < count; j++) {
-            int v = lattice_vertex(&L, k, j);
-            double phi = column_longitude((double)(j % nlon) / nlon);
-            dvec p = head_point(theta[k], phi);
-            m.P[v] = v3((float)p.x, (float)p.y, (float)p.z);
-            m.st[2 * (size_t)v] = count == 1 ? 0.5f : j == nlon ? 1.0f : (float)(phi / (2.0 * PI_D));
-            m.st[2 * (size_t)v + 1] = (float)(theta[k] / PI_D);
-        }
-    }
+    lattice_job jb = {&L, theta, &m};
+    coil_parallel(nlat + 1, ctx->threads, 4, lattice_rows, &jb);
 
     int t = 0;
     for (int k = 0; k < nlat; k++)

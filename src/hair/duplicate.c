@@ -5,7 +5,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include "hair/parallel.h"
+#include "util/parallel.h"
 #include "util/mem.h"
 #include "util/random.h"
 #include "util/vecmath.h"
@@ -98,6 +98,6 @@ coil_status coil_hair_duplicate(const coil_hair_curves *controls, const coil_sca
     if (st != COIL_OK) return st;
 
     duplicate_job jb = {controls, scalp, params, out, (int)per};
-    coil_hair_parallel(controls->ncurves, params->threads, 8, duplicate_some, &jb);
+    coil_parallel(controls->ncurves, params->threads, 8, duplicate_some, &jb);
     return COIL_OK;
 }

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "hair/duplicate.h"
-#include "hair/parallel.h"
+#include "util/parallel.h"
 #include "util/random.h"
 #include "hair/polyline.h"
 #include "util/mem.h"
@@ -262,7 +262,7 @@ coil_status coil_hair_interpolate(const coil_hair_curves *controls, const coil_s
     }
     interpolate_job jb = {controls, scalp, params, out, offsets, lengths, cumulative, area, m,
                           (int)kept, kept_points};
-    if (!coil_hair_parallel(params->count, params->threads, 64, interpolate_some, &jb)) {
+    if (!coil_parallel(params->count, params->threads, 64, interpolate_some, &jb)) {
         coil_hair_curves_free(out);
         st = COIL_ERROR_NOMEM;
         snprintf(err, errlen, "out of memory interpolating hair");

@@ -16,7 +16,6 @@ coil_sources += files(
   'parting.c',
   'interpolate.c',
   'layers.c',
-  'parallel.c',
   'polyline.c',
   'scalp.c',
   'strands.c',

@@ -5,7 +5,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include "hair/parallel.h"
+#include "util/parallel.h"
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -227,7 +227,7 @@ coil_status coil_hair_polyline(const coil_hair_curves *in, const coil_polyline_p
     size_t line_cap = (size_t)(maxn - 1) * (size_t)cap + 1;
     double per_thread = (double)maxn * (double)sizeof(coil_vec3) +
                         (double)line_cap * (double)(sizeof(coil_vec3) + sizeof(int)) + (double)maxn;
-    double scratch_d = (double)nspans * (double)sizeof(int) + per_thread * coil_hair_thread_count(params->threads);
+    double scratch_d = (double)nspans * (double)sizeof(int) + per_thread * coil_parallel_thread_count(params->threads);
     size_t scratch = scratch_d < (double)SIZE_MAX / 2 ? (size_t)scratch_d : SIZE_MAX / 2;
     if (scratch > memory_limit) {
         snprintf(err, errlen, "polylines need %zu bytes of scratch, over the memory limit of %zu", scratch, memory_limit);
@@ -245,7 +245,7 @@ coil_status coil_hair_polyline(const coil_hair_curves *in, const coil_polyline_p
     polyline_job jb = {in, params, adaptive, cap, maxn, line_cap, m, span0, NULL};
 
     /* Pass 1: segment counts and the output size, checked before allocating. */
-    if (!coil_hair_parallel(in->ncurves, params->threads, 32, count_some, &jb)) {
+    if (!coil_parallel(in->ncurves, params->threads, 32, count_some, &jb)) {
         st = COIL_ERROR_NOMEM;
         snprintf(err, errlen, "out of memory making polylines");
         goto done;
@@ -269,7 +269,7 @@ coil_status coil_hair_polyline(const coil_hair_curves *in, const coil_polyline_p
         first += 1;
     }
     jb.out = out;
-    if (!coil_hair_parallel(in->ncurves, params->threads, 32, build_some, &jb)) {
+    if (!coil_parallel(in->ncurves, params->threads, 32, build_some, &jb)) {
         coil_hair_curves_free(out);
         st = COIL_ERROR_NOMEM;
         snprintf(err, errlen, "out of memory making polylines");

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "hair/parallel.h"
+#include "util/parallel.h"
 #include "util/random.h"
 #include "hair/polyline.h"
 #include "util/mem.h"
@@ -442,7 +442,7 @@ void coil_style_push_outside(coil_hair_curves *c, const coil_head_sdf *head, flo
     if (!head || head->ntris <= 0) return;
     if (!(offset >= 0.0f)) offset = 0.0f;
     style_range r = {c, NULL, head, offset, 0};
-    coil_hair_parallel(c->ncurves, head->threads, 16, push_some, &r);
+    coil_parallel(c->ncurves, head->threads, 16, push_some, &r);
 }
 
 static int bend_or_jitter_some(void *user, int begin, int end)
@@ -489,7 +489,7 @@ coil_status coil_style_apply(coil_hair_curves *curves, const coil_style_op *ops,
         case COIL_STYLE_COMB:
         case COIL_STYLE_JITTER: {
             style_range r = {&work, &ops[k], head, offset, maxn};
-            if (!coil_hair_parallel(work.ncurves, head ? head->threads : 0, 64, bend_or_jitter_some, &r)) {
+            if (!coil_parallel(work.ncurves, head ? head->threads : 0, 64, bend_or_jitter_some, &r)) {
                 snprintf(err, errlen, "out of memory styling hair");
                 st = COIL_ERROR_NOMEM;
             }

@@ -5,7 +5,7 @@
 #include <string.h>
 #include "coil/shader.h"
 #include "hair/layers.h"
-#include "hair/parallel.h"
+#include "util/parallel.h"
 #include "image/image.h"
 #include "util/mem.h"
 
@@ -51,7 +51,7 @@ static coil_status each_layer(const coil_curly_params *p, int nlayers, size_t me
     coil_status st = coil_curly_params_check(p, err, errlen);
     if (st != COIL_OK) return st;
     size_t npix = (size_t)p->resolution * (size_t)p->resolution;
-    int batch = coil_hair_thread_count(threads);
+    int batch = coil_parallel_thread_count(threads);
     if (batch > nlayers) batch = nlayers;
     if (batch > 64) batch = 64;
     size_t bytes = coil_curly_maps_bytes(p, nlayers);
@@ -83,7 +83,7 @@ static coil_status each_layer(const coil_curly_params *p, int nlayers, size_t me
     for (int first = 1; first <= nlayers && st == COIL_OK; first += batch) {
         int count = nlayers - first + 1 < batch ? nlayers - first + 1 : batch;
         slice_job job = {&tile, first, nlayers, opacity, tangent};
-        (void)coil_hair_parallel(count, batch, 1, slice_some, &job); /* slices cannot fail */
+        (void)coil_parallel(count, batch, 1, slice_some, &job); /* slices cannot fail */
         for (int i = 0; i < count && st == COIL_OK; i++) st = fn(user, first + i, p->resolution, opacity[i], tangent[i], err, errlen);
     }
     for (int i = 0; i < batch; i++) {

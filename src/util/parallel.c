@@ -1,24 +1,24 @@
-#include "hair/parallel.h"
+#include "util/parallel.h"
 
 #include <pthread.h>
 #include <stdatomic.h>
 #include <unistd.h>
 
 /* More would only queue on the cores. */
-#define MAX_HAIR_THREADS 64
+#define MAX_THREADS 64
 /* Ranges per thread: curves differ in cost (those near the head collide
  * more), so threads take small ranges in turn rather than one half each. */
 #define RANGES_PER_THREAD 16
 
-int coil_hair_thread_count(int threads)
+int coil_parallel_thread_count(int threads)
 {
-    if (threads > 0) return threads > MAX_HAIR_THREADS ? MAX_HAIR_THREADS : threads;
+    if (threads > 0) return threads > MAX_THREADS ? MAX_THREADS : threads;
     long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1 : n > MAX_HAIR_THREADS ? MAX_HAIR_THREADS : (int)n;
+    return n < 1 ? 1 : n > MAX_THREADS ? MAX_THREADS : (int)n;
 }
 
 typedef struct range_queue {
-    coil_hair_range_fn fn;
+    coil_range_fn fn;
     void *user;
     int n, step;
     atomic_int next;            /* first item not yet taken */
@@ -37,10 +37,10 @@ static void *take_ranges(void *arg)
     return NULL;
 }
 
-int coil_hair_parallel(int n, int threads, int min_items, coil_hair_range_fn fn, void *user)
+int coil_parallel(int n, int threads, int min_items, coil_range_fn fn, void *user)
 {
     if (n <= 0) return 1;
-    int t = coil_hair_thread_count(threads);
+    int t = coil_parallel_thread_count(threads);
     if (min_items < 1) min_items = 1;
     if (t > n / min_items) t = n / min_items;
     if (t <= 1) return fn(user, 0, n);
@@ -52,7 +52,7 @@ int coil_hair_parallel(int n, int threads, int min_items, coil_hair_range_fn fn,
     if (q.step < min_items) q.step = min_items;
     atomic_init(&q.next, 0);
     atomic_init(&q.failed, 0);
-    pthread_t ids[MAX_HAIR_THREADS];
+    pthread_t ids[MAX_THREADS];
     int started = 0;
     while (started < t - 1 && pthread_create(&ids[started], NULL, take_ranges, &q) == 0) started++;
     take_ranges(&q); /* the calling thread works too, and alone if no thread started */
