@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "hide/hider.h"
+#include "hide/occlusion.h"
 #include "hide/hider_internal.h"
 #include "util/vecmath.h"
 
@@ -240,6 +241,51 @@ static void overflowing_spans_are_passed_over(void **state)
     coil_grid_free(&g);
 }
 
+/* The occlusion test with the wide sampler's per-pixel bound (occlusion.c)
+ * answers as a scan of every sample's zcull does: random boxes and depths
+ * over a buffer of random opaque and transparent grids. */
+static void occlusion_with_the_pixel_bound_is_exact(void **state)
+{
+    (void)state;
+    if (!wide_or_skip()) skip();
+    coil_sample_buffer buf;
+    assert_int_equal(coil_samples_init(&buf, 4, 4, 36, 30, 11, 1e-3f, 1e6f), 1);
+    buf.wide = 1;
+    assert_non_null(buf.zpixel);
+    coil_samples_begin(&buf, 3, 5, 36, 30);
+    coil_grid g;
+    assert_int_equal(coil_grid_init(&g, 2048), 1);
+    rng r = {4242};
+    for (int n = 0; n < 40; n++) {
+        random_grid(&g, &r, 1 + (n * 7) % 20, 1 + n % 5, BLOBS, n % 3 == 0 ? -1.0f : 1.0f);
+        coil_samples_add_grid(&buf, &g, n & 1, 0);
+    }
+    int occluded = 0, visible = 0;
+    for (int t = 0; t < 4000; t++) {
+        float x0 = 45.0f * uniform(&r), y0 = 40.0f * uniform(&r);
+        float x1 = x0 + 6.0f * uniform(&r), y1 = y0 + 6.0f * uniform(&r), zmin = 1.0f + 12.0f * uniform(&r);
+        int want = 1, any = 0;
+        for (int s = 0; s < buf.nsamples; s++) {
+            int px = buf.px0 + s / buf.spp % buf.pw, py = buf.py0 + s / buf.spp / buf.pw;
+            /* the pixels occlusion.c visits: the box padded by 1/64 */
+            if ((float)px < floorf(x0 - 1.0f / 64.0f) || (float)px > floorf(x1 + 1.0f / 64.0f) ||
+                (float)py < floorf(y0 - 1.0f / 64.0f) || (float)py > floorf(y1 + 1.0f / 64.0f))
+                continue;
+            any = 1;
+            if (zmin < buf.zcull[s]) want = 0;
+        }
+        if (!any) continue;
+        int got = coil_samples_occluded(&buf, x0, y0, x1, y1, zmin);
+        if (got != want) fail_msg("box (%g, %g)-(%g, %g) at %g: %d, the samples say %d", (double)x0, (double)y0,
+                                  (double)x1, (double)y1, (double)zmin, got, want);
+        occluded += got;
+        visible += !got;
+    }
+    assert_true(occluded > 100 && visible > 100); /* both answers exercised */
+    coil_grid_free(&g);
+    coil_samples_free(&buf);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -248,6 +294,7 @@ int main(void)
         cmocka_unit_test(depth_maps),
         cmocka_unit_test(stratum_aligned_quads_leave_no_holes),
         cmocka_unit_test(overflowing_spans_are_passed_over),
+        cmocka_unit_test(occlusion_with_the_pixel_bound_is_exact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
