@@ -44,9 +44,15 @@ test-farm: all
 
 # GCC's -fsanitize=undefined leaves out float-to-int overflow; coil converts
 # many floats (raster and texel coordinates), so it is asked for too.
+# Sanitizer builds link every library at start-up (b_asneeded=false), Embree
+# included, which coil otherwise opens when first needed (util/dynlib.h):
+# a library opened later keeps its thread-local storage where the
+# sanitizers' __tls_get_addr interceptor (GCC 12, LLVM 14) can misread it,
+# and LeakSanitizer then crashed at exit, now and then, in processes that
+# had traced rays. The dlopen finds the copy already loaded.
 $(ASAN_BUILD)/build.ninja:
 	@tools/deps.sh --check >/dev/null 2>&1 || tools/deps.sh
-	$(MESON) setup $(ASAN_BUILD) --buildtype=debug -Db_sanitize=address,undefined -Db_lundef=false \
+	$(MESON) setup $(ASAN_BUILD) --buildtype=debug -Db_sanitize=address,undefined -Db_lundef=false -Db_asneeded=false \
 	  -Dc_args=-fsanitize=float-cast-overflow -Dc_link_args=-fsanitize=float-cast-overflow
 
 test-asan: $(ASAN_BUILD)/build.ninja
@@ -63,7 +69,7 @@ test-valgrind: all
 $(FUZZ_BUILD)/build.ninja:
 	@tools/deps.sh --check >/dev/null 2>&1 || tools/deps.sh
 	CC=clang CXX=clang++ $(MESON) setup $(FUZZ_BUILD) --buildtype=debugoptimized -Dfuzz=true -Dtests=false \
-	  -Db_sanitize=address,undefined -Db_lundef=false
+	  -Db_sanitize=address,undefined -Db_lundef=false -Db_asneeded=false
 
 fuzz: $(FUZZ_BUILD)/build.ninja
 	$(NINJA) -C $(FUZZ_BUILD)

@@ -219,8 +219,9 @@ static void check_bits(const void *a, const void *b, size_t size, int n, const c
 
 /* The ribbon dicer's grid, packed, against the full dice packed as before,
  * bit for bit: both P columns before packing (the projection's) and every
- * shading input of the centre line (v too, which the blend hider reads). Linear and cubic curves, periodic or not,
- * with and without normals, constant or varying widths and colours. */
+ * shading input of the centre line (v too, which the blend hider reads).
+ * Linear and cubic curves, periodic or not, with and without normals,
+ * constant or varying widths and colours. */
 static void ribbon_dice_equals_full_dice_packed(void **state)
 {
     (void)state;

@@ -79,14 +79,10 @@ typedef struct job {
      * work at once are a span apart, not neighbours that would both shade
      * the grids they share. column_order[i]: the i-th column of a row
      * handed out; column_rank[c]: column c's place among them. A bucket's
-     * place in the whole order (bucket_place) numbers it for the grid cache. */
+     * place in the whole order, row * bx + column_rank[column], numbers it
+     * for the grid cache. */
     int *column_order, *column_rank;
 } job;
-
-static inline int bucket_place(const job *j, int column, int row)
-{
-    return row * j->buckets.bx + j->column_rank[column];
-}
 
 typedef struct worker {
     job *job;

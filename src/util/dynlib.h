@@ -1,8 +1,9 @@
 /* Shared libraries opened when first needed rather than when coil is
  * loaded. Embree (with TBB) and libtiff (with the codecs it links) cost a
  * coil process about 9 ms of start-up in all, more than a small render
- * takes, and most renders use neither; each user opens its library for
- * itself (dlopen counts references), so there is no global state. */
+ * takes, and a render without rays, TIFF or hair on a head uses neither;
+ * each user opens its library for itself (dlopen counts references), so
+ * there is no global state. */
 #ifndef COIL_UTIL_DYNLIB_H
 #define COIL_UTIL_DYNLIB_H
 

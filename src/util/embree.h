@@ -1,7 +1,8 @@
-/* The Embree 3 functions coil calls, opened when a scene is first traced
+/* The Embree 3 functions coil calls, opened when first needed
  * (util/dynlib.h) rather than linked: Embree and TBB cost every coil
- * process about 5 ms of start-up, and most renders trace no rays. Each
- * user (a ray-traced scene, the hair's head model) opens its own table. */
+ * process about 5 ms of start-up, and only ray tracing and the styling of
+ * hair on a head use them. Each user (a ray-traced scene, the head's query
+ * scene) opens its own table. Sanitizer builds link it as well (Makefile). */
 #ifndef COIL_UTIL_EMBREE_H
 #define COIL_UTIL_EMBREE_H
 
