@@ -197,6 +197,8 @@ int main(int argc, char **argv)
         else if (strcmp(argv[i], "--reference") == 0 && i + 1 < argc) r.reference = argv[++i];
         else if (strcmp(argv[i], "--write-frame") == 0 && i + 1 < argc) return bench_write_frame(argv[++i]);
         else if (strcmp(argv[i], "--compare") == 0 && i + 2 < argc) return compare_images(argv[i + 1], argv[i + 2]);
+        else if (strcmp(argv[i], "--peak-exec") == 0 && i + 1 < argc) return bench_peak_exec(argv + i + 1);
+        else if (strcmp(argv[i], "--peak-work") == 0) return bench_peak_work(argc - i - 1, argv + i + 1);
         else {
             fprintf(stderr, "usage: coil-bench [--full] [--figs 6.3,6.40,perf,...] [--out DIR] [--smoke] [--reference BIN]\n"
                             "       coil-bench --write-frame FILE.rib | --compare A.png B.png\n"

@@ -3,8 +3,10 @@
  * workload, the frame-filling workload and its scaling; and, when named in
  * BENCH_FIGS, texture lookups and hair building. Text sections of the
  * report. */
-#define _POSIX_C_SOURCE 200809L
+#define _DEFAULT_SOURCE /* wait4: a child's own peak memory */
 #include "bench_perf.h"
+
+#include <fcntl.h>
 
 #include <math.h>
 #include <stdio.h>
@@ -91,10 +93,19 @@ static void bench_rates(bench_run *r)
     coil_context_free(ctx);
 }
 
-/* Peak resident memory of a child process that runs work(arg); the child
- * reports its own getrusage through a pipe. */
-static long child_peak_kib(void (*work)(const void *), const void *arg)
+/* The peak resident memory (KiB) of the program and arguments `args`
+ * (NULL-terminated; "/proc/self/exe" is coil-bench) run as a fresh
+ * process, or -1. A child forked from the bench would count from the
+ * bench's own size, which grows as sections run (Linux carries a forked
+ * copy's high-water mark over exec too), so the program runs two steps
+ * away: a fresh coil-bench (--peak-exec, a few MiB) starts it and reports
+ * its ru_maxrss. */
+long bench_fresh_peak_kib(char *const args[])
 {
+    char *argv[16] = {"coil-bench", "--peak-exec"};
+    int n = 2;
+    for (int i = 0; args[i] && n < 15; i++) argv[n++] = args[i];
+    argv[n] = NULL;
     int fds[2];
     if (pipe(fds) != 0) return -1;
     fflush(stdout);
@@ -102,22 +113,41 @@ static long child_peak_kib(void (*work)(const void *), const void *arg)
     if (pid < 0) return -1;
     if (pid == 0) {
         close(fds[0]);
-        work(arg);
-        struct rusage ru;
-        getrusage(RUSAGE_SELF, &ru);
-        long kib = ru.ru_maxrss;
-        ssize_t w = write(fds[1], &kib, sizeof kib);
-        _exit(w == (ssize_t)sizeof kib ? 0 : 1);
+        dup2(fds[1], STDOUT_FILENO);
+        execv("/proc/self/exe", argv);
+        _exit(127);
     }
     close(fds[1]);
-    long kib = -1;
-    if (read(fds[0], &kib, sizeof kib) != (ssize_t)sizeof kib) kib = -1;
+    char text[64] = "";
+    ssize_t got = read(fds[0], text, sizeof text - 1);
     close(fds[0]);
     int status;
-    if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-    return kib;
+    if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || got <= 0) return -1;
+    text[got] = '\0';
+    return strtol(text, NULL, 10);
 }
 
+/* coil-bench --peak-exec PROGRAM ARGS...: runs PROGRAM (its output
+ * thrown away) and prints its peak resident memory in KiB. */
+int bench_peak_exec(char **argv)
+{
+    pid_t pid = fork();
+    if (pid < 0) return 1;
+    if (pid == 0) {
+        int null = open("/dev/null", O_WRONLY);
+        if (null >= 0) {
+            dup2(null, STDOUT_FILENO);
+            dup2(null, STDERR_FILENO);
+        }
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    int status;
+    struct rusage ru;
+    if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return 1;
+    printf("%ld\n", ru.ru_maxrss);
+    return 0;
+}
 /* The reference head at res x res on 2 threads. */
 static void head_at(const void *arg)
 {
@@ -127,11 +157,20 @@ static void head_at(const void *arg)
     render_once(ctx, scene, 2);
 }
 
+/* The peak memory (KiB) of head_at(res) in a fresh process. */
+static long head_peak_kib(int res)
+{
+    char size[16];
+    snprintf(size, sizeof size, "%d", res);
+    char *args[] = {"/proc/self/exe", "--peak-work", "head", size, NULL};
+    return bench_fresh_peak_kib(args);
+}
+
 static void bench_memory(bench_run *r)
 {
     (void)r;
     int sizes[2] = {1024, 4096};
-    long small = child_peak_kib(head_at, &sizes[0]), large = child_peak_kib(head_at, &sizes[1]);
+    long small = head_peak_kib(sizes[0]), large = head_peak_kib(sizes[1]);
     bench_note(r, "memory  : head peak RSS 1024x1024 %.1f MiB, 4096x4096 %.1f MiB: ratio %.2f (target < 2)\n",
            (double)small / 1024.0, (double)large / 1024.0, (double)large / (double)small);
 }
@@ -307,6 +346,37 @@ static void frame_on_two_threads(const void *arg)
     frame_seconds(arg, 2, NULL, NULL);
 }
 
+/* The peak memory (KiB) of frame_on_two_threads(h) in a fresh process
+ * (the frame-filling workload at h's image size). */
+static long frame_peak_kib(const hair_scene *h)
+{
+    char xres[16], yres[16];
+    snprintf(xres, sizeof xres, "%d", h->xres);
+    snprintf(yres, sizeof yres, "%d", h->yres);
+    char *args[] = {"/proc/self/exe", "--peak-work", "frame", xres, yres, NULL};
+    return bench_fresh_peak_kib(args);
+}
+
+/* coil-bench --peak-work head RES | frame XRES YRES: the work whose peak
+ * memory the perf section reports, alone in this process. */
+int bench_peak_work(int argc, char **argv)
+{
+    if (argc == 2 && strcmp(argv[0], "head") == 0) {
+        int res = atoi(argv[1]);
+        head_at(&res);
+        return 0;
+    }
+    if (argc == 3 && strcmp(argv[0], "frame") == 0) {
+        hair_scene h = frame_filling;
+        h.xres = atoi(argv[1]);
+        h.yres = atoi(argv[2]);
+        frame_on_two_threads(&h);
+        return 0;
+    }
+    fprintf(stderr, "coil-bench: --peak-work head RES | frame XRES YRES\n");
+    return 2;
+}
+
 /* The scaling table: time against strands and against image size. The
  * biggest points (to 115,200 strands and 3840x2160) run with BENCH=full. */
 static void frame_scaling(bench_run *r, int runs)
@@ -343,8 +413,8 @@ static void frame_scaling(bench_run *r, int runs)
     hair_scene big = frame_filling;
     big.xres = sizes[nsizes - 1][0];
     big.yres = sizes[nsizes - 1][1];
-    long small_kib = child_peak_kib(frame_on_two_threads, &frame_filling);
-    long big_kib = child_peak_kib(frame_on_two_threads, &big);
+    long small_kib = frame_peak_kib(&frame_filling);
+    long big_kib = frame_peak_kib(&big);
     bench_note(r, "          peak RSS (2 threads): 640x480 %.1f MiB (target <= 64), %dx%d %.1f MiB\n",
            (double)small_kib / 1024.0, big.xres, big.yres, (double)big_kib / 1024.0);
 }

@@ -8,4 +8,11 @@ int bench_write_frame(const char *path);
  * frame, as scene text (malloc'ed), or NULL. */
 char *bench_frame_filling_hair(void);
 
+/* Peak memory as a fresh process (bench_perf.c): the KiB that coil-bench
+ * run with `args` (NULL-terminated) reaches, or -1; and the two modes it
+ * goes through, --peak-exec PROGRAM ARGS... and --peak-work WHAT ARGS... */
+long bench_fresh_peak_kib(char *const args[]);
+int bench_peak_exec(char **argv);
+int bench_peak_work(int argc, char **argv);
+
 #endif

@@ -177,12 +177,15 @@ void bench_section_reference(bench_run *r)
                   " image mean difference (EXR) %.5f (target <= 0.002)\n",
                m_now, m_ref, r->reference, m_ratio, lo, hi, runs, bench_median(now_wall, runs),
                bench_median(ref_wall, runs), m_wall, diff);
-    double peak;
-    if (!run_render(coil, scene, out_now, "2", NULL, NULL, &peak)) {
+    /* started by a fresh coil-bench, not by this one (bench_fresh_peak_kib) */
+    char *args[] = {coil, "render", scene, "--threads", "2", "--quiet", "-o", out_now, NULL};
+    long peak_kib = bench_fresh_peak_kib(args);
+    if (peak_kib < 0) {
         bench_note(r, "          peak memory: FAILED (the 2-thread render did not finish)\n");
         r->failures++;
     } else {
-        bench_note(r, "          peak memory of `coil render` (a fresh process, 2 threads): %.1f MiB (target <= 64)\n", peak);
+        bench_note(r, "          peak memory of `coil render` (a fresh process, 2 threads): %.1f MiB (target <= 64)\n",
+                   (double)peak_kib / 1024.0);
     }
     bench_note(r, "          if the reference is commit 7231760 (as make bench builds it), against the issue's peers"
                   " (their times over 7231760's as the issue measured them): 1/%.1f of the other REYES renderer's"
