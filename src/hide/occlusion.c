@@ -23,14 +23,21 @@ int coil_samples_occluded(const coil_sample_buffer *b, float minx, float miny, f
         !pixel_span(miny, maxy, b->py0, b->py0 + b->ph, &y0, &y1))
         return 0;
     const float *limit = b->zsecond ? b->zsecond : b->zcull;
-    /* the wide sampler's bound on each pixel's zcull (hider.h): a pixel
-     * whose bound is at or nearer than zmin has every sample so */
-    const float *bound = b->zsecond ? NULL : b->zpixel;
-    const int spp = b->spp;
+    /* the wide sampler's bound on each pixel's zcull (hider.h), which it
+     * keeps at 16 samples a pixel: a pixel whose bound is at or nearer
+     * than zmin has every sample so */
+    const float *bound = !b->zsecond && b->spp == 16 ? b->zpixel : NULL;
+    const int spp = b->spp, run = (x1 - x0 + 1) * spp;
     for (int y = y0; y <= y1; y++) {
         size_t row = (size_t)(y - b->py0) * (size_t)b->pw + (size_t)(x0 - b->px0);
+        if (!bound) { /* the row's samples in one run, as they lie */
+            const float *z = limit + row * (size_t)spp;
+            for (int k = 0; k < run; k++)
+                if (zmin < z[k]) return 0;
+            continue;
+        }
         for (int x = 0; x <= x1 - x0; x++) {
-            if (bound && !(zmin < bound[row + (size_t)x])) continue;
+            if (!(zmin < bound[row + (size_t)x])) continue;
             /* the hider's own early out, `!(zmin < limit)`, for every
              * sample of the pixel (a whole pixel at a time: it vectorises) */
             const float *z = limit + (row + (size_t)x) * (size_t)spp;
