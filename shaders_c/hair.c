@@ -30,6 +30,14 @@
  * parallel to L or V and the side the light is on is undefined. */
 #define HAIR_CROSS_EPSILON 1e-12f
 
+/* 1 / |c| for a cross product c of squared length c2, or 0 where it has no
+ * direction; a select rather than a branch, so the loops vectorise. */
+static inline float cross_inverse(float c2)
+{
+    float inv = 1.0f / sqrtf(c2 > HAIR_CROSS_EPSILON ? c2 : 1.0f);
+    return c2 > HAIR_CROSS_EPSILON ? inv : 0.0f;
+}
+
 /* Reads a float that must be >= 0; NaN fails too. */
 static coil_status read_nonnegative(const coil_param_list *params, const char *name, float *value,
                                     char *err, size_t errlen)
@@ -128,8 +136,7 @@ static void light_fdir(const hair_terms *k, const soa3 *T, const soa3 *TxV, int 
         float ay = tz[p] * lb->lx[p] - tx[p] * lb->lz[p];
         float az = tx[p] * lb->ly[p] - ty[p] * lb->lx[p];
         float c2 = ax * ax + ay * ay + az * az;
-        float inv = 1.0f / sqrtf(c2 > HAIR_CROSS_EPSILON ? c2 : 1.0f);
-        inv = c2 > HAIR_CROSS_EPSILON ? inv : 0.0f;
+        float inv = cross_inverse(c2);
         float kappa = (ax * cx[p] + ay * cy[p] + az * cz[p]) * inv;
         kappa = kappa > 1.0f ? 1.0f : kappa;
         kappa = kappa < -1.0f ? -1.0f : kappa;
@@ -238,19 +245,15 @@ void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid
             float x = ty[p] * vz[p] - tz[p] * vy[p], y = tz[p] * vx[p] - tx[p] * vz[p];
             float z = tx[p] * vy[p] - ty[p] * vx[p];
             float c2 = x * x + y * y + z * z;
-            float inv = 1.0f / sqrtf(c2 > HAIR_CROSS_EPSILON ? c2 : 1.0f);
-            inv = c2 > HAIR_CROSS_EPSILON ? inv : 0.0f;
+            float inv = cross_inverse(c2);
             cx[p] = x * inv;
             cy[p] = y * inv;
             cz[p] = z * inv;
         }
     }
-    for (int c = 0; c < 3; c++) {
-        float *a = c == 0 ? ambient.x : c == 1 ? ambient.y : ambient.z;
-        float *d = c == 0 ? diffuse.x : c == 1 ? diffuse.y : diffuse.z;
-        float *s = c == 0 ? specular.x : c == 1 ? specular.y : specular.z;
-        for (int p = 0; p < count; p++) a[p] = d[p] = s[p] = 0.0f;
-    }
+    const soa3 *sums[3] = {&ambient, &diffuse, &specular};
+    for (int k = 0; k < 3; k++)
+        for (int p = 0; p < count; p++) sums[k]->x[p] = sums[k]->y[p] = sums[k]->z[p] = 0.0f;
 
     const hair_terms k = {
         .diffuse_exponent = 0.5f * model->Kb,
@@ -267,6 +270,14 @@ void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid
         const coil_vec3 *L;
         const coil_color *Cl;
         coil_light_eval(env, i, grid, &L, &Cl);
+        if (flags & COIL_LIGHT_AMBIENT) {
+            for (int p = 0; p < count; p++) {
+                ambient.x[p] += Cl[p].r;
+                ambient.y[p] += Cl[p].g;
+                ambient.z[p] += Cl[p].b;
+            }
+            continue;
+        }
         for (int p0 = 0; p0 < count; p0 += HAIR_BLOCK) {
             const int n = count - p0 < HAIR_BLOCK ? count - p0 : HAIR_BLOCK;
             light_block lb;
@@ -277,11 +288,6 @@ void coil_hair_model_shade(const coil_hair_model *model, const coil_shading_grid
                 lb.r[p] = Cl[p0 + p].r;
                 lb.g[p] = Cl[p0 + p].g;
                 lb.b[p] = Cl[p0 + p].b;
-                lb.term[p] = 1.0f;
-            }
-            if (flags & COIL_LIGHT_AMBIENT) {
-                add_weighted(&ambient, p0, n, &lb, lb.term);
-                continue;
             }
             light_fdir(&k, &unit_T, &TxV, p0, n, &lb);
             if (wants_diffuse) add_light_diffuse(&k, &unit_T, p0, n, &lb, &diffuse);

@@ -6,6 +6,7 @@
 #define _DEFAULT_SOURCE /* wait4: a child's own peak memory */
 #include "bench_perf.h"
 
+#include <errno.h>
 #include <fcntl.h>
 
 #include <math.h>
@@ -127,12 +128,11 @@ long bench_fresh_peak_kib(char *const args[])
     return strtol(text, NULL, 10);
 }
 
-/* coil-bench --peak-exec PROGRAM ARGS...: runs PROGRAM (its output
- * thrown away) and prints its peak resident memory in KiB. */
-int bench_peak_exec(char **argv)
+int bench_run_quiet(char *const argv[], struct rusage *ru)
 {
+    fflush(stdout);
     pid_t pid = fork();
-    if (pid < 0) return 1;
+    if (pid < 0) return 0;
     if (pid == 0) {
         int null = open("/dev/null", O_WRONLY);
         if (null >= 0) {
@@ -142,16 +142,24 @@ int bench_peak_exec(char **argv)
         execv(argv[0], argv);
         _exit(127);
     }
-    int status;
+    int status, got;
+    while ((got = wait4(pid, &status, 0, ru)) < 0 && errno == EINTR) {
+    }
+    return got >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+/* coil-bench --peak-exec PROGRAM ARGS...: runs PROGRAM (its output
+ * thrown away) and prints its peak resident memory in KiB. */
+int bench_peak_exec(char **argv)
+{
     struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return 1;
+    if (!bench_run_quiet(argv, &ru)) return 1;
     printf("%ld\n", ru.ru_maxrss);
     return 0;
 }
 /* The reference head at res x res on 2 threads. */
-static void head_at(const void *arg)
+static void head_at(int res)
 {
-    int res = *(const int *)arg;
     coil_context *ctx = bench_context();
     coil_scene *scene = load_head(ctx, res, res);
     render_once(ctx, scene, 2);
@@ -340,14 +348,8 @@ static double frame_cpu_seconds(const hair_scene *h, coil_render_stats *out, dou
     return frame_time(h, 1, 1, out, load);
 }
 
-/* Loads and renders the hair scene *arg on 2 threads. */
-static void frame_on_two_threads(const void *arg)
-{
-    frame_seconds(arg, 2, NULL, NULL);
-}
-
-/* The peak memory (KiB) of frame_on_two_threads(h) in a fresh process
- * (the frame-filling workload at h's image size). */
+/* The peak memory (KiB) of loading and rendering the frame-filling
+ * workload at h's image size on 2 threads, in a fresh process. */
 static long frame_peak_kib(const hair_scene *h)
 {
     char xres[16], yres[16];
@@ -363,14 +365,14 @@ int bench_peak_work(int argc, char **argv)
 {
     if (argc == 2 && strcmp(argv[0], "head") == 0) {
         int res = atoi(argv[1]);
-        head_at(&res);
+        head_at(res);
         return 0;
     }
     if (argc == 3 && strcmp(argv[0], "frame") == 0) {
         hair_scene h = frame_filling;
         h.xres = atoi(argv[1]);
         h.yres = atoi(argv[2]);
-        frame_on_two_threads(&h);
+        frame_seconds(&h, 2, NULL, NULL);
         return 0;
     }
     fprintf(stderr, "coil-bench: --peak-work head RES | frame XRES YRES\n");
@@ -748,8 +750,6 @@ void bench_section_perf(bench_run *r)
     bench_frame(r);
     bench_progress(r, "perf: hairstyles against the reference head");
     bench_hairstyles(r);
-    /* last: its renders leave this process large, and the memory figures'
-     * children above start as copies of it */
     bench_progress(r, "perf: threads");
     bench_threads(r);
     bench_note(r, "```\n\n");

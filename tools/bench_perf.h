@@ -12,6 +12,10 @@ char *bench_frame_filling_hair(void);
  * run with `args` (NULL-terminated) reaches, or -1; and the two modes it
  * goes through, --peak-exec PROGRAM ARGS... and --peak-work WHAT ARGS... */
 long bench_fresh_peak_kib(char *const args[]);
+/* Runs argv (argv[0] the program's path) with its output thrown away and
+ * waits: 1 if it exited 0, with its resource use in *ru. */
+struct rusage;
+int bench_run_quiet(char *const argv[], struct rusage *ru);
 int bench_peak_exec(char **argv);
 int bench_peak_work(int argc, char **argv);
 

@@ -7,16 +7,12 @@
  * Both are timed as whole processes through `coil render` on 1 thread, as a
  * user runs them, in turn (A B B A ...), so that drift in the machine's
  * speed hits both alike; the ratio is taken pair by pair. */
-#define _DEFAULT_SOURCE /* wait4: a child's own peak memory */
-#include <errno.h>
-#include <fcntl.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -39,33 +35,19 @@ static double now_seconds(void)
 }
 
 /* Runs `exe render scene --threads n --quiet -o out` as a fresh process:
- * its CPU seconds (user + system), wall clock and peak resident memory in
- * MiB (any may be NULL). Returns 0 if it could not run or failed. */
+ * its CPU seconds (user + system) and wall clock (either may be NULL).
+ * Returns 0 if it could not run or failed. */
 static int run_render(const char *exe, const char *scene, const char *out, const char *threads, double *cpu,
-                      double *wall, double *peak_mib)
+                      double *wall)
 {
-    fflush(stdout);
-    double t0 = now_seconds();
-    pid_t pid = fork();
-    if (pid < 0) return 0;
-    if (pid == 0) {
-        int null = open("/dev/null", O_WRONLY);
-        if (null >= 0) {
-            dup2(null, STDOUT_FILENO);
-            dup2(null, STDERR_FILENO);
-        }
-        execl(exe, exe, "render", scene, "--threads", threads, "--quiet", "-o", out, (char *)NULL);
-        _exit(127);
-    }
-    int status, got;
+    /* execv's argument array is not const, though it leaves the strings as they are */
+    char *argv[] = {(char *)exe, "render", (char *)scene, "--threads", (char *)threads, "--quiet", "-o", (char *)out, NULL};
     struct rusage ru;
-    while ((got = wait4(pid, &status, 0, &ru)) < 0 && errno == EINTR) {
-    }
-    if (got < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return 0;
+    double t0 = now_seconds();
+    if (!bench_run_quiet(argv, &ru)) return 0;
     if (wall) *wall = now_seconds() - t0;
     if (cpu)
         *cpu = (double)(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-    if (peak_mib) *peak_mib = (double)ru.ru_maxrss / 1024.0;
     return 1;
 }
 
@@ -134,8 +116,8 @@ void bench_section_reference(bench_run *r)
     double now[MAX_RUNS], ref[MAX_RUNS], ratio[MAX_RUNS], now_wall[MAX_RUNS], ref_wall[MAX_RUNS], wall_ratio[MAX_RUNS];
     /* one run of each unmeasured, to EXR for the images' difference (and
      * the files into the page cache); the timed runs write PNG */
-    int now_ok = run_render(coil, scene, exr_now, "1", NULL, NULL, NULL);
-    int ref_ok = now_ok && run_render(r->reference, scene, exr_ref, "1", NULL, NULL, NULL);
+    int now_ok = run_render(coil, scene, exr_now, "1", NULL, NULL);
+    int ref_ok = now_ok && run_render(r->reference, scene, exr_ref, "1", NULL, NULL);
     if (!now_ok || !ref_ok) {
         bench_note(r, "reference: FAILED: %s did not render %s\n", now_ok ? r->reference : coil, scene);
         r->failures++;
@@ -145,11 +127,11 @@ void bench_section_reference(bench_run *r)
         /* A B, then B A: neither always runs on a machine the other warmed */
         int ok;
         if (i % 2 == 0)
-            ok = run_render(coil, scene, out_now, "1", &now[i], &now_wall[i], NULL) &&
-                 run_render(r->reference, scene, out_ref, "1", &ref[i], &ref_wall[i], NULL);
+            ok = run_render(coil, scene, out_now, "1", &now[i], &now_wall[i]) &&
+                 run_render(r->reference, scene, out_ref, "1", &ref[i], &ref_wall[i]);
         else
-            ok = run_render(r->reference, scene, out_ref, "1", &ref[i], &ref_wall[i], NULL) &&
-                 run_render(coil, scene, out_now, "1", &now[i], &now_wall[i], NULL);
+            ok = run_render(r->reference, scene, out_ref, "1", &ref[i], &ref_wall[i]) &&
+                 run_render(coil, scene, out_now, "1", &now[i], &now_wall[i]);
         if (!ok) {
             bench_note(r, "reference: a render failed\n");
             r->failures++;
@@ -158,12 +140,8 @@ void bench_section_reference(bench_run *r)
         ratio[i] = now[i] / ref[i];
         wall_ratio[i] = now_wall[i] / ref_wall[i];
     }
-    double m_now = bench_median(now, runs), m_ref = bench_median(ref, runs), m_ratio = bench_median(ratio, runs);
-    double lo = ratio[0], hi = ratio[0];
-    for (int i = 1; i < runs; i++) {
-        lo = ratio[i] < lo ? ratio[i] : lo;
-        hi = ratio[i] > hi ? ratio[i] : hi;
-    }
+    double m_now = bench_median(now, runs), m_ref = bench_median(ref, runs), m_ratio, lo, hi;
+    bench_stats(ratio, runs, &m_ratio, &lo, &hi);
     double diff = mean_difference(exr_now, exr_ref);
     if (diff < 0) {
         bench_note(r, "reference: FAILED: %s and %s could not be read or differ in size\n", exr_now, exr_ref);

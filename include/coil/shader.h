@@ -42,13 +42,19 @@ static inline coil_vec3 coil_vec3_scale(coil_vec3 a, float s)
 static inline float coil_vec3_dot(coil_vec3 a, coil_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 static inline float coil_vec3_length(coil_vec3 a) { return sqrtf(coil_vec3_dot(a, a)); }
 
+/* Whether coil_pow multiplies (e a whole number 0 .. 16); the range is
+ * tested before (int)e, so no conversion is out of range. */
+static inline int coil_pow_by_multiplying(float e)
+{
+    return e >= 0.0f && e <= 16.0f && (float)(int)e == e;
+}
+
 /* x^e for x >= 0: whole exponents up to 16 by multiplication (shaders'
  * usual 2, 5, 10), others (and NaN) by powf. */
 static inline float coil_pow(float x, float e)
 {
-    if (!(e >= 0.0f && e <= 16.0f)) return powf(x, e); /* tested before (int)e: no out-of-range conversion */
+    if (!coil_pow_by_multiplying(e)) return powf(x, e);
     int n = (int)e;
-    if ((float)n != e) return powf(x, e);
     float r = 1.0f, b = x;
     while (n) {
         if (n & 1) r *= b;
@@ -64,7 +70,7 @@ static inline float coil_pow(float x, float e)
  * calls, with its data-dependent inner loop, cannot. */
 static inline void coil_pow_array(float *x, int count, float e)
 {
-    if (!(e >= 0.0f && e <= 16.0f) || (float)(int)e != e) {
+    if (!coil_pow_by_multiplying(e)) {
         for (int p = 0; p < count; p++) x[p] = powf(x[p], e);
         return;
     }

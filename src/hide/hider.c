@@ -72,12 +72,15 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
         for (size_t s = 0; s < n; s++) b->head[s] = -1; /* no fragment yet (coil_samples_begin) */
     }
     b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
-    if (b->wide) b->zpixel = coil_alloc((size_t)max_w * (size_t)max_h, sizeof(float));
+    /* the wide sampler keeps it where a pixel's samples are one 16-lane
+     * chunk (hider.h); coil_samples_depth_mode drops it for midpoint maps */
+    const int pixel_bound = b->wide && b->spp == 16;
+    if (pixel_bound) b->zpixel = coil_alloc((size_t)max_w * (size_t)max_h, sizeof(float));
     b->frags_cap = 1024;
     b->frags = coil_alloc(b->frags_cap, sizeof(coil_fragment));
     b->sort_cap = 64;
     b->sort_scratch = coil_alloc(b->sort_cap, sizeof(coil_fragment));
-    if (!b->arrays || !b->pixel_used || !b->frags || !b->sort_scratch || (b->wide && !b->zpixel)) {
+    if (!b->arrays || !b->pixel_used || !b->frags || !b->sort_scratch || (pixel_bound && !b->zpixel)) {
         coil_samples_free(b);
         return 0;
     }
@@ -99,6 +102,9 @@ int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int k
     if (midpoint && !b->zsecond) {
         b->zsecond = coil_calloc((size_t)b->capacity + COIL_SAMPLE_PAD, sizeof(float));
         if (!b->zsecond) return 0;
+        /* culling then goes by the second depth, which zpixel does not bound */
+        free(b->zpixel);
+        b->zpixel = NULL;
     }
     return 1;
 }

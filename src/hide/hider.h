@@ -76,7 +76,9 @@ typedef struct coil_sample_buffer {
     /* Per pixel, for the 16-lane sampler at 16 samples a pixel: no sample's
      * zcull is farther, so a micropolygon no nearer than it is hidden there
      * without reading the samples. Only ever too far (zcull comes nearer
-     * behind its back), which skips nothing that is not hidden. */
+     * behind its back), which skips nothing that is not hidden. NULL where
+     * it is not kept (fewer or more samples, the portable sampler, midpoint
+     * maps), so its users need only test it. */
     float *zpixel;
     /* separable filtering: each sample's weights towards the pixels around
      * it (the wide gather: its weights and its regrouped colours) */

@@ -23,10 +23,10 @@ int coil_samples_occluded(const coil_sample_buffer *b, float minx, float miny, f
         !pixel_span(miny, maxy, b->py0, b->py0 + b->ph, &y0, &y1))
         return 0;
     const float *limit = b->zsecond ? b->zsecond : b->zcull;
-    /* the wide sampler's bound on each pixel's zcull (hider.h), which it
-     * keeps at 16 samples a pixel: a pixel whose bound is at or nearer
-     * than zmin has every sample so */
-    const float *bound = !b->zsecond && b->spp == 16 ? b->zpixel : NULL;
+    /* the wide sampler's bound on each pixel's zcull, where it keeps one
+     * (hider.h): a pixel whose bound is at or nearer than zmin has every
+     * sample so */
+    const float *bound = b->zpixel;
     const int spp = b->spp, run = (x1 - x0 + 1) * spp;
     for (int y = y0; y <= y1; y++) {
         size_t row = (size_t)(y - b->py0) * (size_t)b->pw + (size_t)(x0 - b->px0);

@@ -366,7 +366,7 @@ WIDE static void sample_lane(coil_sample_buffer *b, const coil_grid *g, const qu
     const __m512 zmin = _mm512_set1_ps(q->zmin[l]), ox = _mm512_set1_ps(rx[a]), oy = _mm512_set1_ps(ry[a]);
     const float zmin_lane = q->zmin[l];
     /* the per-pixel bound, where a chunk is a pixel and zcull the limit */
-    float *pixels = spp == LANES && zlimit == b->zcull ? b->zpixel : NULL;
+    float *pixels = b->zpixel; /* kept only at LANES samples a pixel, without midpoint depths (hider.c) */
     const int px0 = b->px0, py0 = b->py0, pw = b->pw;
     const int P0 = q->P0[l], P1 = q->P1[l];
     for (int py = q->R0[l], last = q->R1[l]; py <= last; py++) {

@@ -17,7 +17,6 @@
 
 #include "image/image.h"
 #include "image/pixels.h"
-#include "util/random.h"
 
 #define DITHER_STREAM 0x44495448ull /* "DITH": the dither's own random stream */
 

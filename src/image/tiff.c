@@ -58,7 +58,7 @@ static int tiff_api_open(tiff_api *api, char *err, size_t errlen)
         {"TIFFFlush", &api->Flush},
         {"TIFFClose", &api->Close},
     };
-    api->library = coil_dynlib_open(names, 2, symbols, (int)(sizeof symbols / sizeof symbols[0]), err, errlen);
+    api->library = coil_dynlib_open(names, (int)(sizeof names / sizeof names[0]), symbols, (int)(sizeof symbols / sizeof symbols[0]), err, errlen);
     return api->library != NULL;
 }
 

@@ -80,19 +80,15 @@ static int culls_back(const job *j, const coil_patch *patch, int nu)
     return j->mode == JOB_IMAGE && !patch->prim->attr->two_sided && !ribbon;
 }
 
-/* The first and last places in the handing-out order (job.h) among the
- * columns c0 .. c1 of a row. */
-static int first_place(const job *j, int c0, int c1)
+/* The first (last = 0) or last place in the handing-out order (job.h)
+ * among the columns c0 .. c1 of a row. */
+static int place_among(const job *j, int c0, int c1, int last)
 {
     int best = j->column_rank[c0];
-    for (int c = c0 + 1; c <= c1; c++) best = j->column_rank[c] < best ? j->column_rank[c] : best;
-    return best;
-}
-
-static int last_place(const job *j, int c0, int c1)
-{
-    int best = j->column_rank[c0];
-    for (int c = c0 + 1; c <= c1; c++) best = j->column_rank[c] > best ? j->column_rank[c] : best;
+    for (int c = c0 + 1; c <= c1; c++) {
+        int r = j->column_rank[c];
+        best = (last ? r > best : r < best) ? r : best;
+    }
     return best;
 }
 
@@ -115,7 +111,7 @@ static int reaches_later_bucket(const job *j, int bucket, float minx, float miny
     c1 = coil_minf(c1, (float)(bk->bx - 1));
     r1 = coil_minf(r1, (float)(bk->by - 1));
     if (c1 < c0 || r1 < r0) return 0;
-    *last_bucket = (int)r1 * bk->bx + last_place(j, (int)c0, (int)c1);
+    *last_bucket = (int)r1 * bk->bx + place_among(j, (int)c0, (int)c1, 1);
     return *last_bucket > bucket;
 }
 
@@ -144,7 +140,7 @@ static int reaches_earlier_bucket(const job *j, int bucket, const float raster[4
     c0 = coil_minf(coil_maxf(c0, 0.0f), (float)(bk->bx - 1));
     c1 = coil_minf(coil_maxf(c1, c0), (float)(bk->bx - 1));
     r0 = coil_minf(coil_maxf(r0, 0.0f), (float)(bk->by - 1));
-    return (int)r0 * bk->bx + first_place(j, (int)c0, (int)c1) < bucket;
+    return (int)r0 * bk->bx + place_among(j, (int)c0, (int)c1, 0) < bucket;
 }
 
 /* Dice, shade and sample one piece. */
@@ -186,9 +182,10 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
         zmin = coil_minf(r.z, zmin);
     }
     if (outside_region(w, minx, miny, maxx, maxy)) return;
+    const int blended = ribbon && j->hider == COIL_HIDER_BLEND, cull_back = culls_back(j, patch, nu);
     /* Hidden everywhere behind what the bucket already holds: shading it
      * would change no sample (blended curves keep their own buffer). */
-    if (!(ribbon && j->hider == COIL_HIDER_BLEND) &&
+    if (!blended &&
         coil_samples_occluded(&w->samples, minx, miny, maxx, maxy, zmin)) {
         w->stats.grids_occluded++;
         return;
@@ -202,7 +199,7 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
     /* One-sided and facing away at every micropolygon: the hider would
      * cull them all, so the grid is not shaded (RenderMan's backface
      * culling; it halves the work of closed shells such as hair layers). */
-    if (j->mode == JOB_IMAGE && !attr->two_sided && !ribbon && grid_faces_away(g)) return;
+    if (cull_back && grid_faces_away(g)) return;
     int shaded = ribbon ? nv + 1 : g->count;
     coil_shading_grid sg = coil_grid_for_shading(g, shaded, ribbon ? 1 : nu + 1, nv + 1);
     w->env.attr = attr;
@@ -214,7 +211,7 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
     w->stats.seconds_shade += t2 - t1;
     w->stats.grids++;
     w->stats.shaded_points += (uint64_t)shaded;
-    if (ribbon && j->hider == COIL_HIDER_BLEND) {
+    if (blended) {
         /* LeBlanc: curves are drawn over the background once it is done */
         uint64_t q0 = w->blend.quads;
         if (!coil_blend_add_grid(&w->blend, g, coil_curve_segment_count(patch->prim->u.curves, patch->element),
@@ -225,7 +222,6 @@ void coil_render_piece(void *user, const coil_patch *patch, int nu, int nv, cons
         w->stats.seconds_sample += coil_now_seconds() - t2;
         return;
     }
-    int cull_back = culls_back(j, patch, nu);
     int last_bucket;
     if (j->grid_cache && reaches_later_bucket(j, w->bucket, minx, miny, maxx, maxy, &last_bucket))
         coil_grid_cache_keep(j->grid_cache, patch, nu, nv, g, cull_back, minx, miny, maxx, maxy, zmin, last_bucket);

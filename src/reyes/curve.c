@@ -187,7 +187,9 @@ static coil_vec3 __attribute__((noinline)) side_across(coil_vec3 T)
 }
 
 /* The ribbon's unit half-width direction at local t with tangent T,
- * across the view vector (or the curve's normal when it has one). */
+ * across the view vector (or the curve's normal when it has one). The
+ * dicer's blocks do the same as loops over arrays (block_sides): a change
+ * here goes there too (tests/test_curve_dice.c compares the two). */
 static inline coil_vec3 ribbon_side(const segment *sg, float t, coil_vec3 T, coil_vec3 view)
 {
     coil_vec3 w = sg->has_n ? v3_cross(v3_lerp(sg->n0, sg->n1, t), T) : v3_cross(T, view);

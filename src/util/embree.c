@@ -20,7 +20,7 @@ int coil_embree_open(coil_embree *e, char *err, size_t errlen)
     };
 #undef SYMBOL
     memset(e, 0, sizeof *e);
-    e->library = coil_dynlib_open(names, 2, symbols, (int)(sizeof symbols / sizeof symbols[0]), err, errlen);
+    e->library = coil_dynlib_open(names, (int)(sizeof names / sizeof names[0]), symbols, (int)(sizeof symbols / sizeof symbols[0]), err, errlen);
     return e->library != NULL;
 }
 
