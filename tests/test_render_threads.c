@@ -212,6 +212,23 @@ static void pixel_floor_is_floor(void **state)
     assert_true(isnan(coil_pixel_floor(NAN)));
 }
 
+/* Two builds' lists are the same: the grid, every bucket's patches in
+ * order, and the patches' kept bounds. */
+static void assert_same_lists(const coil_buckets *a, const coil_buckets *b)
+{
+    assert_int_equal(b->npatches, a->npatches);
+    assert_int_equal(b->count, a->count);
+    assert_int_equal(b->bx, a->bx);
+    assert_memory_equal(b->start, a->start, ((size_t)a->count + 1) * sizeof *a->start);
+    assert_memory_equal(b->items, a->items, a->start[a->count] * sizeof *a->items);
+    for (size_t i = 0; i < a->npatches; i++) {
+        assert_int_equal(b->patches[i].has_bound, 1);
+        assert_int_equal(b->patches[i].element, a->patches[i].element);
+        assert_memory_equal(&b->patches[i].bound_lo, &a->patches[i].bound_lo, sizeof(coil_vec3));
+        assert_memory_equal(&b->patches[i].bound_hi, &a->patches[i].bound_hi, sizeof(coil_vec3));
+    }
+}
+
 /* The bucket lists' set-up shares its bounding out over the threads:
  * enough patches to share, and the lists, each bucket's order (nearest
  * first, then scene order) and the patches' kept bounds are the same as on
@@ -224,21 +241,13 @@ static void bucket_lists_do_not_depend_on_threads(void **state)
     coil_scene *scene = load(ctx, text);
     coil_camera cam;
     assert_int_equal(coil_camera_init(ctx, &cam, &scene->options, scene->options.crop), COIL_OK);
-    coil_buckets one, three;
+    coil_buckets one = {0}, three = {0};
     assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 8, 2, 2, 1, 1, &one), COIL_OK);
     assert_int_equal(coil_buckets_build(ctx, scene, COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam, 8, 2, 2, 1, 3, &three),
                      COIL_OK);
     assert_int_equal(one.npatches, 5000);
-    assert_int_equal(three.npatches, one.npatches);
-    assert_int_equal(three.count, one.count);
-    assert_memory_equal(three.start, one.start, ((size_t)one.count + 1) * sizeof *one.start);
     assert_true(one.start[one.count] > 5000); /* curves reach several buckets */
-    assert_memory_equal(three.items, one.items, one.start[one.count] * sizeof *one.items);
-    for (size_t i = 0; i < one.npatches; i++) {
-        assert_int_equal(three.patches[i].has_bound, 1);
-        assert_memory_equal(&three.patches[i].bound_lo, &one.patches[i].bound_lo, sizeof(coil_vec3));
-        assert_memory_equal(&three.patches[i].bound_hi, &one.patches[i].bound_hi, sizeof(coil_vec3));
-    }
+    assert_same_lists(&one, &three);
     /* nearest first, then scene order, within each bucket */
     int reordered = 0;
     for (int b = 0; b < three.count; b++)
@@ -257,12 +266,47 @@ static void bucket_lists_do_not_depend_on_threads(void **state)
     free(text);
 }
 
+/* A render builds each pass's lists in the memory of the last pass's:
+ * lists built over bigger ones (more patches, finer buckets: nothing of
+ * theirs may show) and over smaller ones (the arrays grow) are the lists
+ * built afresh. */
+static void bucket_lists_built_over_others_are_fresh(void **state)
+{
+    (void)state;
+    coil_context *ctx = coil_context_new();
+    int sizes[3] = {3000, 200, 6000}, bucket[3] = {4, 16, 8};
+    coil_scene *scene[3];
+    coil_camera cam[3];
+    for (int k = 0; k < 3; k++) {
+        char *text = curves_scene_at(sizes[k], bucket[k], 97 + k);
+        scene[k] = load(ctx, text);
+        free(text);
+        assert_int_equal(coil_camera_init(ctx, &cam[k], &scene[k]->options, scene[k]->options.crop), COIL_OK);
+    }
+    coil_buckets reused = {0};
+    for (int k = 0; k < 3; k++) {
+        coil_buckets fresh = {0};
+        int b = bucket[k];
+        assert_int_equal(coil_buckets_build(ctx, scene[k], COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam[k], b, 1, 1, 1, 2, &fresh),
+                         COIL_OK);
+        assert_int_equal(coil_buckets_build(ctx, scene[k], COIL_PRIMS_ALL, v3(0, 0, 0), 0, &cam[k], b, 1, 1, 1, 2, &reused),
+                         COIL_OK);
+        assert_int_equal(fresh.npatches, (size_t)sizes[k]);
+        assert_same_lists(&fresh, &reused);
+        coil_buckets_free(&fresh);
+    }
+    coil_buckets_free(&reused);
+    for (int k = 0; k < 3; k++) coil_scene_free(scene[k]);
+    coil_context_free(ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(image_and_file_do_not_depend_on_threads, make_dir, remove_dir),
         cmocka_unit_test_setup_teardown(png_samples_are_quantize_of_each_channel, make_dir, remove_dir),
         cmocka_unit_test(bucket_lists_do_not_depend_on_threads),
+        cmocka_unit_test(bucket_lists_built_over_others_are_fresh),
         cmocka_unit_test(pixel_floor_is_floor),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

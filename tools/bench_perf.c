@@ -10,6 +10,7 @@
 #include <fcntl.h>
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -466,10 +467,81 @@ static double load_and_render(const char *text, const char *name, int threads, d
     return t1 - t0 + st.seconds_total;
 }
 
+/* ---- what the machine gives two threads --------------------------------- */
+
+/* A fixed arithmetic loop in registers, on `threads` threads at once: the
+ * seconds. Where nothing is shared, not even the caches or memory, two
+ * threads can gain no more than this. */
+static void *spin(void *arg)
+{
+    float x[16], sum = 0.0f;
+    for (int i = 0; i < 16; i++) x[i] = (float)i * 1e-3f;
+    for (long k = 0; k < 3000000; k++)
+        for (int i = 0; i < 16; i++) x[i] = x[i] * 0.9999f + 1e-4f;
+    for (int i = 0; i < 16; i++) sum += x[i];
+    *(volatile float *)arg = sum;
+    return NULL;
+}
+
+static double spin_seconds(int threads)
+{
+    volatile float out[2];
+    pthread_t t;
+    double t0 = bench_now();
+    int helper = threads > 1 && pthread_create(&t, NULL, spin, (void *)&out[1]) == 0;
+    spin((void *)&out[0]);
+    if (helper) pthread_join(t, NULL);
+    if (threads > 1 && !helper) return NAN;
+    return bench_now() - t0;
+}
+
+typedef struct render_copy {
+    coil_context *ctx;
+    coil_scene *scene;
+} render_copy;
+
+static void *render_copy_main(void *arg)
+{
+    render_copy *c = arg;
+    render_once(c->ctx, c->scene, 1);
+    return NULL;
+}
+
+/* Two copies of a workload rendered at once on one thread each, each copy
+ * with its own context and scene, against one copy alone (each render the
+ * first of its context, as in load_and_render): the speed-up the machine
+ * gives this workload when the two threads share nothing but the machine
+ * (its caches, memory bandwidth and clock). */
+static double copies_speedup(const char *text, const char *name)
+{
+    render_copy c[3];
+    for (int k = 0; k < 3; k++) {
+        c[k].ctx = bench_context();
+        coil_context_set_threads(c[k].ctx, 1);
+        c[k].scene = text ? bench_load(c[k].ctx, text, name) : load_head(c[k].ctx, 0, 0);
+    }
+    double t0 = bench_now();
+    render_copy_main(&c[0]);
+    double alone = bench_now() - t0;
+    pthread_t t;
+    t0 = bench_now();
+    int helper = pthread_create(&t, NULL, render_copy_main, &c[2]) == 0;
+    render_copy_main(&c[1]);
+    if (helper) pthread_join(t, NULL);
+    double both = bench_now() - t0;
+    for (int k = 0; k < 3; k++) {
+        coil_scene_free(c[k].scene);
+        coil_context_free(c[k].ctx);
+    }
+    return helper ? 2.0 * alone / both : NAN;
+}
+
 /* The 2-thread speed-up of the head, the frame-filling workload and two
  * sample hairstyles, side by side: 1 and 2 threads turn about, run after
  * run, so the machine's drift hits both alike; medians of the times and
- * of the pairs' ratios, for the render and for load + render. */
+ * of the pairs' ratios, for the render and for load + render. Beside
+ * them, what the machine allows: two independent copies at once, and the
+ * arithmetic loop. */
 static void bench_threads(bench_run *r)
 {
     int runs = !r->full ? 3 : 5;
@@ -478,24 +550,34 @@ static void bench_threads(bench_run *r)
         int frame;
     } loads[4] = {{"head", NULL, 0}, {"frame", NULL, 1}, {"curly_sample", "scenes/curly_sample.coil", 0},
                   {"twists", "scenes/twists.coil", 0}};
+    double spin_ratio[16];
+    for (int i = 0; i < runs; i++) {
+        double one = spin_seconds(1);
+        spin_ratio[i] = 2.0 * one / spin_seconds(2);
+    }
     bench_note(r, "threads : 1 against 2 threads, wall clock, interleaved, medians of %d (target >= 1.9x on each)\n", runs);
-    bench_note(r, "          %-13s %9s %9s %8s %8s | %9s %9s %8s\n", "workload", "render 1", "render 2", "speed-up",
-               "pairs", "+load 1", "+load 2", "speed-up");
+    bench_note(r, "          the machine: an arithmetic loop in registers on 2 threads %.2fx; 'copies': two 1-thread\n"
+               "          renders of the workload at once, each its own context, against one alone (nothing shared\n"
+               "          but the machine); 'share': the 2-thread speed-up over the copies'\n",
+               bench_median(spin_ratio, runs));
+    bench_note(r, "          %-13s %9s %9s %8s %8s %7s %6s | %9s %9s %8s\n", "workload", "render 1", "render 2",
+               "speed-up", "pairs", "copies", "share", "+load 1", "+load 2", "speed-up");
     for (int k = 0; k < 4; k++) {
         char *text = loads[k].frame ? need_text(hair_workload_text(&frame_filling))
                      : loads[k].file ? bench_read_source(loads[k].file) : NULL;
-        double r1[16], r2[16], a1[16], a2[16], ratio[16], ratio_all[16];
+        double r1[16], r2[16], a1[16], a2[16], ratio[16], ratio_all[16], copies[16];
         for (int i = 0; i < runs; i++) {
             a1[i] = load_and_render(text, loads[k].name, 1, &r1[i]);
             a2[i] = load_and_render(text, loads[k].name, 2, &r2[i]);
+            copies[i] = copies_speedup(text, loads[k].name);
             ratio[i] = r1[i] / r2[i];
             ratio_all[i] = a1[i] / a2[i];
         }
         double m1 = bench_median(r1, runs), m2 = bench_median(r2, runs);
-        double l1 = bench_median(a1, runs), l2 = bench_median(a2, runs);
-        bench_note(r, "          %-13s %7.3f s %7.3f s %7.2fx %7.2fx | %7.3f s %7.3f s %7.2fx (pairs %.2fx)\n",
-                   loads[k].name, m1, m2, m1 / m2, bench_median(ratio, runs), l1, l2, l1 / l2,
-                   bench_median(ratio_all, runs));
+        double l1 = bench_median(a1, runs), l2 = bench_median(a2, runs), mc = bench_median(copies, runs);
+        bench_note(r, "          %-13s %7.3f s %7.3f s %7.2fx %7.2fx %6.2fx %5.0f%% | %7.3f s %7.3f s %7.2fx (pairs %.2fx)\n",
+                   loads[k].name, m1, m2, m1 / m2, bench_median(ratio, runs), mc, 100.0 * m1 / m2 / mc, l1, l2,
+                   l1 / l2, bench_median(ratio_all, runs));
         fflush(stdout);
         free(text);
     }

@@ -73,20 +73,16 @@ static uint32_t depth_key(float z)
 }
 
 /* The patches' indices nearest first, then in scene order: a stable radix
- * sort of their depth keys, a byte a pass, from scene order. Filling the
- * buckets in this order makes each bucket's list nearest first, so that
- * near surfaces are sampled before what they hide and the hidden grids
- * are not shaded (hide/occlusion.h); the same order whatever the threads.
- * (A qsort of each bucket's list took 15 ms of the twists' set-up, on
- * 105,000 patches; this takes about 1.) NULL if out of memory. */
-static uint32_t *nearest_order(const float *near, size_t n)
+ * sort of their depth keys, a byte a pass, from scene order, in `sort`
+ * (4 n: keys and indices, twice); returns where the indices end up.
+ * Filling the buckets in this order makes each bucket's list nearest
+ * first, so that near surfaces are sampled before what they hide and the
+ * hidden grids are not shaded (hide/occlusion.h); the same order whatever
+ * the threads. (A qsort of each bucket's list took 15 ms of the twists'
+ * set-up, on 105,000 patches; this takes about 1.) */
+static const uint32_t *nearest_order(const float *near, size_t n, uint32_t *sort)
 {
-    uint32_t *key = coil_alloc(n ? 2 * n : 1, sizeof *key), *idx = coil_alloc(n ? 2 * n : 1, sizeof *idx);
-    if (!key || !idx) {
-        free(key);
-        free(idx);
-        return NULL;
-    }
+    uint32_t *key = sort, *idx = sort + 2 * n;
     for (size_t i = 0; i < n; i++) {
         key[i] = depth_key(near[i]);
         idx[i] = (uint32_t)i;
@@ -104,9 +100,47 @@ static uint32_t *nearest_order(const float *near, size_t n)
         uint32_t *t = ks; ks = kd; kd = t;
         t = is; is = id; id = t;
     }
-    /* four passes: the result is back in the first halves */
-    free(key);
-    return idx;
+    return idx; /* four passes: the result is back in the first halves */
+}
+
+/* Room in bl's arrays, each group freed and allocated anew when it is too
+ * small: what they held need not survive a build. For n patches and
+ * their scratch: */
+static int reserve_patches(coil_buckets *bl, size_t n)
+{
+    if (n <= bl->patch_capacity) return 1;
+    free(bl->patches);
+    free(bl->ranges);
+    free(bl->near);
+    free(bl->sort);
+    bl->patches = coil_alloc(n, sizeof *bl->patches);
+    bl->ranges = coil_alloc(n, 4 * sizeof *bl->ranges);
+    bl->near = coil_alloc(n, sizeof *bl->near);
+    bl->sort = coil_alloc(n, 4 * sizeof *bl->sort);
+    bl->patch_capacity = bl->patches && bl->ranges && bl->near && bl->sort ? n : 0;
+    return bl->patch_capacity != 0;
+}
+
+/* for the offsets of buckets - 1 buckets (and their fill counts): */
+static int reserve_buckets(coil_buckets *bl, size_t buckets)
+{
+    if (buckets <= bl->bucket_capacity) return 1;
+    free(bl->start);
+    free(bl->fill);
+    bl->start = coil_alloc(buckets, sizeof *bl->start);
+    bl->fill = coil_alloc(buckets, sizeof *bl->fill);
+    bl->bucket_capacity = bl->start && bl->fill ? buckets : 0;
+    return bl->bucket_capacity != 0;
+}
+
+/* for `items` entries of the lists: */
+static int reserve_items(coil_buckets *bl, size_t items)
+{
+    if (items <= bl->item_capacity) return 1;
+    free(bl->items);
+    bl->items = coil_alloc(items, sizeof *bl->items);
+    bl->item_capacity = bl->items ? items : 0;
+    return bl->item_capacity != 0;
 }
 
 /* Patches i0 .. i1 - 1 bounded (kept in the patch), their nearest depth
@@ -257,33 +291,32 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
                               int eye_is_direction, const coil_camera *camera, int size, int margin_x, int margin_y,
                               int nearest_first, int threads, coil_buckets *bl)
 {
-    memset(bl, 0, sizeof *bl);
     bl->size = size;
     bl->bx = (camera->x1 - camera->x0 + size - 1) / size;
     bl->by = (camera->y1 - camera->y0 + size - 1) / size;
     bl->count = bl->bx * bl->by;
+    bl->npatches = 0;
+    bl->seconds_bound = 0.0;
 
     size_t n = count_top_patches(scene, pf);
+    /* Room for the scene's every pass: its shadow maps take some of its
+     * patches, its image all. */
+    size_t room = pf == COIL_PRIMS_ALL ? n : count_top_patches(scene, COIL_PRIMS_ALL);
+    if (room < n) room = n;
     /* a patch, its bucket range and depth, and the sort's two keys and indices */
-    coil_status st = coil_check_memory(ctx, (double)n * (double)(sizeof(coil_patch) + 36), "the scene's patches");
+    coil_status st = coil_check_memory(ctx, (double)room * (double)(sizeof(coil_patch) + 36), "the scene's patches");
     if (st != COIL_OK) return st;
-    if (n > UINT32_MAX) return coil_fail(ctx, COIL_ERROR_LIMIT, "more than 2^32 patches in one scene");
-    bl->patches = coil_alloc(n ? n : 1, sizeof *bl->patches);
-    bl->start = coil_calloc((size_t)bl->count + 1, sizeof *bl->start);
-    if (!bl->patches || !bl->start) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for patches");
+    if (room > UINT32_MAX) return coil_fail(ctx, COIL_ERROR_LIMIT, "more than 2^32 patches in one scene");
+    if (!reserve_patches(bl, room ? room : 1) || !reserve_buckets(bl, (size_t)bl->count + 1))
+        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for patches");
     fill_top_patches(scene, pf, eye, eye_is_direction, bl->patches);
     bl->npatches = n;
+    memset(bl->start, 0, ((size_t)bl->count + 1) * sizeof *bl->start);
 
     const int rx = margin_x, ry = margin_y;
-    int *ranges = coil_alloc(n ? n : 1, 4 * sizeof(int));
-    float *near = coil_alloc(n ? n : 1, sizeof(float));
-    if (!ranges || !near) {
-        free(ranges);
-        free(near);
-        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory sorting patches");
-    }
+    const int *ranges = bl->ranges;
     double t_bound = coil_now_seconds();
-    share_out(bl, camera, rx, ry, near, ranges, threads);
+    share_out(bl, camera, rx, ry, bl->near, bl->ranges, threads);
     for (size_t i = 0; i < n; i++) {
         const int *q = &ranges[4 * i];
         for (int y = q[1]; y <= q[3]; y++)
@@ -293,22 +326,11 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
     for (int b = 0; b < bl->count; b++) bl->start[b + 1] += bl->start[b];
     size_t total = bl->start[bl->count];
     st = coil_check_memory(ctx, (double)total * 4.0, "the bucket lists");
-    if (st != COIL_OK) {
-        free(ranges);
-        free(near);
-        return st;
-    }
-    bl->items = coil_alloc(total ? total : 1, sizeof *bl->items);
-    size_t *fill = coil_alloc((size_t)bl->count, sizeof *fill);
+    if (st != COIL_OK) return st;
+    if (!reserve_items(bl, total ? total : 1)) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for bucket lists");
     /* nearest first (the blend hider keeps the scene order) */
-    uint32_t *order = nearest_first && bl->items && fill ? nearest_order(near, n) : NULL;
-    free(near);
-    if (!bl->items || !fill || (nearest_first && !order)) {
-        free(ranges);
-        free(fill);
-        free(order);
-        return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for bucket lists");
-    }
+    const uint32_t *order = nearest_first ? nearest_order(bl->near, n, bl->sort) : NULL;
+    size_t *fill = bl->fill;
     memcpy(fill, bl->start, (size_t)bl->count * sizeof *fill);
     for (size_t k = 0; k < n; k++) {
         uint32_t i = order ? order[k] : (uint32_t)k;
@@ -316,9 +338,6 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
         for (int y = q[1]; y <= q[3]; y++)
             for (int x = q[0]; x <= q[2]; x++) bl->items[fill[y * bl->bx + x]++] = i;
     }
-    free(ranges);
-    free(fill);
-    free(order);
     return COIL_OK;
 }
 
@@ -327,5 +346,9 @@ void coil_buckets_free(coil_buckets *bl)
     free(bl->patches);
     free(bl->start);
     free(bl->items);
+    free(bl->ranges);
+    free(bl->near);
+    free(bl->sort);
+    free(bl->fill);
     memset(bl, 0, sizeof *bl);
 }

@@ -21,6 +21,17 @@ typedef struct coil_buckets {
     size_t *start;              /* count + 1 offsets into items */
     uint32_t *items;            /* patch indices, bucket by bucket */
     double seconds_bound;       /* bounding the patches */
+    /* The memory a build leaves for the next build into the same lists:
+     * the arrays above as allocated, and the build's own scratch (each
+     * patch's bucket range, nearest depth and sort keys; the buckets' fill
+     * counts). A render builds each pass's lists into the last pass's
+     * (render.c): built in fresh memory, the twists' three passes of
+     * 104,000 patches each faulted in about 12 MB again. */
+    size_t patch_capacity, item_capacity, bucket_capacity;
+    int *ranges;
+    float *near;
+    uint32_t *sort;
+    size_t *fill;
 } coil_buckets;
 
 /* Builds the lists for `camera`'s region in buckets of `size` pixels, each
@@ -31,7 +42,9 @@ typedef struct coil_buckets {
  * is one radix sort on this thread (the lists are the same for any number).
  * The helpers are detached: one may still be leaving the shared state for
  * a moment after this returns (it touches nothing of the caller's), so a
- * program that unloads the library must not do so straight after a render. */
+ * program that unloads the library must not do so straight after a render.
+ * `out` is zeroed, or lists built before, whose memory the new lists reuse
+ * where it is large enough; on failure it is still the caller's to free. */
 coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_prim_filter pf, coil_vec3 eye,
                               int eye_is_direction, const coil_camera *camera, int size, int margin_x, int margin_y,
                               int nearest_first, int threads, coil_buckets *out);

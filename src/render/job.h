@@ -53,6 +53,7 @@ typedef struct job {
     int width, height;          /* output image (crop region) */
     int threads;                /* the render's threads (setting up the buckets shares out over them) */
     coil_buckets buckets;       /* the bucket grid and each bucket's patches */
+    coil_buckets *kept_lists;   /* NULL, or where the lists' memory waits for the render's next pass */
     atomic_int next_bucket;
     pthread_mutex_t lock;
     pthread_cond_t changed;

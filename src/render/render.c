@@ -329,6 +329,11 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     j->grid_size = opt->grid_size >= 4 && opt->grid_size <= 65536 ? opt->grid_size : 256;
     j->width = j->camera.x1 - j->camera.x0;
     j->height = j->camera.y1 - j->camera.y0;
+    /* the last pass's lists, their memory reused */
+    if (j->kept_lists) {
+        j->buckets = *j->kept_lists;
+        memset(j->kept_lists, 0, sizeof *j->kept_lists);
+    }
     /* Blended curves are drawn in the order they come; every other hider's
      * result does not depend on it. */
     coil_status st = coil_buckets_build(ctx, scene, pf, eye, eye_is_direction, &j->camera, size, j->filter.radius_x,
@@ -355,6 +360,11 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
 static void free_job(job *j)
 {
     coil_filter_table_free(&j->filter);
+    if (j->kept_lists) { /* for the next pass (what it held unless set-up took it: nothing) */
+        coil_buckets held = *j->kept_lists;
+        *j->kept_lists = j->buckets;
+        j->buckets = held;
+    }
     coil_buckets_free(&j->buckets);
     free(j->strip_block);
     j->strip_block = NULL;
@@ -532,6 +542,7 @@ typedef struct map_renderer {
     const coil_scene *scene;
     int threads;
     const volatile sig_atomic_t *cancel;
+    coil_buckets *lists; /* the render's bucket lists, built anew each pass */
 } map_renderer;
 
 static coil_status draw_map_pass(void *renderer, const coil_map_pass *pass, coil_render_stats *stats)
@@ -552,6 +563,7 @@ static coil_status draw_map_pass(void *renderer, const coil_map_pass *pass, coil
     if (!coil_filter_table_init(&j->filter, COIL_FILTER_BOX, 1.0f, 1.0f))
         st = coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a shadow map");
     j->threads = r->threads;
+    j->kept_lists = r->lists;
     if (st == COIL_OK) st = setup_buckets(ctx, r->scene, pass->prims, pass->eye, pass->eye_is_direction, j);
     if (st == COIL_OK) st = run_job(ctx, j, r->threads, NULL, NULL, stats);
     free_job(j);
@@ -560,16 +572,20 @@ static coil_status draw_map_pass(void *renderer, const coil_map_pass *pass, coil
 }
 
 static coil_status shadow_maps(coil_context *ctx, const coil_scene *scene, int threads, coil_light_shadows *shadows,
-                               const volatile sig_atomic_t *cancel, coil_render_stats *stats)
+                               const volatile sig_atomic_t *cancel, coil_buckets *lists, coil_render_stats *stats)
 {
-    map_renderer r = {ctx, scene, threads, cancel};
+    map_renderer r = {ctx, scene, threads, cancel, lists};
     return coil_shadow_make_maps(ctx, scene, draw_map_pass, &r, shadows, stats);
 }
 
 coil_status coil_render_shadow_maps(coil_context *ctx, const coil_scene *scene, int threads,
                                     coil_light_shadows *shadows, coil_render_stats *stats)
 {
-    return shadow_maps(ctx, scene, threads, shadows, NULL, stats);
+    coil_buckets lists;
+    memset(&lists, 0, sizeof lists);
+    coil_status st = shadow_maps(ctx, scene, threads, shadows, NULL, &lists, stats);
+    coil_buckets_free(&lists);
+    return st;
 }
 
 /* ---- the entry point --------------------------------------------------- */
@@ -649,6 +665,10 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     j->mode = JOB_IMAGE;
     j->shadows = shadows;
     j->cancel = settings->cancel;
+    /* the shadow passes' and the image's bucket lists, one after another in the same memory */
+    coil_buckets lists;
+    memset(&lists, 0, sizeof lists);
+    j->kept_lists = &lists;
     outputs out;
     memset(&out, 0, sizeof out);
     coil_hider hider = frame_hider(scene, settings);
@@ -656,7 +676,7 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     /* with --raytrace-shadows no map is read or made: rays replace them */
     j->raytrace_shadows = settings->raytrace_shadows;
     if (st == COIL_OK && !j->raytrace_shadows) st = coil_load_shadow_files(ctx, scene, shadows);
-    if (st == COIL_OK && !j->raytrace_shadows) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &stats);
+    if (st == COIL_OK && !j->raytrace_shadows) st = shadow_maps(ctx, scene, nthreads, shadows, settings->cancel, &lists, &stats);
     if (st == COIL_OK) st = image_pass(ctx, scene, hider, j, nthreads, &out, settings, t_start, &stats);
     /* A texture a shader named could not be read: no image is written. */
     char texture_error[COIL_ERROR_MAX];
@@ -673,6 +693,7 @@ static coil_status render_frame(coil_context *ctx, const coil_scene *scene, cons
     }
     free_job(j);
     free(j);
+    coil_buckets_free(&lists);
     for (int i = 0; i < scene->nlights; i++) coil_light_shadows_free(&shadows[i]);
     free(shadows);
     stats.seconds_total = coil_now_seconds() - t_start;
