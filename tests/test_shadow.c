@@ -63,6 +63,16 @@ static coil_light_shadows *make_maps(fixture *f)
     memset(&stats, 0, sizeof stats);
     assert_int_equal(coil_render_shadow_maps(f->ctx, f->scene, 2, sh, &stats), COIL_OK);
     assert_true(sh[0].active);
+    /* the bounds the map's buckets made as they were drawn are the map's */
+    for (int i = 0; i < f->scene->nlights; i++) {
+        if (!sh[i].scene_map.depth) continue;
+        coil_depth_bounds whole = {0};
+        assert_true(coil_depth_bounds_make(&sh[i].scene_map, &whole));
+        assert_int_equal(sh[i].scene_bounds.nx, whole.nx);
+        assert_int_equal(sh[i].scene_bounds.ny, whole.ny);
+        assert_memory_equal(sh[i].scene_bounds.minmax, whole.minmax, (size_t)whole.nx * (size_t)whole.ny * 2 * sizeof(float));
+        coil_depth_bounds_free(&whole);
+    }
     return sh;
 }
 

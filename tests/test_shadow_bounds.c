@@ -40,6 +40,37 @@ static coil_depth_map random_map(int w, int h, uint64_t seed)
 
 static int same_float(float a, float b) { return memcmp(&a, &b, sizeof a) == 0; }
 
+/* The threads drawing a map make its bounds' cells bucket by bucket, in
+ * any order, and the windows after: the same bounds, bit for bit, as
+ * made from the whole map at once. */
+static void bounds_made_in_pieces_equal_bounds_made_whole(void **state)
+{
+    (void)state;
+    static const int sizes[][2] = {{37, 29}, {64, 64}, {5, 3}, {1, 1}, {130, 7}};
+    static const int pieces[] = {COIL_BOUND_STEP, 4 * COIL_BOUND_STEP, 16, 128};
+    for (int s = 0; s < 5; s++)
+        for (int p = 0; p < 4; p++) {
+            int w = sizes[s][0], h = sizes[s][1], size = pieces[p];
+            coil_depth_map m = random_map(w, h, 41u + (uint64_t)s);
+            coil_depth_bounds whole = {0}, built = {0};
+            assert_true(coil_depth_bounds_make(&m, &whole));
+            float *cells = coil_depth_cells_alloc(&m);
+            assert_non_null(cells);
+            /* last piece first: the order the threads finish in is any */
+            for (int y0 = (h - 1) / size * size; y0 >= 0; y0 -= size)
+                for (int x0 = (w - 1) / size * size; x0 >= 0; x0 -= size)
+                    coil_depth_cells_make(&m, cells, x0, y0, size, size);
+            assert_true(coil_depth_bounds_from_cells(&m, cells, &built));
+            assert_int_equal(built.nx, whole.nx);
+            assert_int_equal(built.ny, whole.ny);
+            assert_memory_equal(built.minmax, whole.minmax, (size_t)whole.nx * (size_t)whole.ny * 2 * sizeof(float));
+            free(cells);
+            coil_depth_bounds_free(&whole);
+            coil_depth_bounds_free(&built);
+            free(m.depth);
+        }
+}
+
 static void bounded_pcf_equals_full_pcf(void **state)
 {
     (void)state;
@@ -155,6 +186,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(bounded_pcf_equals_full_pcf),
+        cmocka_unit_test(bounds_made_in_pieces_equal_bounds_made_whole),
         cmocka_unit_test(bounded_pcf_refuses_bad_points),
         cmocka_unit_test(batched_lookups_equal_single_ones),
     };

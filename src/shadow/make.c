@@ -43,12 +43,28 @@ static void light_camera(const coil_scene *scene, const coil_light *l, int res, 
 
 /* Depth texels: the nearest opaque depth over the texel's samples, or Woo's
  * midpoint between the two nearest surfaces. */
+/* A depth pass's map, and the cells of its bounds (shadow.h), which each
+ * bucket makes from the texels it has just stored, on its worker's
+ * thread: made after the pass, on one thread, the bounds of each 1024^2
+ * map took about 4 ms, 16 of the twists' 2-thread render of 420. NULL:
+ * made after the pass. */
+typedef struct depth_pass {
+    coil_depth_map *map;
+    float *cells;
+} depth_pass;
+
+/* Buckets start at multiples of their size from the map's corner, so each
+ * cell lies in one bucket. */
+_Static_assert(MAP_BUCKET_SIZE % COIL_BOUND_STEP == 0, "a bound cell must lie in one bucket");
+
 static int store_depth(void *user, const coil_sample_buffer *sb, int x0, int y0, int w, int h)
 {
-    coil_depth_map *m = user;
+    depth_pass *d = user;
+    coil_depth_map *m = d->map;
     for (int y = y0; y < y0 + h; y++)
         for (int x = x0; x < x0 + w; x++)
             m->depth[(size_t)y * (size_t)m->width + (size_t)x] = coil_samples_pixel_depth(sb, x, y);
+    if (d->cells) coil_depth_cells_make(m, d->cells, x0, y0, w, h);
     return 1;
 }
 
@@ -223,11 +239,19 @@ static coil_status make_map(coil_context *ctx, const coil_scene *scene, const co
         map->width = map->height = res;
         map->depth = coil_alloc((size_t)res * (size_t)res, sizeof(float));
         if (!map->depth) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for a %dx%d shadow map", res, res);
+        depth_pass dp = {map, NULL};
+        if (pass.camera.x0 % COIL_BOUND_STEP == 0 && pass.camera.y0 % COIL_BOUND_STEP == 0) {
+            dp.cells = coil_depth_cells_alloc(map);
+            if (!dp.cells) return coil_fail_nomem(ctx, "for a shadow map");
+        }
         pass.store = store_depth;
-        pass.user = map;
+        pass.user = &dp;
         pass.store_failure = "out of memory for a shadow map";
         st = draw(renderer, &pass, stats);
-        if (st == COIL_OK && !coil_depth_bounds_make(map, map_bounds)) return coil_fail_nomem(ctx, "for a shadow map");
+        int bounded = st != COIL_OK || (dp.cells ? coil_depth_bounds_from_cells(map, dp.cells, map_bounds)
+                                                 : coil_depth_bounds_make(map, map_bounds));
+        free(dp.cells);
+        if (!bounded) return coil_fail_nomem(ctx, "for a shadow map");
         return st;
     }
     deep_pass dp;

@@ -22,23 +22,12 @@ void coil_depth_bounds_free(coil_depth_bounds *b)
     memset(b, 0, sizeof *b);
 }
 
-/* Windows are built from the STEP x STEP cells they are made of: window
- * (i, j) is cells i..i+1 x j..j+1 (fewer at the map's far edges). */
-int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b)
+void coil_depth_cells_make(const coil_depth_map *m, float *cells, int x0, int y0, int w, int h)
 {
-    coil_depth_bounds_free(b);
-    if (!m->depth || m->width <= 0 || m->height <= 0) return 1;
-    int nx = (m->width + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
-    int ny = (m->height + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
-    float *cells = coil_alloc((size_t)nx * (size_t)ny * 2, sizeof *cells);
-    float *win = coil_alloc((size_t)nx * (size_t)ny * 2, sizeof *win);
-    if (!cells || !win) {
-        free(cells);
-        free(win);
-        return 0;
-    }
-    for (int cy = 0; cy < ny; cy++)
-        for (int cx = 0; cx < nx; cx++) {
+    const int nx = (m->width + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
+    const int x1 = imin(x0 + w, m->width), y1 = imin(y0 + h, m->height);
+    for (int cy = y0 / COIL_BOUND_STEP; cy * COIL_BOUND_STEP < y1; cy++)
+        for (int cx = x0 / COIL_BOUND_STEP; cx * COIL_BOUND_STEP < x1; cx++) {
             float lo = INFINITY, hi = -INFINITY;
             for (int y = cy * COIL_BOUND_STEP; y < imin((cy + 1) * COIL_BOUND_STEP, m->height); y++)
                 for (int x = cx * COIL_BOUND_STEP; x < imin((cx + 1) * COIL_BOUND_STEP, m->width); x++) {
@@ -53,6 +42,17 @@ int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b)
             cells[2 * ((size_t)cy * (size_t)nx + (size_t)cx)] = lo;
             cells[2 * ((size_t)cy * (size_t)nx + (size_t)cx) + 1] = hi;
         }
+}
+
+/* Window (i, j) is cells i..i+1 x j..j+1 (fewer at the map's far edges). */
+int coil_depth_bounds_from_cells(const coil_depth_map *m, const float *cells, coil_depth_bounds *b)
+{
+    coil_depth_bounds_free(b);
+    if (m->width <= 0 || m->height <= 0) return 1;
+    int nx = (m->width + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
+    int ny = (m->height + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
+    float *win = coil_alloc((size_t)nx * (size_t)ny * 2, sizeof *win);
+    if (!win) return 0;
     for (int wy = 0; wy < ny; wy++)
         for (int wx = 0; wx < nx; wx++) {
             float lo = INFINITY, hi = -INFINITY;
@@ -65,11 +65,29 @@ int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b)
             win[2 * ((size_t)wy * (size_t)nx + (size_t)wx)] = lo;
             win[2 * ((size_t)wy * (size_t)nx + (size_t)wx) + 1] = hi;
         }
-    free(cells);
     b->nx = nx;
     b->ny = ny;
     b->minmax = win;
     return 1;
+}
+
+float *coil_depth_cells_alloc(const coil_depth_map *m)
+{
+    int nx = (m->width + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
+    int ny = (m->height + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
+    return coil_alloc((size_t)(nx > 0 ? nx : 1) * (size_t)(ny > 0 ? ny : 1) * 2, sizeof(float));
+}
+
+int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b)
+{
+    coil_depth_bounds_free(b);
+    if (!m->depth || m->width <= 0 || m->height <= 0) return 1;
+    float *cells = coil_depth_cells_alloc(m);
+    if (!cells) return 0;
+    coil_depth_cells_make(m, cells, 0, 0, m->width, m->height);
+    int ok = coil_depth_bounds_from_cells(m, cells, b);
+    free(cells);
+    return ok;
 }
 
 void coil_deep_map_free(coil_deep_map *m)

@@ -63,6 +63,14 @@ void coil_depth_bounds_free(coil_depth_bounds *b);
 
 /* Fills b with the bounds of map m; 0 when out of memory. */
 int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b);
+/* The same in pieces, so that the threads drawing a map can bound it as
+ * they go: an array for m's cells (STEP x STEP texels, nearest and
+ * farthest depth each; NULL if out of memory); the cells of the texels
+ * [x0, x0 + w) x [y0, y0 + h), x0 and y0 multiples of COIL_BOUND_STEP (a
+ * cell lies in one piece); then, once every cell is made, the windows. */
+float *coil_depth_cells_alloc(const coil_depth_map *m);
+void coil_depth_cells_make(const coil_depth_map *m, float *cells, int x0, int y0, int w, int h);
+int coil_depth_bounds_from_cells(const coil_depth_map *m, const float *cells, coil_depth_bounds *b);
 void coil_deep_map_free(coil_deep_map *m);
 void coil_light_shadows_free(coil_light_shadows *s);
 
