@@ -1,5 +1,7 @@
 #include "test_common.h"
 
+#include <string.h>
+
 #include "util/mem.h"
 #include "util/vecmath.h"
 
@@ -72,6 +74,46 @@ static void checked_sizes(void **state)
     coil_arena_free(&a);
 }
 
+/* A render thread's pages: aligned to whole huge pages, zeroed, each
+ * byte writable, an absurd size refused; freed with the size asked. */
+static void pages_are_whole_zeroed_and_checked(void **state)
+{
+    (void)state;
+    assert_null(coil_pages_alloc(SIZE_MAX - 16));
+    static const size_t sizes[] = {1, 4096, COIL_HUGE_PAGE_BYTES - 1, COIL_HUGE_PAGE_BYTES, 3 * COIL_HUGE_PAGE_BYTES + 5};
+    for (int k = 0; k < 5; k++) {
+        unsigned char *p = coil_pages_alloc(sizes[k]);
+        assert_non_null(p);
+        assert_int_equal((uintptr_t)p % COIL_HUGE_PAGE_BYTES, 0);
+        size_t nonzero = 0;
+        for (size_t i = 0; i < sizes[k]; i++) nonzero += p[i] != 0;
+        assert_int_equal(nonzero, 0);
+        memset(p, 0xab, sizes[k]);
+        assert_int_equal(p[sizes[k] - 1], 0xab);
+        coil_pages_free(p, sizes[k]);
+    }
+    coil_pages_free(NULL, 10); /* nothing, like free */
+    /* grown pages keep what they held, and the rest is zero */
+    size_t size = COIL_HUGE_PAGE_BYTES + 100;
+    unsigned char *p = coil_pages_grow(NULL, 0, size);
+    assert_non_null(p);
+    for (size_t i = 0; i < size; i++) p[i] = (unsigned char)(i * 7 + 1);
+    for (int k = 0; k < 3; k++) {
+        unsigned char *q = coil_pages_grow(p, size, 2 * size + 3);
+        assert_non_null(q);
+        assert_int_equal((uintptr_t)q % COIL_HUGE_PAGE_BYTES, 0);
+        size_t wrong = 0, nonzero = 0;
+        for (size_t i = 0; i < size; i++) wrong += q[i] != (unsigned char)(i * 7 + 1);
+        for (size_t i = size + COIL_HUGE_PAGE_BYTES; i < 2 * size + 3; i++) nonzero += q[i] != 0; /* past the old pages */
+        assert_int_equal(wrong, 0);
+        assert_int_equal(nonzero, 0);
+        for (size_t i = size; i < 2 * size + 3; i++) q[i] = (unsigned char)(i * 7 + 1);
+        p = q;
+        size = 2 * size + 3;
+    }
+    coil_pages_free(p, size);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -80,6 +122,7 @@ int main(void)
         cmocka_unit_test(inverse_round_trip),
         cmocka_unit_test(normals_stay_perpendicular),
         cmocka_unit_test(checked_sizes),
+        cmocka_unit_test(pages_are_whole_zeroed_and_checked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -64,7 +64,7 @@ static void bounds_made_in_pieces_equal_bounds_made_whole(void **state)
             assert_int_equal(built.nx, whole.nx);
             assert_int_equal(built.ny, whole.ny);
             assert_memory_equal(built.minmax, whole.minmax, (size_t)whole.nx * (size_t)whole.ny * 2 * sizeof(float));
-            free(cells);
+            coil_depth_cells_free(&m, cells);
             coil_depth_bounds_free(&whole);
             coil_depth_bounds_free(&built);
             free(m.depth);

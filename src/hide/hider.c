@@ -44,43 +44,46 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
     size_t n;
     if (!coil_mul_size((size_t)max_w * (size_t)max_h, (size_t)b->spp, &n) || n > (size_t)1 << 30) return 0;
     b->capacity = (int)n;
-    /* The per-sample arrays in one zeroed block, each padded by a chunk
-     * (the sampler reads whole chunks, CHUNK below) and starting on a cache
-     * line. One block of several megabytes is backed by huge pages
-     * (util/mem.c): as a dozen blocks of a few hundred kilobytes each
-     * worker's first bucket faulted in 1,400 pages. */
+    /* The per-sample arrays (and the per-pixel ones) in one block of whole
+     * huge pages, zeroed, each array padded by a chunk (the sampler reads
+     * whole chunks, CHUNK below) and starting on a cache line: as a dozen
+     * blocks of a few hundred kilobytes each worker's first bucket faulted
+     * in 1,400 pages, and from malloc even one block of several megabytes
+     * came in ordinary pages (util/mem.h). The wide sampler keeps zpixel
+     * where a pixel's samples are one 16-lane chunk (hider.h);
+     * coil_samples_depth_mode drops it for midpoint maps. */
+    const int pixel_bound = b->wide && b->spp == 16;
+    size_t pixels = (size_t)max_w * (size_t)max_h;
     struct {
         void **array;
-        size_t element;
+        size_t count, element;
     } parts[] = {
-        {(void **)&b->sx, sizeof(float)},   {(void **)&b->sy, sizeof(float)},
-        {(void **)&b->zopaque, sizeof(float)}, {(void **)&b->zcull, sizeof(float)},
-        {(void **)&b->head, sizeof(int)},
-        {(void **)&b->rr, sizeof(float)},   {(void **)&b->rg, sizeof(float)},
-        {(void **)&b->rb, sizeof(float)},   {(void **)&b->ra, sizeof(float)},
+        {(void **)&b->sx, n, sizeof(float)},   {(void **)&b->sy, n, sizeof(float)},
+        {(void **)&b->zopaque, n, sizeof(float)}, {(void **)&b->zcull, n, sizeof(float)},
+        {(void **)&b->head, n, sizeof(int)},
+        {(void **)&b->rr, n, sizeof(float)},   {(void **)&b->rg, n, sizeof(float)},
+        {(void **)&b->rb, n, sizeof(float)},   {(void **)&b->ra, n, sizeof(float)},
+        {(void **)&b->pixel_used, pixels, 1},  {(void **)&b->zpixel, pixel_bound ? pixels : 0, sizeof(float)},
     };
     enum { NPARTS = sizeof parts / sizeof parts[0], LINE = 64 };
     size_t offset[NPARTS], total = 0;
     for (int i = 0; i < NPARTS; i++) {
         offset[i] = total;
-        total += ((n + COIL_SAMPLE_PAD) * parts[i].element + LINE - 1) / LINE * LINE; /* n < 2^30: no overflow */
+        total += ((parts[i].count + COIL_SAMPLE_PAD) * parts[i].element + LINE - 1) / LINE * LINE; /* n < 2^30: no overflow */
     }
-    b->arrays = coil_alloc(total, 1); /* not calloc: aligned, so huge pages cover all of it */
+    b->arrays = coil_pages_alloc(total);
     if (b->arrays) {
-        memset(b->arrays, 0, total);
-        for (int i = 0; i < NPARTS; i++) *parts[i].array = b->arrays + offset[i];
+        b->arrays_bytes = total;
+        for (int i = 0; i < NPARTS; i++) *parts[i].array = parts[i].count ? b->arrays + offset[i] : NULL;
         for (size_t s = 0; s < n; s++) b->head[s] = -1; /* no fragment yet (coil_samples_begin) */
     }
-    b->pixel_used = coil_alloc((size_t)max_w * (size_t)max_h, 1);
-    /* the wide sampler keeps it where a pixel's samples are one 16-lane
-     * chunk (hider.h); coil_samples_depth_mode drops it for midpoint maps */
-    const int pixel_bound = b->wide && b->spp == 16;
-    if (pixel_bound) b->zpixel = coil_alloc((size_t)max_w * (size_t)max_h, sizeof(float));
-    b->frags_cap = 1024;
-    b->frags = coil_alloc(b->frags_cap, sizeof(coil_fragment));
+    /* Fragments in whole huge pages too (coil_samples_grow_fragments):
+     * untouched, as in opaque scenes, they cost nothing. */
+    b->frags_cap = COIL_HUGE_PAGE_BYTES / sizeof(coil_fragment);
+    b->frags = coil_pages_alloc(b->frags_cap * sizeof(coil_fragment));
     b->sort_cap = 64;
     b->sort_scratch = coil_alloc(b->sort_cap, sizeof(coil_fragment));
-    if (!b->arrays || !b->pixel_used || !b->frags || !b->sort_scratch || (pixel_bound && !b->zpixel)) {
+    if (!b->arrays || !b->frags || !b->sort_scratch) {
         coil_samples_free(b);
         return 0;
     }
@@ -89,9 +92,11 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
 
 int coil_samples_cull_transparent(coil_sample_buffer *b)
 {
-    if (!b->tprod) b->tprod = coil_alloc((size_t)b->capacity, sizeof(float));
-    if (!b->zfar) b->zfar = coil_alloc((size_t)b->capacity, sizeof(float));
-    b->cull_transparent = b->tprod && b->zfar;
+    if (!b->tprod) {
+        b->tprod = coil_pages_alloc(2 * (size_t)b->capacity * sizeof(float));
+        b->zfar = b->tprod ? b->tprod + b->capacity : NULL;
+    }
+    b->cull_transparent = b->tprod != NULL;
     return b->cull_transparent;
 }
 
@@ -103,7 +108,6 @@ int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int k
         b->zsecond = coil_calloc((size_t)b->capacity + COIL_SAMPLE_PAD, sizeof(float));
         if (!b->zsecond) return 0;
         /* culling then goes by the second depth, which zpixel does not bound */
-        free(b->zpixel);
         b->zpixel = NULL;
     }
     return 1;
@@ -113,13 +117,10 @@ void coil_samples_free(coil_sample_buffer *b)
 {
     free(b->zsecond);
     free(b->fwx);
-    free(b->pixel_used);
-    free(b->zpixel);
     free(b->fwy);
-    free(b->arrays);
-    free(b->tprod);
-    free(b->zfar);
-    free(b->frags);
+    coil_pages_free(b->arrays, b->arrays_bytes);
+    coil_pages_free(b->tprod, 2 * (size_t)b->capacity * sizeof(float));
+    coil_pages_free(b->frags, b->frags_cap * sizeof(coil_fragment));
     free(b->sort_scratch);
     memset(b, 0, sizeof *b);
 }
@@ -165,18 +166,16 @@ void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph)
         }
 }
 
-/* Doubles the fragment pool into a new block rather than realloc's: a new
- * block of 2 MiB or more is backed by huge pages (util/mem.c), so the tens
- * of megabytes a bucket of twenty curly layers fills fault in a few dozen
- * times, not thousands (realloc's moved pages are ordinary ones). */
+/* Doubles the fragment pool in huge pages (util/mem.h), so the tens of
+ * megabytes a bucket of twenty curly layers fills fault in a few dozen
+ * times, not thousands (realloc's moved pages are ordinary ones), and the
+ * pages it holds are moved, not copied into fresh ones. */
 int coil_samples_grow_fragments(coil_sample_buffer *b)
 {
     if (b->nfrags == INT_MAX || b->frags_cap > SIZE_MAX / 2 / sizeof(coil_fragment)) return 0;
     size_t cap = b->frags_cap * 2;
-    coil_fragment *f = coil_alloc(cap, sizeof *f);
+    coil_fragment *f = coil_pages_grow(b->frags, b->frags_cap * sizeof *f, cap * sizeof *f);
     if (!f) return 0;
-    memcpy(f, b->frags, (size_t)b->nfrags * sizeof *f);
-    free(b->frags);
     b->frags = f;
     b->frags_cap = cap;
     return 1;

@@ -31,11 +31,12 @@ typedef struct coil_sample_buffer {
     int nsamples, capacity;
     uint64_t seed;
     float near_clip, far_clip;
-    unsigned char *arrays; /* the block sx .. ra below lie in */
+    unsigned char *arrays; /* the block sx .. ra, pixel_used and zpixel lie in */
+    size_t arrays_bytes;   /* its size (util/mem.h's pages) */
     float *sx, *sy;        /* raster sample positions */
     float *zopaque;        /* depth of the nearest opaque surface (+inf: none) */
     int *head;             /* first transparent fragment, or -1 */
-    coil_fragment *frags;
+    coil_fragment *frags;  /* pages (util/mem.h), frags_cap of them */
     int nfrags;
     size_t frags_cap;
     /* resolved: composited colour and alpha per sample, one array per
@@ -64,7 +65,7 @@ typedef struct coil_sample_buffer {
      * depth nobody reads. tprod and zfar: the stored fragments' product of
      * their largest transmittance and their farthest depth, allocated only
      * for passes that cull (coil_samples_cull_transparent). */
-    float *zcull, *tprod, *zfar;
+    float *zcull, *tprod, *zfar; /* tprod and zfar: one block of pages, at tprod */
     int cull_transparent;
     /* Compositing stops once a sample lets through less than this in every
      * channel (COIL_OPAQUE_TRANSMITTANCE; 0 composites every fragment). */

@@ -104,21 +104,29 @@ static const uint32_t *nearest_order(const float *near, size_t n, uint32_t *sort
 }
 
 /* Room in bl's arrays, each group freed and allocated anew when it is too
- * small: what they held need not survive a build. For n patches and
- * their scratch: */
+ * small: what they held need not survive a build. The per-patch arrays
+ * and the lists are whole huge pages (util/mem.h): from malloc the twists'
+ * first pass faulted them in 4 KiB at a time. For n patches and their
+ * scratch, in one block: */
+static size_t patch_block_bytes(size_t n)
+{
+    return n * (sizeof(coil_patch) + 4 * sizeof(int) + sizeof(float) + 4 * sizeof(uint32_t));
+}
+
 static int reserve_patches(coil_buckets *bl, size_t n)
 {
     if (n <= bl->patch_capacity) return 1;
-    free(bl->patches);
-    free(bl->ranges);
-    free(bl->near);
-    free(bl->sort);
-    bl->patches = coil_alloc(n, sizeof *bl->patches);
-    bl->ranges = coil_alloc(n, 4 * sizeof *bl->ranges);
-    bl->near = coil_alloc(n, sizeof *bl->near);
-    bl->sort = coil_alloc(n, 4 * sizeof *bl->sort);
-    bl->patch_capacity = bl->patches && bl->ranges && bl->near && bl->sort ? n : 0;
-    return bl->patch_capacity != 0;
+    coil_pages_free(bl->patches, patch_block_bytes(bl->patch_capacity));
+    bl->patch_capacity = 0;
+    /* n < 2^32 patches (checked by the caller): no overflow */
+    unsigned char *block = coil_pages_alloc(patch_block_bytes(n));
+    bl->patches = (coil_patch *)block;
+    if (!block) return 0;
+    bl->ranges = (int *)(block + n * sizeof(coil_patch));
+    bl->near = (float *)(bl->ranges + 4 * n);
+    bl->sort = (uint32_t *)(bl->near + n);
+    bl->patch_capacity = n;
+    return 1;
 }
 
 /* for the offsets of buckets - 1 buckets (and their fill counts): */
@@ -137,8 +145,9 @@ static int reserve_buckets(coil_buckets *bl, size_t buckets)
 static int reserve_items(coil_buckets *bl, size_t items)
 {
     if (items <= bl->item_capacity) return 1;
-    free(bl->items);
-    bl->items = coil_alloc(items, sizeof *bl->items);
+    coil_pages_free(bl->items, bl->item_capacity * sizeof *bl->items);
+    size_t bytes;
+    bl->items = coil_mul_size(items, sizeof *bl->items, &bytes) ? coil_pages_alloc(bytes) : NULL;
     bl->item_capacity = bl->items ? items : 0;
     return bl->item_capacity != 0;
 }
@@ -343,12 +352,9 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
 
 void coil_buckets_free(coil_buckets *bl)
 {
-    free(bl->patches);
+    coil_pages_free(bl->patches, patch_block_bytes(bl->patch_capacity));
+    coil_pages_free(bl->items, bl->item_capacity * sizeof *bl->items);
     free(bl->start);
-    free(bl->items);
-    free(bl->ranges);
-    free(bl->near);
-    free(bl->sort);
     free(bl->fill);
     memset(bl, 0, sizeof *bl);
 }

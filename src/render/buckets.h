@@ -28,6 +28,7 @@ typedef struct coil_buckets {
      * (render.c): built in fresh memory, the twists' three passes of
      * 104,000 patches each faulted in about 12 MB again. */
     size_t patch_capacity, item_capacity, bucket_capacity;
+    /* patches, ranges, near and sort: one block of pages, at patches */
     int *ranges;
     float *near;
     uint32_t *sort;

@@ -37,7 +37,7 @@ typedef struct entry {
  * less than a quarter over the entry rather than up to twice it, all multiples
  * of 64 bytes, so blocks cut one after another stay aligned. */
 #define CLASSES 53 /* the last, (4 << 19) bytes, is a whole chunk */
-#define CHUNK_BYTES ((size_t)2 << 20)
+#define CHUNK_BYTES COIL_HUGE_PAGE_BYTES
 #define SLOTS 16384 /* hash chains: a power of two */
 
 struct coil_grid_cache {
@@ -81,7 +81,7 @@ static entry *take_block(coil_grid_cache *c, int k)
     if (c->nchunks == 0 || at + block > CHUNK_BYTES) {
         if (c->bytes + CHUNK_BYTES > c->max_bytes) return NULL;
         if (COIL_ARRAY_RESERVE(c->chunks, &c->chunks_cap, c->nchunks + 1, 0) != COIL_OK) return NULL;
-        void *mem = coil_alloc(CHUNK_BYTES, 1); /* aligned, huge pages asked for (util/mem.c) */
+        void *mem = coil_pages_alloc(CHUNK_BYTES); /* a huge page (util/mem.h) */
         if (!mem) return NULL;
         c->chunks[c->nchunks++] = mem;
         c->bytes += CHUNK_BYTES;
@@ -160,7 +160,7 @@ coil_grid_cache *coil_grid_cache_new(int buckets, int max_points, size_t max_byt
 void coil_grid_cache_free(coil_grid_cache *c)
 {
     if (!c) return;
-    for (size_t i = 0; i < c->nchunks; i++) free(c->chunks[i]);
+    for (size_t i = 0; i < c->nchunks; i++) coil_pages_free(c->chunks[i], CHUNK_BYTES);
     free(c->chunks);
     pthread_mutex_destroy(&c->lock);
     free(c->slots);

@@ -62,7 +62,8 @@ typedef struct job {
     int init_failed;            /* a worker could not allocate its buffers */
     char error[COIL_ERROR_MAX];
     strip strips[STRIPS_IN_FLIGHT];
-    float *strip_block;         /* the strips' memory, in one block */
+    float *strip_block;         /* the strips' memory, in one block of pages (util/mem.h) */
+    size_t strip_bytes;
     coil_hider hider;           /* image passes: COIL_HIDER_BLEND blends curves (hide/blend.h),
                                  * COIL_HIDER_RAYTRACE traces the samples */
     coil_rt_scene *rt;          /* the Embree scene, for that hider and ray-traced shadows */

@@ -340,14 +340,15 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
                                         j->filter.radius_y, j->hider != COIL_HIDER_BLEND, j->threads, &j->buckets);
     if (st != COIL_OK) return st;
     if (j->mode == JOB_IMAGE) {
-        /* One block for all the strips: from 2 MB on it is asked to be huge
-         * pages (util/mem.c), a few faults rather than the hundreds that the
+        /* One block for all the strips, in huge pages (util/mem.h): a few
+         * faults rather than the hundreds that the
          * workers' filters took at once as they first wrote each strip (the
          * frame workload's 2-thread CPU time 5% less, its page faults 4,600
          * to 3,600). */
         size_t px = (size_t)j->width * (size_t)j->buckets.size, each;
-        if (!coil_mul_size(px, 5, &each)) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
-        j->strip_block = coil_alloc(each, STRIPS_IN_FLIGHT * sizeof(float));
+        if (!coil_mul_size(px, 5, &each) || !coil_mul_size(each, STRIPS_IN_FLIGHT * sizeof(float), &j->strip_bytes))
+            return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
+        j->strip_block = coil_pages_alloc(j->strip_bytes);
         if (!j->strip_block) return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");
         for (int i = 0; i < STRIPS_IN_FLIGHT; i++) {
             j->strips[i].rgba = j->strip_block + each * (size_t)i;
@@ -366,7 +367,7 @@ static void free_job(job *j)
         j->buckets = held;
     }
     coil_buckets_free(&j->buckets);
-    free(j->strip_block);
+    coil_pages_free(j->strip_block, j->strip_bytes);
     j->strip_block = NULL;
 }
 

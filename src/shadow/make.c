@@ -250,7 +250,7 @@ static coil_status make_map(coil_context *ctx, const coil_scene *scene, const co
         st = draw(renderer, &pass, stats);
         int bounded = st != COIL_OK || (dp.cells ? coil_depth_bounds_from_cells(map, dp.cells, map_bounds)
                                                  : coil_depth_bounds_make(map, map_bounds));
-        free(dp.cells);
+        coil_depth_cells_free(map, dp.cells);
         if (!bounded) return coil_fail_nomem(ctx, "for a shadow map");
         return st;
     }

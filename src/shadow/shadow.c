@@ -71,12 +71,17 @@ int coil_depth_bounds_from_cells(const coil_depth_map *m, const float *cells, co
     return 1;
 }
 
-float *coil_depth_cells_alloc(const coil_depth_map *m)
+static size_t cells_bytes(const coil_depth_map *m)
 {
-    int nx = (m->width + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
-    int ny = (m->height + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
-    return coil_alloc((size_t)(nx > 0 ? nx : 1) * (size_t)(ny > 0 ? ny : 1) * 2, sizeof(float));
+    size_t nx = m->width > 0 ? ((size_t)m->width + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP : 1;
+    size_t ny = m->height > 0 ? ((size_t)m->height + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP : 1;
+    return nx * ny * 2 * sizeof(float);
 }
+
+/* Huge pages (util/mem.h): the drawing threads first touch them. */
+float *coil_depth_cells_alloc(const coil_depth_map *m) { return coil_pages_alloc(cells_bytes(m)); }
+
+void coil_depth_cells_free(const coil_depth_map *m, float *cells) { coil_pages_free(cells, cells_bytes(m)); }
 
 int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b)
 {
@@ -86,7 +91,7 @@ int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b)
     if (!cells) return 0;
     coil_depth_cells_make(m, cells, 0, 0, m->width, m->height);
     int ok = coil_depth_bounds_from_cells(m, cells, b);
-    free(cells);
+    coil_depth_cells_free(m, cells);
     return ok;
 }
 

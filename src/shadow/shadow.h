@@ -67,8 +67,10 @@ int coil_depth_bounds_make(const coil_depth_map *m, coil_depth_bounds *b);
  * they go: an array for m's cells (STEP x STEP texels, nearest and
  * farthest depth each; NULL if out of memory); the cells of the texels
  * [x0, x0 + w) x [y0, y0 + h), x0 and y0 multiples of COIL_BOUND_STEP (a
- * cell lies in one piece); then, once every cell is made, the windows. */
+ * cell lies in one piece); then, once every cell is made, the windows.
+ * The cells are freed by coil_depth_cells_free. */
 float *coil_depth_cells_alloc(const coil_depth_map *m);
+void coil_depth_cells_free(const coil_depth_map *m, float *cells);
 void coil_depth_cells_make(const coil_depth_map *m, float *cells, int x0, int y0, int w, int h);
 int coil_depth_bounds_from_cells(const coil_depth_map *m, const float *cells, coil_depth_bounds *b);
 void coil_deep_map_free(coil_deep_map *m);

@@ -1,6 +1,6 @@
-/* madvise()'s MADV_HUGEPAGE is Linux's, outside POSIX. */
+/* madvise()'s MADV_HUGEPAGE and mremap() are Linux's, outside POSIX. */
 #if defined(__linux__)
-#define _DEFAULT_SOURCE
+#define _GNU_SOURCE
 #endif
 #include "util/mem.h"
 
@@ -15,7 +15,7 @@
  * transparent huge pages where the system has them: one page fault for
  * each 2 MiB instead of 512 (texture levels, curly maps, depth maps; on
  * curly hair the faults of the maps' first touch were 4% of the render). */
-#define HUGE_FROM ((size_t)2 << 20)
+#define HUGE_FROM COIL_HUGE_PAGE_BYTES
 
 static void *alloc_huge(size_t bytes)
 {
@@ -63,6 +63,74 @@ void *coil_realloc(void *p, size_t count, size_t size)
     size_t bytes;
     if (!coil_mul_size(count, size, &bytes)) return NULL;
     return realloc(p, bytes ? bytes : 1);
+}
+
+/* Sanitizer builds take the pages from malloc, which the address
+ * sanitizer guards. */
+#if defined(__SANITIZE_ADDRESS__)
+#define PAGES_FROM_MALLOC 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PAGES_FROM_MALLOC 1
+#endif
+#endif
+#if !defined(__linux__) || !defined(MAP_ANONYMOUS)
+#define PAGES_FROM_MALLOC 1
+#endif
+
+void *coil_pages_alloc(size_t bytes)
+{
+    if (bytes == 0) bytes = 1;
+    if (bytes > SIZE_MAX - 2 * HUGE_FROM) return NULL;
+    size_t whole = (bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
+#if defined(PAGES_FROM_MALLOC)
+    void *p = alloc_huge(whole);
+    if (p) memset(p, 0, whole);
+    return p;
+#else
+    /* one page more than asked, then the unaligned ends given back */
+    size_t span = whole + HUGE_FROM;
+    unsigned char *m = mmap(NULL, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (m == MAP_FAILED) return NULL;
+    uintptr_t at = ((uintptr_t)m + HUGE_FROM - 1) & ~(uintptr_t)(HUGE_FROM - 1);
+    size_t head = at - (uintptr_t)m, tail = span - head - whole;
+    if (head) (void)munmap(m, head);
+    if (tail) (void)munmap((void *)(at + whole), tail);
+#if defined(MADV_HUGEPAGE)
+    (void)madvise((void *)at, whole, MADV_HUGEPAGE); /* advice: refused, the pages are ordinary */
+#endif
+    return (void *)at;
+#endif
+}
+
+void coil_pages_free(void *p, size_t bytes)
+{
+    if (!p) return;
+#if defined(PAGES_FROM_MALLOC)
+    (void)bytes;
+    free(p);
+#else
+    if (bytes == 0) bytes = 1;
+    (void)munmap(p, (bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM);
+#endif
+}
+
+void *coil_pages_grow(void *p, size_t old_bytes, size_t new_bytes)
+{
+    if (!p) return coil_pages_alloc(new_bytes);
+    if (new_bytes <= old_bytes) return p;
+    void *q = coil_pages_alloc(new_bytes);
+    if (!q) return NULL;
+#if !defined(PAGES_FROM_MALLOC) && defined(MREMAP_FIXED)
+    /* the old pages moved onto the new, aligned range: neither copied nor
+     * faulted in again */
+    size_t old_whole = (old_bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
+    size_t new_whole = (new_bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
+    if (mremap(p, old_whole, new_whole, MREMAP_MAYMOVE | MREMAP_FIXED, q) == q) return q;
+#endif
+    memcpy(q, p, old_bytes);
+    coil_pages_free(p, old_bytes);
+    return q;
 }
 
 char *coil_strdup(const char *s)

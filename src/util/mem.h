@@ -22,6 +22,21 @@ void *coil_calloc(size_t count, size_t size);
 void *coil_realloc(void *p, size_t count, size_t size);
 char *coil_strdup(const char *s);
 
+/* Whole 2 MiB pages from the system, zeroed and asked to be huge pages,
+ * for a render thread's big buffers (its samples, fragments, kept grids);
+ * freed only by coil_pages_free with the same size. Blocks from malloc
+ * come out of the calling thread's arena, whose pages fault in one at a
+ * time: on curly hair about 1,700 faults a worker a render, at about 13
+ * microseconds each on the machines coil is benchmarked on, where a huge
+ * page costs one. NULL on overflow or failure. */
+#define COIL_HUGE_PAGE_BYTES ((size_t)2 << 20)
+void *coil_pages_alloc(size_t bytes);
+void coil_pages_free(void *p, size_t bytes);
+/* p's pages grown to new_bytes, what they held kept (p NULL: new pages);
+ * NULL if out of memory, p then untouched. On Linux the pages are moved,
+ * not copied. */
+void *coil_pages_grow(void *p, size_t old_bytes, size_t new_bytes);
+
 /* A bump allocator: many small allocations freed together. */
 typedef struct coil_arena_block coil_arena_block;
 typedef struct coil_arena {
