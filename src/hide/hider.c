@@ -64,6 +64,9 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
         {(void **)&b->rr, n, sizeof(float)},   {(void **)&b->rg, n, sizeof(float)},
         {(void **)&b->rb, n, sizeof(float)},   {(void **)&b->ra, n, sizeof(float)},
         {(void **)&b->pixel_used, pixels, 1},  {(void **)&b->zpixel, pixel_bound ? pixels : 0, sizeof(float)},
+        /* coil_samples_cull_transparent's, here because the block's last
+         * huge page has room for them more often than not */
+        {(void **)&b->tprod, n, sizeof(float)}, {(void **)&b->zfar, n, sizeof(float)},
     };
     enum { NPARTS = sizeof parts / sizeof parts[0], LINE = 64 };
     size_t offset[NPARTS], total = 0;
@@ -92,10 +95,6 @@ int coil_samples_init(coil_sample_buffer *b, int xs, int ys, int max_w, int max_
 
 int coil_samples_cull_transparent(coil_sample_buffer *b)
 {
-    if (!b->tprod) {
-        b->tprod = coil_pages_alloc(2 * (size_t)b->capacity * sizeof(float));
-        b->zfar = b->tprod ? b->tprod + b->capacity : NULL;
-    }
     b->cull_transparent = b->tprod != NULL;
     return b->cull_transparent;
 }
@@ -119,7 +118,6 @@ void coil_samples_free(coil_sample_buffer *b)
     free(b->fwx);
     free(b->fwy);
     coil_pages_free(b->arrays, b->arrays_bytes);
-    coil_pages_free(b->tprod, 2 * (size_t)b->capacity * sizeof(float));
     coil_pages_free(b->frags, b->frags_cap * sizeof(coil_fragment));
     free(b->sort_scratch);
     memset(b, 0, sizeof *b);

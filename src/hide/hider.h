@@ -31,7 +31,7 @@ typedef struct coil_sample_buffer {
     int nsamples, capacity;
     uint64_t seed;
     float near_clip, far_clip;
-    unsigned char *arrays; /* the block sx .. ra, pixel_used and zpixel lie in */
+    unsigned char *arrays; /* the block sx .. ra, pixel_used, zpixel, tprod and zfar lie in */
     size_t arrays_bytes;   /* its size (util/mem.h's pages) */
     float *sx, *sy;        /* raster sample positions */
     float *zopaque;        /* depth of the nearest opaque surface (+inf: none) */
@@ -65,7 +65,7 @@ typedef struct coil_sample_buffer {
      * depth nobody reads. tprod and zfar: the stored fragments' product of
      * their largest transmittance and their farthest depth, allocated only
      * for passes that cull (coil_samples_cull_transparent). */
-    float *zcull, *tprod, *zfar; /* tprod and zfar: one block of pages, at tprod */
+    float *zcull, *tprod, *zfar;
     int cull_transparent;
     /* Compositing stops once a sample lets through less than this in every
      * channel (COIL_OPAQUE_TRANSMITTANCE; 0 composites every fragment). */
@@ -95,8 +95,8 @@ void coil_samples_free(coil_sample_buffer *b);
 /* Switches the buffer to shadow-map use (see the fields above). Returns 0
  * if out of memory. */
 int coil_samples_depth_mode(coil_sample_buffer *b, float opaque_threshold, int keep_transparent, int midpoint);
-/* Turns cull_transparent on (see the fields), with the two arrays it
- * keeps. Returns 0 if out of memory. */
+/* Turns cull_transparent on (see the fields). Returns 0 if its arrays are
+ * missing (out of memory). */
 int coil_samples_cull_transparent(coil_sample_buffer *b);
 /* Starts a bucket: the pixel region [px0, px0+pw) x [py0, py0+ph). */
 void coil_samples_begin(coil_sample_buffer *b, int px0, int py0, int pw, int ph);
