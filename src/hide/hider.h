@@ -63,8 +63,8 @@ typedef struct coil_sample_buffer {
      * comes nearer later). That leaves the nearest opaque depth (zopaque,
      * the pixels' z) unknown behind such samples, so it is for passes whose
      * depth nobody reads. tprod and zfar: the stored fragments' product of
-     * their largest transmittance and their farthest depth, allocated only
-     * for passes that cull (coil_samples_cull_transparent). */
+     * their largest transmittance and their farthest depth, used only by
+     * passes that cull (coil_samples_cull_transparent). */
     float *zcull, *tprod, *zfar;
     int cull_transparent;
     /* Compositing stops once a sample lets through less than this in every
