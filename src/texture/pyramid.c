@@ -42,7 +42,7 @@ double coil_texture_pyramid_bytes(int width, int height, int channels)
 void coil_texture_free(coil_texture *tex)
 {
     if (!tex) return;
-    for (int l = 0; l < tex->nlevels; l++) free(tex->levels[l].texels);
+    coil_block_free(tex->levels[0].texels, tex->block_pages); /* every level lies in its block */
     free(tex->name);
     free(tex);
 }
@@ -58,15 +58,28 @@ coil_texture *coil_texture_alloc(const char *name, int width, int height, int ch
     tex->name = coil_strdup(name ? name : "");
     tex->channels = channels;
     tex->swrap = tex->twrap = COIL_WRAP_PERIODIC;
-    int ok = tex->name != NULL;
+    /* The levels in one block, each on a cache line: in huge pages where a
+     * texture is big enough (util/mem.h), as one block a level at a time
+     * each faulted in 4 KiB at a time (curly hair's forty maps: most of
+     * its load's page faults). Sizes are at most 2^24 a side (callers). */
+    size_t offset[COIL_TEXTURE_MAX_LEVELS], block = 0, texel = (size_t)channels * sizeof(float);
+    for (int l = 0; l < nlevels; l++) {
+        offset[l] = block;
+        size_t bytes = (size_t)ws[l] * (size_t)hs[l] * texel;
+        if (bytes > SIZE_MAX / 2 - block) {
+            coil_texture_free(tex);
+            return NULL;
+        }
+        block += (bytes + 63) / 64 * 64;
+        tex->bytes += bytes;
+    }
+    unsigned char *texels = tex->name ? coil_block_alloc(block, &tex->block_pages) : NULL;
+    int ok = texels != NULL;
     for (int l = 0; l < nlevels && ok; l++) {
-        size_t texels = (size_t)ws[l] * (size_t)hs[l];
         tex->levels[l].width = ws[l];
         tex->levels[l].height = hs[l];
-        tex->levels[l].texels = coil_alloc(texels, (size_t)channels * sizeof(float));
+        tex->levels[l].texels = (float *)(texels + offset[l]);
         tex->nlevels = l + 1;
-        ok = tex->levels[l].texels != NULL;
-        tex->bytes += texels * (size_t)channels * sizeof(float);
     }
     if (!ok) {
         coil_texture_free(tex);

@@ -27,6 +27,7 @@ struct coil_texture {
     int nlevels;
     coil_texture_wrap swrap, twrap;   /* never COIL_WRAP_DEFAULT */
     size_t bytes;                     /* texel memory of every level */
+    size_t block_pages;               /* the levels' block (at levels[0]): its pages, or 0 (util/mem.h) */
     coil_texture_level levels[COIL_TEXTURE_MAX_LEVELS];
 };
 

@@ -115,6 +115,30 @@ void coil_pages_free(void *p, size_t bytes)
 #endif
 }
 
+int coil_pages_worth(size_t bytes)
+{
+    if (bytes < HUGE_FROM / 2 || bytes > SIZE_MAX - 2 * HUGE_FROM) return 0;
+    size_t whole = (bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
+    return whole - bytes <= bytes / 2;
+}
+
+void *coil_block_alloc(size_t bytes, size_t *pages)
+{
+    *pages = 0;
+    if (!coil_pages_worth(bytes)) return calloc(bytes ? bytes : 1, 1);
+    void *p = coil_pages_alloc(bytes);
+    if (p) *pages = bytes;
+    return p;
+}
+
+void coil_block_free(void *p, size_t pages)
+{
+    if (pages)
+        coil_pages_free(p, pages);
+    else
+        free(p);
+}
+
 void *coil_pages_grow(void *p, size_t old_bytes, size_t new_bytes)
 {
     if (!p) return coil_pages_alloc(new_bytes);
@@ -144,6 +168,7 @@ char *coil_strdup(const char *s)
 struct coil_arena_block {
     coil_arena_block *next;
     size_t size, used;
+    size_t pages;            /* the block's bytes if it is pages (coil_pages_alloc), else 0 */
     _Alignas(16) unsigned char data[];
 };
 
@@ -160,7 +185,10 @@ void coil_arena_free(coil_arena *arena)
     coil_arena_block *b = arena->head;
     while (b) {
         coil_arena_block *next = b->next;
-        free(b);
+        if (b->pages)
+            coil_pages_free(b, b->pages);
+        else
+            free(b);
         b = next;
     }
     arena->head = NULL;
@@ -176,20 +204,23 @@ void *coil_arena_alloc(coil_arena *arena, size_t count, size_t size)
     coil_arena_block *b = arena->head;
     if (!b || b->size - b->used < bytes) {
         size_t cap = bytes > ARENA_BLOCK_SIZE / 4 ? bytes : ARENA_BLOCK_SIZE;
-        /* A block of 1.5 MiB or more is rounded up to whole huge pages when
-         * that wastes at most a quarter: a big Curves' points cost one page
-         * fault per 2 MiB, not 512. */
-        size_t whole = (sizeof *b + cap + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
-        if (cap >= HUGE_FROM / 4 * 3 && cap <= SIZE_MAX - 2 * HUGE_FROM && whole - cap <= cap / 4)
-            b = alloc_huge(whole);
-        else
-            b = malloc(sizeof *b + cap);
+        /* Whole huge pages (coil_pages_alloc), already zero, for a block of
+         * 1 MiB or more when rounding it up adds at most half (a big Curves'
+         * points, a mesh's arrays), and for every block once the arena holds
+         * 2 MiB (a scene's meshes: the twists' hair): a page fault per
+         * 2 MiB, not 512. What rounding adds is used by the next requests
+         * (below). */
+        int big = cap <= SIZE_MAX - 2 * HUGE_FROM && (coil_pages_worth(sizeof *b + cap) || arena->used_total >= HUGE_FROM);
+        size_t whole = big ? (sizeof *b + cap + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM : 0;
+        b = big ? coil_pages_alloc(whole) : malloc(sizeof *b + cap);
         if (!b) return NULL;
-        b->size = cap;
+        b->pages = big ? whole : 0;
+        b->size = big ? whole - sizeof *b : cap;
         b->used = 0;
-        /* Keep a big one-off block behind the current block so the current
-         * block's free space is not wasted. */
-        if (arena->head && cap != ARENA_BLOCK_SIZE) {
+        /* The block with more room left after this request leads: a big
+         * one-off block goes behind the current one, so that neither's free
+         * space is wasted. */
+        if (arena->head && b->size - bytes < arena->head->size - arena->head->used) {
             b->next = arena->head->next;
             arena->head->next = b;
         } else {
@@ -200,7 +231,7 @@ void *coil_arena_alloc(coil_arena *arena, size_t count, size_t size)
     void *p = b->data + b->used;
     b->used += bytes;
     arena->used_total += bytes;
-    memset(p, 0, bytes);
+    if (!b->pages) memset(p, 0, bytes); /* fresh pages are zero, and a block's bytes are handed out once */
     return p;
 }
 

@@ -32,6 +32,14 @@ char *coil_strdup(const char *s);
 #define COIL_HUGE_PAGE_BYTES ((size_t)2 << 20)
 void *coil_pages_alloc(size_t bytes);
 void coil_pages_free(void *p, size_t bytes);
+/* A block of `bytes` that is kept once written (texture levels): whole
+ * huge pages where they are worth it (1 MiB or more, rounding up adding
+ * at most half), else from malloc, zeroed either way; *pages gets the
+ * pages' size or 0, which coil_block_free needs. NULL on failure. */
+void *coil_block_alloc(size_t bytes, size_t *pages);
+void coil_block_free(void *p, size_t pages);
+int coil_pages_worth(size_t bytes);
+
 /* p's pages grown to new_bytes, what they held kept (p NULL: new pages);
  * NULL if out of memory, p then untouched. On Linux the pages are moved,
  * not copied. */
