@@ -118,6 +118,9 @@ static int reserve_patches(coil_buckets *bl, size_t n)
     if (n <= bl->patch_capacity) return 1;
     coil_pages_free(bl->patches, patch_block_bytes(bl->patch_capacity));
     bl->patch_capacity = 0;
+    bl->ranges = NULL;
+    bl->near = NULL;
+    bl->sort = NULL;
     /* n < 2^32 patches (checked by the caller): no overflow */
     unsigned char *block = coil_pages_alloc(patch_block_bytes(n));
     bl->patches = (coil_patch *)block;
