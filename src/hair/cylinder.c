@@ -23,9 +23,15 @@ size_t coil_hair_mesh_bytes(size_t verts, size_t tris)
     return verts * per_vert + tris * per_tri;
 }
 
-static int grow(void **ptr, size_t count, size_t size)
+/* An array of the mesh grown from `had` to `count` elements: in huge
+ * pages once it is big enough (util/mem.h), since hair-building threads
+ * write the arrays and a thread's memory from malloc faulted in 4 KiB at
+ * a time (the twists' load: about 1,950 faults). */
+static int grow(void **ptr, size_t *pages, size_t had, size_t count, size_t size)
 {
-    void *q = coil_realloc(*ptr, count, size); /* refuses count * size overflow */
+    size_t bytes;
+    if (!coil_mul_size(count, size, &bytes)) return 0;
+    void *q = coil_block_grow(*ptr, pages, had * size, bytes);
     if (!q) return 0;
     *ptr = q;
     return 1;
@@ -52,9 +58,12 @@ coil_status coil_hair_mesh_reserve(coil_hair_mesh *m, size_t verts, size_t tris,
     if (ct == 0) ct = 1;
     /* Each array grows on its own; the mesh stays valid (with the old
      * capacity) if a later one fails. */
-    if (!grow((void **)&m->P, cv, sizeof *m->P) || !grow((void **)&m->N, cv, sizeof *m->N) ||
-        !grow((void **)&m->st, cv, 2 * sizeof *m->st) || !grow((void **)&m->Cs, cv, sizeof *m->Cs) ||
-        !grow((void **)&m->tris, ct, 3 * sizeof *m->tris)) {
+    size_t hv = (size_t)m->cap_verts, ht = (size_t)m->cap_tris;
+    if (!grow((void **)&m->P, &m->pages[0], hv, cv, sizeof *m->P) ||
+        !grow((void **)&m->N, &m->pages[1], hv, cv, sizeof *m->N) ||
+        !grow((void **)&m->st, &m->pages[2], hv, cv, 2 * sizeof *m->st) ||
+        !grow((void **)&m->Cs, &m->pages[3], hv, cv, sizeof *m->Cs) ||
+        !grow((void **)&m->tris, &m->pages[4], ht, ct, 3 * sizeof *m->tris)) {
         snprintf(err, errlen, "out of memory for a mesh of %zu vertices", nv);
         return COIL_ERROR_NOMEM;
     }
@@ -65,11 +74,11 @@ coil_status coil_hair_mesh_reserve(coil_hair_mesh *m, size_t verts, size_t tris,
 
 void coil_hair_mesh_free(coil_hair_mesh *m)
 {
-    free(m->P);
-    free(m->N);
-    free(m->st);
-    free(m->Cs);
-    free(m->tris);
+    coil_block_free(m->P, m->pages[0]);
+    coil_block_free(m->N, m->pages[1]);
+    coil_block_free(m->st, m->pages[2]);
+    coil_block_free(m->Cs, m->pages[3]);
+    coil_block_free(m->tris, m->pages[4]);
     memset(m, 0, sizeof *m);
 }
 

@@ -40,6 +40,7 @@ typedef struct coil_hair_mesh {
     float *st;               /* 2 per vertex */
     coil_color *Cs;          /* per vertex */
     int *tris;               /* 3 per triangle, counter-clockwise seen from outside */
+    size_t pages[5];         /* each array's pages, or 0 (util/mem.h's blocks): for coil_hair_mesh_free */
 } coil_hair_mesh;
 
 /* Bytes for a mesh of verts vertices and tris triangles; SIZE_MAX if it

@@ -139,6 +139,25 @@ void coil_block_free(void *p, size_t pages)
         free(p);
 }
 
+void *coil_block_grow(void *p, size_t *pages, size_t old_bytes, size_t new_bytes)
+{
+    if (p && new_bytes <= old_bytes) return p;
+    if (*pages) {
+        void *q = coil_pages_grow(p, *pages, new_bytes);
+        if (q) *pages = new_bytes;
+        return q;
+    }
+    if (coil_pages_worth(new_bytes)) { /* out of malloc's memory into pages */
+        void *q = coil_pages_alloc(new_bytes);
+        if (!q) return NULL;
+        if (p) memcpy(q, p, old_bytes);
+        free(p);
+        *pages = new_bytes;
+        return q;
+    }
+    return realloc(p, new_bytes ? new_bytes : 1);
+}
+
 void *coil_pages_grow(void *p, size_t old_bytes, size_t new_bytes)
 {
     if (!p) return coil_pages_alloc(new_bytes);

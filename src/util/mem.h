@@ -38,6 +38,11 @@ void coil_pages_free(void *p, size_t bytes);
  * pages' size or 0, which coil_block_free needs. NULL on failure. */
 void *coil_block_alloc(size_t bytes, size_t *pages);
 void coil_block_free(void *p, size_t pages);
+/* Such a block (p NULL: none yet) grown from old_bytes to new_bytes, what
+ * it held kept and the rest unspecified, moved into pages once they are
+ * worth it; *pages as for coil_block_alloc. NULL if out of memory, p then
+ * untouched. */
+void *coil_block_grow(void *p, size_t *pages, size_t old_bytes, size_t new_bytes);
 int coil_pages_worth(size_t bytes);
 
 /* p's pages grown to new_bytes, what they held kept (p NULL: new pages);
