@@ -116,13 +116,16 @@ static void pages_are_whole_zeroed_and_checked(void **state)
     size_t pages = 0, had = 0;
     unsigned char *b = NULL;
     for (size_t want = 1000; want < 5 * COIL_HUGE_PAGE_BYTES; want = want * 3 + 1) {
+        size_t before = pages;
         unsigned char *q = coil_block_grow(b, &pages, had, want);
         assert_non_null(q);
         size_t wrong = 0;
         for (size_t i = 0; i < had; i++) wrong += q[i] != (unsigned char)(i * 5 + 3);
         assert_int_equal(wrong, 0);
         for (size_t i = had; i < want; i++) q[i] = (unsigned char)(i * 5 + 3);
-        assert_int_equal(pages != 0, coil_pages_worth(want) || (had && pages));
+        /* into pages once worth it, and never back */
+        assert_int_equal(pages != 0, before != 0 || coil_pages_worth(want));
+        if (before) assert_true(pages >= before);
         if (pages) assert_int_equal((uintptr_t)q % COIL_HUGE_PAGE_BYTES, 0);
         b = q;
         had = want;

@@ -4,6 +4,7 @@
  * its lookups one point at a time. */
 #include "test_common.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -56,10 +57,35 @@ static void bounds_made_in_pieces_equal_bounds_made_whole(void **state)
             assert_true(coil_depth_bounds_make(&m, &whole));
             float *cells = coil_depth_cells_alloc(&m);
             assert_non_null(cells);
-            /* last piece first: the order the threads finish in is any */
+            /* NaN marks a cell not yet made (a made one never is) */
+            const int nx = (w + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP, ny = (h + COIL_BOUND_STEP - 1) / COIL_BOUND_STEP;
+            for (size_t i = 0; i < (size_t)nx * (size_t)ny * 2; i++) cells[i] = NAN;
+            /* last piece first: the order the threads finish in is any;
+             * each piece makes its own cells and touches no other */
             for (int y0 = (h - 1) / size * size; y0 >= 0; y0 -= size)
-                for (int x0 = (w - 1) / size * size; x0 >= 0; x0 -= size)
+                for (int x0 = (w - 1) / size * size; x0 >= 0; x0 -= size) {
+                    int made_before = 0, made_after = 0, outside_changed = 0;
+                    for (size_t i = 0; i < (size_t)nx * (size_t)ny * 2; i++) made_before += cells[i] == cells[i];
+                    float *copy = malloc((size_t)nx * (size_t)ny * 2 * sizeof *copy);
+                    assert_non_null(copy);
+                    memcpy(copy, cells, (size_t)nx * (size_t)ny * 2 * sizeof *copy);
                     coil_depth_cells_make(&m, cells, x0, y0, size, size);
+                    for (int cy = 0; cy < ny; cy++)
+                        for (int cx = 0; cx < nx; cx++) {
+                            size_t i = 2 * ((size_t)cy * (size_t)nx + (size_t)cx);
+                            int inside = cx * COIL_BOUND_STEP >= x0 && cx * COIL_BOUND_STEP < x0 + size &&
+                                         cy * COIL_BOUND_STEP >= y0 && cy * COIL_BOUND_STEP < y0 + size;
+                            made_after += (cells[i] == cells[i]) + (cells[i + 1] == cells[i + 1]);
+                            if (inside) {
+                                assert_true(cells[i] == cells[i] && cells[i + 1] == cells[i + 1]);
+                            } else {
+                                outside_changed += memcmp(&cells[i], &copy[i], 2 * sizeof *cells) != 0;
+                            }
+                        }
+                    assert_int_equal(outside_changed, 0);
+                    assert_true(made_after > made_before);
+                    free(copy);
+                }
             assert_true(coil_depth_bounds_from_cells(&m, cells, &built));
             assert_int_equal(built.nx, whole.nx);
             assert_int_equal(built.ny, whole.ny);

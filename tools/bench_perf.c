@@ -483,6 +483,17 @@ static void *spin(void *arg)
     return NULL;
 }
 
+/* The median of v's finite values (a helper thread that could not start
+ * gives NAN), NAN if there are none. */
+static double finite_median(const double *v, int n)
+{
+    double kept[16];
+    int k = 0;
+    for (int i = 0; i < n && k < 16; i++)
+        if (isfinite(v[i])) kept[k++] = v[i];
+    return k ? bench_median(kept, k) : NAN;
+}
+
 static double spin_seconds(int threads)
 {
     volatile float out[2];
@@ -559,7 +570,7 @@ static void bench_threads(bench_run *r)
     bench_note(r, "          the machine: an arithmetic loop in registers on 2 threads %.2fx; 'copies': two 1-thread\n"
                "          renders of the workload at once, each its own context, against one alone (nothing shared\n"
                "          but the machine); 'share': the 2-thread speed-up over the copies'\n",
-               bench_median(spin_ratio, runs));
+               finite_median(spin_ratio, runs));
     bench_note(r, "          %-13s %9s %9s %8s %8s %7s %6s | %9s %9s %8s\n", "workload", "render 1", "render 2",
                "speed-up", "pairs", "copies", "share", "+load 1", "+load 2", "speed-up");
     for (int k = 0; k < 4; k++) {
@@ -574,7 +585,7 @@ static void bench_threads(bench_run *r)
             ratio_all[i] = a1[i] / a2[i];
         }
         double m1 = bench_median(r1, runs), m2 = bench_median(r2, runs);
-        double l1 = bench_median(a1, runs), l2 = bench_median(a2, runs), mc = bench_median(copies, runs);
+        double l1 = bench_median(a1, runs), l2 = bench_median(a2, runs), mc = finite_median(copies, runs);
         bench_note(r, "          %-13s %7.3f s %7.3f s %7.2fx %7.2fx %6.2fx %5.0f%% | %7.3f s %7.3f s %7.2fx (pairs %.2fx)\n",
                    loads[k].name, m1, m2, m1 / m2, bench_median(ratio, runs), mc, 100.0 * m1 / m2 / mc, l1, l2,
                    l1 / l2, bench_median(ratio_all, runs));

@@ -312,8 +312,9 @@ coil_status coil_buckets_build(coil_context *ctx, const coil_scene *scene, coil_
 
     size_t n = count_top_patches(scene, pf);
     /* Room for the scene's every pass: its shadow maps take some of its
-     * patches, its image all. */
-    size_t room = pf == COIL_PRIMS_ALL ? n : count_top_patches(scene, COIL_PRIMS_ALL);
+     * patches, its image all (the ray-traced hider's none, and it makes
+     * no room for others). */
+    size_t room = pf == COIL_PRIMS_ALL || pf == COIL_PRIMS_NONE ? n : count_top_patches(scene, COIL_PRIMS_ALL);
     if (room < n) room = n;
     /* a patch, its bucket range and depth, and the sort's two keys and indices */
     coil_status st = coil_check_memory(ctx, (double)room * (double)(sizeof(coil_patch) + 36), "the scene's patches");

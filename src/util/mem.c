@@ -84,8 +84,9 @@ void *coil_pages_alloc(size_t bytes)
     if (bytes > SIZE_MAX - 2 * HUGE_FROM) return NULL;
     size_t whole = (bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
 #if defined(PAGES_FROM_MALLOC)
-    void *p = alloc_huge(whole);
-    if (p) memset(p, 0, whole);
+    (void)whole; /* the size asked: the address sanitizer then sees overruns */
+    void *p = alloc_huge(bytes);
+    if (p) memset(p, 0, bytes);
     return p;
 #else
     /* one page more than asked, then the unaligned ends given back */
@@ -143,6 +144,7 @@ void *coil_block_grow(void *p, size_t *pages, size_t old_bytes, size_t new_bytes
 {
     if (p && new_bytes <= old_bytes) return p;
     if (*pages) {
+        if (new_bytes <= *pages) return p; /* room already: the pages' size stays what was mapped */
         void *q = coil_pages_grow(p, *pages, new_bytes);
         if (q) *pages = new_bytes;
         return q;
@@ -162,15 +164,20 @@ void *coil_pages_grow(void *p, size_t old_bytes, size_t new_bytes)
 {
     if (!p) return coil_pages_alloc(new_bytes);
     if (new_bytes <= old_bytes) return p;
+#if !defined(PAGES_FROM_MALLOC) && defined(MREMAP_FIXED)
+    size_t old_whole = (old_bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
+    if (new_bytes <= old_whole) return p; /* the pages have room already */
+    if (new_bytes > SIZE_MAX - 2 * HUGE_FROM) return NULL;
+    size_t new_whole = (new_bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
+    void *target = coil_pages_alloc(new_bytes);
+    if (!target) return NULL;
+    /* The old pages moved onto the new, aligned range: neither copied nor
+     * faulted in again. A failure may already have unmapped the target,
+     * so it is left alone (some address space lost, nothing else). */
+    if (mremap(p, old_whole, new_whole, MREMAP_MAYMOVE | MREMAP_FIXED, target) == target) return target;
+#endif
     void *q = coil_pages_alloc(new_bytes);
     if (!q) return NULL;
-#if !defined(PAGES_FROM_MALLOC) && defined(MREMAP_FIXED)
-    /* the old pages moved onto the new, aligned range: neither copied nor
-     * faulted in again */
-    size_t old_whole = (old_bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
-    size_t new_whole = (new_bytes + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM;
-    if (mremap(p, old_whole, new_whole, MREMAP_MAYMOVE | MREMAP_FIXED, q) == q) return q;
-#endif
     memcpy(q, p, old_bytes);
     coil_pages_free(p, old_bytes);
     return q;
@@ -223,13 +230,15 @@ void *coil_arena_alloc(coil_arena *arena, size_t count, size_t size)
     coil_arena_block *b = arena->head;
     if (!b || b->size - b->used < bytes) {
         size_t cap = bytes > ARENA_BLOCK_SIZE / 4 ? bytes : ARENA_BLOCK_SIZE;
-        /* Whole huge pages (coil_pages_alloc), already zero, for a block of
-         * 1 MiB or more when rounding it up adds at most half (a big Curves'
-         * points, a mesh's arrays), and for every block once the arena holds
-         * 2 MiB (a scene's meshes: the twists' hair): a page fault per
-         * 2 MiB, not 512. What rounding adds is used by the next requests
-         * (below). */
-        int big = cap <= SIZE_MAX - 2 * HUGE_FROM && (coil_pages_worth(sizeof *b + cap) || arena->used_total >= HUGE_FROM);
+        /* Whole huge pages (coil_pages_alloc), already zero, for a block
+         * that rounding up to them grows by at most half (about 1.34 MiB or
+         * more: a big Curves' points, a mesh's arrays), and for the standard
+         * block once the arena holds 2 MiB, which is then one whole page (a
+         * scene's meshes: the twists' hair): a page fault per 2 MiB, not
+         * 512. What rounding adds serves the next requests when the block
+         * leads (below). */
+        int big = cap <= SIZE_MAX - 2 * HUGE_FROM &&
+                  (coil_pages_worth(sizeof *b + cap) || (cap == ARENA_BLOCK_SIZE && arena->used_total >= HUGE_FROM));
         size_t whole = big ? (sizeof *b + cap + HUGE_FROM - 1) / HUGE_FROM * HUGE_FROM : 0;
         b = big ? coil_pages_alloc(whole) : malloc(sizeof *b + cap);
         if (!b) return NULL;

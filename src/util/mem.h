@@ -33,9 +33,10 @@ char *coil_strdup(const char *s);
 void *coil_pages_alloc(size_t bytes);
 void coil_pages_free(void *p, size_t bytes);
 /* A block of `bytes` that is kept once written (texture levels): whole
- * huge pages where they are worth it (1 MiB or more, rounding up adding
- * at most half), else from malloc, zeroed either way; *pages gets the
- * pages' size or 0, which coil_block_free needs. NULL on failure. */
+ * huge pages where they are worth it (coil_pages_worth: rounding up to
+ * them adds at most half, so from about 1.34 MiB on), else from malloc,
+ * zeroed either way; *pages gets the pages' size or 0, which
+ * coil_block_free needs. NULL on failure. */
 void *coil_block_alloc(size_t bytes, size_t *pages);
 void coil_block_free(void *p, size_t pages);
 /* Such a block (p NULL: none yet) grown from old_bytes to new_bytes, what
