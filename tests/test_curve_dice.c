@@ -4,6 +4,7 @@
  * segment: the same floats. */
 #include "test_common.h"
 
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -168,17 +169,34 @@ static void dice_equals_plain_rows(void **state)
     coil_grid_free(&g);
 }
 
+/* The grid's per-point arrays: what poison fills and the ribbon test
+ * compares (all but I, which the renderer sets after dicing). */
+typedef struct grid_array {
+    const char *name;
+    size_t offset, size;
+} grid_array;
+#define GRID_ARRAY(field, type) {#field, offsetof(coil_grid, field), sizeof(type)}
+static const grid_array grid_arrays[] = {
+    GRID_ARRAY(P, coil_vec3),  GRID_ARRAY(N, coil_vec3),  GRID_ARRAY(Ng, coil_vec3), GRID_ARRAY(dPdu, coil_vec3),
+    GRID_ARRAY(dPdv, coil_vec3), GRID_ARRAY(u, float),    GRID_ARRAY(s, float),      GRID_ARRAY(v, float),
+    GRID_ARRAY(t, float),      GRID_ARRAY(du, float),     GRID_ARRAY(dv, float),     GRID_ARRAY(Cs, coil_color),
+    GRID_ARRAY(Os, coil_color), GRID_ARRAY(I, coil_vec3),
+};
+enum { COMPARED_ARRAYS = sizeof grid_arrays / sizeof grid_arrays[0] - 1 };
+
+static unsigned char *array_of(const coil_grid *g, const grid_array *a)
+{
+    unsigned char *p;
+    memcpy(&p, (const unsigned char *)g + a->offset, sizeof p);
+    return p;
+}
+
 /* Every array of the grid filled with NaN bits, so that a value the dicer
  * leaves out cannot pass for the one before it. */
 static void poison(coil_grid *g)
 {
-    size_t n = (size_t)g->capacity;
-    coil_vec3 *vecs[] = {g->P, g->N, g->Ng, g->I, g->dPdu, g->dPdv};
-    float *floats[] = {g->u, g->v, g->s, g->t, g->du, g->dv};
-    coil_color *colors[] = {g->Cs, g->Os};
-    for (size_t i = 0; i < sizeof vecs / sizeof vecs[0]; i++) memset(vecs[i], 0xff, n * sizeof(coil_vec3));
-    for (size_t i = 0; i < sizeof floats / sizeof floats[0]; i++) memset(floats[i], 0xff, n * sizeof(float));
-    for (size_t i = 0; i < sizeof colors / sizeof colors[0]; i++) memset(colors[i], 0xff, n * sizeof(coil_color));
+    for (size_t i = 0; i < sizeof grid_arrays / sizeof grid_arrays[0]; i++)
+        memset(array_of(g, &grid_arrays[i]), 0xff, (size_t)g->capacity * grid_arrays[i].size);
 }
 
 /* The renderer's packing of a full two-column ribbon into its centre line
@@ -217,11 +235,31 @@ static void check_bits(const void *a, const void *b, size_t size, int n, const c
             fail_msg("%s[%d] differs from the full dice's", what, k);
 }
 
+/* One ribbon piece both ways: its P columns as diced (the projection's),
+ * then every compared array of the centre line after packing. */
+static void check_ribbon(const coil_patch *p, int nv, coil_grid *full, coil_grid *packed)
+{
+    poison(full);
+    poison(packed);
+    coil_patch_dice(p, 1, nv, full);
+    coil_curve_dice_ribbon(p, nv, packed);
+    assert_int_equal(packed->nu, 1);
+    assert_int_equal(packed->nv, nv);
+    assert_int_equal(packed->count, full->count);
+    check_bits(packed->P, full->P, sizeof(coil_vec3), full->count, "P");
+    pack_full(full);
+    pack_ribbon(packed);
+    for (int i = 0; i < COMPARED_ARRAYS; i++)
+        check_bits(array_of(packed, &grid_arrays[i]), array_of(full, &grid_arrays[i]), grid_arrays[i].size, nv + 1,
+                   grid_arrays[i].name);
+}
+
 /* The ribbon dicer's grid, packed, against the full dice packed as before,
  * bit for bit: both P columns before packing (the projection's) and every
  * shading input of the centre line (v too, which the blend hider reads).
  * Linear and cubic curves, periodic or not, with and without normals,
- * constant or varying widths and colours. */
+ * constant or varying widths and colours, seen from a point and along a
+ * direction, over several spans and row counts. */
 static void ribbon_dice_equals_full_dice_packed(void **state)
 {
     (void)state;
@@ -247,35 +285,11 @@ static void ribbon_dice_equals_full_dice_packed(void **state)
                 for (int curve = 0; curve < NCURVES; curve += 2)
                     for (size_t r = 0; r < sizeof ranges / sizeof ranges[0]; r++)
                         for (size_t m = 0; m < sizeof rows / sizeof rows[0]; m++) {
-                            int nv = rows[m];
                             coil_patch p = {.prim = &c->prim, .element = curve, .u1 = 1,
                                             .v0 = ranges[r][0], .v1 = ranges[r][1]};
                             p.eye = e ? v3(0.1f, -0.2f, 1.0f) : v3(0, 0, 0);
                             p.eye_is_direction = e;
-                            poison(&full);
-                            poison(&packed);
-                            coil_patch_dice(&p, 1, nv, &full);
-                            coil_curve_dice_ribbon(&p, nv, &packed);
-                            assert_int_equal(packed.nu, 1);
-                            assert_int_equal(packed.nv, nv);
-                            assert_int_equal(packed.count, full.count);
-                            int rowsn = nv + 1;
-                            check_bits(packed.P, full.P, sizeof(coil_vec3), full.count, "P");
-                            pack_full(&full);
-                            pack_ribbon(&packed);
-                            check_bits(packed.P, full.P, sizeof(coil_vec3), rowsn, "centre P");
-                            check_bits(packed.N, full.N, sizeof(coil_vec3), rowsn, "N");
-                            check_bits(packed.Ng, full.Ng, sizeof(coil_vec3), rowsn, "Ng");
-                            check_bits(packed.dPdu, full.dPdu, sizeof(coil_vec3), rowsn, "dPdu");
-                            check_bits(packed.dPdv, full.dPdv, sizeof(coil_vec3), rowsn, "dPdv");
-                            check_bits(packed.u, full.u, sizeof(float), rowsn, "u");
-                            check_bits(packed.s, full.s, sizeof(float), rowsn, "s");
-                            check_bits(packed.v, full.v, sizeof(float), rowsn, "v");
-                            check_bits(packed.t, full.t, sizeof(float), rowsn, "t");
-                            check_bits(packed.du, full.du, sizeof(float), rowsn, "du");
-                            check_bits(packed.dv, full.dv, sizeof(float), rowsn, "dv");
-                            check_bits(packed.Cs, full.Cs, sizeof(coil_color), rowsn, "Cs");
-                            check_bits(packed.Os, full.Os, sizeof(coil_color), rowsn, "Os");
+                            check_ribbon(&p, rows[m], &full, &packed);
                         }
         }
     free(c);

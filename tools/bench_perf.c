@@ -469,9 +469,8 @@ static double load_and_render(const char *text, const char *name, int threads, d
 
 /* ---- what the machine gives two threads --------------------------------- */
 
-/* A fixed arithmetic loop in registers, on `threads` threads at once: the
- * seconds. Where nothing is shared, not even the caches or memory, two
- * threads can gain no more than this. */
+/* A fixed arithmetic loop in registers: where nothing is shared, not even
+ * the caches or memory, two threads can gain no more than it does. */
 static void *spin(void *arg)
 {
     float x[16], sum = 0.0f;
@@ -494,16 +493,27 @@ static double finite_median(const double *v, int n)
     return k ? bench_median(kept, k) : NAN;
 }
 
-static double spin_seconds(int threads)
+/* The speed-up of fn on two threads at once, fn(both[0]) here and
+ * fn(both[1]) on a helper, over fn(alone) by itself: 2 x alone / both;
+ * NAN if the helper could not start. */
+static double at_once_speedup(void *(*fn)(void *), void *alone, void *both[2])
 {
-    volatile float out[2];
-    pthread_t t;
     double t0 = bench_now();
-    int helper = threads > 1 && pthread_create(&t, NULL, spin, (void *)&out[1]) == 0;
-    spin((void *)&out[0]);
-    if (helper) pthread_join(t, NULL);
-    if (threads > 1 && !helper) return NAN;
-    return bench_now() - t0;
+    fn(alone);
+    double one = bench_now() - t0;
+    pthread_t t;
+    t0 = bench_now();
+    if (pthread_create(&t, NULL, fn, both[1]) != 0) return NAN;
+    fn(both[0]);
+    pthread_join(t, NULL);
+    return 2.0 * one / (bench_now() - t0);
+}
+
+static double spin_speedup(void)
+{
+    volatile float out[3];
+    void *both[2] = {(void *)&out[1], (void *)&out[2]};
+    return at_once_speedup(spin, (void *)&out[0], both);
 }
 
 typedef struct render_copy {
@@ -531,20 +541,13 @@ static double copies_speedup(const char *text, const char *name)
         coil_context_set_threads(c[k].ctx, 1);
         c[k].scene = text ? bench_load(c[k].ctx, text, name) : load_head(c[k].ctx, 0, 0);
     }
-    double t0 = bench_now();
-    render_copy_main(&c[0]);
-    double alone = bench_now() - t0;
-    pthread_t t;
-    t0 = bench_now();
-    int helper = pthread_create(&t, NULL, render_copy_main, &c[2]) == 0;
-    render_copy_main(&c[1]);
-    if (helper) pthread_join(t, NULL);
-    double both = bench_now() - t0;
+    void *both[2] = {&c[1], &c[2]};
+    double speedup = at_once_speedup(render_copy_main, &c[0], both);
     for (int k = 0; k < 3; k++) {
         coil_scene_free(c[k].scene);
         coil_context_free(c[k].ctx);
     }
-    return helper ? 2.0 * alone / both : NAN;
+    return speedup;
 }
 
 /* The 2-thread speed-up of the head, the frame-filling workload and two
@@ -562,10 +565,7 @@ static void bench_threads(bench_run *r)
     } loads[4] = {{"head", NULL, 0}, {"frame", NULL, 1}, {"curly_sample", "scenes/curly_sample.coil", 0},
                   {"twists", "scenes/twists.coil", 0}};
     double spin_ratio[16];
-    for (int i = 0; i < runs; i++) {
-        double one = spin_seconds(1);
-        spin_ratio[i] = 2.0 * one / spin_seconds(2);
-    }
+    for (int i = 0; i < runs; i++) spin_ratio[i] = spin_speedup();
     bench_note(r, "threads : 1 against 2 threads, wall clock, interleaved, medians of %d (target >= 1.9x on each)\n", runs);
     bench_note(r, "          the machine: an arithmetic loop in registers on 2 threads %.2fx; 'copies': two 1-thread\n"
                "          renders of the workload at once, each its own context, against one alone (nothing shared\n"

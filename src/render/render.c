@@ -341,10 +341,9 @@ static coil_status setup_buckets(coil_context *ctx, const coil_scene *scene, coi
     if (st != COIL_OK) return st;
     if (j->mode == JOB_IMAGE) {
         /* One block for all the strips, in huge pages (util/mem.h): a few
-         * faults rather than the hundreds that the
-         * workers' filters took at once as they first wrote each strip (the
-         * frame workload's 2-thread CPU time 5% less, its page faults 4,600
-         * to 3,600). */
+         * faults rather than the hundreds that the workers' filters took at
+         * once as they first wrote each strip (the frame workload's 2-thread
+         * CPU time 5% less, its page faults 4,600 to 3,600). */
         size_t px = (size_t)j->width * (size_t)j->buckets.size, each;
         if (!coil_mul_size(px, 5, &each) || !coil_mul_size(each, STRIPS_IN_FLIGHT * sizeof(float), &j->strip_bytes))
             return coil_fail(ctx, COIL_ERROR_NOMEM, "out of memory for image strips");

@@ -585,9 +585,9 @@ static void block_sides(const coil_patch *p, int has_n, float segs, int m, row_b
 
 /* The block's rows into the grid, one array at a time (a loop storing
  * into all of them at once was vectorised behind run-time overlap tests
- * that cost more than the stores). row: vertices a row; P, k0: the
- * block's first vertex. Each row's vertices: its centre moved along the
- * side. */
+ * that cost more than the stores). row: vertices a row; P: the block's
+ * first vertex's position. Each row's vertices: its centre moved along
+ * the side. */
 static inline void store_positions(const row_block *b, int m, int row, float du, coil_vec3 *P)
 {
     for (int r = 0, k = 0; r < m; r++)
